@@ -132,19 +132,27 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   if (rs.method == "static") {
     // Method 3 of DESIGN §3: no transient, the linear static response by a sparse solve.
     const auto t0 = std::chrono::steady_clock::now();
-    StaticSolution sol = solve_static_response(pk.grains, pk.box, mat, rs.friction > 0.0, pf);
-    eng.set_displacement(sol.ux, sol.uy, sol.theta);
+    StaticSolution sol = solve_static_response(pk.grains, pk.box, mat, rs.friction > 0.0, pf, pk.rattler);
+    eng.set_linear_response(sol);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     rec.sample(eng);
+    const ResponseEngine::LinearValidity lv = eng.linear_validity();
     std::ostringstream rule;
-    rule << "direct solve K u = f (relative residual " << sol.residual << ", " << secs << " s); max residual force "
-         << eng.max_residual_force() << " N of the nonlinear forces at u";
+    rule << "direct solve K u = f (relative residual " << sol.residual << ", " << sol.refinements << " refinements, "
+         << secs << " s); max residual force " << eng.max_residual_force() << " N = "
+         << (fmag > 0 ? eng.max_residual_force() / fmag : 0.0)
+         << " f of the linear forces; at this f the nonlinear law would open " << lv.opened << ", slide "
+         << lv.sliding << " and close " << lv.closed << " contacts";
     rec.event({"equilibrium", 0, 0.0, -1, eng.max_residual_force(), rule.str()});
     const std::string path = rec.finish(eng, run_file::status_complete);
     if (!quiet) {
       double bfx, bfy, tfx, tfy;
       eng.wall_forces(bfx, bfy, tfx, tfy);
       std::printf("static solve    %.3g s, relative residual %.3g\n", secs, sol.residual);
+      if (lv.opened + lv.sliding + lv.closed > 0)
+        std::printf("warning         at f = %.3g N the linear response would open %d, slide %d and close %d contacts: "
+                    "the nonlinear response differs; use run.method = \"dynamic\"\n",
+                    fmag, lv.opened, lv.sliding, lv.closed);
       std::printf("wall forces     bottom %.6g N, top %.6g N (y, received by the walls); |sum - f_y| = %.3g f\n", bfy, tfy,
                   fmag > 0 ? std::abs(bfy + tfy - pf.fy) / fmag : 0.0);
       std::printf("wrote           %s\n", path.c_str());

@@ -1,5 +1,6 @@
 #include "probes/response_stress.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -10,14 +11,30 @@ std::vector<ContactDyad> change_dyads(const ResponseEngine& e) {
   e.dyad_changes(ch);
   const Grains& g = e.reference();
   const Box& box = e.box();
+  // A linear response places its (first-order) dyad changes on the reference segments.
+  const double s = e.linear() ? 0.0 : 1.0;
   std::vector<ContactDyad> out(ch.size());
   for (std::size_t k = 0; k < ch.size(); ++k) {
     const int a = ch[k].a, b = ch[k].b;
-    out[k] = {box.wrap_x(g.x[a] + e.ux[a]), g.y[a] + e.uy[a], box.dx(g.x[a], g.x[b]) + (e.ux[b] - e.ux[a]),
-              box.dy(g.y[a], g.y[b]) + (e.uy[b] - e.uy[a]), ch[k].txx, ch[k].tyy, ch[k].txy};
+    out[k] = {box.wrap_x(g.x[a] + s * e.ux[a]), g.y[a] + s * e.uy[a], box.dx(g.x[a], g.x[b]) + s * (e.ux[b] - e.ux[a]),
+              box.dy(g.y[a], g.y[b]) + s * (e.uy[b] - e.uy[a]), ch[k].txx, ch[k].tyy, ch[k].txy};
   }
   return out;
 }
+
+namespace {
+/// The displacement factor at which the convective part is evaluated, and 1/it to scale it back.
+/// Nonlinear: the real displacement (factor 1). Linear: the directional derivative of the
+/// coarse-grained reference field along u, by a difference over a fixed step of 1e-6 l for the
+/// largest displacement, so that the part is exactly proportional to u, and keeps ~1e-10 of its
+/// digits whatever the force (a difference at u itself keeps only ~ε·l/u of them).
+double convective_factor(const ResponseEngine& e, double cell) {
+  if (!e.linear()) return 1.0;
+  double umax = 0.0;
+  for (std::size_t a = 0; a < e.ux.size(); ++a) umax = std::max(umax, std::hypot(e.ux[a], e.uy[a]));
+  return umax > 0.0 ? 1e-6 * cell / umax : 0.0;
+}
+}  // namespace
 
 std::vector<ContactDyad> reference_dyads(const ResponseEngine& e, bool displaced) {
   const Grains& g = e.reference();
@@ -63,29 +80,32 @@ ResponseStress::ResponseStress(const CellGrid& grid, const std::vector<Probe>& p
   }
 }
 
-std::vector<ContactDyad> ResponseStress::displaced(const ResponseEngine& e) const {
+std::vector<ContactDyad> ResponseStress::displaced(const ResponseEngine& e, double factor) const {
   std::vector<ContactDyad> out = ref_;
   const Box& box = e.box();
   for (std::size_t k = 0; k < out.size(); ++k) {
     const auto [a, b] = ends_[k];
-    out[k].xa = box.wrap_x(out[k].xa + e.ux[a]);
-    out[k].ya += e.uy[a];
-    out[k].bx += e.ux[b] - e.ux[a];
-    out[k].by += e.uy[b] - e.uy[a];
+    out[k].xa = box.wrap_x(out[k].xa + factor * e.ux[a]);
+    out[k].ya += factor * e.uy[a];
+    out[k].bx += factor * (e.ux[b] - e.ux[a]);
+    out[k].by += factor * (e.uy[b] - e.uy[a]);
   }
   return out;
 }
 
 StressField ResponseStress::field(const ResponseEngine& e) const {
   const auto ch = change_dyads(e);
-  const auto moved = displaced(e);
+  const double factor = convective_factor(e, grid_.cell);
   StressField out = StressField::zeros(grid_);
-  accumulate_stress(grid_, moved.data(), moved.size(), out);
-  // Convective part by difference, then the precise dyad changes on top.
-  for (std::size_t k = 0; k < out.xx.size(); ++k) {
-    out.xx[k] -= ref_field_.xx[k];
-    out.yy[k] -= ref_field_.yy[k];
-    out.xy[k] -= ref_field_.xy[k];
+  if (factor > 0.0) {
+    const auto moved = displaced(e, factor);
+    accumulate_stress(grid_, moved.data(), moved.size(), out);
+    // Convective part by difference, then the precise dyad changes on top.
+    for (std::size_t k = 0; k < out.xx.size(); ++k) {
+      out.xx[k] = (out.xx[k] - ref_field_.xx[k]) / factor;
+      out.yy[k] = (out.yy[k] - ref_field_.yy[k]) / factor;
+      out.xy[k] = (out.xy[k] - ref_field_.xy[k]) / factor;
+    }
   }
   accumulate_stress(grid_, ch.data(), ch.size(), out);
   return out;
@@ -94,13 +114,15 @@ StressField ResponseStress::field(const ResponseEngine& e) const {
 std::vector<Stress> ResponseStress::probes(const ResponseEngine& e) const {
   if (!sampler_) return {};
   const auto ch = change_dyads(e);
-  const auto moved = displaced(e);
-  auto s = sampler_->sample(moved.data(), moved.size());
+  const double factor = convective_factor(e, grid_.cell);
   const auto d = sampler_->sample(ch.data(), ch.size());
+  if (factor == 0.0) return d;
+  const auto moved = displaced(e, factor);
+  auto s = sampler_->sample(moved.data(), moved.size());
   for (std::size_t k = 0; k < s.size(); ++k) {
-    s[k].xx = (s[k].xx - ref_probes_[k].xx) + d[k].xx;
-    s[k].yy = (s[k].yy - ref_probes_[k].yy) + d[k].yy;
-    s[k].xy = (s[k].xy - ref_probes_[k].xy) + d[k].xy;
+    s[k].xx = (s[k].xx - ref_probes_[k].xx) / factor + d[k].xx;
+    s[k].yy = (s[k].yy - ref_probes_[k].yy) / factor + d[k].yy;
+    s[k].xy = (s[k].xy - ref_probes_[k].xy) / factor + d[k].xy;
   }
   return s;
 }

@@ -6,6 +6,7 @@
 /// is the "convective" part, the reference dyads seen through displaced segments minus through
 /// their own, which is computed by difference (it is O(σ_ref·u/l), and exactly zero for u = 0).
 /// With it, the integral of σ_yy over a row of cells is exactly the force transmitted across it.
+/// For a linear response (ResponseEngine::linear) every part is first order in u.
 #include <memory>
 #include <vector>
 
@@ -14,7 +15,8 @@
 
 namespace granwave::probes {
 
-/// Δ(f⊗b) of every force-carrying pair, on the displaced segments.
+/// Δ(f⊗b) of every force-carrying pair, on the displaced segments (on the reference ones for a
+/// linear response, whose changes are first order).
 std::vector<ContactDyad> change_dyads(const ResponseEngine& e);
 /// f_ref⊗b_ref of every reference contact, on the displaced (or the reference) segments.
 std::vector<ContactDyad> reference_dyads(const ResponseEngine& e, bool displaced);
@@ -30,8 +32,9 @@ class ResponseStress {
   const CellGrid& grid() const { return grid_; }
 
  private:
-  /// The reference dyads on the displaced segments: the dyads are fixed, only the segments move.
-  std::vector<ContactDyad> displaced(const ResponseEngine& e) const;
+  /// The reference dyads on the segments displaced by factor·u: the dyads are fixed, only the
+  /// segments move.
+  std::vector<ContactDyad> displaced(const ResponseEngine& e, double factor) const;
 
   CellGrid grid_;
   std::vector<ContactDyad> ref_;           // reference dyads on the reference segments

@@ -116,10 +116,16 @@ void ResponseEngine::pair_forces(double slip_dt) {
 void ResponseEngine::compute_forces() { evaluate(0.0); }
 
 void ResponseEngine::evaluate(double slip_dt) {
-  if (opt_.friction)
+  if (linear_) {
+    if (opt_.friction)
+      linear_pair_forces<true>();
+    else
+      linear_pair_forces<false>();
+  } else if (opt_.friction) {
     pair_forces<true>(slip_dt);
-  else
+  } else {
     pair_forces<false>(slip_dt);
+  }
   const int n = static_cast<int>(ref_.size());
   const bool rot = opt_.friction;
 #pragma omp parallel for schedule(static)
@@ -179,31 +185,79 @@ void ResponseEngine::step() {
   time_ += dt;
 }
 
-void ResponseEngine::set_displacement(const std::vector<double>& sux, const std::vector<double>& suy,
-                                      const std::vector<double>& stheta) {
-  ux = sux;
-  uy = suy;
-  theta = stheta.empty() ? std::vector<double>(ref_.size(), 0.0) : stheta;
+bool ResponseEngine::in_network(std::size_t p) const {
+  return fnref_[p] > 0.0 && !dropped_[nl_.i[p]] && !dropped_[nl_.j[p]];
+}
+
+// Forces to first order in (u, θ) about the reference, pair by pair the same terms as
+// assemble_stiffness (sim/stiffness.h): δF_b = −k_n (n·δb) n + (f/r)(δb − (n·δb) n) − k_t s t,
+// s the slip of the contact points at mid-overlap. No history, no Coulomb cap, no new contacts.
+template <bool Friction>
+void ResponseEngine::linear_pair_forces() {
+  const int np = static_cast<int>(nl_.size());
+  const HertzMindlin law = law_;
+#pragma omp parallel for schedule(static)
+  for (int p = 0; p < np; ++p) {
+    dfx_[p] = dfy_[p] = dfn_[p] = 0.0;
+    if constexpr (Friction) ft_[p] = tqa_[p] = tqb_[p] = 0.0;
+    if (!in_network(p)) continue;
+    const int a = nl_.i[p], b = nl_.j[p];
+    const double ra = ref_.radius[a], rb = ref_.radius[b];
+    const double r = r_[p], nx = bx_[p] / r, ny = by_[p] / r;
+    const double w = 0.5 * (ra + rb - r);
+    const double dbx = ux[b] - ux[a], dby = uy[b] - uy[a];
+    const double dr = nx * dbx + ny * dby;
+    const double dfn = -law.normal_stiffness_r(w, reff_[p]) * dr;
+    const double fr = fnref_[p] / r;
+    double fx_b = dfn * nx + fr * (dbx - dr * nx);
+    double fy_b = dfn * ny + fr * (dby - dr * ny);
+    dfn_[p] = dfn;
+    if constexpr (Friction) {
+      const double tx = -ny, ty = nx, la = ra - w, lb = rb - w;
+      const double slip = dbx * tx + dby * ty - (theta[a] * la + theta[b] * lb);
+      const double ft = -law.tangential_stiffness(w, reff_[p]) * slip;
+      fx_b += ft * tx;
+      fy_b += ft * ty;
+      ft_[p] = ft;
+      tqa_[p] = -la * ft;
+      tqb_[p] = -lb * ft;
+    }
+    dfx_[p] = fx_b;
+    dfy_[p] = fy_b;
+  }
+}
+
+void ResponseEngine::set_linear_response(const StaticSolution& s) {
+  ux = s.ux;
+  uy = s.uy;
+  theta = s.theta.empty() ? std::vector<double>(ref_.size(), 0.0) : s.theta;
   std::fill(vx.begin(), vx.end(), 0.0);
   std::fill(vy.begin(), vy.end(), 0.0);
   std::fill(omega.begin(), omega.end(), 0.0);
-  rebuild();
-  if (opt_.friction) {
-    // Sticking springs: f_t = −k_t s with s the slip of the contact points (linear regime).
-    for (std::size_t p = 0; p < nl_.size(); ++p) {
-      const int a = nl_.i[p], b = nl_.j[p];
-      const double ra = ref_.radius[a], rb = ref_.radius[b];
-      const double w = 0.5 * (ra + rb - r_[p]);
-      if (w <= 0.0) {
-        nl_.ft[p] = 0.0;
-        continue;
-      }
-      const double tx = -by_[p] / r_[p], ty = bx_[p] / r_[p];
-      const double s = (ux[b] - ux[a]) * tx + (uy[b] - uy[a]) * ty - (theta[a] * (ra - w) + theta[b] * (rb - w));
-      nl_.ft[p] = -law_.tangential_stiffness(w, reff_[p]) * s;
-    }
-  }
+  dropped_ = s.dropped;
+  dropped_.resize(ref_.size(), 0);
+  linear_ = true;
+  // The pair list holds every reference contact (built at u = 0 with a skin): no rebuild, since
+  // the linear network is the reference contacts.
+  if (opt_.friction) std::fill(nl_.ft.begin(), nl_.ft.end(), 0.0);
   compute_forces();
+}
+
+ResponseEngine::LinearValidity ResponseEngine::linear_validity() const {
+  LinearValidity v;
+  for (std::size_t p = 0; p < nl_.size(); ++p) {
+    const int a = nl_.i[p], b = nl_.j[p];
+    if (linear_ && !in_network(p)) {
+      // A gap of the reference the displacement would close.
+      const double rn = std::hypot(bx_[p] + ux[b] - ux[a], by_[p] + uy[b] - uy[a]);
+      if (fnref_[p] == 0.0 && rn < ref_.radius[a] + ref_.radius[b]) ++v.closed;
+      continue;
+    }
+    const double fn = fnref_[p] + dfn_[p];
+    if (fnref_[p] > 0.0 && fn <= 0.0) ++v.opened;
+    if (opt_.friction && fnref_[p] > 0.0 && fn > 0.0 && std::abs(ft_[p]) > law_.mu() * fn) ++v.sliding;
+  }
+  return v;
 }
 
 double ResponseEngine::kinetic_energy() const {
@@ -258,9 +312,11 @@ void ResponseEngine::dyad_changes(std::vector<DyadChange>& out) const {
   out.clear();
   for (std::size_t p = 0; p < nl_.size(); ++p) {
     if (fnref_[p] == 0.0 && dfx_[p] == 0.0 && dfy_[p] == 0.0) continue;
+    if (linear_ && !in_network(p)) continue;
     const int a = nl_.i[p], b = nl_.j[p];
     const double dbx = ux[b] - ux[a], dby = uy[b] - uy[a];
-    const double nbx = bx_[p] + dbx, nby = by_[p] + dby;
+    // Linear: Δf ⊗ b + f_ref ⊗ Δb, first order; else the exact change with the displaced branch.
+    const double nbx = linear_ ? bx_[p] : bx_[p] + dbx, nby = linear_ ? by_[p] : by_[p] + dby;
     const double frx = fnref_[p] * bx_[p] / r_[p], fry = fnref_[p] * by_[p] / r_[p];
     // Δ(f⊗b) = Δf ⊗ b' + f_ref ⊗ Δb: no difference of two large dyads.
     DyadChange d;

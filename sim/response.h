@@ -8,6 +8,7 @@
 /// recorded response is exactly zero for f = 0, and the tiny residual forces of the reference
 /// state (≤ 1e-10 ⟨f⟩) do not leak into the response. The dynamics are the full nonlinear ones
 /// (new contacts, opening, Coulomb sliding), so large forces are valid too.
+#include <cstdint>
 #include <vector>
 
 #include "sim/box.h"
@@ -15,6 +16,7 @@
 #include "sim/engine.h"
 #include "sim/grains.h"
 #include "sim/neighbor_list.h"
+#include "sim/static_solve.h"
 
 namespace granwave {
 
@@ -38,10 +40,19 @@ class ResponseEngine {
   /// One damped velocity-Verlet step of the response (wall grains stay at u = 0).
   void step();
 
-  /// Sets the displacement (and rotation) directly, e.g. from the static solve; tangential
-  /// springs take the sticking value −k_t·s of that displacement. Velocities are zeroed.
-  void set_displacement(const std::vector<double>& ux, const std::vector<double>& uy,
-                        const std::vector<double>& theta);
+  /// Loads the static solve's displacement (velocities zero) and from then on evaluates every
+  /// force to first order in u over the solve's network: the reference contacts between grains
+  /// it kept, with the stiffness K was built from (Hertz k_n, the −f/r term of the turning
+  /// normal, sticking Mindlin springs). So the forces are exactly K u − f and balance to round-off,
+  /// no contact opens or closes, and the response per unit force does not depend on f.
+  void set_linear_response(const StaticSolution& s);
+  bool linear() const { return linear_; }
+  /// How the full nonlinear law would differ at the current u, for the linear regime's validity:
+  /// contacts of the network that would open or slide (|f_t| > μ f_n), gaps that would close.
+  struct LinearValidity {
+    int opened = 0, sliding = 0, closed = 0;
+  };
+  LinearValidity linear_validity() const;
 
   double kinetic_energy() const;          ///< of the response [J]
   double max_residual_force() const;      ///< largest |response force| on a mobile grain [N]
@@ -73,6 +84,9 @@ class ResponseEngine {
  private:
   template <bool Friction>
   void pair_forces(double slip_dt);
+  template <bool Friction>
+  void linear_pair_forces();
+  bool in_network(std::size_t p) const;
   void evaluate(double slip_dt);
   void rebuild();
 
@@ -87,6 +101,8 @@ class ResponseEngine {
   std::vector<double> bx_, by_, r_, fnref_, reff_;
   std::vector<double> dfx_, dfy_, tqa_, tqb_, dfn_, ft_;
   std::vector<double> ux_built_, uy_built_;
+  bool linear_ = false;               // forces to first order over the static network
+  std::vector<std::uint8_t> dropped_; // grains out of that network
   long steps_ = 0;
   double time_ = 0.0;
 };

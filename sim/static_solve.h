@@ -1,7 +1,10 @@
 #pragma once
 /// The static response by a direct sparse solve K u = f of the contact network's stiffness
-/// (DESIGN §3, method 3): walls fixed, grains without contacts removed, sticking tangential
-/// springs and rotations when friction is on. Fastest; valid in the linear regime only.
+/// (DESIGN §3, method 3): walls fixed, rattlers and grains without contacts removed with their
+/// contacts, sticking tangential springs and rotations when friction is on. Fastest; valid in the
+/// linear regime only. Load the solution with ResponseEngine::set_linear_response, which
+/// evaluates the forces to first order over the same network, so they balance f to round-off.
+#include <cstdint>
 #include <vector>
 
 #include "sim/engine.h"
@@ -10,12 +13,16 @@ namespace granwave {
 
 struct StaticSolution {
   std::vector<double> ux, uy, theta;  ///< displacement [m] and rotation [rad] per grain
+  std::vector<std::uint8_t> dropped;  ///< 1 = grain out of the network (rattler, or no contact)
   double residual = 0.0;              ///< ‖K u − f‖ / ‖f‖ of the linear system [-]
+  int refinements = 0;                ///< iterative-refinement steps taken [-]
 };
 
-/// Solves for the response of `reference` (at rest, in equilibrium) to the point force.
-/// Throws NumericalError if the factorisation fails.
+/// Solves for the response of `reference` (at rest, in equilibrium) to the point force; the
+/// grains flagged in `rattlers` (may be empty) leave the network. Throws InputError if the forced
+/// grain is not in the network, NumericalError if K is singular.
 StaticSolution solve_static_response(const Grains& reference, const Box& box, const Material& material,
-                                     bool friction, const PointForce& force);
+                                     bool friction, const PointForce& force,
+                                     const std::vector<std::uint8_t>& rattlers);
 
 }  // namespace granwave

@@ -4,14 +4,14 @@
 
 namespace granwave {
 
-DofMap make_dof_map(const Engine& e, bool with_rotation, const std::vector<std::uint8_t>* exclude) {
+DofMap make_dof_map(const Engine& e, bool with_rotation, const std::vector<std::uint8_t>* drop) {
   const Grains& g = e.grains();
   DofMap m;
   m.per_grain = with_rotation ? 3 : 2;
   m.dof.assign(g.size(), -1);
+  if (drop) m.dropped = *drop;
   for (std::size_t a = 0; a < g.size(); ++a) {
-    if (g.is_wall[a]) continue;
-    if (exclude && (*exclude)[a]) continue;
+    if (g.is_wall[a] || m.is_dropped(static_cast<int>(a))) continue;
     m.dof[a] = m.count++;
   }
   return m;
@@ -29,7 +29,7 @@ Eigen::SparseMatrix<double> assemble_stiffness(const Engine& e, const DofMap& ma
     if (pf.fn[p] <= 0.0) continue;
     const int a = nl.i[p], b = nl.j[p];
     const int da = map.dof[a], db = map.dof[b];
-    if (da < 0 && db < 0) continue;
+    if ((da < 0 && db < 0) || map.is_dropped(a) || map.is_dropped(b)) continue;
     const double ra = g.radius[a], rb = g.radius[b];
     const double r = pf.r[p];
     const double w = 0.5 * (ra + rb - r);

@@ -9,18 +9,24 @@
 
 namespace granwave {
 
-/// Maps mobile grains to matrix unknowns: grain g owns rows dof[g]·k … (k per grain), −1 if fixed.
+/// Maps mobile grains to matrix unknowns: grain g owns rows dof[g]·k … (k per grain), −1 if not
+/// an unknown. A wall grain is fixed (its contacts are springs to a fixed point); a dropped grain
+/// (a rattler, or one with no contact) is out of the network with all its contacts.
 struct DofMap {
-  std::vector<int> dof;   ///< index of the grain's first unknown / per_grain, or −1
-  int per_grain = 2;      ///< 2 (x, y) or 3 (x, y, θ)
-  int count = 0;          ///< number of mobile grains in the map
+  std::vector<int> dof;              ///< index of the grain's first unknown / per_grain, or −1
+  std::vector<std::uint8_t> dropped; ///< 1 = out of the network with its contacts; empty = none
+  int per_grain = 2;                 ///< 2 (x, y) or 3 (x, y, θ)
+  int count = 0;                     ///< number of mobile grains in the map
   int size() const { return count * per_grain; }
+  bool is_dropped(int a) const { return !dropped.empty() && dropped[a]; }
 };
 
-/// Mobile (non-wall) grains that touch something, optionally excluding rattlers.
-DofMap make_dof_map(const Engine& e, bool with_rotation, const std::vector<std::uint8_t>* exclude = nullptr);
+/// Every mobile (non-wall) grain is an unknown, except the grains in `drop`, which leave the
+/// network together with their contacts.
+DofMap make_dof_map(const Engine& e, bool with_rotation, const std::vector<std::uint8_t>* drop = nullptr);
 
-/// Hessian of the contact energy at the current pair geometry, for the unknowns of `map`.
+/// Hessian of the contact energy at the current pair geometry, for the unknowns of `map`, over
+/// the touching pairs of which neither grain is dropped.
 /// Normal part per touching pair (n from a to b, k_n = −df_n/dr, f_n ≥ 0):
 ///   H_bb = k_n n nᵀ − (f_n / r)(I − n nᵀ),  H_ab = −H_bb
 /// With `tangential`, Mindlin springs k_t on the relative displacement of the contact points,

@@ -68,8 +68,8 @@ int central(const Packing& pk) {
   return best;
 }
 
-/// Static response by the direct solve, loaded into a response engine so that its forces and
-/// dyads are the exact (nonlinear) ones of that displacement.
+/// Static response by the direct solve, loaded into a response engine that evaluates its forces
+/// and dyads to first order over the solve's network.
 ResponseEngine static_engine(const Packing& pk, double fy, bool friction) {
   Material m;
   m.friction = friction ? 0.3 : 0.0;
@@ -77,10 +77,10 @@ ResponseEngine static_engine(const Packing& pk, double fy, bool friction) {
   o.friction = friction;
   const int c = central(pk);
   PointForce f{c, 0.0, fy};
-  StaticSolution s = solve_static_response(pk.grains, pk.box, m, friction, f);
+  StaticSolution s = solve_static_response(pk.grains, pk.box, m, friction, f, pk.rattler);
   ResponseEngine e(pk.grains, pk.box, m, o);
   e.set_point_force(f);
-  e.set_displacement(s.ux, s.uy, s.theta);
+  e.set_linear_response(s);
   return e;
 }
 
@@ -88,8 +88,8 @@ double mean_force(const Packing& pk) { return pk.stats.mean_force; }
 
 // Reference: Newton's third law and static equilibrium. At equilibrium the mobile grains carry no
 // net force, so everything the point force pushes must arrive in the two walls: their vertical
-// forces add up to f. The linear solve is exact to round-off (refined), and its nonlinear
-// re-evaluation differs from linear by O(f/<f>) = 1e-6 relative, hence the 1e-6 f bound.
+// forces add up to f. The forces are the linear ones of the refined solve, so the balance holds
+// to round-off (~1e-16 cond(K)), far inside the 1e-10 f bound.
 TEST(StaticResponse, WallForcesAddUpToTheAppliedForce) {
   const Packing& pk = shared_packing();
   for (bool friction : {false, true}) {
@@ -97,9 +97,9 @@ TEST(StaticResponse, WallForcesAddUpToTheAppliedForce) {
     ResponseEngine e = static_engine(pk, -f, friction);
     double bfx, bfy, tfx, tfy;
     e.wall_forces(bfx, bfy, tfx, tfy);
-    EXPECT_NEAR(bfy + tfy, -f, 1e-6 * f) << "friction " << friction;
-    EXPECT_NEAR(bfx + tfx, 0.0, 1e-6 * f);
-    EXPECT_LT(e.max_residual_force(), 1e-6 * f);
+    EXPECT_NEAR(bfy + tfy, -f, 1e-10 * f) << "friction " << friction;
+    EXPECT_NEAR(bfx + tfx, 0.0, 1e-10 * f);
+    EXPECT_LT(e.max_residual_force(), 1e-10 * f);
     // Both walls take part: the force splits between compression below and relief above.
     EXPECT_LT(bfy, 0.0);
     EXPECT_LT(tfy, 0.0);

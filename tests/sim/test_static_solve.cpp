@@ -1,0 +1,203 @@
+// The static response (sim/static_solve.h loaded by ResponseEngine::set_linear_response): forces
+// consistent to first order next to rattlers, an answer that does not depend on f, and a solve
+// that needs no regularisation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "probes/coarse_grain.h"
+#include "probes/response_stress.h"
+#include "sim/prepare.h"
+#include "sim/response.h"
+#include "sim/errors.h"
+#include "sim/static_solve.h"
+#include "sim/stiffness.h"
+#include "sim_test_util.h"
+
+namespace granwave {
+namespace {
+
+int central_grain(const Packing& pk) {
+  int best = -1;
+  double bd = 1e300;
+  for (std::size_t a = 0; a < pk.grains.size(); ++a) {
+    if (pk.grains.is_wall[a] || pk.rattler[a]) continue;
+    const double d = std::hypot(pk.grains.x[a] - 0.5 * pk.box.lx, pk.grains.y[a] - 0.5 * pk.box.ly);
+    if (d < bd) {
+      bd = d;
+      best = static_cast<int>(a);
+    }
+  }
+  return best;
+}
+
+/// A prepared 400-grain packing with walls in which every rattler is moved next to a backbone
+/// neighbour, alternately to an overlap of ~1e-19 m (about one ulp of its position; a near-zero
+/// contact) and to a gap of that size on the side that neighbour moves towards under the load (a
+/// gap the linear displacement closes in the nonlinear law). The packing stays in equilibrium:
+/// those contacts carry ~1e-19 <f>, and the rattlers stay rattlers.
+struct RattlerPacking {
+  Packing pk;
+  int centre = -1;
+  int touching = 0, gaps = 0;
+};
+
+const RattlerPacking& rattler_packing() {
+  static const RattlerPacking rp = [] {
+    test::SingleThread one;
+    RattlerPacking out;
+    out.pk = test::small_packing(400, 7, true);
+    Grains& g = out.pk.grains;
+    const Box& box = out.pk.box;
+    out.centre = central_grain(out.pk);
+    // Where the backbone goes under a downward force on the centre (rattlers do not take part).
+    const StaticSolution u0 = solve_static_response(g, box, test::glass(), false,
+                                                    {out.centre, 0.0, -1e-4 * out.pk.stats.mean_force}, out.pk.rattler);
+    for (std::size_t r = 0; r < g.size(); ++r) {
+      if (g.is_wall[r] || !out.pk.rattler[r]) continue;
+      const bool touch = out.touching <= out.gaps;
+      // Touching: the nearest backbone neighbour by surface gap. Gap: among the backbone grains
+      // within one radius, the one moving fastest towards the rattler.
+      int best = -1;
+      double best_score = -1e300;
+      for (std::size_t b = 0; b < g.size(); ++b) {
+        if (b == r || out.pk.rattler[b]) continue;
+        const double dx = box.dx(g.x[b], g.x[r]), dy = box.dy(g.y[b], g.y[r]);
+        const double d = std::hypot(dx, dy), gap = d - g.radius[r] - g.radius[b];
+        if (gap > g.radius[r]) continue;
+        const double score = touch ? -gap : (u0.ux[b] * dx + u0.uy[b] * dy) / d;
+        if (score > best_score) {
+          best_score = score;
+          best = static_cast<int>(b);
+        }
+      }
+      if (best < 0 || (!touch && best_score <= 0.0)) continue;
+      const double dx = box.dx(g.x[best], g.x[r]), dy = box.dy(g.y[best], g.y[r]);
+      const double d = std::hypot(dx, dy);
+      const double sep = (g.radius[r] + g.radius[best]) * (touch ? 1.0 - 4e-16 : 1.0 + 4e-16);
+      const double nx = g.x[best] + dx / d * sep, ny = g.y[best] + dy / d * sep;
+      // Keep the move only if the rattler then overlaps nothing else.
+      bool clear = true;
+      for (std::size_t c = 0; c < g.size() && clear; ++c) {
+        if (c == r || static_cast<int>(c) == best) continue;
+        clear = std::hypot(box.dx(nx, g.x[c]), box.dy(ny, g.y[c])) > g.radius[r] + g.radius[c];
+      }
+      if (!clear) continue;
+      g.x[r] = box.wrap_x(nx);
+      g.y[r] = ny;
+      (touch ? out.touching : out.gaps)++;
+    }
+    out.pk.stats = measure_packing(g, box, test::glass(), 2, &out.pk.rattler);
+    return out;
+  }();
+  return rp;
+}
+
+ResponseEngine linear_engine(const Packing& pk, int grain, double fy, bool friction) {
+  Material m = test::glass();
+  m.friction = friction ? 0.3 : 0.0;
+  EngineOptions o;
+  o.friction = friction;
+  const PointForce f{grain, 0.0, fy};
+  const StaticSolution s = solve_static_response(pk.grains, pk.box, m, friction, f, pk.rattler);
+  ResponseEngine e(pk.grains, pk.box, m, o);
+  e.set_point_force(f);
+  e.set_linear_response(s);
+  return e;
+}
+
+/// σ_yy of the whole field per unit force [1/m], on cells l = 0.5 mm centred on the force.
+std::vector<double> field_per_unit_force(const ResponseEngine& e, int grain, double f) {
+  const Grains& g = e.reference();
+  auto grid = probes::make_periodic_grid(g.x[grain], g.y[grain], 0.5e-3, e.box().lx, 0.0, e.box().ly);
+  probes::ResponseStress rs(grid, {}, e);
+  std::vector<double> yy = rs.field(e).yy;
+  for (double& v : yy) v /= f;
+  return yy;
+}
+
+double max_abs(const std::vector<double>& v) {
+  double m = 0.0;
+  for (double x : v) m = std::max(m, std::abs(x));
+  return m;
+}
+
+// Reference: Newton's third law and the linear system itself. The forces of the loaded state are
+// the linear force changes of the network's contacts, so the net force on every mobile grain is
+// (K u − f) on that grain: round-off, ~1e-16·cond(K)·f, far below 1e-10 f. Before, the stress was
+// evaluated with the nonlinear law at the linear u, so the ~1e-19 m gaps next to rattlers closed
+// onto grains held at u = 0 and carried ~1e-3 f unbalanced.
+TEST(StaticSolve, ForcesBalanceToRoundOffNextToRattlers) {
+  test::SingleThread one;
+  const RattlerPacking& rp = rattler_packing();
+  ASSERT_GT(rp.touching, 0);
+  ASSERT_GT(rp.gaps, 0);
+  for (bool friction : {false, true}) {
+    const double f = 1e-4 * rp.pk.stats.mean_force;
+    ResponseEngine e = linear_engine(rp.pk, rp.centre, -f, friction);
+    // The case is really there: at this f the full law would close gaps onto rattlers.
+    EXPECT_GT(e.linear_validity().closed, 0) << "friction " << friction;
+    EXPECT_LE(e.max_residual_force(), 1e-10 * f) << "friction " << friction;
+    double bfx, bfy, tfx, tfy;
+    e.wall_forces(bfx, bfy, tfx, tfy);
+    EXPECT_NEAR(bfy + tfy, -f, 1e-10 * f);
+    EXPECT_NEAR(bfx + tfx, 0.0, 1e-10 * f);
+  }
+}
+
+// Reference: linearity. The static response is the solution of a linear system, so the stress per
+// unit force is the same for every f, here from 1e-8 to 1e-3 <f>, to 1e-6 of its peak (the
+// coarse-graining's convective term, computed by difference of clipped segment lengths, keeps
+// ~1e-9 relative at the smallest f). Before, the error grew like √f.
+TEST(StaticSolve, ResponsePerUnitForceIsIndependentOfTheForce) {
+  test::SingleThread one;
+  const RattlerPacking& rp = rattler_packing();
+  for (bool friction : {false, true}) {
+    const double fbar = rp.pk.stats.mean_force;
+    ResponseEngine e0 = linear_engine(rp.pk, rp.centre, -1e-6 * fbar, friction);
+    const std::vector<double> ref = field_per_unit_force(e0, rp.centre, 1e-6 * fbar);
+    const double peak = max_abs(ref);
+    ASSERT_GT(peak, 0.0);
+    for (double amp : {1e-8, 1e-7, 1e-5, 1e-4, 1e-3}) {
+      ResponseEngine e = linear_engine(rp.pk, rp.centre, -amp * fbar, friction);
+      const std::vector<double> v = field_per_unit_force(e, rp.centre, amp * fbar);
+      double diff = 0.0;
+      for (std::size_t k = 0; k < v.size(); ++k) diff = std::max(diff, std::abs(v[k] - ref[k]));
+      EXPECT_LE(diff, 1e-6 * peak) << "f = " << amp << " <f>, friction " << friction;
+    }
+  }
+}
+
+// Reference: the answer of a linear solve does not depend on how the matrix is regularised. With
+// per-unknown scaling and no shift, the solution satisfies the unshifted K u = f to round-off, and
+// so does every grain's rotation (the old shift 1e-12·mean(diag K), set by the translations
+// [N/m], was 7e-5 of the rotational stiffness [N·m]).
+TEST(StaticSolve, SolvesTheUnshiftedSystemToRoundOff) {
+  test::SingleThread one;
+  const RattlerPacking& rp = rattler_packing();
+  const double f = 1e-6 * rp.pk.stats.mean_force;
+  Material m = test::glass();
+  for (bool friction : {false, true}) {
+    m.friction = friction ? 0.3 : 0.0;
+    const StaticSolution s = solve_static_response(rp.pk.grains, rp.pk.box, m, friction, {rp.centre, 0.0, -f}, rp.pk.rattler);
+    EXPECT_LE(s.residual, 1e-13) << "friction " << friction;
+    // Dropped grains stay in place, and the forced grain moves along the force.
+    for (std::size_t a = 0; a < s.dropped.size(); ++a)
+      if (s.dropped[a]) ASSERT_EQ(s.ux[a], 0.0);
+    EXPECT_LT(s.uy[rp.centre], 0.0);
+  }
+}
+
+// A force on a rattler cannot be transmitted: a clear input error, not a run that never settles.
+TEST(StaticSolve, RefusesAForceOnARattler) {
+  const RattlerPacking& rp = rattler_packing();
+  int rattler = -1;
+  for (std::size_t a = 0; a < rp.pk.grains.size() && rattler < 0; ++a)
+    if (rp.pk.rattler[a] && !rp.pk.grains.is_wall[a]) rattler = static_cast<int>(a);
+  ASSERT_GE(rattler, 0);
+  EXPECT_THROW(solve_static_response(rp.pk.grains, rp.pk.box, test::glass(), true, {rattler, 0.0, -1e-7}, rp.pk.rattler),
+               InputError);
+}
+
+}  // namespace
+}  // namespace granwave
