@@ -76,6 +76,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   opt.dt_safety = rs.dt_safety;
   opt.damping = rs.damping;
   opt.damping_rot = rs.damping_rot;
+  opt.normal_dashpot = rs.normal_dashpot;
   ResponseEngine eng(pk.grains, pk.box, mat, opt);
 
   // The point force, f = amplitude × ⟨f⟩ of the reference.

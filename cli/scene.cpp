@@ -67,7 +67,7 @@ std::vector<Key> keys_of(Scene& s) {
       range({"packing.max_outer_iterations", &s.packing.max_outer_iterations, "-", "pressure-servo iterations"}, 1, 10000),
       {"run.method", &s.run.method, "-", "dynamic (transient to equilibrium) or static (direct solve K u = f)"},
       range({"run.friction", &s.run.friction, "-", "friction coefficient mu_f during the run"}, 0.0, 10.0),
-      nonneg({"run.timestep", &s.run.timestep, "s", "timestep, 0 = dt_safety x contact period"}),
+      nonneg({"run.timestep", &s.run.timestep, "s", "timestep, 0 = derived from run.dt_safety"}),
       range({"run.dt_safety", &s.run.dt_safety, "-", "dt x (network frequency bound) / 2pi; Verlet stable below 1/pi"}, 1e-4, 0.3),
       nonneg({"run.damping", &s.run.damping, "1/s", "global viscous damping on translation"}),
       nonneg({"run.damping_rot", &s.run.damping_rot, "1/s", "global viscous damping on rotation"}),

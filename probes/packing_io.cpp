@@ -65,9 +65,11 @@ void write_packing_h5(const std::string& path, const Packing& pk, const Material
   f.write_scalar("/stats/z", s.z, "1", "mean coordination number excluding rattlers");
   f.write_scalar("/stats/z_all", s.z_all, "1", "mean coordination number over all mobile grains");
   f.write_scalar("/stats/rattlers", s.rattlers, "1", "number of rattlers excluded from z");
-  f.write_scalar("/stats/contacts", s.contacts, "1", "number of force-bearing contacts");
-  f.write_scalar("/stats/pressure", s.pressure, "N/m", "2D pressure (sigma_xx + sigma_yy)/2 of the periodic cell");
-  f.write_scalar("/stats/mean_force", s.mean_force, "N", "mean normal contact force <f>");
+  f.write_scalar("/stats/contacts", s.contacts, "1", "number of force-bearing contacts, the rows of /contacts");
+  f.write_scalar("/stats/pressure", s.pressure, "N/m",
+                 "2D pressure (sigma_xx + sigma_yy)/2 of the periodic cell, before the walls were frozen");
+  f.write_scalar("/stats/mean_force", s.mean_force, "N",
+                 "<f>: mean normal force of the /contacts (the point force of run is scaled by it)");
   f.write_scalar("/stats/max_residual_force", s.max_residual, "N", "largest net force on a mobile grain");
   f.write_scalar("/stats/max_residual_relative", s.max_residual_rel, "1", "max residual force / <f>");
   f.write_scalar("/stats/wall_seconds", s.wall_seconds, "s", "wall-clock time of the preparation");

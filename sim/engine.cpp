@@ -22,7 +22,7 @@ Engine::Engine(Grains& grains, Box box, const Material& material, EngineOptions 
   compute_forces();  // evaluates without advancing the springs: dt is not needed yet
   // The collective modes (and with friction the rotations) are stiffer than one pair: bound the
   // whole network's highest frequency, so dt_safety up to 1/π (ω·dt = 2) stays stable.
-  if (derive_dt) opt_.dt = opt_.dt_safety * 2.0 * M_PI / max_frequency_bound(*this, opt_.friction);
+  if (derive_dt) opt_.dt = safe_timestep(*this, opt_.dt_safety);
 }
 
 void Engine::set_box(const Box& b) {
@@ -230,8 +230,7 @@ double Engine::pressure() const {
   return 0.5 * (sxx + syy);
 }
 
-double Engine::stable_timestep(double typical_w) const {
-  // Highest pair frequency √(k/m_red) over current contacts; with none, use typical_w.
+double Engine::max_pair_frequency(double typical_w) const {
   double kmax_over_m = 0.0;
   double mmin = std::numeric_limits<double>::max();
   for (double m : g_.mass) mmin = std::min(mmin, m);
@@ -249,7 +248,7 @@ double Engine::stable_timestep(double typical_w) const {
     double w = typical_w > 0.0 ? typical_w : 1e-3 * r;
     kmax_over_m = law_.normal_stiffness_r(w, r) / (0.5 * mmin);
   }
-  return opt_.dt_safety * 2.0 * M_PI / std::sqrt(kmax_over_m);
+  return std::sqrt(kmax_over_m);
 }
 
 }  // namespace granwave

@@ -66,8 +66,10 @@ class Engine {
   double pressure() const;
   /// Virial stress of the whole box, compression positive [N/m]: σ = (1/A) Σ f⊗b.
   void box_stress(double& sxx, double& syy, double& sxy) const;
-  /// Suggested stable timestep [s] for the current contacts (or the target overlap).
-  double stable_timestep(double typical_w = 0.0) const;
+  /// Highest pair frequency √(k_n/m_red) over the current contacts [rad/s] (with none, at a
+  /// typical half overlap, 1e-3 R if not given). FIRE's step limit; run timesteps come from the
+  /// whole network's bound (safe_timestep, sim/stiffness.h).
+  double max_pair_frequency(double typical_w = 0.0) const;
 
   void set_timestep(double dt) { opt_.dt = dt; }
   double timestep() const { return opt_.dt; }

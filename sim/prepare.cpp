@@ -299,14 +299,18 @@ Packing prepare_packing(const PackingSpec& spec, const Material& material, const
   if (outer >= spec.max_outer_iterations)
     throw NumericalError("preparation did not reach the target pressure within packing.max_outer_iterations");
   out.box = e.box();
+  // The pressure of the periodic cell (tiling keeps it): freezing the walls drops the wall–wall
+  // contacts from the pair list, which would bias the virial, while every interior force stays.
+  const double cell_pressure = e.pressure();
   tile_packing(out.grains, out.box, spec.tile_x, spec.tile_y);
-  // Statistics of the periodic cell, before the walls: freezing drops the wall–wall contacts
-  // from the pair list, which would bias p and Z, while every interior force stays the same.
-  out.stats = measure_packing(out.grains, out.box, material, spec.rattler_min_contacts, &out.rattler);
   if (spec.walls) {
     const double t = spec.wall_thickness > 0.0 ? spec.wall_thickness : 2.0 * std::max(spec.radius_small, spec.radius_large);
     freeze_walls(out.grains, out.box, t);
   }
+  // Everything else of the packing as it is saved and run: the same contacts, ⟨f⟩ and rattlers
+  // as /contacts in packing.h5 and as `run` measures.
+  out.stats = measure_packing(out.grains, out.box, material, spec.rattler_min_contacts, &out.rattler);
+  out.stats.pressure = cell_pressure;
   out.stats.outer_iterations = outer + 1;
   out.stats.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

@@ -31,15 +31,19 @@ struct PackingSpec {
   int max_outer_iterations = 60;     ///< servo iterations before giving up
 };
 
-/// Statistics of a packing (DESIGN §5 `/stats`).
+/// Statistics of a packing (DESIGN §5 `/stats`). One definition of a contact throughout: a
+/// force-bearing pair of the packing as it is (walls frozen: at least one grain mobile), the
+/// pairs of `/contacts` in packing.h5; ⟨f⟩ is their mean, and the point force of `run` is scaled
+/// by it.
 struct PackingStats {
   double phi = 0.0;                ///< packing fraction (disc area / box area) [-]
-  double z = 0.0;                  ///< mean coordination of non-rattlers [-]
+  double z = 0.0;                  ///< mean coordination of non-rattler mobile grains [-]
   double z_all = 0.0;              ///< mean coordination over all mobile grains [-]
   int rattlers = 0;                ///< grains excluded from z (iteratively, < min contacts)
   int contacts = 0;                ///< force-bearing contacts
-  double pressure = 0.0;           ///< [N/m]
-  double mean_force = 0.0;         ///< ⟨f⟩ over force-bearing contacts [N]
+  double pressure = 0.0;           ///< virial pressure of the pairs [N/m] (prepare: of the periodic
+                                   ///< cell, before the walls drop the wall–wall pairs)
+  double mean_force = 0.0;         ///< ⟨f⟩ over the force-bearing contacts [N]
   double max_residual = 0.0;       ///< largest |net force| on a mobile grain [N]
   double max_residual_rel = 0.0;   ///< max_residual / ⟨f⟩ [-]
   double wall_seconds = 0.0;       ///< time the preparation took [s]

@@ -10,6 +10,10 @@
 namespace granwave {
 
 namespace {
+/// FIRE's largest step [s]: a tenth of the shortest pair period 2π/ω_pair (Bitzek et al. 2006 take
+/// Δt_max ~ 10 Δt_MD; a pair bound, cheaper than the network's, suffices for a minimiser).
+double fire_max_timestep(const Engine& e) { return 0.1 * 2.0 * M_PI / e.max_pair_frequency(); }
+
 double sum_sq_force(const Grains& g) {
   double s = 0.0;
   for (std::size_t a = 0; a < g.size(); ++a)
@@ -26,7 +30,7 @@ RelaxResult relax_fire(Engine& e, double force_tol, long max_steps, double max_m
   Grains& g = e.grains();
   const int n = static_cast<int>(g.size());
   const EngineOptions saved = e.options();
-  double dt_max = e.stable_timestep();
+  double dt_max = fire_max_timestep(e);
   double dt = 0.5 * dt_max;
   double alpha = alpha0;
   long since_negative = 0;
@@ -45,7 +49,7 @@ RelaxResult relax_fire(Engine& e, double force_tol, long max_steps, double max_m
     if ((s & 1023) == 0) {
       throw_if_interrupted();
       if (progress) progress(s, res.max_residual);
-      dt_max = e.stable_timestep();  // stiffness grows with overlap: keep dt stable
+      dt_max = fire_max_timestep(e);  // stiffness grows with overlap: keep dt stable
       dt = std::min(dt, dt_max);
     }
     double power = 0.0, vnorm = 0.0, fnorm = 0.0;

@@ -25,7 +25,7 @@ ResponseEngine::ResponseEngine(const Grains& reference, const Box& box, const Ma
     o.dt = 1.0;
     o.friction = opt_.friction;
     Engine e(g, box_, material_, o);
-    opt_.dt = opt_.dt_safety * 2.0 * M_PI / max_frequency_bound(e, opt_.friction);
+    opt_.dt = safe_timestep(e, opt_.dt_safety);
   }
   compute_forces();
 }
@@ -60,11 +60,12 @@ void ResponseEngine::rebuild() {
   uy_built_ = uy;
 }
 
-template <bool Friction>
+template <bool Friction, bool Dashpot>
 void ResponseEngine::pair_forces(double slip_dt) {
   const int np = static_cast<int>(nl_.size());
   const double dt = slip_dt;
   const HertzMindlin law = law_;
+  const double dash = opt_.normal_dashpot;
 #pragma omp parallel for schedule(static)
   for (int p = 0; p < np; ++p) {
     const int a = nl_.i[p], b = nl_.j[p];
@@ -85,8 +86,17 @@ void ResponseEngine::pair_forces(double slip_dt) {
       dfn = law.normal_force(wn, reff_[p]);
     else
       dfn = -fref;
-    const double fn = fref + dfn;
     const double nx = nbx / rn, ny = nby / rn;
+    if constexpr (Dashpot) {
+      // The same dashpot as Engine's: a fraction of critical for the pair at its current overlap,
+      // on the normal relative velocity (the reference is at rest); the total force stays repulsive.
+      if (wn > 0.0) {
+        const double vn = (vx[b] - vx[a]) * nx + (vy[b] - vy[a]) * ny;
+        const double mred = ref_.mass[a] * ref_.mass[b] / (ref_.mass[a] + ref_.mass[b]);
+        dfn = std::max(-fref, dfn - dash * 2.0 * std::sqrt(law.normal_stiffness_r(wn, reff_[p]) * mred) * vn);
+      }
+    }
+    const double fn = fref + dfn;
     // Change of the unit normal: (δb·r − b·δr) / (r·r').
     const double dnx = (dbx * r - bx * dr) / (r * rn), dny = (dby * r - by * dr) / (r * rn);
     double fx_b = dfn * nx + fref * dnx;
@@ -121,10 +131,12 @@ void ResponseEngine::evaluate(double slip_dt) {
       linear_pair_forces<true>();
     else
       linear_pair_forces<false>();
-  } else if (opt_.friction) {
-    pair_forces<true>(slip_dt);
   } else {
-    pair_forces<false>(slip_dt);
+    using Kernel = void (ResponseEngine::*)(double);
+    static constexpr Kernel table[2][2] = {
+        {&ResponseEngine::pair_forces<false, false>, &ResponseEngine::pair_forces<false, true>},
+        {&ResponseEngine::pair_forces<true, false>, &ResponseEngine::pair_forces<true, true>}};
+    (this->*table[opt_.friction ? 1 : 0][opt_.normal_dashpot > 0.0 ? 1 : 0])(slip_dt);
   }
   const int n = static_cast<int>(ref_.size());
   const bool rot = opt_.friction;

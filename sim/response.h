@@ -82,7 +82,7 @@ class ResponseEngine {
   std::vector<double> fx, fy, torque; ///< response force [N], torque [N·m]
 
  private:
-  template <bool Friction>
+  template <bool Friction, bool Dashpot>
   void pair_forces(double slip_dt);
   template <bool Friction>
   void linear_pair_forces();

@@ -14,8 +14,9 @@ struct RunSpec {
   std::string method = "dynamic";     ///< "dynamic": the transient (nonlinear, damped) to equilibrium;
                                       ///< "static": the direct solve K u = f (linear, no transient)
   double friction = 0.3;              ///< μ_f switched on for the run [-]
-  double timestep = 0.0;              ///< [s]; 0 = dt_safety × the contact period
-  double dt_safety = 0.1;             ///< fraction of the shortest contact period 2π√(m/k) [-]
+  double timestep = 0.0;              ///< [s]; 0 = derived from dt_safety
+  double dt_safety = 0.1;             ///< dt = dt_safety · 2π/ω_max, ω_max the contact network's
+                                      ///< frequency bound (safe_timestep, sim/stiffness.h) [-]
   double damping = 2e4;               ///< γ, global viscous damping on translation [1/s]
   double damping_rot = 2e4;           ///< γ_r, on rotation [1/s]
   double normal_dashpot = 0.0;        ///< contact dashpot, fraction of critical [-]

@@ -91,4 +91,8 @@ double max_frequency_bound(const Engine& e, bool friction) {
   return std::sqrt(m);
 }
 
+double safe_timestep(const Engine& e, double dt_safety) {
+  return dt_safety * 2.0 * M_PI / max_frequency_bound(e, e.options().friction);
+}
+
 }  // namespace granwave

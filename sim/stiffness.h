@@ -39,4 +39,9 @@ Eigen::SparseMatrix<double> assemble_stiffness(const Engine& e, const DofMap& ma
 /// inertia 2/5 m R² is small), so a timestep from the normal pair frequency alone is unstable.
 double max_frequency_bound(const Engine& e, bool friction);
 
+/// The timestep run.dt_safety stands for, computed here and nowhere else [s]:
+/// dt = dt_safety · 2π / ω_max, ω_max the bound above for the engine's physics. Velocity Verlet is
+/// stable for ω dt < 2, so for every dt_safety < 1/π.
+double safe_timestep(const Engine& e, double dt_safety);
+
 }  // namespace granwave

@@ -400,8 +400,8 @@ TEST(Engine, EnergyConservedToSecondOrderInDt) {
   Material mat = glass();
   mat.friction = 0.0;
   Engine probe(g, pk.box, mat, opt);
-  const double dt0 = probe.stable_timestep();  // 0.1 × 2π/ω_max
-  const double omega_max = 0.1 * 2.0 * M_PI / dt0;
+  const double omega_max = probe.max_pair_frequency();
+  const double dt0 = 0.1 * 2.0 * M_PI / omega_max;
   const double dt1 = 0.4 * dt0;  // ω dt = 0.25
   const long steps1 = 800;
   const double e1 = max_energy_error(pk, dt1, steps1);

@@ -136,9 +136,10 @@ TEST(StaticResponse, StressIntegralAcrossRowsBalancesTheForce) {
 }
 
 // Reference: the response of a linear(ised) system is proportional to the force. The response
-// engine evaluates force changes without cancellation, so σ/f at a probe is the same for
-// f = 1e-8, 1e-6, 1e-4 <f> within 1e-3 (the nonlinearity itself is O(1e-4) at the largest), and
-// exactly zero for f = 0.
+// engine evaluates force changes without cancellation, so the coarse-grained σ_yy field per unit
+// force, mid-transient, is the same for f = 1e-8 … 1e-3 <f> to 1e-4 of its peak (the
+// nonlinearity of the Hertz law is O(f/<f>) relative: 2e-5 at 1e-3 <f>; the convective part by
+// difference keeps ~4e-6 at 1e-8 <f>), and exactly zero for f = 0.
 TEST(ResponseEngine, ResponsePerUnitForceIsIndependentOfAmplitude) {
   const Packing& pk = shared_packing();
   Material m;
@@ -147,31 +148,38 @@ TEST(ResponseEngine, ResponsePerUnitForceIsIndependentOfAmplitude) {
   o.damping = 2e5;
   o.damping_rot = 2e5;
   const int c = central(pk);
-  std::vector<double> per_unit;
-  for (double amp : {1e-8, 1e-6, 1e-4, 0.0}) {
+  const double l = 0.5e-3;
+  const auto grid = probes::make_periodic_grid(pk.grains.x[c], pk.grains.y[c], l, pk.box.lx, 0.0, pk.box.ly);
+  std::vector<double> ref;
+  double peak = 0.0;
+  for (double amp : {1e-6, 1e-8, 1e-7, 1e-5, 1e-4, 1e-3, 0.0}) {
     const double f = amp * mean_force(pk);
     ResponseEngine e(pk.grains, pk.box, m, o);
     e.set_point_force({c, 0.0, -f});
     for (int s = 0; s < 3000; ++s) e.step();
-    // A mid-transient quantity: the forced grain's displacement and the wall force.
-    double bfx, bfy, tfx, tfy;
-    e.wall_forces(bfx, bfy, tfx, tfy);
     if (amp == 0.0) {
       for (std::size_t a = 0; a < pk.grains.size(); ++a) {
         ASSERT_EQ(e.ux[a], 0.0);
         ASSERT_EQ(e.uy[a], 0.0);
       }
+      double bfx, bfy, tfx, tfy;
+      e.wall_forces(bfx, bfy, tfx, tfy);
       EXPECT_EQ(bfy, 0.0);
       EXPECT_EQ(e.kinetic_energy(), 0.0);
-    } else {
-      per_unit.push_back(e.uy[c] / f);
-      per_unit.push_back(bfy / f);
+      continue;
     }
-  }
-  ASSERT_EQ(per_unit.size(), 6u);
-  for (int k = 0; k < 2; ++k) {
-    EXPECT_NEAR(per_unit[k] / per_unit[2 + k], 1.0, 1e-3) << "1e-8 vs 1e-6, quantity " << k;
-    EXPECT_NEAR(per_unit[4 + k] / per_unit[2 + k], 1.0, 1e-3) << "1e-4 vs 1e-6, quantity " << k;
+    probes::ResponseStress rs(grid, {}, e);
+    std::vector<double> per_unit = rs.field(e).yy;
+    for (double& v : per_unit) v /= f;
+    if (ref.empty()) {
+      ref = per_unit;
+      for (double v : ref) peak = std::max(peak, std::abs(v));
+      ASSERT_GT(peak, 0.0);
+      continue;
+    }
+    double diff = 0.0;
+    for (std::size_t k = 0; k < ref.size(); ++k) diff = std::max(diff, std::abs(per_unit[k] - ref[k]));
+    EXPECT_LE(diff, 1e-4 * peak) << "f = " << amp << " <f> against 1e-6 <f>";
   }
 }
 

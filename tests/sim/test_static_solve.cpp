@@ -169,9 +169,10 @@ TEST(StaticSolve, ResponsePerUnitForceIsIndependentOfTheForce) {
 }
 
 // Reference: the answer of a linear solve does not depend on how the matrix is regularised. With
-// per-unknown scaling and no shift, the solution satisfies the unshifted K u = f to round-off, and
-// so does every grain's rotation (the old shift 1e-12·mean(diag K), set by the translations
-// [N/m], was 7e-5 of the rotational stiffness [N·m]).
+// per-unknown scaling and no shift, the solution satisfies the unshifted K u = f to round-off, in
+// the rotation rows too (the old shift 1e-12·mean(diag K), set by the translations [N/m], was
+// 7e-5 of the rotational stiffness [N·m], and the refinement converged to the shifted system).
+// The residual is computed here from the assembled K, not taken from the solver.
 TEST(StaticSolve, SolvesTheUnshiftedSystemToRoundOff) {
   test::SingleThread one;
   const RattlerPacking& rp = rattler_packing();
@@ -180,10 +181,27 @@ TEST(StaticSolve, SolvesTheUnshiftedSystemToRoundOff) {
   for (bool friction : {false, true}) {
     m.friction = friction ? 0.3 : 0.0;
     const StaticSolution s = solve_static_response(rp.pk.grains, rp.pk.box, m, friction, {rp.centre, 0.0, -f}, rp.pk.rattler);
-    EXPECT_LE(s.residual, 1e-13) << "friction " << friction;
-    // Dropped grains stay in place, and the forced grain moves along the force.
-    for (std::size_t a = 0; a < s.dropped.size(); ++a)
-      if (s.dropped[a]) ASSERT_EQ(s.ux[a], 0.0);
+    Grains g = rp.pk.grains;
+    EngineOptions o;
+    o.friction = friction;
+    o.dt = 1.0;
+    Engine e(g, rp.pk.box, m, o);
+    const DofMap map = make_dof_map(e, friction, &s.dropped);
+    const Eigen::SparseMatrix<double> K = assemble_stiffness(e, map, friction);
+    const int k = map.per_grain;
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(map.size()), load = Eigen::VectorXd::Zero(map.size());
+    for (std::size_t a = 0; a < g.size(); ++a) {
+      const int d = map.dof[a];
+      if (d < 0) {
+        ASSERT_EQ(s.ux[a], 0.0);  // walls and dropped grains stay in place
+        continue;
+      }
+      u[k * d] = s.ux[a];
+      u[k * d + 1] = s.uy[a];
+      if (k == 3) u[k * d + 2] = s.theta[a];
+    }
+    load[k * map.dof[rp.centre] + 1] = -f;
+    EXPECT_LE((K * u - load).norm() / f, 1e-12) << "friction " << friction;
     EXPECT_LT(s.uy[rp.centre], 0.0);
   }
 }

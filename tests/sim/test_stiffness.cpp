@@ -186,10 +186,8 @@ TEST(Stiffness, FrequencyBoundIsAnUpperBound) {
     EXPECT_LE(bound, 3.0 * omega_max) << "tangential " << tangential;
     ::testing::Test::RecordProperty(tangential ? "bound_over_omega_t" : "bound_over_omega",
                                     granwave::test::sci(bound / omega_max));
-    // The frictionless timestep comes from the pair frequency (Engine::stable_timestep): how
-    // far below the network's ω_max it is decides which dt_safety is stable.
+    // FIRE's step limit comes from the pair frequency: how far below the network's ω_max it is.
     if (!tangential)
-      ::testing::Test::RecordProperty("pair_over_network_omega",
-                                      granwave::test::sci(0.1 * 2 * M_PI / e.stable_timestep() / omega_max));
+      ::testing::Test::RecordProperty("pair_over_network_omega", granwave::test::sci(e.max_pair_frequency() / omega_max));
   }
 }
