@@ -151,9 +151,9 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
       eng.wall_forces(bfx, bfy, tfx, tfy);
       std::printf("static solve    %.3g s, relative residual %.3g\n", secs, sol.residual);
       if (lv.opened + lv.sliding + lv.closed > 0)
-        std::printf("warning         at f = %.3g N the linear response would open %d, slide %d and close %d contacts: "
-                    "the nonlinear response differs; use run.method = \"dynamic\"\n",
-                    fmag, lv.opened, lv.sliding, lv.closed);
+        std::printf("linear regime   at f = %.3g N the full law would open %d, slide %d and close %d of the %d contacts; "
+                    "the linear response ignores that (run.method = \"dynamic\" does not)\n",
+                    fmag, lv.opened, lv.sliding, lv.closed, stats.contacts);
       std::printf("wall forces     bottom %.6g N, top %.6g N (y, received by the walls); |sum - f_y| = %.3g f\n", bfy, tfy,
                   fmag > 0 ? std::abs(bfy + tfy - pf.fy) / fmag : 0.0);
       std::printf("wrote           %s\n", path.c_str());
