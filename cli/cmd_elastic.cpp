@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -94,7 +96,7 @@ std::string describe(const ElasticProblem& p, const std::string& problem, const 
 
 void write_csv(const fs::path& path, const elastic::StressProfile& r, const std::string& params) {
   std::ofstream f(path);
-  if (!f) throw InputError("cannot write " + path.string());
+  if (!f) throw IoError(path.string() + ": cannot create file: " + std::strerror(errno));
   f << "# granwave " GRANWAVE_VERSION " (" GRANWAVE_GIT_HASH ") elastic reference, plane strain: " << params
     << " modes=" << r.modes
     << "; x and d (depth below the force, negative above) in l, stresses per unit applied force in 1/l,"
@@ -109,13 +111,13 @@ void write_csv(const fs::path& path, const elastic::StressProfile& r, const std:
       f << line;
     }
   f.close();
-  if (!f) throw InputError("failed while writing " + path.string());
+  if (!f) throw IoError(path.string() + ": write failed: " + std::strerror(errno));
 }
 
 // --- HDF5 (C API): small helpers that throw on failure ---------------------------------------
 
 void check(herr_t status, const std::string& what) {
-  if (status < 0) throw InputError("HDF5: cannot " + what);
+  if (status < 0) throw IoError("HDF5: cannot " + what);
 }
 
 void string_attribute(hid_t obj, const char* name, const std::string& value) {
@@ -166,7 +168,7 @@ void dataset(hid_t file, const char* name, const std::vector<double>& data, std:
 void write_h5(const fs::path& path, const elastic::StressProfile& r, const ElasticProblem& p,
               const std::string& problem, const std::string& walls, const std::string& params) {
   const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (file < 0) throw InputError("cannot create " + path.string());
+  if (file < 0) throw IoError(path.string() + ": cannot create file");
   try {
     const hsize_t nd = r.depth.size(), nx = r.x.size();
     dataset(file, "x", r.x, {nx}, "l", "horizontal position from the force (periodic, period = width)");

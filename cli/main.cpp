@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
   } catch (const granwave::NumericalError& e) {
     std::fprintf(stderr, "granwave: numerical failure: %s\n", e.what());
     return granwave::exit_code::numerical_failure;
+  } catch (const granwave::IoError& e) {
+    std::fprintf(stderr, "granwave: I/O error: %s\n", e.what());
+    return granwave::exit_code::io_error;
   } catch (const granwave::Interrupted&) {
     std::fprintf(stderr, "granwave: interrupted; files closed\n");
     return granwave::exit_code::interrupted;

@@ -3,6 +3,7 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -1599,15 +1600,18 @@ void write_text(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path + ": cannot create file (is the folder writable?)");
+    if (!out) throw IoError(tmp + ": cannot create file: " + std::strerror(errno));
     out << text;
     out.close();
     if (!out) {
+      const int err = errno;
       std::remove(tmp.c_str());
-      throw InputError(path + ": write failed");
+      throw IoError(tmp + ": write failed: " + std::strerror(err));
     }
   }
-  std::filesystem::rename(tmp, path);
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw IoError(tmp + ": cannot rename to " + path + ": " + ec.message());
 }
 
 }  // namespace

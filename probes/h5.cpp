@@ -10,14 +10,80 @@
 namespace granwave::h5 {
 
 namespace {
-struct Silence {  // HDF5 prints its own error stack; we report our own messages instead.
-  Silence() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+struct Silence {
+  Silence() {
+    // After a failed write (full disk) H5Fclose fails and leaves the file half closed; HDF5's own
+    // shutdown at exit then crashes closing it again (1.10). Every file is closed explicitly
+    // (File's destructor, commit), so that shutdown has nothing left to do: skip it.
+    H5dont_atexit();
+    // HDF5 prints its own error stack; the exceptions carry the cause instead (hdf5_cause).
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
 };
 const Silence silence_once;
 
-void check(herr_t status, const std::string& what) {
-  if (status < 0) throw std::runtime_error("HDF5: " + what);
+// The cause HDF5 recorded for the last failure: the system's message when a system call failed
+// (e.g. "No space left on device"), else the innermost HDF5 description.
+std::string hdf5_cause() {
+  std::vector<std::string> descs;
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_UPWARD,
+      [](unsigned, const H5E_error2_t* e, void* out) -> herr_t {
+        if (e->desc) static_cast<std::vector<std::string>*>(out)->push_back(e->desc);
+        return 0;
+      },
+      &descs);
+  H5Eclear2(H5E_DEFAULT);
+  for (const auto& d : descs) {
+    const auto at = d.find("error message = '");
+    if (at == std::string::npos) continue;
+    const auto start = at + 17, end = d.find('\'', start);
+    return d.substr(start, end == std::string::npos ? std::string::npos : end - start);
+  }
+  return descs.empty() ? std::string("unknown HDF5 error") : descs.front();
 }
+
+// Every call on the write path goes through here: a failure is an I/O error naming the file.
+void check(long long status, const std::string& path, const std::string& what) {
+  if (status < 0) throw IoError(path + ": cannot " + what + ": " + hdf5_cause());
+}
+
+// Fletcher32 checksums on every dataset with data (a damaged file is refused on read, not
+// analysed); they need chunked layout. Chunks of at most 2^17 elements (1 MiB of doubles),
+// whole rows where possible.
+hid_t checksummed_layout(int rank, const hsize_t* dims, std::size_t elem, const std::string& path,
+                         const std::string& name) {
+  const hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
+  check(plist, path, "create properties of " + name);
+  if (rank == 0 || dims[0] == 0 || (rank == 2 && dims[1] == 0)) return plist;  // no data to protect
+  const hsize_t budget = std::max<hsize_t>(1, (hsize_t{1} << 20) / std::max<std::size_t>(elem, 1));
+  hsize_t chunk[2] = {dims[0], rank == 2 ? dims[1] : 1};
+  if (rank == 2) {
+    chunk[1] = std::min(chunk[1], budget);
+    chunk[0] = std::min(chunk[0], std::max<hsize_t>(1, budget / chunk[1]));
+  } else {
+    chunk[0] = std::min(chunk[0], budget);
+  }
+  check(H5Pset_chunk(plist, rank, chunk), path, "set chunks of " + name);
+  check(H5Pset_fletcher32(plist), path, "enable checksums of " + name);
+  return plist;
+}
+
+/// Closes an HDF5 identifier when it goes out of scope, so a failure midway leaks nothing that
+/// would keep the file open (and make its close, or HDF5's own shutdown, fail).
+class Handle {
+ public:
+  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  Handle(const Handle&) = delete;
+  ~Handle() {
+    if (id_ >= 0 && close_(id_) < 0) H5Eclear2(H5E_DEFAULT);
+  }
+  operator hid_t() const { return id_; }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
 
 std::string parent_of(const std::string& name) {
   const auto pos = name.find_last_of('/');
@@ -34,7 +100,7 @@ std::vector<T> read_any(hid_t file, const std::string& name, hid_t type, const s
   herr_t st = n > 0 ? H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) : 0;
   H5Sclose(s);
   H5Dclose(d);
-  if (st < 0) throw InputError(path + ": cannot read dataset " + name);
+  if (st < 0) throw InputError(path + ": cannot read dataset " + name + " (damaged?): " + hdf5_cause());
   return v;
 }
 }  // namespace
@@ -50,27 +116,32 @@ File File::open(const std::string& path) {
 File File::create(const std::string& path) {
   const std::string tmp = path + ".tmp";
   hid_t id = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (id < 0) throw InputError(path + ": cannot create file (is the folder writable?)");
+  if (id < 0) throw IoError(tmp + ": cannot create file: " + hdf5_cause() + " (is the folder writable?)");
   return File(id, path, tmp);
 }
 
 File::File(File&& o) noexcept : id_(o.id_), path_(std::move(o.path_)), tmp_(std::move(o.tmp_)) { o.id_ = -1; }
 
 File::~File() {
-  if (id_ >= 0) H5Fclose(id_);
+  if (id_ >= 0 && H5Fclose(id_) < 0) H5Eclear2(H5E_DEFAULT);  // unwinding: the first error was reported
   if (!tmp_.empty()) std::remove(tmp_.c_str());
 }
 
-void File::commit() {
+void File::commit(const std::string& final_path) {
   if (tmp_.empty()) return;
-  check(H5Fflush(id_, H5F_SCOPE_GLOBAL), "flush " + path_);
-  H5Fclose(id_);
+  const std::string dest = final_path.empty() ? path_ : final_path;
+  check(H5Fflush(id_, H5F_SCOPE_GLOBAL), tmp_, "flush");
+  const herr_t closed = H5Fclose(id_);
   id_ = -1;
-  std::filesystem::rename(tmp_, path_);
+  check(closed, tmp_, "close");
+  // Only now, with every byte on disk, may the new file replace an earlier one of that name.
+  std::error_code ec;
+  std::filesystem::rename(tmp_, dest, ec);
+  if (ec) throw IoError(tmp_ + ": cannot rename to " + dest + ": " + ec.message());
   tmp_.clear();
 }
 
-void File::flush() { check(H5Fflush(id_, H5F_SCOPE_GLOBAL), "flush " + path_); }
+void File::flush() { check(H5Fflush(id_, H5F_SCOPE_GLOBAL), tmp_.empty() ? path_ : tmp_, "flush"); }
 
 bool File::exists(const std::string& object) const {
   if (object == "/") return true;
@@ -90,21 +161,22 @@ bool File::exists(const std::string& object) const {
 void File::ensure_group(const std::string& group) {
   if (group.empty() || group == "/" || exists(group)) return;
   ensure_group(parent_of(group));
-  hid_t g = H5Gcreate2(id_, group.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  check(g, "create group " + group);
-  H5Gclose(g);
+  Handle g(H5Gcreate2(id_, group.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+  check(g, where(), "create group " + group);
 }
 
 void File::write_raw(const std::string& name, hid_t type, const void* data, std::size_t rows, std::size_t cols,
                      const std::string& units, const std::string& description) {
   ensure_group(parent_of(name));
-  hsize_t dims[2] = {rows, cols};
-  hid_t space = H5Screate_simple(cols ? 2 : 1, dims, nullptr);
-  hid_t d = H5Dcreate2(id_, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  check(d, "create dataset " + name);
-  if (rows > 0) check(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write " + name);
-  H5Dclose(d);
-  H5Sclose(space);
+  const hsize_t dims[2] = {rows, cols};
+  const int rank = cols ? 2 : 1;
+  Handle space(H5Screate_simple(rank, dims, nullptr), H5Sclose);
+  check(space, where(), "create dataspace of " + name);
+  Handle plist(checksummed_layout(rank, dims, H5Tget_size(type), where(), name), H5Pclose);
+  Handle d(H5Dcreate2(id_, name.c_str(), type, space, H5P_DEFAULT, plist, H5P_DEFAULT), H5Dclose);
+  check(d, where(), "create dataset " + name);
+  if (rows > 0 && (cols > 0 || rank == 1))
+    check(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), where(), "write dataset " + name);
   attr(name, "units", units);
   attr(name, "description", description);
 }
@@ -126,24 +198,15 @@ void File::write_matrix(const std::string& name, const std::vector<double>& v, s
   write_raw(name, H5T_NATIVE_DOUBLE, v.data(), rows, cols, units, description);
 }
 void File::write_strings(const std::string& name, const std::vector<std::string>& v, const std::string& description) {
-  ensure_group(parent_of(name));
   std::size_t len = 1;
   for (const auto& x : v) len = std::max(len, x.size() + 1);
   std::vector<char> buf(len * v.size(), '\0');
   for (std::size_t i = 0; i < v.size(); ++i) std::copy(v[i].begin(), v[i].end(), buf.begin() + i * len);
-  hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, len);
-  H5Tset_strpad(type, H5T_STR_NULLTERM);
-  hsize_t dims[1] = {v.size()};
-  hid_t space = H5Screate_simple(1, dims, nullptr);
-  hid_t d = H5Dcreate2(id_, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  check(d, "create dataset " + name);
-  if (!v.empty()) check(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "write " + name);
-  H5Dclose(d);
-  H5Sclose(space);
-  H5Tclose(type);
-  attr(name, "units", std::string("1"));
-  attr(name, "description", description);
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  check(type, where(), "create string type of " + name);
+  check(H5Tset_size(type, len), where(), "size string type of " + name);
+  check(H5Tset_strpad(type, H5T_STR_NULLTERM), where(), "pad string type of " + name);
+  write_raw(name, type, buf.data(), v.size(), 0, "1", description);
 }
 
 // Fixed- or variable-length strings (files from other tools may use either).
@@ -190,35 +253,37 @@ std::vector<std::string> File::read_strings(const std::string& name) const {
 }
 
 
+// A scalar dataspace cannot be chunked, so these few values carry no checksum.
 void File::write_scalar(const std::string& name, double v, const std::string& units, const std::string& description) {
   ensure_group(parent_of(name));
-  hid_t space = H5Screate(H5S_SCALAR);
-  hid_t d = H5Dcreate2(id_, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  check(d, "create dataset " + name);
-  check(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v), "write " + name);
-  H5Dclose(d);
-  H5Sclose(space);
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+  check(space, where(), "create dataspace of " + name);
+  Handle d(H5Dcreate2(id_, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+  check(d, where(), "create dataset " + name);
+  check(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v), where(), "write dataset " + name);
   attr(name, "units", units);
   attr(name, "description", description);
 }
 
 void File::write_attr(const std::string& object, const std::string& name, hid_t type, const void* value) {
-  hid_t space = H5Screate(H5S_SCALAR);
-  if (H5Aexists_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT) > 0)
-    H5Adelete_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT);
-  hid_t a = H5Acreate_by_name(id_, object.c_str(), name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  check(a, "attribute " + object + "@" + name);
-  check(H5Awrite(a, type, value), "write attribute " + name);
-  H5Aclose(a);
-  H5Sclose(space);
+  const std::string what = "attribute " + object + "@" + name;
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+  check(space, where(), "create dataspace of " + what);
+  const htri_t had = H5Aexists_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT);
+  check(had, where(), "look up " + what);
+  if (had > 0) check(H5Adelete_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT), where(), "replace " + what);
+  Handle a(H5Acreate_by_name(id_, object.c_str(), name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+           H5Aclose);
+  check(a, where(), "create " + what);
+  check(H5Awrite(a, type, value), where(), "write " + what);
 }
 
 void File::attr(const std::string& object, const std::string& name, const std::string& value) {
-  hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, value.size() ? value.size() : 1);
-  H5Tset_strpad(type, H5T_STR_NULLTERM);
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  check(type, where(), "create string type of attribute " + name);
+  check(H5Tset_size(type, value.size() ? value.size() : 1), where(), "size string type of attribute " + name);
+  check(H5Tset_strpad(type, H5T_STR_NULLTERM), where(), "pad string type of attribute " + name);
   write_attr(object, name, type, value.empty() ? "" : value.c_str());
-  H5Tclose(type);
 }
 
 void File::attr(const std::string& object, const std::string& name, double value) {
@@ -277,37 +342,44 @@ double File::read_attr_double(const std::string& object, const std::string& name
 
 Table::Table(File& f, const std::string& name, std::size_t cols, const std::string& units,
              const std::string& description, std::size_t chunk_rows)
-    : cols_(cols) {
+    : file_(f.where()), name_(name), cols_(cols) {
   f.ensure_group(parent_of(name));
   hsize_t dims[2] = {0, cols}, maxdims[2] = {H5S_UNLIMITED, cols}, chunk[2] = {chunk_rows, cols};
-  hid_t space = H5Screate_simple(2, dims, maxdims);
-  hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
-  H5Pset_chunk(plist, 2, chunk);
+  Handle space(H5Screate_simple(2, dims, maxdims), H5Sclose);
+  check(space, file_, "create dataspace of " + name);
+  Handle plist(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  check(plist, file_, "create properties of " + name);
+  check(H5Pset_chunk(plist, 2, chunk), file_, "set chunks of " + name);
+  check(H5Pset_fletcher32(plist), file_, "enable checksums of " + name);
   dset_ = H5Dcreate2(f.id(), name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, plist, H5P_DEFAULT);
-  H5Pclose(plist);
-  H5Sclose(space);
-  check(dset_, "create table " + name);
+  check(dset_, file_, "create table " + name);
   f.attr(name, "units", units);
   f.attr(name, "description", description);
 }
 
-Table::Table(Table&& o) noexcept : dset_(o.dset_), cols_(o.cols_), rows_(o.rows_) { o.dset_ = -1; }
-
-Table::~Table() {
-  if (dset_ >= 0) H5Dclose(dset_);
+Table::Table(Table&& o) noexcept
+    : file_(std::move(o.file_)), name_(std::move(o.name_)), dset_(o.dset_), cols_(o.cols_), rows_(o.rows_) {
+  o.dset_ = -1;
 }
 
-void Table::append(const double* row) {
-  hsize_t newdims[2] = {rows_ + 1, cols_};
-  check(H5Dset_extent(dset_, newdims), "extend table");
-  hid_t fspace = H5Dget_space(dset_);
-  hsize_t start[2] = {rows_, 0}, count[2] = {1, cols_};
-  H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr);
-  hid_t mspace = H5Screate_simple(2, count, nullptr);
-  check(H5Dwrite(dset_, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, row), "append row");
-  H5Sclose(mspace);
-  H5Sclose(fspace);
-  ++rows_;
+Table::~Table() {
+  if (dset_ >= 0 && H5Dclose(dset_) < 0) H5Eclear2(H5E_DEFAULT);  // unwinding: the first error was reported
+}
+
+void Table::append(const double* row) { append_rows(row, 1); }
+
+void Table::append_rows(const double* rows, std::size_t n) {
+  if (n == 0) return;
+  hsize_t newdims[2] = {rows_ + n, cols_};
+  check(H5Dset_extent(dset_, newdims), file_, "extend table " + name_);
+  Handle fspace(H5Dget_space(dset_), H5Sclose);
+  check(fspace, file_, "get dataspace of " + name_);
+  hsize_t start[2] = {rows_, 0}, count[2] = {n, cols_};
+  check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr), file_, "select rows of " + name_);
+  Handle mspace(H5Screate_simple(2, count, nullptr), H5Sclose);
+  check(mspace, file_, "create dataspace of " + name_);
+  check(H5Dwrite(dset_, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, rows), file_, "append to table " + name_);
+  rows_ += n;
 }
 
 }  // namespace granwave::h5

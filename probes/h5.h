@@ -9,8 +9,11 @@
 
 namespace granwave::h5 {
 
-/// An HDF5 file. Writers create `<path>.tmp` and `commit()` renames it to `path`; a writer
-/// destroyed without commit removes the temporary file, so no half-written file looks complete.
+/// An HDF5 file. Writers create `<path>.tmp` and `commit()` renames it to its final name; a
+/// writer destroyed without commit removes the temporary file, so no half-written file looks
+/// complete and an earlier file of the final name survives any failure. Every dataset with data
+/// is chunked with a Fletcher32 checksum (a damaged file fails to read, InputError naming it).
+/// Write failures throw IoError naming the file and the cause (e.g. "No space left on device").
 class File {
  public:
   /// Opens for reading; throws InputError naming the file if it is not a readable HDF5 file.
@@ -24,8 +27,11 @@ class File {
 
   hid_t id() const { return id_; }
   const std::string& path() const { return path_; }
-  /// Flushes, closes and renames the temporary file to its final name.
-  void commit();
+  /// The file on disk now: the temporary file of a writer, else path().
+  const std::string& where() const { return tmp_.empty() ? path_ : tmp_; }
+  /// Flushes, closes and renames the temporary file to `final_path` (default: the path given to
+  /// create). Until this returns, a file already at the final name is untouched.
+  void commit(const std::string& final_path = "");
   /// Flushes what was written so far to disk (an interrupted run keeps it).
   void flush();
 
@@ -81,9 +87,13 @@ class Table {
   /// Appends one row of `cols` values.
   void append(const double* row);
   void append(const std::vector<double>& row) { append(row.data()); }
+  /// Appends `n` rows at once (row-major, n × cols values).
+  void append_rows(const double* rows, std::size_t n);
   std::size_t rows() const { return rows_; }
+  std::size_t cols() const { return cols_; }
 
  private:
+  std::string file_, name_;  // for messages
   hid_t dset_ = -1;
   std::size_t cols_ = 0, rows_ = 0;
 };

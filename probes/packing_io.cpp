@@ -1,7 +1,9 @@
 #include "probes/packing_io.h"
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -162,7 +164,7 @@ void write_packing_csv(const std::string& path, const Packing& pk) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp);
-    if (!out) throw InputError(path + ": cannot write");
+    if (!out) throw IoError(tmp + ": cannot create file: " + std::strerror(errno));
     char buf[160];
     std::snprintf(buf, sizeof buf, "# box Lx=%.17g Ly=%.17g (granwave %s; metres)\n", pk.box.lx, pk.box.ly,
                   GRANWAVE_VERSION);
@@ -171,6 +173,12 @@ void write_packing_csv(const std::string& path, const Packing& pk) {
     for (std::size_t a = 0; a < g.size(); ++a) {
       std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%d\n", g.x[a], g.y[a], g.radius[a], g.is_wall[a] ? 1 : 0);
       out << buf;
+    }
+    out.close();
+    if (!out) {
+      const int err = errno;
+      std::remove(tmp.c_str());
+      throw IoError(tmp + ": write failed: " + std::strerror(err));
     }
   }
   std::filesystem::rename(tmp, path);

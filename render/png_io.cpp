@@ -2,8 +2,12 @@
 
 #include <png.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
+
+#include "sim/errors.h"
 
 namespace granwave::render {
 
@@ -13,7 +17,7 @@ void write_png(const std::string& path, const Image& image) {
     throw std::runtime_error("write_png: image is empty or inconsistent: " + path);
   const std::string tmp = path + ".tmp";
   std::FILE* file = std::fopen(tmp.c_str(), "wb");
-  if (!file) throw std::runtime_error("write_png: cannot open " + tmp + " for writing");
+  if (!file) throw IoError(tmp + ": cannot create file: " + std::strerror(errno));
 
   png_image png{};
   png.version = PNG_IMAGE_VERSION;
@@ -26,13 +30,14 @@ void write_png(const std::string& path, const Image& image) {
                                           static_cast<png_int_32>(image.width * 4), nullptr);
   const bool closed = std::fclose(file) == 0;
   if (!ok || !closed) {
+    const int err = errno;
     std::remove(tmp.c_str());
-    throw std::runtime_error("write_png: writing " + path + " failed: " +
-                             (ok ? std::string("close failed") : std::string(png.message)));
+    throw IoError(tmp + ": write failed: " + (ok ? std::string(std::strerror(err)) : std::string(png.message)));
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
     std::remove(tmp.c_str());
-    throw std::runtime_error("write_png: cannot rename " + tmp + " to " + path);
+    throw IoError(tmp + ": cannot rename to " + path + ": " + std::strerror(err));
   }
 }
 

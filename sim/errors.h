@@ -15,7 +15,13 @@ struct NumericalError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// The user interrupted a long loop (SIGINT): exit code 130, files closed cleanly.
+/// Writing an output failed (full disk, file size limit, permissions lost mid-run): exit code 4.
+/// The message names the file and the cause; nothing is left under the file's final name.
+struct IoError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// The user interrupted a long loop (SIGINT or SIGTERM): exit code 130, files closed cleanly.
 struct Interrupted : std::runtime_error {
   Interrupted() : std::runtime_error("interrupted") {}
 };
@@ -24,6 +30,7 @@ namespace exit_code {
 constexpr int ok = 0;
 constexpr int bad_input = 2;
 constexpr int numerical_failure = 3;
+constexpr int io_error = 4;
 constexpr int interrupted = 130;
 }  // namespace exit_code
 
