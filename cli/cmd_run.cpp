@@ -2,6 +2,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <csignal>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <sstream>
@@ -59,7 +62,8 @@ int central_grain(const Packing& pk) {
 
 }  // namespace
 
-std::string stage_run(const Scene& scene, const std::string& packing_path, const std::string& dir, bool quiet) {
+std::string stage_run(const Scene& scene, const std::string& packing_path, const std::string& dir, bool quiet,
+                      bool resume) {
   Packing pk = read_packing(packing_path, scene.material.density);
   // One measurement of the packing as it is (walls frozen): ⟨f⟩ for the force, and the rattlers
   // when the file does not carry them (CSV imports).
@@ -129,10 +133,13 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   rec.event({"perturb", 0, 0.0, -1, fmag,
              "point force of " + std::to_string(fmag) + " N (f/<f> = " + std::to_string(rs.force_amplitude) +
                  ") at angle " + std::to_string(rs.force_angle) + " deg on grain " + std::to_string(grain)});
+  if (resume && rs.method == "static")
+    throw InputError("--resume: run.method = \"static\" has no transient to resume; run it again");
   if (rs.method == "static") {
     // Method 3 of DESIGN §3: no transient, the linear static response by a sparse solve.
     const auto t0 = std::chrono::steady_clock::now();
     StaticSolution sol = solve_static_response(pk.grains, pk.box, mat, rs.friction > 0.0, pf);
+    throw_if_interrupted();  // the factorisation cannot be stopped midway; its result is not written
     eng.set_displacement(sol.ux, sol.uy, sol.theta);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     rec.sample(eng);
@@ -151,7 +158,14 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
     }
     return path;
   }
-  rec.sample(eng);
+  LoopState loop;
+  if (resume) {
+    const std::string from = RunRecorder::resume_source(dir);
+    rec.resume(from, eng, loop);
+    if (!quiet) std::printf("resuming       %s at step %ld (t = %.4g s)\n", from.c_str(), eng.steps(), eng.time());
+  } else {
+    rec.sample(eng);
+  }
 
   const long max_steps = static_cast<long>(std::ceil(rs.max_time / eng.timestep()));
   const int every = scene.probes.every;
@@ -164,21 +178,36 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
     bar.note(line);
   }
   std::string status = run_file::status_complete;
-  double max_work = 0.0, max_ke = 0.0;
   bool equilibrium = false;
+  // Tests only: "k" raises the interrupt flag before step k, as SIGINT would; "k,kill" sends
+  // SIGKILL there (deterministic interrupts for the resume tests).
+  const char* stop_env = std::getenv("GRANWAVE_TEST_INTERRUPT_AT_STEP");
+  const long stop_at = stop_env ? std::atol(stop_env) : -1;
+  const bool stop_kill = stop_env && std::strstr(stop_env, ",kill");
+  using clock = std::chrono::steady_clock;
+  auto last_checkpoint = clock::now();
   try {
-    for (long s = 1; s <= max_steps; ++s) {
+    for (long s = eng.steps() + 1; s <= max_steps; ++s) {
+      // Here, between whole steps, the state is what a resume continues from. The flag is one
+      // atomic load: polled every step, an interrupt is honoured within a step's wall time.
+      if (s == stop_at) stop_kill ? void(std::raise(SIGKILL)) : request_interrupt();
+      throw_if_interrupted();
+      if (rs.checkpoint_every > 0 &&
+          std::chrono::duration<double>(clock::now() - last_checkpoint).count() >= rs.checkpoint_every) {
+        rec.checkpoint(eng, loop);
+        last_checkpoint = clock::now();
+      }
       eng.step();
       if (snap > 0 && s % snap == 0 && eng.time() <= scene.probes.snapshot_until) rec.snapshot(eng);
       if (s % every != 0) continue;
       rec.sample(eng);
       const double ke = eng.kinetic_energy();
-      max_work = std::max(max_work, std::abs(eng.work_done()));
+      loop.max_work = std::max(loop.max_work, std::abs(eng.work_done()));
       // Unstable: NaN, an overlap beyond 20 % of R, or more kinetic energy than the force ever
       // put in (damping only removes energy): the timestep is too large.
       const bool nan = !std::isfinite(ke);
       const double overlap = eng.max_overlap_ratio();
-      if (nan || overlap > 0.2 || (fmag > 0 && ke > 2.0 * max_work + 1e-300 && ke > 1e-6 * e_scale)) {
+      if (nan || overlap > 0.2 || (fmag > 0 && ke > 2.0 * loop.max_work + 1e-300 && ke > 1e-6 * e_scale)) {
         std::ostringstream why;
         why << (nan ? "kinetic energy is not finite" : overlap > 0.2 ? "overlap beyond 0.2 R" : "kinetic energy exceeds the work done by the force")
             << " at step " << s << " (t = " << eng.time() << " s): KE = " << ke << " J, work = " << eng.work_done()
@@ -191,10 +220,10 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
         throw NumericalError(why.str() + " (diagnostic file " + path + ")");
       }
       const double resid = eng.max_residual_force();
-      max_ke = std::max(max_ke, ke);
-      if (fmag == 0.0 || (ke < rs.kinetic_tolerance * max_ke && resid < rs.residual_tolerance * fmag)) {
+      loop.max_ke = std::max(loop.max_ke, ke);
+      if (fmag == 0.0 || (ke < rs.kinetic_tolerance * loop.max_ke && resid < rs.residual_tolerance * fmag)) {
         std::ostringstream rule;
-        rule << "kinetic energy " << ke << " J < " << rs.kinetic_tolerance << " x its maximum (" << max_ke
+        rule << "kinetic energy " << ke << " J < " << rs.kinetic_tolerance << " x its maximum (" << loop.max_ke
              << " J) and max residual response force " << resid << " N < " << rs.residual_tolerance << " f";
         rec.event({"equilibrium", s, eng.time(), -1, resid, rule.str()});
         equilibrium = true;
@@ -202,17 +231,16 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
       }
       rec.flush_if_due();
       if (s % (every * 50) == 0) {
-        throw_if_interrupted();
         char st[160];
-        std::snprintf(st, sizeof st, "t=%.3g s KE=%.2e of max, resid=%.2e f", eng.time(), max_ke > 0 ? ke / max_ke : 0.0,
-                      fmag > 0 ? resid / fmag : 0.0);
+        std::snprintf(st, sizeof st, "t=%.3g s KE=%.2e of max, resid=%.2e f", eng.time(),
+                      loop.max_ke > 0 ? ke / loop.max_ke : 0.0, fmag > 0 ? resid / fmag : 0.0);
         bar.update(static_cast<double>(s) / max_steps, st);
       }
     }
   } catch (const Interrupted&) {
     status = run_file::status_interrupted;
-    const std::string path = rec.finish(eng, status);
-    bar.finish("interrupted; kept " + path);
+    const std::string path = rec.finish(eng, status, &loop);
+    bar.finish("interrupted; kept " + path + " ('granwave run --resume' continues it)");
     throw;
   }
   if (!equilibrium)
@@ -239,6 +267,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
 void register_run(CLI::App& app) {
   auto opts = std::make_shared<CommonOptions>();
   auto packing = std::make_shared<std::string>();
+  auto resume = std::make_shared<bool>(false);
   auto* cmd = app.add_subcommand(
       "run",
       "Apply the point force (run.force_amplitude x <f>, default 1e-6, downward on the grain nearest the centre) "
@@ -248,15 +277,19 @@ void register_run(CLI::App& app) {
   cmd->add_option("scene", opts->input, "scene file (TOML)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--packing", *packing, "packing.h5 or packing.csv (default <out>/packing.h5)")
       ->check(CLI::ExistingFile);
+  cmd->add_flag("--resume", *resume,
+                "continue an interrupted run from <out>/run.interrupted.h5 or <out>/run.checkpoint.h5 (the later "
+                "one; written every run.checkpoint_every s of wall time); same scene, packing and threads give the "
+                "bits of the uninterrupted run");
   add_common_options(cmd, *opts);
-  cmd->callback([opts, packing] {
+  cmd->callback([opts, packing, resume] {
     Scene scene = load_scene(opts->input, opts->sets);
     apply_threads(*opts, scene);
     const std::string dir = output_dir(*opts, scene);
     const std::string pk = packing->empty() ? dir + "/packing.h5" : *packing;
     if (!std::filesystem::exists(pk))
       throw InputError(pk + ": no packing; run 'granwave prepare " + opts->input + "' first or pass --packing");
-    stage_run(scene, pk, dir, opts->quiet);
+    stage_run(scene, pk, dir, opts->quiet, *resume);
   });
 }
 

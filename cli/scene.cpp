@@ -78,6 +78,7 @@ std::vector<Key> keys_of(Scene& s) {
       pos({"run.max_time", &s.run.max_time, "s", "simulated time limit"}),
       pos({"run.kinetic_tolerance", &s.run.kinetic_tolerance, "-", "equilibrium: kinetic energy / its maximum in the run"}),
       pos({"run.residual_tolerance", &s.run.residual_tolerance, "-", "equilibrium: max residual response force / f"}),
+      nonneg({"run.checkpoint_every", &s.run.checkpoint_every, "s", "wall time between checkpoints for --resume, 0 = none"}),
       pos({"probes.cell", &s.probes.cell, "m", "coarse-graining cell side l"}),
       {"probes.positions", &s.probes.positions, "l", "probe cells 'x,y;x,y' in units of l from the force"},
       range({"probes.every", &s.probes.every, "-", "sample probes every k steps"}, 1, 1e9),

@@ -11,6 +11,8 @@ namespace granwave::cli {
 std::string stage_prepare(const Scene& scene, const std::string& dir, bool quiet);
 /// run: reads a packing (.h5 or .csv), records the transient into <dir>/run.h5 and
 /// <dir>/events.jsonl. Throws NumericalError (exit 3) if the run is unstable, Interrupted (130).
-std::string stage_run(const Scene& scene, const std::string& packing_path, const std::string& dir, bool quiet);
+/// With `resume`, continues from the run's resume file (RunRecorder::resume_source).
+std::string stage_run(const Scene& scene, const std::string& packing_path, const std::string& dir, bool quiet,
+                      bool resume = false);
 
 }  // namespace granwave::cli

@@ -1,11 +1,16 @@
 #include "probes/recorder.h"
 
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
 #include "probes/run_file.h"
+#include "sim/errors.h"
 
 namespace granwave {
 
@@ -26,11 +31,69 @@ std::string json_escape(const std::string& s) {
   }
   return o;
 }
+
+// FNV-1a over the reference packing (positions, radii, masses, walls, box): resume refuses a
+// state recorded on another packing.
+std::string reference_hash(const ResponseEngine& e) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto add = [&h](const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t k = 0; k < n; ++k) h = (h ^ b[k]) * 1099511628211ull;
+  };
+  const Grains& g = e.reference();
+  for (const auto* v : {&g.x, &g.y, &g.radius, &g.mass}) add(v->data(), v->size() * sizeof(double));
+  add(g.is_wall.data(), g.is_wall.size() * sizeof(g.is_wall[0]));
+  add(&e.box().lx, sizeof(double));
+  add(&e.box().ly, sizeof(double));
+  char buf[24];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+// Removes what a killed run (SIGKILL, power loss) left behind, and says so: the file is garbage,
+// but its name tells the user what happened.
+void remove_stale(const std::string& dir) {
+  for (const char* name : {"run.h5.tmp", "events.jsonl.tmp", "run.checkpoint.h5.tmp"}) {
+    const std::string p = dir + "/" + name;
+    std::error_code ec;
+    if (!std::filesystem::exists(p, ec)) continue;
+    std::fprintf(stderr, "granwave: note: removing %s, left by a run that did not finish (killed?)\n", p.c_str());
+    std::filesystem::remove(p, ec);
+  }
+}
+
+// events.jsonl is small: written whole to a temporary file, checked, then renamed.
+void write_events_jsonl(const std::string& path, const std::vector<RunEvent>& events) {
+  const std::string tmp = path + ".tmp";
+  std::FILE* out = std::fopen(tmp.c_str(), "w");
+  if (!out) throw IoError(tmp + ": cannot create file: " + std::strerror(errno));
+  bool ok = true;
+  for (const auto& ev : events) {
+    const std::string line = "{\"kind\": \"" + json_escape(ev.kind) + "\", ";
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "\"step\": %ld, \"time_s\": %.10g, \"probe\": %d, \"value_N_per_m\": %.10g", ev.step,
+                  ev.time, ev.probe, ev.value);
+    ok = ok && std::fprintf(out, "%s%s, \"rule\": \"%s\"}\n", line.c_str(), buf, json_escape(ev.rule).c_str()) > 0;
+  }
+  const int err = ok ? (std::fflush(out) == 0 ? 0 : errno) : errno;
+  const bool closed = std::fclose(out) == 0;
+  if (err || !ok || !closed) {
+    std::remove(tmp.c_str());
+    throw IoError(tmp + ": write failed: " + std::strerror(err ? err : EIO));
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw IoError(tmp + ": cannot rename to " + path + ": " + ec.message());
+  }
+}
 }  // namespace
 
 RunRecorder::RunRecorder(const std::string& dir, const Provenance& prov, const ResponseEngine& e, RecorderSetup setup,
                          const std::vector<std::pair<std::string, double>>& root_attrs)
-    : dir_(dir), setup_(std::move(setup)) {
+    : dir_(dir), provenance_(prov), reference_hash_(reference_hash(e)), setup_(std::move(setup)) {
+  remove_stale(dir);
   file_ = std::make_unique<h5::File>(h5::File::create(dir + "/run.h5"));
   h5::File& f = *file_;
   write_provenance(f, prov);
@@ -146,8 +209,10 @@ void RunRecorder::flush_if_due(double seconds) {
   last_flush_ = now;
 }
 
-std::string RunRecorder::finish(const ResponseEngine& e, const std::string& status) {
+std::string RunRecorder::finish(const ResponseEngine& e, const std::string& status, const LoopState* loop) {
   h5::File& f = *file_;
+  // Before the detectors are finished: a resume continues them.
+  if (loop) write_resume_state(f, e, *loop);
   for (std::size_t k = 0; k < detectors_.size(); ++k)
     for (const auto& ev : detectors_[k].finish())
       events_.push_back({ev.kind, static_cast<long>(e.steps()), ev.time, static_cast<int>(k), ev.value, ev.rule});
@@ -191,33 +256,174 @@ std::string RunRecorder::finish(const ResponseEngine& e, const std::string& stat
   f.write("/events/probe", probe, "1", "probe index, -1 for engine events");
   f.write("/events/value", value, "N/m", "sigma_yy at the probe (probe events); see the rule for engine events");
   f.attr("/", "status", status);
-  // events.jsonl beside it, atomically.
-  const std::string jl = dir_ + "/events.jsonl";
-  {
-    std::ofstream out(jl + ".tmp");
-    for (const auto& ev : events_) {
-      char buf[128];
-      std::snprintf(buf, sizeof buf, "\"step\": %ld, \"time_s\": %.10g, \"probe\": %d, \"value_N_per_m\": %.10g", ev.step,
-                    ev.time, ev.probe, ev.value);
-      out << "{\"kind\": \"" << json_escape(ev.kind) << "\", " << buf << ", \"rule\": \"" << json_escape(ev.rule)
-          << "\"}\n";
-    }
+  for (auto* t : {&t_time_, &t_step_, &t_sxx_, &t_syy_, &t_sxy_, &t_ke_, &s_time_, &s_xx_, &s_yy_, &s_xy_}) t->reset();
+  // Only a complete run replaces run.h5 and events.jsonl; any other ends beside them.
+  const bool complete = status == run_file::status_complete;
+  const std::string final_path = dir_ + (complete ? "/run.h5" : "/run." + status + ".h5");
+  f.commit(final_path);
+  write_events_jsonl(dir_ + (complete ? "/events.jsonl" : "/events." + status + ".jsonl"), events_);
+  // The checkpoint is older than what was just written; a completed resume supersedes its source.
+  std::error_code ec;
+  std::filesystem::remove(dir_ + "/" + run_files::checkpoint, ec);
+  if (complete && !resumed_from_.empty()) {
+    std::filesystem::remove(resumed_from_, ec);
+    if (resumed_from_ == dir_ + "/" + run_files::interrupted)
+      std::filesystem::remove(dir_ + "/events." + run_file::status_interrupted + ".jsonl", ec);
   }
-  std::filesystem::rename(jl + ".tmp", jl);
-  t_time_.reset();
-  t_step_.reset();
-  t_sxx_.reset();
-  t_syy_.reset();
-  t_sxy_.reset();
-  t_ke_.reset();
-  s_time_.reset();
-  s_xx_.reset();
-  s_yy_.reset();
-  s_xy_.reset();
-  const std::string final_path = dir_ + (status == run_file::status_complete ? "/run.h5" : "/run." + status + ".h5");
-  f.commit();
-  std::filesystem::rename(dir_ + "/run.h5", final_path == dir_ + "/run.h5" ? dir_ + "/run.h5" : final_path);
   return final_path;
+}
+
+// ---- Resume: a checkpoint or an interrupted file holds, under /resume, everything the run
+// loop, the engine and the recorder carry between steps; the samples are the file's own tables.
+// The online detectors are restored by feeding them the recorded samples again (they are
+// deterministic functions of the samples).
+
+std::vector<RunRecorder::NamedTable> RunRecorder::tables() const {
+  std::vector<NamedTable> out = {{"/probes/time", t_time_.get()},
+                                 {"/probes/step", t_step_.get()},
+                                 {"/probes/sigma_xx", t_sxx_.get()},
+                                 {"/probes/sigma_yy", t_syy_.get()},
+                                 {"/probes/sigma_xy", t_sxy_.get()},
+                                 {"/probes/kinetic_energy", t_ke_.get()},
+                                 {"/snapshots/time", s_time_.get()},
+                                 {"/snapshots/sigma_xx", s_xx_.get()},
+                                 {"/snapshots/sigma_yy", s_yy_.get()},
+                                 {"/snapshots/sigma_xy", s_xy_.get()}};
+  out.erase(std::remove_if(out.begin(), out.end(), [](const NamedTable& t) { return t.table == nullptr; }), out.end());
+  return out;
+}
+
+void RunRecorder::write_resume_state(h5::File& f, const ResponseEngine& e, const LoopState& loop) const {
+  const ResponseEngine::State s = e.save_state();
+  f.ensure_group("/resume");
+  f.attr("/resume", "description",
+         std::string("state to continue this run bit for bit with 'granwave run --resume' (same scene, packing, "
+                     "threads)"));
+  f.attr("/resume", "reference_hash", reference_hash_);
+  f.attr("/resume", "step", s.steps);
+  f.attr("/resume", "time", s.time);
+  f.attr("/resume", "max_work", loop.max_work);
+  f.attr("/resume", "max_ke", loop.max_ke);
+  const std::string g = "/resume/engine/";
+  f.write(g + "ux", s.ux, "m", "displacement x");
+  f.write(g + "uy", s.uy, "m", "displacement y");
+  f.write(g + "theta", s.theta, "rad", "rotation");
+  f.write(g + "vx", s.vx, "m/s", "velocity x");
+  f.write(g + "vy", s.vy, "m/s", "velocity y");
+  f.write(g + "omega", s.omega, "rad/s", "angular velocity");
+  f.write(g + "fx", s.fx, "N", "response force x");
+  f.write(g + "fy", s.fy, "N", "response force y");
+  f.write(g + "torque", s.torque, "N m", "response torque");
+  f.write(g + "ux_built", s.ux_built, "m", "displacement x at the last pair-list build");
+  f.write(g + "uy_built", s.uy_built, "m", "displacement y at the last pair-list build");
+  f.write(g + "pair_i", s.pair_i, "1", "pair list: first grain");
+  f.write(g + "pair_j", s.pair_j, "1", "pair list: second grain");
+  f.write(g + "spring", s.spring, "N", "committed tangential spring per pair");
+  f.write(g + "dfx", s.dfx, "N", "last response force x per pair");
+  f.write(g + "dfy", s.dfy, "N", "last response force y per pair");
+  f.write(g + "tqa", s.tqa, "N m", "last torque on the first grain per pair");
+  f.write(g + "tqb", s.tqb, "N m", "last torque on the second grain per pair");
+  f.write(g + "dfn", s.dfn, "N", "last normal force change per pair");
+  f.write(g + "ft", s.ft, "N", "last tangential force per pair");
+  std::vector<std::string> kind, rule;
+  std::vector<double> step, time, probe, value;
+  for (const auto& ev : events_) {
+    kind.push_back(ev.kind);
+    rule.push_back(ev.rule);
+    step.push_back(static_cast<double>(ev.step));
+    time.push_back(ev.time);
+    probe.push_back(ev.probe);
+    value.push_back(ev.value);
+  }
+  f.write_strings("/resume/events/kind", kind, "events so far, before the detectors were finished");
+  f.write_strings("/resume/events/rule", rule, "their rules");
+  f.write("/resume/events/step", step, "1", "their steps");
+  f.write("/resume/events/time", time, "s", "their times");
+  f.write("/resume/events/probe", probe, "1", "their probes");
+  f.write("/resume/events/value", value, "N/m", "their values");
+}
+
+void RunRecorder::checkpoint(const ResponseEngine& e, const LoopState& loop) {
+  h5::File c = h5::File::create(dir_ + "/" + run_files::checkpoint);
+  write_provenance(c, provenance_);
+  c.attr("/", "status", std::string("checkpoint"));
+  for (const auto& t : tables()) {
+    const auto v = file_->read_doubles(t.name);
+    c.write_matrix(t.name, v, t.table->rows(), t.table->cols(), file_->read_attr_string(t.name, "units"),
+                   file_->read_attr_string(t.name, "description"));
+  }
+  write_resume_state(c, e, loop);
+  c.commit();
+}
+
+std::string RunRecorder::resume_source(const std::string& dir) {
+  std::string best;
+  double best_step = -1.0;
+  for (const char* name : {run_files::interrupted, run_files::checkpoint}) {
+    const std::string p = dir + "/" + name;
+    if (!std::filesystem::exists(p)) continue;
+    const h5::File f = h5::File::open(p);
+    if (!f.has_attr("/resume", "step")) continue;
+    const double step = f.read_attr_double("/resume", "step");
+    if (step > best_step) best = p, best_step = step;
+  }
+  if (best.empty())
+    throw InputError(dir + ": nothing to resume (no " + run_files::interrupted + " or " + run_files::checkpoint +
+                     " with a resume state); run without --resume");
+  return best;
+}
+
+void RunRecorder::resume(const std::string& path, ResponseEngine& e, LoopState& loop) {
+  const h5::File src = h5::File::open(path);
+  if (!src.has_attr("/resume", "step")) throw InputError(path + ": holds no resume state");
+  if (src.read_attr_string("/", "scene") != provenance_.scene_text)
+    throw InputError(path + ": was recorded with another resolved scene (compare its 'scene' attribute with the "
+                            "scene and --set options now); resume needs the same scene");
+  if (src.read_attr_string("/resume", "reference_hash") != reference_hash_)
+    throw InputError(path + ": was recorded on another packing; resume needs the same packing");
+  for (const auto& t : tables()) {
+    if (t.table->rows() != 0) throw std::logic_error("RunRecorder::resume after samples were recorded");
+    const auto v = src.read_doubles(t.name);
+    const std::size_t cols = t.table->cols();
+    if (cols == 0 || v.size() % cols != 0) throw InputError(path + ": " + t.name + " does not match the probes");
+    t.table->append_rows(v.data(), v.size() / cols);
+  }
+  const auto times = src.read_doubles("/probes/time");
+  const auto syy = setup_.probe_cells.empty() ? std::vector<double>{} : src.read_doubles("/probes/sigma_yy");
+  const std::size_t np = setup_.probe_cells.size();
+  if (syy.size() != times.size() * np) throw InputError(path + ": /probes/sigma_yy does not match /probes/time");
+  for (std::size_t r = 0; r < times.size(); ++r)
+    for (std::size_t k = 0; k < np; ++k) detectors_[k].push(times[r], syy[r * np + k]);
+  const auto kind = src.read_strings("/resume/events/kind"), rule = src.read_strings("/resume/events/rule");
+  const auto step = src.read_doubles("/resume/events/step"), time = src.read_doubles("/resume/events/time");
+  const auto probe = src.read_doubles("/resume/events/probe"), value = src.read_doubles("/resume/events/value");
+  const std::size_t ne = kind.size();
+  if (rule.size() != ne || step.size() != ne || time.size() != ne || probe.size() != ne || value.size() != ne)
+    throw InputError(path + ": /resume/events datasets differ in length");
+  events_.clear();
+  for (std::size_t k = 0; k < ne; ++k)
+    events_.push_back({kind[k], static_cast<long>(step[k]), time[k], static_cast<int>(probe[k]), value[k], rule[k]});
+  ResponseEngine::State s;
+  s.steps = static_cast<long>(src.read_attr_double("/resume", "step"));
+  s.time = src.read_attr_double("/resume", "time");
+  const std::string g = "/resume/engine/";
+  s.ux = src.read_doubles(g + "ux"), s.uy = src.read_doubles(g + "uy"), s.theta = src.read_doubles(g + "theta");
+  s.vx = src.read_doubles(g + "vx"), s.vy = src.read_doubles(g + "vy"), s.omega = src.read_doubles(g + "omega");
+  s.fx = src.read_doubles(g + "fx"), s.fy = src.read_doubles(g + "fy"), s.torque = src.read_doubles(g + "torque");
+  s.ux_built = src.read_doubles(g + "ux_built"), s.uy_built = src.read_doubles(g + "uy_built");
+  s.pair_i = src.read_ints(g + "pair_i"), s.pair_j = src.read_ints(g + "pair_j");
+  s.spring = src.read_doubles(g + "spring");
+  s.dfx = src.read_doubles(g + "dfx"), s.dfy = src.read_doubles(g + "dfy");
+  s.tqa = src.read_doubles(g + "tqa"), s.tqb = src.read_doubles(g + "tqb");
+  s.dfn = src.read_doubles(g + "dfn"), s.ft = src.read_doubles(g + "ft");
+  try {
+    e.restore_state(s);
+  } catch (const InputError& err) {
+    throw InputError(path + ": " + err.what());
+  }
+  loop.max_work = src.read_attr_double("/resume", "max_work");
+  loop.max_ke = src.read_attr_double("/resume", "max_ke");
+  resumed_from_ = path;
 }
 
 }  // namespace granwave

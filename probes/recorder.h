@@ -33,9 +33,24 @@ struct RecorderSetup {
   bool snapshots = false;
 };
 
+/// The run loop's own state between steps (besides the engine's): what a resume needs.
+struct LoopState {
+  double max_work = 0.0;  ///< largest |f·u| so far [J]
+  double max_ke = 0.0;    ///< largest kinetic energy at a sample so far [J]
+};
+
+/// Files of a run folder (DESIGN §1): a complete run goes to run.h5 and events.jsonl; an
+/// interrupted or unstable one to run.<status>.h5 and events.<status>.jsonl, so it never
+/// replaces a complete result. run.checkpoint.h5 holds the last periodic checkpoint.
+namespace run_files {
+inline const char* const checkpoint = "run.checkpoint.h5";
+inline const char* const interrupted = "run.interrupted.h5";
+}  // namespace run_files
+
 class RunRecorder {
  public:
-  /// Creates `<dir>/run.h5.tmp` and writes the reference, grid and provenance.
+  /// Creates `<dir>/run.h5.tmp` and writes the reference, grid and provenance. Temporary files
+  /// left by a killed run are named on stderr and removed.
   RunRecorder(const std::string& dir, const Provenance& provenance, const ResponseEngine& engine,
               RecorderSetup setup, const std::vector<std::pair<std::string, double>>& root_attrs);
   ~RunRecorder();
@@ -49,9 +64,20 @@ class RunRecorder {
   /// Flushes to disk if the last flush is older than `seconds` of wall time.
   void flush_if_due(double seconds = 5.0);
   /// Writes the final static field, per-contact changes and the event table, then renames the
-  /// file: run.h5 when complete, run.<status>.h5 otherwise (so it never looks complete).
-  /// Returns the path written.
-  std::string finish(const ResponseEngine& e, const std::string& status);
+  /// file: run.h5 when complete, run.<status>.h5 otherwise (so it never looks complete, and an
+  /// earlier complete run.h5 survives). With `loop` (an interrupted run) the file also holds the
+  /// resume state. Returns the path written.
+  std::string finish(const ResponseEngine& e, const std::string& status, const LoopState* loop = nullptr);
+
+  /// Writes `<dir>/run.checkpoint.h5` atomically: the samples so far and the resume state.
+  void checkpoint(const ResponseEngine& e, const LoopState& loop);
+  /// The resume file of `dir` with the most progress (run.interrupted.h5 or run.checkpoint.h5);
+  /// InputError if there is none.
+  static std::string resume_source(const std::string& dir);
+  /// Continues from the resume file `path`: its samples, events, detector state, the engine's
+  /// state and the loop's. InputError (naming the file) if it was recorded with another
+  /// resolved scene or another packing.
+  void resume(const std::string& path, ResponseEngine& e, LoopState& loop);
 
   const std::vector<RunEvent>& events() const { return events_; }
   /// The whole coarse-grained response field now.
@@ -60,7 +86,17 @@ class RunRecorder {
   std::vector<probes::Stress> probe_stress(const ResponseEngine& e) const;
 
  private:
+  struct NamedTable {
+    const char* name;
+    h5::Table* table;
+  };
+  std::vector<NamedTable> tables() const;
+  void write_resume_state(h5::File& f, const ResponseEngine& e, const LoopState& loop) const;
+
   std::string dir_;
+  Provenance provenance_;
+  std::string reference_hash_;
+  std::string resumed_from_;
   std::unique_ptr<h5::File> file_;
   RecorderSetup setup_;
   std::unique_ptr<probes::ResponseStress> stress_;

@@ -1,19 +1,30 @@
 #include "sim/interrupt.h"
 
+#include <atomic>
 #include <csignal>
 
 #include "sim/errors.h"
 
 namespace granwave {
 namespace {
-volatile std::sig_atomic_t g_interrupted = 0;
-extern "C" void on_sigint(int) { g_interrupted = 1; }
+// Lock-free, so it is safe to set from a signal handler.
+std::atomic<int> g_interrupted{0};
+static_assert(std::atomic<int>::is_always_lock_free);
+extern "C" void on_signal(int) { g_interrupted.store(1, std::memory_order_relaxed); }
 }  // namespace
 
-void install_interrupt_handler() { std::signal(SIGINT, on_sigint); }
-bool interrupt_requested() { return g_interrupted != 0; }
-void throw_if_interrupted() {
-  if (g_interrupted) throw Interrupted();
+void install_interrupt_handler() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;  // a write interrupted by the signal resumes; the loops see the flag
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
 }
+bool interrupt_requested() { return g_interrupted.load(std::memory_order_relaxed) != 0; }
+void throw_if_interrupted() {
+  if (interrupt_requested()) throw Interrupted();
+}
+void request_interrupt() { g_interrupted.store(1, std::memory_order_relaxed); }
 
 }  // namespace granwave

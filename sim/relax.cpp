@@ -42,8 +42,8 @@ RelaxResult relax_fire(Engine& e, double force_tol, long max_steps, double max_m
       res.converged = true;
       break;
     }
+    throw_if_interrupted();  // every step (one atomic load): an interrupt is honoured at once
     if ((s & 1023) == 0) {
-      throw_if_interrupted();
       if (progress) progress(s, res.max_residual);
       dt_max = e.stable_timestep();  // stiffness grows with overlap: keep dt stable
       dt = std::min(dt, dt_max);

@@ -1,5 +1,6 @@
 #include "sim/response.h"
 
+#include "sim/errors.h"
 #include "sim/stiffness.h"
 
 #include <algorithm>
@@ -271,6 +272,46 @@ void ResponseEngine::dyad_changes(std::vector<DyadChange>& out) const {
     d.txy = 0.5 * (dfx_[p] * nby + dfy_[p] * nbx + frx * dby + fry * dbx);
     out.push_back(d);
   }
+}
+
+// ---- Save and restore (granwave run --resume) ----
+
+ResponseEngine::State ResponseEngine::save_state() const {
+  State s;
+  s.steps = steps_;
+  s.time = time_;
+  s.ux = ux, s.uy = uy, s.theta = theta, s.vx = vx, s.vy = vy, s.omega = omega;
+  s.fx = fx, s.fy = fy, s.torque = torque;
+  s.ux_built = ux_built_, s.uy_built = uy_built_;
+  s.pair_i = nl_.i, s.pair_j = nl_.j;
+  s.spring = nl_.ft;
+  s.dfx = dfx_, s.dfy = dfy_, s.tqa = tqa_, s.tqb = tqb_, s.dfn = dfn_, s.ft = ft_;
+  return s;
+}
+
+void ResponseEngine::restore_state(const State& s) {
+  const std::size_t n = ref_.size();
+  for (const auto* v : {&s.ux, &s.uy, &s.theta, &s.vx, &s.vy, &s.omega, &s.fx, &s.fy, &s.torque, &s.ux_built, &s.uy_built})
+    if (v->size() != n)
+      throw InputError("resume state: " + std::to_string(v->size()) + " values per grain for " + std::to_string(n) +
+                       " grains");
+  ux = s.ux_built;
+  uy = s.uy_built;
+  rebuild();
+  if (nl_.i != s.pair_i || nl_.j != s.pair_j)
+    throw InputError("resume state: the pair list rebuilt at the saved positions differs from the saved one (" +
+                     std::to_string(nl_.size()) + " vs " + std::to_string(s.pair_i.size()) + " pairs)");
+  const std::size_t np = nl_.size();
+  for (const auto* v : {&s.dfx, &s.dfy, &s.tqa, &s.tqb, &s.dfn})
+    if (v->size() != np) throw InputError("resume state: pair forces do not match the pair list");
+  if (s.spring.size() != nl_.ft.size() || s.ft.size() != ft_.size())
+    throw InputError("resume state: tangential springs do not match the pair list");
+  ux = s.ux, uy = s.uy, theta = s.theta, vx = s.vx, vy = s.vy, omega = s.omega;
+  fx = s.fx, fy = s.fy, torque = s.torque;
+  nl_.ft = s.spring;
+  dfx_ = s.dfx, dfy_ = s.dfy, tqa_ = s.tqa, tqb_ = s.tqb, dfn_ = s.dfn, ft_ = s.ft;
+  steps_ = s.steps;
+  time_ = s.time;
 }
 
 }  // namespace granwave

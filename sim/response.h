@@ -70,6 +70,22 @@ class ResponseEngine {
   std::vector<double> vx, vy, omega;  ///< velocity [m/s], angular velocity [rad/s]
   std::vector<double> fx, fy, torque; ///< response force [N], torque [N·m]
 
+  // ---- Save and restore (granwave run --resume) ----
+  /// Everything step() reads or writes, so a restored engine continues bit for bit.
+  struct State {
+    long steps = 0;
+    double time = 0.0;  ///< [s]
+    std::vector<double> ux, uy, theta, vx, vy, omega, fx, fy, torque;  ///< per grain, SI as above
+    std::vector<double> ux_built, uy_built;  ///< u at the last pair-list build [m]
+    std::vector<int> pair_i, pair_j;         ///< that pair list (checked after the rebuild)
+    std::vector<double> spring;              ///< committed tangential springs per pair [N]
+    std::vector<double> dfx, dfy, tqa, tqb, dfn, ft;  ///< last evaluated pair forces [N], torques [N·m]
+  };
+  State save_state() const;
+  /// Rebuilds the pair list at the saved ux_built (so it is the list the run had, not one built
+  /// at u) and takes the saved state. Throws InputError if the state does not fit this engine.
+  void restore_state(const State& s);
+
  private:
   template <bool Friction>
   void pair_forces(double slip_dt);

@@ -27,6 +27,7 @@ struct RunSpec {
                                       ///< (grains sliding on contacts too weak to hold f creep at a
                                       ///< terminal velocity and leave a floor near 1e-9)
   double residual_tolerance = 1e-6;   ///< equilibrium: max residual response force / f below this [-]
+  double checkpoint_every = 60.0;     ///< wall time between resume checkpoints [s]; 0 = none
 };
 
 /// Probe cells and snapshots (DESIGN §4).

@@ -2,16 +2,21 @@
 // exits 130 and leaves a readable file that does not look complete (DESIGN §1, §6).
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "probes/h5.h"
 
@@ -114,4 +119,209 @@ TEST(RunCli, UnstableRunExits3WithADiagnosticFile) {
   EXPECT_NE(std::find(kinds.begin(), kinds.end(), "unstable"), kinds.end());
   fs::remove_all(dir);
 }
+}  // namespace
+
+// ---- Never lose a result (issue 8 §3) ----
+namespace {
+
+std::string slurp(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+struct Child {
+  pid_t pid = -1;
+  std::string err_file;
+};
+
+/// Starts `granwave <args>` with stderr to `err_file`; `fsize_limit` > 0 sets RLIMIT_FSIZE [bytes]
+/// in the child (SIGXFSZ ignored, so a write past it fails with EFBIG as on a full disk).
+Child spawn(const std::vector<std::string>& args, const std::string& err_file, rlim_t fsize_limit = 0) {
+  Child c;
+  c.err_file = err_file;
+  c.pid = fork();
+  if (c.pid == 0) {
+    freopen("/dev/null", "w", stdout);
+    freopen(err_file.c_str(), "w", stderr);
+    if (fsize_limit > 0) {
+      signal(SIGXFSZ, SIG_IGN);
+      const rlimit lim{fsize_limit, fsize_limit};
+      setrlimit(RLIMIT_FSIZE, &lim);
+    }
+    std::vector<char*> argv{const_cast<char*>(GRANWAVE_BINARY)};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(GRANWAVE_BINARY, argv.data());
+    _exit(127);
+  }
+  return c;
+}
+
+int wait_exit(const Child& c) {
+  int st = 0;
+  waitpid(c.pid, &st, 0);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : 1000 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
+}
+
+/// A folder with a packing and a complete run (run.h5, events.jsonl) in it. The packing is
+/// prepared once per process and copied.
+std::string complete_run(const std::string& name) {
+  static const std::string packing = [] {
+    const std::string d = tmp_dir("shared_packing");
+    EXPECT_EQ(run(std::string(GRANWAVE_BINARY) + " prepare " + write_scene(d, "") + " --out " + d), 0);
+    return d + "/packing.h5";
+  }();
+  const std::string dir = tmp_dir(name);
+  const std::string scene = write_scene(dir, "[run]\nmax_time = 2e-5\n");
+  fs::copy_file(packing, dir + "/packing.h5");
+  EXPECT_EQ(run(std::string(GRANWAVE_BINARY) + " run " + scene + " --out " + dir), 0);
+  return dir;
+}
+
+class RerunSignal : public ::testing::TestWithParam<int> {};
+
+// A rerun into a folder holding a complete run, with probes sampled so rarely (probes.every =
+// 200000) that the old code never looked at the flag, is stopped by SIGINT or SIGTERM: exit 130
+// soon after the signal (well within the bound; the step here takes microseconds), the partial
+// run in run.interrupted.h5 and events.interrupted.jsonl, and the complete run.h5 and
+// events.jsonl byte for byte as they were.
+TEST_P(RerunSignal, InterruptedRerunKeepsTheCompleteRun) {
+  const int sig = GetParam();
+  const std::string dir = complete_run(sig == SIGINT ? "rerun_int" : "rerun_term");
+  const std::string scene = dir + "/scene.toml";
+  const std::string old_run = slurp(dir + "/run.h5"), old_events = slurp(dir + "/events.jsonl");
+  ASSERT_FALSE(old_run.empty());
+  const Child c = spawn({"run", scene, "--out", dir, "--set", "run.max_time=1.0", "--set",
+                         "run.residual_tolerance=1e-300", "--set", "probes.every=200000"},
+                        dir + "/stderr.txt");
+  ASSERT_GT(c.pid, 0);
+  for (int i = 0; i < 600 && !fs::exists(dir + "/run.h5.tmp"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  const auto t0 = std::chrono::steady_clock::now();
+  kill(c.pid, sig);
+  // Poll for the exit; give up (and fail) after a bound far above the 0.2 s asked for, so a
+  // loaded machine does not make the test flaky, but far below the hours the old code ran on.
+  int st = 0;
+  pid_t done = 0;
+  while ((done = waitpid(c.pid, &st, WNOHANG)) == 0 &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10))
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const double latency = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (done == 0) {
+    kill(c.pid, SIGKILL);
+    waitpid(c.pid, &st, 0);
+    FAIL() << "the run ignored the signal for 10 s";
+  }
+  RecordProperty("signal_to_exit_s", std::to_string(latency));
+  std::printf("signal %d -> exit in %.3f s\n", sig, latency);
+  ASSERT_TRUE(WIFEXITED(st)) << slurp(c.err_file);
+  EXPECT_EQ(WEXITSTATUS(st), 130) << slurp(c.err_file);
+  EXPECT_EQ(slurp(dir + "/run.h5"), old_run) << "the complete run.h5 was replaced or damaged";
+  EXPECT_EQ(slurp(dir + "/events.jsonl"), old_events);
+  EXPECT_TRUE(fs::exists(dir + "/events.interrupted.jsonl"));
+  EXPECT_FALSE(fs::exists(dir + "/run.h5.tmp"));
+  auto f = granwave::h5::File::open(dir + "/run.interrupted.h5");
+  EXPECT_EQ(f.read_attr_string("/", "status"), "interrupted");
+  EXPECT_GE(f.read_doubles("/probes/time").size(), 1u);
+  fs::remove_all(dir);
+}
+INSTANTIATE_TEST_SUITE_P(SigintAndSigterm, RerunSignal, ::testing::Values(SIGINT, SIGTERM),
+                         [](const auto& info) { return info.param == SIGINT ? "SIGINT" : "SIGTERM"; });
+
+// An unstable rerun (exit 3) leaves the complete run.h5 and events.jsonl as they were.
+TEST(RunCli, UnstableRerunKeepsTheCompleteRun) {
+  const std::string dir = complete_run("rerun_unstable");
+  const std::string old_run = slurp(dir + "/run.h5"), old_events = slurp(dir + "/events.jsonl");
+  EXPECT_EQ(run(std::string(GRANWAVE_BINARY) + " run " + dir + "/scene.toml --out " + dir + " --set run.timestep=3e-7"), 3);
+  EXPECT_EQ(slurp(dir + "/run.h5"), old_run);
+  EXPECT_EQ(slurp(dir + "/events.jsonl"), old_events);
+  EXPECT_TRUE(fs::exists(dir + "/run.unstable.h5"));
+  EXPECT_TRUE(fs::exists(dir + "/events.unstable.jsonl"));
+  fs::remove_all(dir);
+}
+
+// SIGKILL leaves run.h5.tmp: the next run names it on stderr and removes it.
+TEST(RunCli, LeftoverTemporaryFileIsNamedAndRemoved) {
+  const std::string dir = complete_run("stale_tmp");
+  std::ofstream(dir + "/run.h5.tmp") << "half a file from a killed run";
+  const Child c = spawn({"run", dir + "/scene.toml", "--out", dir}, dir + "/stderr.txt");
+  EXPECT_EQ(wait_exit(c), 0);
+  const std::string err = slurp(c.err_file);
+  EXPECT_NE(err.find(dir + "/run.h5.tmp"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir + "/run.h5.tmp"));
+  fs::remove_all(dir);
+}
+
+// A full disk, for real: a file size limit below the size of the run file makes a write fail
+// (EFBIG) midway. Exit 4, a message naming the file and the cause, no crash in HDF5's shutdown,
+// no temporary file left, and the earlier complete run.h5 untouched.
+TEST(RunCli, WriteFailureIsAnIoErrorThatKeepsTheEarlierRun) {
+  const std::string dir = complete_run("efbig");
+  const std::string old_run = slurp(dir + "/run.h5");
+  const Child c = spawn({"run", dir + "/scene.toml", "--out", dir}, dir + "/stderr.txt", old_run.size() / 2);
+  const int code = wait_exit(c);
+  const std::string err = slurp(c.err_file);
+  EXPECT_EQ(code, 4) << err;
+  EXPECT_NE(err.find(dir + "/run.h5.tmp"), std::string::npos) << err;
+  EXPECT_NE(err.find(std::strerror(EFBIG)), std::string::npos) << err;
+  EXPECT_EQ(err.find("internal error"), std::string::npos) << err;
+  EXPECT_EQ(slurp(dir + "/run.h5"), old_run);
+  EXPECT_FALSE(fs::exists(dir + "/run.h5.tmp"));
+  fs::remove_all(dir);
+}
+
+// The same on a really full disk where that can be made (root: a 64 KiB tmpfs): ENOSPC.
+TEST(RunCli, FullDiskIsAnIoError) {
+  const std::string dir = complete_run("enospc");
+  const std::string disk = dir + "/disk";
+  fs::create_directories(disk);
+  if (std::system(("mount -t tmpfs -o size=64k tmpfs " + disk + " > /dev/null 2>&1").c_str()) != 0) {
+    fs::remove_all(dir);
+    GTEST_SKIP() << "cannot mount a tmpfs here (not root?); the file size limit test covers the same path";
+  }
+  const Child c = spawn({"run", dir + "/scene.toml", "--out", disk, "--packing", dir + "/packing.h5"}, dir + "/stderr.txt");
+  const int code = wait_exit(c);
+  const std::string err = slurp(c.err_file);
+  const bool left = fs::exists(disk + "/run.h5") || fs::exists(disk + "/run.h5.tmp");
+  std::system(("umount " + disk).c_str());
+  EXPECT_EQ(code, 4) << err;
+  EXPECT_NE(err.find(disk + "/run.h5.tmp"), std::string::npos) << err;
+  EXPECT_NE(err.find(std::strerror(ENOSPC)), std::string::npos) << err;
+  EXPECT_FALSE(left);
+  fs::remove_all(dir);
+}
+
+/// Flips one bit in every occurrence of the bytes of `value` in the file; returns how many.
+int damage(const std::string& path, double value) {
+  std::string bytes = slurp(path);
+  const std::string needle(reinterpret_cast<const char*>(&value), sizeof value);
+  int n = 0;
+  for (auto at = bytes.find(needle); at != std::string::npos; at = bytes.find(needle, at + 1), ++n) bytes[at + 4] ^= 0x08;
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+  return n;
+}
+
+// Silent corruption: a flipped bit in a run file's samples, or in a packing's positions, is
+// refused by the dataset checksum (exit 2, the file named) instead of being analysed or run.
+TEST(RunCli, DamagedFilesAreRefused) {
+  const std::string dir = complete_run("damaged");
+  double s_last = 0.0, x7 = 0.0;
+  {
+    auto f = granwave::h5::File::open(dir + "/run.h5");
+    s_last = f.read_doubles("/probes/sigma_yy").back();
+    auto p = granwave::h5::File::open(dir + "/packing.h5");
+    x7 = p.read_doubles("/grains/x")[7];
+  }
+  ASSERT_GE(damage(dir + "/run.h5", s_last), 1);
+  Child c = spawn({"analyze", dir + "/run.h5", "--out", dir + "/analysis"}, dir + "/stderr.txt");
+  EXPECT_EQ(wait_exit(c), 2) << slurp(c.err_file);
+  EXPECT_NE(slurp(c.err_file).find(dir + "/run.h5"), std::string::npos) << slurp(c.err_file);
+  ASSERT_GE(damage(dir + "/packing.h5", x7), 1);
+  c = spawn({"run", dir + "/scene.toml", "--out", dir}, dir + "/stderr.txt");
+  EXPECT_EQ(wait_exit(c), 2) << slurp(c.err_file);
+  EXPECT_NE(slurp(c.err_file).find(dir + "/packing.h5"), std::string::npos) << slurp(c.err_file);
+  fs::remove_all(dir);
+}
+
 }  // namespace

@@ -1,0 +1,211 @@
+// `granwave run --resume` through the real executable (issue 8 §4): a run interrupted at a
+// random step, or killed after a checkpoint, and resumed, gives the same bits as the run that
+// was never interrupted; a resume that cannot be right is refused.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "../scratch_dir.h"
+#include "probes/h5.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+const auto* kScratch = granwave::test::remove_scratch_at_exit("resume_cli");
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+struct Result {
+  int code = -1;
+  std::string err;
+};
+
+/// `env granwave <args>`, stderr captured.
+Result granwave(const fs::path& dir, const std::string& args, const std::string& env = "") {
+  const fs::path err = dir / "stderr.txt";
+  const std::string cmd = env + " \"" GRANWAVE_BINARY "\" " + args + " > /dev/null 2> \"" + err.string() + "\"";
+  const int st = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : 1000 + WTERMSIG(st);
+  r.err = slurp(err);
+  return r;
+}
+
+// Everything in an HDF5 file as bytes: each dataset's raw data, each attribute's raw value,
+// keyed by path ("/probes/time", "/probes/time@units"). The command line that made the file is
+// left out (a resume is started with --resume).
+struct Contents {
+  std::map<std::string, std::string> items;
+  std::string object;  // being visited
+};
+
+herr_t add_attribute(hid_t loc, const char* name, const H5A_info_t*, void* data) {
+  auto* c = static_cast<Contents*>(data);
+  if (c->object == "/" && std::string(name) == "command") return 0;
+  const hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
+  const hid_t t = H5Aget_type(a);
+  std::string buf(H5Aget_storage_size(a), '\0');
+  H5Aread(a, t, buf.data());
+  c->items[c->object + "@" + name] = buf;
+  H5Tclose(t);
+  H5Aclose(a);
+  return 0;
+}
+
+herr_t add_object(hid_t root, const char* name, const H5O_info_t* info, void* data) {
+  auto* c = static_cast<Contents*>(data);
+  c->object = std::string(name) == "." ? "/" : "/" + std::string(name);
+  const hid_t o = H5Oopen(root, name, H5P_DEFAULT);
+  H5Aiterate2(o, H5_INDEX_NAME, H5_ITER_INC, nullptr, add_attribute, data);
+  if (info->type == H5O_TYPE_DATASET) {
+    const hid_t t = H5Dget_type(o), s = H5Dget_space(o);
+    const hssize_t n = H5Sget_simple_extent_npoints(s);
+    std::string buf(static_cast<std::size_t>(n) * H5Tget_size(t), '\0');
+    if (n > 0) H5Dread(o, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data());
+    c->items[c->object] = buf;
+    H5Sclose(s);
+    H5Tclose(t);
+  }
+  H5Oclose(o);
+  return 0;
+}
+
+std::map<std::string, std::string> contents(const std::string& path) {
+  Contents c;
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) return {};
+  H5Ovisit(f, H5_INDEX_NAME, H5_ITER_INC, add_object, &c);
+  H5Fclose(f);
+  return c.items;
+}
+
+/// Compares two run files object by object; the first difference is the message.
+::testing::AssertionResult same_bits(const std::string& a, const std::string& b) {
+  const auto ca = contents(a), cb = contents(b);
+  if (ca.empty()) return ::testing::AssertionFailure() << a << " is empty or unreadable";
+  for (const auto& [k, v] : ca) {
+    const auto it = cb.find(k);
+    if (it == cb.end()) return ::testing::AssertionFailure() << k << " missing in " << b;
+    if (it->second != v) return ::testing::AssertionFailure() << k << " differs";
+  }
+  for (const auto& [k, v] : cb)
+    if (!ca.count(k)) return ::testing::AssertionFailure() << k << " only in " << b;
+  return ::testing::AssertionSuccess() << ca.size() << " objects and attributes equal";
+}
+
+// 300 grains, frictional, sampled every 3 steps with snapshots, until max_time (about 750
+// steps); a residual tolerance of 1e-300 so no early equilibrium ends it.
+const char* kScene =
+    "name = \"resume\"\nseed = 3\n[packing]\nn_grains = 300\n"
+    "[run]\nmax_time = 1e-5\nresidual_tolerance = 1e-300\ncheckpoint_every = %s\n"
+    "[probes]\npositions = \"0,-1;0,-2;1,-3\"\nevery = 3\nsnapshot_every = 20\n";
+
+struct Folders {
+  fs::path a, b, scene;
+  long steps = 0;
+};
+
+/// Prepares the packing and the uninterrupted run A.
+Folders reference_run(const std::string& name, const std::string& checkpoint_every) {
+  Folders f;
+  f.a = granwave::test::fresh_dir("resume_cli", name + "_a");
+  f.b = granwave::test::fresh_dir("resume_cli", name + "_b");
+  f.scene = f.a / "scene.toml";
+  char text[512];
+  std::snprintf(text, sizeof text, kScene, checkpoint_every.c_str());
+  std::ofstream(f.scene) << text;
+  static const fs::path packing = [&] {
+    const fs::path d = granwave::test::fresh_dir("resume_cli", "packing");
+    EXPECT_EQ(granwave(d, "prepare " + f.scene.string() + " --out " + d.string()).code, 0);
+    return d / "packing.h5";
+  }();
+  fs::copy_file(packing, f.a / "packing.h5");
+  const Result r = granwave(f.a, "run " + f.scene.string() + " --out " + f.a.string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  const auto steps = granwave::h5::File::open((f.a / "run.h5").string()).read_doubles("/events/step");
+  for (double s : steps) f.steps = std::max(f.steps, static_cast<long>(s));
+  return f;
+}
+
+long random_step(long steps, unsigned seed) {
+  std::mt19937 rng(seed);
+  const long k = std::uniform_int_distribution<long>(2, steps - 1)(rng);
+  std::printf("interrupt at step %ld of %ld (seed %u)\n", k, steps, seed);
+  return k;
+}
+
+TEST(ResumeCli, InterruptedAtARandomStepAndResumedGivesTheSameBits) {
+  const Folders f = reference_run("interrupt", "0");
+  ASSERT_GT(f.steps, 10);
+  const long k = random_step(f.steps, 20261216);
+  const std::string run_b = "run " + f.scene.string() + " --out " + f.b.string() + " --packing " + (f.a / "packing.h5").string();
+  Result r = granwave(f.b, run_b, "GRANWAVE_TEST_INTERRUPT_AT_STEP=" + std::to_string(k));
+  ASSERT_EQ(r.code, 130) << r.err;
+  ASSERT_TRUE(fs::exists(f.b / "run.interrupted.h5"));
+  r = granwave(f.b, run_b + " --resume");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(same_bits((f.a / "run.h5").string(), (f.b / "run.h5").string()));
+  EXPECT_EQ(slurp(f.a / "events.jsonl"), slurp(f.b / "events.jsonl"));
+  EXPECT_FALSE(fs::exists(f.b / "run.interrupted.h5")) << "a completed resume supersedes its source";
+}
+
+// Killed (SIGKILL: no chance to write anything) after checkpoints every step: the resume
+// continues from the checkpoint and still gives the bits of the uninterrupted run.
+TEST(ResumeCli, KilledAndResumedFromTheCheckpointGivesTheSameBits) {
+  const Folders f = reference_run("checkpoint", "1e-9");
+  ASSERT_GT(f.steps, 10);
+  const long k = random_step(f.steps, 8);
+  const std::string run_b = "run " + f.scene.string() + " --out " + f.b.string() + " --packing " + (f.a / "packing.h5").string();
+  Result r = granwave(f.b, run_b, "GRANWAVE_TEST_INTERRUPT_AT_STEP=" + std::to_string(k) + ",kill");
+  ASSERT_TRUE(r.code == 128 + SIGKILL || r.code == 1000 + SIGKILL) << r.code << " " << r.err;  // via sh or not
+  ASSERT_TRUE(fs::exists(f.b / "run.checkpoint.h5"));
+  ASSERT_FALSE(fs::exists(f.b / "run.interrupted.h5"));
+  r = granwave(f.b, run_b + " --resume");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("run.h5.tmp"), std::string::npos) << "the killed run's leftover is named: " << r.err;
+  EXPECT_TRUE(same_bits((f.a / "run.h5").string(), (f.b / "run.h5").string()));
+  EXPECT_FALSE(fs::exists(f.b / "run.checkpoint.h5"));
+}
+
+TEST(ResumeCli, NothingToResumeOrAnotherSceneOrPackingIsRefused) {
+  const Folders f = reference_run("refuse", "0");
+  // Nothing to resume: a folder with a complete run only.
+  Result r = granwave(f.a, "run " + f.scene.string() + " --out " + f.a.string() + " --resume");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("nothing to resume"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(f.a.string()), std::string::npos) << r.err;
+  // An interrupted run, then a resume with another scene, and one on another packing.
+  const std::string pk = (f.a / "packing.h5").string();
+  const std::string run_b = "run " + f.scene.string() + " --out " + f.b.string();
+  r = granwave(f.b, run_b + " --packing " + pk, "GRANWAVE_TEST_INTERRUPT_AT_STEP=50");
+  ASSERT_EQ(r.code, 130) << r.err;
+  const std::string before = slurp(f.b / "run.interrupted.h5");
+  r = granwave(f.b, run_b + " --packing " + pk + " --resume --set run.friction=0.2");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("run.interrupted.h5"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("another resolved scene"), std::string::npos) << r.err;
+  const fs::path other = granwave::test::fresh_dir("resume_cli", "refuse_other");
+  ASSERT_EQ(granwave(other, "prepare " + f.scene.string() + " --out " + other.string() + " --set seed=4").code, 0);
+  r = granwave(f.b, run_b + " --packing " + (other / "packing.h5").string() + " --resume");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("another packing"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(f.b / "run.interrupted.h5"), before) << "a refused resume changes nothing";
+  EXPECT_FALSE(fs::exists(f.b / "run.h5"));
+}
+
+}  // namespace
