@@ -1,8 +1,8 @@
 // granwave run: apply the point force to a packing and record the transient into run.h5.
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>

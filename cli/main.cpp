@@ -2,6 +2,7 @@
 #include <csignal>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 
 #include "cli/commands.h"
 #include "cli/common.h"
@@ -35,6 +36,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "granwave: numerical failure: %s\n", e.what());
     return granwave::exit_code::numerical_failure;
   } catch (const granwave::IoError& e) {
+    std::fprintf(stderr, "granwave: I/O error: %s\n", e.what());
+    return granwave::exit_code::io_error;
+  } catch (const std::filesystem::filesystem_error& e) {  // names the path(s) and the cause
     std::fprintf(stderr, "granwave: I/O error: %s\n", e.what());
     return granwave::exit_code::io_error;
   } catch (const granwave::Interrupted&) {

@@ -49,7 +49,7 @@ void check(long long status, const std::string& path, const std::string& what) {
 }
 
 // Fletcher32 checksums on every dataset with data (a damaged file is refused on read, not
-// analysed); they need chunked layout. Chunks of at most 2^17 elements (1 MiB of doubles),
+// analysed); they need chunked layout. Chunks of at most 1 MiB (2^17 doubles),
 // whole rows where possible.
 hid_t checksummed_layout(int rank, const hsize_t* dims, std::size_t elem, const std::string& path,
                          const std::string& name) {
