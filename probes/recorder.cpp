@@ -53,10 +53,14 @@ std::string reference_hash(const ResponseEngine& e) {
 // Removes what a killed run (SIGKILL, power loss) left behind, and says so: the file is garbage,
 // but its name tells the user what happened.
 void remove_stale(const std::string& dir) {
-  for (const char* name : {"run.h5.tmp", "events.jsonl.tmp", "run.checkpoint.h5.tmp"}) {
-    const std::string p = dir + "/" + name;
-    std::error_code ec;
-    if (!std::filesystem::exists(p, ec)) continue;
+  std::error_code ec;
+  std::vector<std::filesystem::path> stale;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    const bool ours = name.rfind("run.", 0) == 0 || name.rfind("events.", 0) == 0;
+    if (ours && name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0) stale.push_back(entry.path());
+  }
+  for (const auto& p : stale) {
     std::fprintf(stderr, "granwave: note: removing %s, left by a run that did not finish (killed?)\n", p.c_str());
     std::filesystem::remove(p, ec);
   }
