@@ -157,10 +157,27 @@ Child spawn(const std::vector<std::string>& args, const std::string& err_file, r
   return c;
 }
 
+int decode(int st) { return WIFEXITED(st) ? WEXITSTATUS(st) : 1000 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0); }
+
 int wait_exit(const Child& c) {
   int st = 0;
   waitpid(c.pid, &st, 0);
-  return WIFEXITED(st) ? WEXITSTATUS(st) : 1000 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
+  return decode(st);
+}
+
+/// The exit code, or -1 (and the child killed) if it is still running after `limit`; `took` is
+/// the wait [s].
+int wait_exit_within(const Child& c, std::chrono::seconds limit, double& took) {
+  const auto t0 = std::chrono::steady_clock::now();
+  int st = 0;
+  pid_t done = 0;
+  while ((done = waitpid(c.pid, &st, WNOHANG)) == 0 && std::chrono::steady_clock::now() - t0 < limit)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (done != 0) return decode(st);
+  kill(c.pid, SIGKILL);
+  waitpid(c.pid, &st, 0);
+  return -1;
 }
 
 /// A folder with a packing and a complete run (run.h5, events.jsonl) in it. The packing is
@@ -198,25 +215,15 @@ TEST_P(RerunSignal, InterruptedRerunKeepsTheCompleteRun) {
   for (int i = 0; i < 600 && !fs::exists(dir + "/run.h5.tmp"); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   std::this_thread::sleep_for(std::chrono::milliseconds(1000));
-  const auto t0 = std::chrono::steady_clock::now();
   kill(c.pid, sig);
-  // Poll for the exit; give up (and fail) after a bound far above the 0.2 s asked for, so a
-  // loaded machine does not make the test flaky, but far below the hours the old code ran on.
-  int st = 0;
-  pid_t done = 0;
-  while ((done = waitpid(c.pid, &st, WNOHANG)) == 0 &&
-         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10))
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  const double latency = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (done == 0) {
-    kill(c.pid, SIGKILL);
-    waitpid(c.pid, &st, 0);
-    FAIL() << "the run ignored the signal for 10 s";
-  }
+  // A bound far above the 0.2 s asked for, so a loaded machine does not make the test flaky, but
+  // far below the hours the old code ran on (it never looked at the flag with these settings).
+  double latency = 0.0;
+  const int code = wait_exit_within(c, std::chrono::seconds(10), latency);
+  ASSERT_NE(code, -1) << "the run ignored the signal for 10 s";
   RecordProperty("signal_to_exit_s", std::to_string(latency));
   std::printf("signal %d -> exit in %.3f s\n", sig, latency);
-  ASSERT_TRUE(WIFEXITED(st)) << slurp(c.err_file);
-  EXPECT_EQ(WEXITSTATUS(st), 130) << slurp(c.err_file);
+  EXPECT_EQ(code, 130) << slurp(c.err_file);
   EXPECT_EQ(slurp(dir + "/run.h5"), old_run) << "the complete run.h5 was replaced or damaged";
   EXPECT_EQ(slurp(dir + "/events.jsonl"), old_events);
   EXPECT_TRUE(fs::exists(dir + "/events.interrupted.jsonl"));
@@ -228,6 +235,21 @@ TEST_P(RerunSignal, InterruptedRerunKeepsTheCompleteRun) {
 }
 INSTANTIATE_TEST_SUITE_P(SigintAndSigterm, RerunSignal, ::testing::Values(SIGINT, SIGTERM),
                          [](const auto& info) { return info.param == SIGINT ? "SIGINT" : "SIGTERM"; });
+
+// prepare polls the flag in its FIRE loop too: SIGTERM during a preparation that would take far
+// longer gives exit 130 and no packing.h5.
+TEST(RunCli, PrepareStopsOnSigterm) {
+  const std::string dir = tmp_dir("prepare_term");
+  const Child c = spawn({"prepare", write_scene(dir, ""), "--out", dir, "--set", "packing.n_grains=20000"},
+                        dir + "/stderr.txt");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  kill(c.pid, SIGTERM);
+  double took = 0.0;
+  EXPECT_EQ(wait_exit_within(c, std::chrono::seconds(10), took), 130) << slurp(c.err_file);
+  std::printf("SIGTERM -> exit in %.3f s\n", took);
+  EXPECT_FALSE(fs::exists(dir + "/packing.h5"));
+  fs::remove_all(dir);
+}
 
 // An unstable rerun (exit 3) leaves the complete run.h5 and events.jsonl as they were.
 TEST(RunCli, UnstableRerunKeepsTheCompleteRun) {
