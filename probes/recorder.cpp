@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <omp.h>
 
 #include "probes/run_file.h"
 #include "sim/errors.h"
@@ -72,13 +73,12 @@ void write_events_jsonl(const std::string& path, const std::vector<RunEvent>& ev
   std::FILE* out = std::fopen(tmp.c_str(), "w");
   if (!out) throw IoError(tmp + ": cannot create file: " + std::strerror(errno));
   bool ok = true;
-  for (const auto& ev : events) {
-    const std::string line = "{\"kind\": \"" + json_escape(ev.kind) + "\", ";
-    char buf[128];
-    std::snprintf(buf, sizeof buf, "\"step\": %ld, \"time_s\": %.10g, \"probe\": %d, \"value_N_per_m\": %.10g", ev.step,
-                  ev.time, ev.probe, ev.value);
-    ok = ok && std::fprintf(out, "%s%s, \"rule\": \"%s\"}\n", line.c_str(), buf, json_escape(ev.rule).c_str()) > 0;
-  }
+  for (const auto& ev : events)
+    ok = ok && std::fprintf(out,
+                            "{\"kind\": \"%s\", \"step\": %ld, \"time_s\": %.10g, \"probe\": %d, "
+                            "\"value_N_per_m\": %.10g, \"rule\": \"%s\"}\n",
+                            json_escape(ev.kind).c_str(), ev.step, ev.time, ev.probe, ev.value,
+                            json_escape(ev.rule).c_str()) > 0;
   const int err = ok ? (std::fflush(out) == 0 ? 0 : errno) : errno;
   const bool closed = std::fclose(out) == 0;
   if (err || !ok || !closed) {
@@ -304,6 +304,7 @@ void RunRecorder::write_resume_state(h5::File& f, const ResponseEngine& e, const
          std::string("state to continue this run bit for bit with 'granwave run --resume' (same scene, packing, "
                      "threads)"));
   f.attr("/resume", "reference_hash", reference_hash_);
+  f.attr("/resume", "threads", static_cast<long>(omp_get_max_threads()));
   f.attr("/resume", "step", s.steps);
   f.attr("/resume", "time", s.time);
   f.attr("/resume", "max_work", loop.max_work);
@@ -385,6 +386,12 @@ void RunRecorder::resume(const std::string& path, ResponseEngine& e, LoopState& 
                             "scene and --set options now); resume needs the same scene");
   if (src.read_attr_string("/resume", "reference_hash") != reference_hash_)
     throw InputError(path + ": was recorded on another packing; resume needs the same packing");
+  const long threads = static_cast<long>(src.read_attr_double("/resume", "threads"));
+  if (threads != omp_get_max_threads())
+    std::fprintf(stderr,
+                 "granwave: note: %s was recorded with %ld threads, resumed with %d: the result is the "
+                 "bits of an uninterrupted run only for the same thread count\n",
+                 path.c_str(), threads, omp_get_max_threads());
   for (const auto& t : tables()) {
     if (t.table->rows() != 0) throw std::logic_error("RunRecorder::resume after samples were recorded");
     const auto v = src.read_doubles(t.name);

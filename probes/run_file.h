@@ -25,7 +25,7 @@
 ///   /static/dfn, dft      C [N]     final change of normal / tangential force per reference contact
 ///   /events/kind, rule    E strings;  /events/step [1], time [s], probe [1] (−1: none), value [N/m or 1]
 ///   /resume               (run.interrupted.h5 and run.checkpoint.h5 only) what `run --resume` needs:
-///                         attrs step, time [s], max_work, max_ke [J], reference_hash;
+///                         attrs threads, step, time [s], max_work, max_ke [J], reference_hash;
 ///                         /resume/engine/* the ResponseEngine::State (u, v, θ, ω, forces, the pair
 ///                         list and u where it was built, springs); /resume/events/* the events so
 ///                         far (before the detectors were finished). A checkpoint holds the

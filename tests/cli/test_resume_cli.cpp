@@ -160,7 +160,7 @@ TEST(ResumeCli, InterruptedAtARandomStepAndResumedGivesTheSameBits) {
   r = granwave(f.b, run_b + " --resume");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(same_bits((f.a / "run.h5").string(), (f.b / "run.h5").string()));
-  EXPECT_EQ(slurp(f.a / "events.jsonl"), slurp(f.b / "events.jsonl"));
+  EXPECT_TRUE(slurp(f.a / "events.jsonl") == slurp(f.b / "events.jsonl"));
   EXPECT_FALSE(fs::exists(f.b / "run.interrupted.h5")) << "a completed resume supersedes its source";
 }
 
@@ -204,7 +204,7 @@ TEST(ResumeCli, NothingToResumeOrAnotherSceneOrPackingIsRefused) {
   r = granwave(f.b, run_b + " --packing " + (other / "packing.h5").string() + " --resume");
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("another packing"), std::string::npos) << r.err;
-  EXPECT_EQ(slurp(f.b / "run.interrupted.h5"), before) << "a refused resume changes nothing";
+  EXPECT_TRUE(slurp(f.b / "run.interrupted.h5") == before) << "a refused resume changes nothing";
   EXPECT_FALSE(fs::exists(f.b / "run.h5"));
 }
 

@@ -224,8 +224,8 @@ TEST_P(RerunSignal, InterruptedRerunKeepsTheCompleteRun) {
   RecordProperty("signal_to_exit_s", std::to_string(latency));
   std::printf("signal %d -> exit in %.3f s\n", sig, latency);
   EXPECT_EQ(code, 130) << slurp(c.err_file);
-  EXPECT_EQ(slurp(dir + "/run.h5"), old_run) << "the complete run.h5 was replaced or damaged";
-  EXPECT_EQ(slurp(dir + "/events.jsonl"), old_events);
+  EXPECT_TRUE(slurp(dir + "/run.h5") == old_run) << "the complete run.h5 was replaced or damaged";
+  EXPECT_TRUE(slurp(dir + "/events.jsonl") == old_events);
   EXPECT_TRUE(fs::exists(dir + "/events.interrupted.jsonl"));
   EXPECT_FALSE(fs::exists(dir + "/run.h5.tmp"));
   auto f = granwave::h5::File::open(dir + "/run.interrupted.h5");
@@ -256,8 +256,8 @@ TEST(RunCli, UnstableRerunKeepsTheCompleteRun) {
   const std::string dir = complete_run("rerun_unstable");
   const std::string old_run = slurp(dir + "/run.h5"), old_events = slurp(dir + "/events.jsonl");
   EXPECT_EQ(run(std::string(GRANWAVE_BINARY) + " run " + dir + "/scene.toml --out " + dir + " --set run.timestep=3e-7"), 3);
-  EXPECT_EQ(slurp(dir + "/run.h5"), old_run);
-  EXPECT_EQ(slurp(dir + "/events.jsonl"), old_events);
+  EXPECT_TRUE(slurp(dir + "/run.h5") == old_run);
+  EXPECT_TRUE(slurp(dir + "/events.jsonl") == old_events);
   EXPECT_TRUE(fs::exists(dir + "/run.unstable.h5"));
   EXPECT_TRUE(fs::exists(dir + "/events.unstable.jsonl"));
   fs::remove_all(dir);
@@ -288,7 +288,7 @@ TEST(RunCli, WriteFailureIsAnIoErrorThatKeepsTheEarlierRun) {
   EXPECT_NE(err.find(dir + "/run.h5.tmp"), std::string::npos) << err;
   EXPECT_NE(err.find(std::strerror(EFBIG)), std::string::npos) << err;
   EXPECT_EQ(err.find("internal error"), std::string::npos) << err;
-  EXPECT_EQ(slurp(dir + "/run.h5"), old_run);
+  EXPECT_TRUE(slurp(dir + "/run.h5") == old_run);
   EXPECT_FALSE(fs::exists(dir + "/run.h5.tmp"));
   fs::remove_all(dir);
 }

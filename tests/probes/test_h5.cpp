@@ -47,16 +47,16 @@ TEST(H5Write, AnEarlierFileSurvivesUntilTheNewOneIsCommitted) {
   {
     h5::File f = h5::File::create(path);
     f.write("/x", ramp(20), "m", "new, abandoned");
-    EXPECT_EQ(slurp(path), old);
+    EXPECT_TRUE(slurp(path) == old);
   }  // destroyed without commit: the temporary file goes, the old one stays
-  EXPECT_EQ(slurp(path), old);
+  EXPECT_TRUE(slurp(path) == old);
   EXPECT_FALSE(fs::exists(path + ".tmp"));
   {
     h5::File f = h5::File::create(path);
     f.write("/x", ramp(30), "m", "new, kept aside");
     f.commit((d / "aside.h5").string());
   }
-  EXPECT_EQ(slurp(path), old);
+  EXPECT_TRUE(slurp(path) == old);
   EXPECT_EQ(h5::File::open((d / "aside.h5").string()).read_doubles("/x").size(), 30u);
 }
 
