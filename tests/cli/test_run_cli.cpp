@@ -18,6 +18,7 @@
 #include <thread>
 #include <vector>
 
+#include "../scratch_dir.h"
 #include "probes/h5.h"
 
 namespace {
@@ -184,7 +185,8 @@ int wait_exit_within(const Child& c, std::chrono::seconds limit, double& took) {
 /// prepared once per process and copied.
 std::string complete_run(const std::string& name) {
   static const std::string packing = [] {
-    const std::string d = tmp_dir("shared_packing");
+    granwave::test::remove_scratch_at_exit("run_cli");
+    const std::string d = granwave::test::fresh_dir("run_cli", "shared_packing").string();
     EXPECT_EQ(run(std::string(GRANWAVE_BINARY) + " prepare " + write_scene(d, "") + " --out " + d), 0);
     return d + "/packing.h5";
   }();
