@@ -185,7 +185,7 @@ void register_green(CLI::App& app) {
       "(widths, peaks, elastic references, weighted theory fits) into <out>/analysis.h5, summary.json, report.md.");
   cmd->add_option("scene", o->common.input, "scene file (TOML)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--realizations", o->realizations, "number of realisations (default: scene analysis.realizations)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 100000));  // as analysis.realizations
   add_common_options(cmd, o->common);
   cmd->footer("Scene keys read: all (prepare, run), analysis.realizations, analysis.elastic_nu, events.*.\n"
               "Realisation k uses seed = seed + k; without MPI the realisations run in turn.");

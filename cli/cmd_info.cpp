@@ -20,6 +20,7 @@ void register_info(CLI::App& app) {
   cmd->callback([opts] {
     const auto ext = std::filesystem::path(opts->input).extension().string();
     if (ext == ".h5") {
+      if (!opts->sets.empty()) throw InputError("--set applies to a scene input, not to " + opts->input);
       auto f = h5::File::open(opts->input);
       for (const char* a : {"granwave_version", "git_hash", "scene_name", "seed", "command"}) {
         if (!f.has_attr("/", a)) continue;

@@ -460,7 +460,7 @@ void register_render(CLI::App& app) {
   cmd->add_option("--out", opts->common.out, "output folder (default: the input file's folder)");
   cmd->add_option("--threads", opts->common.threads,
                   "threads for the frames: one draws, the others encode PNG (default: all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(thread_count());
   cmd->add_flag("--quiet", opts->common.quiet, "no progress bar or notes");
   cmd->footer(
       "Keys read: render.width, render.height [px], render.percentile [%] (from the scene stored in the "

@@ -16,28 +16,54 @@ namespace granwave::cli {
 
 namespace {
 std::string g_command;
+
+/// Why n is not a thread count, or "" if it is one: more threads than 4 x the cores only wait on
+/// each other (spinning OpenMP barriers then take seconds each, which looks like a hang).
+std::string threads_problem(long n) {
+  const int cores = omp_get_num_procs();
+  const long cap = 4L * cores;
+  if (n >= 0 && n <= cap) return "";
+  return std::to_string(n) + " is not a thread count: use 1 to " + std::to_string(cap) + " (4 x the " +
+         std::to_string(cores) + " cores of this machine), or 0 for all cores";
+}
+}  // namespace
+
+CLI::Validator thread_count() {
+  return CLI::Validator(
+      [](std::string& text) {
+        long n = 0;
+        return CLI::detail::lexical_cast(text, n) ? threads_problem(n) : "'" + text + "' is not an integer";
+      },
+      "INT in 0..4 x cores");
 }
 
 void add_common_options(CLI::App* cmd, CommonOptions& o) {
   cmd->add_option("--set", o.sets, "override a scene key, e.g. --set packing.pressure=2e2 (repeatable)");
   cmd->add_option("--out", o.out, "output folder (default outputs/<scene name>)");
   cmd->add_option("--threads", o.threads, "OpenMP threads (default: scene 'threads', else all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(thread_count());
   cmd->add_flag("--quiet", o.quiet, "no progress bar");
 }
 
 std::string output_dir(const CommonOptions& o, const Scene& s) {
   const std::string dir = o.out.empty() ? "outputs/" + s.name : o.out;
+  const std::string flag = o.out.empty() ? "key 'name': outputs/" + s.name : "--out " + dir;
+  if (std::filesystem::exists(dir) && !std::filesystem::is_directory(dir))
+    throw InputError(flag + ": exists and is not a folder");
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) throw InputError("--out " + dir + ": cannot create the folder: " + ec.message());
+  if (ec) throw InputError(flag + ": cannot create the folder: " + ec.message());
   return dir;
 }
 
 void apply_threads(const CommonOptions& o, const Scene& s) {
+  if (o.threads == 0 && !threads_problem(s.threads).empty())
+    throw InputError("key 'threads': " + threads_problem(s.threads));
   const int n = o.threads > 0 ? o.threads : s.threads;
   if (n > 0) omp_set_num_threads(n);
 }
+
+void warn(const std::string& message) { std::fprintf(stderr, "granwave: warning: %s\n", message.c_str()); }
 
 int run_program(const std::vector<std::string>& argv, const std::vector<std::pair<std::string, std::string>>& env) {
   std::vector<char*> args;

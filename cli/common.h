@@ -17,12 +17,16 @@ struct CommonOptions {
   bool quiet = false;                ///< no progress bar
 };
 
+/// CLI check of a thread count: 0 (all cores) or 1 .. 4 x the cores, with the reason otherwise.
+CLI::Validator thread_count();
 /// Adds --set, --out, --threads, --quiet to a subcommand.
 void add_common_options(CLI::App* cmd, CommonOptions& o);
 /// Output folder: --out or outputs/<scene name>; created if missing.
 std::string output_dir(const CommonOptions& o, const Scene& s);
 /// Applies the thread count (option, else scene, else all cores).
 void apply_threads(const CommonOptions& o, const Scene& s);
+/// A warning on stderr (also with --quiet): the command goes on.
+void warn(const std::string& message);
 /// Runs a program with arguments (no shell) and extra environment variables; returns its exit
 /// status, 127 if it could not start, 128 + signal if it was killed, −1 if fork failed.
 int run_program(const std::vector<std::string>& argv,

@@ -2,6 +2,7 @@
 #include <csignal>
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "cli/commands.h"
 #include "cli/common.h"
@@ -24,6 +25,16 @@ int main(int argc, char** argv) {
   granwave::cli::remember_command_line(argc, argv);
   granwave::install_interrupt_handler();
   try {
+    // CLI11 would say only "A subcommand is required": name the word and the commands.
+    if (argc > 1 && argv[1][0] != '-') {
+      std::string names;
+      bool known = false;
+      for (const auto* c : app.get_subcommands([](const CLI::App*) { return true; })) {
+        known |= c->get_name() == argv[1];
+        names += (names.empty() ? "" : ", ") + c->get_name();
+      }
+      if (!known) throw granwave::InputError("unknown command '" + std::string(argv[1]) + "'; the commands are " + names);
+    }
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     int code = app.exit(e);

@@ -9,6 +9,7 @@
 #include <toml++/toml.h>
 #include <variant>
 
+#include "cli/common.h"
 #include "sim/errors.h"
 
 namespace granwave::cli {
@@ -45,11 +46,14 @@ std::vector<Key> keys_of(Scene& s) {
   return {
       {"name", &s.name, "-", "scene name; outputs go to outputs/<name>/"},
       {"seed", &s.seed, "-", "random seed of the packing"},
-      nonneg({"threads", &s.threads, "-", "OpenMP threads, 0 = all cores"}),
+      nonneg({"threads", &s.threads, "-", "OpenMP threads, 0 = all cores; at most 4 x the cores"}),
       pos({"material.shear_modulus", &s.material.shear_modulus, "Pa", "shear modulus G of the grains"}),
       range({"material.poisson_ratio", &s.material.poisson_ratio, "-", "Poisson ratio of the grains"}, -1.0, 0.5),
       pos({"material.density", &s.material.density, "kg/m^3", "grain density"}),
-      range({"packing.n_grains", &s.packing.n_grains, "-", "number of grains N of the periodic cell"}, 2, 1e8),
+      range({"packing.n_grains", &s.packing.n_grains, "-",
+             "number of grains N of the periodic cell; >= 8 so the cell exceeds 4 R (a grain must not reach two "
+             "images of one neighbour)"},
+            8, 1e8),
       pos({"packing.radius_small", &s.packing.radius_small, "m", "radius of the small grains"}),
       pos({"packing.radius_large", &s.packing.radius_large, "m", "radius of the large grains"}),
       pos({"packing.aspect", &s.packing.aspect, "-", "height / width of the periodic cell"}),
@@ -181,7 +185,14 @@ void validate(const Scene& s, const std::string& origin) {
     bad("key 'packing.start_fraction' must exceed 'packing.gas_fraction'");
   if (s.run.method != "dynamic" && s.run.method != "static")
     bad("key 'run.method' must be \"dynamic\" or \"static\", got \"" + s.run.method + "\"");
-  if (s.name.empty() || s.name.find('/') != std::string::npos) bad("key 'name' must be a non-empty name without '/'");
+  // The name is a folder under outputs/: a portable file name that stays there ("..", "/", a
+  // leading "-" read as an option by other tools, a leading "." hidden).
+  const bool name_ok = !s.name.empty() && s.name.size() <= 100 && s.name[0] != '.' && s.name[0] != '-' &&
+                       s.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._+-") ==
+                           std::string::npos;
+  if (!name_ok)
+    bad("key 'name': \"" + s.name + "\" is not a folder name: use 1 to 100 letters, digits and . _ + -, not starting "
+        "with . or -");
 }
 
 }  // namespace
@@ -225,7 +236,13 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   if (!in) throw InputError(path + ": cannot open the scene file");
   std::stringstream buf;
   buf << in.rdbuf();
-  return parse_scene(buf.str(), path, overrides);
+  if (in.bad()) throw InputError(path + ": cannot read the scene file (is it a folder?)");
+  Scene s = parse_scene(buf.str(), path, overrides);
+  // Legal TOML, but almost surely not what was meant (a wrong or truncated file).
+  if (toml::parse(buf.str()).empty())
+    warn(path + ": the scene file sets no key; every key" + (overrides.empty() ? "" : " not given by --set") +
+         " takes its built-in default (see 'granwave info " + path + "')");
+  return s;
 }
 
 std::string resolved_scene_toml(const Scene& scene) {

@@ -141,11 +141,11 @@ TEST(Scene, SetOverridesAndValidates) {
 // resolving again gives the same text.
 TEST(Scene, ResolvedSceneRoundTrips) {
   const Scene s = parse_scene(
-      "name = \"round \\\"trip\\\" \\\\ test\"\nseed = 9007199254740993\nthreads = 2\n"
+      "name = \"round-trip_1.0\"\nseed = 9007199254740993\nthreads = 2\n"
       "[material]\nshear_modulus = 29.5e9\npoisson_ratio = 0.1234567890123\ndensity = 2500\n"
       "[packing]\nn_grains = 321\npressure = 0.1\nforce_tolerance = 1e-13\naspect = 1.0000000000000002\n"
       "walls = false\ntile_x = 3\n[run]\nfriction = 0.0\ntimestep = 1.234e-9\nforce_angle = -90\n"
-      "[probes]\npositions = \"1,-2;1,-4\"\nevery = 7\n",
+      "[probes]\npositions = \"1,-2;\\\"1,-4\\\" \\\\ \"\nevery = 7\n",
       "scene.toml");
   const std::string text = resolved_scene_toml(s);
   const Scene r = parse_scene(text, "resolved.toml");
