@@ -19,6 +19,7 @@ struct PrepareOptions {
   CommonOptions common;
   std::string from;   // import a CSV / HDF5 packing instead of preparing one
   bool csv = false;   // also write packing.csv
+  bool allow_material_change = false;  // --from a packing.h5 of another material
 };
 
 void print_stats(const PackingStats& s, std::size_t n, int walls, const Box& box) {
@@ -32,9 +33,11 @@ void print_stats(const PackingStats& s, std::size_t n, int walls, const Box& box
   if (s.wall_seconds > 0) std::printf("wall time       %.1f s (%d servo iterations)\n", s.wall_seconds, s.outer_iterations);
 }
 
-Packing make_packing(const Scene& scene, const std::string& from, bool quiet) {
+Packing make_packing(const Scene& scene, const std::string& from, bool quiet, bool allow_material_change = false) {
   if (!from.empty()) {
     Packing pk = read_packing(from, scene.material.density);
+    check_packing_material(pk, scene.material, from, allow_material_change);
+    check_memory(run_memory_bytes(static_cast<double>(pk.grains.size())), "importing " + from);
     pk.stats = measure_packing(pk.grains, pk.box, scene.material, scene.packing.rattler_min_contacts, &pk.rattler);
     return pk;
   }
@@ -52,6 +55,17 @@ Packing make_packing(const Scene& scene, const std::string& from, bool quiet) {
 std::string write_prepared(const Scene& scene, const Packing& pk, const std::string& dir, bool csv, bool quiet) {
   Provenance prov{scene.name, resolved_scene_toml(scene), scene.seed, command_line()};
   const std::string path = dir + "/packing.h5";
+  double r_mean = 0.0;  // [m]
+  for (double r : pk.grains.radius) r_mean += r / static_cast<double>(pk.grains.size());
+  const double w_r = overlap_ratio(pk.stats.mean_force, r_mean, scene.material);
+  if (w_r > hertz_warn_overlap) {
+    char line[300];
+    std::snprintf(line, sizeof line,
+                  "%s: <f> = %.4g N is a half overlap w/R = %.2g, past %.2g where Hertz's small-strain law holds "
+                  "(phi = %.3f)",
+                  path.c_str(), pk.stats.mean_force, w_r, hertz_warn_overlap, pk.stats.phi);
+    warn(line);
+  }
   write_packing_h5(path, pk, scene.material, prov);
   if (csv) write_packing_csv(dir + "/packing.csv", pk);
   if (!quiet) {
@@ -67,7 +81,7 @@ void run_prepare(const PrepareOptions& o) {
   Scene scene = load_scene(o.common.input, o.common.sets);
   apply_threads(o.common, scene);
   const std::string dir = output_dir(o.common, scene);
-  write_prepared(scene, make_packing(scene, o.from, o.common.quiet), dir, o.csv, false);
+  write_prepared(scene, make_packing(scene, o.from, o.common.quiet, o.allow_material_change), dir, o.csv, false);
 }
 
 }  // namespace
@@ -89,6 +103,8 @@ void register_prepare(CLI::App& app) {
                   "preparing one")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--csv", opts->csv, "also export <out>/packing.csv");
+  cmd->add_flag("--allow-material-change", opts->allow_material_change,
+                "--from a packing.h5 prepared with another material: use the scene's (masses rescaled to its density)");
   add_common_options(cmd, opts->common);
   cmd->footer("Scene keys read: material.*, packing.*, seed, threads.\n" + scene_key_reference());
   cmd->callback([opts] { run_prepare(*opts); });

@@ -1,4 +1,5 @@
 // granwave run: apply the point force to a packing and record the transient into run.h5.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -40,13 +41,13 @@ std::vector<probes::CellIndex> parse_probes(const std::string& text) {
   return out;
 }
 
-/// The mobile, force-bearing grain nearest the centre of the box.
-int central_grain(const Packing& pk) {
+/// The mobile, force-bearing grain nearest the centre of the box (`loose`: 1 = bears no force).
+int central_grain(const Packing& pk, const std::vector<std::uint8_t>& loose) {
   const Grains& g = pk.grains;
   int best = -1;
   double best_d = std::numeric_limits<double>::max();
   for (std::size_t a = 0; a < g.size(); ++a) {
-    if (g.is_wall[a] || (a < pk.rattler.size() && pk.rattler[a])) continue;
+    if (g.is_wall[a] || loose[a]) continue;
     const double d = std::hypot(pk.box.dx(0.5 * pk.box.lx, g.x[a]), g.y[a] - 0.5 * pk.box.ly);
     if (d < best_d) {
       best_d = d;
@@ -57,16 +58,54 @@ int central_grain(const Packing& pk) {
   return best;
 }
 
+/// What most likely made a run unstable, and what to change, from the evidence: the packing's
+/// own overlaps, a force that is not small against the contact forces, else the timestep.
+std::string unstable_advice(const RunSpec& rs, double start_overlap, double timestep) {
+  std::ostringstream o;
+  if (start_overlap > hertz_warn_overlap)
+    o << "the packing itself has overlaps up to w/R = " << start_overlap
+      << " before the force; prepare it at a lower packing.pressure";
+  else if (rs.force_amplitude >= 1.0)
+    o << "the point force is " << rs.force_amplitude
+      << " <f>, not small against the contact forces: it drives the grain through its neighbours; lower "
+         "run.force_amplitude (the linear response needs f << <f>, the paper uses 1e-6)";
+  else if (rs.timestep > 0.0)
+    o << "run.timestep = " << timestep << " s is too large for these contacts; lower it, or set 0 to derive it from "
+      << "run.dt_safety";
+  else
+    o << "the timestep dt = " << timestep << " s (run.dt_safety = " << rs.dt_safety << ") is too large; lower run.dt_safety";
+  return o.str();
+}
+
 }  // namespace
 
-std::string stage_run(const Scene& scene, const std::string& packing_path, const std::string& dir, bool quiet) {
+std::string stage_run(const Scene& scene, const std::string& packing_path, const std::string& dir, bool quiet,
+                      bool allow_material_change) {
   Packing pk = read_packing(packing_path, scene.material.density);
+  check_packing_material(pk, scene.material, packing_path, allow_material_change);
+  check_memory(run_memory_bytes(static_cast<double>(pk.grains.size())),
+               "running " + std::to_string(pk.grains.size()) + " grains of " + packing_path);
   // One measurement of the packing as it is (walls frozen): ⟨f⟩ for the force, and the rattlers
   // when the file does not carry them (CSV imports).
   std::vector<std::uint8_t> rattler;
   const PackingStats stats =
       measure_packing(pk.grains, pk.box, scene.material, scene.packing.rattler_min_contacts, &rattler);
   if (pk.rattler.size() != pk.grains.size()) pk.rattler = rattler;
+  if (!(stats.mean_force > 0.0))
+    throw InputError(packing_path + ": no force-bearing contact (<f> = 0 N): not a jammed packing, no force scale");
+  // Grains that cannot take the force: rattlers, and (when rattler_min_contacts is 0) grains
+  // without any force-bearing contact, whose equilibrium under f does not exist.
+  std::vector<std::uint8_t> loose = pk.rattler;
+  if (scene.packing.rattler_min_contacts < 1) measure_packing(pk.grains, pk.box, scene.material, 1, &loose);
+  double r_mean = 0.0;  // [m] of the packing's grains (a CSV's need not be the scene's)
+  for (double r : pk.grains.radius) r_mean += r / static_cast<double>(pk.grains.size());
+  const double start_overlap = overlap_ratio(stats.mean_force, r_mean, scene.material);
+  if (start_overlap > hertz_warn_overlap) {
+    std::ostringstream w;
+    w << packing_path << ": <f> = " << stats.mean_force << " N is a half overlap w/R = " << start_overlap << ", past "
+      << hertz_warn_overlap << " where Hertz's small-strain law holds";
+    warn(w.str());
+  }
   const RunSpec& rs = scene.run;
   Material mat = scene.material;
   mat.friction = rs.friction;
@@ -80,9 +119,26 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
 
   // The point force, f = amplitude × ⟨f⟩ of the reference.
   const double mean_f = stats.mean_force;
-  const int grain = rs.force_grain >= 0 ? rs.force_grain : central_grain(pk);
+  const int grain = rs.force_grain >= 0 ? rs.force_grain : central_grain(pk, loose);
   if (grain >= static_cast<int>(pk.grains.size()) || pk.grains.is_wall[grain])
-    throw InputError("key 'run.force_grain': grain " + std::to_string(grain) + " is not a mobile grain of the packing");
+    throw InputError("key 'run.force_grain': grain " + std::to_string(grain) + " is not a mobile grain of the packing (" +
+                     std::to_string(pk.grains.size()) + " grains)");
+  if (loose[grain])
+    throw InputError("key 'run.force_grain': grain " + std::to_string(grain) +
+                     " is a rattler (fewer than packing.rattler_min_contacts force-bearing contacts, or none): it "
+                     "cannot hold a force, so the run could never reach equilibrium; choose another grain or -1");
+  if (rs.method == "dynamic") {
+    // The step count must be a number the loop can hold, and one a run can finish.
+    const double steps = std::ceil(rs.max_time / eng.timestep());
+    const double grain_steps = steps * static_cast<double>(pk.grains.size());
+    if (!(grain_steps <= 1e16)) {
+      std::ostringstream o;
+      o << "key 'run.max_time': " << rs.max_time << " s is " << steps << " steps of dt = " << eng.timestep()
+        << " s for " << pk.grains.size() << " grains, more than the 1e16 grain-steps a run may take (decades at 1e7 "
+        << "grain-steps per second); lower it";
+      throw InputError(o.str());
+    }
+  }
   const double fmag = rs.force_amplitude * mean_f;
   const double ang = rs.force_angle * M_PI / 180.0;
   PointForce pf{grain, fmag * std::cos(ang), fmag * std::sin(ang)};
@@ -91,6 +147,15 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   const double l = scene.probes.cell;
   const double x0 = pk.grains.x[grain], y0 = pk.grains.y[grain];
   double ylo = 0.0, yhi = pk.box.ly;
+  // A cell must hold grains (l >= the smallest radius) and the box at least one cell; smaller l
+  // also makes a grid of (L/l)^2 cells that need not fit in memory.
+  const double r_min = *std::min_element(pk.grains.radius.begin(), pk.grains.radius.end());
+  if (l < r_min || l > std::min(pk.box.lx, pk.box.ly)) {
+    std::ostringstream o;
+    o << "key 'probes.cell': l = " << l << " m must be from the smallest grain radius " << r_min
+      << " m to the shorter box side " << std::min(pk.box.lx, pk.box.ly) << " m";
+    throw InputError(o.str());
+  }
   RecorderSetup setup;
   setup.grid = probes::make_periodic_grid(x0, y0, l, pk.box.lx, ylo, yhi);
   setup.probe_cells = parse_probes(scene.probes.positions);
@@ -107,6 +172,13 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
     ctx.distance = std::hypot(c.ix, c.iy) * l;
     const double yprobe = y0 + c.iy * l;
     ctx.wall_distance = c.iy <= 0 ? yprobe : pk.box.ly - yprobe;
+    if (ctx.wall_distance < 0.0) {
+      std::ostringstream o;
+      o << "key 'probes.positions': probe (" << c.ix << "," << c.iy << ") lies " << -ctx.wall_distance
+        << " m beyond the " << (c.iy <= 0 ? "bottom" : "top") << " wall (force grain at y = " << y0
+        << " m, box height " << pk.box.ly << " m, l = " << l << " m)";
+      throw InputError(o.str());
+    }
     // Below a downward force the response is compressive; above it, dilatation.
     const double down = -pf.fy;
     ctx.sign = (c.iy < 0) == (down > 0) ? 1 : -1;
@@ -182,7 +254,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
         std::ostringstream why;
         why << (nan ? "kinetic energy is not finite" : overlap > 0.2 ? "overlap beyond 0.2 R" : "kinetic energy exceeds the work done by the force")
             << " at step " << s << " (t = " << eng.time() << " s): KE = " << ke << " J, work = " << eng.work_done()
-            << " J, max overlap w/R = " << overlap << "; lower run.dt_safety or run.timestep";
+            << " J, max overlap w/R = " << overlap << "; " << unstable_advice(rs, start_overlap, eng.timestep());
         rec.event({"unstable", s, eng.time(), -1, ke, why.str()});
         rec.snapshot(eng);
         status = run_file::status_unstable;
@@ -248,15 +320,19 @@ void register_run(CLI::App& app) {
   cmd->add_option("scene", opts->input, "scene file (TOML)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--packing", *packing, "packing.h5 or packing.csv (default <out>/packing.h5)")
       ->check(CLI::ExistingFile);
+  auto allow = std::make_shared<bool>(false);
+  cmd->add_flag("--allow-material-change", *allow,
+                "run a packing.h5 prepared with another material with the scene's (G, nu; masses rescaled to its "
+                "density); refused otherwise");
   add_common_options(cmd, *opts);
-  cmd->callback([opts, packing] {
+  cmd->callback([opts, packing, allow] {
     Scene scene = load_scene(opts->input, opts->sets);
     apply_threads(*opts, scene);
     const std::string dir = output_dir(*opts, scene);
     const std::string pk = packing->empty() ? dir + "/packing.h5" : *packing;
     if (!std::filesystem::exists(pk))
       throw InputError(pk + ": no packing; run 'granwave prepare " + opts->input + "' first or pass --packing");
-    stage_run(scene, pk, dir, opts->quiet);
+    stage_run(scene, pk, dir, opts->quiet, *allow);
   });
 }
 

@@ -11,6 +11,8 @@ namespace granwave::cli {
 std::string stage_prepare(const Scene& scene, const std::string& dir, bool quiet);
 /// run: reads a packing (.h5 or .csv), records the transient into <dir>/run.h5 and
 /// <dir>/events.jsonl. Throws NumericalError (exit 3) if the run is unstable, Interrupted (130).
-std::string stage_run(const Scene& scene, const std::string& packing_path, const std::string& dir, bool quiet);
+/// A packing.h5 of another material is refused unless allow_material_change.
+std::string stage_run(const Scene& scene, const std::string& packing_path, const std::string& dir, bool quiet,
+                      bool allow_material_change = false);
 
 }  // namespace granwave::cli

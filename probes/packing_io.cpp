@@ -1,9 +1,11 @@
 #include "probes/packing_io.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "granwave_version.h"
@@ -78,8 +80,56 @@ void write_packing_h5(const std::string& path, const Packing& pk, const Material
   f.commit();
 }
 
+namespace {
+
+/// Refuses grains that sit inside one another (an overlap deeper than the smaller radius:
+/// duplicated or coincident lines), which no contact law can resolve (forces and p become NaN).
+/// Grid of cells of side 2 R_max, each pair tested once; `name_of(a)` says where grain a came from.
+void check_overlaps(const Packing& pk, const std::function<std::string(std::size_t)>& name_of) {
+  const Grains& g = pk.grains;
+  const Box& box = pk.box;
+  const std::size_t n = g.size();
+  double rmax = 0.0;
+  for (double r : g.radius) rmax = std::max(rmax, r);
+  // At most ~4 cells per grain, so a sparse packing in a large box costs no memory.
+  double side = 2.0 * rmax;
+  while ((box.lx / side) * (box.ly / side) > 4.0 * static_cast<double>(n) + 16.0) side *= 2.0;
+  const int ncx = std::max(1, static_cast<int>(box.lx / side));
+  const int ncy = std::max(1, static_cast<int>(box.ly / side));
+  std::vector<std::vector<std::size_t>> cells(static_cast<std::size_t>(ncx) * ncy);
+  auto cell_of = [&](double v, double l, int nc) { return std::clamp(static_cast<int>(v / l * nc), 0, nc - 1); };
+  for (std::size_t a = 0; a < n; ++a) {
+    const int cx = cell_of(g.x[a], box.lx, ncx), cy = cell_of(g.y[a], box.ly, ncy);
+    std::vector<int> near;
+    for (int dy = -1; dy <= 1; ++dy) {
+      const int yy = cy + dy;
+      if (!box.periodic_y && (yy < 0 || yy >= ncy)) continue;
+      for (int dx = -1; dx <= 1; ++dx) near.push_back(((yy + ncy) % ncy) * ncx + (cx + dx + ncx) % ncx);
+    }
+    std::sort(near.begin(), near.end());
+    near.erase(std::unique(near.begin(), near.end()), near.end());
+    for (int c : near)
+      for (std::size_t b : cells[c]) {
+        const double d = std::hypot(box.dx(g.x[a], g.x[b]), box.dy(g.y[a], g.y[b]));
+        const double depth = g.radius[a] + g.radius[b] - d;  // [m]
+        const double rmin = std::min(g.radius[a], g.radius[b]);
+        if (depth > rmin) {
+          char buf[200];
+          std::snprintf(buf, sizeof buf, "overlaps %s by %.3g m, more than the smaller radius %.3g m (centres %.3g m apart)",
+                        name_of(b).c_str(), depth, rmin, d);
+          throw InputError(name_of(a) + ": " + buf + "; a duplicated or misplaced grain?");
+        }
+      }
+    cells[static_cast<std::size_t>(cy) * ncx + cx].push_back(a);
+  }
+}
+
+}  // namespace
+
 Packing read_packing_h5(const std::string& path) {
   auto f = h5::File::open(path);
+  if (!f.exists("/grains/x") && f.exists("/probes"))
+    throw InputError(path + ": this is a run file (run.h5), not a packing; pass the packing.h5 it was run on");
   Packing pk;
   Grains& g = pk.grains;
   g.x = f.read_doubles("/grains/x");
@@ -109,6 +159,21 @@ Packing read_packing_h5(const std::string& path) {
   pk.stats.mean_force = scalar("/stats/mean_force");
   pk.stats.max_residual = scalar("/stats/max_residual_force");
   pk.stats.max_residual_rel = scalar("/stats/max_residual_relative");
+  if (f.has_attr("/", "shear_modulus_Pa") && f.has_attr("/", "poisson_ratio") && f.has_attr("/", "density_kg_m3")) {
+    Material m;
+    m.shear_modulus = f.read_attr_double("/", "shear_modulus_Pa");
+    m.poisson_ratio = f.read_attr_double("/", "poisson_ratio");
+    m.density = f.read_attr_double("/", "density_kg_m3");
+    pk.material = m;
+  }
+  if (!(pk.box.lx > 0) || !(pk.box.ly > 0) || !std::isfinite(pk.box.lx) || !std::isfinite(pk.box.ly))
+    throw InputError(path + ": /box must hold a finite positive [Lx, Ly] [m]");
+  for (std::size_t a = 0; a < n; ++a)
+    if (!std::isfinite(g.x[a]) || !std::isfinite(g.y[a]) || !(g.radius[a] > 0) || !std::isfinite(g.radius[a]) ||
+        !(g.mass[a] > 0) || !std::isfinite(g.mass[a]))
+      throw InputError(path + ": grain " + std::to_string(a) +
+                       " has a non-finite position or a radius [m] or mass [kg] that is not finite and > 0");
+  check_overlaps(pk, [&](std::size_t a) { return path + ": grain " + std::to_string(a); });
   return pk;
 }
 
@@ -121,8 +186,8 @@ Packing read_packing_csv(const std::string& path, double density) {
   if (!std::getline(in, line) || line.rfind("# box", 0) != 0)
     throw InputError(path + ":1: the first line must be '# box Lx=<m> Ly=<m>'");
   if (std::sscanf(line.c_str(), "# box Lx=%lf Ly=%lf", &pk.box.lx, &pk.box.ly) != 2 || !(pk.box.lx > 0) ||
-      !(pk.box.ly > 0))
-    throw InputError(path + ":1: cannot read positive Lx=<m> Ly=<m> from '" + line + "'");
+      !(pk.box.ly > 0) || !std::isfinite(pk.box.lx) || !std::isfinite(pk.box.ly))
+    throw InputError(path + ":1: cannot read finite positive Lx=<m> Ly=<m> from '" + line + "'");
   ++lineno;
   if (!std::getline(in, line)) throw InputError(path + ":2: missing header x,y,radius[,is_wall]");
   while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
@@ -134,6 +199,7 @@ Packing read_packing_csv(const std::string& path, double density) {
   else
     throw InputError(path + ":2: header must be 'x,y,radius' or 'x,y,radius,is_wall', got '" + line + "'");
   bool any_wall = false;
+  std::vector<int> line_of;  // the line of each grain, for the messages
   while (std::getline(in, line)) {
     ++lineno;
     if (line.empty() || line[0] == '#') continue;
@@ -145,16 +211,43 @@ Packing read_packing_csv(const std::string& path, double density) {
     if (got != (has_wall ? 4 : 3))
       throw InputError(path + ":" + std::to_string(lineno) + ": expected " +
                        (has_wall ? "x,y,radius,is_wall" : "x,y,radius") + ", got '" + line + "'");
-    if (!(r > 0) || !std::isfinite(x) || !std::isfinite(y))
-      throw InputError(path + ":" + std::to_string(lineno) + ": radius must be > 0 and coordinates finite");
-    if (x < 0 || x >= pk.box.lx || y < 0 || y >= pk.box.ly)
-      throw InputError(path + ":" + std::to_string(lineno) + ": grain outside the box [0,Lx)x[0,Ly)");
+    if (!(r > 0) || !std::isfinite(r) || !std::isfinite(x) || !std::isfinite(y))
+      throw InputError(path + ":" + std::to_string(lineno) + ": radius must be finite and > 0, coordinates finite");
+    if (x < 0 || x >= pk.box.lx || y < 0 || y >= pk.box.ly) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf, ": grain at (%.6g, %.6g) m is outside the box [0, %.6g) x [0, %.6g) m", x, y,
+                    pk.box.lx, pk.box.ly);
+      throw InputError(path + ":" + std::to_string(lineno) + buf);
+    }
     if (w != 0 && w != 1) throw InputError(path + ":" + std::to_string(lineno) + ": is_wall must be 0 or 1");
     any_wall |= w == 1;
     pk.grains.add(x, y, r, density, w == 1);
+    line_of.push_back(lineno);
   }
   if (pk.grains.size() == 0) throw InputError(path + ": no grains");
   pk.box.periodic_y = !any_wall;
+  auto at = [&](std::size_t a) { return path + ":" + std::to_string(line_of[a]); };
+  // Radii: a cut or mistyped line gives a radius far from the others (9 m among 0.1 mm), and a
+  // grain must fit the periodic box (the minimum image needs L > 2 x the contact range).
+  std::vector<double> sorted = pk.grains.radius;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  const double lmin = std::min(pk.box.lx, pk.box.ly);
+  for (std::size_t a = 0; a < pk.grains.size(); ++a) {
+    const double r = pk.grains.radius[a];
+    char buf[240];
+    if (r > 10.0 * median || r < 0.1 * median) {
+      std::snprintf(buf, sizeof buf, ": radius %.4g m is %.3g x the median radius %.4g m (allowed 0.1 to 10 x)", r,
+                    r / median, median);
+      throw InputError(at(a) + buf);
+    }
+    if (4.0 * r >= lmin) {
+      std::snprintf(buf, sizeof buf, ": radius %.4g m does not fit the box %.4g m x %.4g m (4 R must be < min(Lx, Ly))",
+                    r, pk.box.lx, pk.box.ly);
+      throw InputError(at(a) + buf);
+    }
+  }
+  check_overlaps(pk, at);
   return pk;
 }
 
@@ -174,6 +267,30 @@ void write_packing_csv(const std::string& path, const Packing& pk) {
     }
   }
   std::filesystem::rename(tmp, path);
+}
+
+void check_packing_material(Packing& pk, const Material& m, const std::string& path, bool allow) {
+  if (!pk.material) return;  // files written before the material was stored, and CSV imports
+  const Material& f = *pk.material;
+  auto same = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)); };
+  if (same(f.shear_modulus, m.shear_modulus) && same(f.poisson_ratio, m.poisson_ratio) && same(f.density, m.density))
+    return;
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                ": prepared with G = %.6g Pa, nu = %.6g, rho = %.6g kg/m^3; the scene's material is G = %.6g Pa, "
+                "nu = %.6g, rho = %.6g kg/m^3",
+                f.shear_modulus, f.poisson_ratio, f.density, m.shear_modulus, m.poisson_ratio, m.density);
+  if (!allow)
+    throw InputError(path + buf +
+                     " (keys material.*): the contact forces and <f> would not be those of the prepared packing; use "
+                     "the scene it was prepared with, or pass --allow-material-change");
+  // Asked for: the grains keep their geometry, their masses follow the scene's density.
+  const double s = m.density / f.density;
+  for (std::size_t a = 0; a < pk.grains.size(); ++a) {
+    pk.grains.mass[a] *= s;
+    pk.grains.inertia[a] *= s;
+  }
+  pk.material = m;
 }
 
 Packing read_packing(const std::string& path, double density) {

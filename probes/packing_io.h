@@ -35,6 +35,13 @@ Packing read_packing_h5(const std::string& path);
 Packing read_packing_csv(const std::string& path, double density);
 void write_packing_csv(const std::string& path, const Packing& packing);
 
+/// A packing.h5 prepared with another material than `m` (G, ν or ρ) would be run with forces and
+/// ⟨f⟩ that are not those it was prepared with: InputError naming both materials and `path`,
+/// unless `allow`; then the masses are rescaled to m's density (forces follow G and ν; the
+/// packing stays in equilibrium, its pressure scales with C_n). No check when the file stores no
+/// material (CSV).
+void check_packing_material(Packing& packing, const Material& m, const std::string& path, bool allow);
+
 /// Reads either form by its extension (.h5 or .csv).
 Packing read_packing(const std::string& path, double density);
 

@@ -5,7 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include "sim/engine.h"
 #include "sim/errors.h"
@@ -181,6 +184,101 @@ PackingStats measure_packing(const Grains& grains, const Box& box, const Materia
   return s;
 }
 
+double overlap_ratio(double force, double radius, const Material& material) {
+  const HertzMindlin law(material);
+  return std::pow(force / ((2.0 / 3.0) * law.cn() * std::sqrt(radius)), 2.0 / 3.0) / radius;
+}
+
+// Bytes per grain and per neighbour pair of what prepare and run hold at their peak (Grains: 11
+// doubles + a flag; pair list and its per-pair forces; ~3 pairs per grain within the skin), and
+// per degree of freedom of the sparse LDLT factor of the Newton step / static solve, whose fill-in
+// grows like n log n in 2D. The factor coefficient is measured: peak RSS of prepare at N = 2500
+// and 10^4 (README "Errors and exit codes").
+namespace {
+constexpr double kGrainBytes = 11 * sizeof(double) + sizeof(std::uint8_t);
+constexpr double kPairBytes = 4 * sizeof(int) + 2 * sizeof(std::int8_t) + 10 * sizeof(double);
+constexpr double kPairsPerGrain = 3.0;
+constexpr double kFactorBytesPerDofLog = 24.0;
+double factor_bytes(double dofs) { return kFactorBytesPerDofLog * dofs * std::log2(std::max(2.0, dofs)); }
+}  // namespace
+
+double prepare_memory_bytes(double n) {
+  // The packing, the engine's copy in measure_packing and the tiling copy; the pair list with its
+  // forces; the stiffness triplets, K and its shifted copy (4 blocks of 2x2 per pair); the factor.
+  const double pairs = kPairsPerGrain * n;
+  return 3.0 * kGrainBytes * n + 2.0 * kPairBytes * pairs + pairs * 16 * (16.0 + 2 * 12.0) + factor_bytes(2.0 * n);
+}
+
+double run_memory_bytes(double n) {
+  // The packing, the response engine's reference copy and its 9 response arrays, measure_packing's
+  // copy; pairs with 11 reference and response doubles more; the static solve's K (3 DOF) and factor.
+  const double pairs = kPairsPerGrain * n;
+  return 3.0 * kGrainBytes * n + 9 * sizeof(double) * n + pairs * (2.0 * kPairBytes + 11 * sizeof(double)) +
+         pairs * 36 * (16.0 + 12.0) + factor_bytes(3.0 * n);
+}
+
+double available_memory_bytes() {
+  if (std::FILE* f = std::fopen("/proc/meminfo", "r")) {
+    char key[64];
+    double kib = 0.0;
+    while (std::fscanf(f, "%63s %lf kB", key, &kib) == 2)
+      if (std::string(key) == "MemAvailable:") {
+        std::fclose(f);
+        return kib * 1024.0;
+      }
+    std::fclose(f);
+  }
+  return static_cast<double>(sysconf(_SC_AVPHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGESIZE));
+}
+
+void check_memory(double bytes, const std::string& what) {
+  const double avail = available_memory_bytes();
+  if (!(avail > 0.0) || bytes <= avail) return;
+  const double total = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGESIZE));
+  const double gib = 1024.0 * 1024.0 * 1024.0;
+  char buf[300];
+  std::snprintf(buf, sizeof buf, "%s needs ~%.3g GiB, the machine has %.3g GiB available (%.3g GiB total)",
+                what.c_str(), bytes / gib, avail / gib, total / gib);
+  throw InputError(buf);
+}
+
+void check_packing_spec(const PackingSpec& spec, const Material& material) {
+  char buf[600];
+  // The pair list takes the minimum image: a grain that reaches two periodic images of one
+  // neighbour (cell side ≤ 4 R_large) feels only one, is never in equilibrium, and the servo runs
+  // all its iterations. The cell is smallest at the densest packing the servo may try (φ ≈ 0.95).
+  const double phi_max = 0.95;
+  const double r2 = 0.5 * (spec.radius_small * spec.radius_small + spec.radius_large * spec.radius_large);
+  const double stretch = std::max(spec.aspect, 1.0 / spec.aspect);
+  const double side = std::sqrt(spec.n_grains * M_PI * r2 / (phi_max * stretch));  // the shorter side [m]
+  if (side <= 4.0 * spec.radius_large) {
+    const double n_min = std::floor(16.0 * spec.radius_large * spec.radius_large * phi_max * stretch / (M_PI * r2)) + 1;
+    std::snprintf(buf, sizeof buf,
+                  "key 'packing.n_grains': %d grains make a periodic cell of side %.3g m at phi = %.2f, not more than "
+                  "4 R_large = %.3g m: a grain would touch two periodic images of one neighbour, which the pair list "
+                  "(minimum image) cannot represent; use n_grains >= %.0f for these radii and aspect",
+                  spec.n_grains, side, phi_max, 4.0 * spec.radius_large, n_min);
+    throw InputError(buf);
+  }
+  const double n_total = static_cast<double>(spec.n_grains) * spec.tile_x * spec.tile_y;
+  std::snprintf(buf, sizeof buf, "preparing packing.n_grains x tile_x x tile_y = %.4g grains", n_total);
+  check_memory(prepare_memory_bytes(n_total), buf);
+  // Overlaps at the target pressure: p = N_c ⟨f⟩ d / (2A) with N_c = Z N / 2 and A = N π⟨R²⟩ / φ
+  // gives ⟨f⟩ = 4 p π⟨R²⟩ / (Z φ d); Z = 4 (isostatic) and φ = 0.85 err on the large side
+  // (default scene: 0.373 N against the measured 0.345 N).
+  const double d_mean = spec.radius_small + spec.radius_large;
+  const double f_mean = spec.pressure * M_PI * r2 / (0.85 * d_mean);  // [N]
+  const double w_r = overlap_ratio(f_mean, 0.5 * d_mean, material);
+  if (w_r > hertz_max_overlap) {
+    std::snprintf(buf, sizeof buf,
+                  "key 'packing.pressure': %.4g N/m presses the grains to a half overlap w/R ~ %.2g, past %.2g where "
+                  "the run declares itself unstable (and far past %.2g where Hertz's law holds); lower it (w/R grows "
+                  "as p^(2/3))",
+                  spec.pressure, w_r, hertz_max_overlap, hertz_warn_overlap);
+    throw InputError(buf);
+  }
+}
+
 void tile_packing(Grains& g, Box& box, int tx, int ty) {
   if (tx <= 1 && ty <= 1) return;
   const Grains cell = g;
@@ -217,6 +315,7 @@ Packing prepare_packing(const PackingSpec& spec, const Material& material, const
   auto report = [&](const std::string& stage, double frac, const std::string& status) {
     if (progress) progress(stage, frac, status);
   };
+  check_packing_spec(spec, material);
   Packing out;
   Material mat = material;
   mat.friction = 0.0;  // frictionless preparation (paper)

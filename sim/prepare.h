@@ -2,7 +2,9 @@
 /// Preparation of jammed frictionless bidisperse packings at a target pressure (DESIGN §3).
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "sim/box.h"
 #include "sim/contact_law.h"
@@ -52,10 +54,34 @@ struct Packing {
   Box box;
   PackingStats stats;
   std::vector<std::uint8_t> rattler;  ///< 1 for rattlers
+  std::optional<Material> material;   ///< G, ν, ρ it was prepared with, when the file says (packing.h5)
 };
 
 /// Progress callback: stage name, fraction done in [0, 1], a status line.
 using ProgressFn = std::function<void(const std::string& stage, double fraction, const std::string& status)>;
+
+/// Half overlap over radius w/R of a Hertz contact between two grains of radius R [m] that carries
+/// the normal force f [N] (inverts f = (2/3) C_n √R w^{3/2}).
+double overlap_ratio(double force, double radius, const Material& material);
+/// Hertz's law assumes a contact radius √(wR) ≪ R: past w/R = 0.05 (√(wR) = 0.22 R) it no longer
+/// holds, so prepare and run warn; past 0.2 the run's stability check trips, so prepare refuses.
+constexpr double hertz_warn_overlap = 0.05;
+constexpr double hertz_max_overlap = 0.2;
+
+/// Estimated peak memory [bytes] of preparing `n` grains (after tiling) and of running them, from
+/// the sizes of the grain, pair and sparse-factor data structures.
+double prepare_memory_bytes(double n);
+double run_memory_bytes(double n);
+/// Memory the process can still take [bytes]: MemAvailable of /proc/meminfo, else sysconf's.
+double available_memory_bytes();
+/// InputError "<what> needs ~X GiB, the machine has Y GiB available" when `bytes` exceed it.
+void check_memory(double bytes, const std::string& what);
+
+/// Refuses, before any work, a spec that cannot give a packing: a periodic cell too small for
+/// the minimum image, more memory than the machine has, overlaps past hertz_max_overlap (each
+/// InputError names the key and the figure). Overlaps past hertz_warn_overlap are for the caller
+/// to report from the prepared packing's ⟨f⟩.
+void check_packing_spec(const PackingSpec& spec, const Material& material);
 
 /// Gas → compression with FIRE minimisation → pressure servo (secant on p^{2/3} against φ, the
 /// Hertz scaling) with Newton relaxation to force_tolerance → optional tiling → walls.
