@@ -192,8 +192,8 @@ double overlap_ratio(double force, double radius, const Material& material) {
 // Bytes per grain and per neighbour pair of what prepare and run hold at their peak (Grains: 11
 // doubles + a flag; pair list and its per-pair forces; ~3 pairs per grain within the skin), and
 // per degree of freedom of the sparse LDLT factor of the Newton step / static solve, whose fill-in
-// grows like n log n in 2D. The factor coefficient is measured: peak RSS of prepare at N = 2500
-// and 10^4 (README "Errors and exit codes").
+// grows like n log n in 2D. Checked against the growth of prepare's peak RSS from N = 2500 to
+// 10^4: 2.9 kB per grain measured, 3.5 kB estimated (README "Errors and exit codes").
 namespace {
 constexpr double kGrainBytes = 11 * sizeof(double) + sizeof(std::uint8_t);
 constexpr double kPairBytes = 4 * sizeof(int) + 2 * sizeof(std::int8_t) + 10 * sizeof(double);
