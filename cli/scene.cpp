@@ -25,10 +25,10 @@ struct Key {
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
   bool min_exclusive = false;
+  bool max_exclusive = false;
 };
 
 std::vector<Key> keys_of(Scene& s) {
-  const double inf = std::numeric_limits<double>::infinity();
   auto pos = [](Key k) {
     k.min = 0.0;
     k.min_exclusive = true;
@@ -43,19 +43,27 @@ std::vector<Key> keys_of(Scene& s) {
     k.max = hi;
     return k;
   };
+  auto open_range = [&](Key k, double lo, double hi) {
+    k = range(k, lo, hi);
+    k.min_exclusive = k.max_exclusive = true;
+    return k;
+  };
   return {
       {"name", &s.name, "-", "scene name; outputs go to outputs/<name>/"},
       {"seed", &s.seed, "-", "random seed of the packing"},
       nonneg({"threads", &s.threads, "-", "OpenMP threads, 0 = all cores; at most 4 x the cores"}),
-      pos({"material.shear_modulus", &s.material.shear_modulus, "Pa", "shear modulus G of the grains"}),
+      range({"material.shear_modulus", &s.material.shear_modulus, "Pa",
+             "shear modulus G of the grains (1e3: soft gels, to 1e13: beyond diamond)"},
+            1e3, 1e13),
       range({"material.poisson_ratio", &s.material.poisson_ratio, "-", "Poisson ratio of the grains"}, -1.0, 0.5),
-      pos({"material.density", &s.material.density, "kg/m^3", "grain density"}),
+      range({"material.density", &s.material.density, "kg/m^3", "grain density (1: aerogels, to 1e5: beyond osmium)"},
+            1.0, 1e5),
       range({"packing.n_grains", &s.packing.n_grains, "-",
              "number of grains N of the periodic cell; >= 8 so the cell exceeds 4 R (a grain must not reach two "
              "images of one neighbour)"},
             8, 1e8),
-      pos({"packing.radius_small", &s.packing.radius_small, "m", "radius of the small grains"}),
-      pos({"packing.radius_large", &s.packing.radius_large, "m", "radius of the large grains"}),
+      range({"packing.radius_small", &s.packing.radius_small, "m", "radius of the small grains (1 nm to 1 m)"}, 1e-9, 1.0),
+      range({"packing.radius_large", &s.packing.radius_large, "m", "radius of the large grains (1 nm to 1 m)"}, 1e-9, 1.0),
       pos({"packing.aspect", &s.packing.aspect, "-", "height / width of the periodic cell"}),
       pos({"packing.pressure", &s.packing.pressure, "N/m", "target 2D pressure"}),
       range({"packing.pressure_tolerance", &s.packing.pressure_tolerance, "-", "relative pressure tolerance"}, 1e-12, 0.5),
@@ -95,7 +103,8 @@ std::vector<Key> keys_of(Scene& s) {
       nonneg({"events.smooth_window", &s.events.smooth_window, "s", "moving mean for B, B' and the rise"}),
       range({"events.rise_fraction", &s.events.rise_fraction, "-", "reflected rise / (peak - minimum)"}, 1e-6, 1.0),
       range({"events.arrival_tolerance", &s.events.arrival_tolerance, "-", "early margin on expected arrivals"}, 0.0, 0.999),
-      range({"analysis.elastic_nu", &s.analysis.elastic_nu, "-", "Poisson ratio of the elastic reference"}, -1.0, 0.5),
+      open_range({"analysis.elastic_nu", &s.analysis.elastic_nu, "-", "Poisson ratio of the elastic reference"}, -1.0,
+                 0.5),
       range({"analysis.realizations", &s.analysis.realizations, "-", "realisations for granwave green"}, 1, 100000),
       range({"render.width", &s.render.width, "px", "image width"}, 16, 16384),
       range({"render.height", &s.render.height, "px", "image height"}, 16, 16384),
@@ -114,10 +123,10 @@ void assign(const Key& k, const toml::node& node, const std::string& at) {
   auto fail = [&](const std::string& why) { throw InputError(at + ": key '" + k.name + "': " + why); };
   auto check_range = [&](double v) {
     if (!std::isfinite(v)) fail("must be finite");
-    if (v < k.min || (k.min_exclusive && v == k.min) || v > k.max) {
+    if (v < k.min || (k.min_exclusive && v == k.min) || v > k.max || (k.max_exclusive && v == k.max)) {
       std::ostringstream o;
       o << v << " is out of range: must be " << (k.min_exclusive ? "> " : ">= ") << k.min;
-      if (std::isfinite(k.max)) o << " and <= " << k.max;
+      if (std::isfinite(k.max)) o << (k.max_exclusive ? " and < " : " and <= ") << k.max;
       if (k.unit != "-") o << " [" << k.unit << "]";
       fail(o.str());
     }

@@ -250,8 +250,11 @@ void check_packing_spec(const PackingSpec& spec, const Material& material) {
   const double phi_max = 0.95;
   const double r2 = 0.5 * (spec.radius_small * spec.radius_small + spec.radius_large * spec.radius_large);
   const double stretch = std::max(spec.aspect, 1.0 / spec.aspect);
-  const double side = std::sqrt(spec.n_grains * M_PI * r2 / (phi_max * stretch));  // the shorter side [m]
-  if (side <= 4.0 * spec.radius_large) {
+  // The shorter side over R_large, scale-free (tiny radii must not underflow to a zero side).
+  const double r2_rel = 0.5 * (std::pow(spec.radius_small / spec.radius_large, 2) + 1.0);
+  const double side_rel = std::sqrt(spec.n_grains * M_PI * r2_rel / (phi_max * stretch));
+  const double side = side_rel * spec.radius_large;  // [m]
+  if (side_rel <= 4.0) {
     const double n_min = std::floor(16.0 * spec.radius_large * spec.radius_large * phi_max * stretch / (M_PI * r2)) + 1;
     std::snprintf(buf, sizeof buf,
                   "key 'packing.n_grains': %d grains make a periodic cell of side %.3g m at phi = %.2f, not more than "
@@ -271,10 +274,22 @@ void check_packing_spec(const PackingSpec& spec, const Material& material) {
   const double w_r = overlap_ratio(f_mean, 0.5 * d_mean, material);
   if (w_r > hertz_max_overlap) {
     std::snprintf(buf, sizeof buf,
-                  "key 'packing.pressure': %.4g N/m presses the grains to a half overlap w/R ~ %.2g, past %.2g where "
-                  "the run declares itself unstable (and far past %.2g where Hertz's law holds); lower it (w/R grows "
-                  "as p^(2/3))",
-                  spec.pressure, w_r, hertz_max_overlap, hertz_warn_overlap);
+                  "key 'packing.pressure': %.4g N/m (with material.shear_modulus = %.4g Pa) presses the grains to a "
+                  "half overlap w/R ~ %.2g, past %.2g where the run declares itself unstable (and far past %.2g where "
+                  "Hertz's law holds); lower it (w/R grows as p^(2/3))",
+                  spec.pressure, material.shear_modulus, w_r, hertz_max_overlap, hertz_warn_overlap);
+    throw InputError(buf);
+  }
+  // Positions are stored to ε·L, so a contact force is known to 1.5·2εL/w of itself (see
+  // round_off_floor): past 1 % the packing is noise, and the servo would run all its iterations.
+  const double l_box = side * stretch * std::max(spec.tile_x, spec.tile_y);  // longest side, from above [m]
+  const double force_floor = 3.0 * std::numeric_limits<double>::epsilon() * l_box / (w_r * 0.5 * d_mean);
+  if (!(force_floor < 1e-2)) {
+    std::snprintf(buf, sizeof buf,
+                  "key 'packing.pressure': %.4g N/m (with material.shear_modulus = %.4g Pa) gives half overlaps w/R "
+                  "~ %.2g, so small that positions rounded to the box size make each contact force uncertain by %.2g "
+                  "of itself (more than 1 %%); raise it",
+                  spec.pressure, material.shear_modulus, w_r, force_floor);
     throw InputError(buf);
   }
 }

@@ -67,6 +67,7 @@ struct Case {
   std::vector<std::string> says;     // each must appear in stderr
   std::vector<std::string> allowed = {};  // files the case may leave in {d} (diagnostics of exit 3)
   bool keep_earlier = false;         // {d}/out/run.h5 holds a good run before, and must after
+  std::vector<std::string> never = {};  // must not appear in stderr (advice that does not apply)
 };
 
 // The tiny scene: 200 grains (0.2 s to prepare); probes that fit its 2.7 mm box.
@@ -170,6 +171,10 @@ std::vector<Case> table(const Inputs& in) {
       {"pressure_inf", P + "--set packing.pressure=inf", 2, {"packing.pressure", "finite"}},
       {"pressure_negative", P + "--set packing.pressure=-5", 2, {"packing.pressure", "out of range"}},
       {"pressure_string", P + "--set 'packing.pressure=\"high\"'", 2, {"packing.pressure", "number"}},
+      {"pressure_round_off", P + "--set packing.pressure=1e-300", 2, {"packing.pressure", "uncertain"}},
+      {"shear_modulus_huge", P + "--set material.shear_modulus=1e300", 2, {"material.shear_modulus", "out of range"}},
+      {"density_tiny", P + "--set material.density=1e-300", 2, {"material.density", "out of range"}},
+      {"radius_tiny", P + "--set packing.radius_small=1e-300", 2, {"packing.radius_small", "out of range"}},
       {"n_grains_real", P + "--set packing.n_grains=2.5e3", 2, {"packing.n_grains", "integer"}},
       {"radii_swapped", P + "--set packing.radius_small=2e-4", 2, {"packing.radius_small", "packing.radius_large"}},
       {"tile_zero", P + "--set packing.tile_x=0", 2, {"packing.tile_x"}},
@@ -188,21 +193,21 @@ std::vector<Case> table(const Inputs& in) {
       // scene files
       {"scene_missing", "prepare {d}/none.toml --out {d}/out", 2, {"none.toml"}},
       {"scene_is_folder", "prepare {g} --out {d}/out", 2, {"directory"}},
-      {"scene_syntax", "prepare {g}/syntax.toml --out {d}/out", 2, {"syntax.toml:2", "TOML syntax"}},
-      {"scene_unknown_section", "prepare {g}/section.toml --out {d}/out", 2, {"section.toml:1", "'pack'"}},
+      {"scene_syntax", "prepare {g}/syntax.toml --out {d}/out", 2, {"syntax.toml:2:", "TOML syntax"}},
+      {"scene_unknown_section", "prepare {g}/section.toml --out {d}/out", 2, {"section.toml:1:", "'pack'"}},
       {"out_is_a_file", "prepare {s} --out {g}/notes.txt --quiet", 2, {"--out", "notes.txt", "not a folder"}},
       // imported packings: every line checked, and named
-      {"csv_coincident", P + "--from {g}/coinc.csv", 2, {"coinc.csv:6", "coinc.csv:5", "overlaps"}},
-      {"csv_radius_9m", P + "--from {g}/r9.csv", 2, {"r9.csv:6", "median"}},
-      {"csv_radius_inf", P + "--from {g}/rinf.csv", 2, {"rinf.csv:6", "radius"}},
-      {"csv_radius_tiny", P + "--from {g}/rtiny.csv", 2, {"rtiny.csv:6", "median"}},
-      {"csv_x_nan", P + "--from {g}/nanx.csv", 2, {"nanx.csv:6", "finite"}},
-      {"csv_outside_box", P + "--from {g}/outside.csv", 2, {"outside.csv:6", "outside the box"}},
-      {"csv_box_inf", P + "--from {g}/lxinf.csv", 2, {"lxinf.csv:1", "Lx"}},
-      {"csv_cut_line", P + "--from {g}/cut.csv", 2, {"cut.csv:6"}},
-      {"csv_no_header", P + "--from {g}/nohead.csv", 2, {"nohead.csv:2", "header"}},
+      {"csv_coincident", P + "--from {g}/coinc.csv", 2, {"coinc.csv:6:", "coinc.csv:5 ", "overlaps"}},
+      {"csv_radius_9m", P + "--from {g}/r9.csv", 2, {"r9.csv:6:", "median"}},
+      {"csv_radius_inf", P + "--from {g}/rinf.csv", 2, {"rinf.csv:6:", "radius"}},
+      {"csv_radius_tiny", P + "--from {g}/rtiny.csv", 2, {"rtiny.csv:6:", "median"}},
+      {"csv_x_nan", P + "--from {g}/nanx.csv", 2, {"nanx.csv:6:", "finite"}},
+      {"csv_outside_box", P + "--from {g}/outside.csv", 2, {"outside.csv:6:", "outside the box"}},
+      {"csv_box_inf", P + "--from {g}/lxinf.csv", 2, {"lxinf.csv:1:", "Lx"}},
+      {"csv_cut_line", P + "--from {g}/cut.csv", 2, {"cut.csv:6:"}},
+      {"csv_no_header", P + "--from {g}/nohead.csv", 2, {"nohead.csv:2:", "header"}},
       {"csv_no_grains", P + "--from {g}/nogr.csv", 2, {"nogr.csv", "no grains"}},
-      {"csv_is_wall_2", P + "--from {g}/wall2.csv", 2, {"wall2.csv:3", "is_wall"}},
+      {"csv_is_wall_2", P + "--from {g}/wall2.csv", 2, {"wall2.csv:3:", "is_wall"}},
       {"packing_unknown_format", P + "--from {g}/notes.txt", 2, {"notes.txt", "unknown packing format"}},
       {"packing_garbage_h5", P + "--from {g}/garbage.h5", 2, {"garbage.h5", "not an HDF5"}},
       {"packing_truncated_h5", P + "--from {g}/trunc.h5", 2, {"trunc.h5"}},
@@ -219,18 +224,22 @@ std::vector<Case> table(const Inputs& in) {
       {"method_unknown", R + "--set 'run.method=\"fast\"'", 2, {"run.method", "fast"}},
       {"run_other_material", "run {s} --packing {g}/soft/packing.h5 --out {d}/out --quiet", 2,
        {"soft/packing.h5", "--allow-material-change"}},
-      {"run_csv_coincident", "run {s} --packing {g}/coinc.csv --out {d}/out --quiet", 2, {"coinc.csv:6"}},
+      {"run_csv_coincident", "run {s} --packing {g}/coinc.csv --out {d}/out --quiet", 2, {"coinc.csv:6:"}},
       {"run_packing_is_a_run", "run {s} --packing {g}/run.h5 --out {d}/out --quiet", 2, {"not a packing"}},
       {"run_packing_missing", "run {s} --packing {d}/none.h5 --out {d}/out --quiet", 2, {"none.h5"}},
       {"run_without_packing", "run {s} --out {d}/out --quiet", 2, {"no packing", "granwave prepare"}},
       {"run_keeps_earlier_result", R + "--set run.max_time=1e300", 2, {"run.max_time"}, {"out/run.h5"}, true},
-      {"force_1e3_mean", R + "--set run.force_amplitude=1e3", 3, {"run.force_amplitude"}, unstable},
-      {"timestep_too_large", R + "--set run.timestep=1e-5", 3, {"run.timestep"}, unstable},
+      {"force_1e3_mean", R + "--set run.force_amplitude=1e3", 3, {"lower run.force_amplitude"}, unstable, false,
+       {"dt_safety"}},
+      {"timestep_too_large", R + "--set run.timestep=1e-5", 3, {"run.timestep = 1e-05 s is too large"}, unstable, false,
+       {"force_amplitude"}},
       // analyze, render, figures, elastic, green, info
       {"analyze_packing", "analyze {g}/packing.h5 --out {d}/out --quiet", 2, {"packing.h5"}},
       {"analyze_garbage", "analyze {g}/garbage.h5 --out {d}/out --quiet", 2, {"garbage.h5"}},
       {"analyze_truncated", "analyze {g}/trunc.h5 --out {d}/out --quiet", 2, {"trunc.h5"}},
       {"analyze_missing", "analyze {d}/none.h5 --out {d}/out --quiet", 2, {"none.h5"}},
+      {"analyze_nu_half", "analyze {g}/run.h5 --out {d}/out --quiet --set analysis.elastic_nu=0.5", 2,
+       {"analysis.elastic_nu", "< 0.5"}},
       {"analyze_unknown_set", "analyze {g}/run.h5 --out {d}/out --quiet --set bogus.key=1", 2, {"bogus.key"}},
       {"render_missing", "render {d}/none.h5 --out {d}/out --quiet", 2, {"none.h5"}},
       {"render_size", "render {g}/run.h5 --out {d}/out --quiet --size 5x5", 2, {"--size"}},
@@ -271,6 +280,7 @@ TEST(BadInputCli, EveryCaseExitsWithItsCodeNamesTheCauseAndWritesNothing) {
     const Result r = run(d, in.g / "logs", args);
     EXPECT_EQ(r.code, c.code) << r.err;
     for (const auto& s : c.says) EXPECT_NE(r.err.find(s), std::string::npos) << "no '" << s << "' in:\n" << r.err;
+    for (const auto& s : c.never) EXPECT_EQ(r.err.find(s), std::string::npos) << "'" << s << "' in:\n" << r.err;
     for (const auto& f : files_under(d))
       EXPECT_NE(std::find(c.allowed.begin(), c.allowed.end(), f), c.allowed.end()) << "wrote " << f;
     if (c.keep_earlier) {
