@@ -63,8 +63,8 @@ int central_grain(const Packing& pk, const std::vector<std::uint8_t>& loose) {
 std::string unstable_advice(const RunSpec& rs, double start_overlap, double timestep) {
   std::ostringstream o;
   if (start_overlap > hertz_warn_overlap)
-    o << "the packing itself has overlaps up to w/R = " << start_overlap
-      << " before the force; prepare it at a lower packing.pressure";
+    o << "the packing itself is pressed to half overlaps w/R ~ " << start_overlap
+      << " (from <f>) before the force; prepare it at a lower packing.pressure";
   else if (rs.force_amplitude >= 1.0)
     o << "the point force is " << rs.force_amplitude
       << " <f>, not small against the contact forces: it drives the grain through its neighbours; lower "
