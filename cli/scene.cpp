@@ -9,6 +9,7 @@
 #include <toml++/toml.h>
 #include <variant>
 
+#include "cli/common.h"
 #include "sim/errors.h"
 
 namespace granwave::cli {
@@ -24,10 +25,10 @@ struct Key {
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
   bool min_exclusive = false;
+  bool max_exclusive = false;
 };
 
 std::vector<Key> keys_of(Scene& s) {
-  const double inf = std::numeric_limits<double>::infinity();
   auto pos = [](Key k) {
     k.min = 0.0;
     k.min_exclusive = true;
@@ -42,16 +43,27 @@ std::vector<Key> keys_of(Scene& s) {
     k.max = hi;
     return k;
   };
+  auto open_range = [&](Key k, double lo, double hi) {
+    k = range(k, lo, hi);
+    k.min_exclusive = k.max_exclusive = true;
+    return k;
+  };
   return {
       {"name", &s.name, "-", "scene name; outputs go to outputs/<name>/"},
       {"seed", &s.seed, "-", "random seed of the packing"},
-      nonneg({"threads", &s.threads, "-", "OpenMP threads, 0 = all cores"}),
-      pos({"material.shear_modulus", &s.material.shear_modulus, "Pa", "shear modulus G of the grains"}),
+      nonneg({"threads", &s.threads, "-", "OpenMP threads, 0 = all cores; at most 4 x the cores"}),
+      range({"material.shear_modulus", &s.material.shear_modulus, "Pa",
+             "shear modulus G of the grains (1e3: soft gels, to 1e13: beyond diamond)"},
+            1e3, 1e13),
       range({"material.poisson_ratio", &s.material.poisson_ratio, "-", "Poisson ratio of the grains"}, -1.0, 0.5),
-      pos({"material.density", &s.material.density, "kg/m^3", "grain density"}),
-      range({"packing.n_grains", &s.packing.n_grains, "-", "number of grains N of the periodic cell"}, 2, 1e8),
-      pos({"packing.radius_small", &s.packing.radius_small, "m", "radius of the small grains"}),
-      pos({"packing.radius_large", &s.packing.radius_large, "m", "radius of the large grains"}),
+      range({"material.density", &s.material.density, "kg/m^3", "grain density (1: aerogels, to 1e5: beyond osmium)"},
+            1.0, 1e5),
+      range({"packing.n_grains", &s.packing.n_grains, "-",
+             "number of grains N of the periodic cell; >= 8 so the cell exceeds 4 R (a grain must not reach two "
+             "images of one neighbour)"},
+            8, 1e8),
+      range({"packing.radius_small", &s.packing.radius_small, "m", "radius of the small grains (1 nm to 1 m)"}, 1e-9, 1.0),
+      range({"packing.radius_large", &s.packing.radius_large, "m", "radius of the large grains (1 nm to 1 m)"}, 1e-9, 1.0),
       pos({"packing.aspect", &s.packing.aspect, "-", "height / width of the periodic cell"}),
       pos({"packing.pressure", &s.packing.pressure, "N/m", "target 2D pressure"}),
       range({"packing.pressure_tolerance", &s.packing.pressure_tolerance, "-", "relative pressure tolerance"}, 1e-12, 0.5),
@@ -92,7 +104,8 @@ std::vector<Key> keys_of(Scene& s) {
       nonneg({"events.smooth_window", &s.events.smooth_window, "s", "moving mean for B, B' and the rise"}),
       range({"events.rise_fraction", &s.events.rise_fraction, "-", "reflected rise / (peak - minimum)"}, 1e-6, 1.0),
       range({"events.arrival_tolerance", &s.events.arrival_tolerance, "-", "early margin on expected arrivals"}, 0.0, 0.999),
-      range({"analysis.elastic_nu", &s.analysis.elastic_nu, "-", "Poisson ratio of the elastic reference"}, -1.0, 0.5),
+      open_range({"analysis.elastic_nu", &s.analysis.elastic_nu, "-", "Poisson ratio of the elastic reference"}, -1.0,
+                 0.5),
       range({"analysis.realizations", &s.analysis.realizations, "-", "realisations for granwave green"}, 1, 100000),
       range({"render.width", &s.render.width, "px", "image width"}, 16, 16384),
       range({"render.height", &s.render.height, "px", "image height"}, 16, 16384),
@@ -111,10 +124,10 @@ void assign(const Key& k, const toml::node& node, const std::string& at) {
   auto fail = [&](const std::string& why) { throw InputError(at + ": key '" + k.name + "': " + why); };
   auto check_range = [&](double v) {
     if (!std::isfinite(v)) fail("must be finite");
-    if (v < k.min || (k.min_exclusive && v == k.min) || v > k.max) {
+    if (v < k.min || (k.min_exclusive && v == k.min) || v > k.max || (k.max_exclusive && v == k.max)) {
       std::ostringstream o;
       o << v << " is out of range: must be " << (k.min_exclusive ? "> " : ">= ") << k.min;
-      if (std::isfinite(k.max)) o << " and <= " << k.max;
+      if (std::isfinite(k.max)) o << (k.max_exclusive ? " and < " : " and <= ") << k.max;
       if (k.unit != "-") o << " [" << k.unit << "]";
       fail(o.str());
     }
@@ -182,7 +195,14 @@ void validate(const Scene& s, const std::string& origin) {
     bad("key 'packing.start_fraction' must exceed 'packing.gas_fraction'");
   if (s.run.method != "dynamic" && s.run.method != "static")
     bad("key 'run.method' must be \"dynamic\" or \"static\", got \"" + s.run.method + "\"");
-  if (s.name.empty() || s.name.find('/') != std::string::npos) bad("key 'name' must be a non-empty name without '/'");
+  // The name is a folder under outputs/: a portable file name that stays there ("..", "/", a
+  // leading "-" read as an option by other tools, a leading "." hidden).
+  const bool name_ok = !s.name.empty() && s.name.size() <= 100 && s.name[0] != '.' && s.name[0] != '-' &&
+                       s.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._+-") ==
+                           std::string::npos;
+  if (!name_ok)
+    bad("key 'name': \"" + s.name + "\" is not a folder name: use 1 to 100 letters, digits and . _ + -, not starting "
+        "with . or -");
 }
 
 }  // namespace
@@ -226,7 +246,13 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   if (!in) throw InputError(path + ": cannot open the scene file");
   std::stringstream buf;
   buf << in.rdbuf();
-  return parse_scene(buf.str(), path, overrides);
+  if (in.bad()) throw InputError(path + ": cannot read the scene file (is it a folder?)");
+  Scene s = parse_scene(buf.str(), path, overrides);
+  // Legal TOML, but almost surely not what was meant (a wrong or truncated file).
+  if (toml::parse(buf.str()).empty())
+    warn(path + ": the scene file sets no key; every key" + (overrides.empty() ? "" : " not given by --set") +
+         " takes its built-in default (see 'granwave info " + path + "')");
+  return s;
 }
 
 std::string resolved_scene_toml(const Scene& scene) {

@@ -11,8 +11,14 @@ namespace granwave::cli {
 std::string stage_prepare(const Scene& scene, const std::string& dir, bool quiet);
 /// run: reads a packing (.h5 or .csv), records the transient into <dir>/run.h5 and
 /// <dir>/events.jsonl. Throws NumericalError (exit 3) if the run is unstable, Interrupted (130).
-/// With `resume`, continues from the run's resume file (RunRecorder::resume_source).
+/// How `run` treats what it finds: `resume` continues from the run's resume file
+/// (RunRecorder::resume_source); a packing.h5 of another material is refused unless
+/// `allow_material_change`.
+struct RunFlags {
+  bool resume = false;
+  bool allow_material_change = false;
+};
 std::string stage_run(const Scene& scene, const std::string& packing_path, const std::string& dir, bool quiet,
-                      bool resume = false);
+                      const RunFlags& flags = {});
 
 }  // namespace granwave::cli
