@@ -34,44 +34,40 @@ StaticSolution solve_static_response(const Grains& reference, const Box& box, co
                      " is a wall grain, a rattler or has no force-bearing contact: it cannot transmit the force");
   const DofMap map = make_dof_map(e, friction, &dropped);
   const Eigen::SparseMatrix<double> K = assemble_stiffness(e, map, friction);
-  // Symmetric diagonal scaling S K S with S = |diag K|^{-1/2}: translations [N/m] and rotations
-  // [N·m] become alike, pivots O(1). It changes the conditioning, not the solution, and needs no
-  // shift (none is added: a shift would move the answer).
-  const Eigen::Index n = K.rows();
-  Eigen::VectorXd s(n);
-  for (Eigen::Index r = 0; r < n; ++r) {
-    const double d = std::abs(K.coeff(r, r));
-    s[r] = d > 0.0 ? 1.0 / std::sqrt(d) : 1.0;
-  }
-  const Eigen::SparseMatrix<double> Ks = s.asDiagonal() * K * s.asDiagonal();
-  Eigen::VectorXd f = Eigen::VectorXd::Zero(n);
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(K.rows());
   const int k = map.per_grain;
   f[k * map.dof[force.grain]] = force.fx;
   f[k * map.dof[force.grain] + 1] = force.fy;
-  const Eigen::VectorXd fs = s.asDiagonal() * f;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(Ks);
+  // No shift and no scaling, so nothing changes the answer: LDLᵀ needs only non-zero pivots (with
+  // rattlers and their contacts out, K of the packings measured is even positive definite), and
+  // it is not affected by the different units of the translation [N/m] and rotation [N·m] rows
+  // (a symmetric diagonal scaling commutes with the factorisation). Eigen's
+  // simplicial LDLᵀ with AMD ordering was the fastest of the solvers measured at N = 1e4
+  // (bench/bench_static_solve.cpp).
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(K);
   if (solver.info() != Eigen::Success)
     throw NumericalError("static solve: K is singular (a floppy grain or cluster not attached to the walls)");
-  // Iterative refinement on the unshifted system: each step gains the digits the factorisation
-  // lost, until the residual stops falling.
-  Eigen::VectorXd v = solver.solve(fs);
-  Eigen::VectorXd res = fs - Ks * v;
+  // Iterative refinement on the same system: each step regains digits lost to round-off; stop
+  // when a step no longer halves the residual.
+  Eigen::VectorXd u = solver.solve(f);
+  Eigen::VectorXd res = f - K * u;
   StaticSolution out;
   double last = res.norm();
-  for (int it = 0; it < 8 && last > 0.0; ++it) {
-    const Eigen::VectorXd v2 = v + solver.solve(res);
-    const Eigen::VectorXd res2 = fs - Ks * v2;
-    if (!(res2.norm() < last)) break;
-    v = v2;
+  for (int it = 0; it < 4 && last > 0.0; ++it) {
+    const Eigen::VectorXd u2 = u + solver.solve(res);
+    const Eigen::VectorXd res2 = f - K * u2;
+    const double now = res2.norm();
+    if (!(now < last)) break;
+    u = u2;
     res = res2;
-    last = res.norm();
     out.refinements = it + 1;
+    const bool halved = now < 0.5 * last;
+    last = now;
+    if (!halved) break;
   }
-  const Eigen::VectorXd u = s.asDiagonal() * v;
   const double fn = f.norm();
-  out.residual = fn > 0.0 ? (f - K * u).norm() / fn : 0.0;
-  if (!std::isfinite(out.residual) || out.residual > 1e-6)
-  {
+  out.residual = fn > 0.0 ? last / fn : 0.0;
+  if (!std::isfinite(out.residual) || out.residual > 1e-6) {
     char why[160];
     std::snprintf(why, sizeof why, "static solve: K is singular or too ill-conditioned (relative residual %.3g)",
                   out.residual);
