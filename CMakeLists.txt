@@ -13,10 +13,21 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(GRANWAVE_NATIVE "Tune for this CPU (-march=native); off so CI binaries stay portable" OFF)
 option(GRANWAVE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GRANWAVE_BUILD_BENCH "Build Google Benchmark programs in bench/" OFF)
+option(GRANWAVE_FUZZ "Build the libFuzzer harnesses of tests/fuzz, everything with ASan+UBSan (clang; own build dir)" OFF)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(GRANWAVE_NATIVE)
   add_compile_options(-march=native)
+endif()
+if(GRANWAVE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GRANWAVE_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++), got ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  # Every library is instrumented, so a fault anywhere in a reader stops the fuzzer; undefined
+  # behaviour is a crash, not a warning.
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fsanitize=fuzzer-no-link,address,undefined>
+                      $<$<COMPILE_LANGUAGE:CXX>:-fno-sanitize-recover=all> -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 find_package(OpenMP REQUIRED)

@@ -14,3 +14,7 @@ foreach(module sim probes render cli)
       PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
   endif()
 endforeach()
+
+if(GRANWAVE_FUZZ)
+  add_subdirectory(fuzz)
+endif()

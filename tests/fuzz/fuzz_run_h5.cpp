@@ -1,0 +1,42 @@
+// libFuzzer harness: the readers of run.h5 — probes/analysis.cpp read_run (`analyze`, `green`)
+// and render/run_reader.cpp RunReader (`render`: grid, reference packing, static field, force
+// changes, every snapshot).
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "fuzz_input.h"
+#include "probes/analysis.h"
+#include "render/run_reader.h"
+#include "sim/errors.h"
+
+namespace {
+void read_for_render(const std::string& path) {
+  using namespace granwave::render;
+  const RunReader run(path);
+  run.scene_name();
+  run.scene_text();
+  run.status();
+  run.force_grain();
+  run.reference();
+  if (run.has_static_field())
+    for (auto c : {StressComponent::xx, StressComponent::yy, StressComponent::xy}) run.static_field(c);
+  if (run.has_force_changes()) run.force_changes();
+  std::vector<double> row;
+  for (std::size_t k = 0; k < run.snapshot_count(); ++k)
+    for (auto c : {StressComponent::xx, StressComponent::yy, StressComponent::xy}) run.read_snapshot_values(k, c, row);
+}
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const auto& path = granwave::fuzz::write_input(data, size, ".h5");
+  try {
+    granwave::probes::read_run(path);
+  } catch (const granwave::InputError&) {
+  }
+  try {
+    read_for_render(path);
+  } catch (const granwave::InputError&) {
+  }
+  return 0;
+}
