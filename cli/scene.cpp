@@ -1,6 +1,7 @@
 #include "cli/scene.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -258,7 +259,7 @@ std::string resolved_scene_toml(const Scene& scene) {
               v.precision(prec);
               v << *p;
               str = v.str();
-              if (std::stod(str) == *p) break;
+              if (std::strtod(str.c_str(), nullptr) == *p) break;  // stod throws on subnormals
             }
             if (str.find_first_of(".eEn") == std::string::npos) str += ".0";
             o << str;
