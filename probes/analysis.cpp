@@ -194,7 +194,9 @@ RunData read_run(const std::string& path) {
   in.status = attr_string(f, "/", "status", "unknown");
   in.granwave_version = attr_string(f, "/", "granwave_version", "unknown");
   in.git_hash = attr_string(f, "/", "git_hash", "unknown");
-  in.seed = static_cast<long>(attr_double(f, "/", "seed", 0.0));
+  in.seed = f.has_attr("/", "seed") ? f.read_attr_integer("/", "seed", std::numeric_limits<long>::min(),
+                                                         std::numeric_limits<long>::max())
+                                     : 0;
   in.force_x = required_attr(f, "/", "force_x");
   in.force_y = required_attr(f, "/", "force_y");
   in.mean_force = attr_double(f, "/", "mean_force", kNan);
@@ -207,10 +209,12 @@ RunData read_run(const std::string& path) {
   in.cell = required_attr(f, "/grid", "cell");
   if (!(in.cell > 0)) throw InputError(path + ": /grid@cell must be > 0");
   const double ox = required_attr(f, "/grid", "origin_x"), oy = required_attr(f, "/grid", "origin_y");
-  const int ix_min = static_cast<int>(required_attr(f, "/grid", "ix_min"));
-  const int iy_min = static_cast<int>(required_attr(f, "/grid", "iy_min"));
-  const int nx = static_cast<int>(required_attr(f, "/grid", "nx"));
-  const int ny = static_cast<int>(required_attr(f, "/grid", "ny"));
+  const auto grid_int = [&](const char* name) {
+    required_attr(f, "/grid", name);  // present and finite
+    const int lo = std::numeric_limits<int>::min(), hi = std::numeric_limits<int>::max();
+    return static_cast<int>(f.read_attr_integer("/grid", name, lo, hi));
+  };
+  const int ix_min = grid_int("ix_min"), iy_min = grid_int("iy_min"), nx = grid_int("nx"), ny = grid_int("ny");
   if (nx <= 0 || ny <= 0) throw InputError(path + ": /grid has no cells (nx = " + std::to_string(nx) + ", ny = " + std::to_string(ny) + ")");
   in.lx = nx * in.cell;
   in.lx_source = "nx*cell (upper bound: the run file stores no period and no contact crosses the seam)";
@@ -230,26 +234,12 @@ RunData read_run(const std::string& path) {
   }
   if (!(in.lx > 0)) throw InputError(path + ": the period in x must be > 0");
 
-  // Column centroids: a periodic grid's seam columns may be clipped.
-  std::vector<double> cx(static_cast<std::size_t>(nx));
-  for (int i = 0; i < nx; ++i) cx[static_cast<std::size_t>(i)] = ix_min + i;
-  {
-    const CellGrid g = make_periodic_grid(ox, oy, in.cell, in.lx, oy, oy);
-    if (g.nx == nx && g.ix_min == ix_min)
-      for (int i = 0; i < nx; ++i) cx[static_cast<std::size_t>(i)] = g.centre_x(ix_min + i);
-  }
-  locate_walls(f, in, iy_min, ny);
-  if (!(in.wall_bottom < 0 && in.wall_top > 0))
-    throw InputError(path + ": the force is not between the walls (bottom " + num(in.wall_bottom) + " l, top " +
-                     num(in.wall_top) + " l relative to it)");
-
-  // Static field, per unit force.
+  // Static field, per unit force: read first, so nx x ny is known to be the grid of the file.
   ResponseField& fld = run.field;
   fld.ix_min = ix_min;
   fld.iy_min = iy_min;
   fld.nx = nx;
   fld.ny = ny;
-  fld.x = cx;
   const double scale = in.cell / in.force();
   for (auto [name, dst] : {std::pair{"/static/sigma_xx", &fld.xx}, {"/static/sigma_yy", &fld.yy}, {"/static/sigma_xy", &fld.xy}}) {
     *dst = required(f, name);
@@ -258,6 +248,26 @@ RunData read_run(const std::string& path) {
                        std::to_string(std::size_t(nx) * std::size_t(ny)));
     for (double& v : *dst) v *= scale;
   }
+
+  // The grid spans the period: nx = 2M + 1 cells with M = ⌈lx/2l − 1/2⌉ (make_periodic_grid).
+  if (!(in.lx <= (nx + 2.0) * in.cell))
+    throw InputError(path + ": the period in x, " + num(in.lx) + " m (" + in.lx_source + "), is wider than the " +
+                     std::to_string(nx) + " cells of /grid");
+
+  // Column centroids: a periodic grid's seam columns may be clipped.
+  std::vector<double> cx(static_cast<std::size_t>(nx));
+  for (int i = 0; i < nx; ++i) cx[static_cast<std::size_t>(i)] = ix_min + i;
+  {
+    const CellGrid g = make_periodic_grid(ox, oy, in.cell, in.lx, oy, oy);
+    if (g.nx == nx && g.ix_min == ix_min)
+      for (int i = 0; i < nx; ++i) cx[static_cast<std::size_t>(i)] = g.centre_x(ix_min + i);
+  }
+  fld.x = cx;
+
+  locate_walls(f, in, iy_min, ny);
+  if (!(in.wall_bottom < 0 && in.wall_top > 0))
+    throw InputError(path + ": the force is not between the walls (bottom " + num(in.wall_bottom) + " l, top " +
+                     num(in.wall_top) + " l relative to it)");
 
   // Probes.
   if (f.exists("/probes/position")) {
@@ -296,8 +306,11 @@ RunData read_run(const std::string& path) {
     const auto value = f.exists("/events/value") ? f.read_doubles("/events/value") : std::vector<double>(E, kNan);
     if (rule.size() != E || step.size() != E || time.size() != E || probe.size() != E || value.size() != E)
       throw InputError(path + ": the /events columns have different lengths");
-    for (std::size_t e = 0; e < E; ++e)
+    for (std::size_t e = 0; e < E; ++e) {
+      if (!(std::abs(step[e]) < 9e18 && std::abs(probe[e]) <= std::numeric_limits<int>::max()))
+        throw InputError(path + ": /events row " + std::to_string(e) + " has a step or probe index out of range");
       run.events.push_back({kind[e], rule[e], static_cast<long>(step[e]), time[e], static_cast<int>(probe[e]), value[e]});
+    }
   }
   return run;
 }

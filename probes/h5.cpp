@@ -1,6 +1,7 @@
 #include "probes/h5.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -19,9 +20,43 @@ void check(herr_t status, const std::string& what) {
   if (status < 0) throw std::runtime_error("HDF5: " + what);
 }
 
+// Number of values of an open attribute (−1 if unknown).
+hssize_t attr_values(hid_t a) {
+  const hid_t space = H5Aget_space(a);
+  const hssize_t n = space < 0 ? -1 : H5Sget_simple_extent_npoints(space);
+  if (space >= 0) H5Sclose(space);
+  return n;
+}
+
 std::string parent_of(const std::string& name) {
   const auto pos = name.find_last_of('/');
   return pos == std::string::npos || pos == 0 ? "/" : name.substr(0, pos);
+}
+
+// A damaged header can claim any number of values: unless the data are compressed, the file must
+// store them all. Checked before memory is allocated for them (else a flipped bit asks for TB);
+// on failure the dataset and its dataspace are closed.
+void check_stored(hid_t d, hid_t space, const std::string& name, const std::string& path) {
+  const hssize_t n = space < 0 ? -1 : H5Sget_simple_extent_npoints(space);
+  const hid_t type = H5Dget_type(d), dcpl = H5Dget_create_plist(d);
+  const std::size_t size = type < 0 ? 0 : H5Tget_size(type);
+  bool compressed = false;
+  const int filters = dcpl < 0 ? 0 : H5Pget_nfilters(dcpl);
+  for (int k = 0; k < filters; ++k) {
+    unsigned flags = 0, config = 0;
+    std::size_t nvalues = 0;
+    compressed |= H5Pget_filter2(dcpl, static_cast<unsigned>(k), &flags, &nvalues, nullptr, 0, nullptr, &config) !=
+                  H5Z_FILTER_FLETCHER32;
+  }
+  if (dcpl >= 0) H5Pclose(dcpl);
+  if (type >= 0) H5Tclose(type);
+  const bool ok = n >= 0 && size > 0 && (compressed || H5Dget_storage_size(d) / size >= static_cast<hsize_t>(n));
+  if (!ok) {
+    if (space >= 0) H5Sclose(space);
+    H5Dclose(d);
+    throw InputError(path + ": dataset " + name + " claims " + std::to_string(n) +
+                     " values but the file does not hold them (damaged or truncated file)");
+  }
 }
 
 template <class T>
@@ -29,6 +64,7 @@ std::vector<T> read_any(hid_t file, const std::string& name, hid_t type, const s
   hid_t d = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
   if (d < 0) throw InputError(path + ": missing dataset " + name);
   hid_t s = H5Dget_space(d);
+  check_stored(d, s, name, path);
   const hssize_t n = H5Sget_simple_extent_npoints(s);
   std::vector<T> v(static_cast<std::size_t>(n));
   herr_t st = n > 0 ? H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) : 0;
@@ -151,9 +187,10 @@ std::vector<std::string> File::read_strings(const std::string& name) const {
   if (!exists(name)) throw InputError(path_ + ": missing dataset " + name);
   const hid_t d = H5Dopen2(id_, name.c_str(), H5P_DEFAULT);
   if (d < 0) throw InputError(path_ + ": cannot open dataset " + name);
-  const hid_t type = H5Dget_type(d);
   const hid_t space = H5Dget_space(d);
+  check_stored(d, space, name, path_);
   const hssize_t n = H5Sget_simple_extent_npoints(space);
+  const hid_t type = H5Dget_type(d);
   std::vector<std::string> out;
   herr_t st = 0;
   if (H5Tget_class(type) != H5T_STRING) {
@@ -251,18 +288,23 @@ std::string File::read_attr_string(const std::string& object, const std::string&
   if (a < 0) throw InputError(path_ + ": missing attribute " + object + "@" + name);
   hid_t type = H5Aget_type(a);
   std::string out;
-  if (H5Tis_variable_str(type) > 0) {
-    char* s = nullptr;
-    H5Aread(a, type, &s);
-    if (s) out = s;
-    H5free_memory(s);
-  } else {
-    std::vector<char> buf(H5Tget_size(type) + 1, '\0');
-    H5Aread(a, type, buf.data());
-    out = buf.data();
+  herr_t st = -1;
+  // One string: a damaged or foreign attribute may hold several values, or none, or numbers.
+  if (attr_values(a) == 1 && H5Tget_class(type) == H5T_STRING) {
+    if (H5Tis_variable_str(type) > 0) {
+      char* s = nullptr;
+      st = H5Aread(a, type, &s);
+      if (s) out = s;
+      H5free_memory(s);
+    } else {
+      std::vector<char> buf(H5Tget_size(type) + 1, '\0');
+      st = H5Aread(a, type, buf.data());
+      out = buf.data();
+    }
   }
   H5Tclose(type);
   H5Aclose(a);
+  if (st < 0) throw InputError(path_ + ": attribute " + object + "@" + name + " is not a string");
   return out;
 }
 
@@ -270,9 +312,20 @@ double File::read_attr_double(const std::string& object, const std::string& name
   hid_t a = H5Aopen_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
   if (a < 0) throw InputError(path_ + ": missing attribute " + object + "@" + name);
   double v = 0.0;
-  H5Aread(a, H5T_NATIVE_DOUBLE, &v);
+  const herr_t st = attr_values(a) == 1 ? H5Aread(a, H5T_NATIVE_DOUBLE, &v) : -1;
   H5Aclose(a);
+  if (st < 0) throw InputError(path_ + ": attribute " + object + "@" + name + " is not a number");
   return v;
+}
+
+long File::read_attr_integer(const std::string& object, const std::string& name, long lo, long hi) const {
+  const double v = read_attr_double(object, name);
+  // Compared as doubles (casting an out-of-range double to an integer is undefined); hi + 1 is
+  // exact for int limits and for LONG_MAX, whose double is already 2^63.
+  if (!(v >= static_cast<double>(lo) && v < static_cast<double>(hi) + 1.0) || v != std::floor(v))
+    throw InputError(path_ + ": attribute " + object + "@" + name + " must be an integer in [" + std::to_string(lo) +
+                     ", " + std::to_string(hi) + "], got " + std::to_string(v));
+  return static_cast<long>(v);
 }
 
 Table::Table(File& f, const std::string& name, std::size_t cols, const std::string& units,

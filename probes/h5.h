@@ -58,6 +58,8 @@ class File {
   double read_scalar(const std::string& name) const;
   std::string read_attr_string(const std::string& object, const std::string& name) const;
   double read_attr_double(const std::string& object, const std::string& name) const;
+  /// An integer stored as any number; InputError unless it is one in [lo, hi].
+  long read_attr_integer(const std::string& object, const std::string& name, long lo, long hi) const;
   bool has_attr(const std::string& object, const std::string& name) const;
 
  private:

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "granwave_version.h"
@@ -103,8 +104,13 @@ Packing read_packing_h5(const std::string& path) {
   pk.stats.phi = scalar("/stats/phi");
   pk.stats.z = scalar("/stats/z");
   pk.stats.z_all = scalar("/stats/z_all");
-  pk.stats.rattlers = static_cast<int>(scalar("/stats/rattlers"));
-  pk.stats.contacts = static_cast<int>(scalar("/stats/contacts"));
+  auto count = [&](const char* name) {
+    const double v = scalar(name);
+    if (!(v >= 0 && v <= std::numeric_limits<int>::max())) throw InputError(path + ": " + name + " is not a count");
+    return static_cast<int>(v);
+  };
+  pk.stats.rattlers = count("/stats/rattlers");
+  pk.stats.contacts = count("/stats/contacts");
   pk.stats.pressure = scalar("/stats/pressure");
   pk.stats.mean_force = scalar("/stats/mean_force");
   pk.stats.max_residual = scalar("/stats/max_residual_force");

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "sim/errors.h"
 
@@ -32,11 +33,8 @@ std::string attr_or(const h5::File& f, const std::string& object, const std::str
   return f.has_attr(object, name) ? f.read_attr_string(object, name) : std::string();
 }
 
-long int_attr(const h5::File& f, const std::string& object, const std::string& name) {
-  const double v = f.read_attr_double(object, name);
-  if (!std::isfinite(v) || v != std::floor(v))
-    throw InputError(f.path() + ": attribute " + object + "@" + name + " is not an integer");
-  return static_cast<long>(v);
+int int_attr(const h5::File& f, const std::string& object, const std::string& name) {
+  return static_cast<int>(f.read_attr_integer(object, name, std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
 }
 
 std::vector<Contact> read_contacts(const h5::File& f, const std::string& i_name, const std::string& j_name,
@@ -151,10 +149,10 @@ RunReader::RunReader(const std::string& path) : path_(path), file_(h5::File::ope
   grid_.cell = file_.read_attr_double("/grid", "cell");
   grid_.origin_x = file_.read_attr_double("/grid", "origin_x");
   grid_.origin_y = file_.read_attr_double("/grid", "origin_y");
-  grid_.ix_min = static_cast<int>(int_attr(file_, "/grid", "ix_min"));
-  grid_.iy_min = static_cast<int>(int_attr(file_, "/grid", "iy_min"));
-  grid_.nx = static_cast<int>(int_attr(file_, "/grid", "nx"));
-  grid_.ny = static_cast<int>(int_attr(file_, "/grid", "ny"));
+  grid_.ix_min = int_attr(file_, "/grid", "ix_min");
+  grid_.iy_min = int_attr(file_, "/grid", "iy_min");
+  grid_.nx = int_attr(file_, "/grid", "nx");
+  grid_.ny = int_attr(file_, "/grid", "ny");
   if (!(grid_.cell > 0) || grid_.nx <= 0 || grid_.ny <= 0 || !std::isfinite(grid_.origin_x) ||
       !std::isfinite(grid_.origin_y))
     throw InputError(path + ": /grid has an empty or invalid cell grid (cell = " + std::to_string(grid_.cell) +
@@ -180,7 +178,7 @@ std::string RunReader::status() const { return attr_or(file_, "/", "status"); }
 std::optional<std::size_t> RunReader::force_grain() const {
   if (!file_.has_attr("/", "force_grain")) return std::nullopt;
   const double g = file_.read_attr_double("/", "force_grain");
-  if (!(g >= 0) || g != std::floor(g)) return std::nullopt;
+  if (!(g >= 0 && g <= std::numeric_limits<int>::max()) || g != std::floor(g)) return std::nullopt;
   return static_cast<std::size_t>(g);
 }
 
