@@ -29,5 +29,7 @@ foreach(h ${GRANWAVE_FUZZ_HARNESSES})
   add_test(NAME ${h}_smoke
     COMMAND ${h} -max_total_time=${GRANWAVE_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048 ${dict}
             -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/${h}- ${scratch} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${h})
-  set_tests_properties(${h}_smoke PROPERTIES LABELS fuzz TIMEOUT 120)
+  # HDF5 mallocs lengths read from damaged metadata: a failed malloc is its error path (README.md).
+  set_tests_properties(${h}_smoke PROPERTIES LABELS fuzz TIMEOUT 120
+    ENVIRONMENT "ASAN_OPTIONS=allocator_may_return_null=1")
 endforeach()
