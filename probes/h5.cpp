@@ -322,9 +322,12 @@ long File::read_attr_integer(const std::string& object, const std::string& name,
   const double v = read_attr_double(object, name);
   // Compared as doubles (casting an out-of-range double to an integer is undefined); hi + 1 is
   // exact for int limits and for LONG_MAX, whose double is already 2^63.
-  if (!(v >= static_cast<double>(lo) && v < static_cast<double>(hi) + 1.0) || v != std::floor(v))
+  if (!(v >= static_cast<double>(lo) && v < static_cast<double>(hi) + 1.0) || v != std::floor(v)) {
+    char got[32];
+    std::snprintf(got, sizeof got, "%.17g", v);
     throw InputError(path_ + ": attribute " + object + "@" + name + " must be an integer in [" + std::to_string(lo) +
-                     ", " + std::to_string(hi) + "], got " + std::to_string(v));
+                     ", " + std::to_string(hi) + "], got " + got);
+  }
   return static_cast<long>(v);
 }
 
