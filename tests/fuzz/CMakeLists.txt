@@ -22,14 +22,18 @@ foreach(h ${GRANWAVE_FUZZ_HARNESSES})
   target_link_options(${h} PRIVATE -fsanitize=fuzzer)
   set(scratch ${CMAKE_CURRENT_BINARY_DIR}/scratch/${h})
   file(MAKE_DIRECTORY ${scratch})
-  set(dict)
+  set(extra)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${h}.dict)
-    set(dict -dict=${CMAKE_CURRENT_SOURCE_DIR}/${h}.dict)
+    list(APPEND extra -dict=${CMAKE_CURRENT_SOURCE_DIR}/${h}.dict)
+  endif()
+  # HDF5 mallocs lengths read from damaged metadata (a failed malloc is its error path) and leaks
+  # in its own error paths (README.md): neither is granwave's to fix.
+  set(asan allocator_may_return_null=1)
+  if(h MATCHES "_h5$")
+    set(asan ${asan}:detect_leaks=0)
   endif()
   add_test(NAME ${h}_smoke
-    COMMAND ${h} -max_total_time=${GRANWAVE_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048 ${dict}
+    COMMAND ${h} -max_total_time=${GRANWAVE_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048 ${extra}
             -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/${h}- ${scratch} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${h})
-  # HDF5 mallocs lengths read from damaged metadata: a failed malloc is its error path (README.md).
-  set_tests_properties(${h}_smoke PROPERTIES LABELS fuzz TIMEOUT 120
-    ENVIRONMENT "ASAN_OPTIONS=allocator_may_return_null=1")
+  set_tests_properties(${h}_smoke PROPERTIES LABELS fuzz TIMEOUT 120 ENVIRONMENT "ASAN_OPTIONS=${asan}")
 endforeach()
