@@ -24,15 +24,18 @@ std::vector<ContactDyad> change_dyads(const ResponseEngine& e) {
 
 namespace {
 /// The displacement factor at which the convective part is evaluated, and 1/it to scale it back.
-/// Nonlinear: the real displacement (factor 1). Linear: the directional derivative of the
-/// coarse-grained reference field along u, by a difference over a fixed step of 1e-6 l for the
-/// largest displacement, so that the part is exactly proportional to u, and keeps ~1e-10 of its
-/// digits whatever the force (a difference at u itself keeps only ~ε·l/u of them).
+/// The part is computed by difference of clipped segment lengths, which keeps only ~ε·l/u of its
+/// digits at a displacement u: for a largest displacement below 1e-6 l it is evaluated as the
+/// directional derivative along u, by the difference over a fixed step of 1e-6 l (keeping ~1e-10,
+/// whatever the force; its second-order error is ~1e-6 of this part, itself ~p/k ~ 1e-3 of the
+/// response), above that at u itself. A linear response always takes the derivative, so the
+/// part is exactly proportional to u.
 double convective_factor(const ResponseEngine& e, double cell) {
-  if (!e.linear()) return 1.0;
   double umax = 0.0;
   for (std::size_t a = 0; a < e.ux.size(); ++a) umax = std::max(umax, std::hypot(e.ux[a], e.uy[a]));
-  return umax > 0.0 ? 1e-6 * cell / umax : 0.0;
+  if (umax == 0.0) return 0.0;
+  const double derivative = 1e-6 * cell / umax;
+  return e.linear() ? derivative : std::max(1.0, derivative);
 }
 }  // namespace
 

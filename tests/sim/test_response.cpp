@@ -9,6 +9,7 @@
 #include "sim/prepare.h"
 #include "sim/response.h"
 #include "sim/static_solve.h"
+#include "sim_test_util.h"
 
 namespace granwave {
 namespace {
@@ -137,9 +138,9 @@ TEST(StaticResponse, StressIntegralAcrossRowsBalancesTheForce) {
 
 // Reference: the response of a linear(ised) system is proportional to the force. The response
 // engine evaluates force changes without cancellation, so the coarse-grained σ_yy field per unit
-// force, mid-transient, is the same for f = 1e-8 … 1e-3 <f> to 1e-4 of its peak (the
-// nonlinearity of the Hertz law is O(f/<f>) relative: 2e-5 at 1e-3 <f>; the convective part by
-// difference keeps ~4e-6 at 1e-8 <f>), and exactly zero for f = 0.
+// force, mid-transient, is the same for f = 1e-10 … 1e-3 <f> to 1e-4 of its peak, and to 1e-6 up
+// to 1e-5 <f> (the nonlinearity of the Hertz law is O(f/<f>) relative: 2e-5 at 1e-3 <f>; the
+// convective part keeps ~1e-10 of its digits whatever f), and exactly zero for f = 0.
 TEST(ResponseEngine, ResponsePerUnitForceIsIndependentOfAmplitude) {
   const Packing& pk = shared_packing();
   Material m;
@@ -152,7 +153,7 @@ TEST(ResponseEngine, ResponsePerUnitForceIsIndependentOfAmplitude) {
   const auto grid = probes::make_periodic_grid(pk.grains.x[c], pk.grains.y[c], l, pk.box.lx, 0.0, pk.box.ly);
   std::vector<double> ref;
   double peak = 0.0;
-  for (double amp : {1e-6, 1e-8, 1e-7, 1e-5, 1e-4, 1e-3, 0.0}) {
+  for (double amp : {1e-6, 1e-10, 1e-8, 1e-7, 1e-5, 1e-4, 1e-3, 0.0}) {
     const double f = amp * mean_force(pk);
     ResponseEngine e(pk.grains, pk.box, m, o);
     e.set_point_force({c, 0.0, -f});
@@ -179,7 +180,8 @@ TEST(ResponseEngine, ResponsePerUnitForceIsIndependentOfAmplitude) {
     }
     double diff = 0.0;
     for (std::size_t k = 0; k < ref.size(); ++k) diff = std::max(diff, std::abs(per_unit[k] - ref[k]));
-    EXPECT_LE(diff, 1e-4 * peak) << "f = " << amp << " <f> against 1e-6 <f>";
+    EXPECT_LE(diff, (amp <= 1e-5 ? 1e-6 : 1e-4) * peak) << "f = " << amp << " <f> against 1e-6 <f>";
+    RecordProperty("per_unit_diff_" + test::sci(amp), test::sci(diff / peak));
   }
 }
 
