@@ -92,6 +92,25 @@ void write_events_jsonl(const std::string& path, const std::vector<RunEvent>& ev
     throw IoError(tmp + ": cannot rename to " + path + ": " + ec.message());
   }
 }
+// The event table (DESIGN §4) under `group`: /events of the run, /resume/events of a checkpoint.
+void write_event_table(h5::File& f, const std::string& group, const std::vector<RunEvent>& events) {
+  std::vector<std::string> kind, rule;
+  std::vector<double> step, time, probe, value;
+  for (const auto& ev : events) {
+    kind.push_back(ev.kind);
+    rule.push_back(ev.rule);
+    step.push_back(static_cast<double>(ev.step));
+    time.push_back(ev.time);
+    probe.push_back(ev.probe);
+    value.push_back(ev.value);
+  }
+  f.write_strings(group + "/kind", kind, "event kind: perturb, front, A, B, front', A', B', equilibrium, unstable");
+  f.write_strings(group + "/rule", rule, "the rule that fired, with its parameter values");
+  f.write(group + "/step", step, "1", "step at which the event was recorded");
+  f.write(group + "/time", time, "s", "time of the event");
+  f.write(group + "/probe", probe, "1", "probe index, -1 for engine events");
+  f.write(group + "/value", value, "N/m", "sigma_yy at the probe (probe events); see the rule for engine events");
+}
 }  // namespace
 
 RunRecorder::RunRecorder(const std::string& dir, const Provenance& prov, const ResponseEngine& e, RecorderSetup setup,
@@ -243,22 +262,7 @@ std::string RunRecorder::finish(const ResponseEngine& e, const std::string& stat
     f.write("/static/dfn", dfn, "N", "final change of normal force per reference contact");
     f.write("/static/dft", dft, "N", "final tangential force per reference contact (zero in the reference)");
   }
-  std::vector<std::string> kind, rule;
-  std::vector<double> step, time, probe, value;
-  for (const auto& ev : events_) {
-    kind.push_back(ev.kind);
-    rule.push_back(ev.rule);
-    step.push_back(static_cast<double>(ev.step));
-    time.push_back(ev.time);
-    probe.push_back(ev.probe);
-    value.push_back(ev.value);
-  }
-  f.write_strings("/events/kind", kind, "event kind: perturb, front, A, B, front', A', B', equilibrium, unstable");
-  f.write_strings("/events/rule", rule, "the rule that fired, with its parameter values");
-  f.write("/events/step", step, "1", "step at which the event was recorded");
-  f.write("/events/time", time, "s", "time of the event");
-  f.write("/events/probe", probe, "1", "probe index, -1 for engine events");
-  f.write("/events/value", value, "N/m", "sigma_yy at the probe (probe events); see the rule for engine events");
+  write_event_table(f, "/events", events_);
   f.attr("/", "status", status);
   for (auto* t : {&t_time_, &t_step_, &t_sxx_, &t_syy_, &t_sxy_, &t_ke_, &s_time_, &s_xx_, &s_yy_, &s_xy_}) t->reset();
   // Only a complete run replaces run.h5 and events.jsonl; any other ends beside them.
@@ -330,22 +334,7 @@ void RunRecorder::write_resume_state(h5::File& f, const ResponseEngine& e, const
   f.write(g + "tqb", s.tqb, "N m", "last torque on the second grain per pair");
   f.write(g + "dfn", s.dfn, "N", "last normal force change per pair");
   f.write(g + "ft", s.ft, "N", "last tangential force per pair");
-  std::vector<std::string> kind, rule;
-  std::vector<double> step, time, probe, value;
-  for (const auto& ev : events_) {
-    kind.push_back(ev.kind);
-    rule.push_back(ev.rule);
-    step.push_back(static_cast<double>(ev.step));
-    time.push_back(ev.time);
-    probe.push_back(ev.probe);
-    value.push_back(ev.value);
-  }
-  f.write_strings("/resume/events/kind", kind, "events so far, before the detectors were finished");
-  f.write_strings("/resume/events/rule", rule, "their rules");
-  f.write("/resume/events/step", step, "1", "their steps");
-  f.write("/resume/events/time", time, "s", "their times");
-  f.write("/resume/events/probe", probe, "1", "their probes");
-  f.write("/resume/events/value", value, "N/m", "their values");
+  write_event_table(f, "/resume/events", events_);  // so far, before the detectors were finished
 }
 
 void RunRecorder::checkpoint(const ResponseEngine& e, const LoopState& loop) {

@@ -55,20 +55,6 @@ const Packing& shared_packing() {
   return p;
 }
 
-int central(const Packing& pk) {
-  int best = -1;
-  double bd = 1e300;
-  for (std::size_t a = 0; a < pk.grains.size(); ++a) {
-    if (pk.grains.is_wall[a] || pk.rattler[a]) continue;
-    const double d = std::hypot(pk.grains.x[a] - 0.5 * pk.box.lx, pk.grains.y[a] - 0.5 * pk.box.ly);
-    if (d < bd) {
-      bd = d;
-      best = static_cast<int>(a);
-    }
-  }
-  return best;
-}
-
 /// Static response by the direct solve, loaded into a response engine that evaluates its forces
 /// and dyads to first order over the solve's network.
 ResponseEngine static_engine(const Packing& pk, double fy, bool friction) {
@@ -76,7 +62,7 @@ ResponseEngine static_engine(const Packing& pk, double fy, bool friction) {
   m.friction = friction ? 0.3 : 0.0;
   EngineOptions o;
   o.friction = friction;
-  const int c = central(pk);
+  const int c = test::central_grain(pk);
   PointForce f{c, 0.0, fy};
   StaticSolution s = solve_static_response(pk.grains, pk.box, m, friction, f, pk.rattler);
   ResponseEngine e(pk.grains, pk.box, m, o);
@@ -115,7 +101,7 @@ TEST(StaticResponse, StressIntegralAcrossRowsBalancesTheForce) {
   const Packing& pk = shared_packing();
   const double f = 1e-6 * mean_force(pk);
   ResponseEngine e = static_engine(pk, -f, true);
-  const int c = central(pk);
+  const int c = test::central_grain(pk);
   const double l = 0.5e-3;
   auto grid = probes::make_periodic_grid(pk.grains.x[c], pk.grains.y[c], l, pk.box.lx, 0.0, pk.box.ly);
   // σ^per − σ^ref, as the recorder computes it (probes/response_stress.h).
@@ -148,7 +134,7 @@ TEST(ResponseEngine, ResponsePerUnitForceIsIndependentOfAmplitude) {
   o.friction = true;
   o.damping = 2e5;
   o.damping_rot = 2e5;
-  const int c = central(pk);
+  const int c = test::central_grain(pk);
   const double l = 0.5e-3;
   const auto grid = probes::make_periodic_grid(pk.grains.x[c], pk.grains.y[c], l, pk.box.lx, 0.0, pk.box.ly);
   std::vector<double> ref;
@@ -198,7 +184,7 @@ TEST(ResponseEngine, DynamicsReachTheStaticSolution) {
   o.friction = false;
   o.damping = 3e5;  // about critical for the slowest modes of this small box: fastest settling
   ResponseEngine dyn(pk.grains, pk.box, m, o);
-  const int c = central(pk);
+  const int c = test::central_grain(pk);
   dyn.set_point_force({c, 0.0, -f});
   for (int s = 0; s < 400000 && (s < 100 || dyn.max_residual_force() > 1e-8 * f); ++s) dyn.step();
   ASSERT_LT(dyn.max_residual_force(), 1e-8 * f);

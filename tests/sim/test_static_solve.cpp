@@ -17,20 +17,6 @@
 namespace granwave {
 namespace {
 
-int central_grain(const Packing& pk) {
-  int best = -1;
-  double bd = 1e300;
-  for (std::size_t a = 0; a < pk.grains.size(); ++a) {
-    if (pk.grains.is_wall[a] || pk.rattler[a]) continue;
-    const double d = std::hypot(pk.grains.x[a] - 0.5 * pk.box.lx, pk.grains.y[a] - 0.5 * pk.box.ly);
-    if (d < bd) {
-      bd = d;
-      best = static_cast<int>(a);
-    }
-  }
-  return best;
-}
-
 /// A prepared 400-grain packing with walls in which every rattler is moved next to a backbone
 /// neighbour, alternately to an overlap of ~1e-19 m (about one ulp of its position; a near-zero
 /// contact) and to a gap of that size on the side that neighbour moves towards under the load (a
@@ -49,7 +35,7 @@ const RattlerPacking& rattler_packing() {
     out.pk = test::small_packing(400, 7, true);
     Grains& g = out.pk.grains;
     const Box& box = out.pk.box;
-    out.centre = central_grain(out.pk);
+    out.centre = test::central_grain(out.pk);
     // Where the backbone goes under a downward force on the centre (rattlers do not take part).
     const StaticSolution u0 = solve_static_response(g, box, test::glass(), false,
                                                     {out.centre, 0.0, -1e-4 * out.pk.stats.mean_force}, out.pk.rattler);
