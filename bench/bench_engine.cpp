@@ -1,8 +1,6 @@
 /// Google Benchmark of Engine::step on prepared packings: items per second = particle-steps/s.
 ///
-/// Packings: GRANWAVE_BENCH_PACKING=a.csv,b.h5 (CSV read with ρ = 2500 kg/m³), else packings
-/// prepared in-process with prepare_packing at p = 2e3 N/m for each N in GRANWAVE_BENCH_N
-/// (default "2000"; "2000,10000" adds the paper's size, ~1.5 min more to prepare).
+/// Packings: bench/bench_packings.h.
 /// OpenMP threads: GRANWAVE_BENCH_THREADS (default "1,2"), the last benchmark argument.
 /// Each benchmark is one kernel: frictionless (the preparation's) or frictional (μ_f = 0.3, the
 /// run's), no damping, dt = Engine's own; grains start with small random velocities (kinetic
@@ -19,50 +17,15 @@
 #include <string>
 #include <vector>
 
-#include "probes/packing_io.h"
+#include "bench/bench_packings.h"
 #include "sim/engine.h"
 
 using namespace granwave;
+using granwave::bench::Fixture;
+using granwave::bench::fixtures;
+using granwave::bench::split;
 
 namespace {
-
-struct Fixture {
-  std::string label;
-  Packing packing;
-};
-
-std::vector<Fixture>& fixtures() {
-  static std::vector<Fixture> f;
-  return f;
-}
-
-std::vector<std::string> split(const char* s, const char* def) {
-  std::vector<std::string> out;
-  std::stringstream ss(s && *s ? s : def);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
-void load_fixtures() {
-  const Material mat;
-  if (const char* files = std::getenv("GRANWAVE_BENCH_PACKING"); files && *files) {
-    for (const auto& path : split(files, "")) {
-      Packing pk = read_packing(path, mat.density);
-      fixtures().push_back({"N" + std::to_string(pk.grains.size()), std::move(pk)});
-    }
-    return;
-  }
-  for (const auto& n : split(std::getenv("GRANWAVE_BENCH_N"), "2000")) {
-    PackingSpec spec;
-    spec.n_grains = std::stoi(n);
-    std::fprintf(stderr, "preparing N = %d at p = %g N/m ...\n", spec.n_grains, spec.pressure);
-    Packing pk = prepare_packing(spec, mat);
-    std::fprintf(stderr, "  done in %.1f s: phi %.4f, Z %.3f\n", pk.stats.wall_seconds, pk.stats.phi, pk.stats.z);
-    fixtures().push_back({"N" + n, std::move(pk)});
-  }
-}
 
 /// One kernel (friction on/off) on one packing with `threads` OpenMP threads.
 void BM_EngineStep(benchmark::State& state, std::size_t fixture, bool friction, int threads) {
@@ -104,7 +67,7 @@ void BM_EngineStep(benchmark::State& state, std::size_t fixture, bool friction, 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  load_fixtures();
+  granwave::bench::load_fixtures();
   const auto threads = split(std::getenv("GRANWAVE_BENCH_THREADS"), "1,2");
   for (std::size_t k = 0; k < fixtures().size(); ++k)
     for (int friction : {0, 1})

@@ -1,0 +1,127 @@
+/// Google Benchmark of the static response K u = f (issue: which solver, by measurement).
+///
+/// Packings: bench/bench_packings.h. For each packing, frictionless (2 unknowns per grain) and
+/// frictional (3, with rotations), on one thread:
+/// - StaticSolve/granwave: solve_static_response as `granwave run` calls it (engine, assembly,
+///   factorisation, refinement);
+/// - Factor/<solver>: factorisation and one solve of the same assembled K, for Eigen's
+///   SimplicialLDLT (AMD ordering), CHOLMOD's supernodal LLᵀ and simplicial LDLᵀ (with
+///   GRANWAVE_HAVE_CHOLMOD, Debian libsuitesparse-dev), and conjugate gradients with an incomplete
+///   Cholesky preconditioner to a relative residual of 1e-12.
+/// The counter `residual` is ‖K u − f‖/‖f‖: every solver must reach round-off to count.
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCholesky>
+#ifdef GRANWAVE_HAVE_CHOLMOD
+#include <Eigen/CholmodSupport>
+#endif
+#include <cmath>
+
+#include "bench/bench_packings.h"
+#include "sim/static_solve.h"
+#include "sim/stiffness.h"
+
+using namespace granwave;
+using granwave::bench::fixtures;
+
+namespace {
+
+/// The system of one packing: K of the network without rattlers, f a downward force at the centre.
+struct System {
+  Eigen::SparseMatrix<double> K;
+  Eigen::VectorXd f;
+  PointForce force;
+  std::vector<std::uint8_t> rattlers;
+};
+
+System make_system(const Packing& pk, bool friction) {
+  System s;
+  Material m;
+  m.friction = friction ? 0.3 : 0.0;
+  measure_packing(pk.grains, pk.box, m, 2, &s.rattlers);
+  int centre = -1;
+  double best = 1e300;
+  for (std::size_t a = 0; a < pk.grains.size(); ++a) {
+    if (pk.grains.is_wall[a] || s.rattlers[a]) continue;
+    const double d = std::hypot(pk.grains.x[a] - 0.5 * pk.box.lx, pk.grains.y[a] - 0.5 * pk.box.ly);
+    if (d < best) {
+      best = d;
+      centre = static_cast<int>(a);
+    }
+  }
+  s.force = {centre, 0.0, -1e-6 * pk.stats.mean_force};
+  const StaticSolution sol = solve_static_response(pk.grains, pk.box, m, friction, s.force, s.rattlers);
+  Grains g = pk.grains;
+  EngineOptions o;
+  o.friction = friction;
+  o.dt = 1.0;
+  Engine e(g, pk.box, m, o);
+  const DofMap map = make_dof_map(e, friction, &sol.dropped);
+  s.K = assemble_stiffness(e, map, friction);
+  s.f = Eigen::VectorXd::Zero(s.K.rows());
+  s.f[map.per_grain * map.dof[centre] + 1] = s.force.fy;
+  return s;
+}
+
+void BM_Granwave(benchmark::State& state, std::size_t fixture, bool friction) {
+  omp_set_num_threads(1);
+  const Packing& pk = fixtures()[fixture].packing;
+  const System sys = make_system(pk, friction);
+  Material m;
+  m.friction = friction ? 0.3 : 0.0;
+  double residual = 0.0;
+  for (auto _ : state) {
+    const StaticSolution s = solve_static_response(pk.grains, pk.box, m, friction, sys.force, sys.rattlers);
+    residual = s.residual;
+    benchmark::DoNotOptimize(s.ux.data());
+  }
+  state.counters["unknowns"] = static_cast<double>(sys.K.rows());
+  state.counters["residual"] = residual;
+}
+
+template <class Solver>
+void BM_Factor(benchmark::State& state, std::size_t fixture, bool friction) {
+  omp_set_num_threads(1);
+  const System sys = make_system(fixtures()[fixture].packing, friction);
+  Eigen::VectorXd u;
+  for (auto _ : state) {
+    Solver solver;
+    if constexpr (std::is_base_of_v<Eigen::IterativeSolverBase<Solver>, Solver>) solver.setTolerance(1e-12);
+    solver.compute(sys.K);
+    u = solver.solve(sys.f);
+    benchmark::DoNotOptimize(u.data());
+  }
+  state.counters["unknowns"] = static_cast<double>(sys.K.rows());
+  state.counters["nonzeros"] = static_cast<double>(sys.K.nonZeros());
+  state.counters["residual"] = (sys.K * u - sys.f).norm() / sys.f.norm();
+}
+
+using Matrix = Eigen::SparseMatrix<double>;
+using IcCg = Eigen::ConjugateGradient<Matrix, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>>;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  granwave::bench::load_fixtures();
+  for (std::size_t k = 0; k < fixtures().size(); ++k)
+    for (int friction : {0, 1}) {
+      const std::string tail = "/" + fixtures()[k].label + (friction ? "/frictional" : "/frictionless");
+      auto reg = [&](const std::string& name, auto fn) {
+        benchmark::RegisterBenchmark((name + tail).c_str(), fn, k, friction != 0)->Unit(benchmark::kMillisecond)->UseRealTime();
+      };
+      reg("StaticSolve/granwave", BM_Granwave);
+      reg("Factor/EigenSimplicialLDLT", BM_Factor<Eigen::SimplicialLDLT<Matrix>>);
+#ifdef GRANWAVE_HAVE_CHOLMOD
+      reg("Factor/CholmodSupernodalLLT", BM_Factor<Eigen::CholmodSupernodalLLT<Matrix>>);
+      reg("Factor/CholmodSimplicialLDLT", BM_Factor<Eigen::CholmodSimplicialLDLT<Matrix>>);
+#endif
+      reg("Factor/ConjugateGradientIC", BM_Factor<IcCg>);
+    }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
