@@ -29,6 +29,19 @@ namespace granwave::cli {
 
 namespace {
 
+std::string format_g(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+/// The hybrid run already went on past its switch (a resumed run finds the event again).
+bool hybrid_decided(const RunRecorder& rec) {
+  for (const auto& e : rec.events())
+    if (e.kind == "hybrid_fallback") return true;
+  return false;
+}
+
 std::vector<probes::CellIndex> parse_probes(const std::string& text) {
   std::vector<probes::CellIndex> out;
   std::stringstream ss(text);
@@ -163,6 +176,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   RecorderSetup setup;
   setup.grid = probes::make_periodic_grid(x0, y0, l, pk.box.lx, ylo, yhi);
   setup.probe_cells = parse_probes(scene.probes.positions);
+  const std::size_t setup_probe_count = setup.probe_cells.size();
   for (const auto& c : setup.probe_cells)
     if (!setup.grid.contains(c.ix, c.iy))
       throw InputError("key 'probes.positions': probe (" + std::to_string(c.ix) + "," + std::to_string(c.iy) +
@@ -207,37 +221,59 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
                  ") at angle " + std::to_string(rs.force_angle) + " deg on grain " + std::to_string(grain)});
   if (flags.resume && rs.method == "static")
     throw InputError("--resume: run.method = \"static\" has no transient to resume; run it again");
-  if (rs.method == "static") {
-    // Method 3 of DESIGN §3: no transient, the linear static response by a sparse solve.
+  // The linear static response by a sparse solve (method 3 of DESIGN §3), loaded into the
+  // engine; returns the rule of the equilibrium event it makes.
+  ResponseEngine::LinearValidity lv;
+  double solve_seconds = 0.0;
+  auto solve_statically = [&](const std::string& how) {
     const auto t0 = std::chrono::steady_clock::now();
     StaticSolution sol = solve_static_response(pk.grains, pk.box, mat, rs.friction > 0.0, pf, pk.rattler);
     throw_if_interrupted();  // the factorisation cannot be stopped midway; its result is not written
     eng.set_linear_response(sol);
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    rec.sample(eng);
-    const ResponseEngine::LinearValidity lv = eng.linear_validity();
+    solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    lv = eng.linear_validity();
     std::ostringstream rule;
-    rule << "direct solve K u = f (relative residual " << sol.residual << ", " << sol.refinements << " refinements, "
-         << secs << " s); max residual force " << eng.max_residual_force() << " N = "
+    rule << how << "direct solve K u = f (relative residual " << sol.residual << ", " << sol.refinements
+         << " refinements, " << solve_seconds << " s); max residual force " << eng.max_residual_force() << " N = "
          << (fmag > 0 ? eng.max_residual_force() / fmag : 0.0)
          << " f of the linear forces; at this f the nonlinear law would open " << lv.opened << ", slide "
          << lv.sliding << " and close " << lv.closed << " contacts";
-    rec.event({"equilibrium", 0, 0.0, -1, eng.max_residual_force(), rule.str()});
+    return rule.str();
+  };
+  auto print_static = [&] {
+    std::printf("static solve    %.3g s\n", solve_seconds);
+    if (lv.opened + lv.sliding + lv.closed > 0)
+      std::printf("linear regime   at f = %.3g N the full law would open %d, slide %d and close %d of the %d contacts; "
+                  "the linear response ignores that (run.method = \"dynamic\" does not)\n",
+                  fmag, lv.opened, lv.sliding, lv.closed, stats.contacts);
+  };
+  if (rs.method == "static") {
+    const std::string rule = solve_statically("");
+    rec.sample(eng);
+    rec.event({"equilibrium", 0, 0.0, -1, eng.max_residual_force(), rule});
     const std::string path = rec.finish(eng, run_file::status_complete);
     if (!quiet) {
       double bfx, bfy, tfx, tfy;
       eng.wall_forces(bfx, bfy, tfx, tfy);
-      std::printf("static solve    %.3g s, relative residual %.3g\n", secs, sol.residual);
-      if (lv.opened + lv.sliding + lv.closed > 0)
-        std::printf("linear regime   at f = %.3g N the full law would open %d, slide %d and close %d of the %d contacts; "
-                    "the linear response ignores that (run.method = \"dynamic\" does not)\n",
-                    fmag, lv.opened, lv.sliding, lv.closed, stats.contacts);
+      print_static();
       std::printf("wall forces     bottom %.6g N, top %.6g N (y, received by the walls); |sum - f_y| = %.3g f\n", bfy, tfy,
                   fmag > 0 ? std::abs(bfy + tfy - pf.fy) / fmag : 0.0);
       std::printf("wrote           %s\n", path.c_str());
     }
     return path;
   }
+  const bool hybrid = rs.method == "hybrid";
+  if (hybrid && rs.record_time <= 0.0 && setup_probe_count == 0)
+    throw InputError("key 'run.method': \"hybrid\" with run.record_time = 0 waits for every probe's B' event, but "
+                     "probes.positions is empty; set run.record_time [s]");
+  // Hybrid: the final state may come from the linear solve when the linear law was off by less
+  // than a floor at every contact that opened, slid or closed in the transient. One contact force
+  // off by δF moves the stress of a cell of side l by at most δF·2R/l², against a peak of ~f/l
+  // near the force: δF = 1e-4 f is ≤ 1e-4 of the peak. The reference's near-zero contacts carry
+  // forces known only to its largest residual r (1e-10 <f> = 1e-4 f at the default f): an error
+  // within 10 r of it is the reference's own uncertainty, which the dynamics do not resolve either.
+  const double hybrid_floor = std::max(1e-4 * fmag, 10.0 * stats.max_residual);  // [N]
+  eng.set_nonlinear_floor(hybrid_floor);
   LoopState loop;
   if (flags.resume) {
     const std::string from = RunRecorder::resume_source(dir);
@@ -258,7 +294,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
     bar.note(line);
   }
   std::string status = run_file::status_complete;
-  bool equilibrium = false;
+  bool equilibrium = false, hybrid_switched = false;
   // Tests only: "k" raises the interrupt flag before step k, as SIGINT would; "k,kill" sends
   // SIGKILL there (deterministic interrupts for the resume tests).
   const char* stop_env = std::getenv("GRANWAVE_TEST_INTERRUPT_AT_STEP");
@@ -301,6 +337,30 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
       }
       const double resid = eng.max_residual_force();
       loop.max_ke = std::max(loop.max_ke, ke);
+      if (hybrid && !hybrid_decided(rec) && (rs.record_time > 0.0 ? eng.time() >= rs.record_time : rec.reflections_in())) {
+        // Hybrid: the transient is in. The linear solve gives the final state if the dynamics
+        // so far stayed linear (no contact off by more than the floor); else go on.
+        const ResponseEngine::NonlinearCount nc = eng.nonlinear_count();
+        const long at = eng.steps();
+        const double t_switch = eng.time();
+        if (nc.total() == 0) {
+          const std::string rule = solve_statically(
+              "hybrid: transient recorded to t = " + format_g(t_switch) + " s (step " + std::to_string(at) +
+              "), the linear law off by at most " + format_g(nc.max_excess / fmag) + " f at any contact that slid, "
+              "opened or closed (floor " + format_g(hybrid_floor / fmag) + " f); final state by the ");
+          rec.event({"equilibrium", at, t_switch, -1, eng.max_residual_force(), rule});
+          equilibrium = true;
+          hybrid_switched = true;
+          break;
+        }
+        std::ostringstream why;
+        why << "hybrid: transient recorded to t = " << t_switch << " s, but contacts off by more than "
+            << hybrid_floor / fmag << " f opened " << nc.opened << ", slid " << nc.slid << " and closed " << nc.closed
+            << " times (contact-evaluations; the linear law off by up to " << nc.max_excess << " N = "
+            << nc.max_excess / fmag << " f): the linear solve would miss that; the dynamics go on to equilibrium";
+        rec.event({"hybrid_fallback", at, t_switch, -1, static_cast<double>(nc.total()), why.str()});
+        if (!quiet) bar.note(why.str());
+      }
       if (fmag == 0.0 || (ke < rs.kinetic_tolerance * loop.max_ke && resid < rs.residual_tolerance * fmag)) {
         std::ostringstream rule;
         rule << "kinetic energy " << ke << " J < " << rs.kinetic_tolerance << " x its maximum (" << loop.max_ke
@@ -332,7 +392,10 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
     double bfx, bfy, tfx, tfy;
     eng.wall_forces(bfx, bfy, tfx, tfy);
     std::printf("steps           %ld (dt = %.4g s, simulated %.4g s)\n", eng.steps(), eng.timestep(), eng.time());
-    std::printf("equilibrium     %s\n", equilibrium ? "reached" : "NOT reached (run.max_time)");
+    std::printf("equilibrium     %s\n", hybrid_switched ? "by the static solve after the transient (hybrid)"
+                                        : equilibrium   ? "reached"
+                                                        : "NOT reached (run.max_time)");
+    if (hybrid_switched) print_static();
     std::printf("point force     %.4g N on grain %d (f/<f> = %.3g)\n", fmag, grain, rs.force_amplitude);
     std::printf("wall forces     bottom %.6g N, top %.6g N (y, received by the walls); |sum - f_y| = %.3g f\n", bfy, tfy,
                 fmag > 0 ? std::abs(bfy + tfy - pf.fy) / fmag : 0.0);

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <omp.h>
 
 #include "probes/run_file.h"
@@ -104,7 +105,7 @@ void write_event_table(h5::File& f, const std::string& group, const std::vector<
     probe.push_back(ev.probe);
     value.push_back(ev.value);
   }
-  f.write_strings(group + "/kind", kind, "event kind: perturb, front, A, B, front', A', B', equilibrium, unstable");
+  f.write_strings(group + "/kind", kind, "event kind: perturb, front, A, B, front', A', B', equilibrium, hybrid_fallback, max_time, unstable");
   f.write_strings(group + "/rule", rule, "the rule that fired, with its parameter values");
   f.write(group + "/step", step, "1", "step at which the event was recorded");
   f.write(group + "/time", time, "s", "time of the event");
@@ -223,6 +224,14 @@ void RunRecorder::snapshot(const ResponseEngine& e) {
   s_xy_->append(fld.xy);
 }
 
+bool RunRecorder::reflections_in() const {
+  const std::size_t np = setup_.probe_cells.size();
+  std::vector<bool> seen(np, false);
+  for (const auto& ev : events_)
+    if (ev.kind == "B'" && ev.probe >= 0 && static_cast<std::size_t>(ev.probe) < np) seen[ev.probe] = true;
+  return np > 0 && std::all_of(seen.begin(), seen.end(), [](bool b) { return b; });
+}
+
 void RunRecorder::event(RunEvent ev) { events_.push_back(std::move(ev)); }
 
 void RunRecorder::flush_if_due(double seconds) {
@@ -313,6 +322,10 @@ void RunRecorder::write_resume_state(h5::File& f, const ResponseEngine& e, const
   f.attr("/resume", "time", s.time);
   f.attr("/resume", "max_work", loop.max_work);
   f.attr("/resume", "max_ke", loop.max_ke);
+  f.attr("/resume", "nonlinear_opened", s.nonlinear.opened);
+  f.attr("/resume", "nonlinear_slid", s.nonlinear.slid);
+  f.attr("/resume", "nonlinear_closed", s.nonlinear.closed);
+  f.attr("/resume", "nonlinear_max_excess", s.nonlinear.max_excess);
   const std::string g = "/resume/engine/";
   f.write(g + "ux", s.ux, "m", "displacement x");
   f.write(g + "uy", s.uy, "m", "displacement y");
@@ -406,6 +419,10 @@ void RunRecorder::resume(const std::string& path, ResponseEngine& e, LoopState& 
   ResponseEngine::State s;
   s.steps = static_cast<long>(src.read_attr_double("/resume", "step"));
   s.time = src.read_attr_double("/resume", "time");
+  s.nonlinear.opened = src.read_attr_integer("/resume", "nonlinear_opened", 0, std::numeric_limits<long>::max());
+  s.nonlinear.slid = src.read_attr_integer("/resume", "nonlinear_slid", 0, std::numeric_limits<long>::max());
+  s.nonlinear.closed = src.read_attr_integer("/resume", "nonlinear_closed", 0, std::numeric_limits<long>::max());
+  s.nonlinear.max_excess = src.read_attr_double("/resume", "nonlinear_max_excess");
   const std::string g = "/resume/engine/";
   s.ux = src.read_doubles(g + "ux"), s.uy = src.read_doubles(g + "uy"), s.theta = src.read_doubles(g + "theta");
   s.vx = src.read_doubles(g + "vx"), s.vy = src.read_doubles(g + "vy"), s.omega = src.read_doubles(g + "omega");

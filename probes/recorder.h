@@ -17,7 +17,7 @@ namespace granwave {
 
 /// One recorded event (DESIGN §4): engine events and per-probe A, B, A', B'.
 struct RunEvent {
-  std::string kind;   ///< perturb, A, B, A', B', front, front', equilibrium, unstable
+  std::string kind;   ///< perturb, A, B, A', B', front, front', equilibrium, hybrid_fallback, max_time, unstable
   long step = 0;
   double time = 0.0;  ///< [s]
   int probe = -1;     ///< probe index, −1 for engine events
@@ -80,6 +80,9 @@ class RunRecorder {
   void resume(const std::string& path, ResponseEngine& e, LoopState& loop);
 
   const std::vector<RunEvent>& events() const { return events_; }
+  /// Every probe has its B' event (the reflected front and its relaxation are recorded); false
+  /// without probes.
+  bool reflections_in() const;
   /// The whole coarse-grained response field now.
   probes::StressField field(const ResponseEngine& e) const;
   /// The probes' stress now [N/m].

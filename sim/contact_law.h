@@ -54,7 +54,14 @@ class HertzMindlin {
   /// Updates the tangential force on b along t (Mindlin increment, then the Coulomb cap).
   /// ds is the increment of tangential displacement of b relative to a [m].
   double tangential_force(double ft_old, double ds, double w, double reff, double fn) const {
-    double ft = ft_old - tangential_stiffness(w, reff) * ds;
+    return coulomb_cap(tangential_spring(ft_old, ds, w, reff), fn);
+  }
+  /// The Mindlin increment alone: the spring force before the Coulomb cap [N].
+  double tangential_spring(double ft_old, double ds, double w, double reff) const {
+    return ft_old - tangential_stiffness(w, reff) * ds;
+  }
+  /// The Coulomb cap |f_t| ≤ μ_f f_n [N].
+  double coulomb_cap(double ft, double fn) const {
     const double cap = mu_ * fn;
     if (ft > cap) ft = cap;
     if (ft < -cap) ft = -cap;

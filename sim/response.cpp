@@ -67,7 +67,10 @@ void ResponseEngine::pair_forces(double slip_dt) {
   const double dt = slip_dt;
   const HertzMindlin law = law_;
   const double dash = opt_.normal_dashpot;
-#pragma omp parallel for schedule(static)
+  const double floor = nonlinear_floor_;
+  long opened = 0, slid = 0, closed = 0;
+  double excess = 0.0;
+#pragma omp parallel for schedule(static) reduction(+ : opened, slid, closed) reduction(max : excess)
   for (int p = 0; p < np; ++p) {
     const int a = nl_.i[p], b = nl_.j[p];
     const double ra = ref_.radius[a], rb = ref_.radius[b];
@@ -98,6 +101,17 @@ void ResponseEngine::pair_forces(double slip_dt) {
       }
     }
     const double fn = fref + dfn;
+    // How far the linear law would be off: the tension it would keep on an opened contact, the
+    // force of a new one.
+    if (fref > 0.0 && wn <= 0.0) {
+      const double tension = law.normal_stiffness_r(wref, reff_[p]) * dr - fref;
+      excess = std::max(excess, tension);
+      opened += tension > floor;
+    }
+    if (wref <= 0.0 && fn > 0.0) {
+      excess = std::max(excess, fn);
+      closed += fn > floor;
+    }
     // Change of the unit normal: (δb·r − b·δr) / (r·r').
     const double dnx = (dbx * r - bx * dr) / (r * rn), dny = (dby * r - by * dr) / (r * rn);
     double fx_b = dfn * nx + fref * dnx;
@@ -111,7 +125,12 @@ void ResponseEngine::pair_forces(double slip_dt) {
         la = ra - wn;
         lb = rb - wn;
         const double vt = (vx[b] - vx[a]) * tx + (vy[b] - vy[a]) * ty - (omega[a] * la + omega[b] * lb);
-        ft = law.tangential_force(nl_.ft[p], vt * dt, wn, reff_[p], fn);
+        const double trial = law.tangential_spring(nl_.ft[p], vt * dt, wn, reff_[p]);
+        ft = law.coulomb_cap(trial, fn);
+        // The force the Coulomb cap took off (what the linear law would keep).
+        const double over = std::abs(trial) - std::abs(ft);
+        excess = std::max(excess, over);
+        slid += over > floor;
         fx_b += ft * tx;
         fy_b += ft * ty;
       }
@@ -122,6 +141,10 @@ void ResponseEngine::pair_forces(double slip_dt) {
     dfx_[p] = fx_b;
     dfy_[p] = fy_b;
   }
+  nonlinear_.opened += opened;
+  nonlinear_.slid += slid;
+  nonlinear_.closed += closed;
+  nonlinear_.max_excess = std::max(nonlinear_.max_excess, excess);
 }
 
 void ResponseEngine::compute_forces() { evaluate(0.0); }
@@ -354,6 +377,7 @@ ResponseEngine::State ResponseEngine::save_state() const {
   s.pair_i = nl_.i, s.pair_j = nl_.j;
   s.spring = nl_.ft;
   s.dfx = dfx_, s.dfy = dfy_, s.tqa = tqa_, s.tqb = tqb_, s.dfn = dfn_, s.ft = ft_;
+  s.nonlinear = nonlinear_;
   return s;
 }
 
@@ -380,6 +404,7 @@ void ResponseEngine::restore_state(const State& s) {
   dfx_ = s.dfx, dfy_ = s.dfy, tqa_ = s.tqa, tqb_ = s.tqb, dfn_ = s.dfn, ft_ = s.ft;
   steps_ = s.steps;
   time_ = s.time;
+  nonlinear_ = s.nonlinear;
 }
 
 }  // namespace granwave

@@ -47,6 +47,18 @@ class ResponseEngine {
   /// no contact opens or closes, and the response per unit force does not depend on f.
   void set_linear_response(const StaticSolution& s);
   bool linear() const { return linear_; }
+  /// What the linear response would miss, over every force evaluation of the nonlinear dynamics:
+  /// the force by which the linear law would be off at a reference contact that opened (the
+  /// tension it would keep), at a contact the Coulomb cap limited (what the cap took off), at a
+  /// gap that closed (the new force). Counted in contact-evaluations when above the floor [N]
+  /// (set_nonlinear_floor), and the largest of them.
+  struct NonlinearCount {
+    long opened = 0, slid = 0, closed = 0;
+    double max_excess = 0.0;  ///< [N]
+    long total() const { return opened + slid + closed; }
+  };
+  const NonlinearCount& nonlinear_count() const { return nonlinear_; }
+  void set_nonlinear_floor(double newtons) { nonlinear_floor_ = newtons; }
   /// How the full nonlinear law would differ at the current u, for the linear regime's validity:
   /// contacts of the network that would open or slide (|f_t| > μ f_n), gaps that would close.
   struct LinearValidity {
@@ -91,6 +103,7 @@ class ResponseEngine {
     std::vector<int> pair_i, pair_j;         ///< that pair list (checked after the rebuild)
     std::vector<double> spring;              ///< committed tangential springs per pair [N]
     std::vector<double> dfx, dfy, tqa, tqb, dfn, ft;  ///< last evaluated pair forces [N], torques [N·m]
+    NonlinearCount nonlinear;                ///< nonlinear_count() so far
   };
   State save_state() const;
   /// Rebuilds the pair list at the saved ux_built (so it is the list the run had, not one built
@@ -117,6 +130,8 @@ class ResponseEngine {
   std::vector<double> bx_, by_, r_, fnref_, reff_;
   std::vector<double> dfx_, dfy_, tqa_, tqb_, dfn_, ft_;
   std::vector<double> ux_built_, uy_built_;
+  NonlinearCount nonlinear_;
+  double nonlinear_floor_ = 0.0;      // [N]
   bool linear_ = false;               // forces to first order over the static network
   std::vector<std::uint8_t> dropped_; // grains out of that network
   long steps_ = 0;

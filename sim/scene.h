@@ -12,7 +12,10 @@ namespace granwave {
 /// The transient run (DESIGN §3): walls, friction, damping, the point force, stopping rules.
 struct RunSpec {
   std::string method = "dynamic";     ///< "dynamic": the transient (nonlinear, damped) to equilibrium;
-                                      ///< "static": the direct solve K u = f (linear, no transient)
+                                      ///< "static": the direct solve K u = f (linear, no transient);
+                                      ///< "hybrid": the transient, then the final state by the solve
+  double record_time = 0.0;           ///< hybrid: transient recorded up to this time; 0 = until
+                                      ///< every probe has its B' event [s]
   double friction = 0.3;              ///< μ_f switched on for the run [-]
   double timestep = 0.0;              ///< [s]; 0 = derived from dt_safety
   double dt_safety = 0.1;             ///< dt = dt_safety · 2π/ω_max, ω_max the contact network's

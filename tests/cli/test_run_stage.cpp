@@ -2,6 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <tuple>
+#include <vector>
 
 #include "cli/scene.h"
 #include "cli/stages.h"
@@ -57,6 +62,76 @@ TEST(RunStage, StatsContactsAndRunForceShareOneMeanForce) {
   cli::stage_run(scene, dir + "/packing.h5", dir, true);
   const auto run = h5::File::open(dir + "/run.h5");
   EXPECT_NEAR(run.read_attr_double("/", "mean_force"), sum / fn.size(), 1e-14 * sum / fn.size());
+}
+
+struct RunResult {
+  std::vector<double> sigma_yy, probe_time;
+  std::vector<std::string> kinds;
+  std::vector<double> probe, time;
+};
+
+RunResult read_run(const std::string& dir) {
+  const auto f = h5::File::open(dir + "/run.h5");
+  return {f.read_doubles("/static/sigma_yy"), f.read_doubles("/probes/time"), f.read_strings("/events/kind"),
+          f.read_doubles("/events/probe"), f.read_doubles("/events/time")};
+}
+
+/// The A, B, A', B' and front events as (kind, probe, time) triples.
+std::vector<std::tuple<std::string, double, double>> wave_events(const RunResult& r) {
+  std::vector<std::tuple<std::string, double, double>> out;
+  for (std::size_t k = 0; k < r.kinds.size(); ++k)
+    if (r.kinds[k] == "A" || r.kinds[k] == "B" || r.kinds[k] == "A'" || r.kinds[k] == "B'" || r.kinds[k] == "front" ||
+        r.kinds[k] == "front'")
+      out.emplace_back(r.kinds[k], r.probe[k], r.time[k]);
+  return out;
+}
+
+const char* kHybridScene = "name = \"hybrid\"\nseed = 4\n[packing]\nn_grains = 1000\n[probes]\npositions = \"1,-2;0,-3\"\n";
+
+// Reference: the full dynamic run. The hybrid method records the same transient (the same steps,
+// so the same A, B, A', B' to the bit) until every probe has its B', then takes the final state
+// from the linear solve: the static field agrees with the dynamics run to equilibrium within
+// 1e-4 of its peak (the dynamics stop at residual 1e-6 f, and the linear law is off by at most
+// its floor at a few contacts), after a small fraction of the steps.
+TEST(RunStage, HybridRecordsTheSameTransientAndReachesTheSameFinalState) {
+  const auto dir = test::fresh_dir("run_stage", "hybrid").string();
+  const Scene dyn = cli::parse_scene(kHybridScene, "test");
+  const Scene hyb = cli::parse_scene(kHybridScene, "test", {"run.method=\"hybrid\""});
+  cli::stage_prepare(dyn, dir, true);
+  std::filesystem::create_directories(dir + "/dyn");
+  std::filesystem::create_directories(dir + "/hyb");
+  cli::stage_run(dyn, dir + "/packing.h5", dir + "/dyn", true);
+  cli::stage_run(hyb, dir + "/packing.h5", dir + "/hyb", true);
+  const RunResult d = read_run(dir + "/dyn"), h = read_run(dir + "/hyb");
+  ASSERT_EQ(d.sigma_yy.size(), h.sigma_yy.size());
+  double peak = 0.0, diff = 0.0;
+  for (std::size_t k = 0; k < d.sigma_yy.size(); ++k) {
+    peak = std::max(peak, std::abs(d.sigma_yy[k]));
+    diff = std::max(diff, std::abs(d.sigma_yy[k] - h.sigma_yy[k]));
+  }
+  EXPECT_LE(diff, 1e-4 * peak);
+  const auto ed = wave_events(d), eh = wave_events(h);
+  EXPECT_GE(std::count_if(eh.begin(), eh.end(), [](const auto& e) { return std::get<0>(e) == "B'"; }), 2);
+  EXPECT_EQ(ed, eh);
+  EXPECT_LT(h.probe_time.size() * 10, d.probe_time.size());  // the transient is a small part of the run
+}
+
+// A force of 1e-2 <f> opens contacts in the transient: the linear solve would miss that, so the
+// hybrid run says so and goes on with the dynamics (here to run.max_time, five times the switch).
+TEST(RunStage, HybridGoesOnWithTheDynamicsWhenContactsOpen) {
+  const auto dir = test::fresh_dir("run_stage", "hybrid_fallback").string();
+  const Scene hyb = cli::parse_scene(kHybridScene, "test",
+                                     {"run.method=\"hybrid\"", "run.force_amplitude=1e-2", "run.max_time=1e-4"});
+  cli::stage_prepare(hyb, dir, true);
+  cli::stage_run(hyb, dir + "/packing.h5", dir, true);
+  const RunResult h = read_run(dir);
+  double t_fallback = -1.0;
+  for (std::size_t k = 0; k < h.kinds.size(); ++k) {
+    if (h.kinds[k] == "hybrid_fallback") t_fallback = h.time[k];
+    EXPECT_NE(h.kinds[k], "equilibrium");
+  }
+  ASSERT_GT(t_fallback, 0.0);
+  EXPECT_GT(h.probe_time.back(), 4.0 * t_fallback);  // the dynamics went on past the switch
 }
 
 }  // namespace
