@@ -1,5 +1,9 @@
 #include "probes/recorder.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -114,9 +118,25 @@ void write_event_table(h5::File& f, const std::string& group, const std::vector<
 }
 }  // namespace
 
+FolderLock::FolderLock(const std::string& dir) : path_(dir + "/.granwave-run.lock") {
+  fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw IoError(path_ + ": cannot create the run lock: " + std::strerror(errno));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd_);
+    fd_ = -1;
+    throw InputError(dir + ": another granwave run is writing to this folder; wait for it, or give --out another folder");
+  }
+}
+
+FolderLock::~FolderLock() {
+  if (fd_ < 0) return;
+  ::unlink(path_.c_str());
+  ::close(fd_);
+}
+
 RunRecorder::RunRecorder(const std::string& dir, const Provenance& prov, const ResponseEngine& e, RecorderSetup setup,
                          const std::vector<std::pair<std::string, double>>& root_attrs)
-    : dir_(dir), provenance_(prov), reference_hash_(reference_hash(e)), setup_(std::move(setup)) {
+    : dir_(dir), lock_(dir), provenance_(prov), reference_hash_(reference_hash(e)), setup_(std::move(setup)) {
   remove_stale(dir);
   file_ = std::make_unique<h5::File>(h5::File::create(dir + "/run.h5"));
   h5::File& f = *file_;

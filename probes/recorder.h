@@ -47,6 +47,21 @@ inline const char* const checkpoint = "run.checkpoint.h5";
 inline const char* const interrupted = "run.interrupted.h5";
 }  // namespace run_files
 
+/// An exclusive lock on `<dir>/.granwave-run.lock` for as long as a run writes the folder: a
+/// second run into the same folder is refused (InputError) instead of taking the first one's
+/// temporary files for leftovers. The kernel drops the lock when the process dies, however.
+class FolderLock {
+ public:
+  explicit FolderLock(const std::string& dir);
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
 class RunRecorder {
  public:
   /// Creates `<dir>/run.h5.tmp` and writes the reference, grid and provenance. Temporary files
@@ -97,6 +112,7 @@ class RunRecorder {
   void write_resume_state(h5::File& f, const ResponseEngine& e, const LoopState& loop) const;
 
   std::string dir_;
+  FolderLock lock_;
   Provenance provenance_;
   std::string reference_hash_;
   std::string resumed_from_;

@@ -349,3 +349,25 @@ TEST(RunCli, DamagedFilesAreRefused) {
 }
 
 }  // namespace
+
+// Two runs into one folder: the second is refused (exit 2, naming the folder) while the first
+// holds the folder's lock, instead of taking the first one's run.h5.tmp for a leftover of a
+// killed run and deleting it; the first then completes as if alone.
+TEST(RunCli, SecondRunIntoTheSameFolderIsRefused) {
+  const std::string dir = complete_run("two_runs");
+  const std::string scene = dir + "/scene.toml";
+  const Child first = spawn({"run", scene, "--out", dir, "--set", "run.max_time=1e-3", "--set",
+                             "run.residual_tolerance=1e-300", "--quiet"},
+                            dir + "/first.txt");
+  for (int i = 0; i < 600 && !fs::exists(dir + "/run.h5.tmp"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(fs::exists(dir + "/run.h5.tmp"));
+  const Child second = spawn({"run", scene, "--out", dir, "--quiet"}, dir + "/second.txt");
+  EXPECT_EQ(wait_exit(second), 2);
+  EXPECT_NE(slurp(dir + "/second.txt").find("another granwave run is writing to this folder"), std::string::npos)
+      << slurp(dir + "/second.txt");
+  EXPECT_TRUE(fs::exists(dir + "/run.h5.tmp"));  // the first run's file is untouched
+  EXPECT_EQ(wait_exit(first), 0) << slurp(dir + "/first.txt");
+  EXPECT_FALSE(fs::exists(dir + "/.granwave-run.lock"));
+  fs::remove_all(dir);
+}
