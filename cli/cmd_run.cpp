@@ -202,9 +202,10 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   const double e_scale = fmag * fmag / kmean;  // [J]
   eng.set_point_force(pf);
   eng.compute_forces();
-  rec.event({"perturb", 0, 0.0, -1, fmag,
-             "point force of " + std::to_string(fmag) + " N (f/<f> = " + std::to_string(rs.force_amplitude) +
-                 ") at angle " + std::to_string(rs.force_angle) + " deg on grain " + std::to_string(grain)});
+  std::ostringstream what;  // 6 significant digits: std::to_string would print 1e-7 N as 0.000000
+  what << "point force of " << fmag << " N (f/<f> = " << rs.force_amplitude << ") at angle " << rs.force_angle
+       << " deg on grain " << grain;
+  rec.event({"perturb", 0, 0.0, -1, fmag, what.str(), "N"});
   if (flags.resume && rs.method == "static")
     throw InputError("--resume: run.method = \"static\" has no transient to resume; run it again");
   if (rs.method == "static") {
@@ -222,7 +223,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
          << (fmag > 0 ? eng.max_residual_force() / fmag : 0.0)
          << " f of the linear forces; at this f the nonlinear law would open " << lv.opened << ", slide "
          << lv.sliding << " and close " << lv.closed << " contacts";
-    rec.event({"equilibrium", 0, 0.0, -1, eng.max_residual_force(), rule.str()});
+    rec.event({"equilibrium", 0, 0.0, -1, eng.max_residual_force(), rule.str(), "N"});
     const std::string path = rec.finish(eng, run_file::status_complete);
     if (!quiet) {
       double bfx, bfy, tfx, tfy;
@@ -292,7 +293,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
         why << (nan ? "kinetic energy is not finite" : overlap > 0.2 ? "overlap beyond 0.2 R" : "kinetic energy exceeds the work done by the force")
             << " at step " << s << " (t = " << eng.time() << " s): KE = " << ke << " J, work = " << eng.work_done()
             << " J, max overlap w/R = " << overlap << "; " << unstable_advice(rs, start_overlap, eng.timestep());
-        rec.event({"unstable", s, eng.time(), -1, ke, why.str()});
+        rec.event({"unstable", s, eng.time(), -1, ke, why.str(), "J"});
         rec.snapshot(eng);
         status = run_file::status_unstable;
         const std::string path = rec.finish(eng, status);
@@ -305,7 +306,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
         std::ostringstream rule;
         rule << "kinetic energy " << ke << " J < " << rs.kinetic_tolerance << " x its maximum (" << loop.max_ke
              << " J) and max residual response force " << resid << " N < " << rs.residual_tolerance << " f";
-        rec.event({"equilibrium", s, eng.time(), -1, resid, rule.str()});
+        rec.event({"equilibrium", s, eng.time(), -1, resid, rule.str(), "N"});
         equilibrium = true;
         break;
       }
@@ -325,7 +326,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   }
   if (!equilibrium)
     rec.event({"max_time", eng.steps(), eng.time(), -1, eng.max_residual_force(),
-               "run.max_time reached before equilibrium"});
+               "run.max_time reached before equilibrium", "N"});
   const std::string path = rec.finish(eng, status);
   bar.finish();
   if (!quiet) {

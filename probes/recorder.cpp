@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <omp.h>
 
 #include "probes/run_file.h"
@@ -76,9 +77,9 @@ void write_events_jsonl(const std::string& path, const std::vector<RunEvent>& ev
   for (const auto& ev : events)
     ok = ok && std::fprintf(out,
                             "{\"kind\": \"%s\", \"step\": %ld, \"time_s\": %.10g, \"probe\": %d, "
-                            "\"value_N_per_m\": %.10g, \"rule\": \"%s\"}\n",
+                            "\"value\": %.10g, \"unit\": \"%s\", \"rule\": \"%s\"}\n",
                             json_escape(ev.kind).c_str(), ev.step, ev.time, ev.probe, ev.value,
-                            json_escape(ev.rule).c_str()) > 0;
+                            json_escape(ev.unit).c_str(), json_escape(ev.rule).c_str()) > 0;
   const int err = ok ? (std::fflush(out) == 0 ? 0 : errno) : errno;
   const bool closed = std::fclose(out) == 0;
   if (err || !ok || !closed) {
@@ -94,11 +95,14 @@ void write_events_jsonl(const std::string& path, const std::vector<RunEvent>& ev
 }
 // The event table (DESIGN §4) under `group`: /events of the run, /resume/events of a checkpoint.
 void write_event_table(h5::File& f, const std::string& group, const std::vector<RunEvent>& events) {
-  std::vector<std::string> kind, rule;
+  std::vector<std::string> kind, rule, unit;
   std::vector<double> step, time, probe, value;
   for (const auto& ev : events) {
+    // A value without its unit would be read as the N/m of the probe events.
+    if (ev.unit.empty()) throw std::logic_error("event '" + ev.kind + "' has no unit");
     kind.push_back(ev.kind);
     rule.push_back(ev.rule);
+    unit.push_back(ev.unit);
     step.push_back(static_cast<double>(ev.step));
     time.push_back(ev.time);
     probe.push_back(ev.probe);
@@ -109,7 +113,8 @@ void write_event_table(h5::File& f, const std::string& group, const std::vector<
   f.write(group + "/step", step, "1", "step at which the event was recorded");
   f.write(group + "/time", time, "s", "time of the event");
   f.write(group + "/probe", probe, "1", "probe index, -1 for engine events");
-  f.write(group + "/value", value, "N/m", "sigma_yy at the probe (probe events); see the rule for engine events");
+  f.write(group + "/value", value, "N/m, N or J: see unit", "value of the event, in the unit of the same row of unit");
+  f.write_strings(group + "/unit", unit, "unit of value: N/m (sigma_yy at the probe), N (a force), J (an energy)");
 }
 }  // namespace
 
@@ -206,7 +211,7 @@ void RunRecorder::sample(const ResponseEngine& e) {
     yy[k] = s[k].yy;
     xy[k] = s[k].xy;
     for (const auto& ev : detectors_[k].push(t, s[k].yy))
-      events_.push_back({ev.kind, static_cast<long>(e.steps()), ev.time, static_cast<int>(k), ev.value, ev.rule});
+      events_.push_back({ev.kind, static_cast<long>(e.steps()), ev.time, static_cast<int>(k), ev.value, ev.rule, "N/m"});
   }
   t_sxx_->append(xx);
   t_syy_->append(yy);
@@ -238,7 +243,7 @@ std::string RunRecorder::finish(const ResponseEngine& e, const std::string& stat
   if (loop) write_resume_state(f, e, *loop);
   for (std::size_t k = 0; k < detectors_.size(); ++k)
     for (const auto& ev : detectors_[k].finish())
-      events_.push_back({ev.kind, static_cast<long>(e.steps()), ev.time, static_cast<int>(k), ev.value, ev.rule});
+      events_.push_back({ev.kind, static_cast<long>(e.steps()), ev.time, static_cast<int>(k), ev.value, ev.rule, "N/m"});
   const auto fld = field(e);
   const std::size_t ny = setup_.grid.ny, nx = setup_.grid.nx;
   const std::string d = "final response field sigma^per - sigma^ref on the cell grid, compression positive";
@@ -398,11 +403,18 @@ void RunRecorder::resume(const std::string& path, ResponseEngine& e, LoopState& 
   const auto step = src.read_doubles("/resume/events/step"), time = src.read_doubles("/resume/events/time");
   const auto probe = src.read_doubles("/resume/events/probe"), value = src.read_doubles("/resume/events/value");
   const std::size_t ne = kind.size();
-  if (rule.size() != ne || step.size() != ne || time.size() != ne || probe.size() != ne || value.size() != ne)
+  // Checkpoints of earlier versions have no units: theirs were N/m at probes, J for unstable, N else.
+  std::vector<std::string> unit;
+  if (src.exists("/resume/events/unit"))
+    unit = src.read_strings("/resume/events/unit");
+  else
+    for (std::size_t k = 0; k < ne && k < probe.size(); ++k)
+      unit.push_back(probe[k] >= 0 ? "N/m" : kind[k] == "unstable" ? "J" : "N");
+  if (unit.size() != ne || rule.size() != ne || step.size() != ne || time.size() != ne || probe.size() != ne || value.size() != ne)
     throw InputError(path + ": /resume/events datasets differ in length");
   events_.clear();
   for (std::size_t k = 0; k < ne; ++k)
-    events_.push_back({kind[k], static_cast<long>(step[k]), time[k], static_cast<int>(probe[k]), value[k], rule[k]});
+    events_.push_back({kind[k], static_cast<long>(step[k]), time[k], static_cast<int>(probe[k]), value[k], rule[k], unit[k]});
   ResponseEngine::State s;
   s.steps = static_cast<long>(src.read_attr_double("/resume", "step"));
   s.time = src.read_attr_double("/resume", "time");

@@ -21,8 +21,9 @@ struct RunEvent {
   long step = 0;
   double time = 0.0;  ///< [s]
   int probe = -1;     ///< probe index, −1 for engine events
-  double value = 0.0; ///< [N/m] for probe events; engine events say theirs in the rule
+  double value = 0.0; ///< [unit]
   std::string rule;   ///< the rule that fired, with its parameter values
+  std::string unit;   ///< unit of value: N/m (probe events: σ_yy), N (a force), J (an energy)
 };
 
 struct RecorderSetup {

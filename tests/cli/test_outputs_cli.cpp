@@ -1,0 +1,81 @@
+// What granwave writes for a reader: every recorded value with its unit and its digits.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "../scratch_dir.h"
+#include "probes/h5.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+[[maybe_unused]] ::testing::Environment* const remove_scratch = granwave::test::remove_scratch_at_exit("outputs");
+
+int run(const std::string& args) {
+  const int st = std::system((std::string(GRANWAVE_BINARY) + " " + args + " > /dev/null 2>&1").c_str());
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+/// A tiny packing and a short complete run in one folder, shared by the tests of this file.
+const fs::path& run_dir() {
+  static const fs::path dir = [] {
+    const fs::path d = granwave::test::fresh_dir("outputs", "run");
+    std::ofstream(d / "scene.toml") << "name = \"tiny\"\nseed = 3\n[packing]\nn_grains = 300\n[probes]\n"
+                                       "positions = \"0,-1;0,-2\"\n[run]\nmax_time = 2e-5\n";
+    const std::string scene = (d / "scene.toml").string();
+    EXPECT_EQ(run("prepare " + scene + " --out " + d.string()), 0);
+    EXPECT_EQ(run("run " + scene + " --out " + d.string()), 0);
+    return d;
+  }();
+  return dir;
+}
+
+// The perturb event holds a force of ~1e-7 N: it is stored in N (not N/m) and its sentence
+// gives the force with significant digits (std::to_string printed "0.000000 N").
+TEST(OutputsCli, EventsCarryTheirUnitAndSignificantDigits) {
+  std::ifstream in(run_dir() / "events.jsonl");
+  ASSERT_TRUE(in);
+  std::string line;
+  int perturb = 0, probe_events = 0;
+  const std::regex value_re("\"value\": ([-+0-9.eE]+), \"unit\": \"([^\"]*)\"");
+  while (std::getline(in, line)) {
+    EXPECT_EQ(line.find("value_N_per_m"), std::string::npos) << line;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(line, m, value_re)) << line;
+    const double value = std::stod(m[1]);
+    const std::string unit = m[2];
+    if (line.find("\"kind\": \"perturb\"") != std::string::npos) {
+      ++perturb;
+      EXPECT_EQ(unit, "N");
+      std::smatch f;
+      ASSERT_TRUE(std::regex_search(line, f, std::regex("point force of ([-+0-9.eE]+) N"))) << line;
+      // The sentence rounds to 6 significant digits.
+      EXPECT_NEAR(std::stod(f[1]), value, 1e-5 * value) << line;
+      EXPECT_GT(value, 0.0);
+    } else if (line.find("\"probe\": -1") == std::string::npos) {
+      ++probe_events;
+      EXPECT_EQ(unit, "N/m") << line;
+    }
+  }
+  EXPECT_EQ(perturb, 1);
+  EXPECT_GT(probe_events, 0);
+
+  auto f = granwave::h5::File::open((run_dir() / "run.h5").string());
+  const auto kind = f.read_strings("/events/kind"), unit = f.read_strings("/events/unit");
+  const auto probe = f.read_doubles("/events/probe");
+  ASSERT_EQ(kind.size(), unit.size());
+  for (std::size_t k = 0; k < kind.size(); ++k)
+    EXPECT_EQ(unit[k], kind[k] == "perturb" || kind[k] == "equilibrium" || kind[k] == "max_time" ? "N"
+                       : kind[k] == "unstable"                                                   ? "J"
+                                                                                                 : "N/m")
+        << kind[k] << " (probe " << probe[k] << ")";
+}
+
+}  // namespace
