@@ -1214,7 +1214,7 @@ computed are `null`. x, y are measured from the perturbed grain, y upward (y < 0
 | `statics.width_slope_above*` | – | the same above the force |
 | `statics.single_peak` | – | every analysed row has one peak |
 | `statics.symmetry.distance_l` | l | \|y\| of the compared row pairs |
-| `statics.symmetry.{xx,yy,xy}`, `mean_*` | – | ‖σ(x,−\|y\|) ∓ σ(x,\|y\|)‖/‖σ(x,−\|y\|)‖ (− for xx, yy; + for xy): 0 = mirror image |
+| `statics.symmetry.{xx,yy,xy}`, `mean_*` | – | ‖σ(x,−\|y\|) ± σ(x,\|y\|)‖/‖σ(x,−\|y\|)‖ (+ for xx, yy; − for xy): 0 = mirror image |
 | `elastic.walls` | – | walls of the run |
 | `elastic.follows` | – | `layer` or `strip` (with the run's walls): the reference whose σ_yy is closer below the force |
 | `elastic.closest` | – | the closest of the four references by σ_yy |
@@ -1370,7 +1370,7 @@ std::string report_markdown(const Analysis& a) {
   md << "Peaks of σ_yy: " << (s.single_peak ? "**one at every depth** (elastic or parabolic, not hyperbolic)"
                                              : "not a single peak at every depth (see the table)") << ".\n\n";
   if (!s.symmetry.empty()) {
-    md << "Up–down symmetry ‖σ(x,−|y|) ∓ σ(x,|y|)‖/‖σ(x,−|y|)‖ (0 = the dilatation above mirrors the compression below): mean over "
+    md << "Up–down symmetry ‖σ(x,−|y|) ± σ(x,|y|)‖/‖σ(x,−|y|)‖ (+ for σ_xx, σ_yy, odd in y; − for σ_xy, even; 0 = the dilatation above mirrors the compression below): mean over "
        << s.symmetry.size() << " distances σ_xx " << num(s.symmetry_xx.mean, 3) << ", σ_yy " << num(s.symmetry_yy.mean, 3)
        << ", σ_xy " << num(s.symmetry_xy.mean, 3) << ".\n\n| \\|y\\| [l] | σ_xx | σ_yy | σ_xy |\n| --- | --- | --- | --- |\n";
     for (const SymmetryAt& m : s.symmetry)

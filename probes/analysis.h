@@ -24,7 +24,7 @@
 /// rows strictly inside the elastic body (cell centre at least `wall_margin` from a wall), above
 /// and below the force; per row the FWHM W of σ_yy (of −σ_yy above the force, where it is
 /// dilatation) and the number of peaks; the slopes W/|y| below and above; the up–down symmetry
-/// ‖σ(x,−|y|) ∓ σ(x,|y|)‖/‖σ(x,−|y|)‖ (probes/static_profile.h symmetry).
+/// (probes/static_profile.h symmetry, where it is defined).
 ///
 /// Elastic references (probes/elastic.h) with the run's geometry: (a) the layer between the force
 /// and the bottom wall, height h₀ = force height above the bottom wall, loaded by the whole force;

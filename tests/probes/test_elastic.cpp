@@ -7,8 +7,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
 #include <vector>
 
+#include "probes/analysis.h"
+#include "probes/static_profile.h"
 #include "sim/errors.h"
 
 namespace granwave::elastic {
@@ -521,6 +526,35 @@ TEST(ElasticProblemCheck, RejectsBadInput) {
   EXPECT_THROW(solve(layer, {0.0}, {21.0}), InputError);
   EXPECT_THROW(solve(layer, {0.0}, {-1.0}), InputError);
   EXPECT_NO_THROW(solve(make(Kind::Strip, Walls::Rough, 40, 40), {0.0}, {-20.0, 20.0}));
+}
+
+// Reference: the Kelvin field of a downward point force, mirrored about the force: σ_xx and σ_yy
+// are odd in y (compression below, the same dilatation above), σ_xy even. The symmetry measure
+// is 0 for it with the parities analyze uses, 2 with the wrong ones; the summary.json docs (also in
+// report.md) and the README state that sign rule: + for xx, yy; − for xy.
+TEST(ElasticAnalytic, SymmetryMeasureOfTheKelvinFieldAndItsDocs) {
+  using probes::Parity;
+  std::vector<double> bxx, byy, bxy, axx, ayy, axy;
+  for (int i = -30; i <= 30; ++i) {
+    const double x = 0.5 * i;
+    const Stress b = kelvin(x, 4.0, 0.28), a = kelvin(x, -4.0, 0.28);  // y = −4 (below), +4 (above)
+    bxx.push_back(b.xx), byy.push_back(b.yy), bxy.push_back(b.xy);
+    axx.push_back(a.xx), ayy.push_back(a.yy), axy.push_back(a.xy);
+  }
+  EXPECT_NEAR(probes::symmetry(bxx, axx, Parity::odd), 0.0, 1e-12);
+  EXPECT_NEAR(probes::symmetry(byy, ayy, Parity::odd), 0.0, 1e-12);
+  EXPECT_NEAR(probes::symmetry(bxy, axy, Parity::even), 0.0, 1e-12);
+  EXPECT_NEAR(probes::symmetry(byy, ayy, Parity::even), 2.0, 1e-12);
+  EXPECT_NEAR(probes::symmetry(bxy, axy, Parity::odd), 2.0, 1e-12);
+
+  const std::string row =
+      "| `statics.symmetry.{xx,yy,xy}`, `mean_*` | – | ‖σ(x,−\\|y\\|) ± σ(x,\\|y\\|)‖/‖σ(x,−\\|y\\|)‖ (+ for xx, yy; − for xy): 0 = "
+      "mirror image |";
+  EXPECT_NE(probes::summary_docs().find(row), std::string::npos) << "report.md: " << row;
+  std::ifstream in(std::string(GRANWAVE_SOURCE_DIR) + "/README.md");
+  std::stringstream readme;
+  readme << in.rdbuf();
+  EXPECT_NE(readme.str().find(row), std::string::npos) << "README.md: " << row;
 }
 
 }  // namespace
