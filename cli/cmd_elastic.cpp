@@ -56,8 +56,8 @@ ElasticProblem resolve(const ElasticOptions& o, bool force_height_given) {
   if (o.height < 1) fail("--height must be at least 1 l so that an integer depth lies inside, got " + fmt(o.height));
   if (!(std::isfinite(o.width) && o.width > 0)) fail("--width must be > 0 (in l), got " + fmt(o.width));
   if (!(o.nu > -1 && o.nu < 0.5)) fail("--nu must satisfy -1 < nu < 0.5, got " + fmt(o.nu));
-  if (!(std::isfinite(o.load_width) && o.load_width > 0))
-    fail("--load-width must be > 0 (in l), got " + fmt(o.load_width));
+  if (!(std::isfinite(o.load_width) && o.load_width >= 0))
+    fail("--load-width must be >= 0 (in l; 0 = a point force), got " + fmt(o.load_width));
   if (o.modes < 0) fail("--modes must be >= 0 (0 = automatic), got " + std::to_string(o.modes));
   if (!(std::isfinite(o.step) && o.step > 0 && o.step <= o.width))
     fail("--step must satisfy 0 < step <= width (in l), got " + fmt(o.step));
@@ -271,7 +271,7 @@ void register_elastic(CLI::App& app) {
   cmd->footer(
       "Lengths in units of the coarse-graining cell l; stresses per unit applied force in 1/l, compression\n"
       "positive; d = depth below the force (negative above). The load is a normalised Gaussian of standard\n"
-      "deviation --load-width. Output grid: x = -width/2 ... width/2 in steps of --step at every integer\n"
+      "deviation --load-width (0: a point force, Flamant's load). Output grid: x = -width/2 ... width/2 in steps of --step at every integer\n"
       "depth (layer: d = 1..H; strip: top wall ... bottom wall, d = 0 excluded).\n"
       "Example (paper's L = 40 l box): granwave elastic --problem layer --height 20 --width 40 --out out/el");
   cmd->add_option("--problem", o->problem,
@@ -286,7 +286,7 @@ void register_elastic(CLI::App& app) {
   cmd->add_option("--width", o->width, "Lx [l]: period in x")->required();
   cmd->add_option("--nu", o->nu, "Poisson ratio, -1 < nu < 0.5 (paper: effective nu_e = 0.28)")
       ->capture_default_str();
-  cmd->add_option("--load-width", o->load_width, "s [l]: standard deviation of the Gaussian load")
+  cmd->add_option("--load-width", o->load_width, "s [l]: standard deviation of the Gaussian load; 0 = a point force")
       ->capture_default_str();
   auto* fh = cmd->add_option("--force-height", o->force_height,
                              "strip only: height of the force above the bottom wall [l] (default H/2)");

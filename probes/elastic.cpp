@@ -161,8 +161,8 @@ void ElasticProblem::validate() const {
   if (!(std::isfinite(height) && height > 0)) fail("height must be > 0 (got " + num(height) + ")");
   if (!(std::isfinite(width) && width > 0)) fail("width must be > 0 (got " + num(width) + ")");
   if (!(nu > -1 && nu < 0.5)) fail("Poisson ratio must satisfy -1 < nu < 0.5 (got " + num(nu) + ")");
-  if (!(std::isfinite(load_width) && load_width > 0))
-    fail("load width must be > 0 (got " + num(load_width) + ")");
+  if (!(std::isfinite(load_width) && load_width >= 0))
+    fail("load width must be >= 0, 0 for a point force (got " + num(load_width) + ")");
   if (modes < 0 || modes > kMaxModes)
     fail("modes must be in [0, " + std::to_string(kMaxModes) + "] (got " + std::to_string(modes) + ")");
   if (kind == Kind::Strip && force_height >= 0 && !(force_height > 0 && force_height < height))
@@ -184,13 +184,15 @@ double ElasticProblem::max_depth() const { return resolved_force_height(); }
 int ElasticProblem::resolved_modes(const std::vector<double>& depths) const {
   if (modes > 0) return modes;
   // A mode carries the load's exp(−k²s²/2) and decays as exp(−k|d|) away from the load plane:
-  // stop where the larger of the two is below 1e-17.
-  double k_cut = 9.0 / load_width;
-  if (!depths.empty()) {
-    double gap = std::numeric_limits<double>::infinity();
-    for (double d : depths) gap = std::min(gap, std::abs(d));
-    if (gap > 0) k_cut = std::min(k_cut, 40.0 / gap);
-  }
+  // stop where the larger of the two is below 1e-17. A point force (s = 0) has every mode at full
+  // strength: only the depth makes the series converge, and on the load plane it diverges.
+  double k_cut = load_width > 0 ? 9.0 / load_width : std::numeric_limits<double>::infinity();
+  double gap = std::numeric_limits<double>::infinity();
+  for (double d : depths) gap = std::min(gap, std::abs(d));
+  if (gap > 0) k_cut = std::min(k_cut, 40.0 / gap);
+  if (!std::isfinite(k_cut))
+    throw InputError("elastic: a point force (load width 0) has no finite stress at depth 0, the plane of the "
+                     "force; give depths away from it, or a load width > 0, or the modes explicitly");
   const double m = std::ceil(k_cut * width / (2 * kPi));
   if (m > kMaxModes)
     throw InputError("elastic: the automatic mode count " + num(m) + " exceeds " +

@@ -33,7 +33,7 @@ struct ElasticProblem {
   double height = 20.0;        ///< H [length]: layer: load plane to wall; strip: wall to wall
   double width = 40.0;         ///< L_x [length]: period in x
   double nu = 0.28;            ///< Poisson ratio ν [-], −1 < ν < 1/2 (paper: ν_e ≈ 0.28)
-  double load_width = 0.5;     ///< s [length]: standard deviation of the Gaussian load Q(x)
+  double load_width = 0.5;     ///< s [length]: standard deviation of the Gaussian load Q(x); 0: point force
   double force_height = -1.0;  ///< strip: height of the force above the bottom wall [length]; < 0 → H/2
   int modes = 0;               ///< M: modes n = 1..M kept; 0 → automatic (dropped terms < 1e-16 relative)
 

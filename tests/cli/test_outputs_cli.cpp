@@ -78,4 +78,12 @@ TEST(OutputsCli, EventsCarryTheirUnitAndSignificantDigits) {
         << kind[k] << " (probe " << probe[k] << ")";
 }
 
+// The textbook point force (load width 0) is accepted and written like any other load.
+TEST(OutputsCli, ElasticAcceptsAPointForce) {
+  const fs::path d = granwave::test::fresh_dir("outputs", "elastic_point");
+  EXPECT_EQ(run("elastic --problem layer --height 10 --width 20 --load-width 0 --out " + d.string()), 0);
+  EXPECT_TRUE(fs::exists(d / "elastic.h5"));
+  EXPECT_EQ(run("elastic --problem layer --height 10 --width 20 --load-width -1 --out " + (d / "bad").string()), 2);
+}
+
 }  // namespace

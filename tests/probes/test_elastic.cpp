@@ -516,7 +516,7 @@ TEST(ElasticProblemCheck, RejectsBadInput) {
   bad([](ElasticProblem& q) { q.width = -1; });
   bad([](ElasticProblem& q) { q.nu = 0.5; });
   bad([](ElasticProblem& q) { q.nu = -1; });
-  bad([](ElasticProblem& q) { q.load_width = 0; });
+  bad([](ElasticProblem& q) { q.load_width = -0.1; });
   bad([](ElasticProblem& q) { q.modes = -2; });
   bad([](ElasticProblem& q) {
     q.kind = Kind::Strip;
@@ -526,6 +526,22 @@ TEST(ElasticProblemCheck, RejectsBadInput) {
   EXPECT_THROW(solve(layer, {0.0}, {21.0}), InputError);
   EXPECT_THROW(solve(layer, {0.0}, {-1.0}), InputError);
   EXPECT_NO_THROW(solve(make(Kind::Strip, Walls::Rough, 40, 40), {0.0}, {-20.0, 20.0}));
+  EXPECT_THROW(solve(make(Kind::Layer, Walls::Rough, 20, 40, 0.0), {0.0}, {0.0, 1.0}), InputError);  // diverges
+}
+
+// Reference: a point force (load width 0) on a layer much deeper and wider than the depth is
+// Flamant's half-plane, σ_yy = (2/π)(f/d)(1 + (x/d)²)^−2 (Johnson, Contact Mechanics §2.2); the smooth
+// wall and the periodic images make a correction growing as (d/H)³ (measured 4.5e-8, 3.6e-7, 2.8e-6
+// of the peak at d = 1, 2, 4). With s = 0 every mode has full weight: only exp(−k d) makes the series converge.
+TEST(ElasticLayer, PointForceIsFlamantNearTheSurface) {
+  const ElasticProblem p = make(Kind::Layer, Walls::Smooth, 200, 400, 0.0);
+  const std::vector<double> x = {0.0, 0.5, 1.0, 2.0, 4.0}, d = {1.0, 2.0, 4.0};
+  const StressProfile r = solve(p, x, d);
+  for (std::size_t i = 0; i < d.size(); ++i)
+    for (std::size_t j = 0; j < x.size(); ++j) {
+      const double ref = flamant(x[j], d[i]).yy;
+      EXPECT_NEAR(r.sigma_yy[r.index(i, j)], ref, 1e-5 * flamant(0.0, d[i]).yy) << "x " << x[j] << " d " << d[i];
+    }
 }
 
 // Reference: the Kelvin field of a downward point force, mirrored about the force: σ_xx and σ_yy
