@@ -1,5 +1,6 @@
 #include "cli/scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -168,6 +169,28 @@ void assign(const Key& k, const toml::node& node, const std::string& at) {
       k.target);
 }
 
+// "; did you mean 'run.damping'?" for the nearest key within 3 edits (Levenshtein), else "".
+std::string did_you_mean(const std::string& key, const std::vector<Key>& keys) {
+  const Key* best = nullptr;
+  std::size_t best_d = 4;
+  for (const auto& k : keys) {
+    const std::string& c = k.name;
+    std::vector<std::size_t> row(c.size() + 1);
+    for (std::size_t j = 0; j <= c.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= key.size(); ++i) {
+      std::size_t diag = row[0];
+      row[0] = i;
+      for (std::size_t j = 1; j <= c.size(); ++j) {
+        const std::size_t up = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (key[i - 1] == c[j - 1] ? 0 : 1)});
+        diag = up;
+      }
+    }
+    if (row[c.size()] < best_d) best_d = row[c.size()], best = &k;
+  }
+  return best ? "; did you mean '" + best->name + "'?" : "";
+}
+
 void walk(const toml::table& t, const std::string& prefix, std::vector<Key>& keys, const std::string& origin,
           std::set<std::string>& seen) {
   for (auto&& [name, node] : t) {
@@ -182,7 +205,7 @@ void walk(const toml::table& t, const std::string& prefix, std::vector<Key>& key
     const Key* k = nullptr;
     for (const auto& c : keys)
       if (c.name == full) k = &c;
-    if (!k) throw InputError(where(origin, node.source()) + ": unknown key '" + full + "'");
+    if (!k) throw InputError(where(origin, node.source()) + ": unknown key '" + full + "'" + did_you_mean(full, keys));
     assign(*k, node, where(origin, node.source()));
     seen.insert(full);
   }
@@ -226,7 +249,7 @@ Scene parse_scene(const std::string& text, const std::string& origin, const std:
     const Key* k = nullptr;
     for (const auto& c : keys)
       if (c.name == key) k = &c;
-    if (!k) throw InputError("--set '" + o + "': unknown key '" + key + "'");
+    if (!k) throw InputError("--set '" + o + "': unknown key '" + key + "'" + did_you_mean(key, keys));
     // Bare words are taken as strings for string keys, so --set name=foo works.
     if (std::holds_alternative<std::string*>(k->target) && (value.empty() || value.front() != '"'))
       value = "\"" + value + "\"";

@@ -136,6 +136,17 @@ TEST(Scene, SetOverridesAndValidates) {
   EXPECT_TRUE(has(no_eq, "packing.pressure")) << no_eq;
 }
 
+// A misspelt key is answered with the nearest key of the table (within 3 edits), in the file
+// and in --set; a word far from every key gets no guess.
+TEST(Scene, UnknownKeySuggestsTheNearestOne) {
+  const std::string file = error_of("[run]\ndampng = 0.1\n", {});
+  EXPECT_TRUE(has(file, "unknown key 'run.dampng'; did you mean 'run.damping'?")) << file;
+  const std::string set = error_of("", {"packing.presure=2"});
+  EXPECT_TRUE(has(set, "did you mean 'packing.pressure'?")) << set;
+  const std::string far = error_of("", {"packing.colour_of_the_sky=2"});
+  EXPECT_FALSE(has(far, "did you mean")) << far;
+}
+
 // Reference: the scene itself. resolved_scene_toml writes every key; reading it back gives the
 // same scene (doubles written as the shortest text that reads back exactly, so == holds), and
 // resolving again gives the same text.
