@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/common.h"
 #include "cli/scene.h"
 #include "probes/analysis.h"
 #include "sim/errors.h"
@@ -19,6 +20,7 @@ struct AnalyzeOptions {
   std::string input;               // run.h5
   std::string out;                 // default: the run file's folder
   std::vector<std::string> sets;   // --set overrides of the run's stored scene
+  int threads = 0;                 // --threads (0: the stored scene's, else all cores)
   bool quiet = false;
 };
 
@@ -33,6 +35,9 @@ void run_analyze(const AnalyzeOptions& o) {
   // ν and the event rules come from the scene the run was made with (its root @scene), so the
   // offline events are judged by the rules the online detector used.
   const Scene scene = parse_scene(run.info.scene_text, o.input + " (scene attribute)", o.sets);
+  CommonOptions threads;
+  threads.threads = o.threads;
+  apply_threads(threads, scene);
   const probes::AnalysisOptions options = probes::analysis_options(scene, run.info);
   const probes::Analysis a = probes::analyze_run(run, scene.analysis.elastic_nu, options);
   std::string dir = o.out;
@@ -84,6 +89,8 @@ void register_analyze(CLI::App& app) {
   cmd->add_option("--out", o->out, "output folder (default: the run file's folder)");
   cmd->add_option("--set", o->sets,
                   "override a key of the run's stored scene, e.g. --set analysis.elastic_nu=0.3 (repeatable)");
+  cmd->add_option("--threads", o->threads, "OpenMP threads (default: the run's scene 'threads', else all cores)")
+      ->check(thread_count());
   cmd->add_flag("--quiet", o->quiet, "print nothing");
   cmd->footer(
       "Scene keys read (from the run file's 'scene' attribute): analysis.elastic_nu, events.*.\n"

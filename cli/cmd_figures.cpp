@@ -26,6 +26,7 @@ struct FiguresOptions {
   std::string out;     // default: <folder of the first input>/figures
   std::string python;  // default: $GRANWAVE_PYTHON, else /usr/bin/python3
   std::string script;  // default: found as described in find_script
+  bool quiet = false;  // --quiet: figures.py prints only warnings and errors
 };
 
 // Debian's python3 has matplotlib and h5py; the `python3` first on PATH may be a bare pyenv.
@@ -67,13 +68,9 @@ void run_figures(const FiguresOptions& o) {
     const char* env = std::getenv("GRANWAVE_PYTHON");
     python = env && *env ? env : default_python;
   }
-  if (::access(python.c_str(), X_OK) != 0) {
-    std::fprintf(stderr,
-                 "granwave: error: %s is not installed (figures need Debian's python3 with matplotlib and h5py: "
-                 "apt-get install python3-matplotlib python3-h5py)\n",
-                 python.c_str());
-    std::exit(1);
-  }
+  if (::access(python.c_str(), X_OK) != 0)
+    throw InputError(python + " is not installed (figures need Debian's python3 with matplotlib and h5py: "
+                     "apt-get install python3-matplotlib python3-h5py; or --python / $GRANWAVE_PYTHON)");
   std::string script = o.script;
   if (script.empty()) {
     std::vector<std::string> tried;
@@ -81,10 +78,7 @@ void run_figures(const FiguresOptions& o) {
     if (script.empty()) {
       std::string list;
       for (const auto& t : tried) list += "\n  " + t;
-      std::fprintf(stderr,
-                   "granwave: error: scripts/figures.py not found; looked at:%s\n(set GRANWAVE_FIGURES_SCRIPT)\n",
-                   list.c_str());
-      std::exit(1);
+      throw InputError("scripts/figures.py not found; looked at:" + list + "\n(set GRANWAVE_FIGURES_SCRIPT or --script)");
     }
   } else if (!fs::is_regular_file(script)) {
     throw InputError("--script " + script + ": no such file");
@@ -99,10 +93,13 @@ void run_figures(const FiguresOptions& o) {
   if (ec) throw InputError("--out " + out.string() + ": cannot create the folder: " + ec.message());
 
   std::vector<std::string> argv{python, script, "--out", out.string()};
+  if (o.quiet) argv.push_back("--quiet");
   argv.insert(argv.end(), o.inputs.begin(), o.inputs.end());
   const int rc = run_program(argv, {{"MPLBACKEND", "Agg"}});  // no display needed, whatever DISPLAY says
   if (rc == 0) return;
-  if (rc == 2) throw InputError("figures.py could not use the input (see its message above)");
+  if (rc == 2)
+    throw InputError("figures.py refused: see its message above (an input it cannot use, or a Python module "
+                     "missing from " + python + ")");
   std::fprintf(stderr, "granwave: error: %s %s failed (exit status %d)\n", python.c_str(), script.c_str(), rc);
   std::exit(rc > 0 && rc < 256 ? rc : 1);
 }
@@ -122,6 +119,7 @@ void register_figures(CLI::App& app) {
   cmd->add_option("--out", opts->out, "output folder (default: <folder of the first input>/figures)");
   cmd->add_option("--python", opts->python, "Python interpreter (default $GRANWAVE_PYTHON, else /usr/bin/python3)");
   cmd->add_option("--script", opts->script, "figures script (default: scripts/figures.py of the source tree)");
+  cmd->add_flag("--quiet", opts->quiet, "print nothing but warnings and errors");
   cmd->callback([opts] { run_figures(*opts); });
 }
 

@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <memory>
+#include <sstream>
 #include <string>
 
 #include "cli/commands.h"
@@ -11,8 +13,56 @@
 #include "sim/errors.h"
 #include "sim/interrupt.h"
 
+namespace {
+
+// CLI11 2.1 prints a description on one line however long it is: wrap it at `width` characters
+// (UTF-8 code points), keeping its own line breaks.
+std::string wrap(const std::string& text, std::size_t width) {
+  std::string out, line, word;
+  std::size_t line_len = 0, word_len = 0;
+  auto put_word = [&] {
+    if (word.empty()) return;
+    if (line_len > 0 && line_len + 1 + word_len > width) out += line + "\n", line.clear(), line_len = 0;
+    if (line_len > 0) line += ' ', ++line_len;
+    line += word, line_len += word_len;
+    word.clear(), word_len = 0;
+  };
+  for (const char c : text) {
+    if (c == ' ' || c == '\n') {
+      put_word();
+      if (c == '\n') out += line + "\n", line.clear(), line_len = 0;
+    } else {
+      word += c;
+      word_len += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+    }
+  }
+  put_word();
+  return out + line;
+}
+
+class WrappingFormatter : public CLI::Formatter {
+ public:
+  static constexpr std::size_t kWidth = 100;  // [characters] of a help line
+  std::string make_option_desc(const CLI::Option* o) const override {
+    return wrap(CLI::Formatter::make_option_desc(o), kWidth - get_column_width());
+  }
+  std::string make_subcommand(const CLI::App* sub) const override {
+    std::stringstream out;
+    CLI::detail::format_help(out, sub->get_display_name(true), wrap(sub->get_description(), kWidth - get_column_width()),
+                             get_column_width());
+    return out.str();
+  }
+  std::string make_description(const CLI::App* app) const override {
+    return wrap(CLI::Formatter::make_description(app), kWidth);
+  }
+  std::string make_footer(const CLI::App* app) const override { return wrap(CLI::Formatter::make_footer(app), kWidth); }
+};
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"granwave " GRANWAVE_VERSION " (" GRANWAVE_GIT_HASH "): stress response of 2D granular packings"};
+  app.formatter(std::make_shared<WrappingFormatter>());  // before the subcommands, which copy it
   app.require_subcommand(1);
   app.set_version_flag("--version", "granwave " GRANWAVE_VERSION " (" GRANWAVE_GIT_HASH ")");
   granwave::cli::register_prepare(app);
@@ -38,8 +88,10 @@ int main(int argc, char** argv) {
     }
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    int code = app.exit(e);
-    return code == 0 ? 0 : granwave::exit_code::bad_input;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    std::fprintf(stderr, "granwave: error: %s (see granwave%s --help)\n", e.what(),
+                 argc > 1 && argv[1][0] != '-' ? (" " + std::string(argv[1])).c_str() : "");
+    return granwave::exit_code::bad_input;
   } catch (const granwave::InputError& e) {
     std::fprintf(stderr, "granwave: error: %s\n", e.what());
     return granwave::exit_code::bad_input;

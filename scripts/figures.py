@@ -15,8 +15,8 @@ Each file is recognised by what it holds (DESIGN §5, probes/run_file.h):
                frequency + amplitude)
 Whatever a figure needs and the inputs lack is skipped, and the script says so.
 
-Exit status: 0 done (possibly with figures skipped), 1 numpy/h5py/matplotlib missing,
-2 bad input (missing file, not HDF5, not a granwave file).
+Exit status: 0 done (possibly with figures skipped), 2 bad input (numpy/h5py/matplotlib
+missing, missing file, not HDF5, not a granwave file). --quiet: only what was skipped is said.
 """
 import argparse
 import os
@@ -38,7 +38,7 @@ except ImportError as e:  # pragma: no cover - depends on the interpreter
         "use Debian's /usr/bin/python3 with python3-numpy, python3-h5py and python3-matplotlib "
         "(apt-get install python3-matplotlib python3-h5py)\n"
     )
-    sys.exit(1)
+    sys.exit(2)  # bad input: the interpreter given cannot draw
 
 EVENT_MARKERS = {"A": "^", "B": "o", "A'": "v", "B'": "s"}
 DPI = 130
@@ -48,8 +48,12 @@ class BadInput(Exception):
     """Bad input: exit status 2."""
 
 
+QUIET = False
+
+
 def say(msg):
-    print(f"figures: {msg}")
+    if not QUIET:
+        print(f"figures: {msg}")
 
 
 def text(value):
@@ -698,7 +702,10 @@ def main(argv):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("inputs", nargs="+", help="analysis.h5, run.h5, packing.h5")
     parser.add_argument("--out", default=None, help="output folder (default <folder of the first input>/figures)")
+    parser.add_argument("--quiet", action="store_true", help="print only warnings and errors")
     args = parser.parse_args(argv)
+    global QUIET
+    QUIET = args.quiet
     try:
         inputs = [Input(p) for p in args.inputs]
     except (BadInput, OSError) as e:
@@ -761,9 +768,9 @@ def main(argv):
         fig2(packings, out, written, skipped)
 
     for s in skipped:
-        say(f"skipped {s}")
+        print(f"figures: skipped {s}")  # also with --quiet: a figure is missing
     if not written:
-        say("nothing could be drawn from these inputs")
+        print("figures: nothing could be drawn from these inputs")
     say(f"{len(written)} figure(s) in {out}")
     return 0
 

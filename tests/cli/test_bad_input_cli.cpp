@@ -146,6 +146,9 @@ Inputs make_inputs() {
   write(g / "dots.toml", "name = \"..\"\n[packing]\nn_grains = 200\n");
   write(g / "syntax.toml", "name = \"a\"\n[packing\nn_grains = 200\n");
   write(g / "section.toml", "[pack]\nn_grains = 200\n");
+  // A Python without its site packages: no numpy, h5py nor matplotlib.
+  write(g / "bare_python", "#!/bin/sh\nexec /usr/bin/python3 -S -I \"$@\"\n");
+  fs::permissions(g / "bare_python", fs::perms::owner_all);
   const granwave::Packing pk = granwave::read_packing_h5((g / "packing.h5").string());
   for (std::size_t a = 0; a < pk.grains.size(); ++a) {
     if (pk.grains.is_wall[a] && in.wall < 0) in.wall = static_cast<int>(a);
@@ -252,6 +255,11 @@ std::vector<Case> table(const Inputs& in) {
       {"render_threads", "render {g}/run.h5 --out {d}/out --quiet --threads -1", 2, {"--threads"}},
       {"figures_missing", "figures {d}/none.h5 --out {d}/out", 2, {"none.h5"}},
       {"figures_garbage", "figures {g}/garbage.h5 --out {d}/out", 2, {"garbage.h5"}},
+      {"figures_no_python", "figures {g}/run.h5 --out {d}/out --python {d}/no_python", 2,
+       {"granwave: error:", "no_python", "apt-get install python3-matplotlib"}},
+      {"figures_no_matplotlib", "figures {g}/run.h5 --out {d}/out --python {g}/bare_python", 2,
+       {"granwave: error:", "module", "bare_python"}},
+      {"analyze_threads", "analyze {g}/run.h5 --out {d}/out --quiet --threads -1", 2, {"granwave: error:", "--threads"}},
       {"elastic_nu", "elastic --problem layer --height 10 --width 20 --nu 0.7 --out {d}/out", 2, {"--nu"}},
       {"elastic_out_is_a_file", "elastic --problem layer --height 10 --width 20 --out {g}/notes.txt", 2,
        {"--out", "notes.txt"}},
@@ -261,7 +269,7 @@ std::vector<Case> table(const Inputs& in) {
       {"info_set_on_a_file", "info {g}/packing.h5 --set packing.pressure=1", 2, {"--set", "packing.h5"}},
       {"info_unknown_set", "info {s} --set packing.bogus=1", 2, {"packing.bogus"}},
       {"unknown_command", "bogus {s}", 2, {"'bogus'", "prepare"}},
-      {"unknown_flag", P + "--no-such-flag", 2, {"--no-such-flag"}},
+      {"unknown_flag", P + "--no-such-flag", 2, {"granwave: error:", "--no-such-flag", "granwave prepare --help"}},
   };
 }
 

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <regex>
 #include <string>
 #include <vector>
@@ -84,6 +85,45 @@ TEST(OutputsCli, ElasticAcceptsAPointForce) {
   EXPECT_EQ(run("elastic --problem layer --height 10 --width 20 --load-width 0 --out " + d.string()), 0);
   EXPECT_TRUE(fs::exists(d / "elastic.h5"));
   EXPECT_EQ(run("elastic --problem layer --height 10 --width 20 --load-width -1 --out " + (d / "bad").string()), 2);
+}
+
+/// stdout of `granwave <args>` (stderr discarded), and its exit code.
+std::string output_of(const std::string& args, int& code) {
+  const fs::path log = granwave::test::scratch_root("outputs") / "stdout.txt";
+  const int st = std::system((std::string(GRANWAVE_BINARY) + " " + args + " > \"" + log.string() + "\" 2>/dev/null").c_str());
+  code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::ifstream in(log);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Help is wrapped at 100 characters (CLI11 2.1 printed each description on one line, up to ~500).
+TEST(OutputsCli, HelpLinesAreWrapped) {
+  for (const char* cmd : {"", "prepare", "run", "analyze", "render", "figures", "elastic", "green", "info"}) {
+    int code = -1;
+    const std::string help = output_of(std::string(cmd) + " --help", code);
+    EXPECT_EQ(code, 0) << cmd;
+    EXPECT_GT(help.size(), 100u) << cmd;
+    std::size_t start = 0;
+    while (start < help.size()) {
+      std::size_t end = help.find('\n', start);
+      if (end == std::string::npos) end = help.size();
+      std::size_t chars = 0;  // UTF-8 code points
+      for (std::size_t i = start; i < end; ++i) chars += (static_cast<unsigned char>(help[i]) & 0xC0) != 0x80;
+      EXPECT_LE(chars, 100u) << "granwave " << cmd << " --help: " << help.substr(start, end - start);
+      start = end + 1;
+    }
+  }
+}
+
+// analyze takes --threads like the other computing commands; figures takes --quiet.
+TEST(OutputsCli, AnalyzeThreadsAndQuietFigures) {
+  const std::string run_h5 = (run_dir() / "run.h5").string();
+  EXPECT_EQ(run("analyze " + run_h5 + " --threads 1 --quiet --out " + (run_dir() / "analysis").string()), 0);
+  int code = -1;
+  const std::string said = output_of("figures " + run_h5 + " --quiet --out " + (run_dir() / "figures").string(), code);
+  EXPECT_EQ(code, 0);
+  EXPECT_TRUE(fs::exists(run_dir() / "figures" / "fig3a_probes.png"));
+  EXPECT_EQ(said.find("wrote"), std::string::npos) << said;
 }
 
 }  // namespace
