@@ -192,8 +192,8 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   setup.snapshots = scene.probes.snapshot_every > 0;
   Provenance prov{scene.name, resolved_scene_toml(scene), scene.seed, command_line()};
   RunRecorder rec(dir, prov, eng, setup,
-                  {{"force_grain", grain}, {"force_x", pf.fx}, {"force_y", pf.fy}, {"mean_force", mean_f},
-                   {"timestep", eng.timestep()}, {"friction", rs.friction}, {"damping", rs.damping},
+                  {{"force_grain", grain}, {"force_x_N", pf.fx}, {"force_y_N", pf.fy}, {"mean_force_N", mean_f},
+                   {"timestep_s", eng.timestep()}, {"friction", rs.friction}, {"damping_per_s", rs.damping},
                    {"force_amplitude", rs.force_amplitude}});
 
   // Energy scale f²/k for the stability check, k the Hertz stiffness at the mean contact force.

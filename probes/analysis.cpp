@@ -198,13 +198,17 @@ RunData read_run(const std::string& path) {
   in.seed = f.has_attr("/", "seed") ? f.read_attr_integer("/", "seed", std::numeric_limits<long>::min(),
                                                          std::numeric_limits<long>::max())
                                      : 0;
-  in.force_x = required_attr(f, "/", "force_x");
-  in.force_y = required_attr(f, "/", "force_y");
-  in.mean_force = attr_double(f, "/", "mean_force", kNan);
-  in.timestep = attr_double(f, "/", "timestep", kNan);
+  // The name with its unit suffix; earlier versions wrote the bare name.
+  auto named = [&](const std::string& name, const std::string& suffix) {
+    return f.has_attr("/", name + suffix) || !f.has_attr("/", name) ? name + suffix : name;
+  };
+  in.force_x = required_attr(f, "/", named("force_x", "_N"));
+  in.force_y = required_attr(f, "/", named("force_y", "_N"));
+  in.mean_force = attr_double(f, "/", named("mean_force", "_N"), kNan);
+  in.timestep = attr_double(f, "/", named("timestep", "_s"), kNan);
   in.friction = required_attr(f, "/", "friction");
-  in.damping = attr_double(f, "/", "damping", kNan);
-  if (!(in.force() > 0)) throw InputError(path + ": the point force (force_x, force_y) is zero");
+  in.damping = attr_double(f, "/", named("damping", "_per_s"), kNan);
+  if (!(in.force() > 0)) throw InputError(path + ": the point force (force_x_N, force_y_N) is zero");
 
   // Grid.
   in.cell = required_attr(f, "/grid", "cell");
@@ -1689,12 +1693,12 @@ ResponseField write_synthetic_run(const std::string& path, const SyntheticRun& s
   file.attr("/", "command", std::string("write_synthetic_run"));
   file.attr("/", "status", sp.status);
   file.attr("/", "force_grain", 0L);
-  file.attr("/", "force_x", 0.0);
-  file.attr("/", "force_y", -f);
-  file.attr("/", "mean_force", f * 1e6);
-  file.attr("/", "timestep", sp.dt / 10);
+  file.attr("/", "force_x_N", 0.0);
+  file.attr("/", "force_y_N", -f);
+  file.attr("/", "mean_force_N", f * 1e6);
+  file.attr("/", "timestep_s", sp.dt / 10);
   file.attr("/", "friction", sp.rough ? 0.3 : 0.0);
-  file.attr("/", "damping", 2e4);
+  file.attr("/", "damping_per_s", 2e4);
 
   // Reference grains: the perturbed grain, a touching pair across the periodic seam, one row of
   // wall grains at each wall, and a mobile grain touching each wall grain.

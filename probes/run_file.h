@@ -5,8 +5,10 @@
 ///
 ///   /                     attrs: granwave_version, git_hash, scene_name, scene (resolved TOML), seed,
 ///                                command, status = "complete" | "interrupted" | "unstable",
-///                                force_grain (index), force_x, force_y [N], mean_force [N],
-///                                timestep [s], friction [-], damping [1/s]
+///                                force_grain (index), force_x_N, force_y_N, mean_force_N,
+///                                timestep_s, friction [-], damping_per_s, force_amplitude [-]
+///                                (the suffix is the unit, as in packing.h5; earlier files with the
+///                                bare names force_x, force_y, mean_force, timestep, damping are read)
 ///   /reference/x, y, radius [m], is_wall [1]       the reference packing (grains)
 ///   /reference/contact_i, contact_j [1], fn [N]    reference contacts (touching pairs)
 ///   /grid                 attrs: cell [m], origin_x, origin_y [m] (centre of the perturbed grain),
@@ -23,7 +25,7 @@
 ///   /static/sigma_xx, sigma_yy, sigma_xy   ny×nx [N/m]  final response field
 ///   /static/ux, uy        N [m]     final displacement of every grain
 ///   /static/dfn, dft      C [N]     final change of normal / tangential force per reference contact
-///   /events/kind, rule    E strings;  /events/step [1], time [s], probe [1] (−1: none), value [N/m or 1]
+///   /events/kind, rule, unit  E strings; /events/step [1], time [s], probe [1] (−1: none), value [unit]
 ///   /resume               (run.interrupted.h5 and run.checkpoint.h5 only) what `run --resume` needs:
 ///                         attrs threads, step, time [s], max_work, max_ke [J], reference_hash;
 ///                         /resume/engine/* the ResponseEngine::State (u, v, θ, ω, forces, the pair

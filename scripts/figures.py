@@ -222,7 +222,7 @@ def fig3a(inp, out, written, skipped):
     legend_ax.legend(handles, labels, fontsize=8, loc="center")
     if has_map:
         static_map(fig.add_subplot(grid[0, 1]), f, pos, colours)
-    fy = f.attrs.get("force_y", None)
+    fy = f.attrs.get("force_y_N", f.attrs.get("force_y", None))  # bare name: files of earlier versions
     force = f", f = {abs(float(fy)):.3g} N" if fy is not None else ""
     where = f"{nprobe} probes"
     if pos is not None and len(pos) == nprobe and np.all(pos[:, 0] == pos[0, 0]):

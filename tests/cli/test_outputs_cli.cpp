@@ -87,6 +87,16 @@ TEST(OutputsCli, ElasticAcceptsAPointForce) {
   EXPECT_EQ(run("elastic --problem layer --height 10 --width 20 --load-width -1 --out " + (d / "bad").string()), 2);
 }
 
+// run.h5's root attributes name their unit, as packing.h5's do (shear_modulus_Pa).
+TEST(OutputsCli, RunRootAttributesNameTheirUnit) {
+  auto f = granwave::h5::File::open((run_dir() / "run.h5").string());
+  for (const char* a : {"force_x_N", "force_y_N", "mean_force_N", "timestep_s", "damping_per_s"})
+    EXPECT_TRUE(f.has_attr("/", a)) << a;
+  for (const char* a : {"force_x", "force_y", "mean_force", "timestep", "damping"}) EXPECT_FALSE(f.has_attr("/", a)) << a;
+  EXPECT_LT(f.read_attr_double("/", "force_y_N"), 0.0);  // downward
+  EXPECT_GT(f.read_attr_double("/", "timestep_s"), 0.0);
+}
+
 /// stdout of `granwave <args>` (stderr discarded), and its exit code.
 std::string output_of(const std::string& args, int& code) {
   const fs::path log = granwave::test::scratch_root("outputs") / "stdout.txt";

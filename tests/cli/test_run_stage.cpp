@@ -56,7 +56,7 @@ TEST(RunStage, StatsContactsAndRunForceShareOneMeanForce) {
   EXPECT_NEAR(pk.read_scalar("/stats/mean_force"), sum / fn.size(), 1e-14 * sum / fn.size());
   cli::stage_run(scene, dir + "/packing.h5", dir, true);
   const auto run = h5::File::open(dir + "/run.h5");
-  EXPECT_NEAR(run.read_attr_double("/", "mean_force"), sum / fn.size(), 1e-14 * sum / fn.size());
+  EXPECT_NEAR(run.read_attr_double("/", "mean_force_N"), sum / fn.size(), 1e-14 * sum / fn.size());
 }
 
 }  // namespace

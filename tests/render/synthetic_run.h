@@ -104,12 +104,12 @@ inline void write_synthetic_run(const std::string& path, bool box = true) {
   write_provenance(f, Provenance{scene.name, cli::resolved_scene_toml(scene), 7, "test"});
   f.attr("/", "status", std::string("complete"));
   f.attr("/", "force_grain", static_cast<long>(L::forced));
-  f.attr("/", "force_x", 0.0);
-  f.attr("/", "force_y", -1e-7);
-  f.attr("/", "mean_force", 0.3);
-  f.attr("/", "timestep", 1e-8);
+  f.attr("/", "force_x_N", 0.0);
+  f.attr("/", "force_y_N", -1e-7);
+  f.attr("/", "mean_force_N", 0.3);
+  f.attr("/", "timestep_s", 1e-8);
   f.attr("/", "friction", 0.3);
-  f.attr("/", "damping", 2e4);
+  f.attr("/", "damping_per_s", 2e4);
 
   f.write("/reference/x", g.x, "m", "reference grain centre x");
   f.write("/reference/y", g.y, "m", "reference grain centre y");
