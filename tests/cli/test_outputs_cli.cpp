@@ -136,4 +136,20 @@ TEST(OutputsCli, AnalyzeThreadsAndQuietFigures) {
   EXPECT_EQ(said.find("wrote"), std::string::npos) << said;
 }
 
+// info on run.h5 and analysis.h5 prints their key numbers with units, not only the provenance.
+TEST(OutputsCli, InfoPrintsTheKeyNumbers) {
+  int code = -1;
+  const std::string run_info = output_of("info " + (run_dir() / "run.h5").string(), code);
+  EXPECT_EQ(code, 0);
+  for (const char* s : {"status                 complete", "timestep", " s\n", "force", " N (f/<f> = ", "events",
+                        "steps", "probe series"})
+    EXPECT_NE(run_info.find(s), std::string::npos) << "no '" << s << "' in:\n" << run_info;
+  const fs::path a = run_dir() / "info_analysis";
+  ASSERT_EQ(run("analyze " + (run_dir() / "run.h5").string() + " --quiet --out " + a.string()), 0);
+  const std::string an_info = output_of("info " + (a / "analysis.h5").string(), code);
+  EXPECT_EQ(code, 0);
+  for (const char* s : {"wave speed envelope", "wave speed correlation", "wave speed front", " m/s\n", "W/|y| below"})
+    EXPECT_NE(an_info.find(s), std::string::npos) << "no '" << s << "' in:\n" << an_info;
+}
+
 }  // namespace
