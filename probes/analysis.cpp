@@ -1168,6 +1168,18 @@ Json summary_json(const Analysis& a) {
   return root;
 }
 
+std::string wave_speed_guidance() {
+  return "Which speed to quote: the **event front**. It times the rising edge of σ_yy itself (the last crossing of "
+         "10 % of the first maximum A before A, probes/events.h rule 3), independent of the amplitude and of any "
+         "threshold: the arrival of the wave. The envelope (first time |analytic(dσ/dt)| reaches half its maximum) "
+         "and the cross-correlation (lag of dσ/dt behind the probe nearest the force, over the direct passage) time "
+         "the bulk of the pulse instead. The three agree within their standard errors when the pulse keeps its "
+         "shape from probe to probe (a front of fixed shape: within 1 % in tests/probes/test_analysis.cpp); in a "
+         "packing the pulse broadens with distance (dispersion of the contact network, damping, scattering by "
+         "disorder), so they differ, and their spread measures that broadening, not an error of the fit. With "
+         "fewer than three probe distances or a standard error of more than a few % none of them is reliable.\n";
+}
+
 std::string summary_docs() {
   return R"(## summary.json
 
@@ -1329,6 +1341,7 @@ std::string report_markdown(const Analysis& a) {
     for (auto [name, sp] : {std::pair{"envelope", &w.envelope}, {"cross-correlation", &w.correlation}, {"event front", &w.front}})
       md << "| " << name << " | " << pm(sp->speed, sp->speed_error) << " | " << pm(sp->delay * 1e6, sp->delay_error * 1e6)
          << " | " << sp->fit.points << " |\n";
+    md << "\n" << wave_speed_guidance() << "\n";
 
     md << "\n### Events A, B, A', B' (offline rules vs the run's /events)\n\n";
     if (!w.has_stored_events) {

@@ -322,6 +322,8 @@ Json summary_json(const Analysis& analysis);
 std::string report_markdown(const Analysis& analysis);
 /// The `summary.json` documentation section (Markdown) that report_markdown() ends with.
 std::string summary_docs();
+/// Which of the three wave speeds to quote and when they agree (report.md; README "Outputs").
+std::string wave_speed_guidance();
 /// Writes <dir>/analysis.h5, <dir>/summary.json and <dir>/report.md, each under a temporary name
 /// renamed when complete. Returns the three paths.
 std::vector<std::string> write_analysis(const Analysis& analysis, const std::string& dir);

@@ -467,6 +467,7 @@ TEST(WriteAnalysis, ThreeFilesWithValidJsonAndDocumentedKeys) {
   EXPECT_NE(report.str().find("follows the strip"), std::string::npos);
   EXPECT_NE(report.str().find("The offline events match the stored ones"), std::string::npos);
   EXPECT_NE(report.str().find("## summary.json"), std::string::npos);
+  EXPECT_NE(report.str().find(gp::wave_speed_guidance()), std::string::npos);  // which speed to quote
   EXPECT_NE(report.str().find("m/s"), std::string::npos);
 
   const auto h5 = granwave::h5::File::open((dir / "out" / "analysis.h5").string());
