@@ -6,7 +6,7 @@ set -euo pipefail
 # two threads slower than one by orders of magnitude.
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-PASSIVE}
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
+bash scripts/setup.sh --target granwave  # the tests are scripts/test.sh's business
 scene=scenes/default.toml
 out=outputs/default
 gw=build/granwave
@@ -15,4 +15,5 @@ $gw run "$scene" --out "$out"
 $gw analyze "$out/run.h5" --out "$out"
 $gw render "$out/run.h5" --frames --out "$out"
 $gw figures "$out/analysis.h5" "$out/run.h5" "$out/packing.h5" --out "$out/figures"
-echo "run_default: results in $out/"
+written=$(ls "$out" | tr '\n' ' ')
+echo "run_default: read $out/report.md first; wrote in $out/: $written"

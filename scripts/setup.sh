@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages granwave needs (only those missing), then configures and builds
 # into build/. Safe to run again: a second run installs nothing and rebuilds only what changed.
+# Usage: setup.sh [--target NAME]... [cmake configure arguments]; without --target, everything
+# (granwave, the tests, the benchmarks) is built.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -18,7 +20,15 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
+targets=()
+names=()
+configure=()
+while [ $# -gt 0 ]; do
+  if [ "$1" = "--target" ] && [ $# -ge 2 ]; then targets+=(--target "$2"); names+=("$2"); shift 2
+  else configure+=("$1"); shift
+  fi
+done
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "$@"
-cmake --build build -j "$jobs"
-echo "setup: built build/granwave"
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release ${configure[@]+"${configure[@]}"}
+cmake --build build -j "$jobs" ${targets[@]+"${targets[@]}"}
+echo "setup: built ${names[*]:-everything} in build/"
