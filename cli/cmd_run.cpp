@@ -206,8 +206,8 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   setup.snapshots = scene.probes.snapshot_every > 0;
   Provenance prov{scene.name, resolved_scene_toml(scene), scene.seed, command_line()};
   RunRecorder rec(dir, prov, eng, setup,
-                  {{"force_grain", grain}, {"force_x", pf.fx}, {"force_y", pf.fy}, {"mean_force", mean_f},
-                   {"timestep", eng.timestep()}, {"friction", rs.friction}, {"damping", rs.damping},
+                  {{"force_grain", grain}, {"force_x_N", pf.fx}, {"force_y_N", pf.fy}, {"mean_force_N", mean_f},
+                   {"timestep_s", eng.timestep()}, {"friction", rs.friction}, {"damping_per_s", rs.damping},
                    {"force_amplitude", rs.force_amplitude}});
 
   // Energy scale f²/k for the stability check, k the Hertz stiffness at the mean contact force.
@@ -216,9 +216,10 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   const double e_scale = fmag * fmag / kmean;  // [J]
   eng.set_point_force(pf);
   eng.compute_forces();
-  rec.event({"perturb", 0, 0.0, -1, fmag,
-             "point force of " + std::to_string(fmag) + " N (f/<f> = " + std::to_string(rs.force_amplitude) +
-                 ") at angle " + std::to_string(rs.force_angle) + " deg on grain " + std::to_string(grain)});
+  std::ostringstream what;  // 6 significant digits: std::to_string would print 1e-7 N as 0.000000
+  what << "point force of " << fmag << " N (f/<f> = " << rs.force_amplitude << ") at angle " << rs.force_angle
+       << " deg on grain " << grain;
+  rec.event({"perturb", 0, 0.0, -1, fmag, what.str(), "N"});
   if (flags.resume && rs.method == "static")
     throw InputError("--resume: run.method = \"static\" has no transient to resume; run it again");
   // The linear static response by a sparse solve (method 3 of DESIGN §3), loaded into the
@@ -250,7 +251,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   if (rs.method == "static") {
     const std::string rule = solve_statically("");
     rec.sample(eng);
-    rec.event({"equilibrium", 0, 0.0, -1, eng.max_residual_force(), rule});
+    rec.event({"equilibrium", 0, 0.0, -1, eng.max_residual_force(), rule, "N"});
     const std::string path = rec.finish(eng, run_file::status_complete);
     if (!quiet) {
       double bfx, bfy, tfx, tfy;
@@ -328,7 +329,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
         why << (nan ? "kinetic energy is not finite" : overlap > 0.2 ? "overlap beyond 0.2 R" : "kinetic energy exceeds the work done by the force")
             << " at step " << s << " (t = " << eng.time() << " s): KE = " << ke << " J, work = " << eng.work_done()
             << " J, max overlap w/R = " << overlap << "; " << unstable_advice(rs, start_overlap, eng.timestep());
-        rec.event({"unstable", s, eng.time(), -1, ke, why.str()});
+        rec.event({"unstable", s, eng.time(), -1, ke, why.str(), "J"});
         rec.snapshot(eng);
         status = run_file::status_unstable;
         const std::string path = rec.finish(eng, status);
@@ -348,7 +349,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
               "hybrid: transient recorded to t = " + format_g(t_switch) + " s (step " + std::to_string(at) +
               "), the linear law off by at most " + format_g(nc.max_excess / fmag) + " f at any contact that slid, "
               "opened or closed (floor " + format_g(hybrid_floor / fmag) + " f); final state by the ");
-          rec.event({"equilibrium", at, t_switch, -1, eng.max_residual_force(), rule});
+          rec.event({"equilibrium", at, t_switch, -1, eng.max_residual_force(), rule, "N"});
           equilibrium = true;
           hybrid_switched = true;
           break;
@@ -358,14 +359,14 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
             << hybrid_floor / fmag << " f opened " << nc.opened << ", slid " << nc.slid << " and closed " << nc.closed
             << " times (contact-evaluations; the linear law off by up to " << nc.max_excess << " N = "
             << nc.max_excess / fmag << " f): the linear solve would miss that; the dynamics go on to equilibrium";
-        rec.event({"hybrid_fallback", at, t_switch, -1, static_cast<double>(nc.total()), why.str()});
+        rec.event({"hybrid_fallback", at, t_switch, -1, static_cast<double>(nc.total()), why.str(), "1"});
         if (!quiet) bar.note(why.str());
       }
       if (fmag == 0.0 || (ke < rs.kinetic_tolerance * loop.max_ke && resid < rs.residual_tolerance * fmag)) {
         std::ostringstream rule;
         rule << "kinetic energy " << ke << " J < " << rs.kinetic_tolerance << " x its maximum (" << loop.max_ke
              << " J) and max residual response force " << resid << " N < " << rs.residual_tolerance << " f";
-        rec.event({"equilibrium", s, eng.time(), -1, resid, rule.str()});
+        rec.event({"equilibrium", s, eng.time(), -1, resid, rule.str(), "N"});
         equilibrium = true;
         break;
       }
@@ -385,7 +386,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   }
   if (!equilibrium)
     rec.event({"max_time", eng.steps(), eng.time(), -1, eng.max_residual_force(),
-               "run.max_time reached before equilibrium"});
+               "run.max_time reached before equilibrium", "N"});
   const std::string path = rec.finish(eng, status);
   bar.finish();
   if (!quiet) {

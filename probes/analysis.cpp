@@ -198,13 +198,17 @@ RunData read_run(const std::string& path) {
   in.seed = f.has_attr("/", "seed") ? f.read_attr_integer("/", "seed", std::numeric_limits<long>::min(),
                                                          std::numeric_limits<long>::max())
                                      : 0;
-  in.force_x = required_attr(f, "/", "force_x");
-  in.force_y = required_attr(f, "/", "force_y");
-  in.mean_force = attr_double(f, "/", "mean_force", kNan);
-  in.timestep = attr_double(f, "/", "timestep", kNan);
+  // The name with its unit suffix; earlier versions wrote the bare name.
+  auto named = [&](const std::string& name, const std::string& suffix) {
+    return f.has_attr("/", name + suffix) || !f.has_attr("/", name) ? name + suffix : name;
+  };
+  in.force_x = required_attr(f, "/", named("force_x", "_N"));
+  in.force_y = required_attr(f, "/", named("force_y", "_N"));
+  in.mean_force = attr_double(f, "/", named("mean_force", "_N"), kNan);
+  in.timestep = attr_double(f, "/", named("timestep", "_s"), kNan);
   in.friction = required_attr(f, "/", "friction");
-  in.damping = attr_double(f, "/", "damping", kNan);
-  if (!(in.force() > 0)) throw InputError(path + ": the point force (force_x, force_y) is zero");
+  in.damping = attr_double(f, "/", named("damping", "_per_s"), kNan);
+  if (!(in.force() > 0)) throw InputError(path + ": the point force (force_x_N, force_y_N) is zero");
 
   // Grid.
   in.cell = required_attr(f, "/grid", "cell");
@@ -1164,6 +1168,18 @@ Json summary_json(const Analysis& a) {
   return root;
 }
 
+std::string wave_speed_guidance() {
+  return "Which speed to quote: the **event front**. It times the rising edge of σ_yy itself (the last crossing of "
+         "10 % of the first maximum A before A, probes/events.h rule 3), independent of the amplitude and of any "
+         "threshold: the arrival of the wave. The envelope (first time |analytic(dσ/dt)| reaches half its maximum) "
+         "and the cross-correlation (lag of dσ/dt behind the probe nearest the force, over the direct passage) time "
+         "the bulk of the pulse instead. The three agree within their standard errors when the pulse keeps its "
+         "shape from probe to probe (a front of fixed shape: within 1 % in tests/probes/test_analysis.cpp); in a "
+         "packing the pulse broadens with distance (dispersion of the contact network, damping, scattering by "
+         "disorder), so they differ, and their spread measures that broadening, not an error of the fit. With "
+         "fewer than three probe distances or a standard error of more than a few % none of them is reliable.\n";
+}
+
 std::string summary_docs() {
   return R"(## summary.json
 
@@ -1214,7 +1230,7 @@ computed are `null`. x, y are measured from the perturbed grain, y upward (y < 0
 | `statics.width_slope_above*` | – | the same above the force |
 | `statics.single_peak` | – | every analysed row has one peak |
 | `statics.symmetry.distance_l` | l | \|y\| of the compared row pairs |
-| `statics.symmetry.{xx,yy,xy}`, `mean_*` | – | ‖σ(x,−\|y\|) ∓ σ(x,\|y\|)‖/‖σ(x,−\|y\|)‖ (− for xx, yy; + for xy): 0 = mirror image |
+| `statics.symmetry.{xx,yy,xy}`, `mean_*` | – | ‖σ(x,−\|y\|) ± σ(x,\|y\|)‖/‖σ(x,−\|y\|)‖ (+ for xx, yy; − for xy): 0 = mirror image |
 | `elastic.walls` | – | walls of the run |
 | `elastic.follows` | – | `layer` or `strip` (with the run's walls): the reference whose σ_yy is closer below the force |
 | `elastic.closest` | – | the closest of the four references by σ_yy |
@@ -1325,6 +1341,7 @@ std::string report_markdown(const Analysis& a) {
     for (auto [name, sp] : {std::pair{"envelope", &w.envelope}, {"cross-correlation", &w.correlation}, {"event front", &w.front}})
       md << "| " << name << " | " << pm(sp->speed, sp->speed_error) << " | " << pm(sp->delay * 1e6, sp->delay_error * 1e6)
          << " | " << sp->fit.points << " |\n";
+    md << "\n" << wave_speed_guidance() << "\n";
 
     md << "\n### Events A, B, A', B' (offline rules vs the run's /events)\n\n";
     if (!w.has_stored_events) {
@@ -1370,7 +1387,7 @@ std::string report_markdown(const Analysis& a) {
   md << "Peaks of σ_yy: " << (s.single_peak ? "**one at every depth** (elastic or parabolic, not hyperbolic)"
                                              : "not a single peak at every depth (see the table)") << ".\n\n";
   if (!s.symmetry.empty()) {
-    md << "Up–down symmetry ‖σ(x,−|y|) ∓ σ(x,|y|)‖/‖σ(x,−|y|)‖ (0 = the dilatation above mirrors the compression below): mean over "
+    md << "Up–down symmetry ‖σ(x,−|y|) ± σ(x,|y|)‖/‖σ(x,−|y|)‖ (+ for σ_xx, σ_yy, odd in y; − for σ_xy, even; 0 = the dilatation above mirrors the compression below): mean over "
        << s.symmetry.size() << " distances σ_xx " << num(s.symmetry_xx.mean, 3) << ", σ_yy " << num(s.symmetry_yy.mean, 3)
        << ", σ_xy " << num(s.symmetry_xy.mean, 3) << ".\n\n| \\|y\\| [l] | σ_xx | σ_yy | σ_xy |\n| --- | --- | --- | --- |\n";
     for (const SymmetryAt& m : s.symmetry)
@@ -1689,12 +1706,12 @@ ResponseField write_synthetic_run(const std::string& path, const SyntheticRun& s
   file.attr("/", "command", std::string("write_synthetic_run"));
   file.attr("/", "status", sp.status);
   file.attr("/", "force_grain", 0L);
-  file.attr("/", "force_x", 0.0);
-  file.attr("/", "force_y", -f);
-  file.attr("/", "mean_force", f * 1e6);
-  file.attr("/", "timestep", sp.dt / 10);
+  file.attr("/", "force_x_N", 0.0);
+  file.attr("/", "force_y_N", -f);
+  file.attr("/", "mean_force_N", f * 1e6);
+  file.attr("/", "timestep_s", sp.dt / 10);
   file.attr("/", "friction", sp.rough ? 0.3 : 0.0);
-  file.attr("/", "damping", 2e4);
+  file.attr("/", "damping_per_s", 2e4);
 
   // Reference grains: the perturbed grain, a touching pair across the periodic seam, one row of
   // wall grains at each wall, and a mobile grain touching each wall grain.

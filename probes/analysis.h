@@ -24,7 +24,7 @@
 /// rows strictly inside the elastic body (cell centre at least `wall_margin` from a wall), above
 /// and below the force; per row the FWHM W of σ_yy (of −σ_yy above the force, where it is
 /// dilatation) and the number of peaks; the slopes W/|y| below and above; the up–down symmetry
-/// ‖σ(x,−|y|) ∓ σ(x,|y|)‖/‖σ(x,−|y|)‖ (probes/static_profile.h symmetry).
+/// (probes/static_profile.h symmetry, where it is defined).
 ///
 /// Elastic references (probes/elastic.h) with the run's geometry: (a) the layer between the force
 /// and the bottom wall, height h₀ = force height above the bottom wall, loaded by the whole force;
@@ -322,6 +322,8 @@ Json summary_json(const Analysis& analysis);
 std::string report_markdown(const Analysis& analysis);
 /// The `summary.json` documentation section (Markdown) that report_markdown() ends with.
 std::string summary_docs();
+/// Which of the three wave speeds to quote and when they agree (report.md; README "Outputs").
+std::string wave_speed_guidance();
 /// Writes <dir>/analysis.h5, <dir>/summary.json and <dir>/report.md, each under a temporary name
 /// renamed when complete. Returns the three paths.
 std::vector<std::string> write_analysis(const Analysis& analysis, const std::string& dir);

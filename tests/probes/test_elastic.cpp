@@ -7,8 +7,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
 #include <vector>
 
+#include "probes/analysis.h"
+#include "probes/static_profile.h"
 #include "sim/errors.h"
 
 namespace granwave::elastic {
@@ -511,7 +516,7 @@ TEST(ElasticProblemCheck, RejectsBadInput) {
   bad([](ElasticProblem& q) { q.width = -1; });
   bad([](ElasticProblem& q) { q.nu = 0.5; });
   bad([](ElasticProblem& q) { q.nu = -1; });
-  bad([](ElasticProblem& q) { q.load_width = 0; });
+  bad([](ElasticProblem& q) { q.load_width = -0.1; });
   bad([](ElasticProblem& q) { q.modes = -2; });
   bad([](ElasticProblem& q) {
     q.kind = Kind::Strip;
@@ -521,6 +526,51 @@ TEST(ElasticProblemCheck, RejectsBadInput) {
   EXPECT_THROW(solve(layer, {0.0}, {21.0}), InputError);
   EXPECT_THROW(solve(layer, {0.0}, {-1.0}), InputError);
   EXPECT_NO_THROW(solve(make(Kind::Strip, Walls::Rough, 40, 40), {0.0}, {-20.0, 20.0}));
+  EXPECT_THROW(solve(make(Kind::Layer, Walls::Rough, 20, 40, 0.0), {0.0}, {0.0, 1.0}), InputError);  // diverges
+}
+
+// Reference: a point force (load width 0) on a layer much deeper and wider than the depth is
+// Flamant's half-plane, σ_yy = (2/π)(f/d)(1 + (x/d)²)^−2 (Johnson, Contact Mechanics §2.2); the smooth
+// wall and the periodic images make a correction growing as (d/H)³ (measured 4.5e-8, 3.6e-7, 2.8e-6
+// of the peak at d = 1, 2, 4). With s = 0 every mode has full weight: only exp(−k d) makes the series converge.
+TEST(ElasticLayer, PointForceIsFlamantNearTheSurface) {
+  const ElasticProblem p = make(Kind::Layer, Walls::Smooth, 200, 400, 0.0);
+  const std::vector<double> x = {0.0, 0.5, 1.0, 2.0, 4.0}, d = {1.0, 2.0, 4.0};
+  const StressProfile r = solve(p, x, d);
+  for (std::size_t i = 0; i < d.size(); ++i)
+    for (std::size_t j = 0; j < x.size(); ++j) {
+      const double ref = flamant(x[j], d[i]).yy;
+      EXPECT_NEAR(r.sigma_yy[r.index(i, j)], ref, 1e-5 * flamant(0.0, d[i]).yy) << "x " << x[j] << " d " << d[i];
+    }
+}
+
+// Reference: the Kelvin field of a downward point force, mirrored about the force: σ_xx and σ_yy
+// are odd in y (compression below, the same dilatation above), σ_xy even. The symmetry measure
+// is 0 for it with the parities analyze uses, 2 with the wrong ones; the summary.json docs (also in
+// report.md) and the README state that sign rule: + for xx, yy; − for xy.
+TEST(ElasticAnalytic, SymmetryMeasureOfTheKelvinFieldAndItsDocs) {
+  using probes::Parity;
+  std::vector<double> bxx, byy, bxy, axx, ayy, axy;
+  for (int i = -30; i <= 30; ++i) {
+    const double x = 0.5 * i;
+    const Stress b = kelvin(x, 4.0, 0.28), a = kelvin(x, -4.0, 0.28);  // y = −4 (below), +4 (above)
+    bxx.push_back(b.xx), byy.push_back(b.yy), bxy.push_back(b.xy);
+    axx.push_back(a.xx), ayy.push_back(a.yy), axy.push_back(a.xy);
+  }
+  EXPECT_NEAR(probes::symmetry(bxx, axx, Parity::odd), 0.0, 1e-12);
+  EXPECT_NEAR(probes::symmetry(byy, ayy, Parity::odd), 0.0, 1e-12);
+  EXPECT_NEAR(probes::symmetry(bxy, axy, Parity::even), 0.0, 1e-12);
+  EXPECT_NEAR(probes::symmetry(byy, ayy, Parity::even), 2.0, 1e-12);
+  EXPECT_NEAR(probes::symmetry(bxy, axy, Parity::odd), 2.0, 1e-12);
+
+  const std::string row =
+      "| `statics.symmetry.{xx,yy,xy}`, `mean_*` | – | ‖σ(x,−\\|y\\|) ± σ(x,\\|y\\|)‖/‖σ(x,−\\|y\\|)‖ (+ for xx, yy; − for xy): 0 = "
+      "mirror image |";
+  EXPECT_NE(probes::summary_docs().find(row), std::string::npos) << "report.md: " << row;
+  std::ifstream in(std::string(GRANWAVE_SOURCE_DIR) + "/README.md");
+  std::stringstream readme;
+  readme << in.rdbuf();
+  EXPECT_NE(readme.str().find(row), std::string::npos) << "README.md: " << row;
 }
 
 }  // namespace
