@@ -17,7 +17,6 @@
 #ifdef GRANWAVE_HAVE_CHOLMOD
 #include <Eigen/CholmodSupport>
 #endif
-#include <cmath>
 
 #include "bench/bench_packings.h"
 #include "sim/static_solve.h"
@@ -41,16 +40,7 @@ System make_system(const Packing& pk, bool friction) {
   Material m;
   m.friction = friction ? 0.3 : 0.0;
   measure_packing(pk.grains, pk.box, m, 2, &s.rattlers);
-  int centre = -1;
-  double best = 1e300;
-  for (std::size_t a = 0; a < pk.grains.size(); ++a) {
-    if (pk.grains.is_wall[a] || s.rattlers[a]) continue;
-    const double d = std::hypot(pk.grains.x[a] - 0.5 * pk.box.lx, pk.grains.y[a] - 0.5 * pk.box.ly);
-    if (d < best) {
-      best = d;
-      centre = static_cast<int>(a);
-    }
-  }
+  const int centre = central_grain(pk.grains, pk.box, s.rattlers);
   s.force = {centre, 0.0, -1e-6 * pk.stats.mean_force};
   const StaticSolution sol = solve_static_response(pk.grains, pk.box, m, friction, s.force, s.rattlers);
   Grains g = pk.grains;

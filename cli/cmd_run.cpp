@@ -57,23 +57,6 @@ std::vector<probes::CellIndex> parse_probes(const std::string& text) {
   return out;
 }
 
-/// The mobile, force-bearing grain nearest the centre of the box (`loose`: 1 = bears no force).
-int central_grain(const Packing& pk, const std::vector<std::uint8_t>& loose) {
-  const Grains& g = pk.grains;
-  int best = -1;
-  double best_d = std::numeric_limits<double>::max();
-  for (std::size_t a = 0; a < g.size(); ++a) {
-    if (g.is_wall[a] || loose[a]) continue;
-    const double d = std::hypot(pk.box.dx(0.5 * pk.box.lx, g.x[a]), g.y[a] - 0.5 * pk.box.ly);
-    if (d < best_d) {
-      best_d = d;
-      best = static_cast<int>(a);
-    }
-  }
-  if (best < 0) throw InputError("the packing has no mobile grain to apply the force to");
-  return best;
-}
-
 /// What most likely made a run unstable, and what to change, from the evidence: the packing's
 /// own overlaps, a force that is not small against the contact forces, else the timestep.
 std::string unstable_advice(const RunSpec& rs, double start_overlap, double timestep) {
@@ -136,7 +119,8 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
 
   // The point force, f = amplitude × ⟨f⟩ of the reference.
   const double mean_f = stats.mean_force;
-  const int grain = rs.force_grain >= 0 ? rs.force_grain : central_grain(pk, loose);
+  const int grain = rs.force_grain >= 0 ? rs.force_grain : central_grain(pk.grains, pk.box, loose);
+  if (grain < 0) throw InputError("the packing has no mobile grain to apply the force to");
   if (grain >= static_cast<int>(pk.grains.size()) || pk.grains.is_wall[grain])
     throw InputError("key 'run.force_grain': grain " + std::to_string(grain) + " is not a mobile grain of the packing (" +
                      std::to_string(pk.grains.size()) + " grains)");

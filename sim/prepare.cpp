@@ -294,6 +294,20 @@ void check_packing_spec(const PackingSpec& spec, const Material& material) {
   }
 }
 
+int central_grain(const Grains& g, const Box& box, const std::vector<std::uint8_t>& excluded) {
+  int best = -1;
+  double best_d = std::numeric_limits<double>::max();
+  for (std::size_t a = 0; a < g.size(); ++a) {
+    if (g.is_wall[a] || (a < excluded.size() && excluded[a])) continue;
+    const double d = std::hypot(box.dx(0.5 * box.lx, g.x[a]), g.y[a] - 0.5 * box.ly);
+    if (d < best_d) {
+      best_d = d;
+      best = static_cast<int>(a);
+    }
+  }
+  return best;
+}
+
 void tile_packing(Grains& g, Box& box, int tx, int ty) {
   if (tx <= 1 && ty <= 1) return;
   const Grains cell = g;

@@ -95,6 +95,10 @@ Packing prepare_packing(const PackingSpec& spec, const Material& material, const
 PackingStats measure_packing(const Grains& g, const Box& box, const Material& material,
                              int rattler_min_contacts, std::vector<std::uint8_t>* rattler = nullptr);
 
+/// The mobile grain nearest the centre of the box that is not `excluded` (rattlers, grains with no
+/// force-bearing contact): where the point force goes by default. −1 if there is none.
+int central_grain(const Grains& g, const Box& box, const std::vector<std::uint8_t>& excluded);
+
 /// Repeats a periodic cell tx × ty times (the paper's way to build larger samples).
 void tile_packing(Grains& g, Box& box, int tx, int ty);
 

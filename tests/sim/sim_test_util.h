@@ -52,19 +52,7 @@ inline const Packing& small_packing(int n, std::uint64_t seed = 1, bool walls = 
 }
 
 /// The mobile, non-rattler grain nearest the centre of the box: where the point force goes.
-inline int central_grain(const Packing& pk) {
-  int best = -1;
-  double bd = 1e300;
-  for (std::size_t a = 0; a < pk.grains.size(); ++a) {
-    if (pk.grains.is_wall[a] || pk.rattler[a]) continue;
-    const double d = std::hypot(pk.grains.x[a] - 0.5 * pk.box.lx, pk.grains.y[a] - 0.5 * pk.box.ly);
-    if (d < bd) {
-      bd = d;
-      best = static_cast<int>(a);
-    }
-  }
-  return best;
-}
+inline int central_grain(const Packing& pk) { return granwave::central_grain(pk.grains, pk.box, pk.rattler); }
 
 /// A number as text in %.6g, for RecordProperty (std::to_string would print 0.000000).
 inline std::string sci(double v) {

@@ -24,6 +24,20 @@ double first_order_loss(double zeta) { return 0.8 * M_PI * std::sqrt(15.0 / 8.0)
 
 constexpr double kR = 0.1e-3;  // [m]
 
+/// Steps until the two grains have touched (gap < 0) and are apart again: then no force acts and
+/// the velocities are final.
+template <class Step, class Gap>
+void collide(Step step, Gap gap) {
+  bool touched = false;
+  for (long s = 0; s < 20000000; ++s) {
+    step();
+    const double d = gap();
+    if (d < 0) touched = true;
+    if (touched && d > 1e-6 * kR) break;
+  }
+  EXPECT_TRUE(touched);
+}
+
 /// Two equal grains approaching head-on along x at relative speed v [m/s], one box far from any
 /// other; returns the restitution coefficient −v_after / v_before of the normal relative velocity.
 double restitution_engine(double zeta, double v) {
@@ -42,14 +56,7 @@ double restitution_engine(double zeta, double v) {
   // integration error is far below the tolerances.
   o.dt = 2e-10;
   Engine e(g, box, test::glass(), o);
-  bool touched = false;
-  for (long s = 0; s < 20000000; ++s) {
-    e.step();
-    const double gap = e.grains().x[1] - e.grains().x[0] - 2 * kR;
-    if (gap < 0) touched = true;
-    if (touched && gap > 1e-6 * kR) break;  // apart: no force, the velocity is final
-  }
-  EXPECT_TRUE(touched);
+  collide([&] { e.step(); }, [&] { return e.grains().x[1] - e.grains().x[0] - 2 * kR; });
   return (e.grains().vx[1] - e.grains().vx[0]) / v;
 }
 
@@ -69,14 +76,7 @@ double restitution_response(double zeta, double v) {
   e.vx[0] = 0.5 * v;
   e.vx[1] = -0.5 * v;
   e.compute_forces();
-  bool touched = false;
-  for (long s = 0; s < 20000000; ++s) {
-    e.step();
-    const double gap = e.ux[1] - e.ux[0];
-    if (gap < 0) touched = true;
-    if (touched && gap > 1e-6 * kR) break;  // apart: no force, the velocity is final
-  }
-  EXPECT_TRUE(touched);
+  collide([&] { e.step(); }, [&] { return e.ux[1] - e.ux[0]; });
   return (e.vx[1] - e.vx[0]) / v;
 }
 
