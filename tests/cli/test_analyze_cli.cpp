@@ -31,12 +31,7 @@ int run_granwave(const std::string& args) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using granwave::test::slurp;
 
 /// Braces and brackets balance outside strings, strings close, and no NaN/inf slipped in.
 bool looks_like_json(const std::string& t) {

@@ -24,12 +24,7 @@ namespace fs = std::filesystem;
 
 [[maybe_unused]] ::testing::Environment* const remove_scratch = granwave::test::remove_scratch_at_exit("bad_input");
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using granwave::test::slurp;
 
 void write(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 

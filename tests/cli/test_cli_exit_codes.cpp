@@ -1,6 +1,8 @@
 // The real executable on bad and good inputs (DESIGN §6 exit codes: 0 ok, 2 bad input):
 // messages name what is wrong, and a failed command writes no output file.
 #include <gtest/gtest.h>
+
+#include "../scratch_dir.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -27,12 +29,7 @@ struct TempDir {
   }
 };
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using granwave::test::slurp;
 
 void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 

@@ -25,10 +25,7 @@ namespace {
 namespace fs = std::filesystem;
 const auto* kScratch = granwave::test::remove_scratch_at_exit("resume_cli");
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
+using granwave::test::slurp;
 
 struct Result {
   int code = -1;

@@ -125,10 +125,7 @@ TEST(RunCli, UnstableRunExits3WithADiagnosticFile) {
 // ---- Never lose a result (issue 8 §3) ----
 namespace {
 
-std::string slurp(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
+using granwave::test::slurp;
 
 struct Child {
   pid_t pid = -1;
