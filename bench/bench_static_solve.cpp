@@ -7,7 +7,8 @@
 /// - Factor/<solver>: factorisation and one solve of the same assembled K, for Eigen's
 ///   SimplicialLDLT (AMD ordering), CHOLMOD's supernodal LLᵀ and simplicial LDLᵀ (with
 ///   GRANWAVE_HAVE_CHOLMOD, Debian libsuitesparse-dev), and conjugate gradients with an incomplete
-///   Cholesky preconditioner to a relative residual of 1e-12.
+///   Cholesky preconditioner to a relative residual of 1e-12; with GRANWAVE_HAVE_METIS (Debian
+///   libmetis-dev), SimplicialLDLT with METIS's nested-dissection ordering instead of AMD.
 /// The counter `residual` is ‖K u − f‖/‖f‖: every solver must reach round-off to count.
 #include <benchmark/benchmark.h>
 #include <omp.h>
@@ -16,6 +17,10 @@
 #include <Eigen/SparseCholesky>
 #ifdef GRANWAVE_HAVE_CHOLMOD
 #include <Eigen/CholmodSupport>
+#endif
+#ifdef GRANWAVE_HAVE_METIS
+#include <iostream>  // Eigen/MetisSupport uses std::cerr without including it
+#include <Eigen/MetisSupport>
 #endif
 
 #include "bench/bench_packings.h"
@@ -105,6 +110,9 @@ int main(int argc, char** argv) {
       };
       reg("StaticSolve/granwave", BM_Granwave);
       reg("Factor/EigenSimplicialLDLT", BM_Factor<Eigen::SimplicialLDLT<Matrix>>);
+#ifdef GRANWAVE_HAVE_METIS
+      reg("Factor/EigenSimplicialLDLT_Metis", BM_Factor<Eigen::SimplicialLDLT<Matrix, Eigen::Lower, Eigen::MetisOrdering<int>>>);
+#endif
 #ifdef GRANWAVE_HAVE_CHOLMOD
       reg("Factor/CholmodSupernodalLLT", BM_Factor<Eigen::CholmodSupernodalLLT<Matrix>>);
       reg("Factor/CholmodSimplicialLDLT", BM_Factor<Eigen::CholmodSimplicialLDLT<Matrix>>);
