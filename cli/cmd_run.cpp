@@ -216,6 +216,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
     throw_if_interrupted();  // the factorisation cannot be stopped midway; its result is not written
     eng.set_linear_response(sol);
     solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    rec.attribute("static_solve_s", solve_seconds);  // wall time of assembly, factorisation and refinement
     lv = eng.linear_validity();
     std::ostringstream rule;
     rule << how << "direct solve K u = f (relative residual " << sol.residual << ", " << sol.refinements

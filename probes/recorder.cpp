@@ -259,6 +259,8 @@ bool RunRecorder::reflections_in() const {
 
 void RunRecorder::event(RunEvent ev) { events_.push_back(std::move(ev)); }
 
+void RunRecorder::attribute(const std::string& name, double value) { file_->attr("/", name, value); }
+
 void RunRecorder::flush_if_due(double seconds) {
   const auto now = std::chrono::steady_clock::now();
   if (std::chrono::duration<double>(now - last_flush_).count() < seconds) return;

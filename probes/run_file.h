@@ -6,7 +6,8 @@
 ///   /                     attrs: granwave_version, git_hash, scene_name, scene (resolved TOML), seed,
 ///                                command, status = "complete" | "interrupted" | "unstable",
 ///                                force_grain (index), force_x_N, force_y_N, mean_force_N,
-///                                timestep_s, friction [-], damping_per_s, force_amplitude [-]
+///                                timestep_s, friction [-], damping_per_s, force_amplitude [-],
+///                                static_solve_s (wall time of the static solve, when there was one)
 ///                                (the suffix is the unit, as in packing.h5; earlier files with the
 ///                                bare names force_x, force_y, mean_force, timestep, damping are read)
 ///   /reference/x, y, radius [m], is_wall [1]       the reference packing (grains)

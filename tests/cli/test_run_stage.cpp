@@ -62,6 +62,10 @@ TEST(RunStage, StatsContactsAndRunForceShareOneMeanForce) {
   cli::stage_run(scene, dir + "/packing.h5", dir, true);
   const auto run = h5::File::open(dir + "/run.h5");
   EXPECT_NEAR(run.read_attr_double("/", "mean_force_N"), sum / fn.size(), 1e-14 * sum / fn.size());
+  // The solve's wall time is recorded with the result (issue 9: printed and recorded).
+  const double solve = run.read_attr_double("/", "static_solve_s");
+  EXPECT_TRUE(std::isfinite(solve));
+  EXPECT_GT(solve, 0.0);
 }
 
 struct RunResult {
