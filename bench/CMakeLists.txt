@@ -13,17 +13,10 @@ target_link_libraries(granwave_lammps_crosscheck PRIVATE granwave_probes granwav
 set_target_properties(granwave_bench_engine granwave_lammps_crosscheck PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 
-# Google Benchmark of the static solve against other sparse solvers (CHOLMOD when SuiteSparse is
-# installed: Debian libsuitesparse-dev).
+# Google Benchmark of the static solve against other sparse solvers (CHOLMOD comes with granwave_sim
+# when SuiteSparse is installed: Debian libsuitesparse-dev).
 add_executable(granwave_bench_static_solve bench_static_solve.cpp)
 target_link_libraries(granwave_bench_static_solve PRIVATE granwave_probes granwave_sim benchmark::benchmark)
-find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
-find_library(CHOLMOD_LIBRARY cholmod)
-if(CHOLMOD_INCLUDE_DIR AND CHOLMOD_LIBRARY)
-  target_include_directories(granwave_bench_static_solve PRIVATE ${CHOLMOD_INCLUDE_DIR})
-  target_link_libraries(granwave_bench_static_solve PRIVATE ${CHOLMOD_LIBRARY})
-  target_compile_definitions(granwave_bench_static_solve PRIVATE GRANWAVE_HAVE_CHOLMOD)
-endif()
 set_target_properties(granwave_bench_static_solve PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 find_path(METIS_INCLUDE_DIR metis.h)
 find_library(METIS_LIBRARY metis)

@@ -210,13 +210,15 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   // engine; returns the rule of the equilibrium event it makes.
   ResponseEngine::LinearValidity lv;
   double solve_seconds = 0.0;
+  const char* solver = "";
   auto solve_statically = [&](const std::string& how) {
     const auto t0 = std::chrono::steady_clock::now();
     StaticSolution sol = solve_static_response(pk.grains, pk.box, mat, rs.friction > 0.0, pf, pk.rattler);
     throw_if_interrupted();  // the factorisation cannot be stopped midway; its result is not written
     eng.set_linear_response(sol);
     solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    rec.attribute("static_solve_s", solve_seconds);  // wall time of assembly, factorisation and refinement
+    rec.attribute("static_solve_s", solve_seconds);
+    solver = sol.solver;  // wall time of assembly, factorisation and refinement
     lv = eng.linear_validity();
     std::ostringstream rule;
     rule << how << "direct solve K u = f (relative residual " << sol.residual << ", " << sol.refinements
@@ -227,7 +229,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
     return rule.str();
   };
   auto print_static = [&] {
-    std::printf("static solve    %.3g s\n", solve_seconds);
+    std::printf("static solve    %.3g s (%s)\n", solve_seconds, solver);
     if (lv.opened + lv.sliding + lv.closed > 0)
       std::printf("linear regime   at f = %.3g N the full law would open %d, slide %d and close %d of the %d contacts; "
                   "the linear response ignores that (run.method = \"dynamic\" does not)\n",

@@ -8,7 +8,8 @@ cd "$(dirname "$0")/.."
 
 packages=(cmake g++ make pkg-config git libeigen3-dev libfftw3-dev libhdf5-dev hdf5-tools
   libosmesa6-dev libpng-dev libfreetype-dev fonts-dejavu-core libtomlplusplus-dev libcli11-dev
-  libgtest-dev libbenchmark-dev python3 python3-matplotlib python3-h5py python3-numpy)
+  libgtest-dev libbenchmark-dev python3 python3-matplotlib python3-h5py python3-numpy
+  libsuitesparse-dev libopenblas0-serial)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

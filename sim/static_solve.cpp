@@ -1,6 +1,9 @@
 #include "sim/static_solve.h"
 
 #include <Eigen/SparseCholesky>
+#ifdef GRANWAVE_HAVE_CHOLMOD
+#include <Eigen/CholmodSupport>
+#endif
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -10,9 +13,48 @@
 
 namespace granwave {
 
+namespace {
+
+/// Above this many unknowns CHOLMOD's supernodal LLᵀ (BLAS-3 on dense blocks of the factor) beats
+/// Eigen's simplicial LDLᵀ; below, the simplicial one is faster. CPU time of factorisation + one
+/// solve, one thread (bench/bench_static_solve.cpp): 19 k unknowns 45 vs 59 ms, 29 k 110 vs
+/// 126 ms; 78 k 432 vs 370 ms, 117 k 2.4 vs 0.93 s, 264 k 9.7 vs 2.6 s (Eigen vs CHOLMOD).
+constexpr Eigen::Index kSupernodalFrom = 60000;
+
+/// x with K x = b, refined on the same factorisation until a step no longer halves the residual;
+/// false if the factorisation failed.
+template <class Solver>
+bool solve_refined(const Eigen::SparseMatrix<double>& K, const Eigen::VectorXd& f, Eigen::VectorXd& u,
+                   double& residual, int& refinements) {
+  Solver solver;
+  solver.compute(K);
+  if (solver.info() != Eigen::Success) return false;
+  u = solver.solve(f);
+  Eigen::VectorXd res = f - K * u;
+  double last = res.norm();
+  refinements = 0;
+  for (int it = 0; it < 4 && last > 0.0; ++it) {
+    const Eigen::VectorXd u2 = u + solver.solve(res);
+    const Eigen::VectorXd res2 = f - K * u2;
+    const double now = res2.norm();
+    if (!(now < last)) break;
+    u = u2;
+    res = res2;
+    refinements = it + 1;
+    const bool halved = now < 0.5 * last;
+    last = now;
+    if (!halved) break;
+  }
+  const double fn = f.norm();
+  residual = fn > 0.0 ? last / fn : 0.0;
+  return true;
+}
+
+}  // namespace
+
 StaticSolution solve_static_response(const Grains& reference, const Box& box, const Material& material,
                                      bool friction, const PointForce& force,
-                                     const std::vector<std::uint8_t>& rattlers) {
+                                     const std::vector<std::uint8_t>& rattlers, long supernodal_from) {
   Grains g = reference;
   Material m = material;
   if (!friction) m.friction = 0.0;
@@ -41,32 +83,26 @@ StaticSolution solve_static_response(const Grains& reference, const Box& box, co
   // No shift and no scaling, so nothing changes the answer: LDLᵀ needs only non-zero pivots (with
   // rattlers and their contacts out, K of the packings measured is even positive definite), and
   // it is not affected by the different units of the translation [N/m] and rotation [N·m] rows
-  // (a symmetric diagonal scaling commutes with the factorisation). Eigen's
-  // simplicial LDLᵀ with AMD ordering was the fastest of the solvers measured at N = 1e4
-  // (bench/bench_static_solve.cpp).
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(K);
-  if (solver.info() != Eigen::Success)
-    throw NumericalError("static solve: K is singular (a floppy grain or cluster not attached to the walls)");
-  // Iterative refinement on the same system: each step regains digits lost to round-off; stop
-  // when a step no longer halves the residual.
-  Eigen::VectorXd u = solver.solve(f);
-  Eigen::VectorXd res = f - K * u;
+  // (a symmetric diagonal scaling commutes with the factorisation). Eigen's simplicial LDLᵀ with
+  // AMD ordering for small systems, CHOLMOD's supernodal LLᵀ for large ones (when built with
+  // SuiteSparse); a K that is not positive definite falls back to LDLᵀ.
   StaticSolution out;
-  double last = res.norm();
-  for (int it = 0; it < 4 && last > 0.0; ++it) {
-    const Eigen::VectorXd u2 = u + solver.solve(res);
-    const Eigen::VectorXd res2 = f - K * u2;
-    const double now = res2.norm();
-    if (!(now < last)) break;
-    u = u2;
-    res = res2;
-    out.refinements = it + 1;
-    const bool halved = now < 0.5 * last;
-    last = now;
-    if (!halved) break;
+  Eigen::VectorXd u;
+  bool solved = false;
+  using Matrix = Eigen::SparseMatrix<double>;
+#ifndef GRANWAVE_HAVE_CHOLMOD
+  (void)supernodal_from;
+#else
+  if (K.rows() >= (supernodal_from < 0 ? kSupernodalFrom : supernodal_from)) {
+    solved = solve_refined<Eigen::CholmodSupernodalLLT<Matrix>>(K, f, u, out.residual, out.refinements);
+    out.solver = "CHOLMOD supernodal LLT";
   }
-  const double fn = f.norm();
-  out.residual = fn > 0.0 ? last / fn : 0.0;
+#endif
+  if (!solved) {
+    if (!solve_refined<Eigen::SimplicialLDLT<Matrix>>(K, f, u, out.residual, out.refinements))
+      throw NumericalError("static solve: K is singular (a floppy grain or cluster not attached to the walls)");
+    out.solver = "Eigen simplicial LDLT";
+  }
   if (!std::isfinite(out.residual) || out.residual > 1e-6) {
     char why[160];
     std::snprintf(why, sizeof why, "static solve: K is singular or too ill-conditioned (relative residual %.3g)",

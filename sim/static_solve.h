@@ -16,13 +16,16 @@ struct StaticSolution {
   std::vector<std::uint8_t> dropped;  ///< 1 = grain out of the network (rattler, or no contact)
   double residual = 0.0;              ///< ‖K u − f‖ / ‖f‖ of the linear system [-]
   int refinements = 0;                ///< iterative-refinement steps taken [-]
+  const char* solver = "";            ///< the factorisation used (by size, sim/static_solve.cpp)
 };
 
 /// Solves for the response of `reference` (at rest, in equilibrium) to the point force; the
 /// grains flagged in `rattlers` (may be empty) leave the network. Throws InputError if the forced
-/// grain is not in the network, NumericalError if K is singular.
+/// grain is not in the network, NumericalError if K is singular. The factorisation is chosen by
+/// the number of unknowns: CHOLMOD's supernodal one from `supernodal_from` on (when granwave is
+/// built with it; −1 = the measured crossover, sim/static_solve.cpp), Eigen's simplicial below.
 StaticSolution solve_static_response(const Grains& reference, const Box& box, const Material& material,
                                      bool friction, const PointForce& force,
-                                     const std::vector<std::uint8_t>& rattlers);
+                                     const std::vector<std::uint8_t>& rattlers, long supernodal_from = -1);
 
 }  // namespace granwave

@@ -203,5 +203,34 @@ TEST(StaticSolve, RefusesAForceOnARattler) {
                InputError);
 }
 
+
+// Large systems are factorised by CHOLMOD's supernodal LLᵀ, small ones by Eigen's simplicial
+// LDLᵀ: both solve the same K u = f, so with each refined to a relative residual ≤ 1e-12 the
+// displacements differ by round-off amplified by the conditioning, ~cond(K)·1e-12 of max |u|.
+// 1e-9 allows an effective cond(K) of 1e3 (measured: 3e-11); a wrong system (another ordering
+// of the unknowns, a lost row) would be off by O(1).
+TEST(StaticSolve, SupernodalAndSimplicialFactorisationsAgree) {
+  const RattlerPacking& rp = rattler_packing();
+  for (bool friction : {false, true}) {
+    const PointForce f{rp.centre, 0.0, -1e-4 * rp.pk.stats.mean_force};
+    const StaticSolution simplicial =
+        solve_static_response(rp.pk.grains, rp.pk.box, test::glass(), friction, f, rp.pk.rattler, 1L << 40);
+    const StaticSolution supernodal =
+        solve_static_response(rp.pk.grains, rp.pk.box, test::glass(), friction, f, rp.pk.rattler, 0);
+    EXPECT_STREQ(simplicial.solver, "Eigen simplicial LDLT");
+#ifdef GRANWAVE_HAVE_CHOLMOD
+    EXPECT_STREQ(supernodal.solver, "CHOLMOD supernodal LLT");
+#endif
+    EXPECT_LE(simplicial.residual, 1e-12);
+    EXPECT_LE(supernodal.residual, 1e-12);
+    double umax = 0.0, diff = 0.0;
+    for (std::size_t a = 0; a < simplicial.ux.size(); ++a) {
+      umax = std::max(umax, std::hypot(simplicial.ux[a], simplicial.uy[a]));
+      diff = std::max(diff, std::hypot(simplicial.ux[a] - supernodal.ux[a], simplicial.uy[a] - supernodal.uy[a]));
+    }
+    ASSERT_GT(umax, 0.0);
+    EXPECT_LE(diff, 1e-9 * umax) << "friction " << friction;
+  }
+}
 }  // namespace
 }  // namespace granwave
