@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <string>
 
 #include "sim/errors.h"
@@ -377,36 +378,32 @@ bool ProbeSampler::box_touches(double xa, double ya, double bx, double by, doubl
 }
 
 template <class C>
-std::vector<Stress> ProbeSampler::sample_impl(const C* contacts, std::size_t n,
-                                              const std::vector<std::size_t>* subset) const {
-  std::vector<Stress> acc(cells_.size());  // Σ w·T per probe cell [N·m]
-  const Edges e(grid_);
-  auto add = [&](const C& c) {
-    if (!box_touches(c.xa, c.ya, c.bx, c.by, 0.0)) return;
-    const Dyad d = dyad_of(c);
-    walk_segment(grid_, e, c.xa, c.ya, c.bx, c.by, [&](int ix, int iy, double w) {
-      if (!grid_.contains(ix, iy)) return;
-      const int s = slot_[grid_.index(ix, iy)];
-      if (s < 0) return;
-      acc[static_cast<std::size_t>(s)].xx += w * d.xx;
-      acc[static_cast<std::size_t>(s)].yy += w * d.yy;
-      acc[static_cast<std::size_t>(s)].xy += w * d.xy;
-    });
-  };
-  if (subset) {
-    for (std::size_t k : *subset) {
-      if (k >= n) throw InputError("probe sampler: contact subset index out of range");
-      add(contacts[k]);
-    }
-  } else {
-    for (std::size_t k = 0; k < n; ++k) add(contacts[k]);
-  }
+void ProbeSampler::add(const C& c, std::vector<Stress>& sums) const {
+  if (!box_touches(c.xa, c.ya, c.bx, c.by, 0.0)) return;
+  const Dyad d = dyad_of(c);
+  walk_segment(grid_, Edges(grid_), c.xa, c.ya, c.bx, c.by, [&](int ix, int iy, double w) {
+    if (!grid_.contains(ix, iy)) return;
+    const int s = slot_[grid_.index(ix, iy)];
+    if (s < 0) return;
+    Stress& a = sums[static_cast<std::size_t>(s)];
+    a.xx += w * d.xx;
+    a.yy += w * d.yy;
+    a.xy += w * d.xy;
+  });
+}
+
+void ProbeSampler::accumulate(const ContactDyad* contacts, std::size_t n, std::vector<Stress>& sums) const {
+  if (sums.size() != cells_.size()) throw std::logic_error("ProbeSampler::accumulate: sums not sized cell_count()");
+  for (std::size_t k = 0; k < n; ++k) add(contacts[k], sums);
+}
+
+void ProbeSampler::probe_means(const std::vector<Stress>& sums, std::vector<Stress>& out) const {
   // σ A summed over a probe's cells over Σ A is the area-weighted mean of the cell stresses.
-  std::vector<Stress> out(probes_.size());
+  out.assign(probes_.size(), Stress{});
   for (std::size_t p = 0; p < probes_.size(); ++p) {
     double area = 0.0;
     for (const CellIndex& c : probes_[p]) {
-      const Stress& a = acc[static_cast<std::size_t>(slot_[grid_.index(c.ix, c.iy)])];
+      const Stress& a = sums[static_cast<std::size_t>(slot_[grid_.index(c.ix, c.iy)])];
       out[p].xx += a.xx;
       out[p].yy += a.yy;
       out[p].xy += a.xy;
@@ -416,6 +413,22 @@ std::vector<Stress> ProbeSampler::sample_impl(const C* contacts, std::size_t n,
     out[p].yy /= area;
     out[p].xy /= area;
   }
+}
+
+template <class C>
+std::vector<Stress> ProbeSampler::sample_impl(const C* contacts, std::size_t n,
+                                              const std::vector<std::size_t>* subset) const {
+  std::vector<Stress> acc(cells_.size());  // Σ w·T per probe cell [N·m]
+  if (subset) {
+    for (std::size_t k : *subset) {
+      if (k >= n) throw InputError("probe sampler: contact subset index out of range");
+      add(contacts[k], acc);
+    }
+  } else {
+    for (std::size_t k = 0; k < n; ++k) add(contacts[k], acc);
+  }
+  std::vector<Stress> out;
+  probe_means(acc, out);
   return out;
 }
 

@@ -150,7 +150,8 @@ void row_profile(const CellGrid& grid, const StressField& field, int iy, Compone
 /// Built once per grid and probe list: it keeps a cell → probe-slot table (one int per grid cell)
 /// and per-row / per-column masks. `sample` then tests each contact's branch bounding box against
 /// the masks (a few integer operations) and walks only the segments that touch a probe cell, so a
-/// call costs O(contacts) with a tiny constant and allocates only the per-probe result.
+/// call costs O(contacts) with a tiny constant and allocates only the per-probe result
+/// (`accumulate` and `probe_means` allocate nothing).
 ///
 /// For many probes sampled often, `touching` returns the indices of the contacts whose bounding
 /// box, inflated by `margin` [m], touches a probe cell; `sample` over that subset is exact as long
@@ -180,14 +181,27 @@ class ProbeSampler {
                                     double margin = 0.0) const;
   std::vector<std::size_t> touching(const ContactDyad* contacts, std::size_t n,
                                     double margin = 0.0) const;
+  /// True if the bounding box of the segment (xa, ya) → (xa + bx, ya + by) [m], grown by
+  /// margin [m], touches a probe cell (a point with a margin: a square around it).
+  bool box_touches(double xa, double ya, double bx, double by, double margin) const;
+
+  // Without allocating, for a sampler called every few steps:
+  /// Number of distinct probe cells: the size of the sums below.
+  std::size_t cell_count() const { return cells_.size(); }
+  /// Adds Σ w·T [N·m] of the contacts to `sums`, one entry per distinct probe cell
+  /// (size cell_count()), walking only the segments whose bounding box touches a probe cell.
+  void accumulate(const ContactDyad* contacts, std::size_t n, std::vector<Stress>& sums) const;
+  /// The probes' stress [N/m] from such sums into `out` (resized to the number of probes).
+  void probe_means(const std::vector<Stress>& sums, std::vector<Stress>& out) const;
 
  private:
   template <class C>
   std::vector<Stress> sample_impl(const C* contacts, std::size_t n,
                                   const std::vector<std::size_t>* subset) const;
   template <class C>
+  void add(const C& contact, std::vector<Stress>& sums) const;
+  template <class C>
   std::vector<std::size_t> touching_impl(const C* contacts, std::size_t n, double margin) const;
-  bool box_touches(double xa, double ya, double bx, double by, double margin) const;
 
   CellGrid grid_;
   std::vector<Probe> probes_;

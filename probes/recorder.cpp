@@ -215,7 +215,7 @@ RunRecorder::RunRecorder(const std::string& dir, const Provenance& prov, const R
 
 RunRecorder::~RunRecorder() = default;
 
-std::vector<probes::Stress> RunRecorder::probe_stress(const ResponseEngine& e) const { return stress_->probes(e); }
+const std::vector<probes::Stress>& RunRecorder::probe_stress(const ResponseEngine& e) { return stress_->probes(e); }
 
 probes::StressField RunRecorder::field(const ResponseEngine& e) const { return stress_->field(e); }
 
@@ -225,18 +225,20 @@ void RunRecorder::sample(const ResponseEngine& e) {
   t_step_->append(&step);
   t_ke_->append(&ke);
   if (setup_.probe_cells.empty()) return;
-  const auto s = probe_stress(e);
-  std::vector<double> xx(s.size()), yy(s.size()), xy(s.size());
+  const auto& s = probe_stress(e);
+  row_xx_.resize(s.size());
+  row_yy_.resize(s.size());
+  row_xy_.resize(s.size());
   for (std::size_t k = 0; k < s.size(); ++k) {
-    xx[k] = s[k].xx;
-    yy[k] = s[k].yy;
-    xy[k] = s[k].xy;
+    row_xx_[k] = s[k].xx;
+    row_yy_[k] = s[k].yy;
+    row_xy_[k] = s[k].xy;
     for (const auto& ev : detectors_[k].push(t, s[k].yy))
       events_.push_back({ev.kind, static_cast<long>(e.steps()), ev.time, static_cast<int>(k), ev.value, ev.rule, "N/m"});
   }
-  t_sxx_->append(xx);
-  t_syy_->append(yy);
-  t_sxy_->append(xy);
+  t_sxx_->append(row_xx_);
+  t_syy_->append(row_yy_);
+  t_sxy_->append(row_xy_);
 }
 
 void RunRecorder::snapshot(const ResponseEngine& e) {

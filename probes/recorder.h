@@ -101,8 +101,8 @@ class RunRecorder {
   bool reflections_in() const;
   /// The whole coarse-grained response field now.
   probes::StressField field(const ResponseEngine& e) const;
-  /// The probes' stress now [N/m].
-  std::vector<probes::Stress> probe_stress(const ResponseEngine& e) const;
+  /// The probes' stress now [N/m], in a buffer the next call overwrites.
+  const std::vector<probes::Stress>& probe_stress(const ResponseEngine& e);
 
  private:
   struct NamedTable {
@@ -122,6 +122,7 @@ class RunRecorder {
   std::unique_ptr<probes::ResponseStress> stress_;
   std::vector<probes::OnlineEventDetector> detectors_;
   std::unique_ptr<h5::Table> t_time_, t_step_, t_sxx_, t_syy_, t_sxy_, t_ke_, s_time_, s_xx_, s_yy_, s_xy_;
+  std::vector<double> row_xx_, row_yy_, row_xy_;  // one sample's probe values [N/m], reused
   std::vector<RunEvent> events_;
   std::chrono::steady_clock::time_point last_flush_;
 };

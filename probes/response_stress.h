@@ -7,6 +7,7 @@
 /// their own, which is computed by difference (it is O(σ_ref·u/l), and exactly zero for u = 0).
 /// With it, the integral of σ_yy over a row of cells is exactly the force transmitted across it.
 /// For a linear response (ResponseEngine::linear) every part is first order in u.
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -27,14 +28,22 @@ class ResponseStress {
   ResponseStress(const CellGrid& grid, const std::vector<Probe>& probes, const ResponseEngine& e);
   /// The whole response field now [N/m].
   StressField field(const ResponseEngine& e) const;
-  /// The probes' response now [N/m].
-  std::vector<Stress> probes(const ResponseEngine& e) const;
+  /// The probes' response now [N/m], the same numbers as field() at the probe cells (to the
+  /// round-off of another summation order), in a buffer the next call overwrites. It walks only
+  /// the contacts that can reach a probe cell and allocates nothing once warm: cheap enough to
+  /// call every few steps.
+  const std::vector<Stress>& probes(const ResponseEngine& e);
+  /// Contacts the last probes() call walked (reference and changed ones), for the benchmarks.
+  std::size_t walked() const { return near_changes_.size() + near_ref_.size(); }
   const CellGrid& grid() const { return grid_; }
 
  private:
   /// The reference dyads on the segments displaced by factor·u: the dyads are fixed, only the
   /// segments move.
   std::vector<ContactDyad> displaced(const ResponseEngine& e, double factor) const;
+  /// Finds the contacts whose segment can reach a probe cell while no grain moves more than
+  /// margin_ from where it is now.
+  void find_near(const ResponseEngine& e);
 
   CellGrid grid_;
   std::vector<ContactDyad> ref_;           // reference dyads on the reference segments
@@ -42,6 +51,17 @@ class ResponseStress {
   std::unique_ptr<ProbeSampler> sampler_;
   StressField ref_field_;
   std::vector<Stress> ref_probes_;
+  // The probes' neighbourhood (find_near), valid while every grain stays within margin_ of
+  // (near_ux_, near_uy_): reference contacts by index into ref_, and the grains a whose pairs
+  // (a, b) of the engine's list can reach a probe cell.
+  double margin_ = 0.0;                          // [m]
+  std::vector<double> near_ux_, near_uy_;        // u when found [m]
+  std::vector<std::size_t> near_ref_;
+  std::vector<std::uint8_t> near_grain_;
+  // Scratch of probes(), kept so a sample allocates nothing.
+  std::vector<DyadChange> changes_;
+  std::vector<ContactDyad> near_changes_, moved_;
+  std::vector<Stress> sums_, change_, out_;
 };
 
 }  // namespace granwave::probes
