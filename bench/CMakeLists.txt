@@ -25,3 +25,12 @@ if(CHOLMOD_INCLUDE_DIR AND CHOLMOD_LIBRARY)
   target_compile_definitions(granwave_bench_static_solve PRIVATE GRANWAVE_HAVE_CHOLMOD)
 endif()
 set_target_properties(granwave_bench_static_solve PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+
+# Google Benchmark of one probe sample and one whole-field snapshot (beside one response step).
+add_executable(granwave_bench_probes bench_probes.cpp)
+target_link_libraries(granwave_bench_probes PRIVATE granwave_probes granwave_sim benchmark::benchmark)
+
+# The feature-cost table (issue 9 item 8): the same transient with each optional piece on or off.
+add_executable(granwave_feature_cost feature_cost.cpp)
+target_link_libraries(granwave_feature_cost PRIVATE granwave_cli)
+set_target_properties(granwave_bench_probes granwave_feature_cost PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

@@ -42,6 +42,8 @@ bool hybrid_decided(const RunRecorder& rec) {
   return false;
 }
 
+}  // namespace
+
 std::vector<probes::CellIndex> parse_probes(const std::string& text) {
   std::vector<probes::CellIndex> out;
   std::stringstream ss(text);
@@ -56,6 +58,8 @@ std::vector<probes::CellIndex> parse_probes(const std::string& text) {
   }
   return out;
 }
+
+namespace {
 
 /// What most likely made a run unstable, and what to change, from the evidence: the packing's
 /// own overlaps, a force that is not small against the contact forces, else the timestep.

@@ -2,7 +2,9 @@
 /// The pipeline stages as functions, so `green` can chain them (DESIGN §1). Each reads only the
 /// files of the stage before and writes its own atomically; each returns the path it wrote.
 #include <string>
+#include <vector>
 
+#include "probes/coarse_grain.h"
 #include "sim/scene.h"
 
 namespace granwave::cli {
@@ -20,5 +22,8 @@ struct RunFlags {
 };
 std::string stage_run(const Scene& scene, const std::string& packing_path, const std::string& dir, bool quiet,
                       const RunFlags& flags = {});
+/// The probe cells of key probes.positions ("x,y;x,y", units of l from the force); InputError
+/// naming the key.
+std::vector<probes::CellIndex> parse_probes(const std::string& text);
 
 }  // namespace granwave::cli
