@@ -26,11 +26,18 @@
 ///                              [--steps K] [--repeat R] [--threads T] [--work DIR]
 /// Without --packing the scene's packing is prepared in-process. Every configuration runs once
 /// per round, in turn (interleaved), R rounds (default 3); the table has the medians and the load
-/// (/proc/loadavg) at the start and the end of every round. Costs are taken from the process's CPU
+/// (/proc/loadavg) at the start and the end of every round. bench/feature_cost_callgrind.sh runs it
+/// under callgrind for the same table in instructions, which no load changes. Costs are taken from the process's CPU
 /// time, which a loaded machine inflates far less than the wall time (printed beside it); with
 /// more than one thread it counts every thread, so read the wall column there.
 #include <omp.h>
 #include <time.h>
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h>
+#else
+#define CALLGRIND_ZERO_STATS
+#define CALLGRIND_DUMP_STATS_AT(name)
+#endif
 
 #include <algorithm>
 #include <chrono>
@@ -143,6 +150,7 @@ Result run_once(const Setup& s, const Config& c) {
   std::vector<double> xx(np), yy(np), xy(np);
   Result r;
   double max_work = 0.0, guard = 0.0;
+  CALLGRIND_ZERO_STATS;  // under callgrind, one profile per configuration (feature_cost_callgrind.sh)
   const auto t0 = clock_type::now();
   const double c0 = cpu_seconds();
   for (long k = 1; k <= s.steps; ++k) {
@@ -179,6 +187,7 @@ Result run_once(const Setup& s, const Config& c) {
   }
   r.seconds = cpu_seconds() - c0;
   r.wall = std::chrono::duration<double>(clock_type::now() - t0).count();
+  CALLGRIND_DUMP_STATS_AT(c.name);
   // The final whole-field output of the recorder (RunRecorder::finish, without the event table),
   // with the reference field it is the difference from.
   const double c1 = cpu_seconds();
@@ -195,6 +204,8 @@ Result run_once(const Setup& s, const Config& c) {
     f.flush();
   }
   r.output_seconds = cpu_seconds() - c1;
+  const std::string output_name = std::string(c.name) + ": output";  // alive while callgrind reads it
+  CALLGRIND_DUMP_STATS_AT(output_name.c_str());
   if (guard < 0.0) std::printf("(guard %g)\n", guard);  // keeps the checks from being optimised away
   return r;  // f is not committed: its temporary file is removed
 }

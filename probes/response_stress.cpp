@@ -60,11 +60,14 @@ std::vector<ContactDyad> change_dyads(const ResponseEngine& e) {
   return out;
 }
 
-std::vector<ContactDyad> reference_dyads(const ResponseEngine& e, bool displaced) {
+namespace {
+/// f_ref⊗b_ref of every reference contact on its reference segment, and its grains (a, b).
+std::vector<ContactDyad> reference_contacts(const ResponseEngine& e, std::vector<std::pair<int, int>>& ends) {
   const Grains& g = e.reference();
   const Box& box = e.box();
   const auto& nl = e.neighbors();
   std::vector<ContactDyad> out;
+  ends.clear();
   for (std::size_t p = 0; p < nl.size(); ++p) {
     const int a = nl.i[p], b = nl.j[p];
     const double bx = box.dx(g.x[a], g.x[b]), by = box.dy(g.y[a], g.y[b]);
@@ -73,24 +76,25 @@ std::vector<ContactDyad> reference_dyads(const ResponseEngine& e, bool displaced
     if (w <= 0.0) continue;
     const double fn = e.law().normal_force(w, 2.0 * g.radius[a] * g.radius[b] / (g.radius[a] + g.radius[b]));
     const double fx = fn * bx / r, fy = fn * by / r;
-    ContactDyad d{g.x[a], g.y[a], bx, by, fx * bx, fy * by, 0.5 * (fx * by + fy * bx)};
-    if (displaced) d = displace(d, {a, b}, e, 1.0);
-    out.push_back(d);
+    out.push_back({g.x[a], g.y[a], bx, by, fx * bx, fy * by, 0.5 * (fx * by + fy * bx)});
+    ends.emplace_back(a, b);
   }
+  return out;
+}
+}  // namespace
+
+std::vector<ContactDyad> reference_dyads(const ResponseEngine& e, bool displaced) {
+  std::vector<std::pair<int, int>> ends;
+  std::vector<ContactDyad> out = reference_contacts(e, ends);
+  if (displaced)
+    for (std::size_t k = 0; k < out.size(); ++k) out[k] = displace(out[k], ends[k], e, 1.0);
   return out;
 }
 
 ResponseStress::ResponseStress(const CellGrid& grid, const std::vector<Probe>& probes, const ResponseEngine& e)
     : grid_(grid) {
   // Computed once: the reference contacts, their dyads, and their coarse-grained field.
-  const Grains& g = e.reference();
-  const auto& nl = e.neighbors();
-  for (std::size_t p = 0; p < nl.size(); ++p) {
-    const int a = nl.i[p], b = nl.j[p];
-    const double r = std::hypot(e.box().dx(g.x[a], g.x[b]), e.box().dy(g.y[a], g.y[b]));
-    if (0.5 * (g.radius[a] + g.radius[b] - r) > 0.0) ends_.emplace_back(a, b);
-  }
-  ref_ = reference_dyads(e, false);
+  ref_ = reference_contacts(e, ends_);
   ref_field_ = StressField::zeros(grid_);
   accumulate_stress(grid_, ref_.data(), ref_.size(), ref_field_);
   if (!probes.empty()) {
@@ -100,7 +104,7 @@ ResponseStress::ResponseStress(const CellGrid& grid, const std::vector<Probe>& p
     // The neighbourhood is found again only when some grain has moved a skin from where it was
     // found: never for the paper's tiny forces, rarely (about as often as the engine rebuilds its
     // pair list) for large ones.
-    margin_ = nl.skin;
+    margin_ = e.neighbors().skin;
     find_near(e);
   }
 }
