@@ -33,7 +33,8 @@ class ResponseStress {
   /// the contacts that can reach a probe cell and allocates nothing once warm: cheap enough to
   /// call every few steps.
   const std::vector<Stress>& probes(const ResponseEngine& e);
-  /// Contacts the last probes() call walked (reference and changed ones), for the benchmarks.
+  /// Contacts the last probes() call looked at (the changed pairs of grains near a probe and the
+  /// reference contacts near one), for the benchmarks.
   std::size_t walked() const { return near_changes_.size() + near_ref_.size(); }
   const CellGrid& grid() const { return grid_; }
 
