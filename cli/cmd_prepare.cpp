@@ -7,6 +7,7 @@
 #include "cli/progress.h"
 #include "cli/scene.h"
 #include "cli/stages.h"
+#include "io/lammps.h"
 #include "probes/packing_io.h"
 #include "sim/errors.h"
 #include "sim/prepare.h"
@@ -17,7 +18,7 @@ namespace {
 
 struct PrepareOptions {
   CommonOptions common;
-  std::string from;   // import a CSV / HDF5 packing instead of preparing one
+  std::string from;   // import a CSV / HDF5 / LAMMPS data packing instead of preparing one
   bool csv = false;   // also write packing.csv
   bool allow_material_change = false;  // --from a packing.h5 of another material
 };
@@ -35,7 +36,9 @@ void print_stats(const PackingStats& s, std::size_t n, int walls, const Box& box
 
 Packing make_packing(const Scene& scene, const std::string& from, bool quiet, bool allow_material_change = false) {
   if (!from.empty()) {
-    Packing pk = read_packing(from, scene.material.density);
+    // A LAMMPS data file carries its own density; G and nu are the scene's (checked below).
+    Packing pk = std::filesystem::path(from).extension() == ".data" ? io::read_lammps_data(from, scene.material)
+                                                                     : read_packing(from, scene.material.density);
     check_packing_material(pk, scene.material, from, allow_material_change);
     check_memory(run_memory_bytes(static_cast<double>(pk.grains.size())), "importing " + from);
     pk.stats = measure_packing(pk.grains, pk.box, scene.material, scene.packing.rattler_min_contacts, &pk.rattler);
@@ -99,8 +102,8 @@ void register_prepare(CLI::App& app) {
       "write <out>/packing.h5 with phi, Z, rattlers, p [N/m], <f> [N] and the max residual force.");
   cmd->add_option("scene", opts->common.input, "scene file (TOML)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--from", opts->from,
-                  "import a packing (CSV '# box Lx=<m> Ly=<m>' + 'x,y,radius[,is_wall]', or packing.h5) instead of "
-                  "preparing one")
+                  "import a packing (CSV '# box Lx=<m> Ly=<m>' + 'x,y,radius[,is_wall]', packing.h5, or a LAMMPS "
+                  "data file NAME.data of atom_style sphere, types 1-2 mobile, 3-4 wall grains) instead of preparing one")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--csv", opts->csv, "also export <out>/packing.csv");
   cmd->add_flag("--allow-material-change", opts->allow_material_change,

@@ -12,5 +12,6 @@ void register_figures(CLI::App& app);
 void register_elastic(CLI::App& app);
 void register_green(CLI::App& app);
 void register_info(CLI::App& app);
+void register_export(CLI::App& app);
 
 }  // namespace granwave::cli

@@ -236,7 +236,11 @@ Packing read_packing_csv(const std::string& path, double density) {
   }
   if (pk.grains.size() == 0) throw InputError(path + ": no grains");
   pk.box.periodic_y = !any_wall;
-  auto at = [&](std::size_t a) { return path + ":" + std::to_string(line_of[a]); };
+  check_imported_grains(pk, [&](std::size_t a) { return path + ":" + std::to_string(line_of[a]); });
+  return pk;
+}
+
+void check_imported_grains(const Packing& pk, const std::function<std::string(std::size_t)>& at) {
   // Radii: a cut or mistyped line gives a radius far from the others (9 m among 0.1 mm), and a
   // grain must fit the periodic box (the minimum image needs L > 2 x the contact range).
   std::vector<double> sorted = pk.grains.radius;
@@ -258,7 +262,6 @@ Packing read_packing_csv(const std::string& path, double density) {
     }
   }
   check_overlaps(pk, at);
-  return pk;
 }
 
 void write_packing_csv(const std::string& path, const Packing& pk) {

@@ -1,6 +1,7 @@
 #pragma once
 /// Packing files: `packing.h5` (DESIGN §5) and the CSV exchange form of the engine issue.
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "sim/contact_law.h"
@@ -33,6 +34,9 @@ Packing read_packing_h5(const std::string& path);
 /// one grain per line in metres in [0,Lx)×[0,Ly). `is_wall=1` marks frozen wall grains (y then
 /// bounded). Masses from the density [kg/m³].
 Packing read_packing_csv(const std::string& path, double density);
+/// The checks of an imported packing (CSV, LAMMPS data): radii within 0.1-10 x the median and
+/// fitting the box, no grain inside another. InputError prefixed by `where(a)` (file and line).
+void check_imported_grains(const Packing& packing, const std::function<std::string(std::size_t)>& where);
 void write_packing_csv(const std::string& path, const Packing& packing);
 
 /// A packing.h5 prepared with another material than `m` (G, ν or ρ) would be run with forces and

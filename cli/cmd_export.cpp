@@ -1,0 +1,102 @@
+// granwave export: a packing.h5 or run.h5 in the formats of LAMMPS, OVITO and ParaView (io/).
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include "cli/commands.h"
+#include "cli/scene.h"
+#include "io/export_source.h"
+#include "io/grain_tables.h"
+#include "io/lammps.h"
+#include "io/text_file.h"
+#include "io/xdmf.h"
+#include "probes/h5.h"
+#include "sim/errors.h"
+
+namespace granwave::cli {
+
+namespace {
+
+struct ExportOptions {
+  std::string input, format, out;
+  bool force = false;
+  bool quiet = false;
+};
+
+// format → the file name beside the input when --out is not given (%s: the input's stem).
+const std::map<std::string, std::string> default_names = {
+    {"lammps-data", "%s.data"}, {"lammps-dump", "%s.dump"}, {"lammps-local", "%s.contacts.dump"},
+    {"xyz", "%s.xyz"},          {"csv", "%s.csv"},          {"lammps-input", "in.%s.lmp"},
+    {"xdmf", "%s.xdmf"}};
+
+void run_export(const ExportOptions& o) {
+  namespace fs = std::filesystem;
+  const std::string kind = io::granwave_file_kind(o.input);
+  if (o.format == "xdmf" && kind != "run")
+    throw InputError(o.input + ": --format xdmf describes a run.h5 (its snapshots and final field), not a " + kind);
+  std::string out = o.out;
+  const std::string stem = fs::path(o.input).stem().string();
+  if (out.empty()) {
+    char name[512];
+    std::snprintf(name, sizeof name, default_names.at(o.format).c_str(), stem.c_str());
+    out = (fs::path(o.input).parent_path() / name).string();
+  }
+  io::refuse_existing(out, o.force);
+  std::vector<std::string> wrote{out};
+  if (o.format == "xdmf") {
+    io::write_run_xdmf(o.input, out);
+  } else {
+    io::ExportSource src;
+    if (kind == "packing") {
+      src = io::read_packing_source(o.input);
+    } else {
+      const auto f = h5::File::open(o.input);
+      if (!f.has_attr("/", "scene")) throw InputError(o.input + ": has no root attribute 'scene' (the run's scene)");
+      src = io::read_run_source(o.input, parse_scene(f.read_attr_string("/", "scene"), o.input + " (attribute scene)"));
+    }
+    if (o.format == "lammps-data") io::write_lammps_data(out, src);
+    if (o.format == "lammps-dump") io::write_lammps_dump(out, src);
+    if (o.format == "lammps-local") io::write_lammps_local(out, src);
+    if (o.format == "xyz") io::write_xyz(out, src);
+    if (o.format == "csv") io::write_csv(out, src);
+    if (o.format == "lammps-input") {
+      // The input reads a data file of the same grains beside it: in.NAME.lmp reads NAME.data.
+      std::string prefix = fs::path(out).stem().string();
+      if (prefix.rfind("in.", 0) == 0) prefix = prefix.substr(3);
+      const std::string data = (fs::path(out).parent_path() / (prefix + ".data")).string();
+      io::refuse_existing(data, o.force);
+      io::write_lammps_data(data, src);
+      io::write_lammps_input(out, fs::path(data).filename().string(), src);
+      wrote.push_back(data);
+    }
+  }
+  if (!o.quiet)
+    for (const auto& w : wrote) std::printf("wrote           %s\n", w.c_str());
+}
+
+}  // namespace
+
+void register_export(CLI::App& app) {
+  auto o = std::make_shared<ExportOptions>();
+  auto* cmd = app.add_subcommand(
+      "export",
+      "Write a packing.h5 or run.h5 in the formats of other tools: a LAMMPS data file (atom_style sphere), a "
+      "LAMMPS dump of the grains or a dump local of the contacts (OVITO), extended XYZ (OVITO), CSV, a LAMMPS "
+      "input that reruns it with pair_style gran/hertz/history, or an XDMF file of a run (ParaView, time series). "
+      "Grains at their reference positions [m] with 17 significant digits; a run adds its final displacement "
+      "[m] and contact force changes [N].");
+  cmd->add_option("input", o->input, "packing.h5 or run.h5")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--format", o->format,
+                  "lammps-data | lammps-dump | lammps-local (contacts) | xyz | csv | lammps-input (writes the input "
+                  "and the data file NAME.data it reads) | xdmf (run.h5 only)")
+      ->required()
+      ->check(CLI::IsMember({"lammps-data", "lammps-dump", "lammps-local", "xyz", "csv", "lammps-input", "xdmf"}));
+  cmd->add_option("--out", o->out,
+                  "output file (default beside the input: NAME.data, .dump, .contacts.dump, .xyz, .csv, in.NAME.lmp, "
+                  ".xdmf); an XDMF file refers to the run.h5 by its relative path");
+  cmd->add_flag("--force", o->force, "replace existing output files (refused otherwise)");
+  cmd->add_flag("--quiet", o->quiet, "print nothing on success");
+  cmd->callback([o] { run_export(*o); });
+}
+
+}  // namespace granwave::cli

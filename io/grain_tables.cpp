@@ -1,0 +1,50 @@
+#include "io/grain_tables.h"
+
+#include <algorithm>
+
+#include "granwave_version.h"
+#include "io/lammps.h"
+#include "io/text_file.h"
+#include "probes/packing_io.h"
+
+namespace granwave::io {
+
+void write_xyz(const std::string& path, const ExportSource& s) {
+  const Grains& g = s.grains;
+  const double split = lammps_radius_split(g);
+  const double lz = std::max(s.box.lx, s.box.ly);  // a slab: OVITO wants a 3D cell
+  TextFile f(path);
+  f.printf("%zu\n", g.size());
+  f.printf("Lattice=\"%.17g 0 0 0 %.17g 0 0 0 %.17g\" Origin=\"0 0 %.17g\" pbc=\"T %s F\" "
+           "Properties=id:I:1:type:I:1:pos:R:3:radius:R:1:mass:R:1%s source=\"%s\" units=\"SI: m, kg\" "
+           "granwave_version=\"%s\"\n",
+           s.box.lx, s.box.ly, lz, -0.5 * lz, s.box.periodic_y ? "T" : "F", s.run ? ":displacement:R:3" : "",
+           s.path.c_str(), GRANWAVE_VERSION);
+  for (std::size_t a = 0; a < g.size(); ++a) {
+    f.printf("%zu %d %.17g %.17g 0 %.17g %.17g", a + 1, lammps_type(g, a, split), g.x[a], g.y[a], g.radius[a], g.mass[a]);
+    if (s.run) f.printf(" %.17g %.17g 0", s.run->ux[a], s.run->uy[a]);
+    f.printf("\n");
+  }
+  f.commit();
+}
+
+void write_csv(const std::string& path, const ExportSource& s) {
+  if (!s.run) {
+    Packing pk;
+    pk.grains = s.grains;
+    pk.box = s.box;
+    write_packing_csv(path, pk);
+    return;
+  }
+  const Grains& g = s.grains;
+  TextFile f(path);
+  f.printf("# box Lx=%.17g Ly=%.17g (granwave %s; metres; final displacement of %s)\n", s.box.lx, s.box.ly,
+           GRANWAVE_VERSION, s.path.c_str());
+  f.printf("x,y,radius,is_wall,ux,uy\n");
+  for (std::size_t a = 0; a < g.size(); ++a)
+    f.printf("%.17g,%.17g,%.17g,%d,%.17g,%.17g\n", g.x[a], g.y[a], g.radius[a], g.is_wall[a] ? 1 : 0, s.run->ux[a],
+             s.run->uy[a]);
+  f.commit();
+}
+
+}  // namespace granwave::io

@@ -1,0 +1,116 @@
+#include "io/xdmf.h"
+
+#include <filesystem>
+#include <vector>
+
+#include "io/text_file.h"
+#include "probes/h5.h"
+#include "sim/errors.h"
+
+namespace granwave::io {
+
+namespace {
+
+struct Writer {
+  TextFile& f;
+  std::string h5;  // the run file as the XDMF refers to it
+
+  void hdf(const std::string& dims, const std::string& dataset, const char* type = "Float", int precision = 8,
+           const char* indent = "          ") {
+    f.printf("%s<DataItem Dimensions=\"%s\" NumberType=\"%s\" Precision=\"%d\" Format=\"HDF\">%s:%s</DataItem>\n", indent,
+             dims.c_str(), type, precision, h5.c_str(), dataset.c_str());
+  }
+  void mesh(long nx, long ny, double x0, double y0, double cell) {
+    // A 2DCoRectMesh would land in VTK's y-z plane: one layer of a 3D mesh keeps it in x-y.
+    // XDMF lists dimensions, origin and spacing slowest first: z, y, x.
+    f.printf("      <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"1 %ld %ld\"/>\n", ny, nx);
+    f.printf("      <Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n");
+    f.printf("        <DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">0 %.17g %.17g</DataItem>\n",
+             y0, x0);
+    f.printf("        <DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">%.17g %.17g %.17g</DataItem>\n",
+             cell, cell, cell);
+    f.printf("      </Geometry>\n");
+  }
+};
+
+}  // namespace
+
+void write_run_xdmf(const std::string& run_h5, const std::string& xdmf_path) {
+  const auto in = h5::File::open(run_h5);
+  for (const char* need : {"/grid", "/reference/x", "/static/sigma_yy", "/static/ux"})
+    if (!in.exists(need))
+      throw InputError(run_h5 + ": has no " + need + "; XDMF describes a complete run.h5");
+  const double cell = in.read_attr_double("/grid", "cell");  // [m]
+  const long nx = in.read_attr_integer("/grid", "nx", 1, 1L << 30), ny = in.read_attr_integer("/grid", "ny", 1, 1L << 30);
+  const long ix_min = in.read_attr_integer("/grid", "ix_min", -(1L << 30), 1L << 30);
+  const long iy_min = in.read_attr_integer("/grid", "iy_min", -(1L << 30), 1L << 30);
+  const double x0 = in.read_attr_double("/grid", "origin_x") + ix_min * cell;  // first cell centre [m]
+  const double y0 = in.read_attr_double("/grid", "origin_y") + iy_min * cell;
+  const std::size_t n = in.read_doubles("/reference/x").size();
+  std::vector<double> times;
+  if (in.exists("/snapshots/time")) times = in.read_doubles("/snapshots/time");
+  const long cells = nx * ny;
+  const std::string dims = "1 " + std::to_string(ny) + " " + std::to_string(nx);
+  const std::string ns = std::to_string(n);
+
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::absolute(xdmf_path).parent_path();
+  TextFile f(xdmf_path);
+  Writer w{f, fs::absolute(run_h5).lexically_proximate(dir).string()};
+  f.printf("<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n");
+  f.printf("<!-- granwave run %s: stress [N/m] (sigma^per - sigma^ref, compression > 0) on the cell centres [m]; "
+           "grains at their reference positions [m] -->\n",
+           w.h5.c_str());
+  f.printf("<Xdmf Version=\"2.0\">\n  <Domain>\n");
+  const char* comps[] = {"sigma_xx", "sigma_yy", "sigma_xy"};
+  if (!times.empty()) {
+    f.printf("    <Grid Name=\"stress\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
+    for (std::size_t k = 0; k < times.size(); ++k) {
+      f.printf("    <Grid Name=\"stress_%zu\" GridType=\"Uniform\">\n      <Time Value=\"%.17g\"/>\n", k, times[k]);
+      w.mesh(nx, ny, x0, y0, cell);
+      for (const char* c : comps) {
+        f.printf("      <Attribute Name=\"%s\" AttributeType=\"Scalar\" Center=\"Node\">\n", c);
+        // Row k of the S x (ny nx) table, read as the (ny, nx) field it is.
+        f.printf("        <DataItem ItemType=\"HyperSlab\" Dimensions=\"%s\" Type=\"HyperSlab\">\n", dims.c_str());
+        f.printf("          <DataItem Dimensions=\"3 2\" NumberType=\"Int\" Format=\"XML\">%zu 0 1 1 1 %ld</DataItem>\n", k,
+                 cells);
+        w.hdf(std::to_string(times.size()) + " " + std::to_string(cells), std::string("/snapshots/") + c);
+        f.printf("        </DataItem>\n      </Attribute>\n");
+      }
+      f.printf("    </Grid>\n");
+    }
+    f.printf("    </Grid>\n");
+  }
+  f.printf("    <Grid Name=\"static\" GridType=\"Uniform\">\n");
+  w.mesh(nx, ny, x0, y0, cell);
+  for (const char* c : comps) {
+    f.printf("      <Attribute Name=\"%s\" AttributeType=\"Scalar\" Center=\"Node\">\n", c);
+    w.hdf(dims, std::string("/static/") + c, "Float", 8, "        ");
+    f.printf("      </Attribute>\n");
+  }
+  f.printf("    </Grid>\n");
+  f.printf("    <Grid Name=\"grains\" GridType=\"Uniform\">\n");
+  f.printf("      <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%zu\" NodesPerElement=\"1\"/>\n", n);
+  f.printf("      <Geometry GeometryType=\"X_Y\">\n");
+  w.hdf(ns, "/reference/x", "Float", 8, "        ");
+  w.hdf(ns, "/reference/y", "Float", 8, "        ");
+  f.printf("      </Geometry>\n");
+  auto scalar = [&](const char* name, const char* dataset, const char* type, int precision) {
+    f.printf("      <Attribute Name=\"%s\" AttributeType=\"Scalar\" Center=\"Node\">\n", name);
+    w.hdf(ns, dataset, type, precision, "        ");
+    f.printf("      </Attribute>\n");
+  };
+  scalar("radius", "/reference/radius", "Float", 8);
+  scalar("is_wall", "/reference/is_wall", "UChar", 1);
+  scalar("ux", "/static/ux", "Float", 8);
+  scalar("uy", "/static/uy", "Float", 8);
+  f.printf("      <Attribute Name=\"u\" AttributeType=\"Vector\" Center=\"Node\">\n");
+  f.printf("        <DataItem ItemType=\"Function\" Function=\"JOIN($0, $1, 0 * $0)\" Dimensions=\"%zu 3\">\n", n);
+  w.hdf(ns, "/static/ux");
+  w.hdf(ns, "/static/uy");
+  f.printf("        </DataItem>\n      </Attribute>\n");
+  f.printf("    </Grid>\n  </Domain>\n</Xdmf>\n");
+  f.commit();
+}
+
+}  // namespace granwave::io

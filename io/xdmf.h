@@ -1,0 +1,20 @@
+#pragma once
+/// XDMF (eXtensible Data Model and Format) descriptions of a run.h5, so ParaView (its XDMF
+/// readers) opens a run as a time series without a copy of the data: the XML points into run.h5.
+#include <string>
+
+namespace granwave::io {
+
+/// Writes `xdmf_path` describing `run_h5` (a complete run, referred to by its path relative to
+/// the XDMF file's folder):
+///   - "stress": the snapshots /snapshots/sigma_xx, sigma_yy, sigma_xy [N/m] as a temporal
+///     collection, one (ny, nx) grid per row with its time (/snapshots/time [s]); each row of the
+///     flattened S x (ny nx) dataset is read as a HyperSlab. Values sit on the nodes of a
+///     3DCoRectMesh of one layer (z = 0) at the cell centres, origin_{x,y} + (ix_min, iy_min)·l [m], spacing l.
+///   - "static": the final response field /static/sigma_* [N/m] on the same mesh.
+///   - "grains": the reference grains as points (/reference/x, y [m]) with radius [m], is_wall,
+///     the final displacement /static/ux, uy [m] and its vector u (z = 0).
+/// InputError naming the file if it lacks what it describes.
+void write_run_xdmf(const std::string& run_h5, const std::string& xdmf_path);
+
+}  // namespace granwave::io
