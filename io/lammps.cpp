@@ -299,6 +299,8 @@ void write_lammps_input(const std::string& path, const std::string& data_file, c
     f.printf(
         "# granwave integrates the damping exactly over each half step, LAMMPS as a force: they differ by\n"
         "# O(gamma dt) per step; the final displacement compares with granwave's /static/ux, uy.\n");
+    // The largest displacement in the thermo output, which also keeps compute du current for write_dump.
+    f.printf("compute         umax mobile reduce max c_du[4]\nthermo_style    custom step time ke c_umax\n");
     f.printf("thermo          1000\nrun             ${nsteps}\n");
     f.printf("write_dump      all custom ${out}.final.dump id type x y c_du[1] c_du[2] fx fy modify sort id format "
              "float %%.17g\n");

@@ -1,0 +1,62 @@
+"""Reads a granwave run's XDMF file with ParaView's XDMF reader and checks it against run.h5.
+
+    pvbatch tests/io/read_xdmf.py RUN.xdmf RUN.h5
+
+Exits 0 and prints OK when every described array is what run.h5 holds, bit for bit (the XML
+refers to the HDF5 datasets; times and the mesh are printed with 17 digits); non-zero otherwise.
+"""
+import sys
+
+import h5py
+import numpy as np
+from paraview import servermanager as sm
+from paraview.simple import XDMFReader
+from vtkmodules.numpy_interface import dataset_adapter as dsa
+
+
+def blocks(data):
+    out = {}
+    it = data.NewIterator()
+    it.InitTraversal()
+    while not it.IsDoneWithTraversal():
+        out[it.GetCurrentMetaData().Get(data.NAME())] = it.GetCurrentDataObject()
+        it.GoToNextItem()
+    return out
+
+
+def main(xdmf, run):
+    h5 = h5py.File(run, "r")
+    reader = XDMFReader(FileNames=[xdmf])
+    reader.UpdatePipelineInformation()
+    times = np.asarray(reader.TimestepValues)
+    want = h5["/snapshots/time"][:].ravel()
+    assert times.shape == want.shape and np.array_equal(times, want), (times[:3], want[:3])
+    g = h5["/grid"].attrs
+    nx, ny, cell = int(g["nx"]), int(g["ny"]), float(g["cell"])
+    x0 = float(g["origin_x"]) + int(g["ix_min"]) * cell
+    y0 = float(g["origin_y"]) + int(g["iy_min"]) * cell
+    for k in (0, len(times) // 2, len(times) - 1):
+        reader.UpdatePipeline(times[k])
+        b = blocks(sm.Fetch(reader))
+        assert set(b) == {"stress", "static", "grains"}, set(b)
+        img = b["stress"]
+        assert img.GetDimensions() == (nx, ny, 1), img.GetDimensions()
+        assert np.allclose(img.GetOrigin(), (x0, y0, 0.0), rtol=0, atol=1e-15), img.GetOrigin()
+        assert np.allclose(img.GetSpacing()[:2], (cell, cell), rtol=1e-15), img.GetSpacing()
+        for c in ("sigma_xx", "sigma_yy", "sigma_xy"):
+            got = np.asarray(dsa.WrapDataObject(img).PointData[c])
+            assert np.array_equal(got, h5["/snapshots/" + c][k]), (c, k)
+            st = np.asarray(dsa.WrapDataObject(b["static"]).PointData[c])
+            assert np.array_equal(st, h5["/static/" + c][:].ravel()), c
+    grains = dsa.WrapDataObject(b["grains"])
+    pts = np.asarray(grains.Points)
+    assert np.array_equal(pts[:, 0], h5["/reference/x"][:]) and np.array_equal(pts[:, 1], h5["/reference/y"][:])
+    assert np.array_equal(np.asarray(grains.PointData["radius"]), h5["/reference/radius"][:])
+    u = np.asarray(grains.PointData["u"])
+    assert np.array_equal(u[:, 0], h5["/static/ux"][:]) and np.array_equal(u[:, 1], h5["/static/uy"][:])
+    assert not np.any(u[:, 2])
+    print("OK: %d snapshots of %d x %d cells, %d grains" % (len(times), nx, ny, pts.shape[0]))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1], sys.argv[2])

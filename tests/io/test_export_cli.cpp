@@ -1,0 +1,194 @@
+// `granwave export` and `granwave prepare --from NAME.data` through the real executable, and the
+// files they write read back by the tools they are for: LAMMPS (`lmp`) and ParaView's XDMF
+// reader (`pvbatch`). Those tests are skipped, saying why, where the program is missing.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "../scratch_dir.h"
+#include "probes/h5.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using granwave::h5::File;
+
+const auto scratch_env = granwave::test::remove_scratch_at_exit("io_export");
+
+int run(const std::string& cmd) {
+  const int st = std::system((cmd + " > /dev/null 2>&1").c_str());
+  return WIFEXITED(st) ? WEXITSTATUS(st) : 128;
+}
+bool have(const std::string& program) { return run("command -v " + program) == 0; }
+
+std::string gw() { return GRANWAVE_BINARY; }
+
+/// A 300-grain packing with walls, prepared once (~1 s), and its scene.
+struct Fixture {
+  fs::path dir, scene, packing;
+};
+const Fixture& fixture() {
+  static const Fixture f = [] {
+    Fixture x;
+    x.dir = granwave::test::fresh_dir("io_export", "packing");
+    x.scene = x.dir / "scene.toml";
+    std::ofstream(x.scene) << "name = \"tiny\"\nseed = 3\n[packing]\nn_grains = 300\n[probes]\npositions = \"1,-2\"\n"
+                              "cell = 0.25e-3\nsnapshot_every = 0\n";
+    x.packing = x.dir / "packing.h5";
+    EXPECT_EQ(run("OMP_NUM_THREADS=1 " + gw() + " prepare " + x.scene.string() + " --quiet --out " + x.dir.string()), 0);
+    return x;
+  }();
+  return f;
+}
+
+/// A run of the fixture's packing with extra --set options, in its own folder.
+fs::path run_of(const std::string& name, const std::string& sets) {
+  const auto d = granwave::test::fresh_dir("io_export", name);
+  fs::copy_file(fixture().packing, d / "packing.h5");
+  EXPECT_EQ(run("OMP_NUM_THREADS=1 " + gw() + " run " + fixture().scene.string() + " --quiet --out " + d.string() + " " + sets),
+            0);
+  return d / "run.h5";
+}
+
+/// The last snapshot of a LAMMPS dump (custom or local): column name → values.
+std::map<std::string, std::vector<double>> read_dump(const fs::path& p) {
+  std::ifstream in(p);
+  std::string line;
+  std::vector<std::string> cols;
+  std::map<std::string, std::vector<double>> out;
+  while (std::getline(in, line)) {
+    if (line.rfind("ITEM: ATOMS", 0) == 0 || line.rfind("ITEM: ENTRIES", 0) == 0) {
+      std::istringstream hs(line.substr(line.find(' ', 6) + 1));
+      cols.clear();
+      out.clear();
+      for (std::string c; hs >> c;) cols.push_back(c);
+    } else if (line.rfind("ITEM:", 0) == 0) {
+      cols.clear();
+    } else if (!cols.empty()) {
+      std::istringstream ls(line);
+      for (const auto& c : cols) {
+        double v;
+        ls >> v;
+        out[c].push_back(v);
+      }
+    }
+  }
+  return out;
+}
+
+TEST(ExportCli, PrepareFromLammpsDataKeepsThePositionsBitForBit) {
+  const auto d = granwave::test::fresh_dir("io_export", "roundtrip");
+  ASSERT_EQ(run(gw() + " export " + fixture().packing.string() + " --format lammps-data --out " + (d / "p.data").string()), 0);
+  ASSERT_EQ(run("OMP_NUM_THREADS=1 " + gw() + " prepare " + fixture().scene.string() + " --quiet --from " +
+                (d / "p.data").string() + " --out " + d.string()),
+            0);
+  const File a = File::open(fixture().packing.string()), b = File::open((d / "packing.h5").string());
+  for (const char* k : {"/grains/x", "/grains/y", "/grains/radius", "/box"}) EXPECT_EQ(a.read_doubles(k), b.read_doubles(k)) << k;
+  EXPECT_EQ(a.read_bytes("/grains/is_wall"), b.read_bytes("/grains/is_wall"));
+  EXPECT_EQ(a.read_attr_double("/box", "periodic_y"), b.read_attr_double("/box", "periodic_y"));
+  // The same grains make the same contacts and forces.
+  EXPECT_EQ(a.read_ints("/contacts/i"), b.read_ints("/contacts/i"));
+  EXPECT_EQ(a.read_doubles("/contacts/fn"), b.read_doubles("/contacts/fn"));
+}
+
+TEST(ExportCli, RefusesBadRequestsAndKeepsExistingFiles) {
+  const auto d = granwave::test::fresh_dir("io_export", "refuse");
+  const std::string pk = fixture().packing.string(), out = (d / "p.xyz").string();
+  EXPECT_EQ(run(gw() + " export " + pk + " --format pdb --out " + out), 2);
+  EXPECT_EQ(run(gw() + " export " + (d / "missing.h5").string() + " --format xyz --out " + out), 2);
+  EXPECT_EQ(run(gw() + " export " + pk + " --format xdmf --out " + (d / "p.xdmf").string()), 2);  // not a run
+  EXPECT_FALSE(fs::exists(d / "p.xdmf"));
+  std::ofstream(out) << "keep me\n";
+  EXPECT_EQ(run(gw() + " export " + pk + " --format xyz --out " + out), 2);
+  EXPECT_EQ(granwave::test::slurp(out), "keep me\n");
+  EXPECT_EQ(run(gw() + " export " + pk + " --format xyz --force --out " + out), 0);
+  EXPECT_EQ(granwave::test::slurp(out).rfind("300\nLattice=", 0), 0u);
+  // An output folder that does not exist: an I/O error, and no temporary file anywhere.
+  EXPECT_EQ(run(gw() + " export " + pk + " --format csv --out " + (d / "no" / "p.csv").string()), 4);
+  for (const auto& e : fs::directory_iterator(d)) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+}
+
+TEST(ExportCli, LammpsRunZeroGivesGranwavesContactForces) {
+  if (!have("lmp")) GTEST_SKIP() << "LAMMPS (lmp, Debian package lammps) is not installed";
+  const auto d = granwave::test::fresh_dir("io_export", "lmp_static");
+  ASSERT_EQ(run(gw() + " export " + fixture().packing.string() + " --format lammps-input --out " + (d / "in.p.lmp").string()),
+            0);
+  ASSERT_EQ(run("cd " + d.string() + " && lmp -in in.p.lmp -log none -screen none"), 0);
+  const File f = File::open(fixture().packing.string());
+  const auto ci = f.read_ints("/contacts/i"), cj = f.read_ints("/contacts/j");
+  const auto fn = f.read_doubles("/contacts/fn"), x = f.read_doubles("/grains/x"), y = f.read_doubles("/grains/y");
+  const auto r = f.read_doubles("/grains/radius"), box = f.read_doubles("/box");
+  auto pairs = read_dump(d / "p.pairs.dump");
+  std::map<std::pair<int, int>, double> theirs;
+  for (std::size_t k = 0; k < pairs["c_pi[1]"].size(); ++k) {
+    if (!(pairs["c_pl[2]"][k] > 0.0)) continue;
+    const int a = static_cast<int>(pairs["c_pi[1]"][k]) - 1, b = static_cast<int>(pairs["c_pi[2]"][k]) - 1;
+    theirs[{std::min(a, b), std::max(a, b)}] = pairs["c_pl[2]"][k];
+  }
+  ASSERT_EQ(theirs.size(), fn.size()) << "LAMMPS and granwave see different contacts";
+  // Both codes evaluate f_n = (C_n/3) sqrt(R_eff) delta^3/2 on the same doubles: a few roundings
+  // (1e-13 f_n). Across the periodic seam LAMMPS moves an image by x + L, one rounding of ulp(L)
+  // per coordinate, so delta differs by up to ~2 ulp(L) and f_n by 3/2 f_n ddelta/delta.
+  const double ulp_l = std::nextafter(std::max(box[0], box[1]), 1.0) - std::max(box[0], box[1]);
+  double worst = 0.0;
+  for (std::size_t c = 0; c < fn.size(); ++c) {
+    auto it = theirs.find({ci[c], cj[c]});
+    ASSERT_NE(it, theirs.end()) << "contact " << ci[c] << "-" << cj[c] << " missing in LAMMPS";
+    double dx = std::abs(x[cj[c]] - x[ci[c]]);
+    dx = std::min(dx, box[0] - dx);
+    const double delta = r[ci[c]] + r[cj[c]] - std::hypot(dx, y[cj[c]] - y[ci[c]]);  // [m]
+    const double tol = 1e-13 * fn[c] + 1.5 * fn[c] / delta * 4.0 * ulp_l;
+    EXPECT_LE(std::abs(it->second - fn[c]), tol) << "contact " << ci[c] << "-" << cj[c];
+    worst = std::max(worst, std::abs(it->second - fn[c]) / fn[c]);
+  }
+  std::printf("LAMMPS run 0: %zu contacts, max |dfn|/fn = %.3g\n", fn.size(), worst);
+}
+
+TEST(ExportCli, LammpsRerunsAFrictionlessTransient) {
+  if (!have("lmp")) GTEST_SKIP() << "LAMMPS (lmp, Debian package lammps) is not installed";
+  // ~3000 steps of the damped transient (gamma t = 0.8), frictionless so the tangential history
+  // conventions (bench/README.md) do not enter.
+  const fs::path h5 = run_of("lmp_run", "--set run.friction=0 --set run.max_time=4e-5");
+  const fs::path d = h5.parent_path();
+  ASSERT_EQ(run(gw() + " export " + h5.string() + " --format lammps-input"), 0);
+  ASSERT_EQ(run("cd " + d.string() + " && lmp -in in.run.lmp -log none -screen none"), 0);
+  const File f = File::open(h5.string());
+  const auto ux = f.read_doubles("/static/ux"), uy = f.read_doubles("/static/uy");
+  const auto rattler = File::open((d / "packing.h5").string()).read_bytes("/grains/is_rattler");
+  auto fin = read_dump(d / "run.final.dump");
+  ASSERT_EQ(fin["c_du[1]"].size(), ux.size());
+  double umax = 0.0, dmax = 0.0;
+  for (std::size_t a = 0; a < ux.size(); ++a) umax = std::max(umax, std::hypot(ux[a], uy[a]));
+  for (std::size_t a = 0; a < ux.size(); ++a)
+    if (!rattler[a]) dmax = std::max(dmax, std::hypot(ux[a] - fin["c_du[1]"][a], uy[a] - fin["c_du[2]"][a]));
+  // The codes damp at different points of the Verlet step (granwave exactly over each half step,
+  // LAMMPS as a force on the half-step velocity): O(gamma dt) = 3e-4 of the damping force per
+  // step, ~1e-3 of u after this transient. 3e-3 is below what a 10 % error in the damping gives
+  // (1e-2, tried by hand) or k_t, k_n or the force mapped wrongly (O(1)). Rattlers hang on contacts
+  // of the reference's residual size, which LAMMPS feels in full: they are left out.
+  EXPECT_LE(dmax, 3e-3 * umax);
+  EXPECT_GT(umax, 0.0);
+  std::printf("LAMMPS transient: max |du| = %.3g max |u| over non-rattlers\n", dmax / umax);
+}
+
+TEST(ExportCli, ParaViewReadsTheRunAsATimeSeries) {
+  if (!have("pvbatch")) GTEST_SKIP() << "ParaView's pvbatch (Debian packages paraview, python3-paraview) is not installed";
+  const fs::path h5 = run_of("xdmf", "--set run.max_time=4e-6 --set probes.snapshot_every=20");
+  ASSERT_EQ(run(gw() + " export " + h5.string() + " --format xdmf"), 0);
+  const fs::path xdmf = h5.parent_path() / "run.xdmf";
+  // The XML refers to the run file beside it by its relative name.
+  EXPECT_NE(granwave::test::slurp(xdmf).find(">run.h5:/snapshots/sigma_yy<"), std::string::npos);
+  EXPECT_EQ(run("pvbatch " + std::string(GRANWAVE_SOURCE_DIR) + "/tests/io/read_xdmf.py " + xdmf.string() + " " + h5.string()),
+            0);
+}
+
+}  // namespace
