@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages granwave needs (only those missing), then configures and builds
 # into build/. Safe to run again: a second run installs nothing and rebuilds only what changed.
-# Usage: setup.sh [--target NAME]... [cmake configure arguments]; without --target, everything
+# Usage: setup.sh [--target NAME]... [--readers] [cmake configure arguments]; without --target, everything
 # (granwave, the tests, the benchmarks) is built.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -9,6 +9,9 @@ cd "$(dirname "$0")/.."
 packages=(cmake g++ make pkg-config git libeigen3-dev libfftw3-dev libhdf5-dev hdf5-tools
   libosmesa6-dev libpng-dev libfreetype-dev fonts-dejavu-core libtomlplusplus-dev libcli11-dev
   libgtest-dev libbenchmark-dev python3 python3-matplotlib python3-h5py python3-numpy)
+# --readers: the programs tests/io checks granwave's exports with (LAMMPS, ParaView's XDMF
+# reader; ~600 MB, so not by default: those tests are skipped without them).
+for a in "$@"; do [ "$a" = "--readers" ] && packages+=(lammps python3-paraview); done
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -25,6 +28,7 @@ names=()
 configure=()
 while [ $# -gt 0 ]; do
   if [ "$1" = "--target" ] && [ $# -ge 2 ]; then targets+=(--target "$2"); names+=("$2"); shift 2
+  elif [ "$1" = "--readers" ]; then shift
   else configure+=("$1"); shift
   fi
 done
