@@ -32,8 +32,10 @@ const std::map<std::string, std::string> default_names = {
 void run_export(const ExportOptions& o) {
   namespace fs = std::filesystem;
   const std::string kind = io::granwave_file_kind(o.input);
-  if (o.format == "xdmf" && kind != "run")
-    throw InputError(o.input + ": --format xdmf describes a run.h5 (its snapshots and final field), not a " + kind);
+  if (o.format == "xdmf" && kind == "packing")
+    throw InputError(o.input + ": --format xdmf describes a run.h5 or analysis.h5 (their fields), not a packing");
+  if (o.format != "xdmf" && kind == "analysis")
+    throw InputError(o.input + ": an analysis.h5 holds fields, no grains: it exports only as --format xdmf");
   std::string out = o.out;
   const std::string stem = fs::path(o.input).stem().string();
   if (out.empty()) {
@@ -44,7 +46,7 @@ void run_export(const ExportOptions& o) {
   io::refuse_existing(out, o.force);
   std::vector<std::string> wrote{out};
   if (o.format == "xdmf") {
-    io::write_run_xdmf(o.input, out);
+    kind == "run" ? io::write_run_xdmf(o.input, out) : io::write_analysis_xdmf(o.input, out);
   } else {
     io::ExportSource src;
     if (kind == "packing") {
@@ -82,13 +84,16 @@ void register_export(CLI::App& app) {
       "export",
       "Write a packing.h5 or run.h5 in the formats of other tools: a LAMMPS data file (atom_style sphere), a "
       "LAMMPS dump of the grains or a dump local of the contacts (OVITO), extended XYZ (OVITO), CSV, a LAMMPS "
-      "input that reruns it with pair_style gran/hertz/history, or an XDMF file of a run (ParaView, time series). "
+      "input that reruns it with pair_style gran/hertz/history, or an XDMF file of a run (ParaView, time series) "
+      "or analysis. "
       "Grains at their reference positions [m] with 17 significant digits; a run adds its final displacement "
       "[m] and contact force changes [N].");
-  cmd->add_option("input", o->input, "packing.h5 or run.h5")->required()->check(CLI::ExistingFile);
+  cmd->add_option("input", o->input, "packing.h5, run.h5 (every format) or analysis.h5 (xdmf)")
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_option("--format", o->format,
                   "lammps-data | lammps-dump | lammps-local (contacts) | xyz | csv | lammps-input (writes the input "
-                  "and the data file NAME.data it reads) | xdmf (run.h5 only)")
+                  "and the data file NAME.data it reads) | xdmf (run.h5, analysis.h5)")
       ->required()
       ->check(CLI::IsMember({"lammps-data", "lammps-dump", "lammps-local", "xyz", "csv", "lammps-input", "xdmf"}));
   cmd->add_option("--out", o->out,

@@ -12,10 +12,11 @@ std::string granwave_file_kind(const std::string& path) {
   const auto f = h5::File::open(path);
   if (f.exists("/grains/x")) return "packing";
   if (f.exists("/reference/x") && f.exists("/static/ux")) return "run";
+  if (f.exists("/statics/sigma_yy")) return "analysis";
   if (f.exists("/reference/x"))
     throw InputError(path + ": a run file without its final state (/static): an interrupted or checkpoint file? "
                             "export the complete run.h5");
-  throw InputError(path + ": neither a packing.h5 (/grains) nor a run.h5 (/reference, /static)");
+  throw InputError(path + ": neither a packing.h5 (/grains), a run.h5 (/reference, /static) nor an analysis.h5 (/statics)");
 }
 
 ExportSource read_packing_source(const std::string& path) {

@@ -38,7 +38,7 @@ ExportSource read_packing_source(const std::string& path);
 /// Reads a run.h5 recorded with `scene` (parsed from its root attribute `scene` by the caller):
 /// masses from the scene's density, the run parameters from its attributes and the scene.
 ExportSource read_run_source(const std::string& path, const Scene& scene);
-/// "packing" or "run" from what the HDF5 file holds; InputError naming it otherwise.
+/// "packing", "run" or "analysis" from what the HDF5 file holds; InputError naming it otherwise.
 std::string granwave_file_kind(const std::string& path);
 
 }  // namespace granwave::io

@@ -113,4 +113,42 @@ void write_run_xdmf(const std::string& run_h5, const std::string& xdmf_path) {
   f.commit();
 }
 
+void write_analysis_xdmf(const std::string& analysis_h5, const std::string& xdmf_path) {
+  const auto in = h5::File::open(analysis_h5);
+  for (const char* need : {"/statics/x", "/statics/y", "/statics/sigma_yy"})
+    if (!in.exists(need)) throw InputError(analysis_h5 + ": has no " + need + "; not an analysis.h5 with statics");
+  const std::size_t nx = in.read_doubles("/statics/x").size();
+  std::vector<std::string> names{""};  // "" = the statics themselves
+  for (const char* r : {"layer_rough", "layer_smooth", "strip_rough", "strip_smooth"})
+    if (in.exists(std::string("/elastic/") + r + "/sigma_yy")) names.push_back(r);
+  namespace fs = std::filesystem;
+  TextFile f(xdmf_path);
+  Writer w{f, fs::absolute(analysis_h5).lexically_proximate(fs::absolute(xdmf_path).parent_path()).string()};
+  f.printf("<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n");
+  f.printf("<!-- granwave analysis %s: static response per unit force sigma l / f [1/l] on the analysed rows, x and y "
+           "in units of l from the force (y upward), and the elastic references -->\n",
+           w.h5.c_str());
+  f.printf("<Xdmf Version=\"2.0\">\n  <Domain>\n");
+  for (const auto& name : names) {
+    const std::string g = name.empty() ? "/statics" : "/elastic/" + name;
+    const std::size_t ny = in.read_doubles(name.empty() ? "/statics/y" : g + "/y").size();
+    const std::string dims = "1 " + std::to_string(ny) + " " + std::to_string(nx);
+    f.printf("    <Grid Name=\"%s\" GridType=\"Uniform\">\n", name.empty() ? "statics" : name.c_str());
+    f.printf("      <Topology TopologyType=\"3DRectMesh\" Dimensions=\"%s\"/>\n", dims.c_str());
+    f.printf("      <Geometry GeometryType=\"VXVYVZ\">\n");
+    w.hdf(std::to_string(nx), "/statics/x", "Float", 8, "        ");
+    w.hdf(std::to_string(ny), name.empty() ? "/statics/y" : g + "/y", "Float", 8, "        ");
+    f.printf("        <DataItem Dimensions=\"1\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">0</DataItem>\n");
+    f.printf("      </Geometry>\n");
+    for (const char* c : {"sigma_xx", "sigma_yy", "sigma_xy"}) {
+      f.printf("      <Attribute Name=\"%s\" AttributeType=\"Scalar\" Center=\"Node\">\n", c);
+      w.hdf(dims, g + "/" + c, "Float", 8, "        ");
+      f.printf("      </Attribute>\n");
+    }
+    f.printf("    </Grid>\n");
+  }
+  f.printf("  </Domain>\n</Xdmf>\n");
+  f.commit();
+}
+
 }  // namespace granwave::io

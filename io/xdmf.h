@@ -17,4 +17,10 @@ namespace granwave::io {
 /// InputError naming the file if it lacks what it describes.
 void write_run_xdmf(const std::string& run_h5, const std::string& xdmf_path);
 
+/// Writes `xdmf_path` describing an analysis.h5: "statics", the analysed rows /statics/sigma_*
+/// (σ·l/f [1/l]) on the rectilinear mesh /statics/x, /statics/y (in l from the force, y upward,
+/// z = 0), and one grid per elastic reference /elastic/<name>/sigma_* on /statics/x and its own
+/// rows /elastic/<name>/y.
+void write_analysis_xdmf(const std::string& analysis_h5, const std::string& xdmf_path);
+
 }  // namespace granwave::io

@@ -1,6 +1,7 @@
-"""Reads a granwave run's XDMF file with ParaView's XDMF reader and checks it against run.h5.
+"""Reads a granwave XDMF file with ParaView's XDMF reader and checks it against its HDF5 file.
 
     pvbatch tests/io/read_xdmf.py RUN.xdmf RUN.h5
+    pvbatch tests/io/read_xdmf.py ANALYSIS.xdmf ANALYSIS.h5
 
 Exits 0 and prints OK when every described array is what run.h5 holds, bit for bit (the XML
 refers to the HDF5 datasets; times and the mesh are printed with 17 digits); non-zero otherwise.
@@ -24,8 +25,29 @@ def blocks(data):
     return out
 
 
-def main(xdmf, run):
-    h5 = h5py.File(run, "r")
+def check_analysis(xdmf, h5):
+    reader = XDMFReader(FileNames=[xdmf])
+    reader.UpdatePipeline()
+    b = blocks(sm.Fetch(reader))
+    refs = [r for r in ("layer_rough", "layer_smooth", "strip_rough", "strip_smooth") if "/elastic/" + r in h5]
+    assert set(b) == {"statics", *refs}, set(b)
+    x = h5["/statics/x"][:]
+    for name, grid in b.items():
+        g = "/statics" if name == "statics" else "/elastic/" + name
+        y = h5[g + "/y"][:]
+        assert grid.GetDimensions() == (len(x), len(y), 1), (name, grid.GetDimensions())
+        assert np.array_equal(dsa.vtkDataArrayToVTKArray(grid.GetXCoordinates()), x), name
+        assert np.array_equal(dsa.vtkDataArrayToVTKArray(grid.GetYCoordinates()), y), name
+        for c in ("sigma_xx", "sigma_yy", "sigma_xy"):
+            got = np.asarray(dsa.WrapDataObject(grid).PointData[c])
+            assert np.array_equal(got, h5[g + "/" + c][:].ravel()), (name, c)
+    print("OK: statics and %d elastic references of %d columns" % (len(refs), len(x)))
+
+
+def main(xdmf, path):
+    h5 = h5py.File(path, "r")
+    if "/statics" in h5:
+        return check_analysis(xdmf, h5)
     reader = XDMFReader(FileNames=[xdmf])
     reader.UpdatePipelineInformation()
     times = np.asarray(reader.TimestepValues)

@@ -187,8 +187,14 @@ TEST(ExportCli, ParaViewReadsTheRunAsATimeSeries) {
   const fs::path xdmf = h5.parent_path() / "run.xdmf";
   // The XML refers to the run file beside it by its relative name.
   EXPECT_NE(granwave::test::slurp(xdmf).find(">run.h5:/snapshots/sigma_yy<"), std::string::npos);
-  EXPECT_EQ(run("pvbatch " + std::string(GRANWAVE_SOURCE_DIR) + "/tests/io/read_xdmf.py " + xdmf.string() + " " + h5.string()),
-            0);
+  const std::string script = std::string(GRANWAVE_SOURCE_DIR) + "/tests/io/read_xdmf.py ";
+  EXPECT_EQ(run("pvbatch " + script + xdmf.string() + " " + h5.string()), 0);
+  // The analysis of the same run: its rows and the elastic references.
+  const fs::path an = h5.parent_path() / "analysis.h5";
+  ASSERT_EQ(run("OMP_NUM_THREADS=1 " + gw() + " analyze " + h5.string() + " --quiet"), 0);
+  ASSERT_EQ(run(gw() + " export " + an.string() + " --format xdmf"), 0);
+  EXPECT_EQ(run("pvbatch " + script + (h5.parent_path() / "analysis.xdmf").string() + " " + an.string()), 0);
+  EXPECT_EQ(run(gw() + " export " + an.string() + " --format xyz"), 2);  // fields, no grains
 }
 
 }  // namespace
