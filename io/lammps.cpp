@@ -279,7 +279,9 @@ void write_lammps_input(const std::string& path, const std::string& data_file, c
     const double gam = r.spec.damping, gam_r = r.spec.damping_rot;  // [1/s]
     f.printf("\n# The run: the point force on grain %d (LAMMPS id %d), damping -gamma m v and -gamma_r I omega.\n",
              r.force_grain, r.force_grain + 1);
-    f.printf("variable        nsteps index %ld   # the steps granwave took (its last event)\n", r.steps);
+    f.printf("variable        nsteps index %ld   # the steps granwave took (its last event; with run.method = "
+             "\"static\" or \"hybrid\" the final state is granwave's linear solve, not these steps)\n",
+             r.steps);
     f.printf("group           pert id %d\n", r.force_grain + 1);
     f.printf("fix             point pert addforce %.17g %.17g 0.0   # [N]\n", r.force_x, r.force_y);
     // fix langevin at T = 0 with omega: torque -(10/3) I omega / t_period (so t_period = 10/(3 gamma_r)) and a

@@ -100,6 +100,44 @@ TEST(ExportCli, PrepareFromLammpsDataKeepsThePositionsBitForBit) {
   EXPECT_EQ(a.read_doubles("/contacts/fn"), b.read_doubles("/contacts/fn"));
 }
 
+TEST(ExportCli, GrainAndContactTablesHoldThePackingsDoubles) {
+  const auto d = granwave::test::fresh_dir("io_export", "tables");
+  const std::string pk = fixture().packing.string();
+  for (const char* f : {"lammps-dump", "lammps-local", "xyz"})
+    ASSERT_EQ(run(gw() + " export " + pk + " --format " + f + " --out " + (d / f).string()), 0) << f;
+  const File h = File::open(pk);
+  const auto x = h.read_doubles("/grains/x"), y = h.read_doubles("/grains/y"), r = h.read_doubles("/grains/radius");
+  const auto wall = h.read_bytes("/grains/is_wall");
+  auto dump = read_dump(d / "lammps-dump");
+  ASSERT_EQ(dump["x"].size(), x.size());
+  for (std::size_t a = 0; a < x.size(); ++a) {
+    EXPECT_EQ(dump["id"][a], a + 1.0);
+    EXPECT_EQ(dump["x"][a], x[a]);  // 17 digits: the same double
+    EXPECT_EQ(dump["y"][a], y[a]);
+    EXPECT_EQ(dump["radius"][a], r[a]);
+    EXPECT_EQ(dump["type"][a] >= 3, wall[a] != 0) << a;
+  }
+  auto local = read_dump(d / "lammps-local");
+  EXPECT_EQ(local["fn"], h.read_doubles("/contacts/fn"));
+  const auto ci = h.read_ints("/contacts/i");
+  ASSERT_EQ(local["atom1"].size(), ci.size());
+  for (std::size_t c = 0; c < ci.size(); ++c) EXPECT_EQ(local["atom1"][c], ci[c] + 1.0);
+  // Extended XYZ: count, cell, then id type x y z radius mass per grain.
+  std::ifstream xyz(d / "xyz");
+  std::string line;
+  std::getline(xyz, line);
+  EXPECT_EQ(line, std::to_string(x.size()));
+  std::getline(xyz, line);
+  EXPECT_NE(line.find("pbc=\"T F F\""), std::string::npos) << line;  // walls: y bounded
+  for (std::size_t a = 0; a < x.size() && std::getline(xyz, line); ++a) {
+    std::istringstream ls(line);
+    double id, type, px, py;
+    ls >> id >> type >> px >> py;
+    EXPECT_EQ(px, x[a]);
+    EXPECT_EQ(py, y[a]);
+  }
+}
+
 TEST(ExportCli, RefusesBadRequestsAndKeepsExistingFiles) {
   const auto d = granwave::test::fresh_dir("io_export", "refuse");
   const std::string pk = fixture().packing.string(), out = (d / "p.xyz").string();
