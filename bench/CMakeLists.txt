@@ -6,11 +6,15 @@ find_package(benchmark REQUIRED)
 add_executable(granwave_bench_engine bench_engine.cpp)
 target_link_libraries(granwave_bench_engine PRIVATE granwave_probes granwave_sim benchmark::benchmark)
 
+# Google Benchmark of each part of ResponseEngine::step (grain-steps per second).
+add_executable(granwave_bench_response bench_response.cpp)
+target_link_libraries(granwave_bench_response PRIVATE granwave_probes granwave_sim benchmark::benchmark)
+
 # Exports a packing to LAMMPS, compares forces with LAMMPS dumps, times our engine.
 add_executable(granwave_lammps_crosscheck lammps_crosscheck.cpp)
 target_link_libraries(granwave_lammps_crosscheck PRIVATE granwave_probes granwave_sim)
 
-set_target_properties(granwave_bench_engine granwave_lammps_crosscheck PROPERTIES
+set_target_properties(granwave_bench_engine granwave_bench_response granwave_lammps_crosscheck PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 
 # Google Benchmark of the static solve against other sparse solvers (CHOLMOD when SuiteSparse is

@@ -20,6 +20,23 @@ struct ContactGeometry {
   double reff;     ///< R = 2 R_a R_b / (R_a + R_b) [m] (paper's definition)
 };
 
+/// R = 2 R_a R_b / (R_a + R_b) [m] of radii R_a, R_b [m]: the one place it is formed.
+inline double effective_radius(double ra, double rb) { return 2.0 * ra * rb / (ra + rb); }
+/// Half overlap ½(R_a + R_b − r) [m] at centre distance r [m]: the one place it is formed.
+inline double half_overlap(double r, double ra, double rb) { return 0.5 * (ra + rb - r); }
+
+/// The geometry of the pair from its branch vector a → b [m] and the radii [m].
+inline ContactGeometry contact_geometry(double bx, double by, double ra, double rb) {
+  const double r = std::sqrt(bx * bx + by * by);
+  return {bx / r, by / r, r, half_overlap(r, ra, rb), effective_radius(ra, rb)};
+}
+
+/// (1 + x)^{3/2} − 1 for x > −1, given s = √(1 + x), without cancellation:
+/// s³ − 1 = (s² − 1)(s² + s + 1)/(s + 1) = x (2 + x + s)/(1 + s). Each factor is a sum of
+/// positive terms, so the result keeps its relative digits however small x is. The Hertz force
+/// at w(1 + x) is f(w)(1 + x)^{3/2}: this is its change f(w(1+x)) − f(w) over f(w).
+inline double hertz_growth(double x, double s) { return x * (2.0 + x + s) / (1.0 + s); }
+
 /// Hertz normal and Mindlin tangential law of Gland, Wang & Makse, Eq. (1), with w the half
 /// overlap and R = 2R₁R₂/(R₁+R₂); equal to textbook Hertz F = (4/3)E*√R_eff δ^{3/2} with δ = 2w,
 /// R_eff = R/2 (DESIGN §3, Makse et al. 2004).

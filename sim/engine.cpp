@@ -1,5 +1,7 @@
 #include "sim/engine.h"
 
+#include "sim/contacts.h"
+#include "sim/pair_loop.h"
 #include "sim/stiffness.h"
 
 #include <algorithm>
@@ -17,6 +19,7 @@ Engine::Engine(Grains& grains, Box box, const Material& material, EngineOptions 
   }
   if (!opt_.friction) material_.friction = 0.0;
   law_ = HertzMindlin(material_);
+  choose_kernels();
   rebuild_neighbors();
   const bool derive_dt = opt_.dt <= 0.0;
   compute_forces();  // evaluates without advancing the springs: dt is not needed yet
@@ -34,135 +37,144 @@ void Engine::set_friction(double mu) {
   material_.friction = mu;
   opt_.friction = mu > 0.0;
   law_ = HertzMindlin(material_);
+  choose_kernels();
 }
 
 void Engine::rebuild_neighbors() {
   build_neighbor_list(g_, box_, opt_.skin, nl_);
   const std::size_t np = nl_.size();
-  for (auto* v : {&pf_.fn, &pf_.ft, &pf_.nx, &pf_.ny, &pf_.r, &pfx_, &pfy_, &ptq_i_, &ptq_j_}) v->assign(np, 0.0);
+  for (auto* v : {&pf_.fn, &pf_.ft, &pf_.nx, &pf_.ny, &pf_.r, &pf_.w, &pfx_, &pfy_, &ptq_i_, &ptq_j_}) v->assign(np, 0.0);
 }
 
-// The per-pair kernel, specialised at compile time: a frictionless scene carries no tangential
-// history and no rotations; no branch on a scene flag per contact (STYLE practice 4).
+// The pair loop and the force sum per grain (with the closing half-kick when stepping) in one
+// parallel region; with `commit` the tangential springs advanced over the drift are committed in
+// the same pass (an open contact drops its history).
 template <bool Friction, bool Dashpot>
-void Engine::compute_pair_forces(double slip_dt) {
+void Engine::evaluate_kernel(double slip_dt, bool commit, bool kick) {
   const int np = static_cast<int>(nl_.size());
-  const double dt = slip_dt;
-  const HertzMindlin law = law_;
-  const double dash = opt_.normal_dashpot;
-#pragma omp parallel for schedule(static)
-  for (int p = 0; p < np; ++p) {
-    const int a = nl_.i[p], b = nl_.j[p];
-    const double bx = box_.dx(g_.x[a], g_.x[b]);
-    const double by = box_.dy(g_.y[a], g_.y[b]);
-    const double r = std::sqrt(bx * bx + by * by);
-    const double ra = g_.radius[a], rb = g_.radius[b];
-    const double w = 0.5 * (ra + rb - r);
-    pf_.r[p] = r;
-    if (w <= 0.0) {  // open: no force, history dropped
-      pf_.fn[p] = pf_.ft[p] = 0.0;
-      pf_.nx[p] = bx / r;
-      pf_.ny[p] = by / r;
-      pfx_[p] = pfy_[p] = ptq_i_[p] = ptq_j_[p] = 0.0;
-      continue;
-    }
-    const ContactGeometry geo{bx / r, by / r, r, w, 2.0 * ra * rb / (ra + rb)};
-    const double tx = -geo.ny, ty = geo.nx;  // t = ẑ × n
-    double fn = law.normal_force(geo.w, geo.reff);
-    if constexpr (Dashpot) {
-      // Dashpot on the normal relative velocity, a fraction of critical for the pair.
-      const double vn = (g_.vx[b] - g_.vx[a]) * geo.nx + (g_.vy[b] - g_.vy[a]) * geo.ny;
-      const double mred = g_.mass[a] * g_.mass[b] / (g_.mass[a] + g_.mass[b]);
-      const double k = law.normal_stiffness_r(geo.w, geo.reff);
-      fn = std::max(0.0, fn - dash * 2.0 * std::sqrt(k * mred) * vn);
-    }
-    double ft = 0.0;
-    if constexpr (Friction) {
-      // Relative tangential velocity of b's contact point w.r.t. a's; with the half-step
-      // velocities of velocity Verlet, vt·dt is the tangential displacement over the drift.
-      // Lever arms to the contact point at mid-overlap: ℓ_a + ℓ_b = r, so the pair exerts no
-      // net moment and angular momentum is conserved.
-      const double la = ra - geo.w, lb = rb - geo.w;
-      const double vt = (g_.vx[b] - g_.vx[a]) * tx + (g_.vy[b] - g_.vy[a]) * ty -
-                        (g_.omega[a] * la + g_.omega[b] * lb);
-      ft = law.tangential_force(nl_.ft[p], vt * dt, geo.w, geo.reff, fn);
-      ptq_i_[p] = -la * ft;
-      ptq_j_[p] = -lb * ft;
-    }
-    pf_.fn[p] = fn;
-    pf_.ft[p] = ft;
-    pf_.nx[p] = geo.nx;
-    pf_.ny[p] = geo.ny;
-    pfx_[p] = fn * geo.nx + ft * tx;
-    pfy_[p] = fn * geo.ny + ft * ty;
+  const EngineContact<Friction, Dashpot> eval{
+      {nl_.i.data(), nl_.j.data(), g_.radius.data(), g_.mass.data()},
+      g_.x.data(), g_.y.data(), g_.vx.data(), g_.vy.data(), g_.omega.data(), nl_.ft.data(),
+      box_, law_, opt_.normal_dashpot, slip_dt};
+  double* spring = commit ? nl_.ft.data() : nullptr;
+  NoTally tally;
+#pragma omp parallel
+  {
+    pair_loop(np, eval,
+              [&](int p, const EngineContactResult& c) {
+                pf_.fn[p] = c.f.fn;
+                pf_.ft[p] = c.f.ft;
+                pf_.nx[p] = c.nx;
+                pf_.ny[p] = c.ny;
+                pf_.r[p] = c.r;
+                pf_.w[p] = c.w;
+                pfx_[p] = c.f.fx;
+                pfy_[p] = c.f.fy;
+                if constexpr (Friction) {
+                  ptq_i_[p] = c.f.tqa;
+                  ptq_j_[p] = c.f.tqb;
+                  if (spring) spring[p] = c.f.ft;
+                }
+              },
+              tally);
+    if (kick)
+      accumulate<Friction, true>();
+    else
+      accumulate<Friction, false>();
   }
 }
 
+// Force per grain, summed over its pairs in a fixed order (deterministic for any thread count),
+// plus the external forces; with Kick the closing half-kick and damping of the step follow for
+// the same grain. A worksharing loop inside evaluate_kernel's parallel region.
+template <bool Rotation, bool Kick>
 void Engine::accumulate() {
-  const int n = static_cast<int>(g_.size());
-  const bool rot = opt_.friction;
-#pragma omp parallel for schedule(static)
-  for (int a = 0; a < n; ++a) {
-    double fx = 0.0, fy = 0.0, tq = 0.0;
-    for (int k = nl_.adj_first[a]; k < nl_.adj_first[a + 1]; ++k) {
-      const int p = nl_.adj_pair[k];
-      const double s = nl_.adj_sign[k];
-      fx += s * pfx_[p];
-      fy += s * pfy_[p];
-      if (rot) tq += (s > 0 ? ptq_j_[p] : ptq_i_[p]);
-    }
-    g_.fx[a] = fx;
-    g_.fy[a] = fy;
-    g_.torque[a] = tq;
-  }
-  for (const auto& e : external_) {
-    g_.fx[e.grain] += e.fx;
-    g_.fy[e.grain] += e.fy;
-  }
-}
-
-void Engine::compute_forces() { evaluate(0.0); }
-
-void Engine::evaluate(double slip_dt) {
-  const bool dash = opt_.normal_dashpot > 0.0;
-  using Kernel = void (Engine::*)(double);
-  static constexpr Kernel table[2][2] = {
-      {&Engine::compute_pair_forces<false, false>, &Engine::compute_pair_forces<false, true>},
-      {&Engine::compute_pair_forces<true, false>, &Engine::compute_pair_forces<true, true>}};
-  (this->*table[opt_.friction ? 1 : 0][dash ? 1 : 0])(slip_dt);
-  accumulate();
-}
-
-void Engine::step() {
   const int n = static_cast<int>(g_.size());
   const double dt = opt_.dt;
   const double damp = std::exp(-0.5 * opt_.damping * dt);
   const double damp_r = std::exp(-0.5 * opt_.damping_rot * dt);
-  const bool rot = opt_.friction;
-  // Splitting: damp ½, kick ½, drift, forces, kick ½, damp ½ (symmetric; exact for the damping).
-#pragma omp parallel for schedule(static)
+  const int* first = nl_.adj_first.data();
+  const int* pair = nl_.adj_pair.data();
+  const std::int8_t* sign = nl_.adj_sign.data();
+  const PointForce* ext = external_.data();
+  const int next = static_cast<int>(external_.size());
+#pragma omp for schedule(static)
   for (int a = 0; a < n; ++a) {
-    if (g_.is_wall[a]) continue;
-    const double im = 1.0 / g_.mass[a];
-    g_.vx[a] = g_.vx[a] * damp + 0.5 * dt * g_.fx[a] * im;
-    g_.vy[a] = g_.vy[a] * damp + 0.5 * dt * g_.fy[a] * im;
-    g_.x[a] = box_.wrap_x(g_.x[a] + dt * g_.vx[a]);
-    g_.y[a] = box_.wrap_y(g_.y[a] + dt * g_.vy[a]);
-    if (rot) g_.omega[a] = g_.omega[a] * damp_r + 0.5 * dt * g_.torque[a] / g_.inertia[a];
+    double fx = 0.0, fy = 0.0, tq = 0.0;
+    for (int k = first[a]; k < first[a + 1]; ++k) {
+      const int p = pair[k];
+      const double s = sign[k];
+      fx += s * pfx_[p];
+      fy += s * pfy_[p];
+      if constexpr (Rotation) tq += (s > 0 ? ptq_j_[p] : ptq_i_[p]);
+    }
+    for (int e = 0; e < next; ++e)
+      if (ext[e].grain == a) {
+        fx += ext[e].fx;
+        fy += ext[e].fy;
+      }
+    g_.fx[a] = fx;
+    g_.fy[a] = fy;
+    g_.torque[a] = tq;
+    if constexpr (Kick) {
+      if (g_.is_wall[a]) continue;
+      const double im = 1.0 / g_.mass[a];
+      g_.vx[a] = (g_.vx[a] + 0.5 * dt * fx * im) * damp;
+      g_.vy[a] = (g_.vy[a] + 0.5 * dt * fy * im) * damp;
+      if constexpr (Rotation) g_.omega[a] = (g_.omega[a] + 0.5 * dt * tq / g_.inertia[a]) * damp_r;
+    }
   }
-  if (needs_rebuild(g_, box_, nl_)) rebuild_neighbors();
-  // The half-step velocities times dt are the slip over the drift: advance the springs, and
-  // commit them (an open contact drops its history).
-  evaluate(dt);
-  if (opt_.friction) nl_.ft = pf_.ft;
-#pragma omp parallel for schedule(static)
+}
+
+void Engine::choose_kernels() {
+  using Eval = void (Engine::*)(double, bool, bool);
+  using Step = void (Engine::*)();
+  static constexpr Eval evals[2][2] = {
+      {&Engine::evaluate_kernel<false, false>, &Engine::evaluate_kernel<false, true>},
+      {&Engine::evaluate_kernel<true, false>, &Engine::evaluate_kernel<true, true>}};
+  static constexpr Step steps[2][2] = {{&Engine::step_kernel<false, false>, &Engine::step_kernel<false, true>},
+                                       {&Engine::step_kernel<true, false>, &Engine::step_kernel<true, true>}};
+  const int f = opt_.friction, d = opt_.normal_dashpot > 0.0;
+  evaluate_ = evals[f][d];
+  step_ = steps[f][d];
+}
+
+void Engine::compute_forces() { (this->*evaluate_)(0.0, false, false); }
+
+void Engine::step() { (this->*step_)(); }
+
+template <bool Friction, bool Dashpot>
+void Engine::step_kernel() {
+  const int n = static_cast<int>(g_.size());
+  const double dt = opt_.dt;
+  const double damp = std::exp(-0.5 * opt_.damping * dt);
+  const double damp_r = std::exp(-0.5 * opt_.damping_rot * dt);
+  // Splitting: damp ½, kick ½, drift | forces, kick ½, damp ½ (symmetric; exact for the damping):
+  // two parallel regions, the pair list's rebuild (when a grain moved by half the skin) between.
+  const bool have_list = nl_.x_built.size() == g_.size();
+  const double* xb = nl_.x_built.data();
+  const double* yb = nl_.y_built.data();
+  double moved2 = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : moved2)
   for (int a = 0; a < n; ++a) {
-    if (g_.is_wall[a]) continue;
-    const double im = 1.0 / g_.mass[a];
-    g_.vx[a] = (g_.vx[a] + 0.5 * dt * g_.fx[a] * im) * damp;
-    g_.vy[a] = (g_.vy[a] + 0.5 * dt * g_.fy[a] * im) * damp;
-    if (rot) g_.omega[a] = (g_.omega[a] + 0.5 * dt * g_.torque[a] / g_.inertia[a]) * damp_r;
+    if (!g_.is_wall[a]) {
+      const double im = 1.0 / g_.mass[a];
+      g_.vx[a] = g_.vx[a] * damp + 0.5 * dt * g_.fx[a] * im;
+      g_.vy[a] = g_.vy[a] * damp + 0.5 * dt * g_.fy[a] * im;
+      g_.x[a] = box_.wrap_x(g_.x[a] + dt * g_.vx[a]);
+      g_.y[a] = box_.wrap_y(g_.y[a] + dt * g_.vy[a]);
+      if constexpr (Friction) g_.omega[a] = g_.omega[a] * damp_r + 0.5 * dt * g_.torque[a] / g_.inertia[a];
+    }
+    if (have_list) {  // every grain, walls too (a caller may have moved them)
+      const double ddx = box_.dx(xb[a], g_.x[a]), ddy = box_.dy(yb[a], g_.y[a]);
+      moved2 = std::max(moved2, ddx * ddx + ddy * ddy);
+    }
   }
+  // needs_rebuild's rule, fused into the drift.
+  if (!have_list || moved2 > 0.25 * nl_.skin * nl_.skin) rebuild_neighbors();
+  // The half-step velocities times dt are the slip over the drift: the springs advance and are
+  // committed.
+  evaluate_kernel<Friction, Dashpot>(dt, Friction, true);
   ++steps_;
   time_ += dt;
 }
@@ -182,9 +194,7 @@ double Engine::potential_energy() const {
   double u = 0.0;
   for (std::size_t p = 0; p < nl_.size(); ++p) {
     if (pf_.fn[p] <= 0.0) continue;
-    const int a = nl_.i[p], b = nl_.j[p];
-    const double ra = g_.radius[a], rb = g_.radius[b];
-    u += law_.normal_energy(0.5 * (ra + rb - pf_.r[p]), 2.0 * ra * rb / (ra + rb));
+    u += law_.normal_energy(pf_.w[p], effective_radius(g_.radius[nl_.i[p]], g_.radius[nl_.j[p]]));
   }
   return u;
 }
@@ -236,10 +246,9 @@ double Engine::max_pair_frequency(double typical_w) const {
   for (double m : g_.mass) mmin = std::min(mmin, m);
   for (std::size_t p = 0; p < nl_.size(); ++p) {
     const int a = nl_.i[p], b = nl_.j[p];
-    const double ra = g_.radius[a], rb = g_.radius[b];
-    const double w = 0.5 * (ra + rb - pf_.r[p]);
+    const double w = pf_.w[p];
     if (w <= 0.0 || pf_.r[p] == 0.0) continue;
-    const double reff = 2.0 * ra * rb / (ra + rb);
+    const double reff = effective_radius(g_.radius[a], g_.radius[b]);
     const double mred = g_.mass[a] * g_.mass[b] / (g_.mass[a] + g_.mass[b]);
     kmax_over_m = std::max(kmax_over_m, law_.normal_stiffness_r(w, reff) / mred);
   }

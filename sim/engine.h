@@ -33,6 +33,7 @@ struct PairForces {
   std::vector<double> ft;      ///< tangential force on j along t = ẑ × n [N]
   std::vector<double> nx, ny;  ///< unit normal i → j [-]
   std::vector<double> r;       ///< centre distance [m]
+  std::vector<double> w;       ///< half overlap ½(R_i + R_j − r) [m], ≤ 0 if not touching
 };
 
 /// The engine owns the neighbour list and the contact law; it is handed the grains.
@@ -92,10 +93,15 @@ class Engine {
   double time() const { return time_; }
 
  private:
+  // The kernels, one instantiation per physics, picked once by choose_kernels() (no branch on a
+  // scene flag per contact or grain).
   template <bool Friction, bool Dashpot>
-  void compute_pair_forces(double slip_dt);
-  void evaluate(double slip_dt);
+  void evaluate_kernel(double slip_dt, bool commit, bool kick);
+  template <bool Friction, bool Dashpot>
+  void step_kernel();
+  template <bool Rotation, bool Kick>
   void accumulate();
+  void choose_kernels();
 
   Grains& g_;
   Box box_;
@@ -108,6 +114,8 @@ class Engine {
   std::vector<PointForce> external_;
   long steps_ = 0;
   double time_ = 0.0;  // [s]
+  void (Engine::*evaluate_)(double, bool, bool) = nullptr;
+  void (Engine::*step_)() = nullptr;
 };
 
 }  // namespace granwave

@@ -1,10 +1,13 @@
 #include "sim/response.h"
 
+#include "sim/contacts.h"
+#include "sim/pair_loop.h"
 #include "sim/errors.h"
 #include "sim/stiffness.h"
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace granwave {
 
@@ -28,6 +31,7 @@ ResponseEngine::ResponseEngine(const Grains& reference, const Box& box, const Ma
     Engine e(g, box_, material_, o);
     opt_.dt = safe_timestep(e, opt_.dt_safety);
   }
+  choose_kernels();
   compute_forces();
 }
 
@@ -45,151 +49,193 @@ void ResponseEngine::rebuild() {
   nl_.ft = old.ft;  // carries the tangential history over the rebuild
   build_neighbor_list(cur, box_, opt_.skin, nl_);
   const std::size_t np = nl_.size();
-  for (auto* v : {&bx_, &by_, &r_, &fnref_, &reff_, &dfx_, &dfy_, &tqa_, &tqb_, &dfn_}) v->assign(np, 0.0);
+  for (auto* v : {&bx_, &by_, &r_, &inv_r_, &wref_, &inv_w_, &fnref_, &ktref_, &inv_reff_, &dfx_, &dfy_, &tqa_, &tqb_, &dfn_})
+    v->assign(np, 0.0);
+  in_network_.assign(np, 0);
   ft_ = nl_.ft;
   for (std::size_t p = 0; p < np; ++p) {
     const int a = nl_.i[p], b = nl_.j[p];
     bx_[p] = box_.dx(ref_.x[a], ref_.x[b]);
     by_[p] = box_.dy(ref_.y[a], ref_.y[b]);
-    r_[p] = std::hypot(bx_[p], by_[p]);
-    const double ra = ref_.radius[a], rb = ref_.radius[b];
-    reff_[p] = 2.0 * ra * rb / (ra + rb);
-    const double w = 0.5 * (ra + rb - r_[p]);
-    fnref_[p] = w > 0.0 ? law_.normal_force(w, reff_[p]) : 0.0;
+    const ContactGeometry geo = contact_geometry(bx_[p], by_[p], ref_.radius[a], ref_.radius[b]);
+    r_[p] = geo.r;
+    inv_r_[p] = 1.0 / geo.r;
+    wref_[p] = geo.w;
+    inv_reff_[p] = 1.0 / geo.reff;
+    if (geo.w > 0.0) {
+      inv_w_[p] = 1.0 / geo.w;
+      fnref_[p] = law_.normal_force(geo.w, geo.reff);
+      ktref_[p] = law_.tangential_stiffness(geo.w, geo.reff);
+    }
+    in_network_[p] = fnref_[p] > 0.0 && (dropped_.empty() || (!dropped_[a] && !dropped_[b]));
   }
   ux_built_ = ux;
   uy_built_ = uy;
 }
 
+PairSet ResponseEngine::pair_set() const { return {nl_.i.data(), nl_.j.data(), ref_.radius.data(), ref_.mass.data()}; }
+
+ReferencePairs ResponseEngine::reference_pairs() const {
+  return {bx_.data(),     by_.data(),    r_.data(),     inv_r_.data(), wref_.data(),
+          inv_w_.data(),  fnref_.data(), ktref_.data(), inv_reff_.data()};
+}
+
 template <bool Friction, bool Dashpot>
-void ResponseEngine::pair_forces(double slip_dt) {
-  const int np = static_cast<int>(nl_.size());
-  const double dt = slip_dt;
-  const HertzMindlin law = law_;
-  const double dash = opt_.normal_dashpot;
-  const double floor = nonlinear_floor_;
-  long opened = 0, slid = 0, closed = 0;
-  double excess = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : opened, slid, closed) reduction(max : excess)
-  for (int p = 0; p < np; ++p) {
-    const int a = nl_.i[p], b = nl_.j[p];
-    const double ra = ref_.radius[a], rb = ref_.radius[b];
-    const double bx = bx_[p], by = by_[p], r = r_[p];
-    const double dbx = ux[b] - ux[a], dby = uy[b] - uy[a];
-    const double nbx = bx + dbx, nby = by + dby;
-    const double rn = std::sqrt(nbx * nbx + nby * nby);
-    // Exact change of the branch length without cancellation: (r'² − r²)/(r' + r).
-    const double dr = (2.0 * (bx * dbx + by * dby) + dbx * dbx + dby * dby) / (rn + r);
-    const double wref = 0.5 * (ra + rb - r);
-    const double wn = wref - 0.5 * dr;
-    const double fref = fnref_[p];
-    double dfn;
-    if (wref > 0.0 && wn > 0.0)
-      dfn = fref * std::expm1(1.5 * std::log1p(-0.5 * dr / wref));  // f(w+δw) − f(w), all digits
-    else if (wn > 0.0)
-      dfn = law.normal_force(wn, reff_[p]);
-    else
-      dfn = -fref;
-    const double nx = nbx / rn, ny = nby / rn;
-    if constexpr (Dashpot) {
-      // The same dashpot as Engine's: a fraction of critical for the pair at its current overlap,
-      // on the normal relative velocity (the reference is at rest); the total force stays repulsive.
-      if (wn > 0.0) {
-        const double vn = (vx[b] - vx[a]) * nx + (vy[b] - vy[a]) * ny;
-        const double mred = ref_.mass[a] * ref_.mass[b] / (ref_.mass[a] + ref_.mass[b]);
-        dfn = std::max(-fref, dfn - dash * 2.0 * std::sqrt(law.normal_stiffness_r(wn, reff_[p]) * mred) * vn);
-      }
-    }
-    const double fn = fref + dfn;
-    // How far the linear law would be off: the tension it would keep on an opened contact, the
-    // force of a new one.
-    if (fref > 0.0 && wn <= 0.0) {
-      const double tension = law.normal_stiffness_r(wref, reff_[p]) * dr - fref;
-      excess = std::max(excess, tension);
-      opened += tension > floor;
-    }
-    if (wref <= 0.0 && fn > 0.0) {
-      excess = std::max(excess, fn);
-      closed += fn > floor;
-    }
-    // Change of the unit normal: (δb·r − b·δr) / (r·r').
-    const double dnx = (dbx * r - bx * dr) / (r * rn), dny = (dby * r - by * dr) / (r * rn);
-    double fx_b = dfn * nx + fref * dnx;
-    double fy_b = dfn * ny + fref * dny;
-    dfn_[p] = dfn;
-    if constexpr (Friction) {
-      double ft = 0.0, la = ra, lb = rb;
-      if (wn > 0.0) {
-        const double tx = -ny, ty = nx;
-        // Lever arms to the contact point at mid-overlap (ℓ_a + ℓ_b = r: no net moment).
-        la = ra - wn;
-        lb = rb - wn;
-        const double vt = (vx[b] - vx[a]) * tx + (vy[b] - vy[a]) * ty - (omega[a] * la + omega[b] * lb);
-        const double trial = law.tangential_spring(nl_.ft[p], vt * dt, wn, reff_[p]);
-        ft = law.coulomb_cap(trial, fn);
-        // The force the Coulomb cap took off (what the linear law would keep).
-        const double over = std::abs(trial) - std::abs(ft);
-        excess = std::max(excess, over);
-        slid += over > floor;
-        fx_b += ft * tx;
-        fy_b += ft * ty;
-      }
-      ft_[p] = ft;
-      tqa_[p] = -la * ft;
-      tqb_[p] = -lb * ft;
-    }
-    dfx_[p] = fx_b;
-    dfy_[p] = fy_b;
-  }
-  nonlinear_.opened += opened;
-  nonlinear_.slid += slid;
-  nonlinear_.closed += closed;
-  nonlinear_.max_excess = std::max(nonlinear_.max_excess, excess);
+ResponseContact<Friction, Dashpot> ResponseEngine::nonlinear_contact(double slip_dt) const {
+  return {pair_set(), reference_pairs(), ux.data(), uy.data(), vx.data(), vy.data(), omega.data(), nl_.ft.data(),
+          law_, opt_.normal_dashpot, slip_dt, nonlinear_floor_};
 }
 
-void ResponseEngine::compute_forces() { evaluate(0.0); }
-
-void ResponseEngine::evaluate(double slip_dt) {
-  if (linear_) {
-    if (opt_.friction)
-      linear_pair_forces<true>();
+// The pair loop and the force sum per grain (with the closing half-kick when stepping) in one
+// parallel region. With `commit` the tangential springs advanced over this drift are committed
+// in the same pass (an open contact drops its history).
+template <bool Friction, class Eval>
+void ResponseEngine::forces(const Eval& eval, bool commit, bool kick) {
+  typename Eval::Tally tally;
+#pragma omp parallel
+  {
+    pair_pass<Friction>(eval, commit, tally);
+    if (kick)
+      accumulate<Friction, true>();
     else
-      linear_pair_forces<false>();
-  } else {
-    using Kernel = void (ResponseEngine::*)(double);
-    static constexpr Kernel table[2][2] = {
-        {&ResponseEngine::pair_forces<false, false>, &ResponseEngine::pair_forces<false, true>},
-        {&ResponseEngine::pair_forces<true, false>, &ResponseEngine::pair_forces<true, true>}};
-    (this->*table[opt_.friction ? 1 : 0][opt_.normal_dashpot > 0.0 ? 1 : 0])(slip_dt);
+      accumulate<Friction, false>();
   }
-  const int n = static_cast<int>(ref_.size());
-  const bool rot = opt_.friction;
-#pragma omp parallel for schedule(static)
-  for (int a = 0; a < n; ++a) {
-    double sx = 0.0, sy = 0.0, tq = 0.0;
-    for (int k = nl_.adj_first[a]; k < nl_.adj_first[a + 1]; ++k) {
-      const int p = nl_.adj_pair[k];
-      const double s = nl_.adj_sign[k];
-      sx += s * dfx_[p];
-      sy += s * dfy_[p];
-      if (rot) tq += s > 0 ? tqb_[p] : tqa_[p];
-    }
-    fx[a] = sx;
-    fy[a] = sy;
-    torque[a] = tq;
-  }
-  if (force_.grain >= 0) {
-    fx[force_.grain] += force_.fx;
-    fy[force_.grain] += force_.fy;
+  if constexpr (std::is_same_v<typename Eval::Tally, NonlinearTally>) {
+    nonlinear_.opened += tally.opened;
+    nonlinear_.slid += tally.slid;
+    nonlinear_.closed += tally.closed;
+    nonlinear_.max_excess = std::max(nonlinear_.max_excess, tally.max_excess);
   }
 }
 
-void ResponseEngine::step() {
+// The pair loop with the scatter to the per-pair arrays: called by every thread of a region.
+template <bool Friction, class Eval>
+void ResponseEngine::pair_pass(const Eval& eval, bool commit, typename Eval::Tally& tally) {
+  double* spring = commit ? nl_.ft.data() : nullptr;
+  pair_loop(static_cast<int>(nl_.size()), eval,
+            [&](int p, const ContactForce& c) {
+              dfx_[p] = c.fx;
+              dfy_[p] = c.fy;
+              dfn_[p] = c.fn;
+              if constexpr (Friction) {
+                ft_[p] = c.ft;
+                tqa_[p] = c.tqa;
+                tqb_[p] = c.tqb;
+                if (spring) spring[p] = c.ft;
+              }
+            },
+            tally);
+}
+
+// Response force per grain, summed over its pairs in a fixed order (deterministic for any thread
+// count), plus the point force; with Kick the closing half-kick and damping of the step follow
+// for the same grain. A worksharing loop inside forces()' parallel region.
+template <bool Rotation, bool Kick>
+void ResponseEngine::accumulate() {
   const int n = static_cast<int>(ref_.size());
   const double dt = opt_.dt;
   const double damp = std::exp(-0.5 * opt_.damping * dt);
   const double damp_r = std::exp(-0.5 * opt_.damping_rot * dt);
-  const bool rot = opt_.friction;
+  const int* first = nl_.adj_first.data();
+  const int* pair = nl_.adj_pair.data();
+  const std::int8_t* sign = nl_.adj_sign.data();
+#pragma omp for schedule(static)
+  for (int a = 0; a < n; ++a) {
+    double sx = 0.0, sy = 0.0, tq = 0.0;
+    for (int k = first[a]; k < first[a + 1]; ++k) {
+      const int p = pair[k];
+      const double s = sign[k];
+      sx += s * dfx_[p];
+      sy += s * dfy_[p];
+      if constexpr (Rotation) tq += s > 0 ? tqb_[p] : tqa_[p];
+    }
+    if (a == force_.grain) {
+      sx += force_.fx;
+      sy += force_.fy;
+    }
+    fx[a] = sx;
+    fy[a] = sy;
+    torque[a] = tq;
+    if constexpr (Kick) {
+      if (ref_.is_wall[a]) continue;
+      const double im = 1.0 / ref_.mass[a];
+      vx[a] = (vx[a] + 0.5 * dt * sx * im) * damp;
+      vy[a] = (vy[a] + 0.5 * dt * sy * im) * damp;
+      if constexpr (Rotation) omega[a] = (omega[a] + 0.5 * dt * tq / ref_.inertia[a]) * damp_r;
+    }
+  }
+}
+
+template <bool Linear, bool Friction, bool Dashpot>
+void ResponseEngine::evaluate_kernel(double slip_dt, bool commit, bool kick) {
+  if constexpr (Linear) {
+    const LinearResponseContact<Friction> eval{pair_set(), reference_pairs(), in_network_.data(), ux.data(),
+                                               uy.data(), theta.data(), law_};
+    forces<Friction>(eval, false, kick);
+  } else {
+    forces<Friction>(nonlinear_contact<Friction, Dashpot>(slip_dt), commit, kick);
+  }
+}
+
+void ResponseEngine::choose_kernels() {
+  using Eval = void (ResponseEngine::*)(double, bool, bool);
+  using Step = void (ResponseEngine::*)();
+  static constexpr Eval evals[2][2][2] = {
+      {{&ResponseEngine::evaluate_kernel<false, false, false>, &ResponseEngine::evaluate_kernel<false, false, true>},
+       {&ResponseEngine::evaluate_kernel<false, true, false>, &ResponseEngine::evaluate_kernel<false, true, true>}},
+      {{&ResponseEngine::evaluate_kernel<true, false, false>, &ResponseEngine::evaluate_kernel<true, false, false>},
+       {&ResponseEngine::evaluate_kernel<true, true, false>, &ResponseEngine::evaluate_kernel<true, true, false>}}};
+  static constexpr Step steps[2][2][2] = {
+      {{&ResponseEngine::step_kernel<false, false, false>, &ResponseEngine::step_kernel<false, false, true>},
+       {&ResponseEngine::step_kernel<false, true, false>, &ResponseEngine::step_kernel<false, true, true>}},
+      {{&ResponseEngine::step_kernel<true, false, false>, &ResponseEngine::step_kernel<true, false, false>},
+       {&ResponseEngine::step_kernel<true, true, false>, &ResponseEngine::step_kernel<true, true, false>}}};
+  const int l = linear_, f = opt_.friction, d = opt_.normal_dashpot > 0.0;
+  evaluate_ = evals[l][f][d];
+  step_ = steps[l][f][d];
+}
+
+void ResponseEngine::compute_forces() { (this->*evaluate_)(0.0, false, false); }
+
+void ResponseEngine::step() { (this->*step_)(); }
+
+void ResponseEngine::part_kick_drift() {
+  if (opt_.friction)
+    kick_drift<true>();
+  else
+    kick_drift<false>();
+}
+
+void ResponseEngine::part_pair_forces() {
+  auto run = [&](const auto& eval, auto friction) {
+    typename std::decay_t<decltype(eval)>::Tally tally;
+#pragma omp parallel
+    pair_pass<decltype(friction)::value>(eval, false, tally);
+  };
+  if (opt_.friction)
+    run(nonlinear_contact<true, false>(opt_.dt), std::true_type{});
+  else
+    run(nonlinear_contact<false, false>(opt_.dt), std::false_type{});
+}
+
+void ResponseEngine::part_accumulate() {
+#pragma omp parallel
+  {
+    if (opt_.friction)
+      accumulate<true, false>();
+    else
+      accumulate<false, false>();
+  }
+}
+
+// Damp ½, kick ½, drift; returns the largest squared displacement since the pair list's build
+// [m²].
+template <bool Rotation>
+double ResponseEngine::kick_drift() {
+  const int n = static_cast<int>(ref_.size());
+  const double dt = opt_.dt;
+  const double damp = std::exp(-0.5 * opt_.damping * dt);
+  const double damp_r = std::exp(-0.5 * opt_.damping_rot * dt);
   double umax2 = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : umax2)
   for (int a = 0; a < n; ++a) {
@@ -199,68 +245,27 @@ void ResponseEngine::step() {
     vy[a] = vy[a] * damp + 0.5 * dt * fy[a] * im;
     ux[a] += dt * vx[a];
     uy[a] += dt * vy[a];
-    if (rot) {
+    if constexpr (Rotation) {
       omega[a] = omega[a] * damp_r + 0.5 * dt * torque[a] / ref_.inertia[a];
       theta[a] += dt * omega[a];
     }
     const double ddx = ux[a] - ux_built_[a], ddy = uy[a] - uy_built_[a];
     umax2 = std::max(umax2, ddx * ddx + ddy * ddy);
   }
+  return umax2;
+}
+
+template <bool Linear, bool Friction, bool Dashpot>
+void ResponseEngine::step_kernel() {
+  // Splitting: damp ½, kick ½, drift | forces, kick ½, damp ½ (symmetric; exact for the damping):
+  // two parallel regions, the pair list's rebuild (when a grain moved by half the skin) between.
+  const double umax2 = kick_drift<Friction>();
   if (umax2 > 0.25 * opt_.skin * opt_.skin) rebuild();
-  evaluate(dt);
-  if (opt_.friction) nl_.ft = ft_;  // commit the springs advanced over this drift
-#pragma omp parallel for schedule(static)
-  for (int a = 0; a < n; ++a) {
-    if (ref_.is_wall[a]) continue;
-    const double im = 1.0 / ref_.mass[a];
-    vx[a] = (vx[a] + 0.5 * dt * fx[a] * im) * damp;
-    vy[a] = (vy[a] + 0.5 * dt * fy[a] * im) * damp;
-    if (rot) omega[a] = (omega[a] + 0.5 * dt * torque[a] / ref_.inertia[a]) * damp_r;
-  }
+  // The half-step velocities times dt are the slip over the drift: the springs advance and are
+  // committed.
+  evaluate_kernel<Linear, Friction, Dashpot>(opt_.dt, Friction, true);
   ++steps_;
-  time_ += dt;
-}
-
-bool ResponseEngine::in_network(std::size_t p) const {
-  return fnref_[p] > 0.0 && !dropped_[nl_.i[p]] && !dropped_[nl_.j[p]];
-}
-
-// Forces to first order in (u, θ) about the reference, pair by pair the same terms as
-// assemble_stiffness (sim/stiffness.h): δF_b = −k_n (n·δb) n + (f/r)(δb − (n·δb) n) − k_t s t,
-// s the slip of the contact points at mid-overlap. No history, no Coulomb cap, no new contacts.
-template <bool Friction>
-void ResponseEngine::linear_pair_forces() {
-  const int np = static_cast<int>(nl_.size());
-  const HertzMindlin law = law_;
-#pragma omp parallel for schedule(static)
-  for (int p = 0; p < np; ++p) {
-    dfx_[p] = dfy_[p] = dfn_[p] = 0.0;
-    if constexpr (Friction) ft_[p] = tqa_[p] = tqb_[p] = 0.0;
-    if (!in_network(p)) continue;
-    const int a = nl_.i[p], b = nl_.j[p];
-    const double ra = ref_.radius[a], rb = ref_.radius[b];
-    const double r = r_[p], nx = bx_[p] / r, ny = by_[p] / r;
-    const double w = 0.5 * (ra + rb - r);
-    const double dbx = ux[b] - ux[a], dby = uy[b] - uy[a];
-    const double dr = nx * dbx + ny * dby;
-    const double dfn = -law.normal_stiffness_r(w, reff_[p]) * dr;
-    const double fr = fnref_[p] / r;
-    double fx_b = dfn * nx + fr * (dbx - dr * nx);
-    double fy_b = dfn * ny + fr * (dby - dr * ny);
-    dfn_[p] = dfn;
-    if constexpr (Friction) {
-      const double tx = -ny, ty = nx, la = ra - w, lb = rb - w;
-      const double slip = dbx * tx + dby * ty - (theta[a] * la + theta[b] * lb);
-      const double ft = -law.tangential_stiffness(w, reff_[p]) * slip;
-      fx_b += ft * tx;
-      fy_b += ft * ty;
-      ft_[p] = ft;
-      tqa_[p] = -la * ft;
-      tqb_[p] = -lb * ft;
-    }
-    dfx_[p] = fx_b;
-    dfy_[p] = fy_b;
-  }
+  time_ += opt_.dt;
 }
 
 void ResponseEngine::set_linear_response(const StaticSolution& s) {
@@ -272,7 +277,10 @@ void ResponseEngine::set_linear_response(const StaticSolution& s) {
   std::fill(omega.begin(), omega.end(), 0.0);
   dropped_ = s.dropped;
   dropped_.resize(ref_.size(), 0);
+  for (std::size_t p = 0; p < nl_.size(); ++p)
+    in_network_[p] = fnref_[p] > 0.0 && !dropped_[nl_.i[p]] && !dropped_[nl_.j[p]];
   linear_ = true;
+  choose_kernels();
   // The pair list holds every reference contact (built at u = 0 with a skin): no rebuild, since
   // the linear network is the reference contacts.
   if (opt_.friction) std::fill(nl_.ft.begin(), nl_.ft.end(), 0.0);
@@ -285,8 +293,8 @@ ResponseEngine::LinearValidity ResponseEngine::linear_validity() const {
     const int a = nl_.i[p], b = nl_.j[p];
     if (linear_ && !in_network(p)) {
       // A gap of the reference the displacement would close.
-      const double rn = std::hypot(bx_[p] + ux[b] - ux[a], by_[p] + uy[b] - uy[a]);
-      if (fnref_[p] == 0.0 && rn < ref_.radius[a] + ref_.radius[b]) ++v.closed;
+      const double w = contact_geometry(bx_[p] + ux[b] - ux[a], by_[p] + uy[b] - uy[a], ref_.radius[a], ref_.radius[b]).w;
+      if (fnref_[p] == 0.0 && w > 0.0) ++v.closed;
       continue;
     }
     const double fn = fnref_[p] + dfn_[p];
@@ -306,10 +314,10 @@ double ResponseEngine::kinetic_energy() const {
 }
 
 double ResponseEngine::max_residual_force() const {
-  double m = 0.0;
+  double m2 = 0.0;  // [N²] response forces are far from over- and underflow when squared
   for (std::size_t a = 0; a < ref_.size(); ++a)
-    if (!ref_.is_wall[a]) m = std::max(m, std::hypot(fx[a], fy[a]));
-  return m;
+    if (!ref_.is_wall[a]) m2 = std::max(m2, fx[a] * fx[a] + fy[a] * fy[a]);
+  return std::sqrt(m2);
 }
 
 double ResponseEngine::work_done() const {
@@ -318,13 +326,15 @@ double ResponseEngine::work_done() const {
 }
 
 double ResponseEngine::max_overlap_ratio() const {
+  // Called every probe sample: one square root per pair and no division.
+  const int np = static_cast<int>(nl_.size());
   double m = 0.0;
-  for (std::size_t p = 0; p < nl_.size(); ++p) {
+#pragma omp parallel for schedule(static) reduction(max : m)
+  for (int p = 0; p < np; ++p) {
     const int a = nl_.i[p], b = nl_.j[p];
-    const double dbx = ux[b] - ux[a], dby = uy[b] - uy[a];
-    const double rn = std::hypot(bx_[p] + dbx, by_[p] + dby);
-    const double wn = 0.5 * (ref_.radius[a] + ref_.radius[b] - rn);
-    m = std::max(m, wn / reff_[p]);
+    const double nbx = bx_[p] + ux[b] - ux[a], nby = by_[p] + uy[b] - uy[a];
+    const double w = half_overlap(std::sqrt(nbx * nbx + nby * nby), ref_.radius[a], ref_.radius[b]);
+    m = std::max(m, w * inv_reff_[p]);
   }
   return m;
 }

@@ -3,8 +3,8 @@
 ///
 /// The state is the displacement u = x − x_ref from the reference packing, not the positions, and
 /// every contact force is evaluated as its change from the reference, with formulas that never
-/// subtract two large numbers (expm1/log1p for the Hertz law, exact differences for the branch
-/// length and the normal). A perturbation of 1e-8 ⟨f⟩ keeps as many digits as one of 1e-2, the
+/// subtract two large numbers ((1+x)^{3/2} − 1 from one square root for the Hertz law, exact
+/// differences for the branch length and the normal: sim/contacts.h). A perturbation of 1e-8 ⟨f⟩ keeps as many digits as one of 1e-2, the
 /// recorded response is exactly zero for f = 0, and the tiny residual forces of the reference
 /// state (≤ 1e-10 ⟨f⟩) do not leak into the response. The dynamics are the full nonlinear ones
 /// (new contacts, opening, Coulomb sliding), so large forces are valid too.
@@ -19,6 +19,12 @@
 #include "sim/static_solve.h"
 
 namespace granwave {
+
+// The evaluators (sim/contacts.h), named here only: the kernels live in response.cpp.
+struct PairSet;
+struct ReferencePairs;
+template <bool Friction, bool Dashpot>
+struct ResponseContact;
 
 /// One contact's response, for the stress: the change of the dyad f⊗b [N·m].
 struct DyadChange {
@@ -93,6 +99,13 @@ class ResponseEngine {
   std::vector<double> vx, vy, omega;  ///< velocity [m/s], angular velocity [rad/s]
   std::vector<double> fx, fy, torque; ///< response force [N], torque [N·m]
 
+  /// The parts of step(), one parallel region each, for the micro-benchmarks
+  /// (bench/bench_response.cpp): not a step by themselves, and part_pair_forces neither advances
+  /// the springs nor counts (no dashpot).
+  void part_kick_drift();
+  void part_pair_forces();
+  void part_accumulate();
+
   // ---- Save and restore (granwave run --resume) ----
   /// Everything step() reads or writes, so a restored engine continues bit for bit.
   struct State {
@@ -111,12 +124,26 @@ class ResponseEngine {
   void restore_state(const State& s);
 
  private:
+  // The kernels, one instantiation per physics, picked once by choose_kernels() (no branch on a
+  // scene flag per contact or grain): Linear = first order over the static network.
+  template <bool Linear, bool Friction, bool Dashpot>
+  void evaluate_kernel(double slip_dt, bool commit, bool kick);
+  template <bool Linear, bool Friction, bool Dashpot>
+  void step_kernel();
+  template <bool Friction, class Eval>
+  void forces(const Eval& eval, bool commit, bool kick);
+  template <bool Friction, class Eval>
+  void pair_pass(const Eval& eval, bool commit, typename Eval::Tally& tally);
+  template <bool Rotation>
+  double kick_drift();
+  template <bool Rotation, bool Kick>
+  void accumulate();
   template <bool Friction, bool Dashpot>
-  void pair_forces(double slip_dt);
-  template <bool Friction>
-  void linear_pair_forces();
-  bool in_network(std::size_t p) const;
-  void evaluate(double slip_dt);
+  ResponseContact<Friction, Dashpot> nonlinear_contact(double slip_dt) const;
+  PairSet pair_set() const;
+  ReferencePairs reference_pairs() const;
+  void choose_kernels();
+  bool in_network(std::size_t p) const { return in_network_[p] != 0; }
   void rebuild();
 
   Grains ref_;
@@ -126,8 +153,10 @@ class ResponseEngine {
   EngineOptions opt_;
   NeighborList nl_;
   PointForce force_;
-  // Reference quantities per pair, and the response per pair.
-  std::vector<double> bx_, by_, r_, fnref_, reff_;
+  // Reference quantities per pair (ReferencePairs), computed once per build, and the response
+  // per pair.
+  std::vector<double> bx_, by_, r_, inv_r_, wref_, inv_w_, fnref_, ktref_, inv_reff_;
+  std::vector<std::uint8_t> in_network_;  // 1: a reference contact of the linear network
   std::vector<double> dfx_, dfy_, tqa_, tqb_, dfn_, ft_;
   std::vector<double> ux_built_, uy_built_;
   NonlinearCount nonlinear_;
@@ -136,6 +165,8 @@ class ResponseEngine {
   std::vector<std::uint8_t> dropped_; // grains out of that network
   long steps_ = 0;
   double time_ = 0.0;
+  void (ResponseEngine::*evaluate_)(double, bool, bool) = nullptr;
+  void (ResponseEngine::*step_)() = nullptr;
 };
 
 }  // namespace granwave

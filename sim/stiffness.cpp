@@ -2,6 +2,9 @@
 
 #include <cmath>
 
+#include "sim/contacts.h"
+#include "sim/pair_loop.h"
+
 namespace granwave {
 
 DofMap make_dof_map(const Engine& e, bool with_rotation, const std::vector<std::uint8_t>* drop) {
@@ -17,40 +20,56 @@ DofMap make_dof_map(const Engine& e, bool with_rotation, const std::vector<std::
   return m;
 }
 
+namespace {
+/// The engine's touching pairs, first order about the engine's state (LinearContact): the
+/// evaluator of the stiffness assembly. A pair out of the map (dropped grains, or two fixed ones)
+/// has kn = fr = kt = 0 and `in` false.
+struct StiffnessContact {
+  struct Result {
+    LinearContact lc;
+    bool in;
+  };
+  using Tally = NoTally;
+  const Engine* e;
+  const DofMap* map;
+  bool tangential;
+
+  Result operator()(int p, Tally&) const {
+    const Grains& g = e->grains();
+    const NeighborList& nl = e->neighbors();
+    const PairForces& pf = e->pair_forces();
+    const int a = nl.i[p], b = nl.j[p];
+    if (pf.fn[p] <= 0.0 || (map->dof[a] < 0 && map->dof[b] < 0) || map->is_dropped(a) || map->is_dropped(b))
+      return {LinearContact{}, false};
+    const double ra = g.radius[a], rb = g.radius[b];
+    const ContactGeometry geo{pf.nx[p], pf.ny[p], pf.r[p], pf.w[p], effective_radius(ra, rb)};
+    LinearContact lc = linear_contact(geo, pf.fn[p], ra, rb, e->law());
+    if (!tangential) lc.kt = 0.0;
+    return {lc, true};
+  }
+};
+}  // namespace
+
 Eigen::SparseMatrix<double> assemble_stiffness(const Engine& e, const DofMap& map, bool tangential) {
-  const Grains& g = e.grains();
   const NeighborList& nl = e.neighbors();
-  const PairForces& pf = e.pair_forces();
-  const HertzMindlin& law = e.law();
   const int k = map.per_grain;
   std::vector<Eigen::Triplet<double>> t;
   t.reserve(nl.size() * 4 * k * k);
-  for (std::size_t p = 0; p < nl.size(); ++p) {
-    if (pf.fn[p] <= 0.0) continue;
-    const int a = nl.i[p], b = nl.j[p];
-    const int da = map.dof[a], db = map.dof[b];
-    if ((da < 0 && db < 0) || map.is_dropped(a) || map.is_dropped(b)) continue;
-    const double ra = g.radius[a], rb = g.radius[b];
-    const double r = pf.r[p];
-    const double w = 0.5 * (ra + rb - r);
-    const double reff = 2.0 * ra * rb / (ra + rb);
-    const double nx = pf.nx[p], ny = pf.ny[p];
-    const double kn = law.normal_stiffness_r(w, reff);
-    const double fr = pf.fn[p] / r;
-    // Generalised coordinates per grain: (x, y[, θ]). The relative displacement of b's contact
-    // point w.r.t. a's is d = u_b − u_a − (θ_a r_a + θ_b r_b) t; the normal spring sees d·n plus
-    // the geometric (−f/r) term on the transverse centre displacement; the tangential spring
-    // (when asked) sees d·t.
-    const double tx = -ny, ty = nx;
-    // The contact's local Hessian over (x_a, y_a, θ_a, x_b, y_b, θ_b) from three strain rows.
-    double jn[6] = {-nx, -ny, 0.0, nx, ny, 0.0};
-    double jt[6] = {-tx, -ty, 0.0, tx, ty, 0.0};           // centre transverse
-    double js[6] = {-tx, -ty, -(ra - w), tx, ty, -(rb - w)};  // slip of the contact points (mid-overlap)
-    const double kt = tangential ? law.tangential_stiffness(w, reff) : 0.0;
+  // The Jacobian rows of LinearContact::force over (x_a, y_a, θ_a, x_b, y_b, θ_b): the normal
+  // spring sees d·n, the turning normal (−f/r) the transverse centre displacement, the tangential
+  // spring the slip of the contact points at mid-overlap. H = Σ k rowᵀ row, so the force of
+  // LinearContact is −H u, term by term.
+  auto add = [&](int p, const StiffnessContact::Result& c) {
+    if (!c.in) return;
+    const LinearContact& lc = c.lc;
+    const int dofs[2] = {map.dof[nl.i[p]], map.dof[nl.j[p]]};
+    const double nx = lc.nx, ny = lc.ny, tx = -ny, ty = nx;
+    const double jn[6] = {-nx, -ny, 0.0, nx, ny, 0.0};
+    const double jt[6] = {-tx, -ty, 0.0, tx, ty, 0.0};
+    const double js[6] = {-tx, -ty, -lc.la, tx, ty, -lc.lb};
     double h[6][6];
     for (int i = 0; i < 6; ++i)
-      for (int j = 0; j < 6; ++j) h[i][j] = kn * jn[i] * jn[j] - fr * jt[i] * jt[j] + kt * js[i] * js[j];
-    const int dofs[2] = {da, db};
+      for (int j = 0; j < 6; ++j) h[i][j] = lc.kn * jn[i] * jn[j] - lc.fr * jt[i] * jt[j] + lc.kt * js[i] * js[j];
     for (int ga = 0; ga < 2; ++ga) {
       if (dofs[ga] < 0) continue;
       for (int gb = 0; gb < 2; ++gb) {
@@ -62,7 +81,9 @@ Eigen::SparseMatrix<double> assemble_stiffness(const Engine& e, const DofMap& ma
           }
       }
     }
-  }
+  };
+  NoTally none;
+  pair_loop(static_cast<int>(nl.size()), StiffnessContact{&e, &map, tangential}, add, none);  // serial: one triplet list
   Eigen::SparseMatrix<double> K(map.size(), map.size());
   K.setFromTriplets(t.begin(), t.end());
   return K;

@@ -1,0 +1,201 @@
+// The one pair loop (sim/pair_loop.h) and its evaluators (sim/contacts.h), instantiation against
+// instantiation at finite displacement: the response engine's nonlinear forces against the
+// engine's difference of two force evaluations, the linear evaluator against the nonlinear one
+// (a finite difference, error ∝ |u|²), the stiffness matrix against the linear evaluator.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "sim/engine.h"
+#include "sim/random.h"
+#include "sim/response.h"
+#include "sim/static_solve.h"
+#include "sim/stiffness.h"
+#include "tests/sim/sim_test_util.h"
+
+using namespace granwave;
+
+namespace {
+
+const Packing& packing() { return test::small_packing(120); }
+
+/// Smallest positive half overlap of the reference contacts [m]: displacements are scaled to it,
+/// so no contact opens, closes or slides at the amplitudes used.
+double min_overlap(const Packing& pk) {
+  Grains g = pk.grains;
+  EngineOptions o;
+  o.friction = false;
+  Engine e(g, pk.box, test::glass(), o);
+  double w = std::numeric_limits<double>::max();
+  for (std::size_t p = 0; p < e.neighbors().size(); ++p)
+    if (e.pair_forces().fn[p] > 0.0) w = std::min(w, e.pair_forces().w[p]);
+  return w;
+}
+
+/// Random displacement of magnitude up to `amp` [m] on every mobile grain.
+void random_displacement(const Grains& g, double amp, std::uint64_t seed, std::vector<double>& ux,
+                         std::vector<double>& uy) {
+  Random rng(seed);
+  ux.assign(g.size(), 0.0);
+  uy.assign(g.size(), 0.0);
+  for (std::size_t a = 0; a < g.size(); ++a) {
+    if (g.is_wall[a]) continue;
+    ux[a] = amp * test::symmetric(rng);
+    uy[a] = amp * test::symmetric(rng);
+  }
+}
+
+}  // namespace
+
+// Reference: the response engine evaluates F(x_ref + u) − F(x_ref) without subtracting two large
+// numbers; the engine evaluates both terms and subtracts. Each engine force is a sum of contact
+// forces computed to a few ulps, so the difference is good to ~ε Σ_contacts f_n per grain: the
+// two must agree to that cancellation round-off (bound 64 ε Σ f_n, the sum over the grain's
+// contacts at x_ref + u). The displacement is 1e-2 of the weakest contact's overlap, so the
+// change is ~1e-2 of a contact force: a linearised or otherwise wrong increment would be off by
+// ~1e-4 of it, ten orders above the bound. Springs are not advanced (compute_forces), so this
+// holds the normal and geometric parts with friction on.
+TEST(PairLoop, ResponseForcesEqualTheEngineDifference) {
+  test::SingleThread one;
+  const Packing& pk = packing();
+  const double w = min_overlap(pk);
+  std::vector<double> ux, uy;
+  random_displacement(pk.grains, 1e-2 * w, 11, ux, uy);
+  EngineOptions o;
+  o.friction = true;
+  o.dt = 1e-9;
+  Grains at_ref = pk.grains, moved = pk.grains;
+  for (std::size_t a = 0; a < moved.size(); ++a) {
+    moved.x[a] = pk.box.wrap_x(moved.x[a] + ux[a]);
+    moved.y[a] += uy[a];
+  }
+  Engine e0(at_ref, pk.box, test::glass(), o), e1(moved, pk.box, test::glass(), o);
+  ResponseEngine r(pk.grains, pk.box, test::glass(), o);
+  r.ux = ux;
+  r.uy = uy;
+  r.compute_forces();
+  // Cancellation bound per grain from the contacts of e1 (the same pairs as e0's: the list is
+  // built with a skin far above the displacement).
+  ASSERT_EQ(e0.neighbors().i, e1.neighbors().i);
+  const auto& nl = e1.neighbors();
+  std::vector<double> fsum(moved.size(), 0.0);
+  for (std::size_t p = 0; p < nl.size(); ++p) {
+    fsum[nl.i[p]] += e1.pair_forces().fn[p];
+    fsum[nl.j[p]] += e1.pair_forces().fn[p];
+  }
+  const double eps = std::numeric_limits<double>::epsilon();
+  double worst = 0.0, largest = 0.0;
+  for (std::size_t a = 0; a < moved.size(); ++a) {
+    if (moved.is_wall[a]) continue;
+    const double dx = moved.fx[a] - at_ref.fx[a], dy = moved.fy[a] - at_ref.fy[a];
+    const double err = std::hypot(r.fx[a] - dx, r.fy[a] - dy);
+    EXPECT_LE(err, 64.0 * eps * fsum[a]) << "grain " << a;
+    worst = std::max(worst, err / (eps * fsum[a]));
+    largest = std::max(largest, std::hypot(dx, dy));
+  }
+  EXPECT_GT(largest, 1e6 * eps * *std::max_element(fsum.begin(), fsum.end()));  // not round-off alone
+  RecordProperty("worst_err_over_eps_sum_f", test::sci(worst));
+}
+
+namespace {
+
+/// Largest difference between the nonlinear response one step after rest with velocities v, ω
+/// (so u = dt v, θ = dt ω, and the springs hold the slip over that step) and the linear response
+/// at the same (u, θ), over the mobile grains, forces and torques/R [N].
+double nonlinear_minus_linear(const Packing& pk, double amp, double& scale) {
+  const double w = min_overlap(pk);
+  EngineOptions o;
+  o.friction = true;
+  o.dt = 1e-9;  // [s] u = dt v
+  ResponseEngine nl(pk.grains, pk.box, test::glass(), o);
+  std::vector<double> vx, vy;
+  random_displacement(pk.grains, amp * w / o.dt, 5, vx, vy);
+  nl.vx = vx;
+  nl.vy = vy;
+  Random rng(9);
+  for (std::size_t a = 0; a < pk.grains.size(); ++a)
+    if (!pk.grains.is_wall[a]) nl.omega[a] = amp * w / o.dt / pk.grains.radius[a] * test::symmetric(rng);
+  nl.step();
+  StaticSolution s;
+  s.ux = nl.ux;
+  s.uy = nl.uy;
+  s.theta = nl.theta;
+  s.dropped.assign(pk.grains.size(), 0);
+  ResponseEngine lin(pk.grains, pk.box, test::glass(), o);
+  lin.set_linear_response(s);
+  double d = 0.0;
+  scale = 0.0;
+  for (std::size_t a = 0; a < pk.grains.size(); ++a) {
+    if (pk.grains.is_wall[a]) continue;
+    const double R = pk.grains.radius[a];
+    d = std::max({d, std::abs(nl.fx[a] - lin.fx[a]), std::abs(nl.fy[a] - lin.fy[a]),
+                  std::abs(nl.torque[a] - lin.torque[a]) / R});
+    scale = std::max({scale, std::abs(lin.fx[a]), std::abs(lin.fy[a])});
+  }
+  return d;
+}
+
+}  // namespace
+
+// Reference: the linear evaluator is the derivative of the nonlinear one (normal, turning normal,
+// Mindlin spring with rotations), so their difference at (u, θ) is second order: halving the
+// amplitude divides it by 4 (3.5 … 4.5 allows for the third-order term at u = 1e-3 w_min); a
+// first-order mistake in either would give 2. At the smaller amplitude the difference is a small
+// fraction of the response itself.
+TEST(PairLoop, LinearEvaluatorIsTheDerivativeOfTheNonlinearOne) {
+  test::SingleThread one;
+  const Packing& pk = packing();
+  double s1, s2;
+  const double d1 = nonlinear_minus_linear(pk, 2e-3, s1);
+  const double d2 = nonlinear_minus_linear(pk, 1e-3, s2);
+  ASSERT_GT(d2, 0.0);
+  EXPECT_GT(d1 / d2, 3.5);
+  EXPECT_LT(d1 / d2, 4.5);
+  EXPECT_LT(d2, 1e-2 * s2);
+  RecordProperty("ratio", test::sci(d1 / d2));
+  RecordProperty("relative_difference", test::sci(d2 / s2));
+}
+
+// Reference: assemble_stiffness and the linear evaluator come from the same LinearContact, so
+// −K u equals the linear forces on every unknown (x, y, θ) to round-off (1e-12 of the largest).
+TEST(PairLoop, StiffnessTimesDisplacementIsTheLinearForce) {
+  test::SingleThread one;
+  const Packing& pk = packing();
+  EngineOptions o;
+  o.friction = true;
+  o.dt = 1e-9;
+  Grains g = pk.grains;
+  Engine e(g, pk.box, test::glass(), o);
+  const DofMap map = make_dof_map(e, true);
+  const Eigen::SparseMatrix<double> K = assemble_stiffness(e, map, true);
+  const double w = min_overlap(pk);
+  StaticSolution s;
+  random_displacement(pk.grains, 1e-3 * w, 3, s.ux, s.uy);
+  s.theta.assign(g.size(), 0.0);
+  Random rng(4);
+  for (std::size_t a = 0; a < g.size(); ++a)
+    if (!g.is_wall[a]) s.theta[a] = 1e-3 * w / g.radius[a] * test::symmetric(rng);
+  s.dropped.assign(g.size(), 0);
+  Eigen::VectorXd u(map.size());
+  for (std::size_t a = 0; a < g.size(); ++a) {
+    if (map.dof[a] < 0) continue;
+    u[3 * map.dof[a]] = s.ux[a];
+    u[3 * map.dof[a] + 1] = s.uy[a];
+    u[3 * map.dof[a] + 2] = s.theta[a];
+  }
+  const Eigen::VectorXd ku = K * u;
+  ResponseEngine lin(pk.grains, pk.box, test::glass(), o);
+  lin.set_linear_response(s);
+  const double big = ku.cwiseAbs().maxCoeff();
+  ASSERT_GT(big, 0.0);
+  for (std::size_t a = 0; a < g.size(); ++a) {
+    if (map.dof[a] < 0) continue;
+    const int d = 3 * map.dof[a];
+    EXPECT_NEAR(lin.fx[a], -ku[d], 1e-12 * big) << "grain " << a;
+    EXPECT_NEAR(lin.fy[a], -ku[d + 1], 1e-12 * big) << "grain " << a;
+    EXPECT_NEAR(lin.torque[a], -ku[d + 2], 1e-12 * big * g.radius[a]) << "grain " << a;
+  }
+}
