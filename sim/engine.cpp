@@ -95,18 +95,25 @@ void Engine::accumulate() {
   const double damp_r = std::exp(-0.5 * opt_.damping_rot * dt);
   const int* first = nl_.adj_first.data();
   const int* pair = nl_.adj_pair.data();
-  const std::int8_t* sign = nl_.adj_sign.data();
+  const int* pfirst = nl_.first.data();
   const PointForce* ext = external_.data();
   const int next = static_cast<int>(external_.size());
 #pragma omp for schedule(static)
   for (int a = 0; a < n; ++a) {
     double fx = 0.0, fy = 0.0, tq = 0.0;
-    for (int k = first[a]; k < first[a + 1]; ++k) {
+    // The grain's pairs as j (through the adjacency), then its own pairs as i, contiguous in the
+    // list (NeighborList's order): the same sum, term by term, as over the adjacency with signs.
+    const int own_first = pfirst[a], own_end = pfirst[a + 1];
+    for (int k = first[a], k_end = first[a + 1] - (own_end - own_first); k < k_end; ++k) {
       const int p = pair[k];
-      const double s = sign[k];
-      fx += s * pfx_[p];
-      fy += s * pfy_[p];
-      if constexpr (Rotation) tq += (s > 0 ? ptq_j_[p] : ptq_i_[p]);
+      fx += pfx_[p];
+      fy += pfy_[p];
+      if constexpr (Rotation) tq += ptq_j_[p];
+    }
+    for (int p = own_first; p < own_end; ++p) {
+      fx -= pfx_[p];
+      fy -= pfy_[p];
+      if constexpr (Rotation) tq += ptq_i_[p];
     }
     for (int e = 0; e < next; ++e)
       if (ext[e].grain == a) {

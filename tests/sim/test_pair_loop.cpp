@@ -51,13 +51,14 @@ void random_displacement(const Grains& g, double amp, std::uint64_t seed, std::v
 }  // namespace
 
 // Reference: the response engine evaluates F(x_ref + u) − F(x_ref) without subtracting two large
-// numbers; the engine evaluates both terms and subtracts. Each engine force is a sum of contact
-// forces computed to a few ulps, so the difference is good to ~ε Σ_contacts f_n per grain: the
-// two must agree to that cancellation round-off (bound 64 ε Σ f_n, the sum over the grain's
-// contacts at x_ref + u). The displacement is 1e-2 of the weakest contact's overlap, so the
-// change is ~1e-2 of a contact force: a linearised or otherwise wrong increment would be off by
-// ~1e-4 of it, ten orders above the bound. Springs are not advanced (compute_forces), so this
-// holds the normal and geometric parts with friction on.
+// numbers; the engine evaluates both terms and subtracts. The engine's positions x_ref + u are
+// rounded to ε|x| (|x| up to the box size, ~10⁴ overlaps), and so are its branch vectors and
+// ½(R_a + R_b − r): a contact force is off by up to ~ε(|x_a| + |x_b| + |y_a| + |y_b|)·k, k its
+// stiffness k_n + f_n/r. So the two agree to 8 ε Σ_contacts k (|x_a| + |x_b| + |y_a| + |y_b|) per
+// grain, and no better: that is the cancellation round-off. The displacement is 1e-2 of the
+// weakest contact's overlap, so a linearised or otherwise wrong increment would be off by ~1e-2
+// of the change, far above the bound (checked: the change is > 1e3 × the bound). Springs are not
+// advanced (compute_forces), so this holds the normal and geometric parts with friction on.
 TEST(PairLoop, ResponseForcesEqualTheEngineDifference) {
   test::SingleThread one;
   const Packing& pk = packing();
@@ -81,23 +82,31 @@ TEST(PairLoop, ResponseForcesEqualTheEngineDifference) {
   // built with a skin far above the displacement).
   ASSERT_EQ(e0.neighbors().i, e1.neighbors().i);
   const auto& nl = e1.neighbors();
-  std::vector<double> fsum(moved.size(), 0.0);
-  for (std::size_t p = 0; p < nl.size(); ++p) {
-    fsum[nl.i[p]] += e1.pair_forces().fn[p];
-    fsum[nl.j[p]] += e1.pair_forces().fn[p];
-  }
+  const auto& pf = e1.pair_forces();
+  std::vector<double> bound(moved.size(), 0.0);
   const double eps = std::numeric_limits<double>::epsilon();
-  double worst = 0.0, largest = 0.0;
+  for (std::size_t p = 0; p < nl.size(); ++p) {
+    if (pf.fn[p] <= 0.0) continue;
+    const int a = nl.i[p], b = nl.j[p];
+    const double reff = effective_radius(moved.radius[a], moved.radius[b]);
+    const double k = e1.law().normal_stiffness_r(pf.w[p], reff) + pf.fn[p] / pf.r[p];
+    const double b_p =
+        8.0 * eps * k * (std::abs(moved.x[a]) + std::abs(moved.x[b]) + std::abs(moved.y[a]) + std::abs(moved.y[b]));
+    bound[a] += b_p;
+    bound[b] += b_p;
+  }
+  double worst = 0.0, smallest_ratio = std::numeric_limits<double>::max();
   for (std::size_t a = 0; a < moved.size(); ++a) {
-    if (moved.is_wall[a]) continue;
+    if (moved.is_wall[a] || bound[a] == 0.0) continue;
     const double dx = moved.fx[a] - at_ref.fx[a], dy = moved.fy[a] - at_ref.fy[a];
     const double err = std::hypot(r.fx[a] - dx, r.fy[a] - dy);
-    EXPECT_LE(err, 64.0 * eps * fsum[a]) << "grain " << a;
-    worst = std::max(worst, err / (eps * fsum[a]));
-    largest = std::max(largest, std::hypot(dx, dy));
+    EXPECT_LE(err, bound[a]) << "grain " << a;
+    worst = std::max(worst, err / bound[a]);
+    smallest_ratio = std::min(smallest_ratio, std::hypot(dx, dy) / bound[a]);
   }
-  EXPECT_GT(largest, 1e6 * eps * *std::max_element(fsum.begin(), fsum.end()));  // not round-off alone
-  RecordProperty("worst_err_over_eps_sum_f", test::sci(worst));
+  EXPECT_GT(smallest_ratio, 1e3);  // the change is far above round-off: the check has teeth
+  RecordProperty("worst_err_over_bound", test::sci(worst));
+  RecordProperty("smallest_change_over_bound", test::sci(smallest_ratio));
 }
 
 namespace {
