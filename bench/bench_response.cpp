@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "bench/bench_packings.h"
 #include "sim/response.h"
@@ -60,6 +61,21 @@ void BM_Response(benchmark::State& state, std::size_t fixture, Part part, bool f
   state.counters["pairs"] = static_cast<double>(e->neighbors().size());
 }
 
+/// STREAM-like triad a = b + s c over arrays far larger than the caches (3 × 16 MB): the memory
+/// bandwidth the roofline is drawn against; bytes_per_second counts 3 × 8 B per element (no
+/// write-allocate).
+void BM_Triad(benchmark::State& state, int threads) {
+  omp_set_num_threads(threads);
+  const long n = 2L << 20;
+  std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
+  for (auto _ : state) {
+#pragma omp parallel for schedule(static)
+    for (long k = 0; k < n; ++k) a[k] = b[k] + 0.5 * c[k];
+    benchmark::DoNotOptimize(a.data());
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * n * 24);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -83,6 +99,10 @@ int main(int argc, char** argv) {
             ->Unit(benchmark::kMicrosecond)
             ->UseRealTime();
       }
+  for (const auto& t : threads)
+    benchmark::RegisterBenchmark(("Triad/threads:" + t).c_str(), BM_Triad, std::stoi(t))
+        ->Unit(benchmark::kMicrosecond)
+        ->UseRealTime();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -72,7 +72,8 @@ void expect_matches_brute_force(const Grains& g, const Box& box, double skin, co
   EXPECT_GT(expected, 0);
 }
 
-/// CSR by i then j, and the (pair, sign) adjacency of each grain in pair order.
+/// CSR by i then j, and the (pair, sign) adjacency of each grain in pair order, so ending with the
+/// grain's own pairs [first[a], first[a+1]) (the force sums of Engine and ResponseEngine rely on it).
 void expect_consistent_layout(const Grains& g, const NeighborList& nl) {
   const int n = static_cast<int>(g.size());
   ASSERT_EQ(nl.first.size(), static_cast<std::size_t>(n + 1));
@@ -95,6 +96,10 @@ void expect_consistent_layout(const Grains& g, const NeighborList& nl) {
       }
       ++total;
     }
+  for (int a = 0; a < n; ++a) {
+    const int own = nl.first[a + 1] - nl.first[a];
+    for (int m = 0; m < own; ++m) EXPECT_EQ(nl.adj_pair[nl.adj_first[a + 1] - own + m], nl.first[a] + m);
+  }
   EXPECT_EQ(total, 2 * nl.size());
 }
 

@@ -208,3 +208,33 @@ TEST(PairLoop, StiffnessTimesDisplacementIsTheLinearForce) {
     EXPECT_NEAR(lin.torque[a], -ku[d + 2], 1e-12 * big * g.radius[a]) << "grain " << a;
   }
 }
+
+// Behaviour: the pair loop's static share-out, its order-free tally and the force sums in a fixed
+// order per grain make a run independent of the thread count, bit for bit (same scene and seed,
+// same bits, for 1 and 2 threads), nonlinear counters included.
+TEST(PairLoop, ResponseRunIsTheSameBitsOnOneAndTwoThreads) {
+  const Packing& pk = packing();
+  auto run = [&](int threads) {
+    const int saved = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    EngineOptions o;
+    o.friction = true;
+    o.damping = o.damping_rot = 1e5;
+    ResponseEngine e(pk.grains, pk.box, test::glass(), o);
+    e.set_point_force({test::central_grain(pk), 0.0, -1e-2 * pk.stats.mean_force});
+    for (int s = 0; s < 300; ++s) e.step();
+    omp_set_num_threads(saved);
+    return e;
+  };
+  const ResponseEngine one = run(1), two = run(2);
+  EXPECT_EQ(one.ux, two.ux);
+  EXPECT_EQ(one.uy, two.uy);
+  EXPECT_EQ(one.omega, two.omega);
+  EXPECT_EQ(one.fx, two.fx);
+  EXPECT_EQ(one.tangential_force(), two.tangential_force());
+  EXPECT_EQ(one.nonlinear_count().total(), two.nonlinear_count().total());
+  EXPECT_EQ(one.nonlinear_count().max_excess, two.nonlinear_count().max_excess);
+  double umax = 0.0;
+  for (double u : one.uy) umax = std::max(umax, std::abs(u));
+  EXPECT_GT(umax, 0.0);
+}
