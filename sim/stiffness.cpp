@@ -83,7 +83,10 @@ Eigen::SparseMatrix<double> assemble_stiffness(const Engine& e, const DofMap& ma
     }
   };
   NoTally none;
-  pair_loop(static_cast<int>(nl.size()), StiffnessContact{&e, &map, tangential}, add, none);  // serial: one triplet list
+  // One thread fills the one triplet list: a team of its own, so the loop stays serial even when
+  // the caller is itself inside a parallel region (e.g. realisations run side by side).
+#pragma omp parallel num_threads(1)
+  pair_loop(static_cast<int>(nl.size()), StiffnessContact{&e, &map, tangential}, add, none);
   Eigen::SparseMatrix<double> K(map.size(), map.size());
   K.setFromTriplets(t.begin(), t.end());
   return K;

@@ -238,3 +238,24 @@ TEST(PairLoop, ResponseRunIsTheSameBitsOnOneAndTwoThreads) {
   for (double u : one.uy) umax = std::max(umax, std::abs(u));
   EXPECT_GT(umax, 0.0);
 }
+
+// Behaviour: the stiffness assembly is the pair loop run serially into one triplet list, also when
+// its caller is inside a parallel region (realisations side by side): each caller gets the whole
+// matrix, not the share of the pairs its thread would get from an enclosing team.
+TEST(PairLoop, StiffnessInsideAParallelRegionIsTheWholeMatrix) {
+  const Packing& pk = packing();
+  EngineOptions o;
+  o.friction = true;
+  o.dt = 1e-9;
+  Grains g = pk.grains;
+  Engine e(g, pk.box, test::glass(), o);
+  const DofMap map = make_dof_map(e, true);
+  const Eigen::SparseMatrix<double> serial = assemble_stiffness(e, map, true);
+  int mismatches = 0;
+#pragma omp parallel num_threads(2) reduction(+ : mismatches)
+  {
+    const Eigen::SparseMatrix<double> K = assemble_stiffness(e, map, true);
+    mismatches += K.nonZeros() != serial.nonZeros() || (Eigen::MatrixXd(K) - Eigen::MatrixXd(serial)).norm() != 0.0;
+  }
+  EXPECT_EQ(mismatches, 0);
+}
