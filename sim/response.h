@@ -4,10 +4,11 @@
 /// The state is the displacement u = x − x_ref from the reference packing, not the positions, and
 /// every contact force is evaluated as its change from the reference, with formulas that never
 /// subtract two large numbers ((1+x)^{3/2} − 1 from one square root for the Hertz law, exact
-/// differences for the branch length and the normal: sim/contacts.h). A perturbation of 1e-8 ⟨f⟩ keeps as many digits as one of 1e-2, the
-/// recorded response is exactly zero for f = 0, and the tiny residual forces of the reference
-/// state (≤ 1e-10 ⟨f⟩) do not leak into the response. The dynamics are the full nonlinear ones
-/// (new contacts, opening, Coulomb sliding), so large forces are valid too.
+/// differences for the branch length and the normal: sim/contacts.h). A perturbation of 1e-8 ⟨f⟩
+/// keeps as many digits as one of 1e-2, the recorded response is exactly zero for f = 0, and the
+/// tiny residual forces of the reference state (≤ 1e-10 ⟨f⟩) do not leak into the response. The
+/// dynamics are the full nonlinear ones (new contacts, opening, Coulomb sliding), so large forces
+/// are valid too.
 #include <cstdint>
 #include <vector>
 
