@@ -50,6 +50,7 @@ add_custom_target(granwave_version ALL
 
 add_subdirectory(sim)
 add_subdirectory(probes)
+add_subdirectory(analysis)
 add_subdirectory(render)
 add_subdirectory(cli)
 

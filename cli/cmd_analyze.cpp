@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
+#include "analysis/analysis.h"
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "cli/scene.h"
-#include "probes/analysis.h"
 #include "sim/errors.h"
 
 namespace granwave::cli {
@@ -31,25 +31,25 @@ std::string num(double v) {
 }
 
 void run_analyze(const AnalyzeOptions& o) {
-  const probes::RunData run = probes::read_run(o.input);
+  const analysis::RunData run = analysis::read_run(o.input);
   // ν and the event rules come from the scene the run was made with (its root @scene), so the
   // offline events are judged by the rules the online detector used.
   const Scene scene = parse_scene(run.info.scene_text, o.input + " (scene attribute)", o.sets);
   CommonOptions threads;
   threads.threads = o.threads;
   apply_threads(threads, scene);
-  const probes::AnalysisOptions options = probes::analysis_options(scene, run.info);
-  const probes::Analysis a = probes::analyze_run(run, scene.analysis.elastic_nu, options);
+  const analysis::AnalysisOptions options = analysis::analysis_options(scene, run.info);
+  const analysis::Analysis a = analysis::analyze_run(run, scene.analysis.elastic_nu, options);
   std::string dir = o.out;
   if (dir.empty()) {
     dir = std::filesystem::path(o.input).parent_path().string();
     if (dir.empty()) dir = ".";
   }
-  const auto paths = probes::write_analysis(a, dir);
+  const auto paths = analysis::write_analysis(a, dir);
   if (o.quiet) return;
-  const probes::StaticAnalysis& s = a.statics;
+  const analysis::StaticAnalysis& s = a.statics;
   if (a.waves && !a.waves->probes.empty()) {
-    const probes::WaveAnalysis& w = *a.waves;
+    const analysis::WaveAnalysis& w = *a.waves;
     std::printf("wave speed      %s +- %s m/s (envelope), %s +- %s m/s (cross-correlation), %s +- %s m/s (event front)\n",
                 num(w.envelope.speed).c_str(), num(w.envelope.speed_error).c_str(), num(w.correlation.speed).c_str(),
                 num(w.correlation.speed_error).c_str(), num(w.front.speed).c_str(), num(w.front.speed_error).c_str());
@@ -67,8 +67,8 @@ void run_analyze(const AnalyzeOptions& o) {
   std::printf("follows         the %s (%s walls); single peak at every depth: %s\n", s.follows.c_str(),
               a.geometry.rough ? "rough" : "smooth", s.single_peak ? "yes" : "no");
   if (s.has_fits_below)
-    std::printf("best fit        %s below the force%s%s\n", probes::to_string(s.fits_below.best),
-                s.has_fits_above ? ", " : "", s.has_fits_above ? (std::string(probes::to_string(s.fits_above.best)) + " above").c_str() : "");
+    std::printf("best fit        %s below the force%s%s\n", analysis::to_string(s.fits_below.best),
+                s.has_fits_above ? ", " : "", s.has_fits_above ? (std::string(analysis::to_string(s.fits_above.best)) + " above").c_str() : "");
   for (const auto& n : a.notes) std::printf("note            %s\n", n.c_str());
   std::printf("wrote           %s, %s, %s\n", paths[0].c_str(), paths[1].c_str(), paths[2].c_str());
 }

@@ -14,15 +14,16 @@
 #include <string>
 #include <vector>
 
+#include "analysis/elastic.h"
 #include "cli/commands.h"
 #include "granwave_version.h"
-#include "probes/elastic.h"
 #include "sim/errors.h"
 
 namespace granwave::cli {
 namespace {
 
 namespace fs = std::filesystem;
+namespace elastic = analysis::elastic;
 using elastic::ElasticProblem;
 
 /// Every flag's value; defaults here are the only ones (help text shows them).

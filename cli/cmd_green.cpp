@@ -13,12 +13,12 @@
 #include <string>
 #include <vector>
 
+#include "analysis/analysis.h"
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "cli/progress.h"
 #include "cli/scene.h"
 #include "cli/stages.h"
-#include "probes/analysis.h"
 #include "probes/ensemble.h"
 #include "probes/h5.h"
 #include "sim/errors.h"
@@ -76,8 +76,8 @@ void run_green(const GreenOptions& o) {
   Progress bar("green", !quiet);
   std::vector<probes::ResponseField> fields;
   std::vector<double> c_env, c_cc, c_front, slopes, lx, h0, height;
-  probes::EnsembleInfo ens;
-  std::optional<probes::Analysis> first;
+  analysis::EnsembleInfo ens;
+  std::optional<analysis::Analysis> first;
   for (int k = 0; k < n; ++k) {
     throw_if_interrupted();
     Scene sc = base;
@@ -107,12 +107,12 @@ void run_green(const GreenOptions& o) {
       done += "run resumed";
     }
     bar.update((k + 0.95) / n, label + ": analyze");
-    const probes::RunData run = probes::read_run(run_path);
+    const analysis::RunData run = analysis::read_run(run_path);
     check_same_scene(run_path, run.info.scene_text, sc);
-    const probes::AnalysisOptions options = probes::analysis_options(sc, run.info);
-    probes::Analysis a = probes::analyze_run(run, sc.analysis.elastic_nu, options);
+    const analysis::AnalysisOptions options = analysis::analysis_options(sc, run.info);
+    analysis::Analysis a = analysis::analyze_run(run, sc.analysis.elastic_nu, options);
     if (!analysis_complete(rdir)) {
-      probes::write_analysis(a, rdir);
+      analysis::write_analysis(a, rdir);
       done += ", analysed";
     } else {
       done += ", analysis resumed";
@@ -137,7 +137,7 @@ void run_green(const GreenOptions& o) {
 
   // The ensemble: the mean field with its standard errors, analysed like one run on the mean
   // geometry, the errors weighting the fits.
-  probes::Analysis e;
+  analysis::Analysis e;
   e.kind = "ensemble";
   e.info = first->info;
   e.options = first->options;
@@ -152,12 +152,12 @@ void run_green(const GreenOptions& o) {
   e.geometry.lx = ens.lx.mean;
   e.geometry.force_height = ens.force_height.mean;
   e.geometry.strip_height = ens.strip_height.mean;
-  e.statics = probes::analyze_static(probes::average_fields(fields), e.geometry, e.options);
+  e.statics = analysis::analyze_static(probes::average_fields(fields), e.geometry, e.options);
   e.ensemble = ens;
-  const auto paths = probes::write_analysis(e, dir);
+  const auto paths = analysis::write_analysis(e, dir);
   bar.finish(std::to_string(n) + " realisations");
   if (quiet) return;
-  const probes::StaticAnalysis& s = e.statics;
+  const analysis::StaticAnalysis& s = e.statics;
   std::printf("realisations    %d (seeds %ld ... %ld) in %s/realization_*\n", n, ens.seeds.front(), ens.seeds.back(),
               dir.c_str());
   std::printf("wave speed      %s +- %s m/s (envelope, mean +- standard error over realisations)\n",
@@ -169,7 +169,7 @@ void run_green(const GreenOptions& o) {
     std::printf("elastic %-12s W/|y| = %s, relative RMS of sigma_yy %s\n", r.name.c_str(),
                 num(r.slope_below.slope_origin).c_str(), num(r.rms_yy).c_str());
   std::printf("follows         the %s; single peak at every depth: %s; best fit below: %s\n", s.follows.c_str(),
-              s.single_peak ? "yes" : "no", s.has_fits_below ? probes::to_string(s.fits_below.best) : "n/a");
+              s.single_peak ? "yes" : "no", s.has_fits_below ? analysis::to_string(s.fits_below.best) : "n/a");
   std::printf("wrote           %s, %s, %s\n", paths[0].c_str(), paths[1].c_str(), paths[2].c_str());
 }
 

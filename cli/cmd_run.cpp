@@ -10,12 +10,12 @@
 #include <limits>
 #include <sstream>
 
+#include "analysis/analysis.h"
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "cli/progress.h"
 #include "cli/scene.h"
 #include "cli/stages.h"
-#include "probes/analysis.h"
 #include "probes/packing_io.h"
 #include "probes/recorder.h"
 #include "probes/run_file.h"
@@ -166,7 +166,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
       throw InputError("key 'probes.positions': probe (" + std::to_string(c.ix) + "," + std::to_string(c.iy) +
                        ") is outside the packing");
   // The same mapping as the offline analysis uses, so online and offline events agree.
-  setup.rules = probes::event_rules(scene.events, fmag, l);
+  setup.rules = analysis::event_rules(scene.events, fmag, l);
   for (const auto& c : setup.probe_cells) {
     probes::ResponseContext ctx;
     ctx.t0 = 0.0;

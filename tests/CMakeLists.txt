@@ -1,7 +1,7 @@
 # Test folders mirror the source folders: one GoogleTest executable per module.
 find_package(GTest REQUIRED)
 include(GoogleTest)
-foreach(module sim probes render cli)
+foreach(module sim probes analysis render cli)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
   if(sources)
     add_executable(test_${module} ${sources})

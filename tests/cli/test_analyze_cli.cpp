@@ -13,10 +13,10 @@
 
 #include "tests/scratch_dir.h"
 #include "cli/scene.h"
-#include "probes/analysis.h"
+#include "analysis/analysis.h"
 
 namespace fs = std::filesystem;
-namespace gp = granwave::probes;
+namespace ga = granwave::analysis;
 
 namespace {
 
@@ -57,14 +57,14 @@ bool looks_like_json(const std::string& t) {
 /// A synthetic run made as `granwave run` would make it for `scene` (its resolved text, seed and
 /// event rules), so the offline events can match the stored ones.
 void synthetic_run(const fs::path& path, const granwave::Scene& scene, double noise, std::uint64_t noise_seed) {
-  gp::SyntheticRun spec;
+  ga::SyntheticRun spec;
   spec.scene_text = granwave::cli::resolved_scene_toml(scene);
   spec.seed = static_cast<long>(scene.seed);
   spec.noise = noise;
   spec.noise_seed = noise_seed;
   spec.samples = 2000;
-  spec.rules = gp::event_rules(scene.events, spec.force, spec.cell);
-  gp::write_synthetic_run(path.string(), spec);
+  spec.rules = ga::event_rules(scene.events, spec.force, spec.cell);
+  ga::write_synthetic_run(path.string(), spec);
 }
 
 }  // namespace

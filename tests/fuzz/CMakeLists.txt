@@ -12,7 +12,7 @@ target_link_libraries(fuzz_csv PRIVATE granwave_probes)
 add_executable(fuzz_packing_h5 fuzz_packing_h5.cpp)
 target_link_libraries(fuzz_packing_h5 PRIVATE granwave_render)
 add_executable(fuzz_run_h5 fuzz_run_h5.cpp)
-target_link_libraries(fuzz_run_h5 PRIVATE granwave_render)
+target_link_libraries(fuzz_run_h5 PRIVATE granwave_render granwave_analysis)
 add_custom_target(fuzz DEPENDS ${GRANWAVE_FUZZ_HARNESSES})
 
 # Smoke: each harness for GRANWAVE_FUZZ_SECONDS over its corpus (`ctest -L fuzz`). New inputs go

@@ -1,4 +1,4 @@
-// libFuzzer harness: the readers of run.h5 — probes/analysis.cpp read_run (`analyze`, `green`)
+// libFuzzer harness: the readers of run.h5 — analysis/analysis.cpp read_run (`analyze`, `green`)
 // and render/run_reader.cpp RunReader (`render`: grid, reference packing, static field, force
 // changes, every snapshot).
 #include <cstddef>
@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "fuzz_input.h"
-#include "probes/analysis.h"
+#include "analysis/analysis.h"
 #include "render/run_reader.h"
 #include "sim/errors.h"
 
@@ -31,7 +31,7 @@ void read_for_render(const std::string& path) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto& path = granwave::fuzz::write_input(data, size, ".h5");
   try {
-    granwave::probes::read_run(path);
+    granwave::analysis::read_run(path);
   } catch (const granwave::InputError&) {
   }
   try {

@@ -7,7 +7,7 @@
 #include <functional>
 #include <string>
 
-#include "probes/analysis.h"
+#include "analysis/analysis.h"
 #include "probes/packing_io.h"
 #include "render/run_reader.h"
 #include "sim/errors.h"
@@ -26,7 +26,7 @@ struct Case {
   const char* message;   // part of the InputError's message
 };
 
-void read_run(const std::string& p) { granwave::probes::read_run(p); }
+void read_run(const std::string& p) { granwave::analysis::read_run(p); }
 void run_reader(const std::string& p) {
   const granwave::render::RunReader r(p);
   r.scene_text();

@@ -1,6 +1,6 @@
-// Tests for probes/elastic: the periodic layer and strip against Flamant and Kelvin, force
+// Tests for analysis/elastic: the periodic layer and strip against Flamant and Kelvin, force
 // balance, boundary conditions, mode convergence, stability, and the paper's geometry widths.
-#include "probes/elastic.h"
+#include "analysis/elastic.h"
 
 #include <gtest/gtest.h>
 
@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "probes/analysis.h"
-#include "probes/static_profile.h"
+#include "analysis/analysis.h"
+#include "analysis/static_profile.h"
 #include "sim/errors.h"
 
-namespace granwave::elastic {
+namespace granwave::analysis::elastic {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -549,7 +549,7 @@ TEST(ElasticLayer, PointForceIsFlamantNearTheSurface) {
 // is 0 for it with the parities analyze uses, 2 with the wrong ones; the summary.json docs (also in
 // report.md) and the README state that sign rule: + for xx, yy; − for xy.
 TEST(ElasticAnalytic, SymmetryMeasureOfTheKelvinFieldAndItsDocs) {
-  using probes::Parity;
+  using analysis::Parity;
   std::vector<double> bxx, byy, bxy, axx, ayy, axy;
   for (int i = -30; i <= 30; ++i) {
     const double x = 0.5 * i;
@@ -557,16 +557,16 @@ TEST(ElasticAnalytic, SymmetryMeasureOfTheKelvinFieldAndItsDocs) {
     bxx.push_back(b.xx), byy.push_back(b.yy), bxy.push_back(b.xy);
     axx.push_back(a.xx), ayy.push_back(a.yy), axy.push_back(a.xy);
   }
-  EXPECT_NEAR(probes::symmetry(bxx, axx, Parity::odd), 0.0, 1e-12);
-  EXPECT_NEAR(probes::symmetry(byy, ayy, Parity::odd), 0.0, 1e-12);
-  EXPECT_NEAR(probes::symmetry(bxy, axy, Parity::even), 0.0, 1e-12);
-  EXPECT_NEAR(probes::symmetry(byy, ayy, Parity::even), 2.0, 1e-12);
-  EXPECT_NEAR(probes::symmetry(bxy, axy, Parity::odd), 2.0, 1e-12);
+  EXPECT_NEAR(analysis::symmetry(bxx, axx, Parity::odd), 0.0, 1e-12);
+  EXPECT_NEAR(analysis::symmetry(byy, ayy, Parity::odd), 0.0, 1e-12);
+  EXPECT_NEAR(analysis::symmetry(bxy, axy, Parity::even), 0.0, 1e-12);
+  EXPECT_NEAR(analysis::symmetry(byy, ayy, Parity::even), 2.0, 1e-12);
+  EXPECT_NEAR(analysis::symmetry(bxy, axy, Parity::odd), 2.0, 1e-12);
 
   const std::string row =
       "| `statics.symmetry.{xx,yy,xy}`, `mean_*` | – | ‖σ(x,−\\|y\\|) ± σ(x,\\|y\\|)‖/‖σ(x,−\\|y\\|)‖ (+ for xx, yy; − for xy): 0 = "
       "mirror image |";
-  EXPECT_NE(probes::summary_docs().find(row), std::string::npos) << "report.md: " << row;
+  EXPECT_NE(analysis::summary_docs().find(row), std::string::npos) << "report.md: " << row;
   std::ifstream in(std::string(GRANWAVE_SOURCE_DIR) + "/README.md");
   std::stringstream readme;
   readme << in.rdbuf();
@@ -574,4 +574,4 @@ TEST(ElasticAnalytic, SymmetryMeasureOfTheKelvinFieldAndItsDocs) {
 }
 
 }  // namespace
-}  // namespace granwave::elastic
+}  // namespace granwave::analysis::elastic

@@ -9,7 +9,7 @@
 // On a sub-layer [y_lo, y_hi] the four solutions are e^{ζ}, ζe^{ζ} (ζ = k(y − y_hi) ≤ 0) and
 // e^{−η}, ηe^{−η} (η = k(y − y_lo) ≥ 0): each at most O(1) inside, so nothing overflows and the
 // boundary systems stay well conditioned for any k·H (they become block diagonal as k·H → ∞).
-#include "probes/elastic.h"
+#include "analysis/elastic.h"
 
 #include <fftw3.h>
 
@@ -24,7 +24,7 @@
 
 #include "sim/errors.h"
 
-namespace granwave::elastic {
+namespace granwave::analysis::elastic {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -371,4 +371,4 @@ Stress kelvin(double x, double depth, double nu, double f) {
           c * (a * py * nx + 2 * pn * nx * ny)};
 }
 
-}  // namespace granwave::elastic
+}  // namespace granwave::analysis::elastic

@@ -16,7 +16,7 @@
 /// the force balance, σ_xx = ν/(1−ν) σ_yy since a periodic box of fixed width has ε_xx = 0.
 #include <vector>
 
-namespace granwave::elastic {
+namespace granwave::analysis::elastic {
 
 /// A periodic elastic problem: which geometry, which walls, and the load.
 struct ElasticProblem {
@@ -103,4 +103,4 @@ Stress flamant(double x, double depth, double f = 1.0);
 /// it is in equilibrium (tractions on a circle balance P) and that the strip tends to it.
 Stress kelvin(double x, double depth, double nu, double f = 1.0);
 
-}  // namespace granwave::elastic
+}  // namespace granwave::analysis::elastic

@@ -1,4 +1,4 @@
-#include "probes/analysis.h"
+#include "analysis/analysis.h"
 
 #include <hdf5.h>
 
@@ -21,7 +21,7 @@
 #include "probes/h5.h"
 #include "sim/errors.h"
 
-namespace granwave::probes {
+namespace granwave::analysis {
 
 namespace {
 
@@ -240,7 +240,7 @@ RunData read_run(const std::string& path) {
   if (!(in.lx > 0)) throw InputError(path + ": the period in x must be > 0");
 
   // Static field, per unit force: read first, so nx x ny is known to be the grid of the file.
-  ResponseField& fld = run.field;
+  probes::ResponseField& fld = run.field;
   fld.ix_min = ix_min;
   fld.iy_min = iy_min;
   fld.nx = nx;
@@ -254,7 +254,7 @@ RunData read_run(const std::string& path) {
     for (double& v : *dst) v *= scale;
   }
 
-  // The grid spans the period: nx = 2M + 1 cells with M = ⌈lx/2l − 1/2⌉ (make_periodic_grid).
+  // The grid spans the period: nx = 2M + 1 cells with M = ⌈lx/2l − 1/2⌉ (probes::make_periodic_grid).
   if (!(in.lx <= (nx + 2.0) * in.cell))
     throw InputError(path + ": the period in x, " + num(in.lx) + " m (" + in.lx_source + "), is wider than the " +
                      std::to_string(nx) + " cells of /grid");
@@ -263,7 +263,7 @@ RunData read_run(const std::string& path) {
   std::vector<double> cx(static_cast<std::size_t>(nx));
   for (int i = 0; i < nx; ++i) cx[static_cast<std::size_t>(i)] = ix_min + i;
   {
-    const CellGrid g = make_periodic_grid(ox, oy, in.cell, in.lx, oy, oy);
+    const probes::CellGrid g = probes::make_periodic_grid(ox, oy, in.cell, in.lx, oy, oy);
     if (g.nx == nx && g.ix_min == ix_min)
       for (int i = 0; i < nx; ++i) cx[static_cast<std::size_t>(i)] = g.centre_x(ix_min + i);
   }
@@ -320,8 +320,8 @@ RunData read_run(const std::string& path) {
   return run;
 }
 
-EventRules event_rules(const EventSpec& spec, double force, double cell) {
-  EventRules r;
+probes::EventRules event_rules(const EventSpec& spec, double force, double cell) {
+  probes::EventRules r;
   r.arrival_fraction = spec.arrival_fraction;
   r.noise_factor = spec.noise_factor;
   r.min_amplitude = spec.threshold * force / cell;
@@ -472,14 +472,14 @@ WaveAnalysis analyze_waves(const RunData& run, const AnalysisOptions& o) {
     // Offline events with what the run knew (as the recorder sets it up): the force at t0 = 0, a
     // response of exactly 0 before it, the probe's distances, and the sign of the response from
     // the force's direction: compression below a downward force, dilatation above it.
-    ResponseContext ctx;
+    probes::ResponseContext ctx;
     ctx.t0 = 0.0;
     ctx.sigma_t0 = 0.0;
     ctx.distance = pw.distance;
     if (pw.wall_distance > 0) ctx.wall_distance = pw.wall_distance;
     const bool down = in.force_y < 0;
     ctx.sign = (pw.y < 0) == down ? 1 : -1;
-    pw.offline = detect_events(t, s, ctx, o.rules);
+    pw.offline = probes::detect_events(t, s, ctx, o.rules);
     pw.arrival_front = pw.offline.front ? pw.offline.front->time : kNan;
     w.probes.push_back(std::move(pw));
   }
@@ -491,7 +491,7 @@ WaveAnalysis analyze_waves(const RunData& run, const AnalysisOptions& o) {
   const ProbeWaves& ref = w.probes[static_cast<std::size_t>(w.reference_probe)];
   double last_a = -std::numeric_limits<double>::infinity();
   for (const ProbeWaves& pw : w.probes)
-    for (const ResponseEvent& ev : pw.offline.events)
+    for (const probes::ResponseEvent& ev : pw.offline.events)
       if (ev.kind == "A") last_a = std::max(last_a, ev.time);
   std::size_t window = deriv.front().size();
   if (finite(last_a)) {
@@ -541,7 +541,7 @@ WaveAnalysis analyze_waves(const RunData& run, const AnalysisOptions& o) {
       EventCheck c;
       c.kind = kind;
       c.offline_time = c.stored_time = c.offline_value = c.stored_value = c.delta = kNan;
-      for (const ResponseEvent& ev : pw.offline.events)
+      for (const probes::ResponseEvent& ev : pw.offline.events)
         if (ev.kind == kind) {
           c.offline_found = true;
           c.offline_time = ev.time;
@@ -609,7 +609,7 @@ const char* walls_name(bool rough) { return rough ? "rough" : "smooth"; }
 
 }  // namespace
 
-StaticAnalysis analyze_static(const ResponseField& f, const Geometry& g, const AnalysisOptions& o) {
+StaticAnalysis analyze_static(const probes::ResponseField& f, const Geometry& g, const AnalysisOptions& o) {
   f.validate("static field");
   if (!(g.lx > 0 && g.force_height > 0 && g.strip_height > g.force_height))
     throw InputError("static analysis: the geometry must have Lx > 0 and the force strictly between the walls (h0 = " +
@@ -678,9 +678,9 @@ StaticAnalysis analyze_static(const ResponseField& f, const Geometry& g, const A
         sxy.push_back(s.xy);
       }
   std::sort(sa.symmetry.begin(), sa.symmetry.end(), [](const SymmetryAt& a, const SymmetryAt& b) { return a.distance < b.distance; });
-  sa.symmetry_xx = scalar_stats(sxx);
-  sa.symmetry_yy = scalar_stats(syy);
-  sa.symmetry_xy = scalar_stats(sxy);
+  sa.symmetry_xx = probes::scalar_stats(sxx);
+  sa.symmetry_yy = probes::scalar_stats(syy);
+  sa.symmetry_xy = probes::scalar_stats(sxy);
 
   // Elastic references: the layer (below the force only) and the strip, rough and smooth.
   std::vector<std::vector<double>> sim_xx, sim_yy, sim_xy;
@@ -988,7 +988,7 @@ void slope_json(const WidthSlope& s, const std::string& prefix, Json& j) {
   j.set(prefix + "_points", s.n);
 }
 
-Json stats_json(const ScalarStats& s) {
+Json stats_json(const probes::ScalarStats& s) {
   Json j = Json::object();
   j.set("mean", s.mean);
   j.set("std_dev", s.std_dev);
@@ -1174,7 +1174,7 @@ std::string wave_speed_guidance() {
          "threshold: the arrival of the wave. The envelope (first time |analytic(dσ/dt)| reaches half its maximum) "
          "and the cross-correlation (lag of dσ/dt behind the probe nearest the force, over the direct passage) time "
          "the bulk of the pulse instead. The three agree within their standard errors when the pulse keeps its "
-         "shape from probe to probe (a front of fixed shape: within 1 % in tests/probes/test_analysis.cpp); in a "
+         "shape from probe to probe (a front of fixed shape: within 1 % in tests/analysis/test_analysis.cpp); in a "
          "packing the pulse broadens with distance (dispersion of the contact network, damping, scattering by "
          "disorder), so they differ, and their spread measures that broadening, not an error of the fit. With "
          "fewer than three probe distances or a standard error of more than a few % none of them is reliable.\n";
@@ -1660,12 +1660,12 @@ std::vector<std::string> write_analysis(const Analysis& a, const std::string& di
 // ---------------------------------------------------------------------------------------------
 // Synthetic runs
 
-ResponseField write_synthetic_run(const std::string& path, const SyntheticRun& sp) {
+probes::ResponseField write_synthetic_run(const std::string& path, const SyntheticRun& sp) {
   if (!(sp.force_height > 0 && sp.strip_height > sp.force_height)) throw InputError("synthetic run: need 0 < h0 < H");
   if (!(sp.lx >= 3)) throw InputError("synthetic run: need lx >= 3 l");
   const double l = sp.cell, f = sp.force;
   const double ox = 0.5 * sp.lx * l, oy = sp.force_height * l;
-  const CellGrid grid = make_periodic_grid(ox, oy, l, sp.lx * l, 0.0, sp.strip_height * l);
+  const probes::CellGrid grid = probes::make_periodic_grid(ox, oy, l, sp.lx * l, 0.0, sp.strip_height * l);
 
   // The static field: the strip solution at the cell centres (column centroids).
   elastic::ElasticProblem pb;
@@ -1681,7 +1681,7 @@ ResponseField write_synthetic_run(const std::string& path, const SyntheticRun& s
   for (int iy = grid.iy_min; iy < grid.iy_min + grid.ny; ++iy)
     depths.push_back(std::clamp(-double(iy), pb.min_depth(), pb.max_depth()));
   const elastic::StressProfile sol = elastic::solve(pb, x, depths);
-  ResponseField field;
+  probes::ResponseField field;
   field.ix_min = grid.ix_min;
   field.iy_min = grid.iy_min;
   field.nx = grid.nx;
@@ -1757,7 +1757,7 @@ ResponseField write_synthetic_run(const std::string& path, const SyntheticRun& s
   constexpr double kPi = 3.14159265358979323846;
   auto smooth_step = [&](double u) { return 0.5 * (1 + std::tanh(u / sp.rise_time)); };
   std::vector<std::vector<double>> yy_series(P);
-  std::vector<ResponseContext> contexts(P);
+  std::vector<probes::ResponseContext> contexts(P);
   for (std::size_t p = 0; p < P; ++p) {
     const auto [px, py] = sp.probes[p];
     pos.push_back(px), pos.push_back(py);
@@ -1781,7 +1781,7 @@ ResponseField write_synthetic_run(const std::string& path, const SyntheticRun& s
     }
     yy_series[p].resize(T);
     for (std::size_t i = 0; i < T; ++i) yy_series[p][i] = tyy[i * P + p];
-    ResponseContext& c = contexts[p];
+    probes::ResponseContext& c = contexts[p];
     c.t0 = 0.0;
     c.sigma_t0 = 0.0;
     c.distance = d;
@@ -1810,12 +1810,12 @@ ResponseField write_synthetic_run(const std::string& path, const SyntheticRun& s
   std::vector<double> ev_step{0}, ev_time{0}, ev_probe{-1}, ev_value{f};
   if (sp.store_events) {
     for (std::size_t p = 0; p < P; ++p) {
-      OnlineEventDetector det(contexts[p], sp.rules);
-      std::vector<ResponseEvent> found;
+      probes::OnlineEventDetector det(contexts[p], sp.rules);
+      std::vector<probes::ResponseEvent> found;
       for (std::size_t i = 0; i < T; ++i)
         for (auto& e : det.push(time[i], yy_series[p][i])) found.push_back(e);
       for (auto& e : det.finish()) found.push_back(e);
-      for (const ResponseEvent& e : found) {
+      for (const probes::ResponseEvent& e : found) {
         kinds.push_back(e.kind);
         rules.push_back(e.rule);
         ev_step.push_back(double(e.sample) * 10);
@@ -1841,4 +1841,4 @@ ResponseField write_synthetic_run(const std::string& path, const SyntheticRun& s
   return field;
 }
 
-}  // namespace granwave::probes
+}  // namespace granwave::analysis

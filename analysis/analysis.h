@@ -24,16 +24,16 @@
 /// rows strictly inside the elastic body (cell centre at least `wall_margin` from a wall), above
 /// and below the force; per row the FWHM W of σ_yy (of −σ_yy above the force, where it is
 /// dilatation) and the number of peaks; the slopes W/|y| below and above; the up–down symmetry
-/// (probes/static_profile.h symmetry, where it is defined).
+/// (analysis/static_profile.h symmetry, where it is defined).
 ///
-/// Elastic references (probes/elastic.h) with the run's geometry: (a) the layer between the force
+/// Elastic references (analysis/elastic.h) with the run's geometry: (a) the layer between the force
 /// and the bottom wall, height h₀ = force height above the bottom wall, loaded by the whole force;
 /// (b) the whole strip, height H between the walls, the force at h₀; each with rough and with smooth
 /// walls. Each is compared with the simulation over the rows below the force (the layer exists only
 /// there) by its own W/|y| and the relative RMS difference of each component. The run "follows" the
 /// one of (a), (b) with the run's walls (rough if friction > 0, else smooth) whose σ_yy is closer.
 ///
-/// Theory fits (probes/static_profile.h compare_theories): elastic (the strip with the run's walls),
+/// Theory fits (analysis/static_profile.h compare_theories): elastic (the strip with the run's walls),
 /// parabolic and hyperbolic, per row and jointly, separately below and above the force (the sign
 /// of the response flips across it). Ensemble averages pass their standard errors as per-point
 /// uncertainties (absolute weights 1/err²; points with zero error get the smallest non-zero one).
@@ -43,18 +43,18 @@
 #include <utility>
 #include <vector>
 
-#include "probes/elastic.h"
+#include "analysis/elastic.h"
 #include "probes/ensemble.h"
 #include "probes/events.h"
-#include "probes/spectrum.h"
-#include "probes/static_profile.h"
+#include "analysis/spectrum.h"
+#include "analysis/static_profile.h"
 #include "sim/scene.h"
 
 namespace granwave::h5 {
 class File;
 }
 
-namespace granwave::probes {
+namespace granwave::analysis {
 
 // ---------------------------------------------------------------------------------------------
 // Reading run.h5 (layout: probes/run_file.h)
@@ -100,7 +100,7 @@ struct RunData {
   std::vector<double> probe_x, probe_y;           ///< [l] probe cells relative to the force
   std::vector<double> time;                       ///< [s] T samples, t = 0 when the force switches on
   std::vector<std::vector<double>> sigma_xx, sigma_yy, sigma_xy;  ///< [N/m] [probe][sample]
-  ResponseField field;                            ///< /static per unit force σ·l/f [1/l]
+  probes::ResponseField field;                            ///< /static per unit force σ·l/f [1/l]
   std::vector<StoredEvent> events;                ///< /events (empty if the run has none)
 };
 
@@ -122,7 +122,7 @@ void write_strings(h5::File& file, const std::string& name, const std::vector<st
 
 /// The event rules of a scene (its `events` keys) as the run applies them: the threshold is a
 /// fraction of f/l, so min_amplitude = threshold · force / cell [N/m].
-EventRules event_rules(const EventSpec& spec, double force, double cell);
+probes::EventRules event_rules(const EventSpec& spec, double force, double cell);
 
 /// Parameters of the analysis; every one has a unit.
 struct AnalysisOptions {
@@ -133,7 +133,7 @@ struct AnalysisOptions {
   double envelope_fraction = 0.5;   ///< [-] envelope arrival: fraction of the envelope's maximum
   double event_tolerance = 2.0;     ///< [samples] offline and stored event times match within this
   SpectralWindow window = SpectralWindow::hann;  ///< taper of the spectra
-  EventRules rules;                 ///< event rules for the offline detection (event_rules() of the run's scene)
+  probes::EventRules rules;                 ///< event rules for the offline detection (event_rules() of the run's scene)
 };
 
 /// The options a scene implies for one of its runs: the offline event rules from its `events` keys
@@ -178,7 +178,7 @@ struct ProbeWaves {
   double arrival_correlation = 0.0;  ///< [s] arrival_envelope(reference) + lag(reference → this)
   double correlation_coefficient = 0.0;  ///< [-] of that lag
   double arrival_front = 0.0;        ///< [s] front arrival of the event rules (NaN if none)
-  ResponseEvents offline;            ///< events re-derived from the stored series
+  probes::ResponseEvents offline;            ///< events re-derived from the stored series
   std::vector<EventCheck> checks;    ///< A, B, A', B'
   bool has_stored = false;           ///< the run stored events for this probe
   bool events_match = false;         ///< every check matched (false without stored events)
@@ -239,7 +239,7 @@ struct StaticAnalysis {
   WidthSlope slope_below, slope_above;   ///< W/|y| of the simulation [-]
   bool single_peak = false;              ///< every analysed row has exactly one peak
   std::vector<SymmetryAt> symmetry;
-  ScalarStats symmetry_xx, symmetry_yy, symmetry_xy;  ///< over the distances
+  probes::ScalarStats symmetry_xx, symmetry_yy, symmetry_xy;  ///< over the distances
   std::vector<ReferenceComparison> references;  ///< layer_rough, layer_smooth, strip_rough, strip_smooth
   std::string follows;                   ///< "layer" or "strip" (the run's walls), by σ_yy
   std::string closest;                   ///< the reference (of the four) with the smallest rms_yy
@@ -249,7 +249,7 @@ struct StaticAnalysis {
 };
 
 /// Analyses a static field (one run's, or an ensemble mean with its errors).
-StaticAnalysis analyze_static(const ResponseField& field, const Geometry& geometry,
+StaticAnalysis analyze_static(const probes::ResponseField& field, const Geometry& geometry,
                               const AnalysisOptions& options = {});
 
 // ---------------------------------------------------------------------------------------------
@@ -259,9 +259,9 @@ StaticAnalysis analyze_static(const ResponseField& field, const Geometry& geomet
 struct EnsembleInfo {
   std::vector<long> seeds;
   std::vector<std::string> runs;         ///< run files
-  ScalarStats speed_envelope, speed_correlation, speed_front;  ///< [m/s] over realisations
-  ScalarStats width_slope_below;         ///< [-] W/|y| of each realisation's own field
-  ScalarStats lx, force_height, strip_height;  ///< [l] geometry over realisations
+  probes::ScalarStats speed_envelope, speed_correlation, speed_front;  ///< [m/s] over realisations
+  probes::ScalarStats width_slope_below;         ///< [-] W/|y| of each realisation's own field
+  probes::ScalarStats lx, force_height, strip_height;  ///< [l] geometry over realisations
 };
 
 /// The analysis of a run (kind "run") or of an ensemble mean (kind "ensemble").
@@ -332,7 +332,7 @@ std::vector<std::string> write_analysis(const Analysis& analysis, const std::str
 // Synthetic runs (tests and demos)
 
 /// A synthetic run.h5 written exactly as probes/run_file.h lays it out: /static is an elastic strip
-/// solution (probes/elastic.h) plus Gaussian noise; each probe sees a step response whose front
+/// solution (analysis/elastic.h) plus Gaussian noise; each probe sees a step response whose front
 /// arrives at distance/c after `delay`, overshoots to a peak A, relaxes to B, rises again at the
 /// reflection off the wall on its side (distance + 2·wall distance)/c, and settles (B'), with a
 /// damped oscillation at `oscillation_frequency`. The events of the online detector
@@ -342,7 +342,7 @@ std::vector<std::string> write_analysis(const Analysis& analysis, const std::str
 struct SyntheticRun {
   std::string scene_text = "name = \"synthetic\"\nseed = 1\n";  ///< stored as the root @scene
   long seed = 1;
-  double lx = 41.0;                 ///< [l] period; the grid is make_periodic_grid's (seam columns clipped
+  double lx = 41.0;                 ///< [l] period; the grid is probes::make_periodic_grid's (seam columns clipped
                                     ///<     unless lx is an odd integer); a contact crosses the seam
   double cell = 0.5e-3;             ///< [m]
   double strip_height = 40.0;       ///< [l] wall to wall
@@ -363,13 +363,13 @@ struct SyntheticRun {
   double oscillation_frequency = 5e5;  ///< [Hz]
   double oscillation_amplitude = 0.15;  ///< [-] relative to the static value
   double oscillation_decay = 3e-5;  ///< [s]
-  EventRules rules;                 ///< of the online detector that makes the stored events
+  probes::EventRules rules;                 ///< of the online detector that makes the stored events
   bool store_events = true;
   double event_shift = 0.0;         ///< [s] added to the stored A times (to test a mismatch)
   std::string status = "complete";
 };
 
 /// Writes `path` (atomically); returns the stored static field per unit force (before noise).
-ResponseField write_synthetic_run(const std::string& path, const SyntheticRun& spec);
+probes::ResponseField write_synthetic_run(const std::string& path, const SyntheticRun& spec);
 
-}  // namespace granwave::probes
+}  // namespace granwave::analysis

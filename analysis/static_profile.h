@@ -27,7 +27,7 @@
 #include <string>
 #include <vector>
 
-namespace granwave::probes {
+namespace granwave::analysis {
 
 /// A σ_yy(x) profile at one height.
 struct Profile {
@@ -182,4 +182,4 @@ enum class Parity { odd, even };
 double symmetry(const std::vector<double>& below, const std::vector<double>& above,
                 Parity parity = Parity::odd);
 
-}  // namespace granwave::probes
+}  // namespace granwave::analysis

@@ -1,4 +1,4 @@
-#include "probes/static_profile.h"
+#include "analysis/static_profile.h"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -8,7 +8,7 @@
 
 #include "sim/errors.h"
 
-namespace granwave::probes {
+namespace granwave::analysis {
 namespace {
 
 using Eigen::MatrixXd;
@@ -747,4 +747,4 @@ double symmetry(const std::vector<double>& below, const std::vector<double>& abo
   return den > 0 ? std::sqrt(num / den) : kNan;
 }
 
-}  // namespace granwave::probes
+}  // namespace granwave::analysis

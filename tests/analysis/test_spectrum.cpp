@@ -1,4 +1,4 @@
-// Spectral analysis (probes/spectrum.h): spectra, envelope, cross-correlation and line fits,
+// Spectral analysis (analysis/spectrum.h): spectra, envelope, cross-correlation and line fits,
 // each against an analytic reference with the tolerance justified next to it.
 #include <gtest/gtest.h>
 
@@ -6,10 +6,10 @@
 #include <random>
 #include <vector>
 
-#include "probes/spectrum.h"
+#include "analysis/spectrum.h"
 #include "sim/errors.h"
 
-namespace granwave::probes {
+namespace granwave::analysis {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -329,4 +329,4 @@ TEST(LineFit, WaveSpeedFromArrivalTimes) {
 }
 
 }  // namespace
-}  // namespace granwave::probes
+}  // namespace granwave::analysis

@@ -1,6 +1,6 @@
-// Static profile analysis (probes/static_profile.h): widths, peaks, model fits and comparison,
+// Static profile analysis (analysis/static_profile.h): widths, peaks, model fits and comparison,
 // width slope and up–down symmetry, against analytic values and synthetic data of known origin.
-#include "probes/static_profile.h"
+#include "analysis/static_profile.h"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 
 #include "sim/errors.h"
 
-namespace gp = granwave::probes;
+namespace ga = granwave::analysis;
 
 namespace {
 
@@ -31,11 +31,11 @@ std::vector<double> gaussian(const std::vector<double>& x, double mean, double s
 }
 
 /// A profile with Gaussian noise of standard deviation `noise` and that as its stated error.
-gp::Profile noisy(double y, const std::vector<double>& x, std::vector<double> v, double noise,
+ga::Profile noisy(double y, const std::vector<double>& x, std::vector<double> v, double noise,
                   std::mt19937_64& rng) {
   std::normal_distribution<double> n(0.0, noise);
   for (double& vi : v) vi += n(rng);
-  gp::Profile p;
+  ga::Profile p;
   p.y = y;
   p.x = x;
   p.value = std::move(v);
@@ -44,16 +44,16 @@ gp::Profile noisy(double y, const std::vector<double>& x, std::vector<double> v,
 }
 
 /// |fitted − true| within k standard errors.
-void expect_within(const gp::FitResult& r, const char* name, double truth, double k) {
-  EXPECT_NEAR(r.param(name), truth, k * r.error(name)) << gp::to_string(r.model) << " " << name
+void expect_within(const ga::FitResult& r, const char* name, double truth, double k) {
+  EXPECT_NEAR(r.param(name), truth, k * r.error(name)) << ga::to_string(r.model) << " " << name
                                                        << " ± " << r.error(name);
 }
 
 /// χ²/dof of a correct model with the right errors is 1 ± √(2/dof); allow ~4 of those.
-void expect_good_chi2(const gp::FitResult& r) {
+void expect_good_chi2(const ga::FitResult& r) {
   const double band = 4.0 * std::sqrt(2.0 / r.dof);
-  EXPECT_NEAR(r.reduced_chi2, 1.0, band) << gp::to_string(r.model);
-  EXPECT_TRUE(r.converged) << gp::to_string(r.model);
+  EXPECT_NEAR(r.reduced_chi2, 1.0, band) << ga::to_string(r.model);
+  EXPECT_TRUE(r.converged) << ga::to_string(r.model);
 }
 
 }  // namespace
@@ -66,12 +66,12 @@ void expect_good_chi2(const gp::FitResult& r) {
 TEST(StaticProfile, FwhmOfFlamantProfile) {
   for (double y : {4.0, 10.0}) {
     const auto x = grid(-40, 40, 1.0);
-    const auto v = gp::flamant_profile(x, -y, 1.0);
+    const auto v = ga::flamant_profile(x, -y, 1.0);
     const double u = std::sqrt(std::sqrt(2.0) - 1.0), q = 1 + u * u;
     const double d1 = 4 * u / std::pow(q, 3) / y;                              // |v'|·(π y/2)
     const double d2 = std::abs(-4 / std::pow(q, 3) + 24 * u * u / std::pow(q, 4)) / (y * y);
     const double bound = 1.0 / 8.0 * d2 / d1;
-    const auto w = gp::fwhm(x, v);
+    const auto w = ga::fwhm(x, v);
     ASSERT_TRUE(w.bounded);
     EXPECT_NEAR(w.width, 2 * u * y, 2 * bound) << "y = " << y;
     if (y >= 10) EXPECT_NEAR(w.width / y, 1.2872, 0.005);  // 2·bound/y = 0.003 here
@@ -85,7 +85,7 @@ TEST(StaticProfile, FwhmOfFlamantProfile) {
 TEST(StaticProfile, FwhmOfGaussian) {
   const double s = 3.0, h = 0.25;
   const auto x = grid(-20, 20, h);
-  const auto w = gp::fwhm(x, gaussian(x, 0.0, s, 1.0));
+  const auto w = ga::fwhm(x, gaussian(x, 0.0, s, 1.0));
   const double xc = std::sqrt(2 * std::log(2.0)) * s;
   const double bound = h * h / 8 * std::abs(xc * xc / (s * s) - 1) / xc;
   ASSERT_TRUE(w.bounded);
@@ -96,13 +96,13 @@ TEST(StaticProfile, FwhmOfGaussian) {
 // bounded = false; a non-positive profile too.
 TEST(StaticProfile, FwhmFlagsUnboundedPeaks) {
   const auto x = grid(-5, 5, 1.0);
-  const auto wide = gp::fwhm(x, gaussian(x, 3.0, 10.0, 1.0));
+  const auto wide = ga::fwhm(x, gaussian(x, 3.0, 10.0, 1.0));
   EXPECT_FALSE(wide.bounded);
   EXPECT_TRUE(std::isnan(wide.width));
   EXPECT_TRUE(std::isnan(wide.right));
   const std::vector<double> negative(x.size(), -1.0);
-  EXPECT_FALSE(gp::fwhm(x, negative).bounded);
-  EXPECT_THROW(gp::fwhm({0.0, 0.0}, {1.0, 2.0}), granwave::InputError);
+  EXPECT_FALSE(ga::fwhm(x, negative).bounded);
+  EXPECT_THROW(ga::fwhm({0.0, 0.0}, {1.0, 2.0}), granwave::InputError);
 }
 
 // Reference: one Gaussian has one peak; two Gaussians 2 × 5 apart with s = 1.5 have two; merged
@@ -110,23 +110,23 @@ TEST(StaticProfile, FwhmFlagsUnboundedPeaks) {
 // a prominence fraction of 0.1.
 TEST(StaticProfile, CountsSingleAndDoublePeaks) {
   const auto x = grid(-20, 20, 0.5);
-  EXPECT_EQ(gp::count_peaks(x, gaussian(x, 0.0, 2.0, 1.0), 0.1), 1);
+  EXPECT_EQ(ga::count_peaks(x, gaussian(x, 0.0, 2.0, 1.0), 0.1), 1);
   auto two = gaussian(x, -5.0, 1.5, 0.5);
   const auto right = gaussian(x, 5.0, 1.5, 0.5);
   for (std::size_t i = 0; i < x.size(); ++i) two[i] += right[i];
-  const auto peaks = gp::find_peaks(x, two, 0.1);
+  const auto peaks = ga::find_peaks(x, two, 0.1);
   ASSERT_EQ(peaks.size(), 2u);
   EXPECT_NEAR(peaks[0].x, -5.0, 1e-12);
   EXPECT_NEAR(peaks[1].x, 5.0, 1e-12);
   auto merged = gaussian(x, -1.0, 1.5, 0.5);
   const auto m2 = gaussian(x, 1.0, 1.5, 0.5);
   for (std::size_t i = 0; i < x.size(); ++i) merged[i] += m2[i];
-  EXPECT_EQ(gp::count_peaks(x, merged, 0.1), 1);
+  EXPECT_EQ(ga::count_peaks(x, merged, 0.1), 1);
   auto rippled = gaussian(x, 0.0, 4.0, 1.0);
   const double vmax = rippled[x.size() / 2];
   for (std::size_t i = 0; i < x.size(); ++i) rippled[i] += 0.01 * vmax * std::sin(3.0 * x[i]);
-  EXPECT_GT(gp::count_peaks(x, rippled, 0.0), 1);
-  EXPECT_EQ(gp::count_peaks(x, rippled, 0.1), 1);
+  EXPECT_GT(ga::count_peaks(x, rippled, 0.0), 1);
+  EXPECT_EQ(ga::count_peaks(x, rippled, 0.1), 1);
 }
 
 // Reference: synthetic data from each model with known parameters and Gaussian noise of known
@@ -137,46 +137,46 @@ TEST(StaticProfile, FitsRecoverKnownParameters) {
   const auto x = grid(-25, 25, 1.0);
   const double noise = 0.002;
 
-  const auto par = noisy(-6.0, x, gp::parabolic_profile(x, -6.0, 0.8, 0.9), noise, rng);
-  const auto fp = gp::fit_parabolic(par);
+  const auto par = noisy(-6.0, x, ga::parabolic_profile(x, -6.0, 0.8, 0.9), noise, rng);
+  const auto fp = ga::fit_parabolic(par);
   expect_within(fp, "D", 0.8, 4);
   expect_within(fp, "amplitude", 0.9, 4);
   expect_good_chi2(fp);
   EXPECT_LT(fp.rms, 1.5 * noise);
 
   // Above the force the response is a dilatation: same fit, negative amplitude.
-  const auto dil = noisy(6.0, x, gp::parabolic_profile(x, 6.0, 0.8, -0.9), noise, rng);
-  const auto fd = gp::fit_parabolic(dil);
+  const auto dil = noisy(6.0, x, ga::parabolic_profile(x, 6.0, 0.8, -0.9), noise, rng);
+  const auto fd = ga::fit_parabolic(dil);
   expect_within(fd, "D", 0.8, 4);
   expect_within(fd, "amplitude", -0.9, 4);
   expect_good_chi2(fd);
 
-  gp::FitOptions fixed;
+  ga::FitOptions fixed;
   fixed.fit_amplitude = false;
   fixed.amplitude = 0.9;
-  const auto fpf = gp::fit_parabolic(par, fixed);
+  const auto fpf = ga::fit_parabolic(par, fixed);
   ASSERT_EQ(fpf.n_params, 1);
   expect_within(fpf, "D", 0.8, 4);
   EXPECT_EQ(fpf.amplitude, 0.9);
 
-  const auto hyp = noisy(-8.0, x, gp::hyperbolic_profile(x, -8.0, 0.6, 1.2, 1.0), noise, rng);
-  const auto fh = gp::fit_hyperbolic(hyp);
+  const auto hyp = noisy(-8.0, x, ga::hyperbolic_profile(x, -8.0, 0.6, 1.2, 1.0), noise, rng);
+  const auto fh = ga::fit_hyperbolic(hyp);
   expect_within(fh, "c", 0.6, 4);
   expect_within(fh, "w", 1.2, 4);
   expect_within(fh, "amplitude", 1.0, 4);
   expect_good_chi2(fh);
 
-  const auto ref = gp::flamant_profile(x, -8.0, 1.0);
+  const auto ref = ga::flamant_profile(x, -8.0, 1.0);
   std::vector<double> scaled(ref);
   for (double& v : scaled) v *= 0.95;
   const auto ela = noisy(-8.0, x, scaled, noise, rng);
-  const auto fe = gp::fit_elastic(ela, ref);
+  const auto fe = ga::fit_elastic(ela, ref);
   expect_within(fe, "amplitude", 0.95, 4);
   expect_good_chi2(fe);
-  gp::FitOptions none;
+  ga::FitOptions none;
   none.fit_amplitude = false;
   none.amplitude = 0.95;
-  const auto fe0 = gp::fit_elastic(ela, ref, none);
+  const auto fe0 = ga::fit_elastic(ela, ref, none);
   EXPECT_EQ(fe0.n_params, 0);
   EXPECT_EQ(fe0.dof, fe0.n_points);
   expect_good_chi2(fe0);
@@ -185,7 +185,7 @@ TEST(StaticProfile, FitsRecoverKnownParameters) {
   // noise the standard errors match the weighted ones to within the scatter of s² (~25%).
   auto unweighted = par;
   unweighted.error.clear();
-  const auto fu = gp::fit_parabolic(unweighted);
+  const auto fu = ga::fit_parabolic(unweighted);
   EXPECT_NEAR(fu.param("D"), fp.param("D"), 1e-8);
   EXPECT_NEAR(fu.error("D") / fp.error("D"), 1.0, 0.3);
   EXPECT_NEAR(fu.reduced_chi2, noise * noise, 0.5 * noise * noise);
@@ -196,16 +196,16 @@ TEST(StaticProfile, JointFitsRecoverSharedParameters) {
   std::mt19937_64 rng(7u);
   const auto x = grid(-25, 25, 1.0);
   const double noise = 0.002;
-  std::vector<gp::Profile> par, hyp;
+  std::vector<ga::Profile> par, hyp;
   for (double y : {-2.0, -4.0, -6.0, -8.0, -10.0}) {
-    par.push_back(noisy(y, x, gp::parabolic_profile(x, y, 0.8, 1.0), noise, rng));
-    hyp.push_back(noisy(y, x, gp::hyperbolic_profile(x, y, 0.5, 1.0, 1.0), noise, rng));
+    par.push_back(noisy(y, x, ga::parabolic_profile(x, y, 0.8, 1.0), noise, rng));
+    hyp.push_back(noisy(y, x, ga::hyperbolic_profile(x, y, 0.5, 1.0, 1.0), noise, rng));
   }
-  const auto fp = gp::fit_parabolic_joint(par);
+  const auto fp = ga::fit_parabolic_joint(par);
   expect_within(fp, "D", 0.8, 4);
   expect_within(fp, "amplitude", 1.0, 4);
   expect_good_chi2(fp);
-  const auto fh = gp::fit_hyperbolic_joint(hyp);
+  const auto fh = ga::fit_hyperbolic_joint(hyp);
   expect_within(fh, "c", 0.5, 4);
   expect_within(fh, "w", 1.0, 4);
   expect_good_chi2(fh);
@@ -224,22 +224,22 @@ TEST(StaticProfile, CompareTheoriesPicksTheGeneratingModel) {
   const double noise = 0.002;
   const std::vector<double> ys{-2.0, -4.0, -6.0, -8.0, -10.0};
   std::vector<std::vector<double>> refs;
-  for (double y : ys) refs.push_back(gp::flamant_profile(x, y, 1.0));
-  for (gp::Model truth : {gp::Model::parabolic, gp::Model::hyperbolic, gp::Model::elastic}) {
-    std::vector<gp::Profile> data;
+  for (double y : ys) refs.push_back(ga::flamant_profile(x, y, 1.0));
+  for (ga::Model truth : {ga::Model::parabolic, ga::Model::hyperbolic, ga::Model::elastic}) {
+    std::vector<ga::Profile> data;
     for (std::size_t k = 0; k < ys.size(); ++k) {
       const double y = ys[k];
-      std::vector<double> v = truth == gp::Model::parabolic  ? gp::parabolic_profile(x, y, 0.8, 1.0)
-                              : truth == gp::Model::hyperbolic ? gp::hyperbolic_profile(x, y, 0.5, 1.0, 1.0)
+      std::vector<double> v = truth == ga::Model::parabolic  ? ga::parabolic_profile(x, y, 0.8, 1.0)
+                              : truth == ga::Model::hyperbolic ? ga::hyperbolic_profile(x, y, 0.5, 1.0, 1.0)
                                                                : refs[k];
       data.push_back(noisy(y, x, v, noise, rng));
     }
-    const auto cmp = gp::compare_theories(data, refs);
+    const auto cmp = ga::compare_theories(data, refs);
     ASSERT_TRUE(cmp.has_elastic);
-    EXPECT_EQ(cmp.best, truth) << "joint, truth " << gp::to_string(truth) << ", got "
-                               << gp::to_string(cmp.best);
+    EXPECT_EQ(cmp.best, truth) << "joint, truth " << ga::to_string(truth) << ", got "
+                               << ga::to_string(cmp.best);
     for (const auto& h : cmp.heights) {
-      EXPECT_EQ(h.best, truth) << "y = " << h.y << ", truth " << gp::to_string(truth)
+      EXPECT_EQ(h.best, truth) << "y = " << h.y << ", truth " << ga::to_string(truth)
                                << ": parabolic " << h.parabolic.reduced_chi2 << ", hyperbolic "
                                << h.hyperbolic.reduced_chi2 << ", elastic "
                                << h.elastic.reduced_chi2;
@@ -254,7 +254,7 @@ TEST(StaticProfile, WidthSlope) {
   const std::vector<double> y{2, 4, 6, 8, 10};
   std::vector<double> w;
   for (double yi : y) w.push_back(1.15 * yi);
-  auto s = gp::width_slope(y, w);
+  auto s = ga::width_slope(y, w);
   EXPECT_NEAR(s.slope_origin, 1.15, 1e-14);
   EXPECT_NEAR(s.slope_origin_error, 0.0, 1e-12);
   EXPECT_NEAR(s.slope, 1.15, 1e-13);
@@ -262,11 +262,11 @@ TEST(StaticProfile, WidthSlope) {
   EXPECT_NEAR(s.slope_error, 0.0, 1e-12);
   w.clear();
   for (double yi : y) w.push_back(0.7 + 1.3 * yi);
-  s = gp::width_slope(y, w);
+  s = ga::width_slope(y, w);
   EXPECT_NEAR(s.slope, 1.3, 1e-13);
   EXPECT_NEAR(s.intercept, 0.7, 1e-12);
 
-  s = gp::width_slope({1, 2, 3, 4}, {1, 3, 2, std::nan("")});  // the NaN width is skipped
+  s = ga::width_slope({1, 2, 3, 4}, {1, 3, 2, std::nan("")});  // the NaN width is skipped
   EXPECT_EQ(s.n, 3);
   EXPECT_NEAR(s.slope_origin, 13.0 / 14.0, 1e-14);
   EXPECT_NEAR(s.slope_origin_error, std::sqrt((378.0 / 196.0) / 2.0 / 14.0), 1e-14);
@@ -280,14 +280,14 @@ TEST(StaticProfile, WidthSlope) {
 // equal dilatation above), σ_xy even. A 10% weaker dilatation gives 0.1.
 TEST(StaticProfile, SymmetryOfCompressionAndDilatation) {
   const auto x = grid(-20, 20, 1.0);
-  const auto below = gp::flamant_profile(x, -5.0, 1.0);
+  const auto below = ga::flamant_profile(x, -5.0, 1.0);
   std::vector<double> above(below), weaker(below);
   for (double& v : above) v = -v;
   for (double& v : weaker) v = -0.9 * v;
-  EXPECT_NEAR(gp::symmetry(below, above), 0.0, 1e-15);
-  EXPECT_NEAR(gp::symmetry(below, weaker), 0.1, 1e-12);
-  EXPECT_NEAR(gp::symmetry(below, below, gp::Parity::even), 0.0, 1e-15);
-  EXPECT_NEAR(gp::symmetry(below, below), 2.0, 1e-12);  // same sign above: not the mirror image
-  EXPECT_TRUE(std::isnan(gp::symmetry(std::vector<double>(3, 0.0), std::vector<double>(3, 1.0))));
-  EXPECT_THROW(gp::symmetry({1.0}, {1.0, 2.0}), granwave::InputError);
+  EXPECT_NEAR(ga::symmetry(below, above), 0.0, 1e-15);
+  EXPECT_NEAR(ga::symmetry(below, weaker), 0.1, 1e-12);
+  EXPECT_NEAR(ga::symmetry(below, below, ga::Parity::even), 0.0, 1e-15);
+  EXPECT_NEAR(ga::symmetry(below, below), 2.0, 1e-12);  // same sign above: not the mirror image
+  EXPECT_TRUE(std::isnan(ga::symmetry(std::vector<double>(3, 0.0), std::vector<double>(3, 1.0))));
+  EXPECT_THROW(ga::symmetry({1.0}, {1.0, 2.0}), granwave::InputError);
 }

@@ -1,8 +1,8 @@
-// The analysis of a run (probes/analysis.h) on synthetic run.h5 files of known content: /static is
+// The analysis of a run (analysis/analysis.h) on synthetic run.h5 files of known content: /static is
 // an elastic strip solution, the probe series have a known arrival-time/distance slope, the stored
 // events are those of the online detector.
 #include "tests/scratch_dir.h"
-#include "probes/analysis.h"
+#include "analysis/analysis.h"
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
@@ -20,6 +20,7 @@
 #include "probes/h5.h"
 #include "sim/errors.h"
 
+namespace ga = granwave::analysis;
 namespace gp = granwave::probes;
 namespace fs = std::filesystem;
 
@@ -129,19 +130,19 @@ class JsonChecker {
   std::set<std::string> keys_;
 };
 
-gp::AnalysisOptions options() { return gp::AnalysisOptions{}; }
+ga::AnalysisOptions options() { return ga::AnalysisOptions{}; }
 
 }  // namespace
 
 // --- the JSON writer ----------------------------------------------------------------------------
 
 TEST(Json, WritesValidJsonWithNullForNonFinite) {
-  gp::Json j = gp::Json::object();
+  ga::Json j = ga::Json::object();
   j.set("a", 1.5).set("text", "quote \" backslash \\ newline \n tab \t bell \x07");
-  j.set("nan", std::nan("")).set("inf", HUGE_VAL).set("flag", true).set("none", gp::Json());
-  gp::Json arr = gp::Json::array();
-  arr.push(1).push("two").push(gp::Json::object().set("k", -3e-12));
-  j.set("list", arr).set("numbers", gp::Json::numbers({1, std::nan(""), 3}));
+  j.set("nan", std::nan("")).set("inf", HUGE_VAL).set("flag", true).set("none", ga::Json());
+  ga::Json arr = ga::Json::array();
+  arr.push(1).push("two").push(ga::Json::object().set("k", -3e-12));
+  j.set("list", arr).set("numbers", ga::Json::numbers({1, std::nan(""), 3}));
   j.set("a", 2.0);  // replaces
   const std::string text = j.dump(2);
   JsonChecker check(text);
@@ -151,7 +152,7 @@ TEST(Json, WritesValidJsonWithNullForNonFinite) {
   EXPECT_NE(text.find("\"inf\": null"), std::string::npos);
   EXPECT_NE(text.find("\"a\": 2"), std::string::npos);
   EXPECT_NE(text.find("\\u0007"), std::string::npos);
-  EXPECT_TRUE(JsonChecker(gp::Json::object().dump(0)).valid());
+  EXPECT_TRUE(JsonChecker(ga::Json::object().dump(0)).valid());
   EXPECT_FALSE(JsonChecker("{\"a\": 1,}").valid());  // the checker itself is strict
   EXPECT_FALSE(JsonChecker("{\"a\": nan}").valid());
   EXPECT_FALSE(JsonChecker("{\"a\": [1, 2}").valid());
@@ -161,10 +162,10 @@ TEST(Json, WritesValidJsonWithNullForNonFinite) {
 
 TEST(ReadRun, SyntheticRunGeometryFieldAndEvents) {
   const fs::path dir = temp_dir("read");
-  gp::SyntheticRun spec;
-  const gp::ResponseField truth = gp::write_synthetic_run((dir / "run.h5").string(), spec);
+  ga::SyntheticRun spec;
+  const gp::ResponseField truth = ga::write_synthetic_run((dir / "run.h5").string(), spec);
   ASSERT_FALSE(fs::exists(dir / "run.h5.tmp"));
-  const gp::RunData run = gp::read_run((dir / "run.h5").string());
+  const ga::RunData run = ga::read_run((dir / "run.h5").string());
   EXPECT_EQ(run.info.status, "complete");
   EXPECT_NEAR(run.info.lx, 41 * spec.cell, 1e-12);
   EXPECT_EQ(run.info.lx_source, "reference contacts across the periodic seam");
@@ -179,7 +180,7 @@ TEST(ReadRun, SyntheticRunGeometryFieldAndEvents) {
   ASSERT_GE(run.events.size(), 2u + 4u * 4u);  // perturb, A B A' B' per probe, equilibrium
   EXPECT_EQ(run.events.front().kind, "perturb");
   EXPECT_EQ(run.events.back().kind, "equilibrium");
-  const gp::Geometry g = gp::geometry_of(run.info, 0.28);
+  const ga::Geometry g = ga::geometry_of(run.info, 0.28);
   EXPECT_NEAR(g.lx, 41.0, 1e-9);
   EXPECT_NEAR(g.force_height, 20.0, 1e-9);
   EXPECT_NEAR(g.strip_height, 40.0, 1e-9);
@@ -189,11 +190,11 @@ TEST(ReadRun, SyntheticRunGeometryFieldAndEvents) {
 TEST(ReadRun, PeriodFromTheSeamWhenCellsDoNotTile) {
   // L_x = 40.4 l: the grid still has 41 columns (two clipped at the seam), nx·l would be 1.5 % off.
   const fs::path dir = temp_dir("seam");
-  gp::SyntheticRun spec;
+  ga::SyntheticRun spec;
   spec.lx = 40.4;
   spec.samples = 64;
-  gp::write_synthetic_run((dir / "run.h5").string(), spec);
-  const gp::RunData run = gp::read_run((dir / "run.h5").string());
+  ga::write_synthetic_run((dir / "run.h5").string(), spec);
+  const ga::RunData run = ga::read_run((dir / "run.h5").string());
   EXPECT_EQ(run.field.nx, 41);
   EXPECT_NEAR(run.info.lx / spec.cell, 40.4, 1e-9);
   EXPECT_LT(std::abs(run.field.x.front()), 20.0);  // the clipped seam column's centroid moved inwards
@@ -205,7 +206,7 @@ TEST(ReadStrings, FixedAndVariableLength) {
   const std::vector<std::string> v{"A", "B'", "equilibrium", ""};
   {
     auto f = granwave::h5::File::create((dir / "s.h5").string());
-    gp::write_strings(f, "/var/kind", v, "1", "variable-length");
+    ga::write_strings(f, "/var/kind", v, "1", "variable-length");
     // Fixed-length, null-terminated, padded to the longest (as a C writer would store them).
     const hid_t type = H5Tcopy(H5T_C_S1);
     H5Tset_size(type, 12);
@@ -232,18 +233,18 @@ TEST(ReadStrings, FixedAndVariableLength) {
 
 TEST(ReadRun, MissingOrGarbledFilesAreInputErrors) {
   const fs::path dir = temp_dir("bad");
-  EXPECT_THROW(gp::read_run((dir / "nope.h5").string()), granwave::InputError);
+  EXPECT_THROW(ga::read_run((dir / "nope.h5").string()), granwave::InputError);
   {
     std::ofstream(dir / "garbled.h5") << "this is not HDF5\n";
   }
-  EXPECT_THROW(gp::read_run((dir / "garbled.h5").string()), granwave::InputError);
+  EXPECT_THROW(ga::read_run((dir / "garbled.h5").string()), granwave::InputError);
   {
     auto f = granwave::h5::File::create((dir / "empty.h5").string());
     f.attr("/", "scene", std::string("name = \"x\"\n"));
     f.commit();
   }
   try {
-    gp::read_run((dir / "empty.h5").string());
+    ga::read_run((dir / "empty.h5").string());
     FAIL() << "expected InputError";
   } catch (const granwave::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("force_x"), std::string::npos) << e.what();
@@ -254,14 +255,14 @@ TEST(ReadRun, MissingOrGarbledFilesAreInputErrors) {
 
 TEST(AnalyzeStatic, ExactElasticStripIsRecognised) {
   const fs::path dir = temp_dir("exact");
-  gp::SyntheticRun spec;
+  ga::SyntheticRun spec;
   spec.samples = 64;
-  gp::write_synthetic_run((dir / "run.h5").string(), spec);
-  const gp::RunData run = gp::read_run((dir / "run.h5").string());
-  const gp::StaticAnalysis s = gp::analyze_static(run.field, gp::geometry_of(run.info, spec.nu), options());
+  ga::write_synthetic_run((dir / "run.h5").string(), spec);
+  const ga::RunData run = ga::read_run((dir / "run.h5").string());
+  const ga::StaticAnalysis s = ga::analyze_static(run.field, ga::geometry_of(run.info, spec.nu), options());
   ASSERT_EQ(s.rows.size(), 38u);  // y = −19 … 19 without 0
   ASSERT_EQ(s.references.size(), 4u);
-  const gp::ReferenceComparison& strip = s.references[2];
+  const ga::ReferenceComparison& strip = s.references[2];
   ASSERT_EQ(strip.name, "strip_rough");
   // The same field analysed the same way: identical widths and slopes.
   EXPECT_NEAR(s.slope_below.slope_origin, strip.slope_below.slope_origin, 1e-9);
@@ -279,7 +280,7 @@ TEST(AnalyzeStatic, ExactElasticStripIsRecognised) {
   EXPECT_LT(s.symmetry_xy.mean, 1e-6);
   // The layer carries the whole force below it, the strip about half: they differ, and the layer
   // is clearly not what this field is.
-  const gp::ReferenceComparison& layer = s.references[0];
+  const ga::ReferenceComparison& layer = s.references[0];
   ASSERT_EQ(layer.name, "layer_rough");
   EXPECT_GT(layer.rms_yy, 0.2);
   EXPECT_GT(std::abs(layer.slope_below.slope_origin - strip.slope_below.slope_origin), 0.01);
@@ -287,27 +288,27 @@ TEST(AnalyzeStatic, ExactElasticStripIsRecognised) {
 
 TEST(AnalyzeStatic, NoisyElasticStripFitsElasticWithOnePeak) {
   const fs::path dir = temp_dir("noisy");
-  gp::SyntheticRun spec;
+  ga::SyntheticRun spec;
   spec.samples = 64;
   spec.noise = 5e-4;  // [1/l]; σ_yy·l/f is 0.3 at |y| = 1 and ≈ 0.02 near the walls
-  const gp::ResponseField clean = gp::write_synthetic_run((dir / "run.h5").string(), spec);
-  const gp::RunData run = gp::read_run((dir / "run.h5").string());
-  const gp::Geometry g = gp::geometry_of(run.info, spec.nu);
-  const gp::StaticAnalysis s = gp::analyze_static(run.field, g, options());
-  const gp::ReferenceComparison& strip = s.references[2];
+  const gp::ResponseField clean = ga::write_synthetic_run((dir / "run.h5").string(), spec);
+  const ga::RunData run = ga::read_run((dir / "run.h5").string());
+  const ga::Geometry g = ga::geometry_of(run.info, spec.nu);
+  const ga::StaticAnalysis s = ga::analyze_static(run.field, g, options());
+  const ga::ReferenceComparison& strip = s.references[2];
   // W/|y| of the simulation matches the elastic reference's within its error.
   const double k = s.slope_below.slope_origin, ke = s.slope_below.slope_origin_error;
   EXPECT_NEAR(k, strip.slope_below.slope_origin, std::max(3 * ke, 0.01 * k)) << "± " << ke;
   EXPECT_NEAR(s.slope_above.slope_origin, strip.slope_above.slope_origin, std::max(3 * s.slope_above.slope_origin_error, 0.01 * k));
-  for (const gp::RowProfile& r : s.rows) EXPECT_EQ(r.peaks, 1) << "y = " << r.y;
+  for (const ga::RowProfile& r : s.rows) EXPECT_EQ(r.peaks, 1) << "y = " << r.y;
   EXPECT_TRUE(s.single_peak);
   ASSERT_TRUE(s.has_fits_below);
   ASSERT_TRUE(s.has_fits_above);
-  EXPECT_EQ(s.fits_below.best, gp::Model::elastic);
-  EXPECT_EQ(s.fits_above.best, gp::Model::elastic);
+  EXPECT_EQ(s.fits_below.best, ga::Model::elastic);
+  EXPECT_EQ(s.fits_above.best, ga::Model::elastic);
   EXPECT_NEAR(s.fits_below.elastic.amplitude, 1.0, 0.01);
   int elastic_rows = 0;
-  for (const auto& h : s.fits_below.heights) elastic_rows += h.best == gp::Model::elastic;
+  for (const auto& h : s.fits_below.heights) elastic_rows += h.best == ga::Model::elastic;
   EXPECT_GE(elastic_rows, static_cast<int>(s.fits_below.heights.size()) * 3 / 4);
   EXPECT_EQ(s.follows, "strip");
   (void)clean;
@@ -317,9 +318,9 @@ TEST(AnalyzeStatic, EnsembleErrorsAreFitWeights) {
   // 20 noisy copies of the strip field, averaged: the standard errors become absolute weights, so
   // the elastic joint fit's reduced χ² is ≈ 1 (errors estimated from 20 samples: E ≈ 19/17).
   const fs::path dir = temp_dir("ensemble");
-  gp::SyntheticRun spec;
+  ga::SyntheticRun spec;
   spec.samples = 64;
-  const gp::ResponseField clean = gp::write_synthetic_run((dir / "run.h5").string(), spec);
+  const gp::ResponseField clean = ga::write_synthetic_run((dir / "run.h5").string(), spec);
   std::mt19937_64 rng(11);
   std::normal_distribution<double> n(0.0, 2e-3);
   std::vector<gp::ResponseField> fields;
@@ -331,15 +332,15 @@ TEST(AnalyzeStatic, EnsembleErrorsAreFitWeights) {
   }
   const gp::ResponseField mean = gp::average_fields(fields);
   ASSERT_TRUE(mean.has_errors());
-  gp::Geometry g;
+  ga::Geometry g;
   g.lx = 41;
   g.force_height = 20;
   g.strip_height = 40;
   g.nu = spec.nu;
-  const gp::StaticAnalysis s = gp::analyze_static(mean, g, options());
+  const ga::StaticAnalysis s = ga::analyze_static(mean, g, options());
   ASSERT_TRUE(s.has_fits_below);
   ASSERT_FALSE(s.rows.front().yy_error.empty());
-  EXPECT_EQ(s.fits_below.best, gp::Model::elastic);
+  EXPECT_EQ(s.fits_below.best, ga::Model::elastic);
   EXPECT_GT(s.fits_below.elastic.reduced_chi2, 0.8);
   EXPECT_LT(s.fits_below.elastic.reduced_chi2, 1.6);
   EXPECT_GT(s.fits_below.parabolic.reduced_chi2, 3.0);
@@ -349,32 +350,32 @@ TEST(AnalyzeStatic, EnsembleErrorsAreFitWeights) {
 
 TEST(AnalyzeWaves, SpeedFrequencyAndEventsOfASyntheticFront) {
   const fs::path dir = temp_dir("waves");
-  gp::SyntheticRun spec;
-  gp::write_synthetic_run((dir / "run.h5").string(), spec);
-  const gp::RunData run = gp::read_run((dir / "run.h5").string());
-  const gp::WaveAnalysis w = gp::analyze_waves(run, options());
+  ga::SyntheticRun spec;
+  ga::write_synthetic_run((dir / "run.h5").string(), spec);
+  const ga::RunData run = ga::read_run((dir / "run.h5").string());
+  const ga::WaveAnalysis w = ga::analyze_waves(run, options());
   ASSERT_EQ(w.probes.size(), 4u);
   EXPECT_FALSE(w.resampled);
   EXPECT_NEAR(w.dt, spec.dt, 1e-15);
   EXPECT_EQ(w.reference_probe, 0);
   // Arrival time against distance has slope 1/c: all three arrival sets recover c.
-  for (const gp::WaveSpeed* c : {&w.envelope, &w.correlation, &w.front}) {
+  for (const ga::WaveSpeed* c : {&w.envelope, &w.correlation, &w.front}) {
     EXPECT_NEAR(c->speed, spec.wave_speed, 0.01 * spec.wave_speed);
     EXPECT_TRUE(std::isfinite(c->speed_error));
     EXPECT_LT(c->speed_error, 0.01 * spec.wave_speed);
     EXPECT_EQ(c->fit.points, 4);
   }
   EXPECT_NEAR(w.front.delay, spec.delay, 0.5e-6);
-  for (const gp::ProbeWaves& p : w.probes) {
+  for (const ga::ProbeWaves& p : w.probes) {
     // The damped oscillation is among the dominant frequencies.
     bool found = false;
-    for (const gp::SpectralPeak& pk : p.dominant)
+    for (const ga::SpectralPeak& pk : p.dominant)
       found = found || std::abs(pk.frequency - spec.oscillation_frequency) < 3 * p.spectrum.resolution;
     EXPECT_TRUE(found) << "probe at y = " << p.y;
     EXPECT_GT(p.correlation_coefficient, 0.9);
     // Offline events: all four found, and the same as the online detector's.
     ASSERT_EQ(p.checks.size(), 4u);
-    for (const gp::EventCheck& c : p.checks) {
+    for (const ga::EventCheck& c : p.checks) {
       EXPECT_TRUE(c.offline_found) << c.kind;
       EXPECT_TRUE(c.stored_found) << c.kind;
       EXPECT_TRUE(c.match) << c.kind << " dt = " << c.delta;
@@ -387,13 +388,13 @@ TEST(AnalyzeWaves, SpeedFrequencyAndEventsOfASyntheticFront) {
 
 TEST(AnalyzeWaves, ShiftedStoredEventsAreReportedAsMismatch) {
   const fs::path dir = temp_dir("shift");
-  gp::SyntheticRun spec;
+  ga::SyntheticRun spec;
   spec.event_shift = 1e-6;  // 20 samples
-  gp::write_synthetic_run((dir / "run.h5").string(), spec);
-  const gp::WaveAnalysis w = gp::analyze_waves(gp::read_run((dir / "run.h5").string()), options());
+  ga::write_synthetic_run((dir / "run.h5").string(), spec);
+  const ga::WaveAnalysis w = ga::analyze_waves(ga::read_run((dir / "run.h5").string()), options());
   EXPECT_TRUE(w.has_stored_events);
   EXPECT_FALSE(w.events_match);
-  for (const gp::ProbeWaves& p : w.probes) {
+  for (const ga::ProbeWaves& p : w.probes) {
     EXPECT_FALSE(p.checks[0].match);
     EXPECT_NEAR(p.checks[0].delta, -1e-6, 1e-12);
     EXPECT_TRUE(p.checks[1].match);  // B was stored unshifted
@@ -401,7 +402,7 @@ TEST(AnalyzeWaves, ShiftedStoredEventsAreReportedAsMismatch) {
 }
 
 TEST(AnalyzeWaves, NonUniformTimesAreResampled) {
-  gp::RunData run;
+  ga::RunData run;
   run.info.cell = 0.5e-3;
   run.info.wall_bottom = -20;
   run.info.wall_top = 20;
@@ -417,7 +418,7 @@ TEST(AnalyzeWaves, NonUniformTimesAreResampled) {
       run.sigma_yy[p].push_back(0.5 * (1 + std::tanh((t - ta) / 3e-7)) * (1 + std::exp(-std::max(t - ta, 0.0) / 5e-6)));
     }
   run.sigma_xx = run.sigma_xy = run.sigma_yy;
-  const gp::WaveAnalysis w = gp::analyze_waves(run, options());
+  const ga::WaveAnalysis w = ga::analyze_waves(run, options());
   EXPECT_TRUE(w.resampled);
   EXPECT_NEAR(w.envelope.speed, c, 0.02 * c);
   EXPECT_NEAR(w.correlation.speed, c, 0.02 * c);
@@ -429,11 +430,11 @@ TEST(AnalyzeWaves, NonUniformTimesAreResampled) {
 
 TEST(WriteAnalysis, ThreeFilesWithValidJsonAndDocumentedKeys) {
   const fs::path dir = temp_dir("files");
-  gp::SyntheticRun spec;
+  ga::SyntheticRun spec;
   spec.noise = 5e-4;
-  gp::write_synthetic_run((dir / "run.h5").string(), spec);
-  const gp::Analysis a = gp::analyze_run(gp::read_run((dir / "run.h5").string()), 0.28, options());
-  const auto paths = gp::write_analysis(a, (dir / "out").string());
+  ga::write_synthetic_run((dir / "run.h5").string(), spec);
+  const ga::Analysis a = ga::analyze_run(ga::read_run((dir / "run.h5").string()), 0.28, options());
+  const auto paths = ga::write_analysis(a, (dir / "out").string());
   ASSERT_EQ(paths.size(), 3u);
   for (const auto& p : paths) EXPECT_TRUE(fs::exists(p)) << p;
   for (const auto& e : fs::directory_iterator(dir / "out")) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
@@ -456,7 +457,7 @@ TEST(WriteAnalysis, ThreeFilesWithValidJsonAndDocumentedKeys) {
         "fits.below.joint.hyperbolic.c", "fits.above.best", "fits.below.per_row.best"})
     EXPECT_TRUE(json.keys().count(key)) << key;
   // Every documented key prefix exists (the docs table names them in backticks).
-  const std::string docs = gp::summary_docs();
+  const std::string docs = ga::summary_docs();
   EXPECT_NE(docs.find("`waves.speed_{envelope,correlation,front}_m_per_s`"), std::string::npos);
   EXPECT_NE(text.str().find("\"follows\": \"strip\""), std::string::npos);
   EXPECT_NE(text.str().find("\"events_match\": true"), std::string::npos);
@@ -467,7 +468,7 @@ TEST(WriteAnalysis, ThreeFilesWithValidJsonAndDocumentedKeys) {
   EXPECT_NE(report.str().find("follows the strip"), std::string::npos);
   EXPECT_NE(report.str().find("The offline events match the stored ones"), std::string::npos);
   EXPECT_NE(report.str().find("## summary.json"), std::string::npos);
-  EXPECT_NE(report.str().find(gp::wave_speed_guidance()), std::string::npos);  // which speed to quote
+  EXPECT_NE(report.str().find(ga::wave_speed_guidance()), std::string::npos);  // which speed to quote
   EXPECT_NE(report.str().find("m/s"), std::string::npos);
 
   const auto h5 = granwave::h5::File::open((dir / "out" / "analysis.h5").string());

@@ -1,4 +1,4 @@
-#include "probes/spectrum.h"
+#include "analysis/spectrum.h"
 
 #include <fftw3.h>
 
@@ -13,7 +13,7 @@
 
 #include "sim/errors.h"
 
-namespace granwave::probes {
+namespace granwave::analysis {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -409,4 +409,4 @@ WaveSpeed wave_speed_from_arrivals(const std::vector<double>& distances,
   return speed_from_fit(fit_line(distances, times, w));
 }
 
-}  // namespace granwave::probes
+}  // namespace granwave::analysis

@@ -13,7 +13,7 @@
 #include <limits>
 #include <vector>
 
-namespace granwave::probes {
+namespace granwave::analysis {
 
 // ---------------------------------------------------------------------------------------------
 // Amplitude spectrum
@@ -154,4 +154,4 @@ WaveSpeed wave_speed_from_arrivals(const std::vector<double>& distances,
                                    const std::vector<double>& times,
                                    const std::vector<double>& time_errors);
 
-}  // namespace granwave::probes
+}  // namespace granwave::analysis
