@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "analysis/analysis.h"
+#include "analysis/analysis_file.h"
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "cli/progress.h"

@@ -10,7 +10,7 @@
 #include <limits>
 #include <sstream>
 
-#include "analysis/analysis.h"
+#include "analysis/options.h"
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "cli/progress.h"

@@ -8,7 +8,7 @@ Each file is recognised by what it holds (DESIGN §5, probes/run_file.h):
   run.h5       /reference, /probes, /events,   -> Fig. 3a: sigma_yy(t) at the probes, A B A' B' marked
                /static, /grid                  -> Fig. 4a: static sigma_xx, sigma_yy, sigma_xy profiles
   analysis.h5  /statics, /elastic, /waves       -> Fig. 4a from its profiles per unit force, with the
-               (analysis/analysis.cpp write_h5)      elastic references of the run's walls as lines
+               (analysis/analysis_file.cpp write_h5)      elastic references of the run's walls as lines
                                                 -> Fig. 4b: W against depth, fitted slopes, elastic W
                                                 -> spectra of the probes, arrival time against distance
                (other layouts are searched for x + sigma_* + depth|y, width|fwhm + depth|y,

@@ -1,11 +1,14 @@
 # Test folders mirror the source folders: one GoogleTest executable per module.
 find_package(GTest REQUIRED)
 include(GoogleTest)
+# The synthetic run.h5 of the analysis tests, shared with the CLI tests.
+add_library(granwave_test_synthetic_run STATIC analysis/synthetic_run.cpp)
+target_link_libraries(granwave_test_synthetic_run PUBLIC granwave_analysis)
 foreach(module sim probes analysis render cli)
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/test_*.cpp)
   if(sources)
     add_executable(test_${module} ${sources})
-    target_link_libraries(test_${module} PRIVATE granwave_cli GTest::gtest_main)
+    target_link_libraries(test_${module} PRIVATE granwave_cli granwave_test_synthetic_run GTest::gtest_main)
     target_compile_definitions(test_${module} PRIVATE
       GRANWAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GRANWAVE_BINARY="$<TARGET_FILE:granwave>")
     add_dependencies(test_${module} granwave)

@@ -17,11 +17,16 @@
 #include <sstream>
 #include <string>
 
+#include "analysis/analysis_file.h"
+#include "analysis/report.h"
+#include "analysis/summary.h"
 #include "probes/h5.h"
 #include "sim/errors.h"
+#include "tests/analysis/synthetic_run.h"
 
 namespace ga = granwave::analysis;
 namespace gp = granwave::probes;
+namespace gt = granwave::test;
 namespace fs = std::filesystem;
 
 namespace {
@@ -162,8 +167,8 @@ TEST(Json, WritesValidJsonWithNullForNonFinite) {
 
 TEST(ReadRun, SyntheticRunGeometryFieldAndEvents) {
   const fs::path dir = temp_dir("read");
-  ga::SyntheticRun spec;
-  const gp::ResponseField truth = ga::write_synthetic_run((dir / "run.h5").string(), spec);
+  gt::SyntheticRun spec;
+  const gp::ResponseField truth = gt::write_synthetic_run((dir / "run.h5").string(), spec);
   ASSERT_FALSE(fs::exists(dir / "run.h5.tmp"));
   const ga::RunData run = ga::read_run((dir / "run.h5").string());
   EXPECT_EQ(run.info.status, "complete");
@@ -190,10 +195,10 @@ TEST(ReadRun, SyntheticRunGeometryFieldAndEvents) {
 TEST(ReadRun, PeriodFromTheSeamWhenCellsDoNotTile) {
   // L_x = 40.4 l: the grid still has 41 columns (two clipped at the seam), nx·l would be 1.5 % off.
   const fs::path dir = temp_dir("seam");
-  ga::SyntheticRun spec;
+  gt::SyntheticRun spec;
   spec.lx = 40.4;
   spec.samples = 64;
-  ga::write_synthetic_run((dir / "run.h5").string(), spec);
+  gt::write_synthetic_run((dir / "run.h5").string(), spec);
   const ga::RunData run = ga::read_run((dir / "run.h5").string());
   EXPECT_EQ(run.field.nx, 41);
   EXPECT_NEAR(run.info.lx / spec.cell, 40.4, 1e-9);
@@ -255,9 +260,9 @@ TEST(ReadRun, MissingOrGarbledFilesAreInputErrors) {
 
 TEST(AnalyzeStatic, ExactElasticStripIsRecognised) {
   const fs::path dir = temp_dir("exact");
-  ga::SyntheticRun spec;
+  gt::SyntheticRun spec;
   spec.samples = 64;
-  ga::write_synthetic_run((dir / "run.h5").string(), spec);
+  gt::write_synthetic_run((dir / "run.h5").string(), spec);
   const ga::RunData run = ga::read_run((dir / "run.h5").string());
   const ga::StaticAnalysis s = ga::analyze_static(run.field, ga::geometry_of(run.info, spec.nu), options());
   ASSERT_EQ(s.rows.size(), 38u);  // y = −19 … 19 without 0
@@ -288,10 +293,10 @@ TEST(AnalyzeStatic, ExactElasticStripIsRecognised) {
 
 TEST(AnalyzeStatic, NoisyElasticStripFitsElasticWithOnePeak) {
   const fs::path dir = temp_dir("noisy");
-  ga::SyntheticRun spec;
+  gt::SyntheticRun spec;
   spec.samples = 64;
   spec.noise = 5e-4;  // [1/l]; σ_yy·l/f is 0.3 at |y| = 1 and ≈ 0.02 near the walls
-  const gp::ResponseField clean = ga::write_synthetic_run((dir / "run.h5").string(), spec);
+  const gp::ResponseField clean = gt::write_synthetic_run((dir / "run.h5").string(), spec);
   const ga::RunData run = ga::read_run((dir / "run.h5").string());
   const ga::Geometry g = ga::geometry_of(run.info, spec.nu);
   const ga::StaticAnalysis s = ga::analyze_static(run.field, g, options());
@@ -318,9 +323,9 @@ TEST(AnalyzeStatic, EnsembleErrorsAreFitWeights) {
   // 20 noisy copies of the strip field, averaged: the standard errors become absolute weights, so
   // the elastic joint fit's reduced χ² is ≈ 1 (errors estimated from 20 samples: E ≈ 19/17).
   const fs::path dir = temp_dir("ensemble");
-  ga::SyntheticRun spec;
+  gt::SyntheticRun spec;
   spec.samples = 64;
-  const gp::ResponseField clean = ga::write_synthetic_run((dir / "run.h5").string(), spec);
+  const gp::ResponseField clean = gt::write_synthetic_run((dir / "run.h5").string(), spec);
   std::mt19937_64 rng(11);
   std::normal_distribution<double> n(0.0, 2e-3);
   std::vector<gp::ResponseField> fields;
@@ -350,8 +355,8 @@ TEST(AnalyzeStatic, EnsembleErrorsAreFitWeights) {
 
 TEST(AnalyzeWaves, SpeedFrequencyAndEventsOfASyntheticFront) {
   const fs::path dir = temp_dir("waves");
-  ga::SyntheticRun spec;
-  ga::write_synthetic_run((dir / "run.h5").string(), spec);
+  gt::SyntheticRun spec;
+  gt::write_synthetic_run((dir / "run.h5").string(), spec);
   const ga::RunData run = ga::read_run((dir / "run.h5").string());
   const ga::WaveAnalysis w = ga::analyze_waves(run, options());
   ASSERT_EQ(w.probes.size(), 4u);
@@ -388,9 +393,9 @@ TEST(AnalyzeWaves, SpeedFrequencyAndEventsOfASyntheticFront) {
 
 TEST(AnalyzeWaves, ShiftedStoredEventsAreReportedAsMismatch) {
   const fs::path dir = temp_dir("shift");
-  ga::SyntheticRun spec;
+  gt::SyntheticRun spec;
   spec.event_shift = 1e-6;  // 20 samples
-  ga::write_synthetic_run((dir / "run.h5").string(), spec);
+  gt::write_synthetic_run((dir / "run.h5").string(), spec);
   const ga::WaveAnalysis w = ga::analyze_waves(ga::read_run((dir / "run.h5").string()), options());
   EXPECT_TRUE(w.has_stored_events);
   EXPECT_FALSE(w.events_match);
@@ -430,9 +435,9 @@ TEST(AnalyzeWaves, NonUniformTimesAreResampled) {
 
 TEST(WriteAnalysis, ThreeFilesWithValidJsonAndDocumentedKeys) {
   const fs::path dir = temp_dir("files");
-  ga::SyntheticRun spec;
+  gt::SyntheticRun spec;
   spec.noise = 5e-4;
-  ga::write_synthetic_run((dir / "run.h5").string(), spec);
+  gt::write_synthetic_run((dir / "run.h5").string(), spec);
   const ga::Analysis a = ga::analyze_run(ga::read_run((dir / "run.h5").string()), 0.28, options());
   const auto paths = ga::write_analysis(a, (dir / "out").string());
   ASSERT_EQ(paths.size(), 3u);

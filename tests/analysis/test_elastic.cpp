@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "analysis/analysis.h"
 #include "analysis/static_profile.h"
+#include "analysis/summary.h"
 #include "sim/errors.h"
 
 namespace granwave::analysis::elastic {

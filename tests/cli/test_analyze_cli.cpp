@@ -12,8 +12,9 @@
 #include <string>
 
 #include "tests/scratch_dir.h"
+#include "analysis/options.h"
 #include "cli/scene.h"
-#include "analysis/analysis.h"
+#include "tests/analysis/synthetic_run.h"
 
 namespace fs = std::filesystem;
 namespace ga = granwave::analysis;
@@ -57,14 +58,14 @@ bool looks_like_json(const std::string& t) {
 /// A synthetic run made as `granwave run` would make it for `scene` (its resolved text, seed and
 /// event rules), so the offline events can match the stored ones.
 void synthetic_run(const fs::path& path, const granwave::Scene& scene, double noise, std::uint64_t noise_seed) {
-  ga::SyntheticRun spec;
+  granwave::test::SyntheticRun spec;
   spec.scene_text = granwave::cli::resolved_scene_toml(scene);
   spec.seed = static_cast<long>(scene.seed);
   spec.noise = noise;
   spec.noise_seed = noise_seed;
   spec.samples = 2000;
   spec.rules = ga::event_rules(scene.events, spec.force, spec.cell);
-  ga::write_synthetic_run(path.string(), spec);
+  granwave::test::write_synthetic_run(path.string(), spec);
 }
 
 }  // namespace

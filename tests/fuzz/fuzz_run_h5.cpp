@@ -1,4 +1,4 @@
-// libFuzzer harness: the readers of run.h5 — analysis/analysis.cpp read_run (`analyze`, `green`)
+// libFuzzer harness: the readers of run.h5 — analysis/run_data.cpp read_run (`analyze`, `green`)
 // and render/run_reader.cpp RunReader (`render`: grid, reference packing, static field, force
 // changes, every snapshot).
 #include <cstddef>
@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "fuzz_input.h"
-#include "analysis/analysis.h"
+#include "analysis/run_data.h"
 #include "render/run_reader.h"
 #include "sim/errors.h"
 

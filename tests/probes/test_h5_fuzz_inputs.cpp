@@ -7,7 +7,7 @@
 #include <functional>
 #include <string>
 
-#include "analysis/analysis.h"
+#include "analysis/run_data.h"
 #include "probes/packing_io.h"
 #include "render/run_reader.h"
 #include "sim/errors.h"

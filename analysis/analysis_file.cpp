@@ -1,0 +1,249 @@
+#include "analysis/analysis_file.h"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <stdexcept>
+#include <tuple>
+
+#include "analysis/report.h"
+#include "analysis/summary.h"
+#include "granwave_version.h"
+#include "probes/h5.h"
+#include "sim/errors.h"
+
+namespace granwave::analysis {
+
+void write_strings(h5::File& file, const std::string& name, const std::vector<std::string>& values,
+                   const std::string& units, const std::string& description) {
+  const auto slash = name.find_last_of('/');
+  if (slash != std::string::npos && slash > 0) file.ensure_group(name.substr(0, slash));
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, H5T_VARIABLE);
+  const hsize_t dims[1] = {values.size()};
+  const hid_t space = H5Screate_simple(1, dims, nullptr);
+  const hid_t d = H5Dcreate2(file.id(), name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  herr_t st = d < 0 ? -1 : 0;
+  if (d >= 0 && !values.empty()) {
+    std::vector<const char*> ptr;
+    for (const std::string& s : values) ptr.push_back(s.c_str());
+    st = H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptr.data());
+  }
+  if (d >= 0) H5Dclose(d);
+  H5Sclose(space);
+  H5Tclose(type);
+  if (st < 0) throw std::runtime_error("HDF5: write string dataset " + name);
+  file.attr(name, "units", units);
+  file.attr(name, "description", description);
+}
+
+namespace {
+
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+
+std::vector<double> flatten(const std::vector<std::vector<double>>& rows) {
+  std::vector<double> out;
+  for (const auto& r : rows) out.insert(out.end(), r.begin(), r.end());
+  return out;
+}
+
+void write_h5(const Analysis& a, const std::string& path) {
+  h5::File f = h5::File::create(path);
+  f.attr("/", "granwave_version", std::string(GRANWAVE_VERSION));
+  f.attr("/", "git_hash", std::string(GRANWAVE_GIT_HASH));
+  f.attr("/", "kind", a.kind);
+  f.attr("/", "source", a.info.path);
+  f.attr("/", "scene_name", a.info.scene_name);
+  f.attr("/", "scene", a.info.scene_text);
+  f.attr("/", "seed", a.info.seed);
+  f.attr("/", "description", std::string("granwave analyze/green: waves, static response, elastic references, theory fits; "
+                                         "x, y in units of the cell l from the force, y upward; stresses per unit force in 1/l"));
+  f.ensure_group("/geometry");
+  f.attr("/geometry", "cell", a.info.cell);
+  f.attr("/geometry", "lx_l", a.geometry.lx);
+  f.attr("/geometry", "force_height_l", a.geometry.force_height);
+  f.attr("/geometry", "strip_height_l", a.geometry.strip_height);
+  f.attr("/geometry", "nu", a.geometry.nu);
+  f.attr("/geometry", "walls", std::string(walls_name(a.geometry.rough)));
+  f.attr("/geometry", "force", a.info.force());
+
+  if (a.waves && !a.waves->probes.empty()) {
+    const WaveAnalysis& w = *a.waves;
+    const std::size_t P = w.probes.size();
+    std::vector<double> pos, dist, te, tc, cc, tf, dom_f, dom_a, ev_off, ev_st, ev_off_v, ev_st_v;
+    std::vector<std::uint8_t> match;
+    const std::size_t D = a.options.dominant_count;
+    std::size_t K = 0;
+    for (const ProbeWaves& p : w.probes) K = std::max(K, p.spectrum.frequency.size());
+    std::vector<double> freq, amp(P * K, kNan);
+    for (std::size_t i = 0; i < P; ++i) {
+      const ProbeWaves& p = w.probes[i];
+      pos.push_back(p.x), pos.push_back(p.y);
+      dist.push_back(p.distance);
+      te.push_back(p.arrival_envelope);
+      tc.push_back(p.arrival_correlation);
+      cc.push_back(p.correlation_coefficient);
+      tf.push_back(p.arrival_front);
+      for (std::size_t k = 0; k < D; ++k) {
+        dom_f.push_back(k < p.dominant.size() ? p.dominant[k].frequency : kNan);
+        dom_a.push_back(k < p.dominant.size() ? p.dominant[k].amplitude : kNan);
+      }
+      if (p.spectrum.frequency.size() == K && freq.empty()) freq = p.spectrum.frequency;
+      std::copy(p.spectrum.amplitude.begin(), p.spectrum.amplitude.end(), amp.begin() + long(i * K));
+      for (const EventCheck& c : p.checks) {
+        ev_off.push_back(c.offline_time);
+        ev_st.push_back(c.stored_time);
+        ev_off_v.push_back(c.offline_value);
+        ev_st_v.push_back(c.stored_value);
+        match.push_back(c.match ? 1 : 0);
+      }
+    }
+    f.write_matrix("/waves/probe_position", pos, P, 2, "l", "probe cells (x, y) relative to the force, y upward");
+    f.write("/waves/distance", dist, "m", "distance of each probe from the force");
+    f.write("/waves/arrival_envelope", te, "s", "first time the envelope of the analytic signal of d(sigma_yy)/dt reaches the fraction (attribute) of its maximum");
+    f.attr("/waves/arrival_envelope", "fraction", a.options.envelope_fraction);
+    f.write("/waves/arrival_correlation", tc, "s", "arrival at the reference probe + lag of the cross-correlation of d(sigma_yy)/dt");
+    f.attr("/waves/arrival_correlation", "reference_probe", static_cast<long>(w.reference_probe));
+    f.write("/waves/correlation_coefficient", cc, "1", "normalised cross-correlation at the lag");
+    f.write("/waves/arrival_front", tf, "s", "front arrival of the event rules (probes/events.h rule 3)");
+    f.write_matrix("/waves/dominant_frequency", dom_f, P, D, "Hz", "largest spectral peaks of d(sigma_yy)/dt per probe, largest first (NaN: fewer)");
+    f.write_matrix("/waves/dominant_amplitude", dom_a, P, D, "N/m", "amplitude of the sigma_yy spectrum at those peaks");
+    f.write("/waves/spectrum/frequency", freq, "Hz", "frequency axis of the one-sided amplitude spectra");
+    f.write_matrix("/waves/spectrum/amplitude", amp, P, K, "N/m",
+                   "amplitude spectrum of sigma_yy(t) - sigma_yy(end) for t >= 0, window (attribute), per probe");
+    f.attr("/waves/spectrum/amplitude", "window", std::string(a.options.window == SpectralWindow::hann ? "hann" : "other"));
+    for (auto [name, sp] : {std::pair{"envelope", &w.envelope}, {"correlation", &w.correlation}, {"front", &w.front}}) {
+      const std::string g = std::string("/waves/speed/") + name;
+      f.write_scalar(g + "/speed", sp->speed, "m/s", "wave speed, 1/slope of arrival time against distance");
+      f.write_scalar(g + "/speed_error", sp->speed_error, "m/s", "standard error of the speed");
+      f.write_scalar(g + "/delay", sp->delay, "s", "intercept of arrival time against distance");
+    }
+    f.write_matrix("/waves/events/offline_time", ev_off, P, 4, "s", "offline event times per probe, columns A, B, A', B' (NaN: not found)");
+    f.write_matrix("/waves/events/stored_time", ev_st, P, 4, "s", "the run's /events times per probe, columns A, B, A', B' (NaN: none)");
+    f.write_matrix("/waves/events/offline_value", ev_off_v, P, 4, "N/m", "offline event values (B, B': smoothed level)");
+    f.write_matrix("/waves/events/stored_value", ev_st_v, P, 4, "N/m", "the run's event values");
+    f.write("/waves/events/match", match, "1", "1 where offline and stored agree (both absent, or within the tolerance), per probe x {A, B, A', B'}");
+    write_strings(f, "/waves/events/kinds", kEventKinds, "1", "column order of the event tables");
+    f.attr("/waves/events/match", "tolerance", a.options.event_tolerance * w.dt);
+  }
+
+  const StaticAnalysis& s = a.statics;
+  const std::size_t R = s.rows.size(), N = s.x.size();
+  std::vector<double> ry, w, pk;
+  std::vector<std::vector<double>> xx, yy, xy, exx, eyy, exy;
+  for (const RowProfile& r : s.rows) {
+    ry.push_back(r.y);
+    w.push_back(r.fwhm.width);
+    pk.push_back(r.peaks);
+    xx.push_back(r.xx), yy.push_back(r.yy), xy.push_back(r.xy);
+    if (!r.yy_error.empty()) exx.push_back(r.xx_error), eyy.push_back(r.yy_error), exy.push_back(r.xy_error);
+  }
+  f.write("/statics/x", s.x, "l", "column centroids relative to the force");
+  f.write("/statics/y", ry, "l", "heights of the analysed rows relative to the force (y < 0 below)");
+  f.write_matrix("/statics/sigma_xx", flatten(xx), R, N, "1/l", "sigma_xx * l / f per row, compression positive");
+  f.write_matrix("/statics/sigma_yy", flatten(yy), R, N, "1/l", "sigma_yy * l / f per row, compression positive");
+  f.write_matrix("/statics/sigma_xy", flatten(xy), R, N, "1/l", "sigma_xy * l / f per row");
+  if (!eyy.empty()) {
+    f.write_matrix("/statics/sigma_xx_error", flatten(exx), R, N, "1/l", "standard error of the ensemble mean");
+    f.write_matrix("/statics/sigma_yy_error", flatten(eyy), R, N, "1/l", "standard error of the ensemble mean");
+    f.write_matrix("/statics/sigma_xy_error", flatten(exy), R, N, "1/l", "standard error of the ensemble mean");
+  }
+  f.write("/statics/fwhm", w, "l", "full width at half maximum of sigma_yy (of -sigma_yy above the force); NaN if unbounded");
+  f.write("/statics/peaks", pk, "1", "number of significant peaks of +-sigma_yy");
+  f.write_scalar("/statics/width_slope_below", s.slope_below.slope_origin, "1", "W/|y| below the force, fit W = k|y|");
+  f.write_scalar("/statics/width_slope_below_error", s.slope_below.slope_origin_error, "1", "its standard error");
+  f.write_scalar("/statics/width_slope_above", s.slope_above.slope_origin, "1", "W/|y| above the force, fit W = k|y|");
+  f.write_scalar("/statics/width_slope_above_error", s.slope_above.slope_origin_error, "1", "its standard error");
+  std::vector<double> sd, sx, sy, sxy;
+  for (const SymmetryAt& m : s.symmetry) sd.push_back(m.distance), sx.push_back(m.xx), sy.push_back(m.yy), sxy.push_back(m.xy);
+  f.write("/statics/symmetry/distance", sd, "l", "|y| of the compared rows");
+  f.write("/statics/symmetry/xx", sx, "1", "||s(x,-|y|) + s(x,|y|)|| / ||s(x,-|y|)|| for sigma_xx (odd)");
+  f.write("/statics/symmetry/yy", sy, "1", "the same for sigma_yy (odd)");
+  f.write("/statics/symmetry/xy", sxy, "1", "||s(x,-|y|) - s(x,|y|)|| / ||s(x,-|y|)|| for sigma_xy (even)");
+
+  for (const ReferenceComparison& r : s.references) {
+    const std::string g = "/elastic/" + r.name;
+    f.write(g + "/y", r.y, "l", "rows where the reference was evaluated (heights relative to the force)");
+    f.write_matrix(g + "/sigma_xx", flatten(r.xx), r.y.size(), N, "1/l", "elastic sigma_xx per unit force on /statics/x");
+    f.write_matrix(g + "/sigma_yy", flatten(r.yy), r.y.size(), N, "1/l", "elastic sigma_yy per unit force on /statics/x");
+    f.write_matrix(g + "/sigma_xy", flatten(r.xy), r.y.size(), N, "1/l", "elastic sigma_xy per unit force on /statics/x");
+    f.write(g + "/fwhm", r.fwhm, "l", "FWHM of +-sigma_yy per row");
+    f.write_scalar(g + "/width_slope_below", r.slope_below.slope_origin, "1", "W/|y| below the force");
+    f.write_scalar(g + "/rms_yy", r.rms_yy, "1", "||sim - ref|| / ||ref|| of sigma_yy below the force");
+    f.attr(g, "height_l", r.problem.height);
+    f.attr(g, "force_height_l", r.problem.resolved_force_height());
+    f.attr(g, "nu", r.problem.nu);
+    f.attr(g, "load_width_l", r.problem.load_width);
+  }
+
+  for (auto [side, has, c] : {std::tuple{"below", s.has_fits_below, &s.fits_below}, {"above", s.has_fits_above, &s.fits_above}}) {
+    if (!has) continue;
+    const std::string g = std::string("/fits/") + side;
+    std::vector<double> y, ce, cp, ch, pa, pd, hc, hw, ea;
+    std::vector<std::string> best;
+    for (const auto& h : c->heights) {
+      y.push_back(h.y);
+      ce.push_back(h.elastic.reduced_chi2), cp.push_back(h.parabolic.reduced_chi2), ch.push_back(h.hyperbolic.reduced_chi2);
+      pd.push_back(h.parabolic.param("D"));
+      pa.push_back(h.parabolic.amplitude);
+      hc.push_back(h.hyperbolic.param("c"));
+      hw.push_back(h.hyperbolic.param("w"));
+      ea.push_back(h.elastic.amplitude);
+      best.push_back(to_string(h.best));
+    }
+    f.write(g + "/y", y, "l", "row heights");
+    f.write(g + "/reduced_chi2_elastic", ce, "1", "reduced chi^2 of the elastic (strip) fit per row");
+    f.write(g + "/reduced_chi2_parabolic", cp, "1", "reduced chi^2 of the parabolic fit per row");
+    f.write(g + "/reduced_chi2_hyperbolic", ch, "1", "reduced chi^2 of the hyperbolic fit per row");
+    f.write(g + "/parabolic_D", pd, "l", "parabolic diffusion length D (s^2 = 2 D |y|) per row");
+    f.write(g + "/parabolic_amplitude", pa, "1", "parabolic amplitude (fraction of f) per row");
+    f.write(g + "/hyperbolic_c", hc, "1", "hyperbolic slope c of the characteristics per row");
+    f.write(g + "/hyperbolic_w", hw, "l", "hyperbolic peak width per row");
+    f.write(g + "/elastic_amplitude", ea, "1", "elastic amplitude (fraction of f) per row");
+    write_strings(f, g + "/best", best, "1", "model with the lowest reduced chi^2 per row");
+    f.attr(g, "best_joint", std::string(to_string(c->best)));
+    f.attr(g, "joint_reduced_chi2_elastic", c->elastic.reduced_chi2);
+    f.attr(g, "joint_reduced_chi2_parabolic", c->parabolic.reduced_chi2);
+    f.attr(g, "joint_reduced_chi2_hyperbolic", c->hyperbolic.reduced_chi2);
+  }
+  f.commit();
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw IoError(tmp + ": cannot create file: " + std::strerror(errno));
+    out << text;
+    out.close();
+    if (!out) {
+      const int err = errno;
+      std::remove(tmp.c_str());
+      throw IoError(tmp + ": write failed: " + std::strerror(err));
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw IoError(tmp + ": cannot rename to " + path + ": " + ec.message());
+}
+
+}  // namespace
+
+std::vector<std::string> write_analysis(const Analysis& a, const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw InputError(dir + ": cannot create the folder: " + ec.message());
+  const std::string h5 = dir + "/analysis.h5", js = dir + "/summary.json", md = dir + "/report.md";
+  write_h5(a, h5);
+  write_text(js, summary_json(a).dump(2) + "\n");
+  write_text(md, report_markdown(a));
+  return {h5, js, md};
+}
+
+}  // namespace granwave::analysis

@@ -1,0 +1,23 @@
+#pragma once
+/// analysis.h5 (the arrays, each dataset with `units` and `description`), and the three files of an
+/// analysis together.
+#include <string>
+#include <vector>
+
+#include "analysis/analysis.h"
+
+namespace granwave::h5 {
+class File;
+}
+
+namespace granwave::analysis {
+
+/// Writes a 1-D variable-length string dataset with its `units` and `description`.
+void write_strings(h5::File& file, const std::string& name, const std::vector<std::string>& values,
+                   const std::string& units, const std::string& description);
+
+/// Writes <dir>/analysis.h5, <dir>/summary.json and <dir>/report.md, each under a temporary name
+/// renamed when complete. Returns the three paths.
+std::vector<std::string> write_analysis(const Analysis& analysis, const std::string& dir);
+
+}  // namespace granwave::analysis

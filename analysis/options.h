@@ -1,0 +1,27 @@
+#pragma once
+/// The parameters of the analysis, and the event rules of a scene as the run applies them.
+#include <cstddef>
+
+#include "analysis/spectrum.h"
+#include "probes/events.h"
+#include "sim/scene.h"
+
+namespace granwave::analysis {
+
+/// The event rules of a scene (its `events` keys) as the run applies them: the threshold is a
+/// fraction of f/l, so min_amplitude = threshold · force / cell [N/m].
+probes::EventRules event_rules(const EventSpec& spec, double force, double cell);
+
+/// Parameters of the analysis; every one has a unit.
+struct AnalysisOptions {
+  double load_width = 0.5;          ///< [l] standard deviation of the Gaussian load of the references
+  double wall_margin = 0.5;         ///< [l] rows whose centre is closer to a wall are not analysed
+  double peak_prominence = 0.25;    ///< [-] a peak counts if its prominence ≥ this × the maximum
+  std::size_t dominant_count = 3;   ///< [1] dominant frequencies reported per probe
+  double envelope_fraction = 0.5;   ///< [-] envelope arrival: fraction of the envelope's maximum
+  double event_tolerance = 2.0;     ///< [samples] offline and stored event times match within this
+  SpectralWindow window = SpectralWindow::hann;  ///< taper of the spectra
+  probes::EventRules rules;                 ///< event rules for the offline detection (event_rules() of the run's scene)
+};
+
+}  // namespace granwave::analysis

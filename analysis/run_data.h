@@ -1,0 +1,65 @@
+#pragma once
+/// The run.h5 reader of the analysis (layout: probes/run_file.h): provenance, geometry, probe
+/// series, the static field and the stored events of one run.
+#include <string>
+#include <vector>
+
+#include "probes/ensemble.h"
+
+namespace granwave::analysis {
+
+/// One row of the run's /events table.
+struct StoredEvent {
+  std::string kind;    ///< "perturb", "A", "B", "A'", "B'", "equilibrium", "unstable", …
+  std::string rule;    ///< the sentence of the rule that fired
+  long step = 0;       ///< [1]
+  double time = 0.0;   ///< [s]
+  int probe = -1;      ///< [1] probe index, −1: none
+  double value = 0.0;  ///< [N/m] (or [1] for events without a stress)
+};
+
+/// What a run is, besides its series and fields: provenance and geometry.
+struct RunInfo {
+  std::string path;              ///< the run file
+  std::string scene_name;        ///< root @scene_name
+  std::string scene_text;        ///< root @scene: the resolved scene (TOML)
+  std::string status;            ///< root @status: complete | interrupted | unstable
+  std::string granwave_version;  ///< of the run
+  std::string git_hash;          ///< of the run
+  long seed = 0;                 ///< [1]
+  double force_x = 0.0, force_y = 0.0;  ///< [N] the point force
+  double mean_force = 0.0;       ///< [N] ⟨f⟩ of the reference packing
+  double timestep = 0.0;         ///< [s]
+  double friction = 0.0;         ///< [-] μ_f during the run
+  double damping = 0.0;          ///< [1/s]
+  double cell = 0.0;             ///< [m] coarse-graining cell l
+  double lx = 0.0;               ///< [m] period in x
+  std::string lx_source;         ///< where lx came from (see read_run)
+  double wall_bottom = 0.0;      ///< [l] height of the bottom wall's boundary relative to the force (< 0)
+  double wall_top = 0.0;         ///< [l] height of the top wall's boundary relative to the force (> 0)
+  std::string wall_source;       ///< how the walls were located (see read_run)
+
+  /// |f| [N].
+  double force() const;
+};
+
+/// Everything the analysis reads from one run.h5.
+struct RunData {
+  RunInfo info;
+  std::vector<double> probe_x, probe_y;           ///< [l] probe cells relative to the force
+  std::vector<double> time;                       ///< [s] T samples, t = 0 when the force switches on
+  std::vector<std::vector<double>> sigma_xx, sigma_yy, sigma_xy;  ///< [N/m] [probe][sample]
+  probes::ResponseField field;                            ///< /static per unit force σ·l/f [1/l]
+  std::vector<StoredEvent> events;                ///< /events (empty if the run has none)
+};
+
+/// Reads a run file. The period L_x is /grid@lx or /box[0] if the file has them; else it is
+/// measured from the reference contacts that cross the periodic seam (L_x = |Δx| + √((R_i+R_j)² −
+/// Δy²) for touching grains, median over those contacts, accurate to the overlaps); else nx·cell,
+/// which exceeds it by up to 2 cells. The walls' boundaries are the mean height of the wall grains
+/// (/reference is_wall) that touch a mobile grain in the reference contacts — the centres the
+/// contact forces reach — else the innermost wall-grain centres, else the grid's outer cell edges.
+/// Throws InputError naming the file and what is missing or inconsistent.
+RunData read_run(const std::string& path);
+
+}  // namespace granwave::analysis
