@@ -40,6 +40,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(PNG REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED CONFIG)
+find_package(nlohmann_json 3 REQUIRED)
 
 # Version and git hash are stamped into every output file; regenerated at every build.
 add_custom_target(granwave_version ALL

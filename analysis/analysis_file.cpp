@@ -241,7 +241,7 @@ std::vector<std::string> write_analysis(const Analysis& a, const std::string& di
   if (ec) throw InputError(dir + ": cannot create the folder: " + ec.message());
   const std::string h5 = dir + "/analysis.h5", js = dir + "/summary.json", md = dir + "/report.md";
   write_h5(a, h5);
-  write_text(js, summary_json(a).dump(2) + "\n");
+  write_text(js, summary_text(a));
   write_text(md, report_markdown(a));
   return {h5, js, md};
 }

@@ -1,10 +1,14 @@
 #include "analysis/summary.h"
 
+#include <nlohmann/json.hpp>
+
 #include <map>
 
 #include "granwave_version.h"
 
 namespace granwave::analysis {
+
+using Json = nlohmann::ordered_json;
 
 namespace {
 
@@ -17,64 +21,64 @@ std::string param_key(const std::string& name) {
 Json fit_json(const FitResult& r) {
   Json j = Json::object();
   for (std::size_t i = 0; i < r.names.size(); ++i) {
-    j.set(param_key(r.names[i]), r.params[i]);
-    j.set(param_key(r.names[i]) + "_error", r.std_errors[i]);
+    j[param_key(r.names[i])] = r.params[i];
+    j[param_key(r.names[i]) + "_error"] = r.std_errors[i];
   }
-  j.set("amplitude_used", r.amplitude);
-  j.set("reduced_chi2", r.reduced_chi2);
-  j.set("chi2", r.chi2);
-  j.set("rms_per_l", r.rms);
-  j.set("dof", r.dof);
-  j.set("converged", r.converged);
+  j["amplitude_used"] = r.amplitude;
+  j["reduced_chi2"] = r.reduced_chi2;
+  j["chi2"] = r.chi2;
+  j["rms_per_l"] = r.rms;
+  j["dof"] = r.dof;
+  j["converged"] = r.converged;
   return j;
 }
 
 Json comparison_json(const TheoryComparison& c) {
   Json j = Json::object();
-  j.set("best", to_string(c.best));
+  j["best"] = to_string(c.best);
   Json joint = Json::object();
-  joint.set("elastic", fit_json(c.elastic));
-  joint.set("parabolic", fit_json(c.parabolic));
-  joint.set("hyperbolic", fit_json(c.hyperbolic));
-  j.set("joint", joint);
+  joint["elastic"] = fit_json(c.elastic);
+  joint["parabolic"] = fit_json(c.parabolic);
+  joint["hyperbolic"] = fit_json(c.hyperbolic);
+  j["joint"] = joint;
   Json y = Json::array(), best = Json::array(), ce = Json::array(), cp = Json::array(), ch = Json::array();
   std::map<std::string, long> counts{{"elastic", 0}, {"parabolic", 0}, {"hyperbolic", 0}};
   for (const auto& h : c.heights) {
-    y.push(h.y);
-    best.push(to_string(h.best));
+    y.push_back(h.y);
+    best.push_back(to_string(h.best));
     ++counts[to_string(h.best)];
-    ce.push(h.elastic.reduced_chi2);
-    cp.push(h.parabolic.reduced_chi2);
-    ch.push(h.hyperbolic.reduced_chi2);
+    ce.push_back(h.elastic.reduced_chi2);
+    cp.push_back(h.parabolic.reduced_chi2);
+    ch.push_back(h.hyperbolic.reduced_chi2);
   }
   Json per = Json::object();
-  per.set("y_l", y);
-  per.set("best", best);
-  per.set("reduced_chi2_elastic", ce);
-  per.set("reduced_chi2_parabolic", cp);
-  per.set("reduced_chi2_hyperbolic", ch);
-  j.set("per_row", per);
+  per["y_l"] = y;
+  per["best"] = best;
+  per["reduced_chi2_elastic"] = ce;
+  per["reduced_chi2_parabolic"] = cp;
+  per["reduced_chi2_hyperbolic"] = ch;
+  j["per_row"] = per;
   Json cnt = Json::object();
-  for (const auto& [k, v] : counts) cnt.set(k, v);
-  j.set("best_counts", cnt);
+  for (const auto& [k, v] : counts) cnt[k] = v;
+  j["best_counts"] = cnt;
   return j;
 }
 
 void slope_json(const WidthSlope& s, const std::string& prefix, Json& j) {
-  j.set(prefix, s.slope_origin);
-  j.set(prefix + "_error", s.slope_origin_error);
-  j.set(prefix + "_affine", s.slope);
-  j.set(prefix + "_affine_error", s.slope_error);
-  j.set(prefix + "_intercept_l", s.intercept);
-  j.set(prefix + "_points", s.n);
+  j[prefix] = s.slope_origin;
+  j[prefix + "_error"] = s.slope_origin_error;
+  j[prefix + "_affine"] = s.slope;
+  j[prefix + "_affine_error"] = s.slope_error;
+  j[prefix + "_intercept_l"] = s.intercept;
+  j[prefix + "_points"] = s.n;
 }
 
 Json stats_json(const probes::ScalarStats& s) {
   Json j = Json::object();
-  j.set("mean", s.mean);
-  j.set("std_dev", s.std_dev);
-  j.set("std_error", s.std_error);
-  j.set("n", s.n);
+  j["mean"] = s.mean;
+  j["std_dev"] = s.std_dev;
+  j["std_error"] = s.std_error;
+  j["n"] = s.n;
   return j;
 }
 
@@ -82,171 +86,175 @@ Json stats_json(const probes::ScalarStats& s) {
 
 Json summary_json(const Analysis& a) {
   Json root = Json::object();
-  root.set("format", "granwave-analysis-summary/1");
-  root.set("kind", a.kind);
-  root.set("source", a.info.path);
-  root.set("scene_name", a.info.scene_name);
-  root.set("seed", a.info.seed);
-  root.set("status", a.info.status);
-  root.set("run_granwave_version", a.info.granwave_version);
-  root.set("run_git_hash", a.info.git_hash);
-  root.set("granwave_version", GRANWAVE_VERSION);
-  root.set("git_hash", GRANWAVE_GIT_HASH);
+  root["format"] = "granwave-analysis-summary/1";
+  root["kind"] = a.kind;
+  root["source"] = a.info.path;
+  root["scene_name"] = a.info.scene_name;
+  root["seed"] = a.info.seed;
+  root["status"] = a.info.status;
+  root["run_granwave_version"] = a.info.granwave_version;
+  root["run_git_hash"] = a.info.git_hash;
+  root["granwave_version"] = GRANWAVE_VERSION;
+  root["git_hash"] = GRANWAVE_GIT_HASH;
 
   Json geo = Json::object();
-  geo.set("cell_m", a.info.cell);
-  geo.set("lx_l", a.geometry.lx);
-  geo.set("lx_source", a.info.lx_source);
-  geo.set("force_height_l", a.geometry.force_height);
-  geo.set("strip_height_l", a.geometry.strip_height);
-  geo.set("wall_source", a.info.wall_source);
-  geo.set("nu", a.geometry.nu);
-  geo.set("walls", walls_name(a.geometry.rough));
-  geo.set("friction", a.info.friction);
-  geo.set("force_N", a.info.force());
-  geo.set("mean_force_N", a.info.mean_force);
-  root.set("geometry", geo);
+  geo["cell_m"] = a.info.cell;
+  geo["lx_l"] = a.geometry.lx;
+  geo["lx_source"] = a.info.lx_source;
+  geo["force_height_l"] = a.geometry.force_height;
+  geo["strip_height_l"] = a.geometry.strip_height;
+  geo["wall_source"] = a.info.wall_source;
+  geo["nu"] = a.geometry.nu;
+  geo["walls"] = walls_name(a.geometry.rough);
+  geo["friction"] = a.info.friction;
+  geo["force_N"] = a.info.force();
+  geo["mean_force_N"] = a.info.mean_force;
+  root["geometry"] = geo;
 
   if (a.waves) {
     const WaveAnalysis& w = *a.waves;
     Json wj = Json::object();
-    wj.set("component", "sigma_yy");
-    wj.set("dt_s", w.dt);
-    wj.set("duration_s", w.duration);
-    wj.set("resampled", w.resampled);
-    wj.set("reference_probe", w.reference_probe);
-    wj.set("correlation_window_s", w.correlation_window);
+    wj["component"] = "sigma_yy";
+    wj["dt_s"] = w.dt;
+    wj["duration_s"] = w.duration;
+    wj["resampled"] = w.resampled;
+    wj["reference_probe"] = w.reference_probe;
+    wj["correlation_window_s"] = w.correlation_window;
     Json probes = Json::array();
     for (const ProbeWaves& p : w.probes) {
       Json pj = Json::object();
-      pj.set("x_l", p.x);
-      pj.set("y_l", p.y);
-      pj.set("distance_m", p.distance);
-      pj.set("arrival_envelope_s", p.arrival_envelope);
-      pj.set("arrival_correlation_s", p.arrival_correlation);
-      pj.set("correlation_coefficient", p.correlation_coefficient);
-      pj.set("arrival_front_s", p.arrival_front);
+      pj["x_l"] = p.x;
+      pj["y_l"] = p.y;
+      pj["distance_m"] = p.distance;
+      pj["arrival_envelope_s"] = p.arrival_envelope;
+      pj["arrival_correlation_s"] = p.arrival_correlation;
+      pj["correlation_coefficient"] = p.correlation_coefficient;
+      pj["arrival_front_s"] = p.arrival_front;
       Json fr = Json::array(), am = Json::array();
-      for (const SpectralPeak& pk : p.dominant) fr.push(pk.frequency), am.push(pk.amplitude);
-      pj.set("dominant_frequencies_Hz", fr);
-      pj.set("dominant_amplitudes_N_per_m", am);
-      pj.set("spectrum_resolution_Hz", p.spectrum.resolution);
+      for (const SpectralPeak& pk : p.dominant) fr.push_back(pk.frequency), am.push_back(pk.amplitude);
+      pj["dominant_frequencies_Hz"] = fr;
+      pj["dominant_amplitudes_N_per_m"] = am;
+      pj["spectrum_resolution_Hz"] = p.spectrum.resolution;
       Json ev = Json::array();
       for (const EventCheck& c : p.checks) {
         Json cj = Json::object();
-        cj.set("kind", c.kind);
-        cj.set("offline_time_s", c.offline_time);
-        cj.set("stored_time_s", c.stored_time);
-        cj.set("delta_s", c.delta);
-        cj.set("offline_value_N_per_m", c.offline_value);
-        cj.set("stored_value_N_per_m", c.stored_value);
-        cj.set("match", c.match);
-        ev.push(cj);
+        cj["kind"] = c.kind;
+        cj["offline_time_s"] = c.offline_time;
+        cj["stored_time_s"] = c.stored_time;
+        cj["delta_s"] = c.delta;
+        cj["offline_value_N_per_m"] = c.offline_value;
+        cj["stored_value_N_per_m"] = c.stored_value;
+        cj["match"] = c.match;
+        ev.push_back(cj);
       }
-      pj.set("events", ev);
-      pj.set("events_match", p.events_match);
-      probes.push(pj);
+      pj["events"] = ev;
+      pj["events_match"] = p.events_match;
+      probes.push_back(pj);
     }
-    wj.set("probes", probes);
+    wj["probes"] = probes;
     for (auto [name, s] : {std::pair{"envelope", &w.envelope}, {"correlation", &w.correlation}, {"front", &w.front}}) {
-      wj.set(std::string("speed_") + name + "_m_per_s", s->speed);
-      wj.set(std::string("speed_") + name + "_error_m_per_s", s->speed_error);
-      wj.set(std::string("delay_") + name + "_s", s->delay);
+      wj[std::string("speed_") + name + "_m_per_s"] = s->speed;
+      wj[std::string("speed_") + name + "_error_m_per_s"] = s->speed_error;
+      wj[std::string("delay_") + name + "_s"] = s->delay;
     }
-    wj.set("events_stored", w.has_stored_events);
-    wj.set("events_match", w.has_stored_events ? Json(w.events_match) : Json());
-    wj.set("event_tolerance_s", a.options.event_tolerance * w.dt);
+    wj["events_stored"] = w.has_stored_events;
+    wj["events_match"] = w.has_stored_events ? Json(w.events_match) : Json();
+    wj["event_tolerance_s"] = a.options.event_tolerance * w.dt;
     Json notes = Json::array();
-    for (const auto& n : w.notes) notes.push(n);
-    wj.set("notes", notes);
-    root.set("waves", wj);
+    for (const auto& n : w.notes) notes.push_back(n);
+    wj["notes"] = notes;
+    root["waves"] = wj;
   }
 
   const StaticAnalysis& s = a.statics;
   Json st = Json::object();
   Json y = Json::array(), wd = Json::array(), pk = Json::array(), yy0 = Json::array(), area = Json::array();
   for (const RowProfile& r : s.rows) {
-    y.push(r.y);
-    wd.push(r.fwhm.width);
-    pk.push(r.peaks);
-    yy0.push(r.fwhm.peak_value * (r.y > 0 ? -1.0 : 1.0));
+    y.push_back(r.y);
+    wd.push_back(r.fwhm.width);
+    pk.push_back(r.peaks);
+    yy0.push_back(r.fwhm.peak_value * (r.y > 0 ? -1.0 : 1.0));
     double sum = 0;
     for (std::size_t j = 0; j + 1 < s.x.size(); ++j) sum += 0.5 * (r.yy[j] + r.yy[j + 1]) * (s.x[j + 1] - s.x[j]);
-    area.push(sum);
+    area.push_back(sum);
   }
-  st.set("rows_y_l", y);
-  st.set("fwhm_l", wd);
-  st.set("peaks", pk);
-  st.set("peak_sigma_yy_per_l", yy0);
-  st.set("force_fraction", area);
+  st["rows_y_l"] = y;
+  st["fwhm_l"] = wd;
+  st["peaks"] = pk;
+  st["peak_sigma_yy_per_l"] = yy0;
+  st["force_fraction"] = area;
   slope_json(s.slope_below, "width_slope_below", st);
   slope_json(s.slope_above, "width_slope_above", st);
-  st.set("single_peak", s.single_peak);
+  st["single_peak"] = s.single_peak;
   Json sym = Json::object();
   Json sd = Json::array(), sx = Json::array(), sy = Json::array(), sxy = Json::array();
-  for (const SymmetryAt& m : s.symmetry) sd.push(m.distance), sx.push(m.xx), sy.push(m.yy), sxy.push(m.xy);
-  sym.set("distance_l", sd);
-  sym.set("xx", sx);
-  sym.set("yy", sy);
-  sym.set("xy", sxy);
-  sym.set("mean_xx", s.symmetry_xx.mean);
-  sym.set("mean_yy", s.symmetry_yy.mean);
-  sym.set("mean_xy", s.symmetry_xy.mean);
-  st.set("symmetry", sym);
+  for (const SymmetryAt& m : s.symmetry) sd.push_back(m.distance), sx.push_back(m.xx), sy.push_back(m.yy), sxy.push_back(m.xy);
+  sym["distance_l"] = sd;
+  sym["xx"] = sx;
+  sym["yy"] = sy;
+  sym["xy"] = sxy;
+  sym["mean_xx"] = s.symmetry_xx.mean;
+  sym["mean_yy"] = s.symmetry_yy.mean;
+  sym["mean_xy"] = s.symmetry_xy.mean;
+  st["symmetry"] = sym;
   Json snotes = Json::array();
-  for (const auto& n : s.notes) snotes.push(n);
-  st.set("notes", snotes);
-  root.set("statics", st);
+  for (const auto& n : s.notes) snotes.push_back(n);
+  st["notes"] = snotes;
+  root["statics"] = st;
 
   Json el = Json::object();
-  el.set("walls", walls_name(a.geometry.rough));
-  el.set("follows", s.follows);
-  el.set("closest", s.closest);
-  el.set("load_width_l", a.options.load_width);
+  el["walls"] = walls_name(a.geometry.rough);
+  el["follows"] = s.follows;
+  el["closest"] = s.closest;
+  el["load_width_l"] = a.options.load_width;
   Json refs = Json::object();
   for (const ReferenceComparison& r : s.references) {
     Json rj = Json::object();
-    rj.set("height_l", r.problem.height);
-    rj.set("force_height_l", r.problem.resolved_force_height());
+    rj["height_l"] = r.problem.height;
+    rj["force_height_l"] = r.problem.resolved_force_height();
     slope_json(r.slope_below, "width_slope_below", rj);
     if (r.problem.kind == elastic::ElasticProblem::Kind::Strip) slope_json(r.slope_above, "width_slope_above", rj);
-    rj.set("rms_xx", r.rms_xx);
-    rj.set("rms_yy", r.rms_yy);
-    rj.set("rms_xy", r.rms_xy);
-    rj.set("modes", r.modes);
-    refs.set(r.name, rj);
+    rj["rms_xx"] = r.rms_xx;
+    rj["rms_yy"] = r.rms_yy;
+    rj["rms_xy"] = r.rms_xy;
+    rj["modes"] = r.modes;
+    refs[r.name] = rj;
   }
-  el.set("references", refs);
-  root.set("elastic", el);
+  el["references"] = refs;
+  root["elastic"] = el;
 
   Json fits = Json::object();
-  if (s.has_fits_below) fits.set("below", comparison_json(s.fits_below));
-  if (s.has_fits_above) fits.set("above", comparison_json(s.fits_above));
-  fits.set("weighted", !s.rows.empty() && !s.rows.front().yy_error.empty());
-  root.set("fits", fits);
+  if (s.has_fits_below) fits["below"] = comparison_json(s.fits_below);
+  if (s.has_fits_above) fits["above"] = comparison_json(s.fits_above);
+  fits["weighted"] = !s.rows.empty() && !s.rows.front().yy_error.empty();
+  root["fits"] = fits;
 
   if (a.ensemble) {
     const EnsembleInfo& e = *a.ensemble;
     Json ej = Json::object();
-    ej.set("realizations", static_cast<long>(e.seeds.size()));
+    ej["realizations"] = static_cast<long>(e.seeds.size());
     Json seeds = Json::array(), runs = Json::array();
-    for (long sd2 : e.seeds) seeds.push(sd2);
-    for (const auto& r : e.runs) runs.push(r);
-    ej.set("seeds", seeds);
-    ej.set("runs", runs);
-    ej.set("speed_envelope_m_per_s", stats_json(e.speed_envelope));
-    ej.set("speed_correlation_m_per_s", stats_json(e.speed_correlation));
-    ej.set("speed_front_m_per_s", stats_json(e.speed_front));
-    ej.set("width_slope_below", stats_json(e.width_slope_below));
-    ej.set("lx_l", stats_json(e.lx));
-    ej.set("force_height_l", stats_json(e.force_height));
-    ej.set("strip_height_l", stats_json(e.strip_height));
-    root.set("ensemble", ej);
+    for (long sd2 : e.seeds) seeds.push_back(sd2);
+    for (const auto& r : e.runs) runs.push_back(r);
+    ej["seeds"] = seeds;
+    ej["runs"] = runs;
+    ej["speed_envelope_m_per_s"] = stats_json(e.speed_envelope);
+    ej["speed_correlation_m_per_s"] = stats_json(e.speed_correlation);
+    ej["speed_front_m_per_s"] = stats_json(e.speed_front);
+    ej["width_slope_below"] = stats_json(e.width_slope_below);
+    ej["lx_l"] = stats_json(e.lx);
+    ej["force_height_l"] = stats_json(e.force_height);
+    ej["strip_height_l"] = stats_json(e.strip_height);
+    root["ensemble"] = ej;
   }
   Json notes = Json::array();
-  for (const auto& n : a.notes) notes.push(n);
-  root.set("notes", notes);
+  for (const auto& n : a.notes) notes.push_back(n);
+  root["notes"] = notes;
   return root;
+}
+
+std::string summary_text(const Analysis& analysis) {
+  return summary_json(analysis).dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 
 std::string summary_docs() {

@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(cmake g++ make pkg-config git libeigen3-dev libfftw3-dev libhdf5-dev hdf5-tools
-  libosmesa6-dev libpng-dev libfreetype-dev fonts-dejavu-core libtomlplusplus-dev libcli11-dev
+  libosmesa6-dev libpng-dev libfreetype-dev fonts-dejavu-core libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev python3 python3-matplotlib python3-h5py python3-numpy)
 missing=()
 for p in "${packages[@]}"; do

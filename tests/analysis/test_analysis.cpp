@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include <cmath>
@@ -35,132 +36,43 @@ namespace {
 
 fs::path temp_dir(const std::string& name) { return granwave::test::fresh_dir("analysis", name); }
 
-/// A strict JSON reader that records the paths of all object keys ("a.b", arrays as "a[]").
-class JsonChecker {
- public:
-  explicit JsonChecker(std::string text) : s_(std::move(text)) {}
-  /// True if the text is exactly one valid JSON value.
-  bool valid() {
-    i_ = 0;
-    ok_ = true;
-    ws();
-    value("");
-    ws();
-    return ok_ && i_ == s_.size();
-  }
-  const std::set<std::string>& keys() const { return keys_; }
-
- private:
-  void fail() { ok_ = false; }
-  void ws() {
-    while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\n' || s_[i_] == '\t' || s_[i_] == '\r')) ++i_;
-  }
-  bool eat(char c) {
-    ws();
-    if (i_ < s_.size() && s_[i_] == c) {
-      ++i_;
-      return true;
+/// The paths of all object keys of a JSON document ("a.b", arrays as "a[]").
+void key_paths(const nlohmann::json& j, const std::string& path, std::set<std::string>& out) {
+  if (j.is_object()) {
+    for (const auto& [k, v] : j.items()) {
+      const std::string p = path.empty() ? k : path + "." + k;
+      out.insert(p);
+      key_paths(v, p, out);
     }
-    return false;
+  } else if (j.is_array()) {
+    for (const auto& v : j) key_paths(v, path + "[]", out);
   }
-  std::string string() {
-    std::string out;
-    if (!eat('"')) return fail(), out;
-    while (i_ < s_.size() && s_[i_] != '"') {
-      if (static_cast<unsigned char>(s_[i_]) < 0x20) return fail(), out;
-      if (s_[i_] == '\\') {
-        ++i_;
-        if (i_ >= s_.size()) return fail(), out;
-        const char e = s_[i_];
-        if (e == 'u') {
-          if (i_ + 4 >= s_.size()) return fail(), out;
-          for (int k = 1; k <= 4; ++k)
-            if (!std::isxdigit(static_cast<unsigned char>(s_[i_ + k]))) return fail(), out;
-          i_ += 4;
-        } else if (std::string("\"\\/bfnrt").find(e) == std::string::npos) {
-          return fail(), out;
-        }
-      }
-      out += s_[i_++];
-    }
-    if (i_ >= s_.size()) return fail(), out;
-    ++i_;
-    return out;
-  }
-  void number() {
-    const std::size_t start = i_;
-    if (i_ < s_.size() && s_[i_] == '-') ++i_;
-    while (i_ < s_.size() && (std::isdigit(static_cast<unsigned char>(s_[i_])) || std::string(".eE+-").find(s_[i_]) != std::string::npos)) ++i_;
-    const std::string text = s_.substr(start, i_ - start);
-    char* end = nullptr;
-    std::strtod(text.c_str(), &end);
-    if (text.empty() || *end != '\0' || text == "-" || text.find("nan") != std::string::npos) fail();
-  }
-  void value(const std::string& path) {
-    if (!ok_) return;
-    ws();
-    if (i_ >= s_.size()) return fail();
-    const char c = s_[i_];
-    if (c == '{') {
-      ++i_;
-      if (eat('}')) return;
-      do {
-        ws();
-        const std::string k = string();
-        if (!ok_ || !eat(':')) return fail();
-        const std::string p = path.empty() ? k : path + "." + k;
-        keys_.insert(p);
-        value(p);
-      } while (ok_ && eat(','));
-      if (!eat('}')) fail();
-    } else if (c == '[') {
-      ++i_;
-      if (eat(']')) return;
-      do value(path + "[]");
-      while (ok_ && eat(','));
-      if (!eat(']')) fail();
-    } else if (c == '"') {
-      string();
-    } else if (s_.compare(i_, 4, "true") == 0 || s_.compare(i_, 4, "null") == 0) {
-      i_ += 4;
-    } else if (s_.compare(i_, 5, "false") == 0) {
-      i_ += 5;
-    } else {
-      number();
-    }
-  }
-  std::string s_;
-  std::size_t i_ = 0;
-  bool ok_ = true;
-  std::set<std::string> keys_;
-};
+}
 
 ga::AnalysisOptions options() { return ga::AnalysisOptions{}; }
 
 }  // namespace
 
-// --- the JSON writer ----------------------------------------------------------------------------
+// --- summary.json -------------------------------------------------------------------------------
 
-TEST(Json, WritesValidJsonWithNullForNonFinite) {
-  ga::Json j = ga::Json::object();
-  j.set("a", 1.5).set("text", "quote \" backslash \\ newline \n tab \t bell \x07");
-  j.set("nan", std::nan("")).set("inf", HUGE_VAL).set("flag", true).set("none", ga::Json());
-  ga::Json arr = ga::Json::array();
-  arr.push(1).push("two").push(ga::Json::object().set("k", -3e-12));
-  j.set("list", arr).set("numbers", ga::Json::numbers({1, std::nan(""), 3}));
-  j.set("a", 2.0);  // replaces
-  const std::string text = j.dump(2);
-  JsonChecker check(text);
-  ASSERT_TRUE(check.valid()) << text;
-  EXPECT_EQ(check.keys(), (std::set<std::string>{"a", "text", "nan", "inf", "flag", "none", "list", "list[].k", "numbers"}));
-  EXPECT_NE(text.find("\"nan\": null"), std::string::npos);
-  EXPECT_NE(text.find("\"inf\": null"), std::string::npos);
-  EXPECT_NE(text.find("\"a\": 2"), std::string::npos);
+// JSON has no NaN: numbers that could not be computed are null. Text that is not UTF-8 (a file
+// name) is replaced, not passed on, so the file stays JSON; keys stay in the order written.
+TEST(Summary, NonFiniteNumbersAreNullAndTheTextIsAlwaysJson) {
+  ga::Analysis a;
+  a.info.path = "run \"quoted\" \\ tab\t bell\x07 latin-1 \xe9.h5";
+  a.info.scene_name = "µ scene";
+  a.info.mean_force = std::nan("");
+  a.info.friction = HUGE_VAL;
+  const std::string text = ga::summary_text(a);
+  const nlohmann::json j = nlohmann::json::parse(text);  // throws if it is not JSON
+  EXPECT_TRUE(j.at("geometry").at("mean_force_N").is_null()) << text;
+  EXPECT_TRUE(j.at("geometry").at("friction").is_null()) << text;
+  EXPECT_EQ(j.at("scene_name"), "µ scene");
+  EXPECT_EQ(j.at("source"), "run \"quoted\" \\ tab\t bell\x07 latin-1 \xef\xbf\xbd.h5");
   EXPECT_NE(text.find("\\u0007"), std::string::npos);
-  EXPECT_TRUE(JsonChecker(ga::Json::object().dump(0)).valid());
-  EXPECT_FALSE(JsonChecker("{\"a\": 1,}").valid());  // the checker itself is strict
-  EXPECT_FALSE(JsonChecker("{\"a\": nan}").valid());
-  EXPECT_FALSE(JsonChecker("{\"a\": [1, 2}").valid());
+  EXPECT_LT(text.find("\"format\""), text.find("\"kind\""));
+  EXPECT_LT(text.find("\"kind\""), text.find("\"geometry\""));
+  EXPECT_EQ(text.back(), '\n');
 }
 
 // --- reading run.h5 -----------------------------------------------------------------------------
@@ -447,8 +359,8 @@ TEST(WriteAnalysis, ThreeFilesWithValidJsonAndDocumentedKeys) {
   std::ifstream in(dir / "out" / "summary.json");
   std::stringstream text;
   text << in.rdbuf();
-  JsonChecker json(text.str());
-  ASSERT_TRUE(json.valid()) << text.str().substr(0, 2000);
+  std::set<std::string> keys;
+  key_paths(nlohmann::json::parse(text.str()), "", keys);  // throws if it is not JSON
   for (const char* key :
        {"kind", "source", "geometry.lx_l", "geometry.force_height_l", "geometry.strip_height_l", "geometry.nu",
         "waves.dt_s", "waves.probes[].arrival_envelope_s", "waves.probes[].arrival_correlation_s",
@@ -460,7 +372,7 @@ TEST(WriteAnalysis, ThreeFilesWithValidJsonAndDocumentedKeys) {
         "elastic.references.strip_rough.width_slope_below", "elastic.references.strip_smooth.rms_yy",
         "fits.below.best", "fits.below.joint.elastic.reduced_chi2", "fits.below.joint.parabolic.D_l",
         "fits.below.joint.hyperbolic.c", "fits.above.best", "fits.below.per_row.best"})
-    EXPECT_TRUE(json.keys().count(key)) << key;
+    EXPECT_TRUE(keys.count(key)) << key;
   // Every documented key prefix exists (the docs table names them in backticks).
   const std::string docs = ga::summary_docs();
   EXPECT_NE(docs.find("`waves.speed_{envelope,correlation,front}_m_per_s`"), std::string::npos);

@@ -2,6 +2,7 @@
 // JSON, and green resuming from realisations that already exist (synthetic run.h5 files, so no
 // simulation runs here).
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -34,26 +35,8 @@ int run_granwave(const std::string& args) {
 
 using granwave::test::slurp;
 
-/// Braces and brackets balance outside strings, strings close, and no NaN/inf slipped in.
-bool looks_like_json(const std::string& t) {
-  int depth = 0;
-  bool in_string = false;
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    const char c = t[i];
-    if (in_string) {
-      if (c == '\\') ++i;
-      else if (c == '"') in_string = false;
-      continue;
-    }
-    if (c == '"') in_string = true;
-    else if (c == '{' || c == '[') ++depth;
-    else if (c == '}' || c == ']') {
-      if (--depth < 0) return false;
-    }
-  }
-  return depth == 0 && !in_string && t.find(": nan") == std::string::npos && t.find(": inf") == std::string::npos &&
-         !t.empty() && t.front() == '{';
-}
+/// The text parses as one JSON value (NaN or inf would not).
+bool is_json(const std::string& t) { return nlohmann::json::accept(t); }
 
 /// A synthetic run made as `granwave run` would make it for `scene` (its resolved text, seed and
 /// event rules), so the offline events can match the stored ones.
@@ -87,7 +70,7 @@ TEST(AnalyzeCli, WritesThreeFilesWithValidSummary) {
   for (const char* f : {"analysis.h5", "summary.json", "report.md"}) EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
   for (const auto& e : fs::directory_iterator(dir / "out")) EXPECT_NE(e.path().extension(), ".tmp");
   const std::string json = slurp(dir / "out" / "summary.json");
-  EXPECT_TRUE(looks_like_json(json)) << json.substr(0, 500);
+  EXPECT_TRUE(is_json(json)) << json.substr(0, 500);
   for (const char* key : {"\"waves\"", "\"speed_envelope_m_per_s\"", "\"width_slope_below\"", "\"follows\": \"strip\"",
                           "\"events_match\": true", "\"best\": \"elastic\"", "\"single_peak\": true"})
     EXPECT_NE(json.find(key), std::string::npos) << key;
@@ -115,7 +98,7 @@ TEST(GreenCli, ResumesExistingRealisationsAndAverages) {
   for (int k = 0; k < 3; ++k)
     EXPECT_TRUE(fs::exists(dir / "out" / ("realization_" + std::to_string(k)) / "summary.json")) << k;
   const std::string json = slurp(dir / "out" / "summary.json");
-  EXPECT_TRUE(looks_like_json(json));
+  EXPECT_TRUE(is_json(json));
   for (const char* key : {"\"kind\": \"ensemble\"", "\"realizations\": 3", "\"seeds\": [5, 6, 7]", "\"weighted\": true",
                           "\"follows\": \"strip\""})
     EXPECT_NE(json.find(key), std::string::npos) << key;
