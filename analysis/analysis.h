@@ -27,7 +27,7 @@ struct EnsembleInfo {
   std::vector<long> seeds;
   std::vector<std::string> runs;         ///< run files
   probes::ScalarStats speed_envelope, speed_correlation, speed_front;  ///< [m/s] over realisations
-  probes::ScalarStats width_slope_below;         ///< [-] W/|y| of each realisation's own field
+  probes::ScalarStats width_slope_below;  ///< [-] W/|y| of each realisation's own field
   probes::ScalarStats lx, force_height, strip_height;  ///< [l] geometry over realisations
 };
 

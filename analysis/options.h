@@ -21,7 +21,7 @@ struct AnalysisOptions {
   double envelope_fraction = 0.5;   ///< [-] envelope arrival: fraction of the envelope's maximum
   double event_tolerance = 2.0;     ///< [samples] offline and stored event times match within this
   SpectralWindow window = SpectralWindow::hann;  ///< taper of the spectra
-  probes::EventRules rules;                 ///< event rules for the offline detection (event_rules() of the run's scene)
+  probes::EventRules rules;         ///< event rules for the offline detection (event_rules() of the run's scene)
 };
 
 }  // namespace granwave::analysis

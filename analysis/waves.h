@@ -51,7 +51,7 @@ struct ProbeWaves {
   double arrival_correlation = 0.0;  ///< [s] arrival_envelope(reference) + lag(reference → this)
   double correlation_coefficient = 0.0;  ///< [-] of that lag
   double arrival_front = 0.0;        ///< [s] front arrival of the event rules (NaN if none)
-  probes::ResponseEvents offline;            ///< events re-derived from the stored series
+  probes::ResponseEvents offline;    ///< events re-derived from the stored series
   std::vector<EventCheck> checks;    ///< A, B, A', B'
   bool has_stored = false;           ///< the run stored events for this probe
   bool events_match = false;         ///< every check matched (false without stored events)
