@@ -98,10 +98,13 @@ TEST(GreenCli, ResumesExistingRealisationsAndAverages) {
   for (int k = 0; k < 3; ++k)
     EXPECT_TRUE(fs::exists(dir / "out" / ("realization_" + std::to_string(k)) / "summary.json")) << k;
   const std::string json = slurp(dir / "out" / "summary.json");
-  EXPECT_TRUE(is_json(json));
-  for (const char* key : {"\"kind\": \"ensemble\"", "\"realizations\": 3", "\"seeds\": [5, 6, 7]", "\"weighted\": true",
-                          "\"follows\": \"strip\""})
-    EXPECT_NE(json.find(key), std::string::npos) << key;
+  ASSERT_TRUE(is_json(json));
+  const nlohmann::json j = nlohmann::json::parse(json);
+  EXPECT_EQ(j.at("kind"), "ensemble");
+  EXPECT_EQ(j.at("ensemble").at("realizations"), 3);
+  EXPECT_EQ(j.at("ensemble").at("seeds"), nlohmann::json({5, 6, 7}));
+  EXPECT_EQ(j.at("fits").at("weighted"), true);
+  EXPECT_EQ(j.at("elastic").at("follows"), "strip");
   EXPECT_NE(slurp(dir / "out" / "report.md").find("ensemble of 3 realisations"), std::string::npos);
 
   // A realisation made with another scene is refused rather than mixed in.
