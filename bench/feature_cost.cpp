@@ -52,7 +52,7 @@
 
 #include "cli/scene.h"
 #include "cli/stages.h"
-#include "probes/analysis.h"
+#include "analysis/options.h"
 #include "probes/events.h"
 #include "probes/h5.h"
 #include "probes/packing_io.h"
@@ -265,7 +265,7 @@ int main(int argc, char** argv) {
   s.force = {grain, fmag * std::cos(ang), fmag * std::sin(ang)};
   const double l = s.scene.probes.cell, x0 = s.packing.grains.x[grain], y0 = s.packing.grains.y[grain];
   s.grid = probes::make_periodic_grid(x0, y0, l, s.packing.box.lx, 0.0, s.packing.box.ly);
-  s.rules = probes::event_rules(s.scene.events, fmag, l);
+  s.rules = analysis::event_rules(s.scene.events, fmag, l);
   for (const auto& c : cli::parse_probes(s.scene.probes.positions)) {
     s.probes.push_back({c});
     probes::ResponseContext ctx;

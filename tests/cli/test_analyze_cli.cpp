@@ -2,6 +2,7 @@
 // JSON, and green resuming from realisations that already exist (synthetic run.h5 files, so no
 // simulation runs here).
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -12,11 +13,12 @@
 #include <string>
 
 #include "tests/scratch_dir.h"
+#include "analysis/options.h"
 #include "cli/scene.h"
-#include "probes/analysis.h"
+#include "tests/analysis/synthetic_run.h"
 
 namespace fs = std::filesystem;
-namespace gp = granwave::probes;
+namespace ga = granwave::analysis;
 
 namespace {
 
@@ -33,38 +35,20 @@ int run_granwave(const std::string& args) {
 
 using granwave::test::slurp;
 
-/// Braces and brackets balance outside strings, strings close, and no NaN/inf slipped in.
-bool looks_like_json(const std::string& t) {
-  int depth = 0;
-  bool in_string = false;
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    const char c = t[i];
-    if (in_string) {
-      if (c == '\\') ++i;
-      else if (c == '"') in_string = false;
-      continue;
-    }
-    if (c == '"') in_string = true;
-    else if (c == '{' || c == '[') ++depth;
-    else if (c == '}' || c == ']') {
-      if (--depth < 0) return false;
-    }
-  }
-  return depth == 0 && !in_string && t.find(": nan") == std::string::npos && t.find(": inf") == std::string::npos &&
-         !t.empty() && t.front() == '{';
-}
+/// The text parses as one JSON value (NaN or inf would not).
+bool is_json(const std::string& t) { return nlohmann::json::accept(t); }
 
 /// A synthetic run made as `granwave run` would make it for `scene` (its resolved text, seed and
 /// event rules), so the offline events can match the stored ones.
 void synthetic_run(const fs::path& path, const granwave::Scene& scene, double noise, std::uint64_t noise_seed) {
-  gp::SyntheticRun spec;
+  granwave::test::SyntheticRun spec;
   spec.scene_text = granwave::cli::resolved_scene_toml(scene);
   spec.seed = static_cast<long>(scene.seed);
   spec.noise = noise;
   spec.noise_seed = noise_seed;
   spec.samples = 2000;
-  spec.rules = gp::event_rules(scene.events, spec.force, spec.cell);
-  gp::write_synthetic_run(path.string(), spec);
+  spec.rules = ga::event_rules(scene.events, spec.force, spec.cell);
+  granwave::test::write_synthetic_run(path.string(), spec);
 }
 
 }  // namespace
@@ -86,7 +70,7 @@ TEST(AnalyzeCli, WritesThreeFilesWithValidSummary) {
   for (const char* f : {"analysis.h5", "summary.json", "report.md"}) EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
   for (const auto& e : fs::directory_iterator(dir / "out")) EXPECT_NE(e.path().extension(), ".tmp");
   const std::string json = slurp(dir / "out" / "summary.json");
-  EXPECT_TRUE(looks_like_json(json)) << json.substr(0, 500);
+  EXPECT_TRUE(is_json(json)) << json.substr(0, 500);
   for (const char* key : {"\"waves\"", "\"speed_envelope_m_per_s\"", "\"width_slope_below\"", "\"follows\": \"strip\"",
                           "\"events_match\": true", "\"best\": \"elastic\"", "\"single_peak\": true"})
     EXPECT_NE(json.find(key), std::string::npos) << key;
@@ -114,10 +98,13 @@ TEST(GreenCli, ResumesExistingRealisationsAndAverages) {
   for (int k = 0; k < 3; ++k)
     EXPECT_TRUE(fs::exists(dir / "out" / ("realization_" + std::to_string(k)) / "summary.json")) << k;
   const std::string json = slurp(dir / "out" / "summary.json");
-  EXPECT_TRUE(looks_like_json(json));
-  for (const char* key : {"\"kind\": \"ensemble\"", "\"realizations\": 3", "\"seeds\": [5, 6, 7]", "\"weighted\": true",
-                          "\"follows\": \"strip\""})
-    EXPECT_NE(json.find(key), std::string::npos) << key;
+  ASSERT_TRUE(is_json(json));
+  const nlohmann::json j = nlohmann::json::parse(json);
+  EXPECT_EQ(j.at("kind"), "ensemble");
+  EXPECT_EQ(j.at("ensemble").at("realizations"), 3);
+  EXPECT_EQ(j.at("ensemble").at("seeds"), nlohmann::json({5, 6, 7}));
+  EXPECT_EQ(j.at("fits").at("weighted"), true);
+  EXPECT_EQ(j.at("elastic").at("follows"), "strip");
   EXPECT_NE(slurp(dir / "out" / "report.md").find("ensemble of 3 realisations"), std::string::npos);
 
   // A realisation made with another scene is refused rather than mixed in.

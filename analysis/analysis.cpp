@@ -1,0 +1,24 @@
+#include "analysis/analysis.h"
+
+namespace granwave::analysis {
+
+AnalysisOptions analysis_options(const Scene& scene, const RunInfo& info) {
+  AnalysisOptions o;
+  o.rules = event_rules(scene.events, info.force(), info.cell);
+  return o;
+}
+
+Analysis analyze_run(const RunData& run, double nu, const AnalysisOptions& options) {
+  Analysis a;
+  a.kind = "run";
+  a.info = run.info;
+  a.options = options;
+  a.geometry = geometry_of(run.info, nu);
+  if (run.info.status != "complete")
+    a.notes.push_back("the run's status is '" + run.info.status + "', not 'complete': its static field may not be final");
+  a.waves = analyze_waves(run, options);
+  a.statics = analyze_static(run.field, a.geometry, options);
+  return a;
+}
+
+}  // namespace granwave::analysis

@@ -1,0 +1,334 @@
+#include "analysis/summary.h"
+
+#include <nlohmann/json.hpp>
+
+#include <map>
+
+#include "granwave_version.h"
+
+namespace granwave::analysis {
+
+using Json = nlohmann::ordered_json;
+
+namespace {
+
+/// Suffix of a fit parameter's unit in summary.json.
+std::string param_key(const std::string& name) {
+  if (name == "D" || name == "w") return name + "_l";
+  return name;  // c [-], amplitude [f]
+}
+
+Json fit_json(const FitResult& r) {
+  Json j = Json::object();
+  for (std::size_t i = 0; i < r.names.size(); ++i) {
+    j[param_key(r.names[i])] = r.params[i];
+    j[param_key(r.names[i]) + "_error"] = r.std_errors[i];
+  }
+  j["amplitude_used"] = r.amplitude;
+  j["reduced_chi2"] = r.reduced_chi2;
+  j["chi2"] = r.chi2;
+  j["rms_per_l"] = r.rms;
+  j["dof"] = r.dof;
+  j["converged"] = r.converged;
+  return j;
+}
+
+Json comparison_json(const TheoryComparison& c) {
+  Json j = Json::object();
+  j["best"] = to_string(c.best);
+  Json joint = Json::object();
+  joint["elastic"] = fit_json(c.elastic);
+  joint["parabolic"] = fit_json(c.parabolic);
+  joint["hyperbolic"] = fit_json(c.hyperbolic);
+  j["joint"] = joint;
+  Json y = Json::array(), best = Json::array(), ce = Json::array(), cp = Json::array(), ch = Json::array();
+  std::map<std::string, long> counts{{"elastic", 0}, {"parabolic", 0}, {"hyperbolic", 0}};
+  for (const auto& h : c.heights) {
+    y.push_back(h.y);
+    best.push_back(to_string(h.best));
+    ++counts[to_string(h.best)];
+    ce.push_back(h.elastic.reduced_chi2);
+    cp.push_back(h.parabolic.reduced_chi2);
+    ch.push_back(h.hyperbolic.reduced_chi2);
+  }
+  Json per = Json::object();
+  per["y_l"] = y;
+  per["best"] = best;
+  per["reduced_chi2_elastic"] = ce;
+  per["reduced_chi2_parabolic"] = cp;
+  per["reduced_chi2_hyperbolic"] = ch;
+  j["per_row"] = per;
+  Json cnt = Json::object();
+  for (const auto& [k, v] : counts) cnt[k] = v;
+  j["best_counts"] = cnt;
+  return j;
+}
+
+void slope_json(const WidthSlope& s, const std::string& prefix, Json& j) {
+  j[prefix] = s.slope_origin;
+  j[prefix + "_error"] = s.slope_origin_error;
+  j[prefix + "_affine"] = s.slope;
+  j[prefix + "_affine_error"] = s.slope_error;
+  j[prefix + "_intercept_l"] = s.intercept;
+  j[prefix + "_points"] = s.n;
+}
+
+Json stats_json(const probes::ScalarStats& s) {
+  Json j = Json::object();
+  j["mean"] = s.mean;
+  j["std_dev"] = s.std_dev;
+  j["std_error"] = s.std_error;
+  j["n"] = s.n;
+  return j;
+}
+
+}  // namespace
+
+Json summary_json(const Analysis& a) {
+  Json root = Json::object();
+  root["format"] = "granwave-analysis-summary/1";
+  root["kind"] = a.kind;
+  root["source"] = a.info.path;
+  root["scene_name"] = a.info.scene_name;
+  root["seed"] = a.info.seed;
+  root["status"] = a.info.status;
+  root["run_granwave_version"] = a.info.granwave_version;
+  root["run_git_hash"] = a.info.git_hash;
+  root["granwave_version"] = GRANWAVE_VERSION;
+  root["git_hash"] = GRANWAVE_GIT_HASH;
+
+  Json geo = Json::object();
+  geo["cell_m"] = a.info.cell;
+  geo["lx_l"] = a.geometry.lx;
+  geo["lx_source"] = a.info.lx_source;
+  geo["force_height_l"] = a.geometry.force_height;
+  geo["strip_height_l"] = a.geometry.strip_height;
+  geo["wall_source"] = a.info.wall_source;
+  geo["nu"] = a.geometry.nu;
+  geo["walls"] = walls_name(a.geometry.rough);
+  geo["friction"] = a.info.friction;
+  geo["force_N"] = a.info.force();
+  geo["mean_force_N"] = a.info.mean_force;
+  root["geometry"] = geo;
+
+  if (a.waves) {
+    const WaveAnalysis& w = *a.waves;
+    Json wj = Json::object();
+    wj["component"] = "sigma_yy";
+    wj["dt_s"] = w.dt;
+    wj["duration_s"] = w.duration;
+    wj["resampled"] = w.resampled;
+    wj["reference_probe"] = w.reference_probe;
+    wj["correlation_window_s"] = w.correlation_window;
+    Json probes = Json::array();
+    for (const ProbeWaves& p : w.probes) {
+      Json pj = Json::object();
+      pj["x_l"] = p.x;
+      pj["y_l"] = p.y;
+      pj["distance_m"] = p.distance;
+      pj["arrival_envelope_s"] = p.arrival_envelope;
+      pj["arrival_correlation_s"] = p.arrival_correlation;
+      pj["correlation_coefficient"] = p.correlation_coefficient;
+      pj["arrival_front_s"] = p.arrival_front;
+      Json fr = Json::array(), am = Json::array();
+      for (const SpectralPeak& pk : p.dominant) fr.push_back(pk.frequency), am.push_back(pk.amplitude);
+      pj["dominant_frequencies_Hz"] = fr;
+      pj["dominant_amplitudes_N_per_m"] = am;
+      pj["spectrum_resolution_Hz"] = p.spectrum.resolution;
+      Json ev = Json::array();
+      for (const EventCheck& c : p.checks) {
+        Json cj = Json::object();
+        cj["kind"] = c.kind;
+        cj["offline_time_s"] = c.offline_time;
+        cj["stored_time_s"] = c.stored_time;
+        cj["delta_s"] = c.delta;
+        cj["offline_value_N_per_m"] = c.offline_value;
+        cj["stored_value_N_per_m"] = c.stored_value;
+        cj["match"] = c.match;
+        ev.push_back(cj);
+      }
+      pj["events"] = ev;
+      pj["events_match"] = p.events_match;
+      probes.push_back(pj);
+    }
+    wj["probes"] = probes;
+    for (auto [name, s] : {std::pair{"envelope", &w.envelope}, {"correlation", &w.correlation}, {"front", &w.front}}) {
+      wj[std::string("speed_") + name + "_m_per_s"] = s->speed;
+      wj[std::string("speed_") + name + "_error_m_per_s"] = s->speed_error;
+      wj[std::string("delay_") + name + "_s"] = s->delay;
+    }
+    wj["events_stored"] = w.has_stored_events;
+    wj["events_match"] = w.has_stored_events ? Json(w.events_match) : Json();
+    wj["event_tolerance_s"] = a.options.event_tolerance * w.dt;
+    Json notes = Json::array();
+    for (const auto& n : w.notes) notes.push_back(n);
+    wj["notes"] = notes;
+    root["waves"] = wj;
+  }
+
+  const StaticAnalysis& s = a.statics;
+  Json st = Json::object();
+  Json y = Json::array(), wd = Json::array(), pk = Json::array(), yy0 = Json::array(), area = Json::array();
+  for (const RowProfile& r : s.rows) {
+    y.push_back(r.y);
+    wd.push_back(r.fwhm.width);
+    pk.push_back(r.peaks);
+    yy0.push_back(r.fwhm.peak_value * (r.y > 0 ? -1.0 : 1.0));
+    double sum = 0;
+    for (std::size_t j = 0; j + 1 < s.x.size(); ++j) sum += 0.5 * (r.yy[j] + r.yy[j + 1]) * (s.x[j + 1] - s.x[j]);
+    area.push_back(sum);
+  }
+  st["rows_y_l"] = y;
+  st["fwhm_l"] = wd;
+  st["peaks"] = pk;
+  st["peak_sigma_yy_per_l"] = yy0;
+  st["force_fraction"] = area;
+  slope_json(s.slope_below, "width_slope_below", st);
+  slope_json(s.slope_above, "width_slope_above", st);
+  st["single_peak"] = s.single_peak;
+  Json sym = Json::object();
+  Json sd = Json::array(), sx = Json::array(), sy = Json::array(), sxy = Json::array();
+  for (const SymmetryAt& m : s.symmetry) sd.push_back(m.distance), sx.push_back(m.xx), sy.push_back(m.yy), sxy.push_back(m.xy);
+  sym["distance_l"] = sd;
+  sym["xx"] = sx;
+  sym["yy"] = sy;
+  sym["xy"] = sxy;
+  sym["mean_xx"] = s.symmetry_xx.mean;
+  sym["mean_yy"] = s.symmetry_yy.mean;
+  sym["mean_xy"] = s.symmetry_xy.mean;
+  st["symmetry"] = sym;
+  Json snotes = Json::array();
+  for (const auto& n : s.notes) snotes.push_back(n);
+  st["notes"] = snotes;
+  root["statics"] = st;
+
+  Json el = Json::object();
+  el["walls"] = walls_name(a.geometry.rough);
+  el["follows"] = s.follows;
+  el["closest"] = s.closest;
+  el["load_width_l"] = a.options.load_width;
+  Json refs = Json::object();
+  for (const ReferenceComparison& r : s.references) {
+    Json rj = Json::object();
+    rj["height_l"] = r.problem.height;
+    rj["force_height_l"] = r.problem.resolved_force_height();
+    slope_json(r.slope_below, "width_slope_below", rj);
+    if (r.problem.kind == elastic::ElasticProblem::Kind::Strip) slope_json(r.slope_above, "width_slope_above", rj);
+    rj["rms_xx"] = r.rms_xx;
+    rj["rms_yy"] = r.rms_yy;
+    rj["rms_xy"] = r.rms_xy;
+    rj["modes"] = r.modes;
+    refs[r.name] = rj;
+  }
+  el["references"] = refs;
+  root["elastic"] = el;
+
+  Json fits = Json::object();
+  if (s.has_fits_below) fits["below"] = comparison_json(s.fits_below);
+  if (s.has_fits_above) fits["above"] = comparison_json(s.fits_above);
+  fits["weighted"] = !s.rows.empty() && !s.rows.front().yy_error.empty();
+  root["fits"] = fits;
+
+  if (a.ensemble) {
+    const EnsembleInfo& e = *a.ensemble;
+    Json ej = Json::object();
+    ej["realizations"] = static_cast<long>(e.seeds.size());
+    Json seeds = Json::array(), runs = Json::array();
+    for (long sd2 : e.seeds) seeds.push_back(sd2);
+    for (const auto& r : e.runs) runs.push_back(r);
+    ej["seeds"] = seeds;
+    ej["runs"] = runs;
+    ej["speed_envelope_m_per_s"] = stats_json(e.speed_envelope);
+    ej["speed_correlation_m_per_s"] = stats_json(e.speed_correlation);
+    ej["speed_front_m_per_s"] = stats_json(e.speed_front);
+    ej["width_slope_below"] = stats_json(e.width_slope_below);
+    ej["lx_l"] = stats_json(e.lx);
+    ej["force_height_l"] = stats_json(e.force_height);
+    ej["strip_height_l"] = stats_json(e.strip_height);
+    root["ensemble"] = ej;
+  }
+  Json notes = Json::array();
+  for (const auto& n : a.notes) notes.push_back(n);
+  root["notes"] = notes;
+  return root;
+}
+
+std::string summary_text(const Analysis& analysis) {
+  return summary_json(analysis).dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
+}
+
+std::string summary_docs() {
+  return R"(## summary.json
+
+`summary.json` holds the numbers a script wants; `analysis.h5` holds the arrays (profiles, spectra,
+references), each dataset with `units` and `description`. In summary.json every key ends with its
+unit: `_m` metres, `_l` units of the coarse-graining cell l, `_s` seconds, `_Hz` hertz, `_m_per_s`
+m/s, `_N` newtons, `_N_per_m` N/m (2D stress), `_per_l` stress per unit force σ·l/f in 1/l; keys
+without a suffix are dimensionless (ratios, counts, flags, names). Numbers that could not be
+computed are `null`. x, y are measured from the perturbed grain, y upward (y < 0: below the force).
+
+| key | unit | meaning |
+| --- | --- | --- |
+| `format` | – | `granwave-analysis-summary/1` |
+| `kind` | – | `run` (one run.h5) or `ensemble` (the mean over realisations, `granwave green`) |
+| `source`, `scene_name`, `seed`, `status` | – | the run file analysed, its scene name, seed and status |
+| `granwave_version`, `git_hash` | – | of the analysis; `run_granwave_version`, `run_git_hash` of the run |
+| `geometry.cell_m` | m | coarse-graining cell l |
+| `geometry.lx_l` | l | period in x (`lx_source`: where it came from) |
+| `geometry.force_height_l` | l | h₀, force above the bottom wall (height of the layer reference) |
+| `geometry.strip_height_l` | l | H, bottom wall to top wall (height of the strip reference); `wall_source` says how the walls were located |
+| `geometry.nu` | – | Poisson ratio of the references (`analysis.elastic_nu`) |
+| `geometry.walls` | – | `rough` (friction > 0) or `smooth`: the walls used for `elastic.follows` and the fits |
+| `geometry.friction`, `geometry.force_N`, `geometry.mean_force_N` | –, N, N | μ_f of the run, \|f\|, ⟨f⟩ |
+| `waves.component` | – | the probe component analysed (`sigma_yy`) |
+| `waves.dt_s`, `waves.duration_s` | s | sampling interval, time covered after the force; `resampled`: times were not uniform |
+| `waves.reference_probe` | – | index of the probe nearest the force (cross-correlation reference) |
+| `waves.correlation_window_s` | s | the correlation uses dσ/dt from the force to two event peak windows after the latest A |
+| `waves.probes[].x_l`, `y_l` | l | probe cell |
+| `waves.probes[].distance_m` | m | distance from the force |
+| `waves.probes[].arrival_envelope_s` | s | first time the envelope of dσ/dt reaches half its maximum |
+| `waves.probes[].arrival_correlation_s` | s | reference arrival + lag of the cross-correlation of dσ/dt; `correlation_coefficient` [–] |
+| `waves.probes[].arrival_front_s` | s | front arrival by the event rules (probes/events.h rule 3) |
+| `waves.probes[].dominant_frequencies_Hz` | Hz | largest spectral peaks of the rate dσ_yy/dt (amplitude × f; Hann window), largest first |
+| `waves.probes[].dominant_amplitudes_N_per_m` | N/m | amplitude of σ_yy there; `spectrum_resolution_Hz`: bin spacing |
+| `waves.probes[].events[]` | s, N/m | per kind A, B, A', B': `offline_time_s`, `stored_time_s`, `delta_s`, `offline_value_N_per_m`, `stored_value_N_per_m`, `match` |
+| `waves.probes[].events_match` | – | every event of the probe matched |
+| `waves.speed_{envelope,correlation,front}_m_per_s` | m/s | wave speed c = 1/slope of arrival time against distance |
+| `waves.speed_*_error_m_per_s` | m/s | its standard error (null with two probes) |
+| `waves.delay_*_s` | s | intercept of that fit |
+| `waves.events_stored`, `waves.events_match` | – | the run stored A/B/A'/B' events; all offline events match them within `event_tolerance_s` (null if none stored) |
+| `statics.rows_y_l` | l | heights of the analysed rows (cells fully inside the packing, y ≠ 0) |
+| `statics.fwhm_l` | l | full width at half maximum of σ_yy (of −σ_yy above the force), null if unbounded |
+| `statics.peaks` | – | number of peaks of ±σ_yy per row (prominence ≥ 25 % of the maximum) |
+| `statics.peak_sigma_yy_per_l` | 1/l | σ_yy·l/f at the peak of each row |
+| `statics.force_fraction` | – | ∫σ_yy dx / f per row: the fraction of the force crossing it (negative above) |
+| `statics.width_slope_below`, `_error` | – | W/\|y\| below the force: least-squares slope of W = k\|y\| |
+| `statics.width_slope_below_affine`, `_affine_error`, `_intercept_l`, `_points` | –, –, l, – | fit W = a + k\|y\| |
+| `statics.width_slope_above*` | – | the same above the force |
+| `statics.single_peak` | – | every analysed row has one peak |
+| `statics.symmetry.distance_l` | l | \|y\| of the compared row pairs |
+| `statics.symmetry.{xx,yy,xy}`, `mean_*` | – | ‖σ(x,−\|y\|) ± σ(x,\|y\|)‖/‖σ(x,−\|y\|)‖ (+ for xx, yy; − for xy): 0 = mirror image |
+| `elastic.walls` | – | walls of the run |
+| `elastic.follows` | – | `layer` or `strip` (with the run's walls): the reference whose σ_yy is closer below the force |
+| `elastic.closest` | – | the closest of the four references by σ_yy |
+| `elastic.load_width_l` | l | standard deviation of the Gaussian load |
+| `elastic.references.<name>` | | `layer_rough`, `layer_smooth`, `strip_rough`, `strip_smooth` |
+| `….height_l`, `….force_height_l` | l | height of the body, height of the force above its bottom wall |
+| `….width_slope_below*`, `….width_slope_above*` | – | W/\|y\| of the reference, same fits as the simulation's |
+| `….rms_xx`, `rms_yy`, `rms_xy` | – | ‖σ_sim − σ_ref‖/‖σ_ref‖ over the rows below the force |
+| `….modes` | – | Fourier modes summed |
+| `fits.below`, `fits.above` | | σ_yy fitted per row and jointly (elastic = strip with the run's walls, parabolic, hyperbolic) |
+| `….best` | – | lowest reduced χ² of the joint fits |
+| `….joint.<model>` | | parameters and their `_error`s: `amplitude` [f, fraction of the force], `D_l` [l] (parabolic: s² = 2D\|y\|), `c` [–] and `w_l` [l] (hyperbolic: peaks at x = ±c\|y\|, width w); `amplitude_used` [f] (fitted or fixed); `reduced_chi2`, `chi2` (dimensionless when `fits.weighted`, else the residual variance in (1/l)² and the residual sum of squares), `rms_per_l` [1/l], `dof`, `converged` |
+| `….per_row.y_l`, `best`, `reduced_chi2_*` | l, –, – | the per-row fits |
+| `….best_counts` | – | rows won by each model |
+| `fits.weighted` | – | the fits used per-point standard errors (ensemble) |
+| `ensemble.realizations`, `seeds`, `runs` | – | (kind `ensemble`) the realisations averaged |
+| `ensemble.speed_*_m_per_s` | m/s | `mean`, `std_dev`, `std_error`, `n` of the per-realisation wave speeds |
+| `ensemble.width_slope_below` | – | the same for each realisation's own W/\|y\| |
+| `ensemble.{lx,force_height,strip_height}_l` | l | the geometry over the realisations (the mean is used) |
+| `notes`, `waves.notes`, `statics.notes` | – | what could not be computed, and why |
+)";
+}
+
+}  // namespace granwave::analysis
