@@ -30,7 +30,11 @@ void print_stats(const PackingStats& s, std::size_t n, int walls, const Box& box
   std::printf("coordination    Z = %.3f excluding %d rattlers (all mobile grains: %.3f)\n", s.z, s.rattlers, s.z_all);
   std::printf("contacts        %d, mean normal force <f> = %.6g N\n", s.contacts, s.mean_force);
   std::printf("residual force  max %.3g N = %.3g <f>\n", s.max_residual, s.max_residual_rel);
-  if (s.wall_seconds > 0) std::printf("wall time       %.1f s (%d servo iterations)\n", s.wall_seconds, s.outer_iterations);
+  if (s.wall_seconds > 0) {
+    std::printf("wall time       %.1f s (%d servo iterations)\n", s.wall_seconds, s.outer_iterations);
+    std::printf("phases          gas %.2f s, compress %.2f s, servo %.2f s, newton %.2f s\n", s.gas_seconds,
+                s.compress_seconds, s.servo_seconds, s.newton_seconds);
+  }
 }
 
 Packing make_packing(const Scene& scene, const std::string& from, bool quiet, bool allow_material_change = false) {
@@ -45,7 +49,7 @@ Packing make_packing(const Scene& scene, const std::string& from, bool quiet, bo
   spec.seed = scene.seed;
   Progress bar("prepare", !quiet);
   Packing pk = prepare_packing(spec, scene.material, [&](const std::string& stage, double f, const std::string& status) {
-    if (stage == "servo" || stage == "compress") bar.note(stage + ": " + status);
+    if (stage != "gas") bar.note(stage + ": " + status);
     bar.update(stage == "servo" ? f : 0.0, stage);
   });
   bar.finish();

@@ -78,6 +78,10 @@ void write_packing_h5(const std::string& path, const Packing& pk, const Material
   f.write_scalar("/stats/max_residual_force", s.max_residual, "N", "largest net force on a mobile grain");
   f.write_scalar("/stats/max_residual_relative", s.max_residual_rel, "1", "max residual force / <f>");
   f.write_scalar("/stats/wall_seconds", s.wall_seconds, "s", "wall-clock time of the preparation");
+  f.write_scalar("/stats/gas_seconds", s.gas_seconds, "s", "of which placing the random gas");
+  f.write_scalar("/stats/compress_seconds", s.compress_seconds, "s", "of which FIRE up to the first jammed state");
+  f.write_scalar("/stats/servo_seconds", s.servo_seconds, "s", "of which steps in phi with FIRE far from the pressure");
+  f.write_scalar("/stats/newton_seconds", s.newton_seconds, "s", "of which Newton on the enthalpy (pressure, forces)");
   f.write_scalar("/stats/servo_iterations", s.outer_iterations, "1", "pressure-servo iterations");
   f.attr("/", "shear_modulus_Pa", material.shear_modulus);
   f.attr("/", "poisson_ratio", material.poisson_ratio);

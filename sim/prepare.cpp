@@ -87,19 +87,39 @@ void compress_to(Engine& e, double phi) {
   e.compute_forces();
 }
 
-/// FIRE to get near, then Newton to the final tolerance; tightens FIRE if Newton stalls.
-RelaxResult relax_full(Engine& e, double fire_tol, double final_tol, long fire_steps) {
-  RelaxResult r;
-  double tol = std::max(fire_tol, final_tol);
-  for (int attempt = 0; attempt < 6; ++attempt) {
-    r = relax_fire(e, tol, fire_steps, 0.05 * e.grains().radius[0]);
-    RelaxResult n = relax_newton(e, final_tol, 40);
-    n.iterations += r.iterations;
-    if (n.converged) return n;
-    r = n;
-    tol = std::max(final_tol, 0.1 * tol);
+/// A grain held by a single contact cannot be in equilibrium but with that contact open; Newton
+/// only shrinks such a force geometrically (w → w/3 per step on f ∝ w^{3/2}), so it stops with
+/// the contact barely closed at ~force_tolerance·⟨f⟩, a contact that any perturbation opens.
+/// Moves each such grain out of its contact (by the overlap 2w and a few ulps of position);
+/// returns how many moved.
+int release_single_contacts(Engine& e) {
+  Grains& g = e.grains();
+  const NeighborList& nl = e.neighbors();
+  const PairForces& pf = e.pair_forces();
+  std::vector<int> deg(g.size(), 0), last(g.size(), -1);
+  for (std::size_t q = 0; q < nl.size(); ++q) {
+    if (pf.fn[q] <= 0.0) continue;
+    for (int a : {nl.i[q], nl.j[q]}) {
+      ++deg[a];
+      last[a] = static_cast<int>(q);
+    }
   }
-  return r;
+  const Box& box = e.box();
+  const double ulps = 8.0 * std::numeric_limits<double>::epsilon() * std::max(box.lx, box.ly);  // [m]
+  int moved = 0;
+  for (std::size_t a = 0; a < g.size(); ++a) {
+    if (g.is_wall[a] || deg[a] != 1) continue;
+    const int q = last[a];
+    const int other = nl.i[q] == static_cast<int>(a) ? nl.j[q] : nl.i[q];
+    if (deg[other] == 1 && other < static_cast<int>(a)) continue;  // an isolated pair: move one
+    const double sign = nl.i[q] == static_cast<int>(a) ? -1.0 : 1.0;  // n points from i to j
+    const double step = g.radius[a] + g.radius[other] - pf.r[q] + ulps;
+    g.x[a] = box.wrap_x(g.x[a] + sign * step * pf.nx[q]);
+    g.y[a] = box.wrap_y(g.y[a] + sign * step * pf.ny[q]);
+    ++moved;
+  }
+  if (moved) e.compute_forces();
+  return moved;
 }
 
 /// Relative precision of a contact force from positions rounded to ε·L (L the box size):
@@ -340,12 +360,21 @@ int freeze_walls(Grains& g, Box& box, double thickness) {
 }
 
 Packing prepare_packing(const PackingSpec& spec, const Material& material, const ProgressFn& progress) {
-  const auto t0 = std::chrono::steady_clock::now();
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  auto lap = clock::now();
+  // Adds the time since the last lap to a phase's total [s].
+  auto charge = [&lap](double& seconds) {
+    const auto now = clock::now();
+    seconds += std::chrono::duration<double>(now - lap).count();
+    lap = now;
+  };
   auto report = [&](const std::string& stage, double frac, const std::string& status) {
     if (progress) progress(stage, frac, status);
   };
   check_packing_spec(spec, material);
   Packing out;
+  PackingStats& st = out.stats;
   Material mat = material;
   mat.friction = 0.0;  // frictionless preparation (paper)
   make_gas(spec, mat, out.grains, out.box);
@@ -354,61 +383,98 @@ Packing prepare_packing(const PackingSpec& spec, const Material& material, const
   EngineOptions opt;
   opt.friction = false;
   Engine e(out.grains, out.box, mat, opt);
+  charge(st.gas_seconds);
   const double d_mean = spec.radius_small + spec.radius_large;
   const double f_scale = spec.pressure * d_mean / std::sqrt(3.0);  // triangular-lattice ⟨f⟩ [N]
-  const double fire_tol = 1e-3 * f_scale;
+  // Far from the target FIRE only has to give the pressure for the next step in φ (a loose
+  // tolerance); near it, it has to bring the packing into the basin of the enthalpy Newton, which
+  // then converges quadratically (measured: reliably from 1e-3 f, often not from 1e-2).
+  // Tightened (×0.1) whenever the Newton stalls.
+  const double servo_tol = 1e-2 * f_scale;
+  double fire_tol = 1e-3 * f_scale;
   const long fire_steps = 50000;
+  // Within this relative pressure error the enthalpy Newton takes over the servo: further away
+  // (a decompression towards jamming opens many contacts) affine steps in φ with FIRE are surer
+  // (measured at N = 2500: a band of 2 instead of 0.5 took twice as long).
+  const double newton_band = 0.5;
 
   double phi = spec.start_fraction;
   double phi_unjammed = -1.0;
   std::vector<std::pair<double, double>> jammed;  // (φ, p^{2/3})
   const double target23 = std::pow(spec.pressure, 2.0 / 3.0);
+  auto elapsed = [&] { return std::chrono::duration<double>(clock::now() - t0).count(); };
   int outer = 0;
+  bool newton_tried = false;
   for (; outer < spec.max_outer_iterations; ++outer) {
+    double& fire_phase = jammed.empty() && !newton_tried ? st.compress_seconds : st.servo_seconds;
+    char line[240];
     compress_to(e, phi);
-    RelaxResult r = relax_fire(e, fire_tol, fire_steps, 0.05 * spec.radius_small);
+    RelaxResult r = relax_fire(e, servo_tol, fire_steps, 0.05 * spec.radius_small);
     double p = e.pressure();
-    char line[200];
+    if (p >= 1e-3 * spec.pressure && std::abs(p - spec.pressure) < newton_band * spec.pressure) {
+      const long steps = r.iterations;
+      r = relax_fire(e, fire_tol, fire_steps, 0.05 * spec.radius_small);
+      r.iterations += steps;
+      p = e.pressure();
+    }
+    charge(fire_phase);
     if (p < 1e-3 * spec.pressure) {
-      std::snprintf(line, sizeof line, "phi=%.5f unjammed (p=%.3g N/m) after %ld FIRE steps", phi, p, r.iterations);
+      std::snprintf(line, sizeof line, "phi=%.5f unjammed (p=%.3g N/m) after %ld FIRE steps, %.1f s", phi, p,
+                    r.iterations, elapsed());
       report("compress", 0.0, line);
       phi_unjammed = phi;
       phi += spec.fraction_step;
       continue;
     }
-    // Jammed. Far from the target a moderate relaxation gives p well enough for the servo;
-    // near it, relax to the final tolerance (Newton), since the perturbation to come is tiny.
-    const double rel_fire = std::abs(p - spec.pressure) / spec.pressure;
-    const double tol = std::max(spec.force_tolerance, round_off_floor(e)) * std::max(e.mean_contact_force(), 1e-300);
-    if (rel_fire < 0.05) {
-      r = relax_full(e, fire_tol, tol, fire_steps);
-    } else {
-      RelaxResult n = relax_newton(e, 1e-6 * e.mean_contact_force(), 30);
-      n.iterations += r.iterations;
-      r = n;
-    }
-    p = e.pressure();
-    if (p < 1e-3 * spec.pressure) {  // it unjammed while relaxing further
-      phi_unjammed = phi;
-      phi += spec.fraction_step;
+    double rel = std::abs(p - spec.pressure) / spec.pressure;
+    std::snprintf(line, sizeof line, "phi=%.6f p=%.6g N/m (|dp|/p=%.2e) after %ld FIRE steps, %.1f s", phi, p, rel,
+                  r.iterations, elapsed());
+    report(jammed.empty() ? "compress" : "servo", 0.0, line);
+    if (rel < newton_band) {
+      // Positions are stored to ε·L, so a contact force is known to ~1.5·(ε L / w)·f: at low
+      // pressure (w small) that floor exceeds 1e-10 <f>. Accept the floor, and say so.
+      newton_tried = true;
+      RelaxResult n;
+      for (int pass = 0; pass < 4; ++pass) {  // ⟨f⟩ moves with p: re-aim the tolerance
+        const double floor = round_off_floor(e);
+        const double tol = std::max(spec.force_tolerance, floor) * std::max(e.mean_contact_force(), 1e-300);
+        n = relax_enthalpy(e, spec.pressure, tol, spec.pressure_tolerance, 40);
+        if (n.converged && release_single_contacts(e) > 0) continue;  // and balance again
+        if (!n.converged || e.max_residual_force() <= std::max(spec.force_tolerance, round_off_floor(e)) *
+                                                          e.mean_contact_force())
+          break;
+      }
+      charge(st.newton_seconds);
+      p = e.pressure();
+      rel = std::abs(p - spec.pressure) / spec.pressure;
+      const double floor = round_off_floor(e);
+      const double fbar = e.mean_contact_force();
+      const bool force_ok = fbar > 0.0 && e.max_residual_force() <= std::max(spec.force_tolerance, floor) * fbar;
+      std::snprintf(line, sizeof line, "p=%.6g N/m (|dp|/p=%.2e) residual=%.2e <f> after %ld Newton iterations, %.1f s",
+                    p, rel, fbar > 0.0 ? e.max_residual_force() / fbar : 0.0, n.iterations, elapsed());
+      report("newton", std::clamp(std::log10(std::max(rel, 1e-300)) / std::log10(spec.pressure_tolerance), 0.0, 1.0),
+             line);
+      if (force_ok && rel < spec.pressure_tolerance) {
+        if (spec.force_tolerance < floor) {
+          char warn[200];
+          std::snprintf(warn, sizeof warn, "force tolerance %.1e <f> is below the round-off floor %.1e <f> at this "
+                        "pressure; stopped at %.2e <f>", spec.force_tolerance, floor, e.max_residual_force() / fbar);
+          report("newton", 1.0, warn);
+        }
+        break;
+      }
+      if (p >= 1e-3 * spec.pressure) {
+        // The Newton stalled (the contact set keeps changing): relax further with FIRE where
+        // it stopped, then try again.
+        fire_tol = std::max(1e-3 * fire_tol, 0.1 * fire_tol);
+        phi = packing_fraction(e.grains(), e.box());
+        continue;
+      }
+      phi_unjammed = packing_fraction(e.grains(), e.box());  // it unjammed on the way down
+      phi = phi_unjammed + spec.fraction_step;
       continue;
     }
-    const double rel = std::abs(p - spec.pressure) / spec.pressure;
-    std::snprintf(line, sizeof line, "phi=%.6f p=%.6g N/m (|dp|/p=%.2e) residual=%.2e <f>, %ld iterations, %.1f s", phi, p, rel,
-                  e.max_residual_force() / e.mean_contact_force(), r.iterations,
-                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    report("servo", std::clamp(std::log10(std::max(rel, 1e-300)) / std::log10(spec.pressure_tolerance), 0.0, 1.0), line);
-    // Positions are stored to ε·L, so a contact force is known to ~1.5·(ε L / w)·f: at low
-    // pressure (w small) that floor exceeds 1e-10 <f>. Accept the floor, and say so.
-    const double floor = round_off_floor(e);
-    const bool force_ok = e.max_residual_force() <= std::max(spec.force_tolerance, floor) * e.mean_contact_force();
-    if (force_ok && spec.force_tolerance < floor && rel < spec.pressure_tolerance) {
-      char warn[200];
-      std::snprintf(warn, sizeof warn, "force tolerance %.1e <f> is below the round-off floor %.1e <f> at this pressure; "
-                    "stopped at %.2e <f>", spec.force_tolerance, floor, e.max_residual_force() / e.mean_contact_force());
-      report("servo", 1.0, warn);
-    }
-    if (rel < spec.pressure_tolerance && force_ok) break;
+    // Far from the target: a secant step in φ on p^{2/3}, the Hertz scaling.
     jammed.emplace_back(phi, std::pow(p, 2.0 / 3.0));
     double next;
     if (jammed.size() >= 2) {
@@ -437,7 +503,12 @@ Packing prepare_packing(const PackingSpec& spec, const Material& material, const
   }
   // Everything else of the packing as it is saved and run: the same contacts, ⟨f⟩ and rattlers
   // as /contacts in packing.h5 and as `run` measures.
+  const PackingStats phases = out.stats;
   out.stats = measure_packing(out.grains, out.box, material, spec.rattler_min_contacts, &out.rattler);
+  out.stats.gas_seconds = phases.gas_seconds;
+  out.stats.compress_seconds = phases.compress_seconds;
+  out.stats.servo_seconds = phases.servo_seconds;
+  out.stats.newton_seconds = phases.newton_seconds;
   out.stats.pressure = cell_pressure;
   out.stats.outer_iterations = outer + 1;
   out.stats.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

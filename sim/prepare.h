@@ -49,6 +49,10 @@ struct PackingStats {
   double max_residual = 0.0;       ///< largest |net force| on a mobile grain [N]
   double max_residual_rel = 0.0;   ///< max_residual / ⟨f⟩ [-]
   double wall_seconds = 0.0;       ///< time the preparation took [s]
+  double gas_seconds = 0.0;        ///< of which placing the gas and building the engine [s]
+  double compress_seconds = 0.0;   ///< FIRE at fixed boxes until the first jammed state [s]
+  double servo_seconds = 0.0;      ///< affine steps in φ with FIRE, far from the target pressure [s]
+  double newton_seconds = 0.0;     ///< Newton on the enthalpy: pressure and force balance [s]
   int outer_iterations = 0;        ///< servo iterations used
 };
 
@@ -87,8 +91,10 @@ void check_memory(double bytes, const std::string& what);
 /// to report from the prepared packing's ⟨f⟩.
 void check_packing_spec(const PackingSpec& spec, const Material& material);
 
-/// Gas → compression with FIRE minimisation → pressure servo (secant on p^{2/3} against φ, the
-/// Hertz scaling) with Newton relaxation to force_tolerance → optional tiling → walls.
+/// Gas → compression with FIRE minimisation to a loose tolerance → pressure servo (secant on
+/// p^{2/3} against φ, the Hertz scaling, while |p − p_t| > p_t / 2) → Newton on the enthalpy
+/// (grains and box size together) to pressure_tolerance and force_tolerance → optional tiling →
+/// walls. Each phase's time is in the stats.
 Packing prepare_packing(const PackingSpec& spec, const Material& material, const ProgressFn& progress = {});
 
 /// Statistics of a packing at its current state (forces evaluated frictionless).

@@ -7,8 +7,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "sim/engine.h"
+#include "sim/relax.h"
 #include "sim_test_util.h"
 
 namespace {
@@ -198,4 +200,65 @@ TEST(Prepare, FrozenWallsHoldTheEquilibrium) {
   }
   EXPECT_LE(worst_move, 1e-6 * 0.09e-3);
   RecordProperty("max_residual_rel", granwave::test::sci(worst_residual / mean_f));
+}
+
+// The enthalpy Newton (sim/relax.h) moves a packing in equilibrium at 2e3 N/m to 2.4e3 N/m, the
+// box and the grains together. References and tolerances:
+// - the target pressure to 1e-9 of itself and the residual to 1e-10 ⟨f⟩ (both far inside the
+//   preparation's own 1e-3 and 1e-10; the round-off floor of a contact force here is ~1e-11 ⟨f⟩).
+// - within 15 iterations: Newton with the exact Hessian converges quadratically, so a 20 %
+//   change in p (a strain ~2e-4, a few contacts made or lost) takes a handful of steps; a servo
+//   that rescales the box at fixed positions and relaxes at fixed box (the preparation before)
+//   converges linearly and needs ~3 outer steps of hundreds of FIRE steps each.
+// - the box shrank (a higher pressure is a denser packing), and no wall grain exists to move.
+TEST(Prepare, EnthalpyNewtonMovesAPackingToAnotherPressure) {
+  SingleThread one;
+  const Packing& pk = small_packing(300, 5);
+  Grains g = pk.grains;
+  Material mat = glass();
+  mat.friction = 0.0;
+  EngineOptions opt;
+  opt.friction = false;
+  opt.dt = 1.0;
+  Engine e(g, pk.box, mat, opt);
+  const double target = 2.4e3;  // [N/m]
+  const double tol_f = 1e-10 * pk.stats.mean_force * std::pow(target / 2e3, 2.0 / 3.0);  // ⟨f⟩ ∝ p^{2/3}
+  const RelaxResult r = relax_enthalpy(e, target, tol_f, 1e-9, 40);
+  EXPECT_TRUE(r.converged);
+  EXPECT_LE(r.iterations, 15);
+  EXPECT_NEAR(e.pressure(), target, 1e-9 * target);
+  EXPECT_LE(e.max_residual_force(), 1e-10 * e.mean_contact_force())
+      << "residual " << e.max_residual_force() / e.mean_contact_force() << " <f>";
+  EXPECT_LT(e.box().lx, pk.box.lx);
+  EXPECT_NEAR(e.box().ly / e.box().lx, pk.box.ly / pk.box.lx, 1e-12);  // isotropic
+  RecordProperty("iterations", static_cast<int>(r.iterations));
+}
+
+// Low pressure, near jamming, where the servo has most to do: N = 300 at 2e1 N/m. References:
+// the target to the preparation's 1e-3; the residual to 1e-10 ⟨f⟩ or the round-off floor of a
+// contact force, 3 ε L / w (positions stored to ε L, prepare.h), whichever is larger; still jammed:
+// Z > 4 (isostatic) without the rattlers, and rattlers marked.
+TEST(Prepare, ReachesALowPressureNearJamming) {
+  const Packing& pk = small_packing(300, 2, false, 2e1);
+  const double p_target = 2e1;
+  EXPECT_LT(std::abs(pk.stats.pressure - p_target), 1e-3 * p_target) << "p = " << pk.stats.pressure << " N/m";
+  const double r_mean = 0.5 * (0.09e-3 + 0.11e-3);
+  const double w = overlap_ratio(pk.stats.mean_force, r_mean, glass()) * r_mean;  // typical half overlap [m]
+  const double floor = 3.0 * std::numeric_limits<double>::epsilon() * std::max(pk.box.lx, pk.box.ly) / w;
+  EXPECT_LE(pk.stats.max_residual_rel, std::max(1e-10, floor));
+  EXPECT_GT(pk.stats.z, 4.0);
+  EXPECT_GT(pk.stats.rattlers, 0);
+  RecordProperty("phi", granwave::test::sci(pk.stats.phi));
+  RecordProperty("z", granwave::test::sci(pk.stats.z));
+}
+
+// Each phase of the preparation is timed (PackingStats, written to /stats): the phases that
+// always run took some time, none is negative, and together they fit in the whole.
+TEST(Prepare, TimesEachPhase) {
+  const PackingStats& s = small_packing(1000).stats;
+  EXPECT_GT(s.compress_seconds, 0.0);
+  EXPECT_GT(s.newton_seconds, 0.0);
+  EXPECT_GE(s.gas_seconds, 0.0);
+  EXPECT_GE(s.servo_seconds, 0.0);
+  EXPECT_LE(s.gas_seconds + s.compress_seconds + s.servo_seconds + s.newton_seconds, s.wall_seconds);
 }
