@@ -87,6 +87,22 @@ void compress_to(Engine& e, double phi) {
   e.compute_forces();
 }
 
+/// φ between the tightest bracket of the target p_t^{2/3} = target23, linear in p^{2/3} (the
+/// Hertz scaling): below, the densest unjammed φ (p = 0) or lower-pressure jammed state; above,
+/// the loosest higher-pressure one. Without a bracket: `unbracketed`. (Used after jammed states
+/// only: stepping up from an unjammed φ by packing.fraction_step instead of interpolating from
+/// p = 0 avoids regula falsi creeping up from below, measured 1.3× slower at 2e1 N/m.)
+double next_fraction(double phi_unjammed, const std::vector<std::pair<double, double>>& jammed, double target23,
+                     double unbracketed) {
+  double lo_phi = phi_unjammed, lo_q = 0.0, hi_phi = -1.0, hi_q = 0.0;
+  for (const auto& [f, q] : jammed) {
+    if (q < target23 && f > lo_phi) lo_phi = f, lo_q = q;
+    if (q > target23 && (hi_phi < 0.0 || f < hi_phi)) hi_phi = f, hi_q = q;
+  }
+  if (lo_phi > 0.0 && hi_phi > lo_phi) return lo_phi + (target23 - lo_q) * (hi_phi - lo_phi) / (hi_q - lo_q);
+  return unbracketed;
+}
+
 /// A grain held by a single contact cannot be in equilibrium but with that contact open; Newton
 /// only shrinks such a force geometrically (w → w/3 per step on f ∝ w^{3/2}), so it stops with
 /// the contact barely closed at ~force_tolerance·⟨f⟩, a contact that any perturbation opens.
@@ -474,14 +490,19 @@ Packing prepare_packing(const PackingSpec& spec, const Material& material, const
       phi = phi_unjammed + spec.fraction_step;
       continue;
     }
-    // Far from the target: a secant step in φ on p^{2/3}, the Hertz scaling.
+    // Far from the target: a step in φ on p^{2/3}, the Hertz scaling. Once the target is
+    // bracketed (an unjammed or lower-pressure φ below, a higher-pressure one above), interpolate
+    // between the tightest bracket: a secant through two barely jammed states, whose loosely
+    // relaxed pressures are mostly noise, can throw φ far past the target near jamming.
     jammed.emplace_back(phi, std::pow(p, 2.0 / 3.0));
-    double next;
-    if (jammed.size() >= 2) {
+    double next = next_fraction(phi_unjammed, jammed, target23, -1.0);
+    if (next > 0.0) {
+      // bracketed: interpolated
+    } else if (jammed.size() >= 2) {  // secant through the last two
       const auto [p1, q1] = jammed[jammed.size() - 2];
       const auto [p2, q2] = jammed[jammed.size() - 1];
       next = (q2 != q1) ? p2 + (target23 - q2) * (p2 - p1) / (q2 - q1) : p2 + 1e-4;
-    } else {
+    } else {  // from the jamming point estimate
       const double phi_j = phi_unjammed > 0.0 ? phi_unjammed : phi - 0.02;
       const double slope = jammed[0].second / std::max(phi - phi_j, 1e-6);
       next = phi + (target23 - jammed[0].second) / slope;
