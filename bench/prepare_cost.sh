@@ -28,8 +28,8 @@ for n in $ns; do
       /usr/bin/time -f "%e %U" -o "$work/time" "$bin" prepare "$scene" --out "$out" --quiet > "$work/log" 2>&1 ||
         { echo "N=$n p=$p seed=$seed: prepare failed:"; tail -5 "$work/log"; continue; }
       read -r wall cpu < "$work/time"
-      phases="$(grep '^phases' "$work/log" | sed 's/[^0-9. ]//g')"
-      read -r gas compr servo newton <<< "$phases"
+      phases="$(grep "^phases" "$work/log" | sed "s/[^0-9. ]//g" || true)"
+      read -r gas compr servo newton <<< "${phases:-- - - -}"
       phi="$(grep '^packing frac' "$work/log" | sed 's/.*phi = //')"
       z="$(grep '^coordination' "$work/log" | sed 's/.*Z = \([0-9.]*\).*/\1/')"
       printf "%-7s %-8s %-4s %8s %8s %8s %8s %8s %8s %7s %6s  %s\n" "$n" "$p" "$seed" "$gas" "$compr" "$servo" "$newton" \
