@@ -482,7 +482,7 @@ Packing prepare_packing(const PackingSpec& spec, const Material& material, const
       if (p >= 1e-3 * spec.pressure) {
         // The Newton stalled (the contact set keeps changing): relax further with FIRE where
         // it stopped, then try again.
-        fire_tol = std::max(1e-3 * fire_tol, 0.1 * fire_tol);
+        fire_tol = std::max(1e-6 * f_scale, 0.1 * fire_tol);
         phi = packing_fraction(e.grains(), e.box());
         continue;
       }
