@@ -13,6 +13,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(GRANWAVE_NATIVE "Tune for this CPU (-march=native); off so CI binaries stay portable" OFF)
 option(GRANWAVE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GRANWAVE_BUILD_BENCH "Build Google Benchmark programs in bench/" OFF)
+option(GRANWAVE_WITH_MPI "Spread granwave green over the ranks of mpirun when an MPI is installed" ON)
 option(GRANWAVE_FUZZ "Build the libFuzzer harnesses of tests/fuzz, everything with ASan+UBSan (clang; own build dir)" OFF)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
@@ -40,6 +41,15 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(PNG REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED CONFIG)
+# Optional: without an MPI the build is the same, and `green` uses processes on one machine only.
+if(GRANWAVE_WITH_MPI)
+  find_package(MPI COMPONENTS C)
+endif()
+if(MPI_C_FOUND)
+  message(STATUS "granwave green over MPI: ${MPI_C_LIBRARIES} (launcher ${MPIEXEC_EXECUTABLE})")
+else()
+  message(STATUS "granwave green over MPI: off (no MPI found, or GRANWAVE_WITH_MPI=OFF)")
+endif()
 
 # Version and git hash are stamped into every output file; regenerated at every build.
 add_custom_target(granwave_version ALL

@@ -4,6 +4,11 @@ add_library(granwave_cli STATIC ${GRANWAVE_CLI_SOURCES})
 target_include_directories(granwave_cli PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(granwave_cli PUBLIC granwave_render granwave_probes granwave_sim tomlplusplus::tomlplusplus)
 target_link_libraries(granwave_cli PUBLIC CLI11::CLI11)
+if(MPI_C_FOUND)
+  # PUBLIC: the tests learn from it that the binary can run under mpirun.
+  target_link_libraries(granwave_cli PUBLIC MPI::MPI_C)
+  target_compile_definitions(granwave_cli PUBLIC GRANWAVE_MPI)
+endif()
 add_executable(granwave main.cpp)
 target_link_libraries(granwave PRIVATE granwave_cli)
 # The README promises the executable at build/granwave.

@@ -3,15 +3,32 @@
 // seed + 1, … it runs prepare + run + analyze into DIR/realization_<k>/, skipping the stages whose
 // output exists (resume), then averages the /static fields per unit force cell by cell with
 // standard errors and writes DIR/analysis.h5, summary.json and report.md for the mean field.
+#include <omp.h>
+#include <signal.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
+
+#ifdef GRANWAVE_MPI
+#define OMPI_SKIP_MPICXX 1  // the C API only: the deprecated C++ bindings are a library we do not link
+#define MPICH_SKIP_MPICXX 1
+#include <mpi.h>
+#endif
 
 #include "cli/commands.h"
 #include "cli/common.h"
@@ -21,6 +38,7 @@
 #include "probes/analysis.h"
 #include "probes/ensemble.h"
 #include "probes/h5.h"
+#include "probes/recorder.h"
 #include "sim/errors.h"
 #include "sim/interrupt.h"
 
@@ -33,6 +51,8 @@ namespace fs = std::filesystem;
 struct GreenOptions {
   CommonOptions common;
   int realizations = 0;  // 0: the scene's analysis.realizations
+  int jobs = 0;          // 0: split_cores chooses
+  int only = -1;         // >= 0: make this realisation only (a process started by --jobs)
 };
 
 std::string num(double v) {
@@ -66,58 +86,394 @@ bool analysis_complete(const std::string& dir) {
   return fs::exists(dir + "/analysis.h5") && fs::exists(dir + "/summary.json") && fs::exists(dir + "/report.md");
 }
 
+/// Realisation k of the ensemble: its scene (seed + k), folder and name in messages.
+struct Realisation {
+  Scene scene;
+  std::string dir, label;
+};
+
+Realisation realisation(const Scene& base, const std::string& dir, int k, int n) {
+  Realisation r;
+  r.scene = base;
+  r.scene.seed = base.seed + static_cast<std::uint64_t>(k);
+  r.dir = dir + "/realization_" + std::to_string(k);
+  r.label = "realisation " + std::to_string(k + 1) + "/" + std::to_string(n) + " (seed " +
+            std::to_string(r.scene.seed) + ")";
+  return r;
+}
+
+bool realisation_complete(const Realisation& r) { return fs::exists(r.dir + "/run.h5") && analysis_complete(r.dir); }
+
+/// What one realisation contributes to the ensemble.
+struct Outcome {
+  probes::Analysis analysis;
+  probes::ResponseField field;
+  std::string run_path;
+};
+
+/// Prepares and runs realisation k where its outputs are missing, analyses it and writes the
+/// analysis if missing. `at` and `share` place it on the bar.
+Outcome process(const Realisation& r, bool quiet, Progress& bar, double at, double share) {
+  std::error_code ec;
+  fs::create_directories(r.dir, ec);
+  if (ec) throw InputError(r.dir + ": cannot create the folder: " + ec.message());
+  const std::string run_path = r.dir + "/run.h5", packing_path = r.dir + "/packing.h5";
+  std::string done;
+  if (!fs::exists(run_path)) {
+    if (fs::exists(packing_path)) {
+      const h5::File pk = h5::File::open(packing_path);
+      check_same_scene(packing_path, pk.read_attr_string("/", "scene"), r.scene);
+      done += "packing resumed";
+    } else {
+      bar.update(at, r.label + ": prepare");
+      stage_prepare(r.scene, r.dir, quiet);
+      done += "prepared";
+    }
+    bar.update(at + 0.2 * share, r.label + ": run");  // a run usually takes a few times its preparation
+    RunFlags flags;  // an interrupted run goes on from its resume file (the bits of an uninterrupted one)
+    try {
+      flags.resume = r.scene.run.method != "static" && !RunRecorder::resume_source(r.dir).empty();
+    } catch (const InputError&) {  // none, or unreadable: the run starts afresh and replaces it
+    }
+    stage_run(r.scene, packing_path, r.dir, quiet, flags);
+    done += flags.resume ? ", run resumed from its interruption" : ", run";
+  } else {
+    done += "run resumed";
+  }
+  bar.update(at + 0.95 * share, r.label + ": analyze");
+  const probes::RunData run = probes::read_run(run_path);
+  check_same_scene(run_path, run.info.scene_text, r.scene);
+  const probes::AnalysisOptions options = probes::analysis_options(r.scene, run.info);
+  Outcome out{probes::analyze_run(run, r.scene.analysis.elastic_nu, options), run.field, run_path};
+  if (!analysis_complete(r.dir)) {
+    probes::write_analysis(out.analysis, r.dir);
+    done += ", analysed";
+  } else {
+    done += ", analysis resumed";
+  }
+  const probes::Analysis& a = out.analysis;
+  bar.note(r.label + ": " + done + "; W/|y| = " + num(a.statics.slope_below.slope_origin) + ", c = " +
+           num(a.waves ? a.waves->envelope.speed : NAN) + " m/s");
+  bar.update(at + share, r.label + ": done");
+  return out;
+}
+
+/// The error main turns into exit code `code`, with `message`.
+[[noreturn]] void throw_for_exit_code(int code, const std::string& message) {
+  switch (code) {
+    case exit_code::bad_input: throw InputError(message);
+    case exit_code::numerical_failure: throw NumericalError(message);
+    case exit_code::io_error: throw IoError(message);
+    case exit_code::interrupted: throw Interrupted();
+    default: throw std::runtime_error(message);
+  }
+}
+
+/// The exit code main gives an error, and its message.
+int exit_code_of(const std::exception_ptr& e, std::string& message) {
+  try {
+    std::rethrow_exception(e);
+  } catch (const std::exception& x) {
+    message = x.what();
+  } catch (...) {
+    message = "unknown error";
+  }
+  try {
+    std::rethrow_exception(e);
+  } catch (const InputError&) {
+    return exit_code::bad_input;
+  } catch (const NumericalError&) {
+    return exit_code::numerical_failure;
+  } catch (const IoError&) {
+    return exit_code::io_error;
+  } catch (const fs::filesystem_error&) {
+    return exit_code::io_error;
+  } catch (const Interrupted&) {
+    return exit_code::interrupted;
+  } catch (...) {
+    return 1;
+  }
+}
+
+/// The failed realisations of a loop that goes on after a failure (they are independent, and a
+/// rerun makes only what is missing): each is named with its folder as it fails, and the first
+/// one's exit code is the command's.
+struct Failures {
+  int count = 0, code = 0;
+  std::string first;
+  void add(const std::string& why, int exit_code) {
+    std::fprintf(stderr, "%sgranwave: %s\n", isatty(STDERR_FILENO) ? "\r\033[K" : "", why.c_str());
+    if (count++ == 0) code = exit_code, first = why;
+  }
+  /// Failure of the whole: throws with the first exit code if any realisation failed.
+  void throw_if_any(int of) const {
+    if (count == 0) return;
+    throw_for_exit_code(code, std::to_string(count) + " of " + std::to_string(of) +
+                                  " realisations failed, the first: " + first +
+                                  "; the others are kept and a rerun makes only what is missing");
+  }
+  /// Records the exception being handled, a failure of realisation r; an interruption goes up.
+  void add_current(const Realisation& r) {
+    std::string what;
+    const int c = exit_code_of(std::current_exception(), what);
+    if (c == exit_code::interrupted) throw;
+    add(r.label + " in " + r.dir + " failed: " + what, c);
+  }
+};
+
+/// The MPI world when granwave was built with MPI and started by mpirun (or another launcher);
+/// otherwise one rank. MPI is initialised only then, so a plain `granwave green` (and each
+/// process it starts) never needs an MPI runtime.
+class World {
+ public:
+  World() {
+    const bool launched = std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") || std::getenv("PMIX_RANK");
+#ifdef GRANWAVE_MPI
+    if (!launched) return;
+    MPI_Init(nullptr, nullptr);
+    initialised_ = true;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+    MPI_Comm_size(MPI_COMM_WORLD, &size_);
+    MPI_Comm node;
+    MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
+    MPI_Comm_size(node, &node_size_);
+    MPI_Comm_free(&node);
+#else
+    const char* size = std::getenv("OMPI_COMM_WORLD_SIZE") ? std::getenv("OMPI_COMM_WORLD_SIZE") : std::getenv("PMI_SIZE");
+    if (launched && size && std::atoi(size) > 1)
+      throw InputError("started by mpirun with " + std::string(size) +
+                       " ranks, but this granwave was built without MPI (every rank would make every "
+                       "realisation): reconfigure with an MPI (Debian: libopenmpi-dev), or run without mpirun and "
+                       "use --jobs");
+#endif
+  }
+  ~World() {
+#ifdef GRANWAVE_MPI
+    if (initialised_) MPI_Finalize();
+#endif
+  }
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  int node_size() const { return node_size_; }  ///< ranks on this machine
+  /// The largest `value` over the ranks. Waits by polling, not spinning: a rank that is done
+  /// leaves its core to the ranks still computing.
+  int max(int value) const {
+#ifdef GRANWAVE_MPI
+    if (!initialised_) return value;
+    int out = value;
+    MPI_Request request;
+    MPI_Iallreduce(&value, &out, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD, &request);
+    for (int done = 0;;) {
+      MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+      if (done) return out;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+#else
+    return value;
+#endif
+  }
+
+ private:
+  bool initialised_ = false;
+  int rank_ = 0, size_ = 1, node_size_ = 1;
+};
+
+/// The last progress line a realisation's process wrote to its log ("run [###...] 40.0% ..."), as
+/// "run 40%"; "" if none yet.
+std::string log_status(const std::string& log) {
+  std::ifstream in(log);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (line.find("% elapsed") != std::string::npos) last = line;
+  const std::size_t bracket = last.find(" ["), pct = last.find("% elapsed");
+  if (bracket == std::string::npos || pct == std::string::npos || pct < bracket) return "";
+  const std::size_t num_start = last.find_last_of(' ', pct);
+  return last.substr(0, bracket) + " " + last.substr(num_start + 1, pct - num_start - 1) + "%";
+}
+
+/// The lines a failed realisation's process wrote about its failure ("granwave: ..."), else its
+/// last line.
+std::string log_errors(const std::string& log) {
+  std::ifstream in(log);
+  std::string line, last, errors;
+  while (std::getline(in, line)) {
+    if (!line.empty()) last = line;
+    if (line.rfind("granwave: ", 0) == 0 && line.find("warning") == std::string::npos)
+      errors += (errors.empty() ? "" : " ") + line.substr(10);
+  }
+  return errors.empty() ? last : errors;
+}
+
+/// This program, to start again per realisation.
+std::string self_executable() {
+  std::error_code ec;
+  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw InputError("cannot find the granwave executable (/proc/self/exe): " + ec.message());
+  return p.string();
+}
+
+/// Makes the missing realisations `split.jobs` at a time, each in its own process (`green
+/// --only k`, HDF5 is not thread-safe) with `split.threads` threads and its output in
+/// realization_<k>/green.log. A failed realisation is named with its folder and the others go
+/// on (they are independent; a rerun makes only what is missing); the first failure's exit code
+/// is the command's. SIGINT/SIGTERM stop them all (exit 130, resumable).
+void make_concurrently(const GreenOptions& o, const Scene& base, const std::string& dir, int n, const JobSplit& split) {
+  std::vector<int> todo;
+  for (int k = 0; k < n; ++k)
+    if (!realisation_complete(realisation(base, dir, k, n))) todo.push_back(k);
+  if (todo.empty()) return;
+  const std::string exe = self_executable();
+  Progress bar("green", !o.common.quiet);
+  bar.note(std::to_string(todo.size()) + " realisations to make, " + std::to_string(split.jobs) +
+           " at a time with " + std::to_string(split.threads) + " threads each (--jobs, --threads)");
+  struct Job {
+    int k, pid;
+    std::chrono::steady_clock::time_point start;
+  };
+  std::vector<Job> running;
+  std::size_t next = 0, finished = 0;
+  Failures failed;
+  bool stopping = false;
+  auto last_shown = std::chrono::steady_clock::now();
+  while (true) {
+    if (interrupt_requested() && !stopping) {
+      stopping = true;
+      for (const Job& j : running) ::kill(j.pid, SIGTERM);
+    }
+    while (!stopping && next < todo.size() && static_cast<int>(running.size()) < split.jobs) {
+      const int k = todo[next++];
+      const Realisation r = realisation(base, dir, k, n);
+      std::error_code ec;
+      fs::create_directories(r.dir, ec);
+      if (ec) throw InputError(r.dir + ": cannot create the folder: " + ec.message());
+      std::vector<std::string> argv{exe, "green", o.common.input, "--out", dir, "--only", std::to_string(k),
+                                    "--realizations", std::to_string(n), "--threads", std::to_string(split.threads)};
+      for (const auto& s : o.common.sets) argv.insert(argv.end(), {"--set", s});
+      const int pid = start_program(argv, {}, r.dir + "/green.log");
+      if (pid < 0) throw std::runtime_error("cannot start a process for " + r.label + ": " + std::strerror(errno));
+      running.push_back({k, pid, std::chrono::steady_clock::now()});
+      bar.note(r.label + ": started in " + r.dir);
+    }
+    if (running.empty()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    for (std::size_t i = 0; i < running.size();) {
+      const int code = wait_program(running[i].pid, false);
+      if (code == -2) {
+        ++i;
+        continue;
+      }
+      const Realisation r = realisation(base, dir, running[i].k, n);
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - running[i].start).count();
+      running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
+      ++finished;
+      if (code == 0) {
+        bar.note(r.label + ": made in " + num(seconds) + " s");
+      } else if (code == exit_code::interrupted || (stopping && code == 128 + SIGTERM)) {
+        bar.note(r.label + ": stopped; it resumes from " + r.dir);
+        if (!stopping) request_interrupt();  // a signal that reached a realisation first stops them all
+      } else {
+        failed.add(r.label + " in " + r.dir + " failed (exit " + std::to_string(code) + "): " +
+                       log_errors(r.dir + "/green.log") + " (log: " + r.dir + "/green.log)",
+                   code);
+      }
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_shown > std::chrono::seconds(1)) {  // the logs are read once a second
+      last_shown = now;
+      std::string status = std::to_string(finished) + "/" + std::to_string(todo.size()) + " made";
+      for (const Job& j : running) {
+        const std::string s = log_status(realisation(base, dir, j.k, n).dir + "/green.log");
+        status += "; #" + std::to_string(j.k) + (s.empty() ? "" : " " + s);
+      }
+      bar.update(static_cast<double>(finished) / static_cast<double>(todo.size()), status);
+    }
+  }
+  if (stopping) throw Interrupted();
+  failed.throw_if_any(static_cast<int>(todo.size()));
+  bar.finish(std::to_string(todo.size()) + " realisations made");
+}
+
+/// Under mpirun: this rank makes realisations k = rank, rank + size, ... in turn, going on after
+/// a failed one as make_concurrently does; then all ranks agree on the worst exit code, so none
+/// waits for one that failed.
+void make_on_ranks(const World& world, const Scene& base, const std::string& dir, int n, bool quiet) {
+  Progress bar("green rank " + std::to_string(world.rank()), !quiet);
+  Failures failed;
+  int mine = 0, code = 0;
+  try {
+    for (int k = world.rank(); k < n; k += world.size(), ++mine) {
+      throw_if_interrupted();
+      const Realisation r = realisation(base, dir, k, n);
+      try {
+        process(r, true, bar, static_cast<double>(k) / n, 1.0 / n);
+      } catch (...) {
+        failed.add_current(r);
+      }
+    }
+    code = failed.code;
+  } catch (const Interrupted&) {
+    code = exit_code::interrupted;
+  }
+  const int worst = world.max(code);
+  if (code == exit_code::interrupted) throw Interrupted();
+  failed.throw_if_any(mine);
+  if (worst != 0 && world.rank() == 0)
+    throw_for_exit_code(worst, "a realisation on another rank failed (its message above); no average written");
+}
+
 void run_green(const GreenOptions& o) {
   const Scene base = load_scene(o.common.input, o.common.sets);
   apply_threads(o.common, base);
   const int n = o.realizations > 0 ? o.realizations : base.analysis.realizations;
   const std::string dir = output_dir(o.common, base);
   const bool quiet = o.common.quiet;
+  if (o.only >= 0) {  // one realisation, in a process of `green --jobs`
+    if (o.only >= n)
+      throw InputError("--only " + std::to_string(o.only) + ": there are " + std::to_string(n) + " realisations");
+    Progress bar("green", !quiet);
+    process(realisation(base, dir, o.only, n), quiet, bar, 0.0, 1.0);
+    return;
+  }
+  const int threads = o.common.threads > 0 ? o.common.threads : base.threads;
+  World world;
+  if (world.size() > 1) {
+    if (o.jobs > 1) warn("--jobs " + std::to_string(o.jobs) + " is ignored under mpirun: each rank makes its "
+                         "realisations in turn (use more ranks)");
+    omp_set_num_threads(threads > 0 ? threads : std::max(1, omp_get_num_procs() / world.node_size()));
+    make_on_ranks(world, base, dir, n, quiet);
+    if (world.rank() != 0) return;
+  } else {
+    const JobSplit split = split_cores(omp_get_num_procs(), n, o.jobs, threads);
+    if (o.jobs > 0 && threads > 0 && o.jobs * threads > omp_get_num_procs())
+      warn("--jobs " + std::to_string(o.jobs) + " x " + std::to_string(threads) + " threads is more than the " +
+           std::to_string(omp_get_num_procs()) + " cores: the jobs share them");
+    omp_set_num_threads(split.threads);
+    if (split.jobs > 1) make_concurrently(o, base, dir, n, split);
+  }
 
+  // Every realisation is made (or, serially, is made here): gather them in order k = 0, 1, ...,
+  // so the average is the same bits however they were made.
   Progress bar("green", !quiet);
   std::vector<probes::ResponseField> fields;
   std::vector<double> c_env, c_cc, c_front, slopes, lx, h0, height;
   probes::EnsembleInfo ens;
   std::optional<probes::Analysis> first;
+  Failures failed;
   for (int k = 0; k < n; ++k) {
     throw_if_interrupted();
-    Scene sc = base;
-    sc.seed = base.seed + static_cast<std::uint64_t>(k);
-    const std::string rdir = dir + "/realization_" + std::to_string(k);
-    std::error_code ec;
-    fs::create_directories(rdir, ec);
-    if (ec) throw InputError(rdir + ": cannot create the folder: " + ec.message());
-    const std::string label = "realisation " + std::to_string(k + 1) + "/" + std::to_string(n) + " (seed " +
-                              std::to_string(sc.seed) + ")";
-    const std::string run_path = rdir + "/run.h5", packing_path = rdir + "/packing.h5";
-    std::string done;
-    if (!fs::exists(run_path)) {
-      if (fs::exists(packing_path)) {
-        const h5::File pk = h5::File::open(packing_path);
-        check_same_scene(packing_path, pk.read_attr_string("/", "scene"), sc);
-        done += "packing resumed";
-      } else {
-        bar.update((k + 0.0) / n, label + ": prepare");
-        stage_prepare(sc, rdir, quiet);
-        done += "prepared";
-      }
-      bar.update((k + 0.2) / n, label + ": run");  // a run usually takes a few times its preparation
-      stage_run(sc, packing_path, rdir, quiet);
-      done += ", run";
-    } else {
-      done += "run resumed";
+    const Realisation r = realisation(base, dir, k, n);
+    std::optional<Outcome> made;
+    try {
+      made = process(r, quiet, bar, static_cast<double>(k) / n, 1.0 / n);
+    } catch (...) {
+      failed.add_current(r);
+      continue;
     }
-    bar.update((k + 0.95) / n, label + ": analyze");
-    const probes::RunData run = probes::read_run(run_path);
-    check_same_scene(run_path, run.info.scene_text, sc);
-    const probes::AnalysisOptions options = probes::analysis_options(sc, run.info);
-    probes::Analysis a = probes::analyze_run(run, sc.analysis.elastic_nu, options);
-    if (!analysis_complete(rdir)) {
-      probes::write_analysis(a, rdir);
-      done += ", analysed";
-    } else {
-      done += ", analysis resumed";
-    }
-    fields.push_back(run.field);
+    Outcome& out = *made;
+    const probes::Analysis& a = out.analysis;
+    fields.push_back(std::move(out.field));
     if (a.waves) {
       c_env.push_back(a.waves->envelope.speed);
       c_cc.push_back(a.waves->correlation.speed);
@@ -127,13 +483,11 @@ void run_green(const GreenOptions& o) {
     lx.push_back(a.geometry.lx);
     h0.push_back(a.geometry.force_height);
     height.push_back(a.geometry.strip_height);
-    ens.seeds.push_back(static_cast<long>(sc.seed));
-    ens.runs.push_back(run_path);
-    bar.note(label + ": " + done + "; W/|y| = " + num(a.statics.slope_below.slope_origin) + ", c = " +
-             num(a.waves ? a.waves->envelope.speed : NAN) + " m/s");
-    bar.update((k + 1.0) / n, label + ": done");
-    if (!first) first = std::move(a);
+    ens.seeds.push_back(static_cast<long>(r.scene.seed));
+    ens.runs.push_back(out.run_path);
+    if (!first) first = std::move(out.analysis);
   }
+  failed.throw_if_any(n);
 
   // The ensemble: the mean field with its standard errors, analysed like one run on the mean
   // geometry, the errors weighting the fits.
@@ -175,6 +529,15 @@ void run_green(const GreenOptions& o) {
 
 }  // namespace
 
+JobSplit split_cores(int cores, int realizations, int jobs, int threads) {
+  cores = std::max(cores, 1);
+  JobSplit s;
+  s.jobs = jobs > 0 ? jobs : threads > 0 ? std::max(1, cores / threads) : cores;
+  s.jobs = std::max(1, std::min(s.jobs, realizations));
+  s.threads = threads > 0 ? threads : std::max(1, cores / s.jobs);
+  return s;
+}
+
 void register_green(CLI::App& app) {
   auto o = std::make_shared<GreenOptions>();
   auto* cmd = app.add_subcommand(
@@ -186,9 +549,18 @@ void register_green(CLI::App& app) {
   cmd->add_option("scene", o->common.input, "scene file (TOML)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--realizations", o->realizations, "number of realisations (default: scene analysis.realizations)")
       ->check(CLI::Range(1, 100000));  // as analysis.realizations
+  cmd->add_option("--jobs", o->jobs,
+                  "realisations made at once, each in its own process (default: the cores / --threads, or one per "
+                  "core with one thread each; 1 = in turn in this process)")
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--only", o->only, "make realisation K only, no average (what each --jobs process does)")
+      ->check(CLI::NonNegativeNumber)
+      ->group("");  // internal
   add_common_options(cmd, o->common);
   cmd->footer("Scene keys read: all (prepare, run), analysis.realizations, analysis.elastic_nu, events.*.\n"
-              "Realisation k uses seed = seed + k; without MPI the realisations run in turn.");
+              "Realisation k uses seed = seed + k and is the same bits however it is made (in turn, --jobs, "
+              "mpirun) for the same --threads. Under `mpirun -n K` (a build with MPI) rank r makes the "
+              "realisations k = r, r + K, ... in turn and rank 0 writes the average; the folder must be shared.");
   cmd->callback([o] { run_green(*o); });
 }
 

@@ -1,12 +1,16 @@
 #include "cli/common.h"
 
+#include <fcntl.h>
 #include <omp.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
 #include <filesystem>
 
@@ -65,26 +69,46 @@ void apply_threads(const CommonOptions& o, const Scene& s) {
 
 void warn(const std::string& message) { std::fprintf(stderr, "granwave: warning: %s\n", message.c_str()); }
 
-int run_program(const std::vector<std::string>& argv, const std::vector<std::pair<std::string, std::string>>& env) {
+int start_program(const std::vector<std::string>& argv, const std::vector<std::pair<std::string, std::string>>& env,
+                  const std::string& output) {
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   std::fflush(stdout);
   std::fflush(stderr);
   const pid_t pid = ::fork();
-  if (pid < 0) return -1;
-  if (pid == 0) {
-    for (const auto& [k, v] : env) ::setenv(k.c_str(), v.c_str(), 1);
-    ::execv(args[0], args.data());
-    std::fprintf(stderr, "granwave: error: cannot start %s\n", args[0]);
-    std::_Exit(127);
+  if (pid != 0) return pid;
+  ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+  for (const auto& [k, v] : env) ::setenv(k.c_str(), v.c_str(), 1);
+  if (!output.empty()) {
+    const int fd = ::open(output.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) {
+      std::fprintf(stderr, "granwave: error: cannot write %s: %s\n", output.c_str(), std::strerror(errno));
+      std::_Exit(127);
+    }
+    ::dup2(fd, STDOUT_FILENO);
+    ::dup2(fd, STDERR_FILENO);
   }
+  ::execv(args[0], args.data());
+  std::fprintf(stderr, "granwave: error: cannot start %s\n", args[0]);
+  std::_Exit(127);
+}
+
+int wait_program(int pid, bool block) {
+  if (pid < 0) return -1;
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
+  for (;;) {
+    const pid_t r = ::waitpid(pid, &status, block ? 0 : WNOHANG);
+    if (r == 0) return -2;
+    if (r > 0) break;
     if (errno != EINTR) return -1;
   }
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+}
+
+int run_program(const std::vector<std::string>& argv, const std::vector<std::pair<std::string, std::string>>& env) {
+  return wait_program(start_program(argv, env));
 }
 
 std::string command_line() { return g_command; }

@@ -31,6 +31,13 @@ void warn(const std::string& message);
 /// status, 127 if it could not start, 128 + signal if it was killed, −1 if fork failed.
 int run_program(const std::vector<std::string>& argv,
                 const std::vector<std::pair<std::string, std::string>>& env = {});
+/// run_program in two halves, for programs that run side by side (`green --jobs`). Starts it and
+/// returns its pid (−1 if fork failed); with `output` its stdout and stderr go to that file
+/// (truncated). It gets SIGTERM if this process dies, so no orphan goes on writing.
+int start_program(const std::vector<std::string>& argv,
+                  const std::vector<std::pair<std::string, std::string>>& env = {}, const std::string& output = "");
+/// Its status as run_program's once it ended; −2 while it runs and `block` is false.
+int wait_program(int pid, bool block = true);
 /// The command line, for provenance.
 std::string command_line();
 void remember_command_line(int argc, char** argv);

@@ -22,3 +22,18 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
                       const RunFlags& flags = {});
 
 }  // namespace granwave::cli
+
+namespace granwave::cli {
+
+/// How `green` spreads its realisations over a machine's cores: `jobs` processes at once, each
+/// with `threads` OpenMP threads, so that jobs x threads <= cores unless both were given.
+struct JobSplit {
+  int jobs = 1;
+  int threads = 1;
+};
+/// `jobs` (--jobs) and `threads` (--threads or the scene's) of 0 mean "choose": jobs = cores /
+/// threads (at least 1) when threads are given, else one job per core; never more jobs than
+/// realisations; then threads = cores / jobs (at least 1) when not given.
+JobSplit split_cores(int cores, int realizations, int jobs, int threads);
+
+}  // namespace granwave::cli
