@@ -3,6 +3,11 @@
 // seed + 1, … it runs prepare + run + analyze into DIR/realization_<k>/, skipping the stages whose
 // output exists (resume), then averages the /static fields per unit force cell by cell with
 // standard errors and writes DIR/analysis.h5, summary.json and report.md for the mean field.
+//
+// The realisations are independent, so they are made side by side: --jobs J processes at once on
+// one machine (this program again with --only k: HDF5 is not thread-safe), or the ranks of
+// mpirun. Either way each realisation is the same computation as in turn, and the average is
+// gathered in the order k = 0, 1, … by one process, so the results are the serial run's bits.
 #include <omp.h>
 #include <signal.h>
 #include <unistd.h>

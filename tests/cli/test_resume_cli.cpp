@@ -2,7 +2,6 @@
 // random step, or killed after a checkpoint, and resumed, gives the same bits as the run that
 // was never interrupted; a resume that cannot be right is refused.
 #include <gtest/gtest.h>
-#include <hdf5.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -11,12 +10,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <map>
 #include <random>
-#include <set>
 #include <string>
 #include <vector>
 
+#include "../h5_contents.h"
 #include "../scratch_dir.h"
 #include "probes/h5.h"
 
@@ -25,6 +23,7 @@ namespace {
 namespace fs = std::filesystem;
 const auto* kScratch = granwave::test::remove_scratch_at_exit("resume_cli");
 
+using granwave::test::same_bits;
 using granwave::test::slurp;
 
 struct Result {
@@ -41,68 +40,6 @@ Result granwave(const fs::path& dir, const std::string& args, const std::string&
   r.code = WIFEXITED(st) ? WEXITSTATUS(st) : 1000 + WTERMSIG(st);
   r.err = slurp(err);
   return r;
-}
-
-// Everything in an HDF5 file as bytes: each dataset's raw data, each attribute's raw value,
-// keyed by path ("/probes/time", "/probes/time@units"). The command line that made the file is
-// left out (a resume is started with --resume).
-struct Contents {
-  std::map<std::string, std::string> items;
-  std::string object;  // being visited
-};
-
-herr_t add_attribute(hid_t loc, const char* name, const H5A_info_t*, void* data) {
-  auto* c = static_cast<Contents*>(data);
-  if (c->object == "/" && std::string(name) == "command") return 0;
-  const hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
-  const hid_t t = H5Aget_type(a);
-  std::string buf(H5Aget_storage_size(a), '\0');
-  H5Aread(a, t, buf.data());
-  c->items[c->object + "@" + name] = buf;
-  H5Tclose(t);
-  H5Aclose(a);
-  return 0;
-}
-
-herr_t add_object(hid_t root, const char* name, const H5O_info_t* info, void* data) {
-  auto* c = static_cast<Contents*>(data);
-  c->object = std::string(name) == "." ? "/" : "/" + std::string(name);
-  const hid_t o = H5Oopen(root, name, H5P_DEFAULT);
-  H5Aiterate2(o, H5_INDEX_NAME, H5_ITER_INC, nullptr, add_attribute, data);
-  if (info->type == H5O_TYPE_DATASET) {
-    const hid_t t = H5Dget_type(o), s = H5Dget_space(o);
-    const hssize_t n = H5Sget_simple_extent_npoints(s);
-    std::string buf(static_cast<std::size_t>(n) * H5Tget_size(t), '\0');
-    if (n > 0) H5Dread(o, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data());
-    c->items[c->object] = buf;
-    H5Sclose(s);
-    H5Tclose(t);
-  }
-  H5Oclose(o);
-  return 0;
-}
-
-std::map<std::string, std::string> contents(const std::string& path) {
-  Contents c;
-  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (f < 0) return {};
-  H5Ovisit(f, H5_INDEX_NAME, H5_ITER_INC, add_object, &c);
-  H5Fclose(f);
-  return c.items;
-}
-
-/// Compares two run files object by object; the first difference is the message.
-::testing::AssertionResult same_bits(const std::string& a, const std::string& b) {
-  const auto ca = contents(a), cb = contents(b);
-  if (ca.empty()) return ::testing::AssertionFailure() << a << " is empty or unreadable";
-  for (const auto& [k, v] : ca) {
-    const auto it = cb.find(k);
-    if (it == cb.end()) return ::testing::AssertionFailure() << k << " missing in " << b;
-    if (it->second != v) return ::testing::AssertionFailure() << k << " differs";
-  }
-  for (const auto& [k, v] : cb)
-    if (!ca.count(k)) return ::testing::AssertionFailure() << k << " only in " << b;
-  return ::testing::AssertionSuccess() << ca.size() << " objects and attributes equal";
 }
 
 // 300 grains, frictional, sampled every 3 steps with snapshots, until max_time (about 750
