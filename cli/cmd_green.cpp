@@ -311,12 +311,12 @@ std::string log_errors(const std::string& log) {
   return errors.empty() ? last : errors;
 }
 
-/// This program, to start again per realisation.
-std::string self_executable() {
+/// This program's path, for the command line of each realisation's process. The process runs
+/// /proc/self/exe: this very binary, even if a rebuild has replaced the file since.
+std::string self_path() {
   std::error_code ec;
   const fs::path p = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) throw InputError("cannot find the granwave executable (/proc/self/exe): " + ec.message());
-  return p.string();
+  return ec ? "granwave" : p.string();
 }
 
 /// Makes the missing realisations `split.jobs` at a time, each in its own process (`green
@@ -329,7 +329,7 @@ void make_concurrently(const GreenOptions& o, const Scene& base, const std::stri
   for (int k = 0; k < n; ++k)
     if (!realisation_complete(realisation(base, dir, k, n))) todo.push_back(k);
   if (todo.empty()) return;
-  const std::string exe = self_executable();
+  const std::string exe = self_path();
   Progress bar("green", !o.common.quiet);
   bar.note(std::to_string(todo.size()) + " realisations to make, " + std::to_string(split.jobs) +
            " at a time with " + std::to_string(split.threads) + " threads each (--jobs, --threads)");
@@ -356,7 +356,7 @@ void make_concurrently(const GreenOptions& o, const Scene& base, const std::stri
       std::vector<std::string> argv{exe, "green", o.common.input, "--out", dir, "--only", std::to_string(k),
                                     "--realizations", std::to_string(n), "--threads", std::to_string(split.threads)};
       for (const auto& s : o.common.sets) argv.insert(argv.end(), {"--set", s});
-      const int pid = start_program(argv, {}, r.dir + "/green.log");
+      const int pid = start_program(argv, {}, r.dir + "/green.log", "/proc/self/exe");
       if (pid < 0) throw std::runtime_error("cannot start a process for " + r.label + ": " + std::strerror(errno));
       running.push_back({k, pid, std::chrono::steady_clock::now()});
       bar.note(r.label + ": started in " + r.dir);

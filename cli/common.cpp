@@ -70,7 +70,7 @@ void apply_threads(const CommonOptions& o, const Scene& s) {
 void warn(const std::string& message) { std::fprintf(stderr, "granwave: warning: %s\n", message.c_str()); }
 
 int start_program(const std::vector<std::string>& argv, const std::vector<std::pair<std::string, std::string>>& env,
-                  const std::string& output) {
+                  const std::string& output, const std::string& program) {
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
@@ -89,8 +89,9 @@ int start_program(const std::vector<std::string>& argv, const std::vector<std::p
     ::dup2(fd, STDOUT_FILENO);
     ::dup2(fd, STDERR_FILENO);
   }
-  ::execv(args[0], args.data());
-  std::fprintf(stderr, "granwave: error: cannot start %s\n", args[0]);
+  const char* file = program.empty() ? args[0] : program.c_str();
+  ::execv(file, args.data());
+  std::fprintf(stderr, "granwave: error: cannot start %s: %s\n", file, std::strerror(errno));
   std::_Exit(127);
 }
 

@@ -33,9 +33,11 @@ int run_program(const std::vector<std::string>& argv,
                 const std::vector<std::pair<std::string, std::string>>& env = {});
 /// run_program in two halves, for programs that run side by side (`green --jobs`). Starts it and
 /// returns its pid (−1 if fork failed); with `output` its stdout and stderr go to that file
-/// (truncated). It gets SIGTERM if this process dies, so no orphan goes on writing.
+/// (truncated); `program` is the file run (default argv[0]). It gets SIGTERM if this process
+/// dies, so no orphan goes on writing.
 int start_program(const std::vector<std::string>& argv,
-                  const std::vector<std::pair<std::string, std::string>>& env = {}, const std::string& output = "");
+                  const std::vector<std::pair<std::string, std::string>>& env = {}, const std::string& output = "",
+                  const std::string& program = "");
 /// Its status as run_program's once it ended; −2 while it runs and `block` is false.
 int wait_program(int pid, bool block = true);
 /// The command line, for provenance.
