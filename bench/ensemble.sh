@@ -52,7 +52,7 @@ echo "granwave $("$GW" --version | cut -d' ' -f2-), $(nproc) cores, scene scenes
 # Per realisation: the wall times of prepare and run as the stages print them in the log.
 per_realisation() {
   local out=$1 prep run
-  for d in "$out"/realization_*; do
+  for d in $(ls -d "$out"/realization_* 2> /dev/null | sort -V); do
     [ -f "$d/green.log" ] || continue
     prep=$(grep -m1 '^wall time' "$d/green.log" | awk '{print $3}' || true)
     run=$(grep -m1 '^run: done in' "$d/green.log" | awk '{print $4}' || true)
@@ -68,9 +68,9 @@ ensemble() {  # label, then the command
   /usr/bin/time -o "$out.time" -f "%e %U %S" "$@" > "$out.stdout" 2> "$out.stderr" || true
   after=$(uptime | sed 's/.*load average: //')
   read -r wall user sys < <(tail -1 "$out.time")
-  printf '%-22s wall %7.1f s = %5.2f min  (%.1f s per realisation)  CPU %7.1f s  load before %s, after %s\n' \
+  printf '%-22s wall %7.1f s = %5.2f min  (%.1f s per realisation)  CPU %7.1f s (%.1f s per realisation)  load before %s, after %s\n' \
     "$label" "$wall" "$(echo "$wall / 60" | bc -l)" "$(echo "$wall / $R" | bc -l)" \
-    "$(echo "$user + $sys" | bc -l)" "$before" "$after"
+    "$(echo "$user + $sys" | bc -l)" "$(echo "($user + $sys) / $R" | bc -l)" "$before" "$after"
   per_realisation "$out"
   grep -q '^wave speed' "$out.stdout" || { echo "  FAILED: see $out.stderr" >&2; tail -3 "$out.stderr" >&2; }
 }

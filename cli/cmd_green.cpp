@@ -564,7 +564,7 @@ void register_green(CLI::App& app) {
   add_common_options(cmd, o->common);
   cmd->footer("Scene keys read: all (prepare, run), analysis.realizations, analysis.elastic_nu, events.*.\n"
               "Realisation k uses seed = seed + k and is the same bits however it is made (in turn, --jobs, "
-              "mpirun) for the same --threads. Under `mpirun -n K` (a build with MPI) rank r makes the "
+              "mpirun) for the same --threads; here --threads defaults to the cores / --jobs. Under `mpirun -n K` (a build with MPI) rank r makes the "
               "realisations k = r, r + K, ... in turn and rank 0 writes the average; the folder must be shared.");
   cmd->callback([o] { run_green(*o); });
 }
