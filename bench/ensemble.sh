@@ -83,6 +83,6 @@ done
 if [ "$MPI" -gt 0 ]; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
   ensemble "mpirun -n $MPI" "$WORK/mpi$MPI" mpirun -n "$MPI" "$GW" green "$SCENE" --set run.method="$METHOD" \
-    --out "$WORK/mpi$MPI" "${THREAD_ARGS[@]}" --quiet
+    --out "$WORK/mpi$MPI" "${THREAD_ARGS[@]}"
 fi
-[ "$KEEP" = 1 ] || rm -rf "$WORK"/jobs* "$WORK"/mpi*
+[ "$KEEP" = 1 ] || find "$WORK" -mindepth 1 -maxdepth 1 -type d -exec rm -rf {} +  # the logs stay
