@@ -221,12 +221,14 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
     throw_if_interrupted();  // the factorisation cannot be stopped midway; its result is not written
     eng.set_linear_response(sol);
     solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    // Assembly, factorisation and refinement; a wall time, so an attribute and not in the
+    // event's rule: the events of two identical runs stay the same bits.
     rec.attribute("static_solve_s", solve_seconds);
-    solver = sol.solver;  // wall time of assembly, factorisation and refinement
+    solver = sol.solver;
     lv = eng.linear_validity();
     std::ostringstream rule;
     rule << how << "direct solve K u = f (relative residual " << sol.residual << ", " << sol.refinements
-         << " refinements, " << solve_seconds << " s); max residual force " << eng.max_residual_force() << " N = "
+         << " refinements, " << sol.solver << "); max residual force " << eng.max_residual_force() << " N = "
          << (fmag > 0 ? eng.max_residual_force() / fmag : 0.0)
          << " f of the linear forces; at this f the nonlinear law would open " << lv.opened << ", slide "
          << lv.sliding << " and close " << lv.closed << " contacts";

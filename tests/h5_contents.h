@@ -83,9 +83,10 @@ inline std::map<std::string, std::string> h5_contents(const std::string& path, c
 
 /// Compares two files object by object; the first difference is the message. The provenance
 /// that names how the file was made is left out: the root attributes `command` (the command
-/// line) and `source` (the path of the file it was made from).
+/// line), `source` (the path of the file it was made from) and `static_solve_s` (a wall time).
 inline ::testing::AssertionResult same_bits(const std::string& a, const std::string& b,
-                                            const std::set<std::string>& skip = {"command", "source"}) {
+                                            const std::set<std::string>& skip = {"command", "source",
+                                                                                 "static_solve_s"}) {
   const auto ca = h5_contents(a, skip), cb = h5_contents(b, skip);
   if (ca.empty()) return ::testing::AssertionFailure() << a << " is empty or unreadable";
   for (const auto& [k, v] : ca) {

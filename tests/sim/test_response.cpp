@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "probes/coarse_grain.h"
 #include "probes/response_stress.h"
@@ -124,9 +125,12 @@ TEST(StaticResponse, StressIntegralAcrossRowsBalancesTheForce) {
 
 // Reference: the response of a linear(ised) system is proportional to the force. The response
 // engine evaluates force changes without cancellation, so the coarse-grained σ_yy field per unit
-// force, mid-transient, is the same for f = 1e-10 … 1e-3 <f> to 1e-4 of its peak, and to 1e-6 up
-// to 1e-5 <f> (the nonlinearity of the Hertz law is O(f/<f>) relative: 2e-5 at 1e-3 <f>; the
-// convective part keeps ~1e-10 of its digits whatever f), and exactly zero for f = 0.
+// force, mid-transient, is the same for f = 1e-10 … 1e-7 <f> to 1e-6 of its peak (the digits do
+// not depend on f), and exactly zero for f = 0. Above, what differs is the Hertz law's own
+// nonlinearity, first order in f: the per-unit-force difference from f = 1e-6 <f> grows in
+// proportion to f (within a factor 2 of the line through the 1e-3 <f> difference, plus the 1e-6
+// floor), and stays below 1e-4 of the peak at 1e-3 <f>. How large it is depends on the weakest
+// contacts on the load path of the realisation; that it is linear in f does not.
 TEST(ResponseEngine, ResponsePerUnitForceIsIndependentOfAmplitude) {
   const Packing& pk = shared_packing();
   Material m;
@@ -139,6 +143,7 @@ TEST(ResponseEngine, ResponsePerUnitForceIsIndependentOfAmplitude) {
   const auto grid = probes::make_periodic_grid(pk.grains.x[c], pk.grains.y[c], l, pk.box.lx, 0.0, pk.box.ly);
   std::vector<double> ref;
   double peak = 0.0;
+  std::vector<std::pair<double, double>> diffs;  // (f / <f>, max difference / peak)
   for (double amp : {1e-6, 1e-10, 1e-8, 1e-7, 1e-5, 1e-4, 1e-3, 0.0}) {
     const double f = amp * mean_force(pk);
     ResponseEngine e(pk.grains, pk.box, m, o);
@@ -166,8 +171,17 @@ TEST(ResponseEngine, ResponsePerUnitForceIsIndependentOfAmplitude) {
     }
     double diff = 0.0;
     for (std::size_t k = 0; k < ref.size(); ++k) diff = std::max(diff, std::abs(per_unit[k] - ref[k]));
-    EXPECT_LE(diff, (amp <= 1e-5 ? 1e-6 : 1e-4) * peak) << "f = " << amp << " <f> against 1e-6 <f>";
+    diffs.emplace_back(amp, diff / peak);
     RecordProperty("per_unit_diff_" + test::sci(amp), test::sci(diff / peak));
+  }
+  const double at_1e3 = diffs.back().second;  // f = 1e-3 <f>, the last before f = 0
+  ASSERT_EQ(diffs.back().first, 1e-3);
+  EXPECT_LE(at_1e3, 1e-4);
+  for (const auto& [amp, d] : diffs) {
+    if (amp <= 1e-7)
+      EXPECT_LE(d, 1e-6) << "f = " << amp << " <f> against 1e-6 <f>: digits lost";
+    else
+      EXPECT_LE(d, 1e-6 + 2.0 * (amp / 1e-3) * at_1e3) << "f = " << amp << " <f>: not first order in f";
   }
 }
 

@@ -28,11 +28,13 @@ struct RattlerPacking {
   int touching = 0, gaps = 0;
 };
 
-const RattlerPacking& rattler_packing() {
-  static const RattlerPacking rp = [] {
+/// Built from the first seed (from 7) whose packing offers both kinds of moved rattler: which
+/// rattlers can be moved depends on the realisation, not on the physics tested.
+RattlerPacking make_rattler_packing(unsigned seed) {
+  {
     test::SingleThread one;
     RattlerPacking out;
-    out.pk = test::small_packing(400, 7, true);
+    out.pk = test::small_packing(400, seed, true);
     Grains& g = out.pk.grains;
     const Box& box = out.pk.box;
     out.centre = test::central_grain(out.pk);
@@ -75,6 +77,16 @@ const RattlerPacking& rattler_packing() {
     }
     out.pk.stats = measure_packing(g, box, test::glass(), 2, &out.pk.rattler);
     return out;
+  }
+}
+
+const RattlerPacking& rattler_packing() {
+  static const RattlerPacking rp = [] {
+    for (unsigned seed = 7; seed < 17; ++seed) {
+      RattlerPacking out = make_rattler_packing(seed);
+      if (out.touching > 0 && out.gaps > 0) return out;
+    }
+    return make_rattler_packing(7);  // the test's own assertions then say what is missing
   }();
   return rp;
 }

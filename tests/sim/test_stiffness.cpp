@@ -96,8 +96,10 @@ double first_order_error(const Packing& pk, bool tangential, const Eigen::Vector
 // second order in |δ|: relative error ∝ |δ|/w with w ≈ 5e-7 m the typical half overlap, so it
 // must shrink 10× per decade of |δ| (accepted 6–14: the contact-by-contact mix of curvatures is
 // the same at every scale, but round-off, ε f/(k |δ|) ≈ 1e-12·(1e-8 m/|δ|), is not quite zero).
-// Amplitudes 1e-8 … 1e-10 m keep every contact on the same side of opening and below the
-// Coulomb slip μ f_n/k_t ≈ 0.5 w.
+// Amplitudes from a tenth of the smallest half overlap w_min down by two decades keep every
+// contact on the same side of opening and below the Coulomb slip μ f_n/k_t ≈ 0.5 w (a fixed
+// 1e-8 m reached w_min ≈ 1e-8 m of a packing whose weakest contact carries 2e-3 <f>, where the
+// third-order terms of that contact pushed the ratio past 14).
 void expect_first_order(bool tangential) {
   const Packing& pk = small_packing(120);
   Grains g = pk.grains;
@@ -107,10 +109,16 @@ void expect_first_order(bool tangential) {
   opt.friction = tangential;
   opt.dt = 1.0;
   Engine e(g, pk.box, mat, opt);
+  double w_min = 1e300;
+  for (std::size_t p = 0; p < e.neighbors().size(); ++p)
+    if (e.pair_forces().fn[p] > 0.0)
+      w_min = std::min(w_min, half_overlap(e.pair_forces().r[p], g.radius[e.neighbors().i[p]], g.radius[e.neighbors().j[p]]));
+  ASSERT_LT(w_min, 1e300);
+  const double top = std::min(1e-8, 0.1 * w_min);
   const DofMap map = make_dof_map(e, tangential);
   const Eigen::VectorXd shape = random_displacement(g, map, 1.0, 17);
   double previous = 0.0;
-  for (double scale : {1e-8, 1e-9, 1e-10}) {
+  for (double scale : {top, 0.1 * top, 0.01 * top}) {
     const double err = first_order_error(pk, tangential, shape, scale);
     EXPECT_LT(err, 0.5 * scale / 5e-7 * 10.0) << "|δ| ~ " << scale << " m";  // ≲ 5 |δ|/w
     if (previous > 0.0) {
