@@ -194,14 +194,17 @@ TEST(ResponseStressProbes, EqualsTheFieldAcrossPairListRebuilds) {
 }
 
 // Reference: linearity, as for the field (tests/sim/test_response.cpp): the probes' response per
-// unit force mid-transient is the same for f = 1e-10 and 1e-6 <f> to 1e-6 of its peak (the
-// convective part keeps ~1e-10 of its digits whatever f; the Hertz nonlinearity is O(f/<f>)).
+// unit force mid-transient is the same for f = 1e-12 and 1e-8 <f> as for 1e-10 <f> to 1e-6 of
+// its peak (the convective part keeps ~1e-10 of its digits whatever f). The amplitudes stay
+// below the weakest contacts of a realisation: at 1e-6 <f> this packing's response already
+// differs by 1.4e-5 of the peak (1e-10 and 1e-8 agree to 1e-8): the Hertz nonlinearity of its
+// weakest contacts, not lost digits.
 TEST(ResponseStressProbes, ResponsePerUnitForceIsIndependentOfAmplitude) {
   test::SingleThread one;
   const Packing& pk = packing();
   const auto probes = some_probes();
   std::vector<std::vector<double>> series;  // σ_yy / f at every probe every 50 steps
-  for (double amp : {1e-6, 1e-10, 1e-8}) {
+  for (double amp : {1e-10, 1e-12, 1e-8}) {
     ResponseEngine e = dynamic_engine(pk, amp);
     gp::ResponseStress rs(grid_on(pk, test::central_grain(pk)), probes, e);
     std::vector<double> s;
@@ -218,7 +221,7 @@ TEST(ResponseStressProbes, ResponsePerUnitForceIsIndependentOfAmplitude) {
   for (std::size_t r = 1; r < series.size(); ++r) {
     double diff = 0.0;
     for (std::size_t k = 0; k < series[0].size(); ++k) diff = std::max(diff, std::abs(series[r][k] - series[0][k]));
-    EXPECT_LE(diff, 1e-6 * peak) << "amplitude " << (r == 1 ? "1e-10" : "1e-8") << " <f> against 1e-6";
+    EXPECT_LE(diff, 1e-6 * peak) << "amplitude " << (r == 1 ? "1e-12" : "1e-8") << " <f> against 1e-10";
   }
 }
 
