@@ -26,6 +26,17 @@ void Grains::resize(std::size_t n) {
   is_wall.resize(n, 0);
 }
 
+void Grains::permute(const std::vector<std::size_t>& order) {
+  for (auto* v : {&x, &y, &vx, &vy, &omega, &fx, &fy, &torque, &radius, &mass, &inertia}) {
+    std::vector<double> out(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) out[k] = (*v)[order[k]];
+    *v = std::move(out);
+  }
+  std::vector<std::uint8_t> walls(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) walls[k] = is_wall[order[k]];
+  is_wall = std::move(walls);
+}
+
 void Grains::clear_forces() {
   std::fill(fx.begin(), fx.end(), 0.0);
   std::fill(fy.begin(), fy.end(), 0.0);

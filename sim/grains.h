@@ -27,6 +27,8 @@ struct Grains {
   void resize(std::size_t n);
   /// Sets forces and torques to zero.
   void clear_forces();
+  /// Reorders every array: grain k becomes the old grain order[k] (order a permutation).
+  void permute(const std::vector<std::size_t>& order);
 };
 
 }  // namespace granwave

@@ -1,6 +1,7 @@
 #include "sim/prepare.h"
 
 #include <algorithm>
+#include <numeric>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -375,6 +376,20 @@ int freeze_walls(Grains& g, Box& box, double thickness) {
   return count;
 }
 
+std::vector<std::size_t> spatial_order(const Grains& g, const Box& box) {
+  double rmax = 0.0;
+  for (double r : g.radius) rmax = std::max(rmax, r);
+  const double h = rmax > 0.0 ? 2.0 * rmax : 1.0;  // [m]
+  std::vector<std::size_t> order(g.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  auto row = [&](std::size_t a) { return static_cast<long>(std::floor(box.wrap_y(g.y[a]) / h)); };
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const long ra = row(a), rb = row(b);
+    return ra != rb ? ra < rb : g.x[a] < g.x[b];
+  });
+  return order;
+}
+
 Packing prepare_packing(const PackingSpec& spec, const Material& material, const ProgressFn& progress) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
@@ -522,6 +537,7 @@ Packing prepare_packing(const PackingSpec& spec, const Material& material, const
     const double t = spec.wall_thickness > 0.0 ? spec.wall_thickness : 2.0 * std::max(spec.radius_small, spec.radius_large);
     freeze_walls(out.grains, out.box, t);
   }
+  out.grains.permute(spatial_order(out.grains, out.box));
   // Everything else of the packing as it is saved and run: the same contacts, ⟨f⟩ and rattlers
   // as /contacts in packing.h5 and as `run` measures.
   const PackingStats phases = out.stats;

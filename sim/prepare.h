@@ -65,6 +65,11 @@ struct Packing {
   std::optional<Material> material;   ///< G, ν, ρ it was prepared with, when the file says (packing.h5)
 };
 
+/// The order of the grains in rows of height 2 R_max from the bottom, each row from left to right:
+/// neighbours then have nearby indices, so the pair loop's gathers stay in cache and each thread
+/// of a static split works on its own band of the box (granwave prepare writes its packings so).
+std::vector<std::size_t> spatial_order(const Grains& g, const Box& box);
+
 /// Progress callback: stage name, fraction done in [0, 1], a status line.
 using ProgressFn = std::function<void(const std::string& stage, double fraction, const std::string& status)>;
 

@@ -262,3 +262,30 @@ TEST(Prepare, TimesEachPhase) {
   EXPECT_GE(s.servo_seconds, 0.0);
   EXPECT_LE(s.gas_seconds + s.compress_seconds + s.servo_seconds + s.newton_seconds, s.wall_seconds);
 }
+
+// Behaviour: a prepared packing is in spatial order (rows of 2 R_max from the bottom, each from
+// left to right), so that neighbours have nearby indices: a grain's contacts then lie within a
+// few rows' worth of indices, not anywhere in the packing. Before, the order was the random
+// gas's, and a static split of the grains over two threads gave each thread half its neighbours'
+// data in the other core's cache (2 threads ran slower than 1).
+TEST(Prepare, GrainsAreInSpatialOrder) {
+  const Packing& pk = small_packing(1000);
+  const Grains& g = pk.grains;
+  double rmax = 0.0;
+  for (double r : g.radius) rmax = std::max(rmax, r);
+  const std::vector<std::size_t> order = spatial_order(g, pk.box);
+  for (std::size_t k = 0; k < order.size(); ++k) ASSERT_EQ(order[k], k) << "grain " << k << " out of order";
+  // Neighbours' index distance: within the grains of about three rows (a row holds Lx / (2 R_mean)
+  // grains; its neighbours are in the rows above and below), modulo N in this box periodic in y,
+  // where the top row touches the bottom one.
+  Grains copy = g;
+  EngineOptions o;
+  o.dt = 1.0;
+  Engine e(copy, pk.box, glass(), o);
+  const double row = pk.box.lx / (0.09e-3 + 0.11e-3);
+  const long n = static_cast<long>(g.size());
+  for (std::size_t p = 0; p < e.neighbors().size(); ++p) {
+    const long d = std::abs(static_cast<long>(e.neighbors().j[p]) - e.neighbors().i[p]);
+    EXPECT_LE(std::min(d, n - d), 3.0 * row + 2.0) << "pair " << p;
+  }
+}
