@@ -100,21 +100,8 @@ void Engine::accumulate() {
   const int next = static_cast<int>(external_.size());
 #pragma omp for schedule(static)
   for (int a = 0; a < n; ++a) {
-    double fx = 0.0, fy = 0.0, tq = 0.0;
-    // The grain's pairs as j (through the adjacency), then its own pairs as i, contiguous in the
-    // list (NeighborList's order): the same sum, term by term, as over the adjacency with signs.
-    const int own_first = pfirst[a], own_end = pfirst[a + 1];
-    for (int k = first[a], k_end = first[a + 1] - (own_end - own_first); k < k_end; ++k) {
-      const int p = pair[k];
-      fx += pfx_[p];
-      fy += pfy_[p];
-      if constexpr (Rotation) tq += ptq_j_[p];
-    }
-    for (int p = own_first; p < own_end; ++p) {
-      fx -= pfx_[p];
-      fy -= pfy_[p];
-      if constexpr (Rotation) tq += ptq_i_[p];
-    }
+    double fx, fy, tq;
+    grain_sum<Rotation>(first, pair, pfirst, a, pfx_.data(), pfy_.data(), ptq_i_.data(), ptq_j_.data(), fx, fy, tq);
     for (int e = 0; e < next; ++e)
       if (ext[e].grain == a) {
         fx += ext[e].fx;

@@ -37,6 +37,29 @@ void pair_loop(int np, const Eval& eval, Sink&& sink, typename Eval::Tally& tota
 #pragma omp barrier
 }
 
+/// The force (on b of each pair: a receives its opposite) and torques summed over grain a's pairs
+/// [N], [N·m], in a fixed order: its pairs as j through the adjacency (adj_first, adj_pair), then
+/// its own pairs as i, contiguous in the list (first; NeighborList's order). The same sum, term by
+/// term, as over the adjacency with signs, and the same for any thread count.
+template <bool Rotation>
+inline void grain_sum(const int* adj_first, const int* adj_pair, const int* first, int a, const double* pfx,
+                      const double* pfy, const double* tq_i, const double* tq_j, double& fx, double& fy,
+                      double& tq) {
+  fx = fy = tq = 0.0;
+  const int own_first = first[a], own_end = first[a + 1];
+  for (int k = adj_first[a], k_end = adj_first[a + 1] - (own_end - own_first); k < k_end; ++k) {
+    const int p = adj_pair[k];
+    fx += pfx[p];
+    fy += pfy[p];
+    if constexpr (Rotation) tq += tq_j[p];
+  }
+  for (int p = own_first; p < own_end; ++p) {
+    fx -= pfx[p];
+    fy -= pfy[p];
+    if constexpr (Rotation) tq += tq_i[p];
+  }
+}
+
 /// One contact's force and torques: the force on b (a receives its opposite) [N], its normal and
 /// tangential components [N] (the tangential one along t = ẑ × n, on b), the torques on a and b
 /// [N·m].

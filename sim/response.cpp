@@ -141,21 +141,8 @@ void ResponseEngine::accumulate() {
   const int* pfirst = nl_.first.data();
 #pragma omp for schedule(static)
   for (int a = 0; a < n; ++a) {
-    double sx = 0.0, sy = 0.0, tq = 0.0;
-    // The grain's pairs as j (through the adjacency), then its own pairs as i, contiguous in the
-    // list (NeighborList's order): the same sum, term by term, as over the adjacency with signs.
-    const int own_first = pfirst[a], own_end = pfirst[a + 1];
-    for (int k = first[a], k_end = first[a + 1] - (own_end - own_first); k < k_end; ++k) {
-      const int p = pair[k];
-      sx += dfx_[p];
-      sy += dfy_[p];
-      if constexpr (Rotation) tq += tqb_[p];
-    }
-    for (int p = own_first; p < own_end; ++p) {
-      sx -= dfx_[p];
-      sy -= dfy_[p];
-      if constexpr (Rotation) tq += tqa_[p];
-    }
+    double sx, sy, tq;
+    grain_sum<Rotation>(first, pair, pfirst, a, dfx_.data(), dfy_.data(), tqa_.data(), tqb_.data(), sx, sy, tq);
     if (a == force_.grain) {
       sx += force_.fx;
       sy += force_.fy;
