@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 #include <thread>
 
 #include "../h5_contents.h"
@@ -175,13 +176,19 @@ TEST(GreenCli, InterruptedRealisationsResumeToTheSerialBits) {
   EXPECT_EQ(r.code, 130) << r.err;
   EXPECT_FALSE(fs::exists(out / "analysis.h5"));
   EXPECT_FALSE(fs::exists(realisation(out, 2))) << "no realisation starts after an interruption";
-  for (int k : {0, 1}) {
-    EXPECT_TRUE(fs::exists(realisation(out, k) + "/packing.h5"));
-    EXPECT_TRUE(fs::exists(realisation(out, k) + "/run.interrupted.h5"));
-  }
+  // The first realisation to reach step 200 stops both; the other may still be preparing then
+  // (which of them, and how far the other got, is the race of two processes), so every
+  // realisation that had begun its run keeps its state, and at least one had.
+  std::vector<int> stopped;
+  for (int k : {0, 1})
+    if (fs::exists(realisation(out, k) + "/run.interrupted.h5")) {
+      EXPECT_TRUE(fs::exists(realisation(out, k) + "/packing.h5"));
+      stopped.push_back(k);
+    }
+  ASSERT_FALSE(stopped.empty()) << "no realisation kept its interrupted run";
   const Result again = run_granwave(d, args);
   ASSERT_EQ(again.code, 0) << again.err;
-  for (int k : {0, 1})
+  for (int k : stopped)
     EXPECT_NE(slurp(realisation(out, k) + "/green.log").find("resuming"), std::string::npos)
         << "realisation " << k << " ran again from the start instead of resuming";
   expect_serial_bits(out);
