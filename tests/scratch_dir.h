@@ -1,8 +1,10 @@
 #pragma once
 // Scratch folders for tests: one root per test process, removed when the tests end.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -41,5 +43,25 @@ inline std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
+
+#ifdef GRANWAVE_BINARY
+/// What a granwave process returned: its exit code (1000 + the signal if one killed it) and its
+/// standard error.
+struct RunResult {
+  int code = -1;
+  std::string err;
+};
+
+/// `env granwave <args>` through the shell, stdout dropped, stderr captured in dir/stderr.txt.
+inline RunResult run_granwave(const std::filesystem::path& dir, const std::string& args, const std::string& env = "") {
+  const std::filesystem::path err = dir / "stderr.txt";
+  const std::string cmd = env + " \"" GRANWAVE_BINARY "\" " + args + " > /dev/null 2> \"" + err.string() + "\"";
+  const int st = std::system(cmd.c_str());
+  RunResult r;
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : 1000 + WTERMSIG(st);
+  r.err = slurp(err);
+  return r;
+}
+#endif
 
 }  // namespace granwave::test

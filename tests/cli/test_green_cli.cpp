@@ -31,21 +31,8 @@ const auto* kScratch = granwave::test::remove_scratch_at_exit("green_cli");
 using granwave::test::same_bits;
 using granwave::test::slurp;
 
-struct Result {
-  int code = -1;
-  std::string err;
-};
-
-/// `env granwave <args>` in the shell, stdout dropped, stderr captured.
-Result run_granwave(const fs::path& dir, const std::string& args, const std::string& env = "") {
-  const fs::path err = dir / "stderr.txt";
-  const std::string cmd = env + " \"" GRANWAVE_BINARY "\" " + args + " > /dev/null 2> \"" + err.string() + "\"";
-  const int st = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : 1000 + WTERMSIG(st);
-  r.err = slurp(err);
-  return r;
-}
+using Result = granwave::test::RunResult;
+using granwave::test::run_granwave;
 
 // 150 grains, 3 realisations of a short frictional transient (about 400 steps, sampled every 5).
 const char* kScene =

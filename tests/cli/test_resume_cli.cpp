@@ -26,21 +26,8 @@ const auto* kScratch = granwave::test::remove_scratch_at_exit("resume_cli");
 using granwave::test::same_bits;
 using granwave::test::slurp;
 
-struct Result {
-  int code = -1;
-  std::string err;
-};
-
-/// `env granwave <args>`, stderr captured.
-Result granwave(const fs::path& dir, const std::string& args, const std::string& env = "") {
-  const fs::path err = dir / "stderr.txt";
-  const std::string cmd = env + " \"" GRANWAVE_BINARY "\" " + args + " > /dev/null 2> \"" + err.string() + "\"";
-  const int st = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : 1000 + WTERMSIG(st);
-  r.err = slurp(err);
-  return r;
-}
+using Result = granwave::test::RunResult;
+using granwave::test::run_granwave;
 
 // 300 grains, frictional, sampled every 3 steps with snapshots, until max_time (about 750
 // steps); a residual tolerance of 1e-300 so no early equilibrium ends it.
@@ -65,11 +52,11 @@ Folders reference_run(const std::string& name, const std::string& checkpoint_eve
   std::ofstream(f.scene) << text;
   static const fs::path packing = [&] {
     const fs::path d = granwave::test::fresh_dir("resume_cli", "packing");
-    EXPECT_EQ(granwave(d, "prepare " + f.scene.string() + " --out " + d.string()).code, 0);
+    EXPECT_EQ(run_granwave(d, "prepare " + f.scene.string() + " --out " + d.string()).code, 0);
     return d / "packing.h5";
   }();
   fs::copy_file(packing, f.a / "packing.h5");
-  const Result r = granwave(f.a, "run " + f.scene.string() + " --out " + f.a.string());
+  const Result r = run_granwave(f.a, "run " + f.scene.string() + " --out " + f.a.string());
   EXPECT_EQ(r.code, 0) << r.err;
   const auto steps = granwave::h5::File::open((f.a / "run.h5").string()).read_doubles("/events/step");
   for (double s : steps) f.steps = std::max(f.steps, static_cast<long>(s));
@@ -88,10 +75,10 @@ TEST(ResumeCli, InterruptedAtARandomStepAndResumedGivesTheSameBits) {
   ASSERT_GT(f.steps, 10);
   const long k = random_step(f.steps, 20261216);
   const std::string run_b = "run " + f.scene.string() + " --out " + f.b.string() + " --packing " + (f.a / "packing.h5").string();
-  Result r = granwave(f.b, run_b, "GRANWAVE_TEST_INTERRUPT_AT_STEP=" + std::to_string(k));
+  Result r = run_granwave(f.b, run_b, "GRANWAVE_TEST_INTERRUPT_AT_STEP=" + std::to_string(k));
   ASSERT_EQ(r.code, 130) << r.err;
   ASSERT_TRUE(fs::exists(f.b / "run.interrupted.h5"));
-  r = granwave(f.b, run_b + " --resume");
+  r = run_granwave(f.b, run_b + " --resume");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(same_bits((f.a / "run.h5").string(), (f.b / "run.h5").string()));
   EXPECT_TRUE(slurp(f.a / "events.jsonl") == slurp(f.b / "events.jsonl"));
@@ -105,11 +92,11 @@ TEST(ResumeCli, KilledAndResumedFromTheCheckpointGivesTheSameBits) {
   ASSERT_GT(f.steps, 10);
   const long k = random_step(f.steps, 8);
   const std::string run_b = "run " + f.scene.string() + " --out " + f.b.string() + " --packing " + (f.a / "packing.h5").string();
-  Result r = granwave(f.b, run_b, "GRANWAVE_TEST_INTERRUPT_AT_STEP=" + std::to_string(k) + ",kill");
+  Result r = run_granwave(f.b, run_b, "GRANWAVE_TEST_INTERRUPT_AT_STEP=" + std::to_string(k) + ",kill");
   ASSERT_TRUE(r.code == 128 + SIGKILL || r.code == 1000 + SIGKILL) << r.code << " " << r.err;  // via sh or not
   ASSERT_TRUE(fs::exists(f.b / "run.checkpoint.h5"));
   ASSERT_FALSE(fs::exists(f.b / "run.interrupted.h5"));
-  r = granwave(f.b, run_b + " --resume");
+  r = run_granwave(f.b, run_b + " --resume");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("run.h5.tmp"), std::string::npos) << "the killed run's leftover is named: " << r.err;
   EXPECT_TRUE(same_bits((f.a / "run.h5").string(), (f.b / "run.h5").string()));
@@ -119,23 +106,23 @@ TEST(ResumeCli, KilledAndResumedFromTheCheckpointGivesTheSameBits) {
 TEST(ResumeCli, NothingToResumeOrAnotherSceneOrPackingIsRefused) {
   const Folders f = reference_run("refuse", "0");
   // Nothing to resume: a folder with a complete run only.
-  Result r = granwave(f.a, "run " + f.scene.string() + " --out " + f.a.string() + " --resume");
+  Result r = run_granwave(f.a, "run " + f.scene.string() + " --out " + f.a.string() + " --resume");
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("nothing to resume"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(f.a.string()), std::string::npos) << r.err;
   // An interrupted run, then a resume with another scene, and one on another packing.
   const std::string pk = (f.a / "packing.h5").string();
   const std::string run_b = "run " + f.scene.string() + " --out " + f.b.string();
-  r = granwave(f.b, run_b + " --packing " + pk, "GRANWAVE_TEST_INTERRUPT_AT_STEP=50");
+  r = run_granwave(f.b, run_b + " --packing " + pk, "GRANWAVE_TEST_INTERRUPT_AT_STEP=50");
   ASSERT_EQ(r.code, 130) << r.err;
   const std::string before = slurp(f.b / "run.interrupted.h5");
-  r = granwave(f.b, run_b + " --packing " + pk + " --resume --set run.friction=0.2");
+  r = run_granwave(f.b, run_b + " --packing " + pk + " --resume --set run.friction=0.2");
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("run.interrupted.h5"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("another resolved scene"), std::string::npos) << r.err;
   const fs::path other = granwave::test::fresh_dir("resume_cli", "refuse_other");
-  ASSERT_EQ(granwave(other, "prepare " + f.scene.string() + " --out " + other.string() + " --set seed=4").code, 0);
-  r = granwave(f.b, run_b + " --packing " + (other / "packing.h5").string() + " --resume");
+  ASSERT_EQ(run_granwave(other, "prepare " + f.scene.string() + " --out " + other.string() + " --set seed=4").code, 0);
+  r = run_granwave(f.b, run_b + " --packing " + (other / "packing.h5").string() + " --resume");
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("another packing"), std::string::npos) << r.err;
   EXPECT_TRUE(slurp(f.b / "run.interrupted.h5") == before) << "a refused resume changes nothing";
