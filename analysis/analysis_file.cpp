@@ -15,7 +15,7 @@
 #include "analysis/report.h"
 #include "analysis/summary.h"
 #include "granwave_version.h"
-#include "probes/h5.h"
+#include "io/h5.h"
 #include "sim/errors.h"
 
 namespace granwave::analysis {

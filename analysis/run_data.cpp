@@ -7,8 +7,8 @@
 #include <utility>
 
 #include "analysis/number_text.h"
+#include "io/h5.h"
 #include "probes/coarse_grain.h"
-#include "probes/h5.h"
 #include "sim/errors.h"
 
 namespace granwave::analysis {

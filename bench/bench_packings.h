@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "probes/packing_io.h"
+#include "io/packing_io.h"
 #include "sim/prepare.h"
 
 namespace granwave::bench {

@@ -50,12 +50,12 @@
 #include <string>
 #include <vector>
 
+#include "analysis/options.h"
 #include "cli/scene.h"
 #include "cli/stages.h"
-#include "analysis/options.h"
+#include "io/h5.h"
+#include "io/packing_io.h"
 #include "probes/events.h"
-#include "probes/h5.h"
-#include "probes/packing_io.h"
 #include "probes/response_stress.h"
 #include "sim/prepare.h"
 #include "sim/response.h"

@@ -42,7 +42,7 @@
 #include <string>
 #include <vector>
 
-#include "probes/packing_io.h"
+#include "io/packing_io.h"
 #include "sim/engine.h"
 
 using namespace granwave;

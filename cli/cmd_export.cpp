@@ -7,10 +7,10 @@
 #include "cli/scene.h"
 #include "io/export_source.h"
 #include "io/grain_tables.h"
+#include "io/h5.h"
 #include "io/lammps.h"
 #include "io/text_file.h"
 #include "io/xdmf.h"
-#include "probes/h5.h"
 #include "sim/errors.h"
 
 namespace granwave::cli {

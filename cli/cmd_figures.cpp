@@ -12,7 +12,7 @@
 
 #include "cli/commands.h"
 #include "cli/common.h"
-#include "probes/h5.h"
+#include "io/h5.h"
 #include "sim/errors.h"
 
 namespace granwave::cli {

@@ -8,7 +8,7 @@
 #include "cli/scene.h"
 #include "cli/stages.h"
 #include "io/lammps.h"
-#include "probes/packing_io.h"
+#include "io/packing_io.h"
 #include "sim/errors.h"
 #include "sim/prepare.h"
 

@@ -16,7 +16,7 @@
 #include "cli/progress.h"
 #include "cli/scene.h"
 #include "cli/stages.h"
-#include "probes/packing_io.h"
+#include "io/packing_io.h"
 #include "probes/recorder.h"
 #include "probes/run_file.h"
 #include "sim/errors.h"

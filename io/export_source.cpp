@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "probes/h5.h"
-#include "probes/packing_io.h"
+#include "io/h5.h"
+#include "io/packing_io.h"
 #include "sim/errors.h"
 
 namespace granwave::io {

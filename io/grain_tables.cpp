@@ -4,8 +4,8 @@
 
 #include "granwave_version.h"
 #include "io/lammps.h"
+#include "io/packing_io.h"
 #include "io/text_file.h"
-#include "probes/packing_io.h"
 
 namespace granwave::io {
 

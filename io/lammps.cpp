@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "granwave_version.h"
+#include "io/packing_io.h"
 #include "io/text_file.h"
-#include "probes/packing_io.h"
 #include "sim/engine.h"
 #include "sim/errors.h"
 

@@ -3,8 +3,8 @@
 #include <filesystem>
 #include <vector>
 
+#include "io/h5.h"
 #include "io/text_file.h"
-#include "probes/h5.h"
 #include "sim/errors.h"
 
 namespace granwave::io {

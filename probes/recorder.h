@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
+#include "io/h5.h"
+#include "io/packing_io.h"
 #include "probes/coarse_grain.h"
 #include "probes/events.h"
-#include "probes/h5.h"
-#include "probes/packing_io.h"
 #include "probes/response_stress.h"
 #include "sim/response.h"
 

@@ -1,7 +1,7 @@
 #pragma once
 /// The layout of `run.h5` (DESIGN §5), in one place for its writer (the recorder) and its readers
 /// (analyze, render, figures). Every dataset carries `units` and `description` attributes; the root
-/// carries the provenance (probes/packing_io.h write_provenance) and `status`.
+/// carries the provenance (io/packing_io.h write_provenance) and `status`.
 ///
 ///   /                     attrs: granwave_version, git_hash, scene_name, scene (resolved TOML), seed,
 ///                                command, status = "complete" | "interrupted" | "unstable",

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "probes/h5.h"
+#include "io/h5.h"
 #include "render/cell_field.h"
 #include "render/packing2d.h"
 

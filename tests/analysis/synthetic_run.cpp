@@ -7,8 +7,8 @@
 #include "analysis/analysis_file.h"
 #include "analysis/elastic.h"
 #include "granwave_version.h"
+#include "io/h5.h"
 #include "probes/coarse_grain.h"
-#include "probes/h5.h"
 #include "sim/errors.h"
 
 namespace granwave::test {

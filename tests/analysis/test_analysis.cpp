@@ -21,7 +21,7 @@
 #include "analysis/analysis_file.h"
 #include "analysis/report.h"
 #include "analysis/summary.h"
-#include "probes/h5.h"
+#include "io/h5.h"
 #include "sim/errors.h"
 #include "tests/analysis/synthetic_run.h"
 

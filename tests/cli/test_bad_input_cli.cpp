@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "probes/packing_io.h"
+#include "io/packing_io.h"
 #include "tests/scratch_dir.h"
 
 namespace {

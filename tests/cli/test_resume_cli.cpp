@@ -16,7 +16,7 @@
 
 #include "../h5_contents.h"
 #include "../scratch_dir.h"
-#include "probes/h5.h"
+#include "io/h5.h"
 
 namespace {
 

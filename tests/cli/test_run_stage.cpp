@@ -10,7 +10,7 @@
 
 #include "cli/scene.h"
 #include "cli/stages.h"
-#include "probes/h5.h"
+#include "io/h5.h"
 #include "../scratch_dir.h"
 
 namespace granwave {

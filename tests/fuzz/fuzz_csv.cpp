@@ -1,9 +1,9 @@
-// libFuzzer harness: the CSV packing reader (probes/packing_io.cpp read_packing_csv).
+// libFuzzer harness: the CSV packing reader (io/packing_io.cpp read_packing_csv).
 #include <cstddef>
 #include <cstdint>
 
 #include "fuzz_input.h"
-#include "probes/packing_io.h"
+#include "io/packing_io.h"
 #include "sim/errors.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

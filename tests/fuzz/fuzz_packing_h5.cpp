@@ -1,11 +1,11 @@
-// libFuzzer harness: the readers of packing.h5 — probes/packing_io.cpp read_packing_h5 (what
+// libFuzzer harness: the readers of packing.h5 — io/packing_io.cpp read_packing_h5 (what
 // `run --packing` loads) and render/run_reader.cpp read_packing_picture / detect_file_kind
 // (what `render` loads).
 #include <cstddef>
 #include <cstdint>
 
 #include "fuzz_input.h"
-#include "probes/packing_io.h"
+#include "io/packing_io.h"
 #include "render/run_reader.h"
 #include "sim/errors.h"
 

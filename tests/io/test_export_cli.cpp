@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "../scratch_dir.h"
-#include "probes/h5.h"
+#include "io/h5.h"
 
 namespace {
 

@@ -1,6 +1,6 @@
 #pragma once
 // A tiny synthetic run.h5 and packing.h5, written exactly as probes/run_file.h and
-// probes/packing_io.cpp lay them out, for the render reader and CLI tests.
+// io/packing_io.cpp lay them out, for the render reader and CLI tests.
 //
 // 30 grains on a square lattice, 6 columns × 5 rows of radius R (spacing 2R, overlap 0.1 %),
 // periodic in x with Lx = 12R, the top and bottom rows frozen as walls; contacts between lattice
@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "cli/scene.h"
-#include "probes/h5.h"
-#include "probes/packing_io.h"
+#include "io/h5.h"
+#include "io/packing_io.h"
 #include "render_test_util.h"
 
 namespace granwave::render::test {

@@ -1,4 +1,4 @@
-#include "probes/packing_io.h"
+#include "io/packing_io.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -12,7 +12,7 @@
 #include <sstream>
 
 #include "granwave_version.h"
-#include "probes/h5.h"
+#include "io/h5.h"
 #include "sim/engine.h"
 #include "sim/errors.h"
 

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "analysis/run_data.h"
-#include "probes/packing_io.h"
+#include "io/packing_io.h"
 #include "render/run_reader.h"
 #include "sim/errors.h"
 

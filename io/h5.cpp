@@ -1,4 +1,4 @@
-#include "probes/h5.h"
+#include "io/h5.h"
 
 #include <algorithm>
 #include <cmath>

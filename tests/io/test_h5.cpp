@@ -1,4 +1,4 @@
-// The HDF5 layer's write path (probes/h5.h): a file replaces an earlier one only when committed,
+// The HDF5 layer's write path (io/h5.h): a file replaces an earlier one only when committed,
 // write failures are IoErrors naming the file and the cause (no crash, also at HDF5's shutdown),
 // and a damaged dataset is refused by its Fletcher32 checksum.
 #include <gtest/gtest.h>
@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "probes/h5.h"
-#include "sim/errors.h"
 #include "../scratch_dir.h"
+#include "io/h5.h"
+#include "sim/errors.h"
 
 namespace granwave {
 namespace {
