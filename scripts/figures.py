@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""The paper's plots from granwave HDF5 files, as PNG (matplotlib, Agg: no display needed).
+"""The paper's plots from granwave HDF5 files, as PNG, PDF and SVG (matplotlib, Agg: no display needed).
 
-Usage: figures.py [--out DIR] FILE.h5 [FILE.h5 ...]      (normally run by `granwave figures`)
+Usage: figures.py [--out DIR] [--formats png,pdf,svg] FILE.h5 [FILE.h5 ...]   (normally run by `granwave figures`)
 
 Each file is recognised by what it holds (DESIGN §5, probes/run_file.h):
   packing.h5   /grains, /stats                 -> Fig. 2: Z and phi against p (needs >= 2 packings)
@@ -32,6 +32,8 @@ try:
     import matplotlib.pyplot as plt
     from matplotlib.lines import Line2D
     from matplotlib.patches import Rectangle
+    from matplotlib.text import Text
+    from matplotlib.transforms import Bbox
 except ImportError as e:  # pragma: no cover - depends on the interpreter
     sys.stderr.write(
         f"figures.py: the Python module '{e.name}' is missing for {sys.executable}; "
@@ -42,6 +44,13 @@ except ImportError as e:  # pragma: no cover - depends on the interpreter
 
 EVENT_MARKERS = {"A": "^", "B": "o", "A'": "v", "B'": "s"}
 DPI = 130
+# Every figure is written in each of these: PNG to look at, PDF and SVG (vector) for a paper.
+FORMATS = ["png", "pdf", "svg"]
+# The paper's reference lines sit under the data and fits, drawn light, so they never hide them.
+PAPER_ZORDER = 1
+# SVG text stays text (editable in a paper's figure), and PDF embeds TrueType fonts.
+matplotlib.rcParams["svg.fonttype"] = "none"
+matplotlib.rcParams["pdf.fonttype"] = 42
 
 
 class BadInput(Exception):
@@ -106,16 +115,49 @@ class Input:
         self.scene = attr(f, "scene_name")
         self.tag = ""
 
-    def title(self, what):
-        return f"{self.scene}: {what}" if self.scene else what
-
 
 def save(fig, out, name, written):
-    path = os.path.join(out, name)
-    fig.savefig(path, dpi=DPI)
+    """Writes `name` (given with .png) in every format of FORMATS."""
+    base = os.path.splitext(name)[0]
+    for ext in FORMATS:
+        path = os.path.join(out, f"{base}.{ext}")
+        fig.savefig(path, dpi=DPI)
+        written.append(path)
+        say(f"wrote {path}")
     plt.close(fig)
-    written.append(path)
-    say(f"wrote {path}")
+
+
+def place_labels(ax, items, fontsize=9):
+    """Annotates each (text, x, y) near its point so that no two labels overlap: each label takes the
+    first of a ring of offsets around its point (growing outwards) whose box, in display space, meets
+    no label placed before and stays inside the axes."""
+    fig = ax.figure
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    frame = ax.get_window_extent(renderer)
+    candidates = [(dx * r, dy * r) for r in (1, 2, 3, 4, 5)
+                  for dx, dy in ((5, 5), (5, -13), (-13, 5), (-13, -13), (0, 14), (0, -22))]
+    # The markers themselves (about 8 pt wide) are taken before any label.
+    half = 5.0 * fig.dpi / 72.0
+    placed = [Bbox.from_extents(px - half, py - half, px + half, py + half)
+              for px, py in (ax.transData.transform((x, y)) for _, x, y in items)]
+    texts = []
+    for label, x, y in sorted(items, key=lambda it: it[1]):
+        t = ax.annotate(label, (x, y), xytext=candidates[0], textcoords="offset points", fontsize=fontsize,
+                        arrowprops=dict(arrowstyle="-", color="0.55", lw=0.5, shrinkA=1, shrinkB=4))
+        def box_at(offset):
+            t.set_position(offset)
+            t.update_positions(renderer)
+            return Text.get_window_extent(t, renderer)  # the text alone, not its leader line
+
+        def fits(box):
+            inside = frame.x0 <= box.x0 and box.x1 <= frame.x1 and frame.y0 <= box.y0 and box.y1 <= frame.y1
+            return inside and not any(box.overlaps(b) for b in placed)
+
+        chosen = next((o for o in candidates if fits(box_at(o))), candidates[0])
+        placed.append(box_at(chosen))
+        texts.append(t)
+    return texts
 
 
 # ----------------------------------------------------------------------------------------------
@@ -192,16 +234,22 @@ def fig3a(inp, out, written, skipped):
     for p in range(nprobe):
         for a in (ax, ax_all):
             a.plot(t, s[:, p], color=colours[p], lw=1.2, label=probe_label(pos, p))
+    labels_at = []
     for kind, te, p, v in marked:
         if not np.isfinite(v):
             v = np.interp(te, t, s[:, p])
         ax.plot([te], [v], marker=EVENT_MARKERS[kind], ms=8, mfc=colours[p], mec="black", zorder=5, ls="none")
-        ax.annotate(kind, (te, v), xytext=(4, 5), textcoords="offset points", fontsize=9)
+        labels_at.append((f"{kind}$_{{{p}}}$" if nprobe > 1 else kind, te, v))
+    # The relaxation spans decades after the front: a log time axis shows both (t > 0 only).
+    positive = t > 0
+    if np.count_nonzero(positive) >= 2:
+        ax_all.set_xscale("log")
+        ax_all.set_xlim(t[positive][0], t[-1])
     for kind, te, p, v in events:
-        if kind == "equilibrium":
+        if kind == "equilibrium" and te > 0:
             ax_all.axvline(te, color="0.4", ls=":", lw=1)
-            ax_all.annotate("equilibrium", (te, ax_all.get_ylim()[1]), xytext=(-4, -12), textcoords="offset points",
-                            ha="right", fontsize=8, color="0.3")
+            ax_all.annotate("equilibrium", (te, 1.0), xycoords=("data", "axes fraction"), xytext=(-4, -12),
+                            textcoords="offset points", ha="right", fontsize=8, color="0.3")
     for a in (ax, ax_all):
         a.axhline(0.0, color="0.6", lw=0.6)
         a.set_xlabel("time t [µs]")
@@ -209,8 +257,9 @@ def fig3a(inp, out, written, skipped):
         a.grid(alpha=0.25)
         a.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4))
     ax.set_xlim(t[0], t_zoom)
-    ax.set_title("propagative regime" + (": events A, B, A', B'" if marked else ""), fontsize=10)
-    ax_all.set_title("whole run, relaxation to the static state", fontsize=10)
+    ax.set_title("propagative regime" + (": events A, B, A', B' (subscript: probe)" if marked else ""),
+                 fontsize=10)
+    ax_all.set_title("whole run on a log time axis: relaxation to the static state", fontsize=10)
     handles, labels = ax.get_legend_handles_labels()
     for kind, m in EVENT_MARKERS.items():
         if any(e[0] == kind for e in marked):
@@ -227,7 +276,8 @@ def fig3a(inp, out, written, skipped):
     where = f"{nprobe} probes"
     if pos is not None and len(pos) == nprobe and np.all(pos[:, 0] == pos[0, 0]):
         where = f"x = {pos[0, 0]:g} l and {nprobe} depths"
-    fig.suptitle(inp.title(r"$\sigma_{yy}(t)$ at " + where + " (Fig. 3a)" + force))
+    fig.suptitle(r"$\sigma_{yy}(t)$ at " + where + " (Fig. 3a)" + force)
+    place_labels(ax, labels_at)  # last: the layout is final
     save(fig, out, f"fig3a_probes{inp.tag}.png", written)
 
 
@@ -449,8 +499,9 @@ def fig4a(prof, inp, out, written, label):
             handles.append(Line2D([], [], ls=LINESTYLES[r % len(LINESTYLES)], color="0.3"))
             labels.append(f"elasticity: {ref.replace('_', ', ')} walls")
     axes["yy"].legend(handles, labels, fontsize=8)
-    fig.suptitle(inp.title("static stress response at several depths below the force (Fig. 4a)" +
-                           ("" if refs else ", no elastic curves in the inputs")))
+    fig.suptitle("static stress response at several depths below the force (Fig. 4a)" +
+                 ("" if refs else ", no elastic curves in the inputs") +
+                 ("; error bars: standard error of the ensemble mean" if prof["error"] else ""))
     fig.text(0.01, 0.005, f"from {prof['source']}", fontsize=7, color="0.4")
     save(fig, out, f"fig4a_profiles{label}.png", written)
 
@@ -532,22 +583,26 @@ def fig4b(series, inp, out, written):
             r += 1
         else:
             line, = ax.plot(d, w, "o" if s["kind"] == "sim" else "s", ms=7 if s["kind"] == "sim" else 5,
-                            mfc=None if s["kind"] == "sim" else "none", label=s["label"] + fit)
+                            mfc=None if s["kind"] == "sim" else "none", label=s["label"] + fit, zorder=3)
             if slope is not None:
-                ax.plot([0, d.max()], [0, slope * d.max()], "--", lw=0.9, color=line.get_color())
+                ax.plot([0, d.max()], [0, slope * d.max()], "--", lw=1.4, color=line.get_color(), zorder=4)
     if dmax <= 0:
         plt.close(fig)
         return False
+    # The paper's slopes as wide pale bands under everything: the fits (dashed, on top) stay visible
+    # even where they coincide with them.
     yy = np.array([0, dmax])
-    ax.plot(yy, 1.15 * yy, ":", color="0.2", lw=1, label="paper: W = 1.15 y (simulation)")
-    ax.plot(yy, 1.30 * yy, ":", color="0.6", lw=1, label="paper: W = 1.30 y (elastic)")
+    ax.plot(yy, 1.15 * yy, "-", color="tab:orange", lw=5, alpha=0.25, solid_capstyle="butt", zorder=PAPER_ZORDER,
+            label="paper: W = 1.15 y (simulation)")
+    ax.plot(yy, 1.30 * yy, "-", color="0.5", lw=5, alpha=0.25, solid_capstyle="butt", zorder=PAPER_ZORDER,
+            label="paper: W = 1.30 y (elastic)")
     ax.set_xlabel("depth y [l] (distance from the force)")
     ax.set_ylabel(r"width W (FWHM of $\sigma_{yy}$) [l]")
     ax.set_xlim(0, None)
     ax.set_ylim(0, None)
     ax.grid(alpha=0.25)
     ax.legend(fontsize=7.5)
-    ax.set_title(inp.title("width of the stress profile against depth (Fig. 4b)"), fontsize=11)
+    ax.set_title("width of the stress profile against depth (Fig. 4b)", fontsize=11)
     fig.tight_layout()
     save(fig, out, f"fig4b_width{inp.tag}.png", written)
     return True
@@ -628,7 +683,13 @@ def fig_waves(spectra, inp, out, written):
         ax.grid(alpha=0.25)
         ax.legend(fontsize=8)
         ax.set_title("arrival of the front at the probes; slope = 1/c", fontsize=9)
-    fig.suptitle(inp.title("waves at the probes: spectra and arrival times"))
+    headline = ""
+    c = scalar(f, "waves/speed/front/speed")
+    if c:
+        e = scalar(f, "waves/speed/front/speed_error")
+        headline = f"wave speed c = {c:.0f}" + (f" ± {e:.0f}" if e else "") + " m/s (event front, the one to quote)"
+    fig.suptitle("waves at the probes: spectra and arrival times" + ("\n" + headline if headline else ""),
+                 fontweight="normal")
     fig.tight_layout()
     save(fig, out, f"spectra{inp.tag}.png", written)
 
@@ -673,9 +734,7 @@ def fig2(packings, out, written, skipped):
     ap.set_ylabel(r"packing fraction $\phi$ [-]")
     ap.legend(fontsize=8)
     ap.grid(alpha=0.25, which="both")
-    scenes = sorted({r[3].scene for r in rows if r[3].scene})
-    fig.suptitle((", ".join(scenes) + ": " if scenes else "") + f"coordination and packing fraction against pressure "
-                 f"(Fig. 2), {len(rows)} packings")
+    fig.suptitle(f"coordination and packing fraction against pressure (Fig. 2), {len(rows)} packings")
     fig.tight_layout()
     save(fig, out, "fig2_coordination.png", written)
 
@@ -703,9 +762,16 @@ def main(argv):
     parser.add_argument("inputs", nargs="+", help="analysis.h5, run.h5, packing.h5")
     parser.add_argument("--out", default=None, help="output folder (default <folder of the first input>/figures)")
     parser.add_argument("--quiet", action="store_true", help="print only warnings and errors")
+    parser.add_argument("--formats", default=",".join(FORMATS), help="comma-separated: png, pdf, svg (default all)")
     args = parser.parse_args(argv)
     global QUIET
     QUIET = args.quiet
+    formats = [x.strip().lower() for x in args.formats.split(",") if x.strip()]
+    bad = [x for x in formats if x not in ("png", "pdf", "svg")]
+    if bad or not formats:
+        sys.stderr.write(f"figures.py: error: --formats {args.formats}: choose from png, pdf, svg\n")
+        return 2
+    FORMATS[:] = formats
     try:
         inputs = [Input(p) for p in args.inputs]
     except (BadInput, OSError) as e:
