@@ -1,9 +1,22 @@
-# render/: offscreen OSMesa drawing, colour maps, text (FreeType), PNG (libpng).
+# render/: offscreen drawing on Mesa's software OpenGL, colour maps, text (FreeType), PNG (libpng).
+# granwave_render_core is everything but the GL context; render/gl/ has one context per backend,
+# and granwave_render is the core with the backend GRANWAVE_GL_BACKEND chose. The two backends
+# both define the gl* symbols, so a binary links exactly one.
 file(GLOB GRANWAVE_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-# A placeholder source keeps the library valid while the folder has no .cpp of its own.
-if(NOT GRANWAVE_RENDER_SOURCES)
-  set(GRANWAVE_RENDER_SOURCES ${CMAKE_SOURCE_DIR}/cli/empty.cpp)
+add_library(granwave_render_core STATIC ${GRANWAVE_RENDER_SOURCES})
+target_include_directories(granwave_render_core PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(granwave_render_core PUBLIC granwave_probes PkgConfig::FREETYPE PNG::PNG)
+
+if(OSMESA_FOUND)
+  add_library(granwave_render_osmesa STATIC gl/osmesa.cpp)
+  target_include_directories(granwave_render_osmesa PUBLIC ${CMAKE_SOURCE_DIR})
+  target_link_libraries(granwave_render_osmesa PUBLIC PkgConfig::OSMESA)
 endif()
-add_library(granwave_render STATIC ${GRANWAVE_RENDER_SOURCES})
-target_include_directories(granwave_render PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(granwave_render PUBLIC granwave_probes PkgConfig::OSMESA PkgConfig::FREETYPE PNG::PNG)
+if(EGL_FOUND AND OPENGL_FOUND)
+  add_library(granwave_render_egl STATIC gl/egl.cpp)
+  target_include_directories(granwave_render_egl PUBLIC ${CMAKE_SOURCE_DIR})
+  target_link_libraries(granwave_render_egl PUBLIC PkgConfig::EGL PkgConfig::OPENGL)
+endif()
+
+add_library(granwave_render INTERFACE)
+target_link_libraries(granwave_render INTERFACE granwave_render_core granwave_render_${GRANWAVE_GL_BACKEND})

@@ -1,6 +1,6 @@
 #include "render/canvas.h"
 
-#include <GL/osmesa.h>
+#include <GL/gl.h>
 
 #include <algorithm>
 #include <cmath>
@@ -15,9 +15,6 @@ constexpr double pi = 3.14159265358979323846;
 // Flush the vertex batch beyond this many vertices to bound memory.
 constexpr std::size_t max_batch_vertices = 3 * 200000;
 
-// The canvas whose context and buffer are bound on this thread. OSMesa's own "current
-// context" cannot be trusted alone: a new context may reuse a destroyed one's address.
-thread_local const Canvas* bound_canvas = nullptr;
 
 }  // namespace
 
@@ -26,23 +23,7 @@ Canvas::Canvas(int width, int height, int supersample)
   if (width <= 0 || height <= 0) throw std::invalid_argument("Canvas: size must be positive");
   if (supersample < 1 || supersample > 4)
     throw std::invalid_argument("Canvas: supersample must be 1..4");
-  // RGBA, no depth, stencil or accumulation buffer: 2D drawing is in painter's order.
-  ctx_ = OSMesaCreateContextExt(OSMESA_RGBA, 0, 0, 0, nullptr);
-  if (!ctx_) throw std::runtime_error("Canvas: OSMesaCreateContextExt failed");
-  frame_.assign(static_cast<std::size_t>(width) * ss_ * static_cast<std::size_t>(height) * ss_ * 4,
-                0);
-  make_current();
-  GLint max_w = 0, max_h = 0;
-  OSMesaGetIntegerv(OSMESA_MAX_WIDTH, &max_w);
-  OSMesaGetIntegerv(OSMESA_MAX_HEIGHT, &max_h);
-  if (width * ss_ > max_w || height * ss_ > max_h) {
-    OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
-    bound_canvas = nullptr;
-    OSMesaDestroyContext(ctx_);
-    throw std::runtime_error("Canvas: " + std::to_string(width * ss_) + "x" +
-                             std::to_string(height * ss_) + " exceeds OSMesa's maximum " +
-                             std::to_string(max_w) + "x" + std::to_string(max_h));
-  }
+  gl_ = std::make_unique<GlContext>(width * ss_, height * ss_);
   // Everything that could make output depend on more than the input is off.
   glDisable(GL_DITHER);
   glDisable(GL_MULTISAMPLE);
@@ -85,20 +66,9 @@ Canvas& Canvas::reusable(int width, int height, int supersample) {
   return *canvas;
 }
 
-Canvas::~Canvas() {
-  if (bound_canvas == this) {
-    OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);  // release before destroying
-    bound_canvas = nullptr;
-  }
-  if (ctx_) OSMesaDestroyContext(ctx_);
-}
+Canvas::~Canvas() = default;
 
-void Canvas::make_current() {
-  if (bound_canvas == this && OSMesaGetCurrentContext() == ctx_) return;
-  if (!OSMesaMakeCurrent(ctx_, frame_.data(), GL_UNSIGNED_BYTE, width_ * ss_, height_ * ss_))
-    throw std::runtime_error("Canvas: OSMesaMakeCurrent failed");
-  bound_canvas = this;
-}
+void Canvas::make_current() { gl_->make_current(); }
 
 void Canvas::apply_clip() {
   const PixelRect& r = view_.rect();
@@ -237,6 +207,10 @@ void Canvas::segment_px(double x0, double y0, double x1, double y1, double width
   }
 }
 
+void Canvas::fill_triangle_px(double ax, double ay, double bx, double by, double cx, double cy, Rgb c) {
+  triangle(ax, ay, bx, by, cx, cy, c);
+}
+
 void Canvas::fill_rect_px(double x0, double y0, double x1, double y1, Rgb c) {
   triangle(x0, y0, x1, y0, x1, y1, c);
   triangle(x0, y0, x1, y1, x0, y1, c);
@@ -287,12 +261,9 @@ void Canvas::fill_rect(double x0, double y0, double x1, double y1, Rgb c) {
 
 Image Canvas::read_pixels() {
   flush();
-  make_current();
-  glFinish();
   const int sw = width_ * ss_, sh = height_ * ss_;
   std::vector<std::uint8_t> raw(static_cast<std::size_t>(sw) * static_cast<std::size_t>(sh) * 4);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, sw, sh, GL_RGBA, GL_UNSIGNED_BYTE, raw.data());
+  gl_->read(raw.data());
   Image img(width_, height_);
   const unsigned n = static_cast<unsigned>(ss_ * ss_);
   for (int y = 0; y < height_; ++y) {

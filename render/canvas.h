@@ -1,5 +1,5 @@
 #pragma once
-/// Offscreen drawing with OSMesa (Mesa's software OpenGL): no X server, no GPU, identical
+/// Offscreen drawing with Mesa's software OpenGL (render/gl: OSMesa or EGL): no X server, no GPU, identical
 /// bytes for identical input. World coordinates are metres (y up), mapped by a View onto
 /// image pixels (y down); primitives are batched as triangles and drawn with legacy GL
 /// vertex arrays. Optional supersampling renders at k× the size and box-filters on readback,
@@ -10,11 +10,10 @@
 #include <utility>
 #include <vector>
 
+#include "render/gl/gl_context.h"
 #include "render/image.h"
 #include "render/rgb.h"
 #include "render/view.h"
-
-struct osmesa_context;  // OSMesaContext, kept out of this header
 
 namespace granwave::render {
 
@@ -23,18 +22,18 @@ enum class WidthUnit { pixels, metres };
 /// How a segment ends: flat at the end points, or with a half-disc around each.
 enum class SegmentCap { butt, round };
 
-/// An OSMesa RGBA context with its own frame buffer, of a fixed pixel size.
+/// An offscreen RGBA GL context with its own frame buffer, of a fixed pixel size.
 class Canvas {
  public:
   /// A canvas of width × height image pixels; `supersample` (1..4) is the linear
-  /// oversampling factor. Throws std::runtime_error when OSMesa cannot create the context.
+  /// oversampling factor. Throws std::runtime_error when the GL context cannot be created.
   Canvas(int width, int height, int supersample = 1);
   ~Canvas();
   Canvas(const Canvas&) = delete;
   Canvas& operator=(const Canvas&) = delete;
 
   /// This thread's reusable canvas of the given size, cleared to white with the default
-  /// view. Keeping it between frames saves the OSMesa context set-up and Mesa's shader
+  /// view. Keeping it between frames saves the GL context set-up and Mesa's shader
   /// compilation (~100 ms a frame); the output is the same as from a fresh canvas. The
   /// reference stays valid until the next call asks for another size.
   static Canvas& reusable(int width, int height, int supersample = 1);
@@ -70,6 +69,8 @@ class Canvas {
   void segment_px(double x0, double y0, double x1, double y1, double width, Rgb c,
                   SegmentCap cap = SegmentCap::butt);
   void fill_rect_px(double x0, double y0, double x1, double y1, Rgb c);
+  /// Filled triangle with corners in image pixels (e.g. an arrow head).
+  void fill_triangle_px(double ax, double ay, double bx, double by, double cx, double cy, Rgb c);
 
   /// Finishes drawing and returns the image (row 0 on top, alpha 255).
   Image read_pixels();
@@ -84,8 +85,7 @@ class Canvas {
   const std::vector<std::pair<double, double>>& unit_circle(double r_px);
 
   int width_, height_, ss_;
-  osmesa_context* ctx_ = nullptr;
-  std::vector<std::uint8_t> frame_;  // the OSMesa colour buffer, (w·ss) × (h·ss) RGBA
+  std::unique_ptr<GlContext> gl_;  // (w·ss) × (h·ss) RGBA
   View view_;
   std::vector<float> xy_;             // batched triangle vertices, image pixels
   std::vector<std::uint8_t> colors_;  // one RGBA per vertex

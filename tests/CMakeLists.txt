@@ -18,6 +18,19 @@ foreach(module sim probes io analysis render cli)
   endif()
 endforeach()
 
+# The same pictures through both GL backends (render/gl), where both are available: test_render
+# compares them (RenderBackends.*). One program per backend: both define the gl* symbols.
+if(TARGET granwave_render_osmesa AND TARGET granwave_render_egl AND TARGET test_render)
+  foreach(backend osmesa egl)
+    add_executable(render_sample_${backend} render/backend_sample.cpp)
+    target_link_libraries(render_sample_${backend} PRIVATE granwave_render_core granwave_render_${backend})
+    add_dependencies(test_render render_sample_${backend})
+  endforeach()
+  target_compile_definitions(test_render PRIVATE
+    GRANWAVE_RENDER_SAMPLE_OSMESA="$<TARGET_FILE:render_sample_osmesa>"
+    GRANWAVE_RENDER_SAMPLE_EGL="$<TARGET_FILE:render_sample_egl>")
+endif()
+
 if(GRANWAVE_FUZZ)
   add_subdirectory(fuzz)
 endif()
