@@ -22,6 +22,8 @@
 #include "cli/common.h"
 #include "cli/progress.h"
 #include "cli/scene.h"
+#include "analysis/options.h"
+#include "analysis/run_data.h"
 #include "render/colormap.h"
 #include "render/field_map.h"
 #include "render/force_chains.h"
@@ -45,6 +47,7 @@ struct RenderOptions {
   std::string field;  // empty: all three static components, σ_yy for the frames
   std::string size;   // "WxH"; empty: the scene's render.width × render.height
   double fps = 25.0;
+  bool grains = false;  // the reference grains and chains under the fields
 };
 
 struct Size {
@@ -81,7 +84,77 @@ RenderSpec render_settings(const std::string& stored_scene, const std::string& o
   return parse_scene("", "--set", sets).render;  // a bad --set is the user's error: let it through
 }
 
-std::string header_prefix(const std::string& scene_name) { return scene_name.empty() ? "" : scene_name + ": "; }
+// What the analysis reads from a run besides the series: the force, l, the walls and the probes.
+// With it the fields are drawn as the analysis states them (σ·l/f, wall rows masked); without
+// (an interrupted run has no /static) they stay in N/m and unmasked.
+struct RunGeometry {
+  double per_unit = 1.0;          // [m/N] l/|f|: σ [N/m] × per_unit = σ·l/f [1]
+  double fx = 0.0, fy = -1.0;     // [N] the point force
+  double cell = 0.0;              // [m] l
+  double wall_bottom = 0.0, wall_top = 0.0, margin = 0.0;  // [l] relative to the force
+  std::vector<double> probe_x, probe_y;                     // [l] relative to the force
+};
+
+std::optional<RunGeometry> run_geometry(const std::string& path, std::string& why_not) {
+  try {
+    const analysis::RunData d = analysis::read_run(path);
+    RunGeometry g;
+    g.per_unit = d.info.cell / d.info.force();
+    g.fx = d.info.force_x;
+    g.fy = d.info.force_y;
+    g.cell = d.info.cell;
+    g.wall_bottom = d.info.wall_bottom;
+    g.wall_top = d.info.wall_top;
+    g.margin = analysis::AnalysisOptions{}.wall_margin;
+    g.probe_x = d.probe_x;
+    g.probe_y = d.probe_y;
+    if (!(g.per_unit > 0) || !std::isfinite(g.per_unit)) throw InputError("the point force is zero");
+    return g;
+  } catch (const InputError& e) {
+    why_not = e.what();
+    return std::nullopt;
+  }
+}
+
+// The field of `values` [N/m] on the run's grid, per unit force with the wall rows masked (the
+// rows the analysis leaves out: centre closer than wall_margin to a wall, or beyond it).
+CellField run_field(const ResponseGrid& grid, std::vector<double> values, const std::optional<RunGeometry>& g) {
+  CellField f = grid.field(std::move(values));
+  if (!g) return f;
+  for (double& v : f.values) v *= g->per_unit;
+  f.masked.assign(f.values.size(), 0);
+  for (int iy = 0; iy < f.ny; ++iy) {
+    const double h = grid.iy_min + iy;  // [l] row centre relative to the force
+    if (h < g->wall_bottom + g->margin || h > g->wall_top - g->margin)
+      std::fill_n(f.masked.begin() + static_cast<std::ptrdiff_t>(iy) * f.nx, f.nx, std::uint8_t{1});
+  }
+  return f;
+}
+
+// Axes in mm from the loaded grain (a run) or from the box corner (a packing), with a scale bar;
+// on a run also the force arrow and the probe cells.
+Marks picture_marks(double origin_x, double origin_y, const std::optional<RunGeometry>& g, bool probes) {
+  Marks m;
+  m.axes = AxisScale{origin_x, origin_y, 1e-3, "mm"};
+  m.scale_bar = true;
+  if (g) {
+    const double f = std::hypot(g->fx, g->fy);
+    m.force = ForceArrow{origin_x, origin_y, g->fx, g->fy, "f = " + with_minus_sign(format_compact(f, f * 5e-3)) + " N"};
+    if (probes)
+      for (std::size_t p = 0; p < g->probe_x.size(); ++p) {
+        const double cx = origin_x + g->probe_x[p] * g->cell, cy = origin_y + g->probe_y[p] * g->cell;
+        m.cells.push_back(WorldRect{cx - g->cell / 2, cy - g->cell / 2, cx + g->cell / 2, cy + g->cell / 2});
+      }
+  }
+  return m;
+}
+
+std::string field_title(StressComponent c, bool per_unit) {
+  return per_unit ? component_symbol(c) + "\xC2\xB7l/f, response per unit force [1]" : component_title(c);
+}
+
+// Front level: this fraction of the film's colour range.
+constexpr double front_fraction = 0.1;
 
 // Drawing can only fail on a too small image (layout) once the data are read: say so.
 template <class Draw>
@@ -118,7 +191,8 @@ int time_decimals(const std::vector<double>& times) {
 
 // The robust fixed scale of a film: the percentile of |value| over every frame. Above 2^24
 // values a deterministic regular subsample is used (the percentile barely moves; memory does).
-double film_range(const RunReader& run, StressComponent c, double percentile, std::size_t* sampled) {
+double film_range(const RunReader& run, StressComponent c, double percentile, const std::optional<RunGeometry>& g,
+                  std::size_t* sampled) {
   const std::size_t frames = run.snapshot_count(), cells = run.grid().size();
   const std::size_t budget = std::size_t{1} << 24;
   const std::size_t total = frames * cells;
@@ -129,9 +203,11 @@ double film_range(const RunReader& run, StressComponent c, double percentile, st
   for (std::size_t k = 0; k < frames; ++k) {
     throw_if_interrupted();
     run.read_snapshot_values(k, c, row);
-    for (double v : row) {
-      if (index++ % stride == 0 && std::isfinite(v)) sample.push_back(v);
+    const CellField f = run_field(run.grid(), std::move(row), g);
+    for (std::size_t i = 0; i < f.values.size(); ++i) {
+      if (index++ % stride == 0 && std::isfinite(f.values[i]) && !f.is_masked(i)) sample.push_back(f.values[i]);
     }
+    row = f.values;
   }
   *sampled = sample.size();
   return symmetric_range(sample, percentile);
@@ -268,10 +344,9 @@ void run_render(const RenderOptions& o) {
   std::vector<std::string> notes;
 
   std::optional<RunReader> run;
-  std::string scene_name, scene_text;
+  std::string scene_text;
   if (kind == FileKind::run) {
     run.emplace(input);
-    scene_name = run->scene_name();
     scene_text = run->scene_text();
     const std::string status = run->status();
     if (!status.empty() && status != "complete")
@@ -283,7 +358,6 @@ void run_render(const RenderOptions& o) {
     if (want_frames)
       throw InputError(input + ": --frames and --movie need a run.h5 with snapshots; this is a packing.h5");
     auto f = h5::File::open(input);
-    if (f.has_attr("/", "scene_name")) scene_name = f.read_attr_string("/", "scene_name");
     if (f.has_attr("/", "scene")) scene_text = f.read_attr_string("/", "scene");
   }
   const RenderSpec settings = render_settings(scene_text, input, o.common.sets, notes);
@@ -295,8 +369,15 @@ void run_render(const RenderOptions& o) {
                            : fs::path(o.common.out);
   const fs::path pictures = dir / "pictures";
   make_dir(pictures);
-  const std::string prefix = header_prefix(scene_name);
   Progress log("render", !o.common.quiet);
+  std::optional<RunGeometry> geometry;
+  if (run) {
+    std::string why_not;
+    geometry = run_geometry(input, why_not);
+    if (!geometry)
+      notes.push_back("fields in N/m, wall rows and probes not marked: the analysis cannot read the run (" + why_not +
+                      ")");
+  }
   for (const auto& n : notes) log.note(n);
   Written written;
   auto save = [&](const fs::path& path, const Image& image) {
@@ -311,8 +392,10 @@ void run_render(const RenderOptions& o) {
   {
     ChainStyle style;
     style.percentile = percentile;
-    style.header = prefix + "reference force chains, " + std::to_string(packing.x.size()) + " grains, " +
+    style.header = "reference force chains, " + std::to_string(packing.x.size()) + " grains, " +
                    std::to_string(packing.contacts.size()) + " contacts";
+    style.marks = run ? picture_marks(run->grid().origin_x, run->grid().origin_y, geometry, false)
+                      : picture_marks(packing.x0, packing.y0, std::nullopt, false);
     save(pictures / "force_chains.png",
          draw_checked(size, [&] { return draw_force_chains(packing, style, size.width, size.height); }));
   }
@@ -324,7 +407,8 @@ void run_render(const RenderOptions& o) {
       style.percentile = percentile;
       style.forced_grain = run->force_grain();
       if (style.forced_grain && *style.forced_grain >= packing.x.size()) style.forced_grain.reset();
-      style.header = prefix + "final contact force change after the point force (ringed grain)";
+      style.header = "final contact force change after the point force";
+      style.marks = picture_marks(run->grid().origin_x, run->grid().origin_y, geometry, false);
       const auto changes = run->force_changes();
       save(pictures / "force_changes.png",
            draw_checked(size, [&] { return draw_force_changes(packing, changes, style, size.width, size.height); }));
@@ -338,11 +422,14 @@ void run_render(const RenderOptions& o) {
       for (auto c : components) {
         FieldStyle style;
         style.percentile = percentile;
-        style.title = component_title(c);
-        style.header = prefix + "static response " + component_symbol(c) + ", cells of " +
-                       format_compact(run->grid().cell * 1e3, 1e-6) + " mm";
-        style.marker = std::make_pair(run->grid().origin_x, run->grid().origin_y);
-        const CellField field = run->static_field(c);
+        style.title = field_title(c, geometry.has_value());
+        style.units = geometry ? "" : "N/m";
+        style.header = "static response " + component_symbol(c) + ", cells of l = " +
+                       format_compact(run->grid().cell * 1e3, 1e-6) + " mm" +
+                       (geometry ? ", grey rows: walls (not measured), squares: probes" : "");
+        style.marks = picture_marks(run->grid().origin_x, run->grid().origin_y, geometry, true);
+        if (o.grains) style.underlay = &packing;
+        const CellField field = run_field(run->grid(), run->static_field(c).values, geometry);
         save(pictures / ("static_" + std::string(component_name(c)) + ".png"),
              draw_checked(size, [&] { return draw_field(field, style, size.width, size.height); }));
       }
@@ -358,7 +445,7 @@ void run_render(const RenderOptions& o) {
     const int removed = remove_stale_frames(frames_dir, frames);
     if (removed) log.note("removed " + std::to_string(removed) + " frames left by a longer earlier film");
     std::size_t sampled = 0;
-    double range = film_range(*run, film_component, percentile, &sampled);
+    double range = film_range(*run, film_component, percentile, geometry, &sampled);
     std::string scale_note;
     if (!(range > 0)) {
       range = 1.0;
@@ -366,11 +453,14 @@ void run_render(const RenderOptions& o) {
     }
     FieldStyle style;
     style.range = range;
-    style.title = component_title(film_component);
-    style.caption = "scale: fixed symmetric \xC2\xB1" + format_compact(range, range * 5e-3) + " N/m, " +
+    style.title = field_title(film_component, geometry.has_value());
+    const std::string unit = geometry ? "" : " N/m";
+    style.caption = "scale: fixed symmetric \xC2\xB1" + format_compact(range, range * 5e-3) + unit + ", " +
                     format_compact(percentile, 1e-3) + "th percentile of |value| over all " + std::to_string(frames) +
-                    " frames" + scale_note;
-    style.marker = std::make_pair(run->grid().origin_x, run->grid().origin_y);
+                    " frames" + scale_note + "; circle: front (|value| \xE2\x89\xA5 " +
+                    format_compact(front_fraction * range, range * 5e-4) + unit + ")";
+    style.marks = picture_marks(run->grid().origin_x, run->grid().origin_y, geometry, true);
+    if (o.grains) style.underlay = &packing;
     const auto& times = run->snapshot_times();
     const int decimals = time_decimals(times);
     Progress bar("frames", !o.common.quiet);
@@ -386,9 +476,12 @@ void run_render(const RenderOptions& o) {
       run->read_snapshot_values(k, film_component, values);
       char stamp[64];
       std::snprintf(stamp, sizeof stamp, "t = %.*f \xC2\xB5s", decimals, times[k] * 1e6);
-      style.header = std::string(stamp) + "   " + prefix + component_symbol(film_component) + ", frame " +
-                     std::to_string(k + 1) + "/" + std::to_string(frames);
-      const CellField field = run->grid().field(values);
+      const CellField field = run_field(run->grid(), values, geometry);
+      style.marks.front_radius = front_radius(field, run->grid().origin_x, run->grid().origin_y, front_fraction * range);
+      const std::string front = style.marks.front_radius
+                                    ? "front " + format_compact(*style.marks.front_radius * 1e3, 5e-3) + " mm from the force"
+                                    : "no front yet";
+      style.header = std::string(stamp) + "   " + front + "   frame " + std::to_string(k + 1) + "/" + std::to_string(frames);
       Image image = draw_checked(size, [&] { return draw_field(field, style, size.width, size.height); });
       writers.push((frames_dir / frame_name(k)).string(), std::move(image));
       bar.update(static_cast<double>(k + 1) / static_cast<double>(frames),
@@ -400,8 +493,8 @@ void run_render(const RenderOptions& o) {
     std::snprintf(rate, sizeof rate, "%zu frames of %dx%d in %.2f s: %.1f frames/s", frames, size.width, size.height,
                   seconds, seconds > 0 ? static_cast<double>(frames) / seconds : 0.0);
     bar.finish();
-    std::printf("frames          %s (colour scale \xC2\xB1%s N/m from %zu values)\n", rate,
-                format_compact(range, range * 5e-3).c_str(), sampled);
+    std::printf("frames          %s (colour scale \xC2\xB1%s%s from %zu values)\n", rate,
+                format_compact(range, range * 5e-3).c_str(), geometry ? " (\xCF\x83\xC2\xB7l/f)" : " N/m", sampled);
     written.frames = frames;
     written.frames_first = (frames_dir / frame_name(0)).string();
     written.frames_last = (frames_dir / frame_name(frames - 1)).string();
@@ -442,7 +535,7 @@ void register_render(CLI::App& app) {
       "Draw a packing.h5 or run.h5 as PNG into <out>/pictures/: force_chains.png (reference packing); from a "
       "run.h5 also force_changes.png (final contact force changes, diverging map) and static_sigma_*.png (the "
       "static response field). --frames draws every stored snapshot into <out>/frames/ on one fixed colour "
-      "scale. Works without a display (OSMesa).");
+      "scale. Works without a display (Mesa's software OpenGL: OSMesa or EGL).");
   cmd->add_option("input", opts->common.input, "run.h5 or packing.h5")->required();
   cmd->add_flag("--frames", opts->frames,
                 "one PNG per stored snapshot, frames/frame_00000.png ..., with a time stamp [us] and one symmetric "
@@ -454,6 +547,8 @@ void register_render(CLI::App& app) {
                   "picture size WIDTHxHEIGHT [px] (default: the scene's render.width x "
                   "render.height, 1024x1024)");
   cmd->add_flag("--movie", opts->movie, "also encode the frames to pictures/movie.mp4 with ffmpeg (implies --frames)");
+  cmd->add_flag("--grains", opts->grains,
+                "draw the reference grains and force chains under the response fields (static pictures and frames)");
   cmd->add_option("--fps", opts->fps, "frames per second of the movie")->capture_default_str();
   cmd->add_option("--set", opts->common.sets,
                   "override a render key of the stored scene, e.g. --set render.percentile=95 (repeatable)");

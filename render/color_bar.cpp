@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "render/marks.h"
 #include "render/ticks.h"
 
 namespace granwave::render {
@@ -27,6 +28,7 @@ ColorBar::ColorBar(Colormap map, double lo, double hi, std::string title, std::s
     throw std::invalid_argument("ColorBar: range must be finite with hi > lo");
   ticks_ = nice_ticks(lo, hi, 5);
   labels_ = format_ticks(ticks_);
+  for (std::string& l : labels_) l = with_minus_sign(l);  // U+2212, as in print
 }
 
 int ColorBar::annotation_width(Font& font, int font_px) const {

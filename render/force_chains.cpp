@@ -102,18 +102,20 @@ void draw_strokes(Canvas& canvas, const Packing2D& p, std::vector<Stroke>& strok
 
 // Renders the plot part with OSMesa, then adds the colour bar and texts.
 template <class DrawPlot>
-Image compose(const Geometry& g, const ColorBar& bar, const std::string& header, Rgb background,
-              int supersample, int width, int height, FrameLayout* layout_out,
+Image compose(const Geometry& g, const ColorBar& bar, const std::string& header, const Marks& marks,
+              Rgb background, int supersample, int width, int height, FrameLayout* layout_out,
               DrawPlot&& draw_plot) {
   Font& font = Font::shared();
-  const FrameLayout layout =
-      layout_frame(width, height, g.world, bar, font, !header.empty(), !bar.caption().empty());
+  const FrameLayout layout = layout_frame(width, height, g.world, bar, font, !header.empty(),
+                                          !bar.caption().empty(), marks.axes ? &*marks.axes : nullptr);
   if (layout_out) *layout_out = layout;
   Canvas& canvas = Canvas::reusable(width, height, supersample);
   canvas.clear(background);
   canvas.set_view(layout.view);
   draw_plot(canvas);
+  draw_marks(canvas, marks, layout.font_px);
   Image image = canvas.read_pixels();
+  annotate_marks(image, layout.view, marks, font, layout.font_px);
   draw_frame_annotations(image, layout, bar, font, header);
   return image;
 }
@@ -140,7 +142,7 @@ Image draw_force_chains(const Packing2D& p, const ChainStyle& style, int width, 
 
   std::string caption;
   if (!forces.empty()) {
-    caption = "mean f_{n} = " + sig3(mean) + " N, width \xE2\x88\x9D f_{n}/mean; colour 0 to " +
+    caption = "\xE2\x9F\xA8f_{n}\xE2\x9F\xA9 = " + sig3(mean) + " N, width \xE2\x88\x9D f_{n}/\xE2\x9F\xA8f_{n}\xE2\x9F\xA9; colour 0 to " +
               (style.force_max > 0 ? std::string("fixed ") + sig3(hi) + " N"
                                    : sig3(hi) + " N (" + sig3(style.percentile) + "th percentile)");
   } else {
@@ -148,7 +150,7 @@ Image draw_force_chains(const Packing2D& p, const ChainStyle& style, int width, 
   }
   const ColorBar bar(style.colormap, 0.0, hi, style.title, caption);
 
-  return compose(g, bar, style.header, style.background, style.supersample, width, height, layout,
+  return compose(g, bar, style.header, style.marks, style.background, style.supersample, width, height, layout,
                  [&](Canvas& canvas) {
                    if (style.draw_grains)
                      draw_grains(canvas, p, style.grain, style.wall, style.outline);
@@ -189,7 +191,7 @@ Image draw_force_changes(const Packing2D& p, const std::vector<ContactChange>& c
                   "f_{n}|; red compression, blue relief";
   const ColorBar bar(style.colormap, -v, v, style.title, caption);
 
-  return compose(g, bar, style.header, style.background, style.supersample, width, height, layout,
+  return compose(g, bar, style.header, style.marks, style.background, style.supersample, width, height, layout,
                  [&](Canvas& canvas) {
                    if (style.draw_grains)
                      draw_grains(canvas, p, style.grain, style.wall, style.outline);
@@ -213,6 +215,26 @@ Image draw_force_changes(const Packing2D& p, const std::vector<ContactChange>& c
                    }
                    draw_strokes(canvas, p, strokes);
                  });
+}
+
+void draw_packing_underlay(Canvas& canvas, const Packing2D& p) {
+  const Geometry g = packing_geometry(p);
+  draw_grains(canvas, p, grey(235), grey(175), grey(200));
+  double sum = 0.0;
+  std::size_t loaded = 0;
+  for (std::size_t k = 0; k < p.contacts.size(); ++k) {
+    check_contact(p.contacts[k].i, p.contacts[k].j, p.x.size(), k);
+    if (p.contacts[k].fn > 0 && std::isfinite(p.contacts[k].fn)) sum += p.contacts[k].fn, ++loaded;
+  }
+  const double mean = loaded ? sum / static_cast<double>(loaded) : 1.0;
+  const double r_px = g.mean_radius * canvas.view().scale();
+  std::vector<Stroke> strokes;
+  for (const Contact& c : p.contacts) {
+    if (!(c.fn > 0) || !std::isfinite(c.fn)) continue;
+    const double w = std::clamp(0.25 * r_px * c.fn / mean, 1.0, std::max(r_px, 1.0));
+    strokes.push_back({c.i, c.j, c.fn, w, grey(70)});
+  }
+  draw_strokes(canvas, p, strokes);
 }
 
 }  // namespace granwave::render

@@ -10,6 +10,7 @@
 #include "render/colormap.h"
 #include "render/frame_layout.h"
 #include "render/image.h"
+#include "render/marks.h"
 #include "render/packing2d.h"
 #include "render/rgb.h"
 
@@ -31,7 +32,8 @@ struct ChainStyle {
   Rgb wall = grey(160);     ///< frozen wall grains
   Rgb outline = grey(188);  ///< thin rim around every grain (when it is ≥ 3 px wide)
   std::string title = "normal force f_{n} [N]";
-  std::string header;   ///< optional line above the plot (e.g. the scene name)
+  std::string header;   ///< optional line above the plot
+  Marks marks;          ///< axes, scale bar, force arrow
   int supersample = 2;  ///< linear oversampling for smooth edges (1..4)
 };
 
@@ -52,6 +54,7 @@ struct ChangeStyle {
       "force change \xCE\xB4"
       "f_{n} [N]";
   std::string header;
+  Marks marks;
   int supersample = 2;
 };
 
@@ -69,5 +72,10 @@ Image draw_force_chains(const Packing2D& packing, const ChainStyle& style, int w
 Image draw_force_changes(const Packing2D& packing, const std::vector<ContactChange>& changes,
                          const ChangeStyle& style, int width, int height,
                          FrameLayout* layout = nullptr);
+
+class Canvas;
+/// The grains (light grey) and their contacts (dark grey, width ∝ f_n / ⟨f_n⟩) into the canvas's
+/// current view, as the background a field is laid over. Throws InputError like draw_force_chains.
+void draw_packing_underlay(Canvas& canvas, const Packing2D& packing);
 
 }  // namespace granwave::render

@@ -8,7 +8,7 @@
 namespace granwave::render {
 
 FrameLayout layout_frame(int width, int height, const WorldRect& world, const ColorBar& bar,
-                         Font& font, bool header, bool caption) {
+                         Font& font, bool header, bool caption, const AxisScale* axes) {
   FrameLayout out;
   const int f = std::clamp(static_cast<int>(std::lround(std::min(width, height) / 42.0)), 9, 40);
   out.font_px = f;
@@ -21,11 +21,12 @@ FrameLayout layout_frame(int width, int height, const WorldRect& world, const Co
   const int annot = bar.annotation_width(font, f);
   // Tick labels at the bar's ends stick out by half a line above and below.
   const int overhang = (f + 1) / 2;
+  const AxisRoom room = axes ? axis_room(*axes, world, font, f) : AxisRoom{};
 
-  const int area_x = margin;
+  const int area_x = margin + room.left;
   const int area_y = margin + header_h + overhang;
-  const int area_w = width - 2 * margin - gap - bar_w - annot;
-  const int area_h = height - 2 * margin - header_h - caption_h - 2 * overhang;
+  const int area_w = width - 2 * margin - room.left - gap - bar_w - annot;
+  const int area_h = height - 2 * margin - header_h - caption_h - 2 * overhang - room.bottom;
   if (area_w < 8 || area_h < 8)
     throw std::invalid_argument("layout_frame: image " + std::to_string(width) + "x" +
                                 std::to_string(height) + " is too small for a plot");
@@ -33,15 +34,17 @@ FrameLayout layout_frame(int width, int height, const WorldRect& world, const Co
   // Centre the group (header, plot with colour bar, caption) in the image both ways, so
   // the texts stay next to the plot whatever its aspect.
   const int plot_w = first.rect().w, plot_h = first.rect().h;
-  const int group_w = plot_w + gap + bar_w + annot;
-  const int group_h = header_h + overhang + plot_h + overhang + caption_h;
+  const int group_w = room.left + plot_w + gap + bar_w + annot;
+  const int group_h = header_h + overhang + plot_h + std::max(overhang, room.bottom) + caption_h;
   const int group_x = std::max(margin, (width - group_w) / 2);
   const int group_y = std::max(margin, (height - group_h) / 2);
-  out.view = View(world, PixelRect{group_x, group_y + header_h + overhang, plot_w, plot_h});
+  out.view = View(world, PixelRect{group_x + room.left, group_y + header_h + overhang, plot_w, plot_h});
+  out.text_x = group_x;
   const PixelRect& plot = out.view.rect();
   out.bar = PixelRect{plot.x + plot.w + gap, plot.y, bar_w, plot.h};
   if (header) out.header_baseline = group_y + font.ascent(f);
-  if (caption) out.caption_baseline = plot.y + plot.h + overhang + (line - f) / 2 + font.ascent(f);
+  if (caption)
+    out.caption_baseline = plot.y + plot.h + std::max(overhang, room.bottom) + (line - f) / 2 + font.ascent(f);
   return out;
 }
 
@@ -59,7 +62,7 @@ int fitting_size(Font& font, const std::string& text, int font_px, int room) {
 void draw_frame_annotations(Image& image, const FrameLayout& layout, const ColorBar& bar,
                             Font& font, const std::string& header, Rgb text) {
   bar.draw(image, layout.bar, font, layout.font_px, text);
-  const int x = layout.view.rect().x;
+  const int x = layout.text_x;
   const int room = image.width - x - std::max(4, layout.font_px / 2);
   if (layout.header_baseline >= 0 && !header.empty())
     font.draw(image, header, x, layout.header_baseline,

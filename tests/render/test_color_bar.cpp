@@ -19,7 +19,8 @@ TEST(ColorBar, BarColoursTicksAndLabels) {
   const Colormap map = Colormap::diverging();
   const ColorBar bar(map, -2.5e-3, 2.5e-3, "\xCF\x83_{yy} response [N/m]",
                      "scale: symmetric, 99th percentile of |value|");
-  EXPECT_EQ(bar.labels(), (std::vector<std::string>{"-2e-3", "-1e-3", "0", "1e-3", "2e-3"}));
+  EXPECT_EQ(bar.labels(), (std::vector<std::string>{"\xE2\x88\x92" "2e\xE2\x88\x92" "3", "\xE2\x88\x92" "1e\xE2\x88\x92" "3", "0",
+                                                "1e\xE2\x88\x92" "3", "2e\xE2\x88\x92" "3"}));
 
   Image img(240, 320, white);
   Font& font = Font::shared();
