@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -27,6 +28,7 @@ struct FiguresOptions {
   std::string python;  // default: $GRANWAVE_PYTHON, else /usr/bin/python3
   std::string script;  // default: found as described in find_script
   bool quiet = false;  // --quiet: figures.py prints only warnings and errors
+  std::string formats = "png,pdf,svg";
 };
 
 // Debian's python3 has matplotlib and h5py; the `python3` first on PATH may be a bare pyenv.
@@ -94,6 +96,7 @@ void run_figures(const FiguresOptions& o) {
 
   std::vector<std::string> argv{python, script, "--out", out.string()};
   if (o.quiet) argv.push_back("--quiet");
+  argv.insert(argv.end(), {"--formats", o.formats});
   argv.insert(argv.end(), o.inputs.begin(), o.inputs.end());
   const int rc = run_program(argv, {{"MPLBACKEND", "Agg"}});  // no display needed, whatever DISPLAY says
   if (rc == 0) return;
@@ -110,7 +113,7 @@ void register_figures(CLI::App& app) {
   auto opts = std::make_shared<FiguresOptions>();
   auto* cmd = app.add_subcommand(
       "figures",
-      "Plot the paper's figures as PNG with matplotlib (scripts/figures.py, run by /usr/bin/python3) from "
+      "Plot the paper's figures as PNG, PDF and SVG with matplotlib (scripts/figures.py, run by /usr/bin/python3) from "
       "whatever the files contain: sigma_yy(t) at the probes with the A, B, A', B' events (Fig. 3a, run.h5); "
       "static profiles sigma_xx, sigma_yy, sigma_xy at several depths (Fig. 4a, with the elastic curves of an "
       "analysis.h5); the width W against depth (Fig. 4b); Z and phi against p (Fig. 2, several packing.h5); "
@@ -120,6 +123,18 @@ void register_figures(CLI::App& app) {
   cmd->add_option("--python", opts->python, "Python interpreter (default $GRANWAVE_PYTHON, else /usr/bin/python3)");
   cmd->add_option("--script", opts->script, "figures script (default: scripts/figures.py of the source tree)");
   cmd->add_flag("--quiet", opts->quiet, "print nothing but warnings and errors");
+  cmd->add_option("--formats", opts->formats, "comma-separated file formats of every figure: png, pdf, svg")
+      ->capture_default_str()
+      ->check([](const std::string& v) {
+        std::size_t start = 0;
+        while (start <= v.size()) {
+          const std::size_t end = std::min(v.find(',', start), v.size());
+          const std::string f = v.substr(start, end - start);
+          if (f != "png" && f != "pdf" && f != "svg") return "'" + f + "' is not one of png, pdf, svg";
+          start = end + 1;
+        }
+        return std::string();
+      });
   cmd->callback([opts] { run_figures(*opts); });
 }
 

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include "render/field_map.h"
 #include "render/png_io.h"
 #include "render_test_util.h"
 #include "synthetic_run.h"
@@ -39,6 +40,19 @@ Result granwave(const std::string& args, const fs::path& dir, const std::string&
   ::unsetenv("WAYLAND_DISPLAY");
   const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
   const std::string cmd = env + (env.empty() ? "" : " ") + quote(GRANWAVE_BINARY) + " " + args + " >" +
+                          quote(out.string()) + " 2>" + quote(err.string());
+  const int raw = std::system(cmd.c_str());
+  Result r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+// Runs a Python script with Debian's python3 and the Agg backend.
+Result granwave_python(const std::string& script, const fs::path& dir) {
+  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  const std::string cmd = "MPLBACKEND=Agg TMPDIR=" + quote(dir.string()) + " /usr/bin/python3 " + quote(script) + " >" +
                           quote(out.string()) + " 2>" + quote(err.string());
   const int raw = std::system(cmd.c_str());
   Result r;
@@ -140,6 +154,71 @@ TEST(RenderCli, MovieWithoutFfmpegSaysSoAndSucceeds) {
   EXPECT_TRUE(fs::exists(fx.dir / "m" / "frames" / "frame_00002.png"));
 }
 
+// The synthetic lattice's top and bottom rows are walls: the analysis leaves those rows out, and the
+// static picture masks them (render/field_map.h mask_colour) instead of drawing them as zero.
+TEST(RenderCli, StaticFieldMasksTheWallRows) {
+  Fixture fx;
+  const fs::path out = fx.dir / "a";
+  const Result r = granwave("render " + quote(fx.run.string()) + " --field sigma_yy --size 320x240 --quiet --out " +
+                                quote(out.string()),
+                            fx.dir);
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  const Image image = read_png((out / "pictures" / "static_sigma_yy.png").string());
+  long masked = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) masked += image.at(x, y) == mask_colour;
+  // Two of the five rows of the plot (about half of the 320 x 240 image) are walls: well over 5 %.
+  EXPECT_GT(masked, image.width * image.height / 20) << "no wall rows masked";
+}
+
+TEST(RenderCli, GrainsUnderTheFieldChangeTheFrames) {
+  Fixture fx;
+  const Result plain = granwave(
+      "render " + quote(fx.run.string()) + " --frames --size 200x160 --quiet --out " + quote((fx.dir / "a").string()),
+      fx.dir);
+  const Result grains = granwave("render " + quote(fx.run.string()) + " --frames --grains --size 200x160 --quiet --out " +
+                                     quote((fx.dir / "b").string()),
+                                 fx.dir);
+  ASSERT_EQ(plain.status, 0) << plain.out << plain.err;
+  ASSERT_EQ(grains.status, 0) << grains.out << grains.err;
+  for (const char* name : {"frames/frame_00000.png", "pictures/static_sigma_yy.png"}) {
+    const Image a = read_png((fx.dir / "a" / name).string()), b = read_png((fx.dir / "b" / name).string());
+    long differ = 0;
+    for (int y = 0; y < a.height; ++y)
+      for (int x = 0; x < a.width; ++x) differ += a.at(x, y) != b.at(x, y);
+    EXPECT_GT(differ, a.width * a.height / 10) << name << ": the grains do not show";
+  }
+}
+
+// ffmpeg is in setup.sh; where it is missing the test says so instead of passing silently.
+TEST(RenderCli, MovieIsAValidH264VideoWithOneFramePerSnapshot) {
+  if (std::system("command -v ffmpeg >/dev/null 2>&1 && command -v ffprobe >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "ffmpeg/ffprobe not installed (scripts/setup.sh installs them)";
+  Fixture fx;
+  const fs::path out = fx.dir / "m";
+  // An odd height: the encoder needs even sizes, so the movie is padded by one row.
+  const Result r = granwave("render " + quote(fx.run.string()) + " --movie --fps 10 --size 160x121 --quiet --out " +
+                                quote(out.string()),
+                            fx.dir);
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  const fs::path movie = out / "pictures" / "movie.mp4";
+  ASSERT_TRUE(fs::exists(movie)) << r.out;
+  EXPECT_NE(r.out.find(movie.string()), std::string::npos) << r.out;
+  // ffprobe decodes every frame (-count_frames): a truncated or corrupt file fails here.
+  const fs::path probe = fx.dir / "probe.txt";
+  const std::string cmd = "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                          "stream=codec_name,width,height,nb_read_frames,avg_frame_rate -of default=noprint_wrappers=1 " +
+                          quote(movie.string()) + " >" + quote(probe.string());
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << "ffprobe rejects " << movie;
+  const std::string info = slurp(probe);
+  EXPECT_NE(info.find("codec_name=h264"), std::string::npos) << info;
+  EXPECT_NE(info.find("width=160"), std::string::npos) << info;
+  EXPECT_NE(info.find("height=122"), std::string::npos) << info;
+  EXPECT_NE(info.find("nb_read_frames=" + std::to_string(test::SyntheticLattice::snapshots)), std::string::npos)
+      << info;
+  EXPECT_NE(info.find("avg_frame_rate=10/1"), std::string::npos) << info;
+}
+
 TEST(RenderCli, BadInputExitsTwoNamingTheProblem) {
   Fixture fx;
   const std::string run = quote(fx.run.string());
@@ -192,6 +271,35 @@ TEST(FiguresCli, DrawsTheProbeFigureOfARun) {
     EXPECT_GT(image.width, 400) << name;
   }
   EXPECT_NE(r.out.find("skipped Fig. 4b"), std::string::npos) << r.out;  // nothing to draw it from: said
+  // Vector versions for a paper beside each PNG: a PDF (its magic bytes) and an SVG (its root element).
+  for (const char* base : {"fig3a_probes", "fig4a_profiles"}) {
+    const std::string pdf = slurp(out / (std::string(base) + ".pdf")), svg = slurp(out / (std::string(base) + ".svg"));
+    EXPECT_EQ(pdf.rfind("%PDF-", 0), 0u) << base << ".pdf is not a PDF";
+    EXPECT_NE(svg.find("<svg"), std::string::npos) << base << ".svg is not an SVG";
+  }
+}
+
+TEST(FiguresCli, FormatsChoosesTheFilesWritten) {
+  ASSERT_TRUE(have_matplotlib()) << "/usr/bin/python3 has no matplotlib/h5py/numpy; run scripts/setup.sh";
+  Fixture fx;
+  const fs::path out = fx.dir / "figs";
+  const Result r =
+      granwave("figures " + quote(fx.run.string()) + " --formats svg --quiet --out " + quote(out.string()), fx.dir);
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_TRUE(fs::exists(out / "fig3a_probes.svg"));
+  EXPECT_FALSE(fs::exists(out / "fig3a_probes.png"));
+  const Result bad = granwave("figures " + quote(fx.run.string()) + " --formats png,jpeg", fx.dir);
+  EXPECT_EQ(bad.status, 2) << bad.out << bad.err;
+  EXPECT_NE(bad.err.find("jpeg"), std::string::npos) << bad.err;
+}
+
+// scripts/figures.py's layout rules (labels that do not overlap, the paper's line under the fit),
+// checked on figures built with its own functions by tests/render/figures_checks.py.
+TEST(FiguresPy, LabelsDoNotOverlapAndThePaperLineDoesNotHideTheFit) {
+  ASSERT_TRUE(have_matplotlib()) << "/usr/bin/python3 has no matplotlib/h5py/numpy; run scripts/setup.sh";
+  test::TempFolder tmp;
+  const Result r = granwave_python(std::string(GRANWAVE_SOURCE_DIR) + "/tests/render/figures_checks.py", tmp.path);
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
 }
 
 TEST(FiguresCli, MissingPythonIsAClearError) {
