@@ -513,8 +513,44 @@ def scalar(f, name):
     return v if np.isfinite(v) else None
 
 
+def fwhm_error(x, p, e):
+    """First-order standard error of the FWHM of profile p(x) (peak positive) from its standard errors
+    e(x): each half-maximum crossing moves by sqrt(e_c^2 + (e_peak/2)^2) / |slope| there, the two
+    crossings independently. NaN when a crossing is missing or the slope there vanishes."""
+    k = int(np.nanargmax(p))
+    half = p[k] / 2.0
+    moves = []
+    for step in (-1, 1):
+        i = k
+        while 0 <= i + step < len(p) and p[i + step] > half:
+            i += step
+        j = i + step
+        if not 0 <= j < len(p):
+            return np.nan
+        slope = (p[j] - p[i]) / (x[j] - x[i])
+        a = (half - p[i]) / (p[j] - p[i])
+        e_c = (1 - a) * e[i] + a * e[j]
+        if slope == 0 or not np.isfinite(slope):
+            return np.nan
+        moves.append(np.hypot(e_c, e[k] / 2.0) / abs(slope))
+    return float(np.hypot(*moves))
+
+
+def width_errors(f, y, sign):
+    """W errors of the rows of /statics where sign·y > 0, from /statics/sigma_yy_error (an ensemble), else None."""
+    if "statics/sigma_yy_error" not in f or "statics/x" not in f:
+        return None
+    x = column(f, "statics/x")
+    s = np.asarray(f["statics/sigma_yy"][...], dtype=float).reshape(len(y), len(x))
+    e = np.asarray(f["statics/sigma_yy_error"][...], dtype=float).reshape(len(y), len(x))
+    rows = np.where(sign * y > 0)[0]
+    # Above the force the profile is −σ_yy (the width of the tension lobe), as in /statics/fwhm.
+    return np.array([fwhm_error(x, s[r] * (1 if sign < 0 else -1), e[r]) for r in rows])
+
+
 def statics_widths(inp):
-    """W(y) of analysis.h5: /statics/{y, fwhm, width_slope_below[_error]} and /elastic/<ref>/{y, fwhm}."""
+    """W(y) of analysis.h5: /statics/{y, fwhm, width_slope_below[_error]} and /elastic/<ref>/{y, fwhm};
+    with an ensemble's /statics/sigma_yy_error also the W errors (fwhm_error)."""
     f = inp.f
     if "statics/fwhm" not in f or "statics/y" not in f:
         return None
@@ -522,10 +558,11 @@ def statics_widths(inp):
     if len(y) != len(w):
         return None
     series = [{"label": "simulation, below the force", "depth": -y[y < 0], "w": w[y < 0], "kind": "sim",
-               "slope": scalar(f, "statics/width_slope_below"), "slope_error": scalar(f, "statics/width_slope_below_error")},
+               "slope": scalar(f, "statics/width_slope_below"), "slope_error": scalar(f, "statics/width_slope_below_error"),
+               "w_error": width_errors(f, y, -1)},
               {"label": r"simulation, above the force ($-\sigma_{yy}$)", "depth": y[y > 0], "w": w[y > 0],
                "kind": "above", "slope": scalar(f, "statics/width_slope_above"),
-               "slope_error": scalar(f, "statics/width_slope_above_error")}]
+               "slope_error": scalar(f, "statics/width_slope_above_error"), "w_error": width_errors(f, y, 1)}]
     walls = attr(f["geometry"], "walls") if "geometry" in f else ""
     if "elastic" in f:
         for ref, g in f["elastic"].items():
@@ -561,6 +598,7 @@ def generic_widths(inp):
 
 def fig4b(series, inp, out, written):
     fig, ax = plt.subplots(figsize=(7.5, 5.8))
+    errors_shown = False
     dmax = 0.0
     r = 0
     for s in series:
@@ -584,6 +622,10 @@ def fig4b(series, inp, out, written):
         else:
             line, = ax.plot(d, w, "o" if s["kind"] == "sim" else "s", ms=7 if s["kind"] == "sim" else 5,
                             mfc=None if s["kind"] == "sim" else "none", label=s["label"] + fit, zorder=3)
+            if s.get("w_error") is not None:
+                ax.errorbar(d, w, yerr=np.asarray(s["w_error"])[good], fmt="none", ecolor=line.get_color(), lw=0.9,
+                            capsize=2.5, zorder=3)
+                errors_shown = True
             if slope is not None:
                 ax.plot([0, d.max()], [0, slope * d.max()], "--", lw=1.4, color=line.get_color(), zorder=4)
     if dmax <= 0:
@@ -602,7 +644,9 @@ def fig4b(series, inp, out, written):
     ax.set_ylim(0, None)
     ax.grid(alpha=0.25)
     ax.legend(fontsize=7.5)
-    ax.set_title("width of the stress profile against depth (Fig. 4b)", fontsize=11)
+    ax.set_title("width of the stress profile against depth (Fig. 4b)" +
+                 ("\nerror bars: ensemble standard errors propagated to first order" if errors_shown else ""),
+                 fontsize=11)
     fig.tight_layout()
     save(fig, out, f"fig4b_width{inp.tag}.png", written)
     return True
