@@ -142,7 +142,7 @@ Image draw_force_chains(const Packing2D& p, const ChainStyle& style, int width, 
 
   std::string caption;
   if (!forces.empty()) {
-    caption = "\xE2\x9F\xA8f_{n}\xE2\x9F\xA9 = " + sig3(mean) + " N, width \xE2\x88\x9D f_{n}/\xE2\x9F\xA8f_{n}\xE2\x9F\xA9; colour 0 to " +
+    caption = "\xE2\x9F\xA8" "f_{n}\xE2\x9F\xA9 = " + sig3(mean) + " N, width \xE2\x88\x9D f_{n}/\xE2\x9F\xA8" "f_{n}\xE2\x9F\xA9; colour 0 to " +
               (style.force_max > 0 ? std::string("fixed ") + sig3(hi) + " N"
                                    : sig3(hi) + " N (" + sig3(style.percentile) + "th percentile)");
   } else {

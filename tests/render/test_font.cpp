@@ -91,5 +91,21 @@ TEST(Font, Utf8DecodingAndFallback) {
   EXPECT_THROW(Font("/nonexistent/font.ttf"), std::runtime_error);
 }
 
+// Every symbol the pictures' labels use has a glyph of its own in the default face (a missing one
+// would be drawn as "?"): µs, σ, δ, ⟨f⟩, −, ·, ±, ∝, ≥.
+TEST(Font, TheLabelsSymbolsHaveGlyphs) {
+  Font& font = Font::shared();
+  const int px = 24;
+  Image question(40, 40);
+  font.draw(question, "?", 8, 30, px, Rgb{0, 0, 0});
+  for (const char* symbol : {"\xC2\xB5", "\xCF\x83", "\xCE\xB4", "\xE2\x9F\xA8", "\xE2\x9F\xA9", "\xE2\x88\x92",
+                             "\xC2\xB7", "\xC2\xB1", "\xE2\x88\x9D", "\xE2\x89\xA5"}) {
+    Image drawn(40, 40);
+    font.draw(drawn, symbol, 8, 30, px, Rgb{0, 0, 0});
+    EXPECT_NE(drawn, question) << "no glyph for " << symbol;
+    EXPECT_NE(drawn, Image(40, 40)) << "nothing drawn for " << symbol;
+  }
+}
+
 }  // namespace
 }  // namespace granwave::render
