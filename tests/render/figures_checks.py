@@ -60,7 +60,19 @@ def paper_line_under_the_fit():
     plt.close(captured["fig"])
 
 
-CHECKS = [labels_do_not_overlap, paper_line_under_the_fit]
+def width_error_propagates_the_profile_errors():
+    # A tent of height 1 and slope 1/4: the half maximum is crossed at x = ±2 where |slope| = 1/4. With a
+    # uniform error e each crossing moves by sqrt(e² + (e/2)²)/(1/4), the two independently.
+    x = np.arange(-6.0, 7.0)
+    p = np.maximum(0.0, 1.0 - np.abs(x) / 4.0)
+    e = np.full_like(x, 0.01)
+    want = np.sqrt(2.0) * np.hypot(0.01, 0.005) / 0.25
+    got = figures.fwhm_error(x, p, e)
+    assert abs(got - want) < 1e-12, f"fwhm_error {got}, expected {want}"
+    assert np.isnan(figures.fwhm_error(x[:5], p[:5], e[:5])), "a profile without its right half has no W error"
+
+
+CHECKS = [labels_do_not_overlap, paper_line_under_the_fit, width_error_propagates_the_profile_errors]
 
 if __name__ == "__main__":
     for check in CHECKS:

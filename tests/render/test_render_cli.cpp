@@ -293,9 +293,9 @@ TEST(FiguresCli, FormatsChoosesTheFilesWritten) {
   EXPECT_NE(bad.err.find("jpeg"), std::string::npos) << bad.err;
 }
 
-// scripts/figures.py's layout rules (labels that do not overlap, the paper's line under the fit),
+// scripts/figures.py's rules (labels that do not overlap, the paper's line under the fit, W errors),
 // checked on figures built with its own functions by tests/render/figures_checks.py.
-TEST(FiguresPy, LabelsDoNotOverlapAndThePaperLineDoesNotHideTheFit) {
+TEST(FiguresPy, LabelsPaperLineAndWidthErrors) {
   ASSERT_TRUE(have_matplotlib()) << "/usr/bin/python3 has no matplotlib/h5py/numpy; run scripts/setup.sh";
   test::TempFolder tmp;
   const Result r = granwave_python(std::string(GRANWAVE_SOURCE_DIR) + "/tests/render/figures_checks.py", tmp.path);
