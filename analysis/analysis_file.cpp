@@ -1,7 +1,5 @@
 #include "analysis/analysis_file.h"
 
-#include <hdf5.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
@@ -19,29 +17,6 @@
 #include "sim/errors.h"
 
 namespace granwave::analysis {
-
-void write_strings(h5::File& file, const std::string& name, const std::vector<std::string>& values,
-                   const std::string& units, const std::string& description) {
-  const auto slash = name.find_last_of('/');
-  if (slash != std::string::npos && slash > 0) file.ensure_group(name.substr(0, slash));
-  const hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, H5T_VARIABLE);
-  const hsize_t dims[1] = {values.size()};
-  const hid_t space = H5Screate_simple(1, dims, nullptr);
-  const hid_t d = H5Dcreate2(file.id(), name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  herr_t st = d < 0 ? -1 : 0;
-  if (d >= 0 && !values.empty()) {
-    std::vector<const char*> ptr;
-    for (const std::string& s : values) ptr.push_back(s.c_str());
-    st = H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptr.data());
-  }
-  if (d >= 0) H5Dclose(d);
-  H5Sclose(space);
-  H5Tclose(type);
-  if (st < 0) throw std::runtime_error("HDF5: write string dataset " + name);
-  file.attr(name, "units", units);
-  file.attr(name, "description", description);
-}
 
 namespace {
 
@@ -129,7 +104,7 @@ void write_h5(const Analysis& a, const std::string& path) {
     f.write_matrix("/waves/events/offline_value", ev_off_v, P, 4, "N/m", "offline event values (B, B': smoothed level)");
     f.write_matrix("/waves/events/stored_value", ev_st_v, P, 4, "N/m", "the run's event values");
     f.write("/waves/events/match", match, "1", "1 where offline and stored agree (both absent, or within the tolerance), per probe x {A, B, A', B'}");
-    write_strings(f, "/waves/events/kinds", kEventKinds, "1", "column order of the event tables");
+    f.write_variable_strings("/waves/events/kinds", kEventKinds, "1", "column order of the event tables");
     f.attr("/waves/events/match", "tolerance", a.options.event_tolerance * w.dt);
   }
 
@@ -206,7 +181,7 @@ void write_h5(const Analysis& a, const std::string& path) {
     f.write(g + "/hyperbolic_c", hc, "1", "hyperbolic slope c of the characteristics per row");
     f.write(g + "/hyperbolic_w", hw, "l", "hyperbolic peak width per row");
     f.write(g + "/elastic_amplitude", ea, "1", "elastic amplitude (fraction of f) per row");
-    write_strings(f, g + "/best", best, "1", "model with the lowest reduced chi^2 per row");
+    f.write_variable_strings(g + "/best", best, "1", "model with the lowest reduced chi^2 per row");
     f.attr(g, "best_joint", std::string(to_string(c->best)));
     f.attr(g, "joint_reduced_chi2_elastic", c->elastic.reduced_chi2);
     f.attr(g, "joint_reduced_chi2_parabolic", c->parabolic.reduced_chi2);

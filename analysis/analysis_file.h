@@ -6,15 +6,7 @@
 
 #include "analysis/analysis.h"
 
-namespace granwave::h5 {
-class File;
-}
-
 namespace granwave::analysis {
-
-/// Writes a 1-D variable-length string dataset with its `units` and `description`.
-void write_strings(h5::File& file, const std::string& name, const std::vector<std::string>& values,
-                   const std::string& units, const std::string& description);
 
 /// Writes <dir>/analysis.h5, <dir>/summary.json and <dir>/report.md, each under a temporary name
 /// renamed when complete. Returns the three paths.

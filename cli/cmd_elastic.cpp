@@ -1,7 +1,5 @@
 // `granwave elastic`: the elastic reference stress field of a point force (DESIGN §4), written
 // as DIR/elastic.csv and DIR/elastic.h5 in units of the coarse-graining cell l.
-#include <hdf5.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cerrno>
@@ -17,6 +15,7 @@
 #include "analysis/elastic.h"
 #include "cli/commands.h"
 #include "granwave_version.h"
+#include "io/h5.h"
 #include "sim/errors.h"
 
 namespace granwave::cli {
@@ -115,90 +114,33 @@ void write_csv(const fs::path& path, const elastic::StressProfile& r, const std:
   if (!f) throw IoError(path.string() + ": write failed: " + std::strerror(errno));
 }
 
-// --- HDF5 (C API): small helpers that throw on failure ---------------------------------------
-
-void check(herr_t status, const std::string& what) {
-  if (status < 0) throw IoError("HDF5: cannot " + what);
-}
-
-void string_attribute(hid_t obj, const char* name, const std::string& value) {
-  const hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, value.size() + 1);  // room for the terminating null
-  H5Tset_strpad(type, H5T_STR_NULLTERM);
-  const hid_t space = H5Screate(H5S_SCALAR);
-  const hid_t attr = H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
-  const herr_t st = attr < 0 ? -1 : H5Awrite(attr, type, value.c_str());
-  if (attr >= 0) H5Aclose(attr);
-  H5Sclose(space);
-  H5Tclose(type);
-  check(st, std::string("write attribute ") + name);
-}
-
-void number_attribute(hid_t obj, const char* name, double value) {
-  const hid_t space = H5Screate(H5S_SCALAR);
-  const hid_t attr = H5Acreate2(obj, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT);
-  const herr_t st = attr < 0 ? -1 : H5Awrite(attr, H5T_NATIVE_DOUBLE, &value);
-  if (attr >= 0) H5Aclose(attr);
-  H5Sclose(space);
-  check(st, std::string("write attribute ") + name);
-}
-
-void integer_attribute(hid_t obj, const char* name, int value) {
-  const hid_t space = H5Screate(H5S_SCALAR);
-  const hid_t attr = H5Acreate2(obj, name, H5T_NATIVE_INT, space, H5P_DEFAULT, H5P_DEFAULT);
-  const herr_t st = attr < 0 ? -1 : H5Awrite(attr, H5T_NATIVE_INT, &value);
-  if (attr >= 0) H5Aclose(attr);
-  H5Sclose(space);
-  check(st, std::string("write attribute ") + name);
-}
-
-void dataset(hid_t file, const char* name, const std::vector<double>& data, std::vector<hsize_t> dims,
-             const std::string& units, const std::string& description) {
-  const hid_t space = H5Screate_simple(int(dims.size()), dims.data(), nullptr);
-  const hid_t set = H5Dcreate2(file, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  herr_t st = set < 0 ? -1 : H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
-  if (st >= 0) {
-    string_attribute(set, "units", units);
-    string_attribute(set, "description", description);
-  }
-  if (set >= 0) H5Dclose(set);
-  H5Sclose(space);
-  check(st, std::string("write dataset ") + name);
-}
-
 void write_h5(const fs::path& path, const elastic::StressProfile& r, const ElasticProblem& p,
               const std::string& problem, const std::string& walls, const std::string& params) {
-  const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (file < 0) throw IoError(path.string() + ": cannot create file");
-  try {
-    const hsize_t nd = r.depth.size(), nx = r.x.size();
-    dataset(file, "x", r.x, {nx}, "l", "horizontal position from the force (periodic, period = width)");
-    dataset(file, "d", r.depth, {nd}, "l", "depth below the force, d = -y (negative above the force)");
-    const std::string per = "per unit applied force, compression positive; rows are depths d, columns x";
-    dataset(file, "sigma_xx", r.sigma_xx, {nd, nx}, "1/l", "elastic sigma_xx " + per);
-    dataset(file, "sigma_yy", r.sigma_yy, {nd, nx}, "1/l", "elastic sigma_yy " + per);
-    dataset(file, "sigma_xy", r.sigma_xy, {nd, nx}, "1/l", "elastic sigma_xy " + per);
-    string_attribute(file, "description",
-                     "granwave elastic: linear isotropic plane-strain elasticity, periodic in x, exact per "
+  h5::File f = h5::File::create(path.string());
+  const std::size_t nd = r.depth.size(), nx = r.x.size();
+  f.write("/x", r.x, "l", "horizontal position from the force (periodic, period = width)");
+  f.write("/d", r.depth, "l", "depth below the force, d = -y (negative above the force)");
+  const std::string per = "per unit applied force, compression positive; rows are depths d, columns x";
+  f.write_matrix("/sigma_xx", r.sigma_xx, nd, nx, "1/l", "elastic sigma_xx " + per);
+  f.write_matrix("/sigma_yy", r.sigma_yy, nd, nx, "1/l", "elastic sigma_yy " + per);
+  f.write_matrix("/sigma_xy", r.sigma_xy, nd, nx, "1/l", "elastic sigma_xy " + per);
+  f.attr("/", "description",
+         std::string("granwave elastic: linear isotropic plane-strain elasticity, periodic in x, exact per "
                      "Fourier mode; response to a downward unit force spread as a Gaussian of standard "
-                     "deviation load_width");
-    string_attribute(file, "parameters", params + " modes=" + std::to_string(r.modes));
-    string_attribute(file, "problem", problem);
-    string_attribute(file, "walls", walls);
-    number_attribute(file, "height", p.height);
-    number_attribute(file, "width", p.width);
-    number_attribute(file, "nu", p.nu);
-    number_attribute(file, "load_width", p.load_width);
-    number_attribute(file, "force_height", p.resolved_force_height());
-    integer_attribute(file, "modes", r.modes);
-    string_attribute(file, "length_unit", "l (coarse-graining cell side)");
-    string_attribute(file, "granwave_version", GRANWAVE_VERSION);
-    string_attribute(file, "git_hash", GRANWAVE_GIT_HASH);
-  } catch (...) {
-    H5Fclose(file);
-    throw;
-  }
-  check(H5Fclose(file), "close " + path.string());
+                     "deviation load_width"));
+  f.attr("/", "parameters", params + " modes=" + std::to_string(r.modes));
+  f.attr("/", "problem", problem);
+  f.attr("/", "walls", walls);
+  f.attr("/", "height", p.height);
+  f.attr("/", "width", p.width);
+  f.attr("/", "nu", p.nu);
+  f.attr("/", "load_width", p.load_width);
+  f.attr("/", "force_height", p.resolved_force_height());
+  f.attr("/", "modes", long(r.modes));
+  f.attr("/", "length_unit", std::string("l (coarse-graining cell side)"));
+  f.attr("/", "granwave_version", std::string(GRANWAVE_VERSION));
+  f.attr("/", "git_hash", std::string(GRANWAVE_GIT_HASH));
+  f.commit();
 }
 
 /// Writes next to the final name, then renames, so a partial file never looks complete.
@@ -229,7 +171,7 @@ void run(const ElasticOptions& o, bool force_height_given) {
   fs::create_directories(dir, ec);
   if (ec) throw InputError("--out: cannot create directory " + dir.string() + ": " + ec.message());
   write_atomically(dir / "elastic.csv", [&](const fs::path& t) { write_csv(t, r, params); });
-  write_atomically(dir / "elastic.h5", [&](const fs::path& t) { write_h5(t, r, p, o.problem, o.walls, params); });
+  write_h5(dir / "elastic.h5", r, p, o.problem, o.walls, params);  // under a temporary name until complete
 
   // Summary: FWHM/d at the deepest (up to three) depths below the force, and the least-squares
   // slope of W = a·d through them.

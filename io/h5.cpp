@@ -245,6 +245,26 @@ void File::write_strings(const std::string& name, const std::vector<std::string>
   write_raw(name, type, buf.data(), v.size(), 0, "1", description);
 }
 
+void File::write_variable_strings(const std::string& name, const std::vector<std::string>& v,
+                                  const std::string& units, const std::string& description) {
+  ensure_group(parent_of(name));
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  check(type, where(), "create string type of " + name);
+  check(H5Tset_size(type, H5T_VARIABLE), where(), "size string type of " + name);
+  const hsize_t dims[1] = {v.size()};
+  Handle space(H5Screate_simple(1, dims, nullptr), H5Sclose);
+  check(space, where(), "create dataspace of " + name);
+  Handle d(H5Dcreate2(id_, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+  check(d, where(), "create dataset " + name);
+  if (!v.empty()) {
+    std::vector<const char*> ptr;
+    for (const std::string& x : v) ptr.push_back(x.c_str());
+    check(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptr.data()), where(), "write dataset " + name);
+  }
+  attr(name, "units", units);
+  attr(name, "description", description);
+}
+
 // Fixed- or variable-length strings (files from other tools may use either).
 std::vector<std::string> File::read_strings(const std::string& name) const {
   if (!exists(name)) throw InputError(path_ + ": missing dataset " + name);

@@ -50,6 +50,9 @@ class File {
                     const std::string& units, const std::string& description);
   /// A 1D dataset of fixed-length strings (padded to the longest).
   void write_strings(const std::string& name, const std::vector<std::string>& v, const std::string& description);
+  /// A 1D dataset of variable-length strings, as h5py writes a list of str.
+  void write_variable_strings(const std::string& name, const std::vector<std::string>& v, const std::string& units,
+                              const std::string& description);
   std::vector<std::string> read_strings(const std::string& name) const;
   void write_scalar(const std::string& name, double v, const std::string& units, const std::string& description);
 

@@ -184,8 +184,8 @@ probes::ResponseField write_synthetic_run(const std::string& path, const Synthet
   ev_time.push_back(time.back());
   ev_probe.push_back(-1);
   ev_value.push_back(0.0);
-  analysis::write_strings(file, "/events/kind", kinds, "1", "event kind");
-  analysis::write_strings(file, "/events/rule", rules, "1", "the rule that fired");
+  file.write_variable_strings("/events/kind", kinds, "1", "event kind");
+  file.write_variable_strings("/events/rule", rules, "1", "the rule that fired");
   file.write("/events/step", ev_step, "1", "step of the event");
   file.write("/events/time", ev_time, "s", "time of the event");
   file.write("/events/probe", ev_probe, "1", "probe index, -1: none");

@@ -5,7 +5,6 @@
 #include "analysis/analysis.h"
 
 #include <gtest/gtest.h>
-#include <hdf5.h>
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
@@ -116,36 +115,6 @@ TEST(ReadRun, PeriodFromTheSeamWhenCellsDoNotTile) {
   EXPECT_NEAR(run.info.lx / spec.cell, 40.4, 1e-9);
   EXPECT_LT(std::abs(run.field.x.front()), 20.0);  // the clipped seam column's centroid moved inwards
   EXPECT_DOUBLE_EQ(run.field.x.front(), -run.field.x.back());
-}
-
-TEST(ReadStrings, FixedAndVariableLength) {
-  const fs::path dir = temp_dir("strings");
-  const std::vector<std::string> v{"A", "B'", "equilibrium", ""};
-  {
-    auto f = granwave::h5::File::create((dir / "s.h5").string());
-    ga::write_strings(f, "/var/kind", v, "1", "variable-length");
-    // Fixed-length, null-terminated, padded to the longest (as a C writer would store them).
-    const hid_t type = H5Tcopy(H5T_C_S1);
-    H5Tset_size(type, 12);
-    H5Tset_strpad(type, H5T_STR_NULLTERM);
-    std::vector<char> buf(12 * v.size(), '\0');
-    for (std::size_t i = 0; i < v.size(); ++i) std::copy(v[i].begin(), v[i].end(), buf.begin() + long(12 * i));
-    const hsize_t dims[1] = {v.size()};
-    const hid_t space = H5Screate_simple(1, dims, nullptr);
-    f.ensure_group("/fixed");
-    const hid_t d = H5Dcreate2(f.id(), "/fixed/kind", type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data());
-    H5Dclose(d);
-    H5Sclose(space);
-    H5Tclose(type);
-    f.write("/numbers", std::vector<double>{1, 2}, "1", "not strings");
-    f.commit();
-  }
-  const auto f = granwave::h5::File::open((dir / "s.h5").string());
-  EXPECT_EQ(f.read_strings("/var/kind"), v);
-  EXPECT_EQ(f.read_strings("/fixed/kind"), v);
-  EXPECT_THROW(f.read_strings("/numbers"), granwave::InputError);
-  EXPECT_THROW(f.read_strings("/missing"), granwave::InputError);
 }
 
 TEST(ReadRun, MissingOrGarbledFilesAreInputErrors) {

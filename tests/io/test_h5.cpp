@@ -62,6 +62,25 @@ TEST(H5Write, AnEarlierFileSurvivesUntilTheNewOneIsCommitted) {
 
 // Flipping one byte of a dataset's data makes the read fail with the file's name, for a plain
 // dataset, a matrix, a string dataset and an appended table.
+// Strings are read back whether stored fixed-length (a C writer, write_strings) or variable-length
+// (h5py, write_variable_strings), empty strings included; numbers are not strings.
+TEST(H5Strings, FixedAndVariableLengthReadBack) {
+  const fs::path d = test::fresh_dir("h5", "strings");
+  const std::vector<std::string> v{"A", "B'", "equilibrium", ""};
+  {
+    auto f = h5::File::create((d / "s.h5").string());
+    f.write_variable_strings("/var/kind", v, "1", "variable-length");
+    f.write_strings("/fixed/kind", v, "fixed-length, null-terminated, padded to the longest");
+    f.write("/numbers", std::vector<double>{1, 2}, "1", "not strings");
+    f.commit();
+  }
+  const auto f = h5::File::open((d / "s.h5").string());
+  EXPECT_EQ(f.read_strings("/var/kind"), v);
+  EXPECT_EQ(f.read_strings("/fixed/kind"), v);
+  EXPECT_THROW(f.read_strings("/numbers"), InputError);
+  EXPECT_THROW(f.read_strings("/missing"), InputError);
+}
+
 TEST(H5Write, DamagedDataIsRefusedByItsChecksum) {
   const fs::path d = test::fresh_dir("h5", "checksum");
   const std::string path = (d / "c.h5").string();
