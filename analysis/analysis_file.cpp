@@ -14,6 +14,7 @@
 #include "analysis/summary.h"
 #include "granwave_version.h"
 #include "io/h5.h"
+#include "io/text_file.h"
 #include "sim/errors.h"
 
 namespace granwave::analysis {
@@ -191,21 +192,9 @@ void write_h5(const Analysis& a, const std::string& path) {
 }
 
 void write_text(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw IoError(tmp + ": cannot create file: " + std::strerror(errno));
-    out << text;
-    out.close();
-    if (!out) {
-      const int err = errno;
-      std::remove(tmp.c_str());
-      throw IoError(tmp + ": write failed: " + std::strerror(err));
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw IoError(tmp + ": cannot rename to " + path + ": " + ec.message());
+  io::TextFile out(path);
+  out.write(text);
+  out.commit();
 }
 
 }  // namespace

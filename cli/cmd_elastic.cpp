@@ -16,6 +16,7 @@
 #include "cli/commands.h"
 #include "granwave_version.h"
 #include "io/h5.h"
+#include "io/text_file.h"
 #include "sim/errors.h"
 
 namespace granwave::cli {
@@ -95,23 +96,17 @@ std::string describe(const ElasticProblem& p, const std::string& problem, const 
 }
 
 void write_csv(const fs::path& path, const elastic::StressProfile& r, const std::string& params) {
-  std::ofstream f(path);
-  if (!f) throw IoError(path.string() + ": cannot create file: " + std::strerror(errno));
-  f << "# granwave " GRANWAVE_VERSION " (" GRANWAVE_GIT_HASH ") elastic reference, plane strain: " << params
-    << " modes=" << r.modes
-    << "; x and d (depth below the force, negative above) in l, stresses per unit applied force in 1/l,"
-       " compression positive\n";
-  f << "x,d,sigma_xx,sigma_yy,sigma_xy\n";
-  char line[160];
+  io::TextFile f(path.string());
+  f.printf("# granwave " GRANWAVE_VERSION " (" GRANWAVE_GIT_HASH ") elastic reference, plane strain: %s modes=%d"
+           "; x and d (depth below the force, negative above) in l, stresses per unit applied force in 1/l,"
+           " compression positive\nx,d,sigma_xx,sigma_yy,sigma_xy\n",
+           params.c_str(), r.modes);
   for (std::size_t i = 0; i < r.depth.size(); ++i)
     for (std::size_t j = 0; j < r.x.size(); ++j) {
       const std::size_t k = r.index(i, j);
-      std::snprintf(line, sizeof line, "%.10g,%.10g,%.12g,%.12g,%.12g\n", r.x[j], r.depth[i], r.sigma_xx[k],
-                    r.sigma_yy[k], r.sigma_xy[k]);
-      f << line;
+      f.printf("%.10g,%.10g,%.12g,%.12g,%.12g\n", r.x[j], r.depth[i], r.sigma_xx[k], r.sigma_yy[k], r.sigma_xy[k]);
     }
-  f.close();
-  if (!f) throw IoError(path.string() + ": write failed: " + std::strerror(errno));
+  f.commit();
 }
 
 void write_h5(const fs::path& path, const elastic::StressProfile& r, const ElasticProblem& p,
@@ -143,21 +138,6 @@ void write_h5(const fs::path& path, const elastic::StressProfile& r, const Elast
   f.commit();
 }
 
-/// Writes next to the final name, then renames, so a partial file never looks complete.
-template <class Write>
-void write_atomically(const fs::path& path, Write write) {
-  fs::path tmp = path;
-  tmp += ".tmp";
-  try {
-    write(tmp);
-    fs::rename(tmp, path);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw;
-  }
-}
-
 void run(const ElasticOptions& o, bool force_height_given) {
   const ElasticProblem p = resolve(o, force_height_given);
   const std::vector<double> depths = integer_depths(p);
@@ -170,8 +150,9 @@ void run(const ElasticOptions& o, bool force_height_given) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw InputError("--out: cannot create directory " + dir.string() + ": " + ec.message());
-  write_atomically(dir / "elastic.csv", [&](const fs::path& t) { write_csv(t, r, params); });
-  write_h5(dir / "elastic.h5", r, p, o.problem, o.walls, params);  // under a temporary name until complete
+  // Each under a temporary name until complete.
+  write_csv(dir / "elastic.csv", r, params);
+  write_h5(dir / "elastic.h5", r, p, o.problem, o.walls, params);
 
   // Summary: FWHM/d at the deepest (up to three) depths below the force, and the least-squares
   // slope of W = a·d through them.

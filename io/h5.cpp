@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "io/text_file.h"
 #include "sim/errors.h"
 
 namespace granwave::h5 {
@@ -171,9 +172,7 @@ void File::commit(const std::string& final_path) {
   id_ = -1;
   check(closed, tmp_, "close");
   // Only now, with every byte on disk, may the new file replace an earlier one of that name.
-  std::error_code ec;
-  std::filesystem::rename(tmp_, dest, ec);
-  if (ec) throw IoError(tmp_ + ": cannot rename to " + dest + ": " + ec.message());
+  io::commit_file(tmp_, dest);
   tmp_.clear();
 }
 

@@ -13,6 +13,7 @@
 
 #include "granwave_version.h"
 #include "io/h5.h"
+#include "io/text_file.h"
 #include "sim/engine.h"
 #include "sim/errors.h"
 
@@ -269,27 +270,13 @@ void check_imported_grains(const Packing& pk, const std::function<std::string(st
 }
 
 void write_packing_csv(const std::string& path, const Packing& pk) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw IoError(tmp + ": cannot create file: " + std::strerror(errno));
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "# box Lx=%.17g Ly=%.17g (granwave %s; metres)\n", pk.box.lx, pk.box.ly,
-                  GRANWAVE_VERSION);
-    out << buf << "x,y,radius,is_wall\n";
-    const Grains& g = pk.grains;
-    for (std::size_t a = 0; a < g.size(); ++a) {
-      std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%d\n", g.x[a], g.y[a], g.radius[a], g.is_wall[a] ? 1 : 0);
-      out << buf;
-    }
-    out.close();
-    if (!out) {
-      const int err = errno;
-      std::remove(tmp.c_str());
-      throw IoError(tmp + ": write failed: " + std::strerror(err));
-    }
-  }
-  std::filesystem::rename(tmp, path);
+  io::TextFile out(path);
+  out.printf("# box Lx=%.17g Ly=%.17g (granwave %s; metres)\nx,y,radius,is_wall\n", pk.box.lx, pk.box.ly,
+             GRANWAVE_VERSION);
+  const Grains& g = pk.grains;
+  for (std::size_t a = 0; a < g.size(); ++a)
+    out.printf("%.17g,%.17g,%.17g,%d\n", g.x[a], g.y[a], g.radius[a], g.is_wall[a] ? 1 : 0);
+  out.commit();
 }
 
 void check_packing_material(Packing& pk, const Material& m, const std::string& path, bool allow) {

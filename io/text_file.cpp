@@ -15,8 +15,16 @@ void refuse_existing(const std::string& path, bool overwrite, const std::string&
     throw InputError(path + ": exists; pass " + flag + " to replace it");
 }
 
+void commit_file(const std::string& tmp, const std::string& path) {
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (!ec) return;
+  std::remove(tmp.c_str());
+  throw IoError(tmp + ": cannot rename to " + path + ": " + ec.message());
+}
+
 TextFile::TextFile(std::string path) : path_(std::move(path)), tmp_(path_ + ".tmp") {
-  f_ = std::fopen(tmp_.c_str(), "w");
+  f_ = std::fopen(tmp_.c_str(), "wb");
   if (!f_) throw IoError(tmp_ + ": cannot create file: " + std::strerror(errno));
 }
 
@@ -43,12 +51,7 @@ void TextFile::commit() {
     std::remove(tmp_.c_str());
     throw IoError(tmp_ + ": write failed: " + std::strerror(err ? err : EIO));
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp_, path_, ec);
-  if (ec) {
-    std::remove(tmp_.c_str());
-    throw IoError(tmp_ + ": cannot rename to " + path_ + ": " + ec.message());
-  }
+  commit_file(tmp_, path_);
 }
 
 }  // namespace granwave::io

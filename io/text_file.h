@@ -1,6 +1,7 @@
 #pragma once
-/// A text output written under `<path>.tmp` and renamed when complete (DESIGN §5): an existing
-/// file of the final name is refused unless overwriting was asked for, and survives any failure.
+/// Outputs written under `<path>.tmp` and renamed when complete (DESIGN §5): an existing file of
+/// the final name is refused unless overwriting was asked for, and survives any failure. Every
+/// writer of granwave (text, PNG, HDF5) ends through commit_file.
 #include <cstdio>
 #include <string>
 
@@ -8,6 +9,10 @@ namespace granwave::io {
 
 /// Refuses (InputError naming `path` and `flag`) an existing output unless `overwrite`.
 void refuse_existing(const std::string& path, bool overwrite, const std::string& flag = "--force");
+
+/// Renames the complete temporary file `tmp` to `path`: only now is an earlier file of that name
+/// replaced. On failure removes `tmp` and throws IoError naming both and the cause.
+void commit_file(const std::string& tmp, const std::string& path);
 
 class TextFile {
  public:
@@ -18,6 +23,9 @@ class TextFile {
   TextFile(const TextFile&) = delete;
   TextFile& operator=(const TextFile&) = delete;
 
+  /// The open temporary file, for writers that take a stdio stream (libpng); their failures
+  /// they report themselves, commit() those of flushing and closing.
+  std::FILE* stream() { return f_; }
   /// printf into the file; a failed write is reported by commit().
   void printf(const char* format, ...) __attribute__((format(printf, 2, 3)));
   void write(const std::string& text);

@@ -16,27 +16,18 @@
 #include <stdexcept>
 #include <omp.h>
 
+#include <nlohmann/json.hpp>
+
+#include "io/text_file.h"
 #include "probes/run_file.h"
 #include "sim/errors.h"
 
 namespace granwave {
 
 namespace {
-std::string json_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      o += buf;
-    } else {
-      o += c;
-    }
-  }
-  return o;
+// A JSON string literal, quotes and escapes included (invalid UTF-8 replaced, never thrown on).
+std::string json_string(const std::string& s) {
+  return nlohmann::json(s).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 // FNV-1a over the reference packing (positions, radii, masses, walls, box): resume refuses a
@@ -75,28 +66,13 @@ void remove_stale(const std::string& dir) {
 
 // events.jsonl is small: written whole to a temporary file, checked, then renamed.
 void write_events_jsonl(const std::string& path, const std::vector<RunEvent>& events) {
-  const std::string tmp = path + ".tmp";
-  std::FILE* out = std::fopen(tmp.c_str(), "w");
-  if (!out) throw IoError(tmp + ": cannot create file: " + std::strerror(errno));
-  bool ok = true;
+  io::TextFile out(path);
   for (const auto& ev : events)
-    ok = ok && std::fprintf(out,
-                            "{\"kind\": \"%s\", \"step\": %ld, \"time_s\": %.10g, \"probe\": %d, "
-                            "\"value\": %.10g, \"unit\": \"%s\", \"rule\": \"%s\"}\n",
-                            json_escape(ev.kind).c_str(), ev.step, ev.time, ev.probe, ev.value,
-                            json_escape(ev.unit).c_str(), json_escape(ev.rule).c_str()) > 0;
-  const int err = ok ? (std::fflush(out) == 0 ? 0 : errno) : errno;
-  const bool closed = std::fclose(out) == 0;
-  if (err || !ok || !closed) {
-    std::remove(tmp.c_str());
-    throw IoError(tmp + ": write failed: " + std::strerror(err ? err : EIO));
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw IoError(tmp + ": cannot rename to " + path + ": " + ec.message());
-  }
+    out.printf("{\"kind\": %s, \"step\": %ld, \"time_s\": %.10g, \"probe\": %d, \"value\": %.10g, \"unit\": %s, "
+               "\"rule\": %s}\n",
+               json_string(ev.kind).c_str(), ev.step, ev.time, ev.probe, ev.value, json_string(ev.unit).c_str(),
+               json_string(ev.rule).c_str());
+  out.commit();
 }
 // The event table (DESIGN §4) under `group`: /events of the run, /resume/events of a checkpoint.
 void write_event_table(h5::File& f, const std::string& group, const std::vector<RunEvent>& events) {

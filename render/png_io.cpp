@@ -7,6 +7,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "io/text_file.h"
 #include "sim/errors.h"
 
 namespace granwave::render {
@@ -15,9 +16,7 @@ void write_png(const std::string& path, const Image& image) {
   if (image.width <= 0 || image.height <= 0 ||
       image.rgba.size() != static_cast<std::size_t>(image.width) * image.height * 4)
     throw std::runtime_error("write_png: image is empty or inconsistent: " + path);
-  const std::string tmp = path + ".tmp";
-  std::FILE* file = std::fopen(tmp.c_str(), "wb");
-  if (!file) throw IoError(tmp + ": cannot create file: " + std::strerror(errno));
+  io::TextFile file(path);
 
   png_image png{};
   png.version = PNG_IMAGE_VERSION;
@@ -26,19 +25,10 @@ void write_png(const std::string& path, const Image& image) {
   png.format = PNG_FORMAT_RGBA;
   // The simplified API writes IHDR, IDAT and IEND only (plus colour-space chunks fixed by
   // the format), never tIME: the bytes depend on the pixels alone.
-  const int ok = png_image_write_to_stdio(&png, file, 0, image.rgba.data(),
+  const int ok = png_image_write_to_stdio(&png, file.stream(), 0, image.rgba.data(),
                                           static_cast<png_int_32>(image.width * 4), nullptr);
-  const bool closed = std::fclose(file) == 0;
-  if (!ok || !closed) {
-    const int err = errno;
-    std::remove(tmp.c_str());
-    throw IoError(tmp + ": write failed: " + (ok ? std::string(std::strerror(err)) : std::string(png.message)));
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    std::remove(tmp.c_str());
-    throw IoError(tmp + ": cannot rename to " + path + ": " + std::strerror(err));
-  }
+  if (!ok) throw IoError(path + ".tmp: write failed: " + png.message);  // ~TextFile removes it
+  file.commit();
 }
 
 Image read_png(const std::string& path) {
