@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
+#include "analysis/ensemble.h"
 #include "analysis/options.h"
 #include "analysis/run_data.h"
 #include "analysis/statics.h"
 #include "analysis/waves.h"
-#include "probes/ensemble.h"
 #include "sim/scene.h"
 
 namespace granwave::analysis {

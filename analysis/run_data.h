@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "probes/ensemble.h"
+#include "analysis/ensemble.h"
 
 namespace granwave::analysis {
 

@@ -21,10 +21,10 @@
 #include <vector>
 
 #include "analysis/elastic.h"
+#include "analysis/ensemble.h"
 #include "analysis/options.h"
 #include "analysis/run_data.h"
 #include "analysis/static_profile.h"
-#include "probes/ensemble.h"
 
 namespace granwave::analysis {
 

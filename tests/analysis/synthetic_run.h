@@ -5,7 +5,7 @@
 #include <utility>
 #include <vector>
 
-#include "probes/ensemble.h"
+#include "analysis/ensemble.h"
 #include "probes/events.h"
 
 namespace granwave::test {

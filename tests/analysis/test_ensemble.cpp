@@ -1,6 +1,6 @@
-// Ensemble averages (probes/ensemble.h): mean, standard deviation and standard error of known
+// Ensemble averages (analysis/ensemble.h): mean, standard deviation and standard error of known
 // samples, point by point; the cell-by-cell average over the cells common to shifted grids.
-#include "probes/ensemble.h"
+#include "analysis/ensemble.h"
 
 #include <gtest/gtest.h>
 

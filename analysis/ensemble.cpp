@@ -1,4 +1,4 @@
-#include "probes/ensemble.h"
+#include "analysis/ensemble.h"
 
 #include <algorithm>
 #include <cmath>
