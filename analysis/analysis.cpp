@@ -2,9 +2,9 @@
 
 namespace granwave::analysis {
 
-AnalysisOptions analysis_options(const Scene& scene, const RunInfo& info) {
+AnalysisOptions analysis_options(const EventSpec& events, const RunInfo& info) {
   AnalysisOptions o;
-  o.rules = event_rules(scene.events, info.force(), info.cell);
+  o.rules = event_rules(events, info.force(), info.cell);
   return o;
 }
 

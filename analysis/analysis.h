@@ -18,9 +18,9 @@
 
 namespace granwave::analysis {
 
-/// The options a scene implies for one of its runs: the offline event rules from its `events` keys
+/// The options a scene's `events` keys imply for one of its runs: the offline event rules
 /// (event_rules with the run's |f| and l), everything else at its default.
-AnalysisOptions analysis_options(const Scene& scene, const RunInfo& info);
+AnalysisOptions analysis_options(const EventSpec& events, const RunInfo& info);
 
 /// What an ensemble adds: the realisations and the spread of per-realisation results.
 struct EnsembleInfo {

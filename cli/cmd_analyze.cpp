@@ -39,7 +39,7 @@ void run_analyze(const AnalyzeOptions& o) {
   CommonOptions threads;
   threads.threads = o.threads;
   apply_threads(threads, scene);
-  const analysis::AnalysisOptions options = analysis::analysis_options(scene, run.info);
+  const analysis::AnalysisOptions options = analysis::analysis_options(scene.events, run.info);
   const analysis::Analysis a = analysis::analyze_run(run, scene.analysis.elastic_nu, options);
   std::string dir = o.out;
   if (dir.empty()) {

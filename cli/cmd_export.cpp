@@ -54,7 +54,8 @@ void run_export(const ExportOptions& o) {
     } else {
       const auto f = h5::File::open(o.input);
       if (!f.has_attr("/", "scene")) throw InputError(o.input + ": has no root attribute 'scene' (the run's scene)");
-      src = io::read_run_source(o.input, parse_scene(f.read_attr_string("/", "scene"), o.input + " (attribute scene)"));
+      const Scene scene = parse_scene(f.read_attr_string("/", "scene"), o.input + " (attribute scene)");
+      src = io::read_run_source(o.input, scene.material, scene.run);
     }
     if (o.format == "lammps-data") io::write_lammps_data(out, src);
     if (o.format == "lammps-dump") io::write_lammps_dump(out, src);

@@ -149,7 +149,7 @@ Outcome process(const Realisation& r, bool quiet, Progress& bar, double at, doub
   bar.update(at + 0.95 * share, r.label + ": analyze");
   const analysis::RunData run = analysis::read_run(run_path);
   check_same_scene(run_path, run.info.scene_text, r.scene);
-  const analysis::AnalysisOptions options = analysis::analysis_options(r.scene, run.info);
+  const analysis::AnalysisOptions options = analysis::analysis_options(r.scene.events, run.info);
   Outcome out{analysis::analyze_run(run, r.scene.analysis.elastic_nu, options), run.field, run_path};
   if (!analysis_complete(r.dir)) {
     analysis::write_analysis(out.analysis, r.dir);

@@ -39,18 +39,18 @@ ExportSource read_packing_source(const std::string& path) {
   return s;
 }
 
-ExportSource read_run_source(const std::string& path, const Scene& scene) {
+ExportSource read_run_source(const std::string& path, const Material& material, const RunSpec& run) {
   const auto f = h5::File::open(path);
   ExportSource s;
   s.path = path;
-  s.material = scene.material;
+  s.material = material;
   const auto x = f.read_doubles("/reference/x"), y = f.read_doubles("/reference/y");
   const auto r = f.read_doubles("/reference/radius");
   const auto wall = f.read_bytes("/reference/is_wall");
   const std::size_t n = x.size();
   if (y.size() != n || r.size() != n || wall.size() != n)
     throw InputError(path + ": /reference datasets differ in length");
-  for (std::size_t a = 0; a < n; ++a) s.grains.add(x[a], y[a], r[a], scene.material.density, wall[a] != 0);
+  for (std::size_t a = 0; a < n; ++a) s.grains.add(x[a], y[a], r[a], material.density, wall[a] != 0);
   const auto box = f.read_doubles("/box");
   if (box.size() != 2 || !(box[0] > 0) || !(box[1] > 0)) throw InputError(path + ": /box must hold [Lx, Ly] > 0 [m]");
   s.box.lx = box[0];
@@ -80,7 +80,7 @@ ExportSource read_run_source(const std::string& path, const Scene& scene) {
   rs.force_x = attr("force_x_N", "force_x");
   rs.force_y = attr("force_y_N", "force_y");
   rs.timestep = attr("timestep_s", "timestep");
-  rs.spec = scene.run;
+  rs.spec = run;
   if (f.exists("/events/step")) {
     const auto step = f.read_doubles("/events/step");
     for (double v : step) rs.steps = std::max(rs.steps, static_cast<long>(v));

@@ -35,9 +35,10 @@ struct ExportSource {
 
 /// Reads a packing.h5. InputError naming the file if it is not one.
 ExportSource read_packing_source(const std::string& path);
-/// Reads a run.h5 recorded with `scene` (parsed from its root attribute `scene` by the caller):
-/// masses from the scene's density, the run parameters from its attributes and the scene.
-ExportSource read_run_source(const std::string& path, const Scene& scene);
+/// Reads a run.h5 recorded with the scene's `material` and `run` keys (parsed from its root
+/// attribute `scene` by the caller): masses from the density, the run parameters from the file's
+/// attributes and `run`.
+ExportSource read_run_source(const std::string& path, const Material& material, const RunSpec& run);
 /// "packing", "run" or "analysis" from what the HDF5 file holds; InputError naming it otherwise.
 std::string granwave_file_kind(const std::string& path);
 
