@@ -14,7 +14,6 @@
 #include "analysis/run_data.h"
 #include "analysis/statics.h"
 #include "analysis/waves.h"
-#include "sim/scene.h"
 
 namespace granwave::analysis {
 

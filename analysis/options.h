@@ -4,7 +4,17 @@
 
 #include "analysis/spectrum.h"
 #include "probes/events.h"
-#include "sim/scene.h"
+#include "probes/probe_spec.h"
+
+namespace granwave {
+
+/// What a scene's `analysis` keys set (DESIGN §4; cli/scene.h parses them).
+struct AnalysisSpec {
+  double elastic_nu = 0.28;           ///< Poisson ratio of the elastic reference [-]
+  int realizations = 20;              ///< seeds for `granwave green` [-]
+};
+
+}  // namespace granwave
 
 namespace granwave::analysis {
 

@@ -5,7 +5,7 @@
 #include <utility>
 #include <vector>
 
-#include "sim/scene.h"
+#include "cli/scene.h"
 
 namespace granwave::cli {
 

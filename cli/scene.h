@@ -1,9 +1,35 @@
 #pragma once
-/// Reading and validating scenes (TOML, toml++) in one place, with the key and line of any error.
+/// The scene model and its parser: everything a scene file can set, SI throughout, with defaults,
+/// read and validated (TOML, toml++) in one place, with the key and line of any error. Each
+/// stage takes only its own section (its spec, defined beside the stage).
+#include <cstdint>
 #include <string>
 #include <vector>
 
-#include "sim/scene.h"
+#include "analysis/options.h"
+#include "probes/probe_spec.h"
+#include "render/render_spec.h"
+#include "sim/contact_law.h"
+#include "sim/prepare.h"
+#include "sim/run_spec.h"
+
+namespace granwave {
+
+/// A whole scene.
+struct Scene {
+  std::string name = "scene";         ///< names the output folder outputs/<name>/
+  std::uint64_t seed = 1;             ///< random seed of the packing [-]
+  int threads = 0;                    ///< OpenMP threads; 0 = all cores [-]
+  Material material;
+  PackingSpec packing;
+  RunSpec run;
+  ProbeSpec probes;
+  EventSpec events;
+  AnalysisSpec analysis;
+  RenderSpec render;
+};
+
+}  // namespace granwave
 
 namespace granwave::cli {
 

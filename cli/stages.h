@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "cli/scene.h"
 #include "probes/coarse_grain.h"
-#include "sim/scene.h"
 
 namespace granwave::cli {
 

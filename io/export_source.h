@@ -8,7 +8,7 @@
 #include "sim/box.h"
 #include "sim/contact_law.h"
 #include "sim/grains.h"
-#include "sim/scene.h"
+#include "sim/run_spec.h"
 
 namespace granwave::io {
 

@@ -34,7 +34,7 @@ bool has(const std::string& message, const std::string& part) { return message.f
 
 }  // namespace
 
-// Reference: the defaults of sim/scene.h. An empty scene is valid and is the defaults.
+// Reference: the defaults of cli/scene.h. An empty scene is valid and is the defaults.
 TEST(Scene, EmptySceneIsTheDefaults) {
   const Scene s = parse_scene("", "empty.toml");
   const Scene d;
