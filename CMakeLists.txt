@@ -55,7 +55,7 @@ endif()
 # Version and git hash are stamped into every output file; regenerated at every build.
 add_custom_target(granwave_version ALL
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
-          -DOUTPUT=${CMAKE_BINARY_DIR}/generated/granwave_version.h -P ${CMAKE_SOURCE_DIR}/cli/version.cmake
+          -DOUTPUT=${CMAKE_BINARY_DIR}/generated/granwave_version.h -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/granwave_version.h
   COMMENT "granwave version header")
 

@@ -1,5 +1,5 @@
 file(GLOB GRANWAVE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(REMOVE_ITEM GRANWAVE_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/empty.cpp)
+list(REMOVE_ITEM GRANWAVE_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(granwave_cli STATIC ${GRANWAVE_CLI_SOURCES})
 target_include_directories(granwave_cli PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(granwave_cli PUBLIC granwave_render granwave_analysis granwave_io granwave_probes granwave_sim tomlplusplus::tomlplusplus)

@@ -10,7 +10,7 @@ execute_process(COMMAND git status --porcelain --untracked-files=no WORKING_DIRE
 if(dirty)
   set(hash "${hash}-dirty")
 endif()
-set(text "#pragma once\n// Generated at build time by cli/version.cmake: stamped into every output file (DESIGN §5).\n#define GRANWAVE_VERSION \"${VERSION}\"\n#define GRANWAVE_GIT_HASH \"${hash}\"\n")
+set(text "#pragma once\n// Generated at build time by cmake/version.cmake: stamped into every output file (DESIGN §5).\n#define GRANWAVE_VERSION \"${VERSION}\"\n#define GRANWAVE_GIT_HASH \"${hash}\"\n")
 if(EXISTS ${OUTPUT})
   file(READ ${OUTPUT} old)
 endif()

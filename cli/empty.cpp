@@ -1,1 +1,0 @@
-// Intentionally empty: lets a library folder build before it has sources of its own.
