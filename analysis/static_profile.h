@@ -1,6 +1,7 @@
 #pragma once
-/// Analysis of static response profiles σ_yy(x) at fixed height (DESIGN §4; paper §"Width of the
-/// Stress Profile" and the hyperbolic / parabolic / elastic comparison).
+/// Static response profiles σ_yy(x) at fixed height and their shape: width (FWHM and its slope
+/// with depth), peaks and up–down symmetry (DESIGN §4; paper §"Width of the Stress Profile").
+/// The fits of the three theories to them are analysis/profile_fit.h.
 ///
 /// Conventions. x and y are in units of the cell size l, with the force at the origin and y
 /// upward; the models depend on the distance |y| from the force, so a row below it (y < 0,
@@ -8,20 +9,6 @@
 /// force in units of f/l, so that ∫σ_yy dx is the fraction of the force crossing the row (1 for
 /// the paper's layer between the force and one wall; less when the force splits between the two
 /// halves of a strip, negative above the force).
-///
-/// Models (f = 1, A the fitted or fixed amplitude = ∫σ_yy dx):
-/// - parabolic (diffusive, q-model continuum): σ = A/(√(2π) s) exp(−x²/(2s²)), s² = 2 D |y|, so the
-///   width grows as √|y|. Parameters D [l] and A.
-/// - hyperbolic (two characteristics at x = ±c|y|): σ = (A/2)[g_w(x − c|y|) + g_w(x + c|y|)], g_w a
-///   normalised Gaussian of standard deviation w [l]. Parameters c [–] (reported ≥ 0), w, A. Per
-///   depth w is free; in the joint fit c and w are shared by all depths (pure propagation).
-/// - elastic: A·r(x) for a reference profile r computed elsewhere (probes' elasticity solver, or
-///   Flamant's (2/π)(1/y)(1+(x/y)²)⁻²) on the same x; A fitted, or fixed (nothing fitted).
-/// The amplitude is fitted by default; FitOptions::fit_amplitude = false fixes it (force balance).
-///
-/// Fits are Levenberg–Marquardt with analytic Jacobians (Eigen). Standard errors come from the
-/// covariance (JᵀWJ)⁻¹: when per-point errors are given they are taken as absolute (W = 1/err²);
-/// without them W = 1 and the covariance is scaled by the residual variance χ²/dof.
 #include <cstddef>
 #include <limits>
 #include <string>
@@ -36,6 +23,10 @@ struct Profile {
   std::vector<double> value;   ///< [f/l] σ_yy per unit force
   std::vector<double> error;   ///< [f/l] standard error of each value (e.g. ensemble); empty = none
 };
+
+/// Throws InputError (prefixed by `what`) unless x is strictly increasing and x, v have the same
+/// size ≥ 2: the samples every profile function here, and every fit, takes.
+void check_samples(const std::vector<double>& x, const std::vector<double>& v, const char* what);
 
 /// Full width at half maximum of the main (global-maximum) peak.
 struct Fwhm {
@@ -74,87 +65,6 @@ std::vector<Peak> find_peaks(const std::vector<double>& x, const std::vector<dou
 /// Number of significant peaks (find_peaks().size()): 1 for elastic / parabolic, 2 for hyperbolic.
 int count_peaks(const std::vector<double>& x, const std::vector<double>& v,
                 double prominence_fraction);
-
-/// The three theories.
-enum class Model { parabolic, hyperbolic, elastic };
-/// "parabolic", "hyperbolic", "elastic".
-const char* to_string(Model model);
-
-/// Result of one least-squares fit.
-struct FitResult {
-  static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-  Model model = Model::elastic;
-  std::vector<std::string> names;   ///< fitted parameters (fixed ones are not listed)
-  std::vector<double> params;       ///< values, same order
-  std::vector<double> std_errors;   ///< standard errors; +inf if not determined by the data
-  double amplitude = nan;           ///< [f] the amplitude used, fitted or fixed
-  double rms = nan;                 ///< [f/l] RMS of model − data (unweighted)
-  double chi2 = nan;                ///< Σ((model − data)/error)², error = 1 when none given
-  double reduced_chi2 = nan;        ///< chi2/dof (without errors: the residual variance)
-  int n_points = 0;
-  int n_params = 0;
-  int dof = 0;                      ///< n_points − n_params
-  int iterations = 0;
-  bool converged = false;
-
-  /// Value of a fitted parameter by name; throws InputError if it was not fitted.
-  double param(const std::string& name) const;
-  /// Standard error of a fitted parameter by name.
-  double error(const std::string& name) const;
-};
-
-/// Options shared by the fits.
-struct FitOptions {
-  bool fit_amplitude = true;  ///< false: amplitude fixed to `amplitude` (force balance)
-  double amplitude = 1.0;     ///< [f] the fixed amplitude; for the elastic model, the factor on r
-  int max_iterations = 200;   ///< Levenberg–Marquardt iterations per start
-};
-
-/// Parabolic model values at x for height y: parameters D [l], amplitude [f].
-std::vector<double> parabolic_profile(const std::vector<double>& x, double y, double diffusion,
-                                      double amplitude);
-/// Hyperbolic model values at x for height y: c, w [l], amplitude [f].
-std::vector<double> hyperbolic_profile(const std::vector<double>& x, double y, double c, double w,
-                                       double amplitude);
-/// Flamant (Boussinesq) half-plane profile (2/π)(A/|y|)(1 + (x/y)²)⁻², the paper's Eq. (3).
-std::vector<double> flamant_profile(const std::vector<double>& x, double y, double amplitude);
-
-/// Fits at one height. Parameters: parabolic {"D", "amplitude"}; hyperbolic {"c", "w",
-/// "amplitude"}; elastic {"amplitude"} or none. Throws InputError on malformed profiles or y = 0.
-FitResult fit_parabolic(const Profile& profile, const FitOptions& options = {});
-FitResult fit_hyperbolic(const Profile& profile, const FitOptions& options = {});
-FitResult fit_elastic(const Profile& profile, const std::vector<double>& reference,
-                      const FitOptions& options = {});
-
-/// Joint fits over heights with shared parameters (D; c and w; the amplitude).
-FitResult fit_parabolic_joint(const std::vector<Profile>& profiles,
-                              const FitOptions& options = {});
-FitResult fit_hyperbolic_joint(const std::vector<Profile>& profiles,
-                               const FitOptions& options = {});
-FitResult fit_elastic_joint(const std::vector<Profile>& profiles,
-                            const std::vector<std::vector<double>>& references,
-                            const FitOptions& options = {});
-
-/// Which theory describes the data best, at each height and jointly. "Best" is the lowest
-/// reduced χ² (the residual per degree of freedom, so a model with more parameters must earn
-/// them); a fit with no degree of freedom or a non-finite χ² never wins.
-struct TheoryComparison {
-  struct AtHeight {
-    double y = 0;
-    FitResult parabolic, hyperbolic, elastic;  ///< elastic only if has_elastic
-    Model best = Model::parabolic;
-  };
-  std::vector<AtHeight> heights;
-  FitResult parabolic, hyperbolic, elastic;  ///< joint fits
-  Model best = Model::parabolic;             ///< joint
-  bool has_elastic = false;
-};
-
-/// Fits all three models per height and jointly. elastic_references: one reference profile per
-/// profile (same x), or empty to compare parabolic and hyperbolic only.
-TheoryComparison compare_theories(const std::vector<Profile>& profiles,
-                                  const std::vector<std::vector<double>>& elastic_references = {},
-                                  const FitOptions& options = {});
 
 /// Least-squares slope of W(y): through the origin (W = k y) and with intercept (W = a + k y).
 /// Standard errors from the residual variance (NaN when there is no degree of freedom).

@@ -23,8 +23,8 @@
 #include "analysis/elastic.h"
 #include "analysis/ensemble.h"
 #include "analysis/options.h"
+#include "analysis/profile_fit.h"
 #include "analysis/run_data.h"
-#include "analysis/static_profile.h"
 
 namespace granwave::analysis {
 

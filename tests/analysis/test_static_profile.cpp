@@ -1,5 +1,6 @@
 // Static profile analysis (analysis/static_profile.h): widths, peaks, model fits and comparison,
 // width slope and up–down symmetry, against analytic values and synthetic data of known origin.
+#include "analysis/profile_fit.h"
 #include "analysis/static_profile.h"
 
 #include <gtest/gtest.h>
