@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "io/text_file.h"
 #include "sim/errors.h"
 
 namespace granwave::h5 {
@@ -171,9 +172,7 @@ void File::commit(const std::string& final_path) {
   id_ = -1;
   check(closed, tmp_, "close");
   // Only now, with every byte on disk, may the new file replace an earlier one of that name.
-  std::error_code ec;
-  std::filesystem::rename(tmp_, dest, ec);
-  if (ec) throw IoError(tmp_ + ": cannot rename to " + dest + ": " + ec.message());
+  io::commit_file(tmp_, dest);
   tmp_.clear();
 }
 
@@ -243,6 +242,26 @@ void File::write_strings(const std::string& name, const std::vector<std::string>
   check(H5Tset_size(type, len), where(), "size string type of " + name);
   check(H5Tset_strpad(type, H5T_STR_NULLTERM), where(), "pad string type of " + name);
   write_raw(name, type, buf.data(), v.size(), 0, "1", description);
+}
+
+void File::write_variable_strings(const std::string& name, const std::vector<std::string>& v,
+                                  const std::string& units, const std::string& description) {
+  ensure_group(parent_of(name));
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  check(type, where(), "create string type of " + name);
+  check(H5Tset_size(type, H5T_VARIABLE), where(), "size string type of " + name);
+  const hsize_t dims[1] = {v.size()};
+  Handle space(H5Screate_simple(1, dims, nullptr), H5Sclose);
+  check(space, where(), "create dataspace of " + name);
+  Handle d(H5Dcreate2(id_, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+  check(d, where(), "create dataset " + name);
+  if (!v.empty()) {
+    std::vector<const char*> ptr;
+    for (const std::string& x : v) ptr.push_back(x.c_str());
+    check(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptr.data()), where(), "write dataset " + name);
+  }
+  attr(name, "units", units);
+  attr(name, "description", description);
 }
 
 // Fixed- or variable-length strings (files from other tools may use either).

@@ -5,7 +5,7 @@
 file(GLOB GRANWAVE_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(granwave_render_core STATIC ${GRANWAVE_RENDER_SOURCES})
 target_include_directories(granwave_render_core PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(granwave_render_core PUBLIC granwave_probes PkgConfig::FREETYPE PNG::PNG)
+target_link_libraries(granwave_render_core PUBLIC granwave_io granwave_probes PkgConfig::FREETYPE PNG::PNG)
 
 if(OSMESA_FOUND)
   add_library(granwave_render_osmesa STATIC gl/osmesa.cpp)

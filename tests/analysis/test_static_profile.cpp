@@ -1,5 +1,6 @@
 // Static profile analysis (analysis/static_profile.h): widths, peaks, model fits and comparison,
 // width slope and up–down symmetry, against analytic values and synthetic data of known origin.
+#include "analysis/profile_fit.h"
 #include "analysis/static_profile.h"
 
 #include <gtest/gtest.h>
@@ -74,7 +75,9 @@ TEST(StaticProfile, FwhmOfFlamantProfile) {
     const auto w = ga::fwhm(x, v);
     ASSERT_TRUE(w.bounded);
     EXPECT_NEAR(w.width, 2 * u * y, 2 * bound) << "y = " << y;
-    if (y >= 10) EXPECT_NEAR(w.width / y, 1.2872, 0.005);  // 2·bound/y = 0.003 here
+    if (y >= 10) {
+      EXPECT_NEAR(w.width / y, 1.2872, 0.005);  // 2·bound/y = 0.003 here
+    }
     EXPECT_NEAR(w.left, -w.right, 1e-12);
     EXPECT_EQ(w.peak_x, 0.0);
   }
