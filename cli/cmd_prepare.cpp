@@ -35,6 +35,8 @@ void print_stats(const PackingStats& s, std::size_t n, int walls, const Box& box
     std::printf("wall time       %.1f s (%d servo iterations)\n", s.wall_seconds, s.outer_iterations);
     std::printf("phases          gas %.2f s, compress %.2f s, servo %.2f s, newton %.2f s\n", s.gas_seconds,
                 s.compress_seconds, s.servo_seconds, s.newton_seconds);
+    std::printf("work            compress %d FIRE steps, servo %d FIRE steps, newton %d iterations\n",
+                s.compress_fire_steps, s.servo_fire_steps, s.newton_iterations);
   }
 }
 

@@ -83,6 +83,9 @@ void write_packing_h5(const std::string& path, const Packing& pk, const Material
   f.write_scalar("/stats/servo_seconds", s.servo_seconds, "s", "of which steps in phi with FIRE far from the pressure");
   f.write_scalar("/stats/newton_seconds", s.newton_seconds, "s", "of which Newton on the enthalpy (pressure, forces)");
   f.write_scalar("/stats/servo_iterations", s.outer_iterations, "1", "pressure-servo iterations");
+  f.write_scalar("/stats/compress_fire_steps", s.compress_fire_steps, "1", "FIRE steps of the compression");
+  f.write_scalar("/stats/servo_fire_steps", s.servo_fire_steps, "1", "FIRE steps of the servo");
+  f.write_scalar("/stats/newton_iterations", s.newton_iterations, "1", "iterations of the enthalpy Newton");
   f.attr("/", "shear_modulus_Pa", material.shear_modulus);
   f.attr("/", "poisson_ratio", material.poisson_ratio);
   f.attr("/", "density_kg_m3", material.density);

@@ -437,7 +437,8 @@ Packing prepare_packing(const PackingSpec& spec, const Material& material, const
   int outer = 0;
   bool newton_tried = false;
   for (; outer < spec.max_outer_iterations; ++outer) {
-    double& fire_phase = jammed.empty() && !newton_tried ? st.compress_seconds : st.servo_seconds;
+    const bool compressing = jammed.empty() && !newton_tried;
+    double& fire_phase = compressing ? st.compress_seconds : st.servo_seconds;
     char line[240];
     compress_to(e, phi);
     RelaxResult r = relax_fire(e, servo_tol, fire_steps, 0.05 * spec.radius_small);
@@ -449,6 +450,7 @@ Packing prepare_packing(const PackingSpec& spec, const Material& material, const
       p = e.pressure();
     }
     charge(fire_phase);
+    (compressing ? st.compress_fire_steps : st.servo_fire_steps) += static_cast<int>(r.iterations);
     if (p < 1e-3 * spec.pressure) {
       std::snprintf(line, sizeof line, "phi=%.5f unjammed (p=%.3g N/m) after %ld FIRE steps, %.1f s", phi, p,
                     r.iterations, elapsed());
@@ -470,6 +472,7 @@ Packing prepare_packing(const PackingSpec& spec, const Material& material, const
         const double floor = round_off_floor(e);
         const double tol = std::max(spec.force_tolerance, floor) * std::max(e.mean_contact_force(), 1e-300);
         n = relax_enthalpy(e, spec.pressure, tol, spec.pressure_tolerance, 40);
+        st.newton_iterations += static_cast<int>(n.iterations);
         if (n.converged && release_single_contacts(e) > 0) continue;  // and balance again
         if (!n.converged || e.max_residual_force() <= std::max(spec.force_tolerance, round_off_floor(e)) *
                                                           e.mean_contact_force())
@@ -546,6 +549,9 @@ Packing prepare_packing(const PackingSpec& spec, const Material& material, const
   out.stats.compress_seconds = phases.compress_seconds;
   out.stats.servo_seconds = phases.servo_seconds;
   out.stats.newton_seconds = phases.newton_seconds;
+  out.stats.compress_fire_steps = phases.compress_fire_steps;
+  out.stats.servo_fire_steps = phases.servo_fire_steps;
+  out.stats.newton_iterations = phases.newton_iterations;
   out.stats.pressure = cell_pressure;
   out.stats.outer_iterations = outer + 1;
   out.stats.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

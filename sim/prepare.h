@@ -54,6 +54,10 @@ struct PackingStats {
   double servo_seconds = 0.0;      ///< affine steps in φ with FIRE, far from the target pressure [s]
   double newton_seconds = 0.0;     ///< Newton on the enthalpy: pressure and force balance [s]
   int outer_iterations = 0;        ///< servo iterations used
+  // The work of each phase, in steps: unlike the seconds, the same on a loaded machine.
+  int compress_fire_steps = 0;     ///< FIRE steps of the compression phase
+  int servo_fire_steps = 0;        ///< FIRE steps of the servo phase
+  int newton_iterations = 0;       ///< enthalpy-Newton iterations (each one factorisation or more)
 };
 
 /// A prepared packing: grains at rest, box, and its statistics.

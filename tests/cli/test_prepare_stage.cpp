@@ -32,6 +32,15 @@ TEST(PrepareStage, RecordsEachPhaseTimeInStatsWithItsUnit) {
   }
   EXPECT_GT(f.read_scalar("/stats/newton_seconds"), 0.0);
   EXPECT_LE(sum, f.read_scalar("/stats/wall_seconds"));
+  // and the work of each phase, counts (units "1"): the compression and the Newton always work.
+  for (const std::string count : {"compress_fire_steps", "servo_fire_steps", "newton_iterations"}) {
+    const std::string name = "/stats/" + count;
+    ASSERT_TRUE(f.exists(name)) << name;
+    EXPECT_EQ(f.read_attr_string(name, "units"), "1") << name;
+    EXPECT_GE(f.read_scalar(name), 0.0) << name;
+  }
+  EXPECT_GT(f.read_scalar("/stats/compress_fire_steps"), 0.0);
+  EXPECT_GT(f.read_scalar("/stats/newton_iterations"), 0.0);
 }
 
 }  // namespace

@@ -253,7 +253,11 @@ TEST(Prepare, ReachesALowPressureNearJamming) {
 }
 
 // Each phase of the preparation is timed (PackingStats, written to /stats): the phases that
-// always run took some time, none is negative, and together they fit in the whole.
+// always run took some time, none is negative, and together they fit in the whole. Their work is
+// counted too (the seconds depend on the machine's load, the counts do not): the compression
+// relaxed a gas compressed to packing.start_fraction, far out of balance, so it took FIRE steps;
+// the residual FIRE hands over (1e-3 of the target's force scale) is far above 1e-10 <f>, so the
+// Newton iterated; and the same spec and seed count the same work (deterministic).
 TEST(Prepare, TimesEachPhase) {
   const PackingStats& s = small_packing(1000).stats;
   EXPECT_GT(s.compress_seconds, 0.0);
@@ -261,6 +265,17 @@ TEST(Prepare, TimesEachPhase) {
   EXPECT_GE(s.gas_seconds, 0.0);
   EXPECT_GE(s.servo_seconds, 0.0);
   EXPECT_LE(s.gas_seconds + s.compress_seconds + s.servo_seconds + s.newton_seconds, s.wall_seconds);
+  EXPECT_GT(s.compress_fire_steps, 0);
+  EXPECT_GE(s.servo_fire_steps, 0);
+  EXPECT_GT(s.newton_iterations, 0);
+  PackingSpec spec;
+  spec.n_grains = 1000;
+  spec.walls = false;
+  SingleThread one;
+  const PackingStats again = prepare_packing(spec, glass()).stats;
+  EXPECT_EQ(again.compress_fire_steps, s.compress_fire_steps);
+  EXPECT_EQ(again.servo_fire_steps, s.servo_fire_steps);
+  EXPECT_EQ(again.newton_iterations, s.newton_iterations);
 }
 
 // Behaviour: a prepared packing is in spatial order (rows of 2 R_max from the bottom, each from
