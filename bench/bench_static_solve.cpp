@@ -2,8 +2,12 @@
 ///
 /// Packings: bench/bench_packings.h. For each packing, frictionless (2 unknowns per grain) and
 /// frictional (3, with rotations), on one thread:
-/// - StaticSolve/granwave: solve_static_response as `granwave run` calls it (engine, assembly,
-///   factorisation, refinement);
+/// - StaticSolve/granwave: solve_static_response and ResponseEngine::set_linear_response, as
+///   `granwave run` calls them (the span it records as static_solve_s), with the wall time of each
+///   part per solve in ms as counters (CPU time of the thread, sim/static_solve.h): network (pair list and contact forces of the reference),
+///   assemble (K), order (fill-reducing ordering, symbolic analysis), factor, solve (the first
+///   one), refine (iterative refinement), load (set_linear_response), and `cpu` the process CPU
+///   time of the whole;
 /// - Factor/<solver>: factorisation and one solve of the same assembled K, for Eigen's
 ///   SimplicialLDLT (AMD ordering), CHOLMOD's supernodal LLᵀ and simplicial LDLᵀ (with
 ///   GRANWAVE_HAVE_CHOLMOD, Debian libsuitesparse-dev), and conjugate gradients with an incomplete
@@ -12,6 +16,10 @@
 /// The counter `residual` is ‖K u − f‖/‖f‖: every solver must reach round-off to count.
 #include <benchmark/benchmark.h>
 #include <omp.h>
+
+#include <chrono>
+#include <ctime>
+#include <fstream>
 
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
@@ -24,6 +32,7 @@
 #endif
 
 #include "bench/bench_packings.h"
+#include "sim/response.h"
 #include "sim/static_solve.h"
 #include "sim/stiffness.h"
 
@@ -66,14 +75,35 @@ void BM_Granwave(benchmark::State& state, std::size_t fixture, bool friction) {
   const System sys = make_system(pk, friction);
   Material m;
   m.friction = friction ? 0.3 : 0.0;
+  EngineOptions o;
+  o.friction = friction;
+  o.dt = 1.0;
+  ResponseEngine eng(pk.grains, pk.box, m, o);
+  eng.set_point_force(sys.force);
   double residual = 0.0;
+  StaticTiming sum;
+  double load = 0.0, cpu = 0.0;
   for (auto _ : state) {
+    const std::clock_t c0 = std::clock();
     const StaticSolution s = solve_static_response(pk.grains, pk.box, m, friction, sys.force, sys.rattlers);
+    const auto t0 = std::chrono::steady_clock::now();
+    eng.set_linear_response(s);
+    load += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    cpu += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     residual = s.residual;
-    benchmark::DoNotOptimize(s.ux.data());
+    for (auto [total, part] : {std::pair{&sum.network, s.seconds.network}, {&sum.assemble, s.seconds.assemble},
+                               {&sum.order, s.seconds.order}, {&sum.factor, s.seconds.factor},
+                               {&sum.solve, s.seconds.solve}, {&sum.refine, s.seconds.refine}})
+      *total += part;
+    benchmark::DoNotOptimize(eng.fx.data());
   }
   state.counters["unknowns"] = static_cast<double>(sys.K.rows());
   state.counters["residual"] = residual;
+  const double ms = 1e3 / static_cast<double>(state.iterations());
+  for (auto [name, total] : {std::pair{"network", sum.network}, {"assemble", sum.assemble}, {"order", sum.order},
+                             {"factor", sum.factor}, {"solve", sum.solve}, {"refine", sum.refine}, {"load", load},
+                             {"cpu", cpu}})
+    state.counters[name] = total * ms;
 }
 
 template <class Solver>
@@ -102,6 +132,11 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   granwave::bench::load_fixtures();
+  // The machine's load beside the figures: timings on a loaded machine are noise.
+  std::ifstream loadavg("/proc/loadavg");
+  std::string la1, la5, la15;
+  loadavg >> la1 >> la5 >> la15;
+  benchmark::AddCustomContext("load average", la1 + " " + la5 + " " + la15);
   for (std::size_t k = 0; k < fixtures().size(); ++k)
     for (int friction : {0, 1}) {
       const std::string tail = "/" + fixtures()[k].label + (friction ? "/frictional" : "/frictionless");

@@ -6,6 +6,7 @@
 #endif
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <string>
 
 #include "sim/errors.h"
@@ -14,6 +15,26 @@
 namespace granwave {
 
 namespace {
+
+/// CPU seconds of the calling thread since the last call (the first: since construction): on a
+/// loaded machine they still say where the time goes, where wall time does not.
+class Lap {
+ public:
+  double operator()() {
+    const double now = seconds();
+    const double s = now - last_;
+    last_ = now;
+    return s;
+  }
+
+ private:
+  static double seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+  }
+  double last_ = seconds();
+};
 
 /// Above this many unknowns CHOLMOD's supernodal LLᵀ (BLAS-3 on dense blocks of the factor) beats
 /// Eigen's simplicial LDLᵀ; below, the simplicial one is faster. CPU time of factorisation + one
@@ -25,12 +46,18 @@ constexpr Eigen::Index kSupernodalFrom = 60000;
 /// false if the factorisation failed.
 template <class Solver>
 bool solve_refined(const Eigen::SparseMatrix<double>& K, const Eigen::VectorXd& f, Eigen::VectorXd& u,
-                   double& residual, int& refinements) {
+                   double& residual, int& refinements, StaticTiming& seconds) {
+  Lap lap;
   Solver solver;
-  solver.compute(K);
+  solver.analyzePattern(K);
+  seconds.order = lap();
+  if (solver.info() != Eigen::Success) return false;
+  solver.factorize(K);
+  seconds.factor = lap();
   if (solver.info() != Eigen::Success) return false;
   u = solver.solve(f);
   Eigen::VectorXd res = f - K * u;
+  seconds.solve = lap();
   double last = res.norm();
   refinements = 0;
   for (int it = 0; it < 4 && last > 0.0; ++it) {
@@ -45,6 +72,7 @@ bool solve_refined(const Eigen::SparseMatrix<double>& K, const Eigen::VectorXd& 
     last = now;
     if (!halved) break;
   }
+  seconds.refine = lap();
   const double fn = f.norm();
   residual = fn > 0.0 ? last / fn : 0.0;
   return true;
@@ -55,6 +83,8 @@ bool solve_refined(const Eigen::SparseMatrix<double>& K, const Eigen::VectorXd& 
 StaticSolution solve_static_response(const Grains& reference, const Box& box, const Material& material,
                                      bool friction, const PointForce& force,
                                      const std::vector<std::uint8_t>& rattlers, long supernodal_from) {
+  Lap lap;
+  StaticSolution out;
   Grains g = reference;
   Material m = material;
   if (!friction) m.friction = 0.0;
@@ -74,19 +104,20 @@ StaticSolution solve_static_response(const Grains& reference, const Box& box, co
   if (force.grain < 0 || force.grain >= static_cast<int>(g.size()) || g.is_wall[force.grain] || dropped[force.grain])
     throw InputError("key 'run.force_grain': grain " + std::to_string(force.grain) +
                      " is a wall grain, a rattler or has no force-bearing contact: it cannot transmit the force");
+  out.seconds.network = lap();
   const DofMap map = make_dof_map(e, friction, &dropped);
   const Eigen::SparseMatrix<double> K = assemble_stiffness(e, map, friction);
   Eigen::VectorXd f = Eigen::VectorXd::Zero(K.rows());
   const int k = map.per_grain;
   f[k * map.dof[force.grain]] = force.fx;
   f[k * map.dof[force.grain] + 1] = force.fy;
+  out.seconds.assemble = lap();
   // No shift and no scaling, so nothing changes the answer: LDLᵀ needs only non-zero pivots (with
   // rattlers and their contacts out, K of the packings measured is even positive definite), and
   // it is not affected by the different units of the translation [N/m] and rotation [N·m] rows
   // (a symmetric diagonal scaling commutes with the factorisation). Eigen's simplicial LDLᵀ with
   // AMD ordering for small systems, CHOLMOD's supernodal LLᵀ for large ones (when built with
   // SuiteSparse); a K that is not positive definite falls back to LDLᵀ.
-  StaticSolution out;
   Eigen::VectorXd u;
   bool solved = false;
   using Matrix = Eigen::SparseMatrix<double>;
@@ -94,12 +125,12 @@ StaticSolution solve_static_response(const Grains& reference, const Box& box, co
   (void)supernodal_from;
 #else
   if (K.rows() >= (supernodal_from < 0 ? kSupernodalFrom : supernodal_from)) {
-    solved = solve_refined<Eigen::CholmodSupernodalLLT<Matrix>>(K, f, u, out.residual, out.refinements);
+    solved = solve_refined<Eigen::CholmodSupernodalLLT<Matrix>>(K, f, u, out.residual, out.refinements, out.seconds);
     out.solver = "CHOLMOD supernodal LLT";
   }
 #endif
   if (!solved) {
-    if (!solve_refined<Eigen::SimplicialLDLT<Matrix>>(K, f, u, out.residual, out.refinements))
+    if (!solve_refined<Eigen::SimplicialLDLT<Matrix>>(K, f, u, out.residual, out.refinements, out.seconds))
       throw NumericalError("static solve: K is singular (a floppy grain or cluster not attached to the walls)");
     out.solver = "Eigen simplicial LDLT";
   }

@@ -11,12 +11,24 @@
 
 namespace granwave {
 
+/// CPU time of each part of a static solve on the calling thread [s] (OpenMP threads' work in the
+/// network part not counted; bench/bench_static_solve.cpp prints them).
+struct StaticTiming {
+  double network = 0.0;   ///< contact network of the reference: pair list, contact forces, rattlers
+  double assemble = 0.0;  ///< numbering of the unknowns and assembly of K
+  double order = 0.0;     ///< fill-reducing ordering and symbolic analysis
+  double factor = 0.0;    ///< numerical factorisation
+  double solve = 0.0;     ///< the first solve and its residual
+  double refine = 0.0;    ///< iterative refinement
+};
+
 struct StaticSolution {
   std::vector<double> ux, uy, theta;  ///< displacement [m] and rotation [rad] per grain
   std::vector<std::uint8_t> dropped;  ///< 1 = grain out of the network (rattler, or no contact)
   double residual = 0.0;              ///< ‖K u − f‖ / ‖f‖ of the linear system [-]
   int refinements = 0;                ///< iterative-refinement steps taken [-]
   const char* solver = "";            ///< the factorisation used (by size, sim/static_solve.cpp)
+  StaticTiming seconds;               ///< where the time went
 };
 
 /// Solves for the response of `reference` (at rest, in equilibrium) to the point force; the
