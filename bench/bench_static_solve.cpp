@@ -4,10 +4,13 @@
 /// frictional (3, with rotations), on one thread:
 /// - StaticSolve/granwave: solve_static_response and ResponseEngine::set_linear_response, as
 ///   `granwave run` calls them (the span it records as static_solve_s), with the wall time of each
-///   part per solve in ms as counters (CPU time of the thread, sim/static_solve.h): network (pair list and contact forces of the reference),
-///   assemble (K), order (fill-reducing ordering, symbolic analysis), factor, solve (the first
-///   one), refine (iterative refinement), load (set_linear_response), and `cpu` the process CPU
-///   time of the whole;
+///   part per solve in ms as counters (CPU time of the thread, sim/static_solve.h): network (pair
+///   list and contact forces of the reference), assemble (K), order (fill-reducing ordering,
+///   symbolic analysis), factor, solve (the first one), refine (iterative refinement), load
+///   (set_linear_response), and `cpu` the process CPU time of the whole;
+/// - StaticSolve/<ordering>_<factorisation>: the same with each grain ordering (index, AMD,
+///   METIS: sim/static_solve.h) and each factorisation (Eigen's simplicial LDLᵀ, CHOLMOD's
+///   supernodal LLᵀ), granwave's choice among them made by these figures;
 /// - Factor/<solver>: factorisation and one solve of the same assembled K, for Eigen's
 ///   SimplicialLDLT (AMD ordering), CHOLMOD's supernodal LLᵀ and simplicial LDLᵀ (with
 ///   GRANWAVE_HAVE_CHOLMOD, Debian libsuitesparse-dev), and conjugate gradients with an incomplete
@@ -17,7 +20,6 @@
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
-#include <chrono>
 #include <ctime>
 #include <fstream>
 
@@ -69,7 +71,17 @@ System make_system(const Packing& pk, bool friction) {
   return s;
 }
 
-void BM_Granwave(benchmark::State& state, std::size_t fixture, bool friction) {
+/// CPU seconds of the calling thread (as the parts in StaticTiming).
+double thread_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+/// supernodal_from and ordering as solve_static_response takes them (−1, automatic: granwave's
+/// choice).
+void BM_Granwave(benchmark::State& state, std::size_t fixture, bool friction, long supernodal_from,
+                 GrainOrdering ordering) {
   omp_set_num_threads(1);
   const Packing& pk = fixtures()[fixture].packing;
   const System sys = make_system(pk, friction);
@@ -81,16 +93,19 @@ void BM_Granwave(benchmark::State& state, std::size_t fixture, bool friction) {
   ResponseEngine eng(pk.grains, pk.box, m, o);
   eng.set_point_force(sys.force);
   double residual = 0.0;
+  int refinements = 0;
   StaticTiming sum;
   double load = 0.0, cpu = 0.0;
   for (auto _ : state) {
     const std::clock_t c0 = std::clock();
-    const StaticSolution s = solve_static_response(pk.grains, pk.box, m, friction, sys.force, sys.rattlers);
-    const auto t0 = std::chrono::steady_clock::now();
+    const StaticSolution s =
+        solve_static_response(pk.grains, pk.box, m, friction, sys.force, sys.rattlers, supernodal_from, ordering);
+    const double t0 = thread_seconds();
     eng.set_linear_response(s);
-    load += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    load += thread_seconds() - t0;
     cpu += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     residual = s.residual;
+    refinements = s.refinements;
     for (auto [total, part] : {std::pair{&sum.network, s.seconds.network}, {&sum.assemble, s.seconds.assemble},
                                {&sum.order, s.seconds.order}, {&sum.factor, s.seconds.factor},
                                {&sum.solve, s.seconds.solve}, {&sum.refine, s.seconds.refine}})
@@ -99,6 +114,7 @@ void BM_Granwave(benchmark::State& state, std::size_t fixture, bool friction) {
   }
   state.counters["unknowns"] = static_cast<double>(sys.K.rows());
   state.counters["residual"] = residual;
+  state.counters["refinements"] = refinements;
   const double ms = 1e3 / static_cast<double>(state.iterations());
   for (auto [name, total] : {std::pair{"network", sum.network}, {"assemble", sum.assemble}, {"order", sum.order},
                              {"factor", sum.factor}, {"solve", sum.solve}, {"refine", sum.refine}, {"load", load},
@@ -140,10 +156,16 @@ int main(int argc, char** argv) {
   for (std::size_t k = 0; k < fixtures().size(); ++k)
     for (int friction : {0, 1}) {
       const std::string tail = "/" + fixtures()[k].label + (friction ? "/frictional" : "/frictionless");
-      auto reg = [&](const std::string& name, auto fn) {
-        benchmark::RegisterBenchmark((name + tail).c_str(), fn, k, friction != 0)->Unit(benchmark::kMillisecond)->UseRealTime();
+      auto reg = [&](const std::string& name, auto fn, auto... args) {
+        benchmark::RegisterBenchmark((name + tail).c_str(), fn, k, friction != 0, args...)
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime();
       };
-      reg("StaticSolve/granwave", BM_Granwave);
+      reg("StaticSolve/granwave", BM_Granwave, -1L, GrainOrdering::automatic);
+      for (auto [oname, how] : {std::pair{"index", GrainOrdering::index}, {"amd", GrainOrdering::amd},
+                                {"metis", GrainOrdering::metis}})
+        for (auto [sname, from] : {std::pair{"simplicial", 1L << 40}, {"supernodal", 0L}})
+          reg(std::string("StaticSolve/") + oname + "_" + sname, BM_Granwave, from, how);
       reg("Factor/EigenSimplicialLDLT", BM_Factor<Eigen::SimplicialLDLT<Matrix>>);
 #ifdef GRANWAVE_HAVE_METIS
       reg("Factor/EigenSimplicialLDLT_Metis", BM_Factor<Eigen::SimplicialLDLT<Matrix, Eigen::Lower, Eigen::MetisOrdering<int>>>);

@@ -4,9 +4,11 @@
 #ifdef GRANWAVE_HAVE_CHOLMOD
 #include <Eigen/CholmodSupport>
 #endif
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <limits>
 #include <string>
 
 #include "sim/errors.h"
@@ -38,17 +40,52 @@ class Lap {
 
 /// Above this many unknowns CHOLMOD's supernodal LLᵀ (BLAS-3 on dense blocks of the factor) beats
 /// Eigen's simplicial LDLᵀ; below, the simplicial one is faster. CPU time of factorisation + one
-/// solve, one thread (bench/bench_static_solve.cpp): 19 k unknowns 45 vs 59 ms, 29 k 110 vs
-/// 126 ms; 78 k 432 vs 370 ms, 117 k 2.4 vs 0.93 s, 264 k 9.7 vs 2.6 s (Eigen vs CHOLMOD).
+/// solve, one thread, AMD on the unknowns (bench/bench_static_solve.cpp): 19 k unknowns 45 vs
+/// 59 ms, 29 k 110 vs 126 ms; 78 k 432 vs 370 ms, 117 k 2.4 vs 0.93 s (Eigen vs CHOLMOD). With
+/// METIS on the grains (load 13): 19 k factorisation 25 vs 44 ms, 29 k 78 vs 69 ms (5 times fewer
+/// instructions in the supernodal one, but its whole solve 146 vs 159 ms of process CPU).
 constexpr Eigen::Index kSupernodalFrom = 60000;
 
-/// x with K x = b, refined on the same factorisation until a step no longer halves the residual;
-/// false if the factorisation failed.
+/// Makes a solver keep the numbering K comes in (already fill-reducing, grain_order).
+template <class Solver>
+void keep_numbering(Solver&) {}  // Eigen's simplicial: NaturalOrdering in its type
+#ifdef GRANWAVE_HAVE_CHOLMOD
+template <class M, int UpLo>
+void keep_numbering(Eigen::CholmodSupernodalLLT<M, UpLo>& solver) {
+  solver.cholmod().nmethods = 1;
+  solver.cholmod().method[0].ordering = CHOLMOD_NATURAL;
+}
+#endif
+
+/// r = f − K u, and the componentwise backward error of u: max over rows of |r| / (|K| |u| + |f|)
+/// (Oettli–Prager; the measure LAPACK's refinement stops on), 0 where a row is all zero.
+double residual_of(const Eigen::SparseMatrix<double>& K, const Eigen::VectorXd& f, const Eigen::VectorXd& u,
+                   Eigen::VectorXd& r) {
+  r = f;
+  Eigen::VectorXd scale = f.cwiseAbs();
+  for (int c = 0; c < K.outerSize(); ++c) {
+    const double uc = u[c], au = std::abs(uc);
+    for (Eigen::SparseMatrix<double>::InnerIterator it(K, c); it; ++it) {
+      r[it.row()] -= it.value() * uc;
+      scale[it.row()] += std::abs(it.value()) * au;
+    }
+  }
+  double berr = 0.0;
+  for (Eigen::Index i = 0; i < r.size(); ++i)
+    if (scale[i] > 0.0) berr = std::max(berr, std::abs(r[i]) / scale[i]);
+  return berr;
+}
+
+/// x with K x = b, refined on the same factorisation while a step halves the componentwise
+/// backward error and it is above the machine epsilon (there u solves a system within round-off
+/// of K u = f, and the residual is the noise of its own evaluation: a step would cost a solve and
+/// change nothing); false if the factorisation failed.
 template <class Solver>
 bool solve_refined(const Eigen::SparseMatrix<double>& K, const Eigen::VectorXd& f, Eigen::VectorXd& u,
                    double& residual, int& refinements, StaticTiming& seconds) {
   Lap lap;
   Solver solver;
+  keep_numbering(solver);
   solver.analyzePattern(K);
   seconds.order = lap();
   if (solver.info() != Eigen::Success) return false;
@@ -56,33 +93,88 @@ bool solve_refined(const Eigen::SparseMatrix<double>& K, const Eigen::VectorXd& 
   seconds.factor = lap();
   if (solver.info() != Eigen::Success) return false;
   u = solver.solve(f);
-  Eigen::VectorXd res = f - K * u;
+  Eigen::VectorXd res;
+  double berr = residual_of(K, f, u, res);
   seconds.solve = lap();
-  double last = res.norm();
   refinements = 0;
-  for (int it = 0; it < 4 && last > 0.0; ++it) {
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  for (int it = 0; it < 4 && berr > eps; ++it) {
     const Eigen::VectorXd u2 = u + solver.solve(res);
-    const Eigen::VectorXd res2 = f - K * u2;
-    const double now = res2.norm();
-    if (!(now < last)) break;
+    Eigen::VectorXd res2;
+    const double now = residual_of(K, f, u2, res2);
+    if (!(now < berr)) break;
     u = u2;
-    res = res2;
+    res = std::move(res2);
     refinements = it + 1;
-    const bool halved = now < 0.5 * last;
-    last = now;
+    const bool halved = now < 0.5 * berr;
+    berr = now;
     if (!halved) break;
   }
   seconds.refine = lap();
   const double fn = f.norm();
-  residual = fn > 0.0 ? last / fn : 0.0;
+  residual = fn > 0.0 ? res.norm() / fn : 0.0;
   return true;
 }
 
 }  // namespace
 
+std::vector<int> grain_order(const Engine& e, const DofMap& map, GrainOrdering how) {
+  const NeighborList& nl = e.neighbors();
+  const PairForces& pf = e.pair_forces();
+  const int n = map.count;
+  std::vector<int> grain_of(n);
+  for (std::size_t a = 0; a < map.dof.size(); ++a)
+    if (map.dof[a] >= 0) grain_of[map.dof[a]] = static_cast<int>(a);
+#ifdef GRANWAVE_HAVE_CHOLMOD
+  if (how == GrainOrdering::automatic) how = GrainOrdering::metis;
+#else
+  if (how == GrainOrdering::automatic) how = GrainOrdering::amd;
+#endif
+  std::vector<int> perm(n);  // perm[new] = old, over the map's unknowns
+  for (int d = 0; d < n; ++d) perm[d] = d;
+  if (how != GrainOrdering::index && n > 0) {
+    // The contact graph of the map's grains: the pattern of K with one entry per 2×2 (3×3) block.
+    Eigen::SparseMatrix<double> G(n, n);
+    std::vector<Eigen::Triplet<double>> t;
+    t.reserve(n + 2 * nl.size());
+    for (int d = 0; d < n; ++d) t.emplace_back(d, d, 1.0);
+    for (std::size_t p = 0; p < nl.size(); ++p) {
+      const int a = map.dof[nl.i[p]], b = map.dof[nl.j[p]];
+      if (pf.fn[p] <= 0.0 || a < 0 || b < 0) continue;
+      t.emplace_back(a, b, 1.0);
+      t.emplace_back(b, a, 1.0);
+    }
+    G.setFromTriplets(t.begin(), t.end());
+    if (how == GrainOrdering::amd) {
+      Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> pinv;
+      Eigen::AMDOrdering<int>()(G, pinv);
+      for (int d = 0; d < n; ++d) perm[d] = pinv.indices()[d];
+    } else {
+#ifdef GRANWAVE_HAVE_CHOLMOD
+      cholmod_common c;
+      cholmod_start(&c);
+      cholmod_sparse A = Eigen::viewAsCholmod(G);
+      A.stype = 1;
+      const bool ok = cholmod_metis(&A, nullptr, 0, 1, perm.data(), &c) != 0;
+      cholmod_finish(&c);
+      if (!ok) throw NumericalError("static solve: METIS could not order the contact graph");
+#else
+      throw InputError("static solve: METIS ordering needs granwave built with SuiteSparse (libsuitesparse-dev)");
+#endif
+    }
+  }
+  std::vector<int> order;
+  order.reserve(map.dof.size());
+  for (int d = 0; d < n; ++d) order.push_back(grain_of[perm[d]]);
+  for (std::size_t a = 0; a < map.dof.size(); ++a)
+    if (map.dof[a] < 0) order.push_back(static_cast<int>(a));
+  return order;
+}
+
 StaticSolution solve_static_response(const Grains& reference, const Box& box, const Material& material,
                                      bool friction, const PointForce& force,
-                                     const std::vector<std::uint8_t>& rattlers, long supernodal_from) {
+                                     const std::vector<std::uint8_t>& rattlers, long supernodal_from,
+                                     GrainOrdering ordering) {
   Lap lap;
   StaticSolution out;
   Grains g = reference;
@@ -105,7 +197,9 @@ StaticSolution solve_static_response(const Grains& reference, const Box& box, co
     throw InputError("key 'run.force_grain': grain " + std::to_string(force.grain) +
                      " is a wall grain, a rattler or has no force-bearing contact: it cannot transmit the force");
   out.seconds.network = lap();
-  const DofMap map = make_dof_map(e, friction, &dropped);
+  const std::vector<int> order = grain_order(e, make_dof_map(e, friction, &dropped), ordering);
+  const double order_s = lap();
+  const DofMap map = make_dof_map(e, friction, &dropped, &order);
   const Eigen::SparseMatrix<double> K = assemble_stiffness(e, map, friction);
   Eigen::VectorXd f = Eigen::VectorXd::Zero(K.rows());
   const int k = map.per_grain;
@@ -115,9 +209,10 @@ StaticSolution solve_static_response(const Grains& reference, const Box& box, co
   // No shift and no scaling, so nothing changes the answer: LDLᵀ needs only non-zero pivots (with
   // rattlers and their contacts out, K of the packings measured is even positive definite), and
   // it is not affected by the different units of the translation [N/m] and rotation [N·m] rows
-  // (a symmetric diagonal scaling commutes with the factorisation). Eigen's simplicial LDLᵀ with
-  // AMD ordering for small systems, CHOLMOD's supernodal LLᵀ for large ones (when built with
-  // SuiteSparse); a K that is not positive definite falls back to LDLᵀ.
+  // (a symmetric diagonal scaling commutes with the factorisation). Eigen's simplicial LDLᵀ for
+  // small systems, CHOLMOD's supernodal LLᵀ for large ones (when built with SuiteSparse), both in
+  // the numbering K comes in (the grains' fill-reducing order); a K that is not positive definite
+  // falls back to LDLᵀ.
   Eigen::VectorXd u;
   bool solved = false;
   using Matrix = Eigen::SparseMatrix<double>;
@@ -125,15 +220,18 @@ StaticSolution solve_static_response(const Grains& reference, const Box& box, co
   (void)supernodal_from;
 #else
   if (K.rows() >= (supernodal_from < 0 ? kSupernodalFrom : supernodal_from)) {
-    solved = solve_refined<Eigen::CholmodSupernodalLLT<Matrix>>(K, f, u, out.residual, out.refinements, out.seconds);
+    solved = solve_refined<Eigen::CholmodSupernodalLLT<Matrix, Eigen::Upper>>(K, f, u, out.residual, out.refinements,
+                                                                               out.seconds);
     out.solver = "CHOLMOD supernodal LLT";
   }
 #endif
   if (!solved) {
-    if (!solve_refined<Eigen::SimplicialLDLT<Matrix>>(K, f, u, out.residual, out.refinements, out.seconds))
+    using Simplicial = Eigen::SimplicialLDLT<Matrix, Eigen::Upper, Eigen::NaturalOrdering<int>>;
+    if (!solve_refined<Simplicial>(K, f, u, out.residual, out.refinements, out.seconds))
       throw NumericalError("static solve: K is singular (a floppy grain or cluster not attached to the walls)");
     out.solver = "Eigen simplicial LDLT";
   }
+  out.seconds.order += order_s;
   if (!std::isfinite(out.residual) || out.residual > 1e-6) {
     char why[160];
     std::snprintf(why, sizeof why, "static solve: K is singular or too ill-conditioned (relative residual %.3g)",

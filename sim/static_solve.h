@@ -11,6 +11,8 @@
 
 namespace granwave {
 
+struct DofMap;  // sim/stiffness.h
+
 /// CPU time of each part of a static solve on the calling thread [s] (OpenMP threads' work in the
 /// network part not counted; bench/bench_static_solve.cpp prints them).
 struct StaticTiming {
@@ -31,13 +33,27 @@ struct StaticSolution {
   StaticTiming seconds;               ///< where the time went
 };
 
+/// How the unknowns are numbered for the factorisation: by grain index, or in a fill-reducing
+/// order of the contact graph of the grains (one vertex per grain, not per unknown: 4 (9) times
+/// fewer edges to order than K has entries, and each grain's unknowns stay together, the dense
+/// blocks a supernodal factorisation works on): approximate minimum degree (Eigen's AMD) or
+/// METIS's nested dissection (through CHOLMOD); `automatic` is the measured best
+/// (bench/bench_static_solve.cpp): METIS when granwave is built with SuiteSparse, else AMD.
+enum class GrainOrdering { index, amd, metis, automatic };
+
+/// All grains: the unknowns of `map` in the order `how`, then the grains out of the map (the
+/// `order` argument of make_dof_map). Deterministic (METIS runs with its fixed seed).
+std::vector<int> grain_order(const Engine& e, const DofMap& map, GrainOrdering how);
+
 /// Solves for the response of `reference` (at rest, in equilibrium) to the point force; the
 /// grains flagged in `rattlers` (may be empty) leave the network. Throws InputError if the forced
-/// grain is not in the network, NumericalError if K is singular. The factorisation is chosen by
-/// the number of unknowns: CHOLMOD's supernodal one from `supernodal_from` on (when granwave is
-/// built with it; −1 = the measured crossover, sim/static_solve.cpp), Eigen's simplicial below.
+/// grain is not in the network, NumericalError if K is singular. The unknowns are numbered in the
+/// grain `ordering`; the factorisation is chosen by their number: CHOLMOD's supernodal one from
+/// `supernodal_from` on (when granwave is built with it; −1 = the measured crossover,
+/// sim/static_solve.cpp), Eigen's simplicial below.
 StaticSolution solve_static_response(const Grains& reference, const Box& box, const Material& material,
                                      bool friction, const PointForce& force,
-                                     const std::vector<std::uint8_t>& rattlers, long supernodal_from = -1);
+                                     const std::vector<std::uint8_t>& rattlers, long supernodal_from = -1,
+                                     GrainOrdering ordering = GrainOrdering::automatic);
 
 }  // namespace granwave

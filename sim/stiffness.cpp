@@ -1,5 +1,7 @@
 #include "sim/stiffness.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "sim/contacts.h"
@@ -7,14 +9,17 @@
 
 namespace granwave {
 
-DofMap make_dof_map(const Engine& e, bool with_rotation, const std::vector<std::uint8_t>* drop) {
+DofMap make_dof_map(const Engine& e, bool with_rotation, const std::vector<std::uint8_t>* drop,
+                    const std::vector<int>* order) {
   const Grains& g = e.grains();
   DofMap m;
   m.per_grain = with_rotation ? 3 : 2;
   m.dof.assign(g.size(), -1);
   if (drop) m.dropped = *drop;
-  for (std::size_t a = 0; a < g.size(); ++a) {
-    if (g.is_wall[a] || m.is_dropped(static_cast<int>(a))) continue;
+  const int n = static_cast<int>(g.size());
+  for (int q = 0; q < n; ++q) {
+    const int a = order ? (*order)[q] : q;
+    if (g.is_wall[a] || m.is_dropped(a)) continue;
     m.dof[a] = m.count++;
   }
   return m;
@@ -48,47 +53,104 @@ struct StiffnessContact {
     return {lc, true};
   }
 };
+
+/// One contact's Hessian over (x_a, y_a, θ_a, x_b, y_b, θ_b), row-major (h[6 i + j]): the Jacobian rows of
+/// LinearContact::force (the normal spring sees d·n, the turning normal (−f/r) the transverse
+/// centre displacement, the tangential spring the slip of the contact points at mid-overlap), and
+/// H = Σ k rowᵀ row, so the force of LinearContact is −H u, term by term.
+void contact_hessian(const LinearContact& lc, std::array<double, 36>& h) {
+  const double nx = lc.nx, ny = lc.ny, tx = -ny, ty = nx;
+  const double jn[6] = {-nx, -ny, 0.0, nx, ny, 0.0};
+  const double jt[6] = {-tx, -ty, 0.0, tx, ty, 0.0};
+  const double js[6] = {-tx, -ty, -lc.la, tx, ty, -lc.lb};
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) h[6 * i + j] = lc.kn * jn[i] * jn[j] - lc.fr * jt[i] * jt[j] + lc.kt * js[i] * js[j];
+}
 }  // namespace
 
 Eigen::SparseMatrix<double> assemble_stiffness(const Engine& e, const DofMap& map, bool tangential) {
   const NeighborList& nl = e.neighbors();
+  const int np = static_cast<int>(nl.size());
   const int k = map.per_grain;
-  std::vector<Eigen::Triplet<double>> t;
-  t.reserve(nl.size() * 4 * k * k);
-  // The Jacobian rows of LinearContact::force over (x_a, y_a, θ_a, x_b, y_b, θ_b): the normal
-  // spring sees d·n, the turning normal (−f/r) the transverse centre displacement, the tangential
-  // spring the slip of the contact points at mid-overlap. H = Σ k rowᵀ row, so the force of
-  // LinearContact is −H u, term by term.
-  auto add = [&](int p, const StiffnessContact::Result& c) {
-    if (!c.in) return;
-    const LinearContact& lc = c.lc;
-    const int dofs[2] = {map.dof[nl.i[p]], map.dof[nl.j[p]]};
-    const double nx = lc.nx, ny = lc.ny, tx = -ny, ty = nx;
-    const double jn[6] = {-nx, -ny, 0.0, nx, ny, 0.0};
-    const double jt[6] = {-tx, -ty, 0.0, tx, ty, 0.0};
-    const double js[6] = {-tx, -ty, -lc.la, tx, ty, -lc.lb};
-    double h[6][6];
-    for (int i = 0; i < 6; ++i)
-      for (int j = 0; j < 6; ++j) h[i][j] = lc.kn * jn[i] * jn[j] - lc.fr * jt[i] * jt[j] + lc.kt * js[i] * js[j];
-    for (int ga = 0; ga < 2; ++ga) {
-      if (dofs[ga] < 0) continue;
-      for (int gb = 0; gb < 2; ++gb) {
-        if (dofs[gb] < 0) continue;
-        for (int i = 0; i < k; ++i)
-          for (int j = 0; j < k; ++j) {
-            const double v = h[3 * ga + i][3 * gb + j];
-            if (v != 0.0) t.emplace_back(dofs[ga] * k + i, dofs[gb] * k + j, v);
-          }
-      }
-    }
-  };
+  const int n = map.count;
+  // Each pair's linearised contact in its own slot (the pair loop, serial: a team of its own, so
+  // the caller may itself be inside a parallel region, e.g. realisations run side by side).
+  std::vector<StiffnessContact::Result> contact(np);
   NoTally none;
-  // One thread fills the one triplet list: a team of its own, so the loop stays serial even when
-  // the caller is itself inside a parallel region (e.g. realisations run side by side).
 #pragma omp parallel num_threads(1)
-  pair_loop(static_cast<int>(nl.size()), StiffnessContact{&e, &map, tangential}, add, none);
+  pair_loop(np, StiffnessContact{&e, &map, tangential},
+            [&](int p, const StiffnessContact::Result& c) { contact[p] = c; }, none);
+
+  // Each contact's Hessian once, for the four blocks it adds to.
+  std::vector<int> slot(np, -1);
+  int nin = 0;
+  for (int p = 0; p < np; ++p)
+    if (contact[p].in) slot[p] = nin++;
+  std::vector<std::array<double, 36>> hess(nin);
+  for (int p = 0; p < np; ++p)
+    if (slot[p] >= 0) contact_hessian(contact[p].lc, hess[slot[p]]);
+
+  // K straight in compressed columns, no triplets to sort: block column d (grain grain_of[d])
+  // holds the blocks of the grain itself and of its mobile neighbours in the network, in
+  // ascending number, as Eigen and CHOLMOD expect. The diagonal block sums the grain's contacts
+  // in pair order (its adjacency), the order the triplet sum had, so K keeps the same bits.
+  std::vector<int> grain_of(n);
+  for (std::size_t a = 0; a < map.dof.size(); ++a)
+    if (map.dof[a] >= 0) grain_of[map.dof[a]] = static_cast<int>(a);
+  struct Block {
+    int dof, pair;  ///< row block's number; the pair, −1 for the diagonal
+  };
+  std::vector<int> block_first(n + 1, 0);
+  std::vector<Block> blocks;
+  blocks.reserve(n + 2 * static_cast<std::size_t>(nin));
+  for (int d = 0; d < n; ++d) {
+    const int a = grain_of[d];
+    const std::size_t start = blocks.size();
+    blocks.push_back({d, -1});
+    for (int q = nl.adj_first[a]; q < nl.adj_first[a + 1]; ++q) {
+      const int p = nl.adj_pair[q];
+      const int other = nl.i[p] == a ? nl.j[p] : nl.i[p];
+      if (slot[p] >= 0 && map.dof[other] >= 0) blocks.push_back({map.dof[other], p});
+    }
+    std::sort(blocks.begin() + start, blocks.end(), [](const Block& x, const Block& y) { return x.dof < y.dof; });
+    block_first[d + 1] = static_cast<int>(blocks.size());
+  }
   Eigen::SparseMatrix<double> K(map.size(), map.size());
-  K.setFromTriplets(t.begin(), t.end());
+  K.resizeNonZeros(static_cast<Eigen::Index>(blocks.size()) * k * k);
+  int* outer = K.outerIndexPtr();
+  int* inner = K.innerIndexPtr();
+  double* value = K.valuePtr();
+  outer[0] = 0;
+  auto h = [&](int p, int i, int j) { return hess[slot[p]][6 * i + j]; };
+  for (int d = 0; d < n; ++d) {
+    const int a = grain_of[d];
+    const int nb = block_first[d + 1] - block_first[d];
+    // Column j of the grain holds nb·k entries, k per block.
+    for (int j = 0; j < k; ++j) outer[d * k + j + 1] = outer[d * k + j] + nb * k;
+    for (int bq = block_first[d]; bq < block_first[d + 1]; ++bq) {
+      const Block& blk = blocks[bq];
+      double v[3][3] = {};  // [row i][column j] of the block
+      if (blk.pair < 0) {
+        for (int q = nl.adj_first[a]; q < nl.adj_first[a + 1]; ++q) {
+          const int p = nl.adj_pair[q];
+          if (slot[p] < 0) continue;
+          const int s = nl.i[p] == a ? 0 : 3;
+          for (int i = 0; i < k; ++i)
+            for (int jj = 0; jj < k; ++jj) v[i][jj] += h(p, s + i, s + jj);
+        }
+      } else {
+        const int sc = nl.i[blk.pair] == a ? 0 : 3, sr = 3 - sc;
+        for (int i = 0; i < k; ++i)
+          for (int jj = 0; jj < k; ++jj) v[i][jj] = h(blk.pair, sr + i, sc + jj);
+      }
+      const int off = (bq - block_first[d]) * k;
+      for (int j = 0; j < k; ++j)
+        for (int i = 0; i < k; ++i) {
+          inner[outer[d * k + j] + off + i] = blk.dof * k + i;
+          value[outer[d * k + j] + off + i] = v[i][j];
+        }
+    }
+  }
   return K;
 }
 

@@ -22,11 +22,14 @@ struct DofMap {
 };
 
 /// Every mobile (non-wall) grain is an unknown, except the grains in `drop`, which leave the
-/// network together with their contacts.
-DofMap make_dof_map(const Engine& e, bool with_rotation, const std::vector<std::uint8_t>* drop = nullptr);
+/// network together with their contacts. The unknowns are numbered in the grains' `order` (a
+/// permutation of all grains, e.g. a fill-reducing one), else by grain index.
+DofMap make_dof_map(const Engine& e, bool with_rotation, const std::vector<std::uint8_t>* drop = nullptr,
+                    const std::vector<int>* order = nullptr);
 
 /// Hessian of the contact energy at the current pair geometry, for the unknowns of `map`, over
-/// the touching pairs of which neither grain is dropped.
+/// the touching pairs of which neither grain is dropped; compressed columns, both triangles,
+/// each 2×2 (3×3) block of a grain pair stored whole (zeros included).
 /// Normal part per touching pair (n from a to b, k_n = −df_n/dr, f_n ≥ 0):
 ///   H_bb = k_n n nᵀ − (f_n / r)(I − n nᵀ),  H_ab = −H_bb
 /// With `tangential`, Mindlin springs k_t on the relative displacement of the contact points,

@@ -3,6 +3,8 @@
 // that needs no regularisation.
 #include <gtest/gtest.h>
 
+#include <Eigen/SparseCholesky>
+#include <algorithm>
 #include <cmath>
 
 #include "probes/coarse_grain.h"
@@ -10,6 +12,7 @@
 #include "sim/prepare.h"
 #include "sim/response.h"
 #include "sim/errors.h"
+#include "sim/random.h"
 #include "sim/static_solve.h"
 #include "sim/stiffness.h"
 #include "sim_test_util.h"
@@ -242,6 +245,123 @@ TEST(StaticSolve, SupernodalAndSimplicialFactorisationsAgree) {
     }
     ASSERT_GT(umax, 0.0);
     EXPECT_LE(diff, 1e-9 * umax) << "friction " << friction;
+  }
+}
+
+/// The test packing with its grains in a random index order: the spatial order a preparation
+/// leaves is near-banded, so numbering by index would hide an ordering that does nothing.
+Packing shuffled(const Packing& pk, std::uint64_t seed) {
+  Packing out = pk;
+  std::vector<std::size_t> order(pk.grains.size());
+  for (std::size_t a = 0; a < order.size(); ++a) order[a] = a;
+  Random rng(seed);
+  for (std::size_t a = order.size(); a > 1; --a) std::swap(order[a - 1], order[rng.below(a)]);
+  out.grains.permute(order);
+  for (std::size_t a = 0; a < order.size(); ++a) out.rattler[a] = pk.rattler[order[a]];
+  return out;
+}
+
+// Reference: a renumbering of the unknowns is a permutation P, and the assembly in the new
+// numbering must be P K Pᵀ entry for entry, the same bits (the same sums in the same order), with
+// every column's rows strictly ascending (compressed, sorted: what Eigen and CHOLMOD read).
+TEST(StaticSolve, OrderedAssemblyIsThePermutedMatrix) {
+  test::SingleThread one;
+  const RattlerPacking& rp = rattler_packing();
+  for (bool friction : {false, true}) {
+    Grains g = rp.pk.grains;
+    EngineOptions o;
+    o.friction = friction;
+    o.dt = 1.0;
+    Engine e(g, rp.pk.box, test::glass(), o);
+    const DofMap natural = make_dof_map(e, friction, &rp.pk.rattler);
+    const Eigen::SparseMatrix<double> K = assemble_stiffness(e, natural, friction);
+    for (GrainOrdering how : {GrainOrdering::amd, GrainOrdering::metis}) {
+      const std::vector<int> order = grain_order(e, natural, how);
+      const DofMap map = make_dof_map(e, friction, &rp.pk.rattler, &order);
+      ASSERT_EQ(map.count, natural.count);
+      int moved = 0;
+      for (std::size_t a = 0; a < g.size(); ++a) moved += map.dof[a] != natural.dof[a];
+      EXPECT_GT(moved, natural.count / 2) << "the ordering must renumber, or this test shows nothing";
+      const Eigen::SparseMatrix<double> Kp = assemble_stiffness(e, map, friction);
+      const int k = map.per_grain;
+      std::vector<int> back(map.count);  // new grain number -> old grain number
+      for (std::size_t a = 0; a < g.size(); ++a)
+        if (map.dof[a] >= 0) back[map.dof[a]] = natural.dof[a];
+      long checked = 0;
+      for (int c = 0; c < Kp.outerSize(); ++c) {
+        int last = -1;
+        for (Eigen::SparseMatrix<double>::InnerIterator it(Kp, c); it; ++it) {
+          ASSERT_GT(it.row(), last) << "column " << c << " not sorted";
+          last = static_cast<int>(it.row());
+          const double old = K.coeff(k * back[it.row() / k] + it.row() % k, k * back[c / k] + c % k);
+          EXPECT_EQ(it.value(), old) << "entry (" << it.row() << ", " << c << ")";
+          checked += it.value() != 0.0;
+        }
+      }
+      // Every non-zero of K is there: the same count of non-zeros on both sides.
+      long nonzero = 0;
+      for (int c = 0; c < K.outerSize(); ++c)
+        for (Eigen::SparseMatrix<double>::InnerIterator it(K, c); it; ++it) nonzero += it.value() != 0.0;
+      EXPECT_EQ(checked, nonzero);
+    }
+  }
+}
+
+// Reference: sparse elimination on a planar graph. In a random numbering the factor of the
+// contact network's K fills in most of its profile (O(n^1.5) and more), a fill-reducing order
+// keeps it near O(n log n): at 400 grains the orderings must at least halve nnz(L) of the shuffled
+// packing's index order (measured: by 3 to 5 times).
+TEST(StaticSolve, GrainOrderingsReduceTheFill) {
+  test::SingleThread one;
+  const Packing pk = shuffled(rattler_packing().pk, 5);
+  Grains g = pk.grains;
+  EngineOptions o;
+  o.friction = true;
+  o.dt = 1.0;
+  Engine e(g, pk.box, test::glass(), o);
+  const DofMap natural = make_dof_map(e, true, &pk.rattler);
+  auto factor_nonzeros = [&](GrainOrdering how) {
+    const std::vector<int> order = grain_order(e, natural, how);
+    const Eigen::SparseMatrix<double> K = assemble_stiffness(e, make_dof_map(e, true, &pk.rattler, &order), true);
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>> ldlt;
+    ldlt.analyzePattern(K);
+    ldlt.factorize(K);
+    EXPECT_EQ(ldlt.info(), Eigen::Success);
+    return static_cast<double>(ldlt.matrixL().nestedExpression().nonZeros());
+  };
+  const double index = factor_nonzeros(GrainOrdering::index);
+  for (GrainOrdering how : {GrainOrdering::amd, GrainOrdering::metis}) {
+    const double ordered = factor_nonzeros(how);
+    EXPECT_LT(ordered, 0.5 * index) << "ordering " << static_cast<int>(how);
+    RecordProperty("fill_ratio_" + std::to_string(static_cast<int>(how)), test::sci(index / ordered));
+  }
+}
+
+// Reference: a renumbering does not change the solution of K u = f; each ordering's solve, refined
+// to a relative residual ≤ 1e-12, gives the same displacements to round-off amplified by the
+// conditioning (the tolerance of SupernodalAndSimplicialFactorisationsAgree), on the shuffled
+// packing (grain indices then say nothing of the geometry) and for both factorisations.
+TEST(StaticSolve, OrderingsGiveTheSameDisplacements) {
+  const Packing pk = shuffled(rattler_packing().pk, 5);
+  int centre = test::central_grain(pk);
+  for (bool friction : {false, true}) {
+    const PointForce f{centre, 0.0, -1e-4 * pk.stats.mean_force};
+    const StaticSolution ref =
+        solve_static_response(pk.grains, pk.box, test::glass(), friction, f, pk.rattler, 1L << 40, GrainOrdering::index);
+    double umax = 0.0;
+    for (std::size_t a = 0; a < ref.ux.size(); ++a) umax = std::max(umax, std::hypot(ref.ux[a], ref.uy[a]));
+    ASSERT_GT(umax, 0.0);
+    for (long supernodal_from : {1L << 40, 0L})
+      for (GrainOrdering how : {GrainOrdering::amd, GrainOrdering::metis}) {
+        const StaticSolution s =
+            solve_static_response(pk.grains, pk.box, test::glass(), friction, f, pk.rattler, supernodal_from, how);
+        EXPECT_LE(s.residual, 1e-12);
+        double diff = 0.0;
+        for (std::size_t a = 0; a < s.ux.size(); ++a)
+          diff = std::max(diff, std::hypot(s.ux[a] - ref.ux[a], s.uy[a] - ref.uy[a]));
+        EXPECT_LE(diff, 1e-9 * umax) << "friction " << friction << ", ordering " << static_cast<int>(how)
+                                     << ", supernodal from " << supernodal_from;
+      }
   }
 }
 }  // namespace
