@@ -299,7 +299,8 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   try {
     for (long s = eng.steps() + 1; s <= max_steps; ++s) {
       // Here, between whole steps, the state is what a resume continues from. The flag is one
-      // atomic load: polled every step, an interrupt is honoured within a step's wall time.
+      // atomic load: polled before every batch of steps, an interrupt is honoured within a
+      // sample's wall time.
       if (s == stop_at) stop_kill ? void(std::raise(SIGKILL)) : request_interrupt();
       throw_if_interrupted();
       if (rs.checkpoint_every > 0 &&
@@ -307,7 +308,13 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
         rec.checkpoint(eng, loop);
         last_checkpoint = clock::now();
       }
-      eng.step();
+      // The steps up to the next sample, snapshot or test interrupt in one call: one team of
+      // threads for all of them (the same bits as one by one).
+      long last = std::min(max_steps, (s + every - 1) / every * every);
+      if (snap > 0) last = std::min(last, (s + snap - 1) / snap * snap);
+      if (stop_at > s) last = std::min(last, stop_at - 1);
+      eng.step(last - s + 1);
+      s = last;
       if (snap > 0 && s % snap == 0 && eng.time() <= scene.probes.snapshot_until) rec.snapshot(eng);
       if (s % every != 0) continue;
       rec.sample(eng);

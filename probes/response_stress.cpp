@@ -129,9 +129,10 @@ void ResponseStress::find_near(const ResponseEngine& e) {
   // moved skin/2 since. Keyed by grain, not by pair, so a rebuild (which renumbers the pairs)
   // does not invalidate the set; only displacements do.
   const double reach = 2.0 * *std::max_element(g.radius.begin(), g.radius.end()) + 2.0 * e.neighbors().skin;
-  near_grain_.assign(g.size(), 0);
+  near_grain_.clear();
   for (std::size_t a = 0; a < g.size(); ++a)
-    near_grain_[a] = sampler_->box_touches(g.x[a], g.y[a], 0.0, 0.0, reach + moved(static_cast<int>(a)));
+    if (sampler_->box_touches(g.x[a], g.y[a], 0.0, 0.0, reach + moved(static_cast<int>(a))))
+      near_grain_.push_back(static_cast<int>(a));
 }
 
 std::vector<ContactDyad> ResponseStress::displaced(const ResponseEngine& e, double factor) const {
@@ -171,13 +172,12 @@ const std::vector<Stress>& ResponseStress::probes(const ResponseEngine& e) {
   }
   if (moved2 > margin_ * margin_) find_near(e);
   const double factor = convective_factor(e.linear(), std::sqrt(u2), grid_.cell);
-  // The engine reports every changed pair; only those of a grain near a probe are walked. The
-  // sampler would skip the others (their boxes touch no probe cell), so the sums are the same.
-  e.dyad_changes(changes_);
+  // Only the changed pairs of a grain near a probe are walked (the engine visits no other pair).
+  // The sampler would skip the others (their boxes touch no probe cell), so the sums are the same.
+  e.dyad_changes(changes_, near_grain_);
   const double s = e.linear() ? 0.0 : 1.0;
   near_changes_.clear();
-  for (const DyadChange& c : changes_)
-    if (near_grain_[static_cast<std::size_t>(c.a)]) near_changes_.push_back(on_segment(e, c, s));
+  for (const DyadChange& c : changes_) near_changes_.push_back(on_segment(e, c, s));
   std::fill(sums_.begin(), sums_.end(), Stress{});
   sampler_->accumulate(near_changes_.data(), near_changes_.size(), sums_);
   sampler_->probe_means(sums_, change_);

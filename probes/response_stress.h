@@ -54,11 +54,11 @@ class ResponseStress {
   std::vector<Stress> ref_probes_;
   // The probes' neighbourhood (find_near), valid while every grain stays within margin_ of
   // (near_ux_, near_uy_): reference contacts by index into ref_, and the grains a whose pairs
-  // (a, b) of the engine's list can reach a probe cell.
+  // (a, b) of the engine's list can reach a probe cell, as a list.
   double margin_ = 0.0;                          // [m]
   std::vector<double> near_ux_, near_uy_;        // u when found [m]
   std::vector<std::size_t> near_ref_;
-  std::vector<std::uint8_t> near_grain_;
+  std::vector<int> near_grain_;                  // increasing
   // Scratch of probes(), kept so a sample allocates nothing.
   std::vector<DyadChange> changes_;
   std::vector<ContactDyad> near_changes_, moved_;

@@ -23,6 +23,14 @@ struct NoTally {
   void merge(const NoTally&) {}
 };
 
+/// This thread's share of pair_loop, counted into its own `local` tally, without any barrier:
+/// for a caller that synchronises (and merges the tallies) itself, e.g. once over many steps.
+template <class Eval, class Sink>
+void pair_share(int np, const Eval& eval, Sink&& sink, typename Eval::Tally& local) {
+#pragma omp for schedule(static) nowait
+  for (int p = 0; p < np; ++p) sink(p, eval(p, local));
+}
+
 /// Runs `eval` over pairs [0, np) and hands each result to `sink`. Called by every thread of an
 /// enclosing `omp parallel` region it is a worksharing loop (static schedule: the same pairs per
 /// thread every step), ending in a barrier, after which `total` holds every thread's tally; called
@@ -30,8 +38,7 @@ struct NoTally {
 template <class Eval, class Sink>
 void pair_loop(int np, const Eval& eval, Sink&& sink, typename Eval::Tally& total) {
   typename Eval::Tally local{};
-#pragma omp for schedule(static) nowait
-  for (int p = 0; p < np; ++p) sink(p, eval(p, local));
+  pair_share(np, eval, sink, local);
 #pragma omp critical(granwave_pair_tally)
   total.merge(local);
 #pragma omp barrier

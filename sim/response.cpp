@@ -9,6 +9,8 @@
 #include <cmath>
 #include <type_traits>
 
+#include <omp.h>
+
 namespace granwave {
 
 ResponseEngine::ResponseEngine(const Grains& reference, const Box& box, const Material& material, EngineOptions options)
@@ -94,13 +96,22 @@ void ResponseEngine::forces(const Eval& eval, bool commit, bool kick) {
   typename Eval::Tally tally;
 #pragma omp parallel
   {
-    pair_pass<Friction>(eval, commit, tally);
+    typename Eval::Tally local{};
+    pair_pass<Friction>(eval, commit, local);
+#pragma omp critical(granwave_response_tally)
+    tally.merge(local);
+#pragma omp barrier
     if (kick)
       accumulate<Friction, true>();
     else
       accumulate<Friction, false>();
   }
-  if constexpr (std::is_same_v<typename Eval::Tally, NonlinearTally>) {
+  count_nonlinear(tally);
+}
+
+template <class Tally>
+void ResponseEngine::count_nonlinear(const Tally& tally) {
+  if constexpr (std::is_same_v<Tally, NonlinearTally>) {
     nonlinear_.opened += tally.opened;
     nonlinear_.slid += tally.slid;
     nonlinear_.closed += tally.closed;
@@ -108,11 +119,12 @@ void ResponseEngine::forces(const Eval& eval, bool commit, bool kick) {
   }
 }
 
-// The pair loop with the scatter to the per-pair arrays: called by every thread of a region.
+// This thread's share of the pair loop with the scatter to the per-pair arrays, counted into its
+// own `local` tally: called by every thread of a region, no barrier.
 template <bool Friction, class Eval>
-void ResponseEngine::pair_pass(const Eval& eval, bool commit, typename Eval::Tally& tally) {
+void ResponseEngine::pair_pass(const Eval& eval, bool commit, typename Eval::Tally& local) {
   double* spring = commit ? nl_.ft.data() : nullptr;
-  pair_loop(static_cast<int>(nl_.size()), eval,
+  pair_share(static_cast<int>(nl_.size()), eval,
             [&](int p, const ContactForce& c) {
               dfx_[p] = c.fx;
               dfy_[p] = c.fy;
@@ -124,12 +136,13 @@ void ResponseEngine::pair_pass(const Eval& eval, bool commit, typename Eval::Tal
                 if (spring) spring[p] = c.ft;
               }
             },
-            tally);
+            local);
 }
 
 // Response force per grain, summed over its pairs in a fixed order (deterministic for any thread
 // count), plus the point force; with Kick the closing half-kick and damping of the step follow
-// for the same grain. A worksharing loop inside forces()' parallel region.
+// for the same grain. A worksharing loop of a parallel region without a barrier: the next opening
+// kick_drift of a grain is the same thread's (the same static schedule over the grains).
 template <bool Rotation, bool Kick>
 void ResponseEngine::accumulate() {
   const int n = static_cast<int>(ref_.size());
@@ -139,7 +152,7 @@ void ResponseEngine::accumulate() {
   const int* first = nl_.adj_first.data();
   const int* pair = nl_.adj_pair.data();
   const int* pfirst = nl_.first.data();
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
   for (int a = 0; a < n; ++a) {
     double sx, sy, tq;
     grain_sum<Rotation>(first, pair, pfirst, a, dfx_.data(), dfy_.data(), tqa_.data(), tqb_.data(), sx, sy, tq);
@@ -161,19 +174,23 @@ void ResponseEngine::accumulate() {
 }
 
 template <bool Linear, bool Friction, bool Dashpot>
+auto ResponseEngine::kernel_contact(double slip_dt) const {
+  if constexpr (Linear)
+    return LinearResponseContact<Friction>{pair_set(), reference_pairs(), in_network_.data(), ux.data(),
+                                           uy.data(), theta.data(), law_};
+  else
+    return nonlinear_contact<Friction, Dashpot>(slip_dt);
+}
+
+template <bool Linear, bool Friction, bool Dashpot>
 void ResponseEngine::evaluate_kernel(double slip_dt, bool commit, bool kick) {
-  if constexpr (Linear) {
-    const LinearResponseContact<Friction> eval{pair_set(), reference_pairs(), in_network_.data(), ux.data(),
-                                               uy.data(), theta.data(), law_};
-    forces<Friction>(eval, false, kick);
-  } else {
-    forces<Friction>(nonlinear_contact<Friction, Dashpot>(slip_dt), commit, kick);
-  }
+  // The linear forces have no springs to commit.
+  forces<Friction>(kernel_contact<Linear, Friction, Dashpot>(slip_dt), commit && !Linear, kick);
 }
 
 void ResponseEngine::choose_kernels() {
   using Eval = void (ResponseEngine::*)(double, bool, bool);
-  using Step = void (ResponseEngine::*)();
+  using Step = void (ResponseEngine::*)(long);
   static constexpr Eval evals[2][2][2] = {
       {{&ResponseEngine::evaluate_kernel<false, false, false>, &ResponseEngine::evaluate_kernel<false, false, true>},
        {&ResponseEngine::evaluate_kernel<false, true, false>, &ResponseEngine::evaluate_kernel<false, true, true>}},
@@ -191,20 +208,27 @@ void ResponseEngine::choose_kernels() {
 
 void ResponseEngine::compute_forces() { (this->*evaluate_)(0.0, false, false); }
 
-void ResponseEngine::step() { (this->*step_)(); }
+void ResponseEngine::step(long count) {
+  if (count > 0) (this->*step_)(count);
+}
 
 void ResponseEngine::part_kick_drift() {
-  if (opt_.friction)
-    kick_drift<true>();
-  else
-    kick_drift<false>();
+#pragma omp parallel
+  {
+    if (opt_.friction)
+      kick_drift<true>();
+    else
+      kick_drift<false>();
+  }
 }
 
 void ResponseEngine::part_pair_forces() {
   auto run = [&](const auto& eval, auto friction) {
-    typename std::decay_t<decltype(eval)>::Tally tally;
 #pragma omp parallel
-    pair_pass<decltype(friction)::value>(eval, false, tally);
+    {
+      typename std::decay_t<decltype(eval)>::Tally local;
+      pair_pass<decltype(friction)::value>(eval, false, local);
+    }
   };
   if (opt_.friction)
     run(nonlinear_contact<true, false>(opt_.dt), std::true_type{});
@@ -223,7 +247,7 @@ void ResponseEngine::part_accumulate() {
 }
 
 // Damp ½, kick ½, drift; returns the largest squared displacement since the pair list's build
-// [m²].
+// over this thread's grains [m²]. A worksharing loop of a parallel region, without a barrier.
 template <bool Rotation>
 double ResponseEngine::kick_drift() {
   const int n = static_cast<int>(ref_.size());
@@ -231,7 +255,7 @@ double ResponseEngine::kick_drift() {
   const double damp = std::exp(-0.5 * opt_.damping * dt);
   const double damp_r = std::exp(-0.5 * opt_.damping_rot * dt);
   double umax2 = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : umax2)
+#pragma omp for schedule(static) nowait
   for (int a = 0; a < n; ++a) {
     if (ref_.is_wall[a]) continue;
     const double im = 1.0 / ref_.mass[a];
@@ -250,16 +274,57 @@ double ResponseEngine::kick_drift() {
 }
 
 template <bool Linear, bool Friction, bool Dashpot>
-void ResponseEngine::step_kernel() {
-  // Splitting: damp ½, kick ½, drift | forces, kick ½, damp ½ (symmetric; exact for the damping):
-  // two parallel regions, the pair list's rebuild (when a grain moved by half the skin) between.
-  const double umax2 = kick_drift<Friction>();
-  if (umax2 > 0.25 * opt_.skin * opt_.skin) rebuild();
+void ResponseEngine::step_kernel(long count) {
+  // Splitting: damp ½, kick ½, drift | forces, kick ½, damp ½ (symmetric; exact for the damping).
   // The half-step velocities times dt are the slip over the drift: the springs advance and are
-  // committed.
-  evaluate_kernel<Linear, Friction, Dashpot>(opt_.dt, Friction, true);
-  ++steps_;
-  time_ += opt_.dt;
+  // committed. The steps run in one team of threads with two barriers each: after the drift
+  // (every thread then takes the same largest displacement from the per-thread maxima) and after
+  // the pair loop; the force sum and closing kick of a grain and its next opening kick are the
+  // same thread's. When a grain has moved by half the skin the team stops after that drift: the
+  // pair list is rebuilt (serially, as the list's own parallel build wants) and the step finished
+  // as a single one; then a new team goes on.
+  const double limit = 0.25 * opt_.skin * opt_.skin;  // [m²]
+  const bool commit = Friction && !Linear;
+  struct alignas(64) Max {
+    double m2;  // [m²]
+  };
+  std::vector<Max> umax(static_cast<std::size_t>(omp_get_max_threads()));
+  for (long done = 0; done < count;) {
+    const auto eval = kernel_contact<Linear, Friction, Dashpot>(opt_.dt);
+    typename std::decay_t<decltype(eval)>::Tally tally;
+    long taken = 0;  // whole steps the team took
+#pragma omp parallel
+    {
+      typename std::decay_t<decltype(eval)>::Tally local{};
+      const int tid = omp_get_thread_num(), nt = omp_get_num_threads();
+      long k = done;
+      for (; k < count; ++k) {
+        umax[tid].m2 = kick_drift<Friction>();
+#pragma omp barrier
+        double m2 = 0.0;
+        for (int t = 0; t < nt; ++t) m2 = std::max(m2, umax[t].m2);
+        if (m2 > limit) break;  // every thread, at the same k
+        pair_pass<Friction>(eval, commit, local);
+#pragma omp barrier
+        accumulate<Friction, true>();
+      }
+#pragma omp critical(granwave_response_tally)
+      tally.merge(local);
+      if (tid == 0) taken = k - done;
+    }
+    count_nonlinear(tally);
+    for (long k = 0; k < taken; ++k) {
+      ++steps_;
+      time_ += opt_.dt;
+    }
+    done += taken;
+    if (done == count) break;
+    rebuild();
+    evaluate_kernel<Linear, Friction, Dashpot>(opt_.dt, commit, true);
+    ++steps_;
+    time_ += opt_.dt;
+    ++done;
+  }
 }
 
 void ResponseEngine::set_linear_response(const StaticSolution& s) {
@@ -350,23 +415,33 @@ void ResponseEngine::wall_forces(double& bfx, double& bfy, double& tfx, double& 
 
 void ResponseEngine::dyad_changes(std::vector<DyadChange>& out) const {
   out.clear();
-  for (std::size_t p = 0; p < nl_.size(); ++p) {
-    if (fnref_[p] == 0.0 && dfx_[p] == 0.0 && dfy_[p] == 0.0) continue;
-    if (linear_ && !in_network(p)) continue;
-    const int a = nl_.i[p], b = nl_.j[p];
-    const double dbx = ux[b] - ux[a], dby = uy[b] - uy[a];
-    // Linear: Δf ⊗ b + f_ref ⊗ Δb, first order; else the exact change with the displaced branch.
-    const double nbx = linear_ ? bx_[p] : bx_[p] + dbx, nby = linear_ ? by_[p] : by_[p] + dby;
-    const double frx = fnref_[p] * bx_[p] / r_[p], fry = fnref_[p] * by_[p] / r_[p];
-    // Δ(f⊗b) = Δf ⊗ b' + f_ref ⊗ Δb: no difference of two large dyads.
-    DyadChange d;
-    d.a = a;
-    d.b = b;
-    d.txx = dfx_[p] * nbx + frx * dbx;
-    d.tyy = dfy_[p] * nby + fry * dby;
-    d.txy = 0.5 * (dfx_[p] * nby + dfy_[p] * nbx + frx * dby + fry * dbx);
-    out.push_back(d);
-  }
+  for (std::size_t p = 0; p < nl_.size(); ++p) add_dyad_change(p, out);
+}
+
+void ResponseEngine::dyad_changes(std::vector<DyadChange>& out, const std::vector<int>& grains) const {
+  out.clear();
+  // A grain's pairs as i are contiguous in the list (CSR by i), so increasing grains give the
+  // pairs in the list's order.
+  for (int a : grains)
+    for (int p = nl_.first[a]; p < nl_.first[a + 1]; ++p) add_dyad_change(static_cast<std::size_t>(p), out);
+}
+
+void ResponseEngine::add_dyad_change(std::size_t p, std::vector<DyadChange>& out) const {
+  if (fnref_[p] == 0.0 && dfx_[p] == 0.0 && dfy_[p] == 0.0) return;
+  if (linear_ && !in_network(p)) return;
+  const int a = nl_.i[p], b = nl_.j[p];
+  const double dbx = ux[b] - ux[a], dby = uy[b] - uy[a];
+  // Linear: Δf ⊗ b + f_ref ⊗ Δb, first order; else the exact change with the displaced branch.
+  const double nbx = linear_ ? bx_[p] : bx_[p] + dbx, nby = linear_ ? by_[p] : by_[p] + dby;
+  const double frx = fnref_[p] * bx_[p] / r_[p], fry = fnref_[p] * by_[p] / r_[p];
+  // Δ(f⊗b) = Δf ⊗ b' + f_ref ⊗ Δb: no difference of two large dyads.
+  DyadChange d;
+  d.a = a;
+  d.b = b;
+  d.txx = dfx_[p] * nbx + frx * dbx;
+  d.tyy = dfy_[p] * nby + fry * dby;
+  d.txy = 0.5 * (dfx_[p] * nby + dfy_[p] * nbx + frx * dby + fry * dbx);
+  out.push_back(d);
 }
 
 // ---- Save and restore (granwave run --resume) ----

@@ -44,8 +44,9 @@ class ResponseEngine {
   /// Response forces on every grain: contact force changes plus the point force. Idempotent:
   /// tangential springs are evaluated, not advanced (only step() advances them).
   void compute_forces();
-  /// One damped velocity-Verlet step of the response (wall grains stay at u = 0).
-  void step();
+  /// `count` damped velocity-Verlet steps of the response (wall grains stay at u = 0), in one
+  /// team of threads: the same bits as `count` calls of step(1).
+  void step(long count = 1);
 
   /// Loads the static solve's displacement (velocities zero) and from then on evaluates every
   /// force to first order in u over the solve's network: the reference contacts between grains
@@ -81,6 +82,9 @@ class ResponseEngine {
   void wall_forces(double& bottom_fx, double& bottom_fy, double& top_fx, double& top_fy) const;
   /// Changes of f⊗b of every pair that carries force in the reference or now.
   void dyad_changes(std::vector<DyadChange>& out) const;
+  /// The same for the pairs whose first grain is one of `grains` (increasing), in the same order,
+  /// at the cost of those pairs only (the probes' neighbourhood, sampled every few steps).
+  void dyad_changes(std::vector<DyadChange>& out, const std::vector<int>& grains) const;
   /// Change of normal and tangential force per reference neighbour pair [N].
   const std::vector<double>& normal_force_change() const { return dfn_; }
   const std::vector<double>& tangential_force() const { return ft_; }
@@ -130,7 +134,11 @@ class ResponseEngine {
   template <bool Linear, bool Friction, bool Dashpot>
   void evaluate_kernel(double slip_dt, bool commit, bool kick);
   template <bool Linear, bool Friction, bool Dashpot>
-  void step_kernel();
+  void step_kernel(long count);
+  template <bool Linear, bool Friction, bool Dashpot>
+  auto kernel_contact(double slip_dt) const;
+  template <class Tally>
+  void count_nonlinear(const Tally& tally);
   template <bool Friction, class Eval>
   void forces(const Eval& eval, bool commit, bool kick);
   template <bool Friction, class Eval>
@@ -145,6 +153,7 @@ class ResponseEngine {
   ReferencePairs reference_pairs() const;
   void choose_kernels();
   bool in_network(std::size_t p) const { return in_network_[p] != 0; }
+  void add_dyad_change(std::size_t p, std::vector<DyadChange>& out) const;
   void rebuild();
 
   Grains ref_;
@@ -167,7 +176,7 @@ class ResponseEngine {
   long steps_ = 0;
   double time_ = 0.0;
   void (ResponseEngine::*evaluate_)(double, bool, bool) = nullptr;
-  void (ResponseEngine::*step_)() = nullptr;
+  void (ResponseEngine::*step_)(long) = nullptr;
 };
 
 }  // namespace granwave

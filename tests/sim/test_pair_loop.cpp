@@ -239,6 +239,47 @@ TEST(PairLoop, ResponseRunIsTheSameBitsOnOneAndTwoThreads) {
   EXPECT_GT(umax, 0.0);
 }
 
+// Behaviour: step(n) runs n steps in one team of threads (two barriers a step, a rebuild ending
+// the team's run) and gives the same bits as n calls of step(), on two threads, through pair-list
+// rebuilds (a force of 3 <f> moves grains by more than half the skin within the run).
+TEST(PairLoop, ManyStepsInOneTeamAreTheSameBitsAsOneByOne) {
+  const Packing& pk = packing();
+  auto run = [&](bool together) {
+    const int saved = omp_get_max_threads();
+    omp_set_num_threads(2);
+    EngineOptions o;
+    o.friction = true;
+    o.damping = o.damping_rot = 1e5;
+    ResponseEngine e(pk.grains, pk.box, test::glass(), o);
+    e.set_point_force({test::central_grain(pk), 0.0, -3.0 * pk.stats.mean_force});
+    if (together) {
+      e.step(350);
+      e.step(0);
+      e.step(650);
+    } else {
+      for (int s = 0; s < 1000; ++s) e.step();
+    }
+    omp_set_num_threads(saved);
+    return e;
+  };
+  const ResponseEngine one = run(false), many = run(true);
+  // The pair list was rebuilt (at u ≠ 0) within the run, so the team stopped for it.
+  const auto built = one.save_state().ux_built;
+  ASSERT_TRUE(std::any_of(built.begin(), built.end(), [](double u) { return u != 0.0; }));
+  EXPECT_EQ(built, many.save_state().ux_built);
+  EXPECT_EQ(one.steps(), many.steps());
+  EXPECT_EQ(one.time(), many.time());
+  EXPECT_EQ(one.ux, many.ux);
+  EXPECT_EQ(one.uy, many.uy);
+  EXPECT_EQ(one.vx, many.vx);
+  EXPECT_EQ(one.omega, many.omega);
+  EXPECT_EQ(one.fx, many.fx);
+  EXPECT_EQ(one.torque, many.torque);
+  EXPECT_EQ(one.tangential_force(), many.tangential_force());
+  EXPECT_EQ(one.nonlinear_count().total(), many.nonlinear_count().total());
+  EXPECT_EQ(one.nonlinear_count().max_excess, many.nonlinear_count().max_excess);
+}
+
 // Behaviour: the stiffness assembly is the pair loop run serially into one triplet list, also when
 // its caller is inside a parallel region (realisations side by side): each caller gets the whole
 // matrix, not the share of the pairs its thread would get from an enclosing team.
