@@ -1,6 +1,7 @@
 /// Google Benchmark of each part of ResponseEngine::step (what `granwave run` runs): the
 /// opening kick + drift, the pair loop frictionless (μ = 0) and frictional (μ = 0.3), the force
-/// sum per grain, and the whole step; items per second = grain-steps/s (pair loop: pair-steps/s).
+/// sum per grain, the whole step, and 10 steps in one call (one team of threads, as `granwave run`
+/// takes the steps between two probe samples); items per second = grain-steps/s (pair loop: pair-steps/s).
 ///
 /// Packings: bench/bench_packings.h (GRANWAVE_BENCH_PACKING=/tmp/p1e4/packing.h5 for the paper's
 /// size). OpenMP threads: GRANWAVE_BENCH_THREADS (default "1,2"). The engine is set up as the
@@ -25,7 +26,7 @@ using granwave::bench::split;
 
 namespace {
 
-enum class Part { kick_drift, pair_forces, accumulate, step };
+enum class Part { kick_drift, pair_forces, accumulate, step, steps10 };
 
 std::unique_ptr<ResponseEngine> make_engine(const Fixture& fx, bool friction) {
   const Packing& pk = fx.packing;
@@ -52,9 +53,11 @@ void BM_Response(benchmark::State& state, std::size_t fixture, Part part, bool f
       case Part::pair_forces: e->part_pair_forces(); break;
       case Part::accumulate: e->part_accumulate(); break;
       case Part::step: e->step(); break;
+      case Part::steps10: e->step(10); break;
     }
   }
   const double per = part == Part::pair_forces ? static_cast<double>(e->neighbors().size())
+                     : part == Part::steps10   ? 10.0 * static_cast<double>(fx.packing.grains.size())
                                                : static_cast<double>(fx.packing.grains.size());
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * per));
   state.counters["grains"] = static_cast<double>(fx.packing.grains.size());
@@ -90,7 +93,8 @@ int main(int argc, char** argv) {
   };
   const Case cases[] = {{"KickDrift/mu0.3", Part::kick_drift, true},   {"PairForces/mu0", Part::pair_forces, false},
                         {"PairForces/mu0.3", Part::pair_forces, true}, {"Accumulate/mu0.3", Part::accumulate, true},
-                        {"Step/mu0", Part::step, false},               {"Step/mu0.3", Part::step, true}};
+                        {"Step/mu0", Part::step, false},               {"Step/mu0.3", Part::step, true},
+                        {"Steps10/mu0.3", Part::steps10, true}};
   for (std::size_t k = 0; k < fixtures().size(); ++k)
     for (const Case& c : cases)
       for (const auto& t : threads) {

@@ -165,7 +165,7 @@ void ResponseEngine::accumulate() {
     torque[a] = tq;
     if constexpr (Kick) {
       if (ref_.is_wall[a]) continue;
-      const double im = 1.0 / ref_.mass[a];
+      const double im = inv_mass_[a];
       vx[a] = (vx[a] + 0.5 * dt * sx * im) * damp;
       vy[a] = (vy[a] + 0.5 * dt * sy * im) * damp;
       if constexpr (Rotation) omega[a] = (omega[a] + 0.5 * dt * tq / ref_.inertia[a]) * damp_r;
@@ -213,6 +213,7 @@ void ResponseEngine::step(long count) {
 }
 
 void ResponseEngine::part_kick_drift() {
+  set_inverse_masses();
 #pragma omp parallel
   {
     if (opt_.friction)
@@ -234,6 +235,14 @@ void ResponseEngine::part_pair_forces() {
     run(nonlinear_contact<true, false>(opt_.dt), std::true_type{});
   else
     run(nonlinear_contact<false, false>(opt_.dt), std::false_type{});
+}
+
+void ResponseEngine::set_inverse_masses() {
+  // The kicks' divisions, once: the divider bounded kick + drift (~9 cycles a grain, two
+  // divisions). The same quotient as before, so the same bits.
+  if (inv_mass_.size() == ref_.size()) return;
+  inv_mass_.resize(ref_.size());
+  for (std::size_t a = 0; a < ref_.size(); ++a) inv_mass_[a] = 1.0 / ref_.mass[a];
 }
 
 void ResponseEngine::part_accumulate() {
@@ -258,7 +267,7 @@ double ResponseEngine::kick_drift() {
 #pragma omp for schedule(static) nowait
   for (int a = 0; a < n; ++a) {
     if (ref_.is_wall[a]) continue;
-    const double im = 1.0 / ref_.mass[a];
+    const double im = inv_mass_[a];
     vx[a] = vx[a] * damp + 0.5 * dt * fx[a] * im;
     vy[a] = vy[a] * damp + 0.5 * dt * fy[a] * im;
     ux[a] += dt * vx[a];
@@ -285,6 +294,7 @@ void ResponseEngine::step_kernel(long count) {
   // as a single one; then a new team goes on.
   const double limit = 0.25 * opt_.skin * opt_.skin;  // [m²]
   const bool commit = Friction && !Linear;
+  set_inverse_masses();
   struct alignas(64) Max {
     double m2;  // [m²]
   };

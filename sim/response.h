@@ -154,6 +154,7 @@ class ResponseEngine {
   void choose_kernels();
   bool in_network(std::size_t p) const { return in_network_[p] != 0; }
   void add_dyad_change(std::size_t p, std::vector<DyadChange>& out) const;
+  void set_inverse_masses();
   void rebuild();
 
   Grains ref_;
@@ -169,6 +170,7 @@ class ResponseEngine {
   std::vector<std::uint8_t> in_network_;  // 1: a reference contact of the linear network
   std::vector<double> dfx_, dfy_, tqa_, tqb_, dfn_, ft_;
   std::vector<double> ux_built_, uy_built_;
+  std::vector<double> inv_mass_;  // 1 / mass [1/kg], filled at the first step
   NonlinearCount nonlinear_;
   double nonlinear_floor_ = 0.0;      // [N]
   bool linear_ = false;               // forces to first order over the static network
