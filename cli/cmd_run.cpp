@@ -280,6 +280,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   const long max_steps = static_cast<long>(std::ceil(rs.max_time / eng.timestep()));
   const int every = scene.probes.every;
   const int snap = scene.probes.snapshot_every;
+  const long batch = static_cast<long>(1e6 / static_cast<double>(pk.grains.size()));  // steps a call, at most
   Progress bar("run", !quiet);
   if (!quiet) {
     char line[200];
@@ -299,8 +300,8 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   try {
     for (long s = eng.steps() + 1; s <= max_steps; ++s) {
       // Here, between whole steps, the state is what a resume continues from. The flag is one
-      // atomic load: polled before every batch of steps, an interrupt is honoured within a
-      // sample's wall time.
+      // atomic load: polled before every batch of steps (below), an interrupt is honoured within
+      // a batch's wall time.
       if (s == stop_at) stop_kill ? void(std::raise(SIGKILL)) : request_interrupt();
       throw_if_interrupted();
       if (rs.checkpoint_every > 0 &&
@@ -309,8 +310,9 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
         last_checkpoint = clock::now();
       }
       // The steps up to the next sample, snapshot or test interrupt in one call: one team of
-      // threads for all of them (the same bits as one by one).
-      long last = std::min(max_steps, (s + every - 1) / every * every);
+      // threads for all of them (the same bits as one by one). At most ~1e6 grain-steps (~0.1 s)
+      // a call, so the interrupt flag and the checkpoint clock are still looked at often.
+      long last = std::min({max_steps, (s + every - 1) / every * every, s - 1 + std::max(1L, batch)});
       if (snap > 0) last = std::min(last, (s + snap - 1) / snap * snap);
       if (stop_at > s) last = std::min(last, stop_at - 1);
       eng.step(last - s + 1);

@@ -168,7 +168,7 @@ void ResponseEngine::accumulate() {
       const double im = inv_mass_[a];
       vx[a] = (vx[a] + 0.5 * dt * sx * im) * damp;
       vy[a] = (vy[a] + 0.5 * dt * sy * im) * damp;
-      if constexpr (Rotation) omega[a] = (omega[a] + 0.5 * dt * tq / ref_.inertia[a]) * damp_r;
+      if constexpr (Rotation) omega[a] = (omega[a] + 0.5 * dt * tq * inv_inertia_[a]) * damp_r;
     }
   }
 }
@@ -239,10 +239,15 @@ void ResponseEngine::part_pair_forces() {
 
 void ResponseEngine::set_inverse_masses() {
   // The kicks' divisions, once: the divider bounded kick + drift (~9 cycles a grain, two
-  // divisions). The same quotient as before, so the same bits.
+  // divisions). The angular kick multiplies by 1/I instead of dividing by I: within an ulp of
+  // the quotient.
   if (inv_mass_.size() == ref_.size()) return;
   inv_mass_.resize(ref_.size());
-  for (std::size_t a = 0; a < ref_.size(); ++a) inv_mass_[a] = 1.0 / ref_.mass[a];
+  inv_inertia_.resize(ref_.size());
+  for (std::size_t a = 0; a < ref_.size(); ++a) {
+    inv_mass_[a] = 1.0 / ref_.mass[a];
+    inv_inertia_[a] = 1.0 / ref_.inertia[a];
+  }
 }
 
 void ResponseEngine::part_accumulate() {
@@ -273,7 +278,7 @@ double ResponseEngine::kick_drift() {
     ux[a] += dt * vx[a];
     uy[a] += dt * vy[a];
     if constexpr (Rotation) {
-      omega[a] = omega[a] * damp_r + 0.5 * dt * torque[a] / ref_.inertia[a];
+      omega[a] = omega[a] * damp_r + 0.5 * dt * torque[a] * inv_inertia_[a];
       theta[a] += dt * omega[a];
     }
     const double ddx = ux[a] - ux_built_[a], ddy = uy[a] - uy_built_[a];

@@ -170,7 +170,7 @@ class ResponseEngine {
   std::vector<std::uint8_t> in_network_;  // 1: a reference contact of the linear network
   std::vector<double> dfx_, dfy_, tqa_, tqb_, dfn_, ft_;
   std::vector<double> ux_built_, uy_built_;
-  std::vector<double> inv_mass_;  // 1 / mass [1/kg], filled at the first step
+  std::vector<double> inv_mass_, inv_inertia_;  // 1 / mass [1/kg], 1 / inertia [1/(kg·m²)], at the first step
   NonlinearCount nonlinear_;
   double nonlinear_floor_ = 0.0;      // [N]
   bool linear_ = false;               // forces to first order over the static network
