@@ -39,7 +39,7 @@ void write_strings(h5::File& file, const std::string& name, const std::vector<st
   H5Sclose(space);
   H5Tclose(type);
   if (st < 0) throw std::runtime_error("HDF5: write string dataset " + name);
-  file.attr(name, "units", units);
+  file.attr(name, "unit", units);
   file.attr(name, "description", description);
 }
 

@@ -1,22 +1,16 @@
 #pragma once
-/// The run.h5 reader of the analysis (layout: probes/run_file.h): provenance, geometry, probe
-/// series, the static field and the stored events of one run.
+/// What the analysis takes from one run.h5 (read through io/run_file.h): provenance, geometry,
+/// probe series, the static field per unit force and the stored events.
 #include <string>
 #include <vector>
 
+#include "io/run_file.h"
 #include "probes/ensemble.h"
 
 namespace granwave::analysis {
 
 /// One row of the run's /events table.
-struct StoredEvent {
-  std::string kind;    ///< "perturb", "A", "B", "A'", "B'", "equilibrium", "unstable", …
-  std::string rule;    ///< the sentence of the rule that fired
-  long step = 0;       ///< [1]
-  double time = 0.0;   ///< [s]
-  int probe = -1;      ///< [1] probe index, −1: none
-  double value = 0.0;  ///< [N/m] (or [1] for events without a stress)
-};
+using StoredEvent = io::RunEvent;
 
 /// What a run is, besides its series and fields: provenance and geometry.
 struct RunInfo {
@@ -53,10 +47,8 @@ struct RunData {
   std::vector<StoredEvent> events;                ///< /events (empty if the run has none)
 };
 
-/// Reads a run file. The period L_x is /grid@lx or /box[0] if the file has them; else it is
-/// measured from the reference contacts that cross the periodic seam (L_x = |Δx| + √((R_i+R_j)² −
-/// Δy²) for touching grains, median over those contacts, accurate to the overlaps); else nx·cell,
-/// which exceeds it by up to 2 cells. The walls' boundaries are the mean height of the wall grains
+/// Reads a run file (io::RunFile: InputError for a file of an earlier layout). The period L_x is
+/// /box[0]. The walls' boundaries are the mean height of the wall grains
 /// (/reference is_wall) that touch a mobile grain in the reference contacts — the centres the
 /// contact forces reach — else the innermost wall-grain centres, else the grid's outer cell edges.
 /// Throws InputError naming the file and what is missing or inconsistent.

@@ -158,7 +158,7 @@ void dataset(hid_t file, const char* name, const std::vector<double>& data, std:
   const hid_t set = H5Dcreate2(file, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   herr_t st = set < 0 ? -1 : H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
   if (st >= 0) {
-    string_attribute(set, "units", units);
+    string_attribute(set, "unit", units);
     string_attribute(set, "description", description);
   }
   if (set >= 0) H5Dclose(set);

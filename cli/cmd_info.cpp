@@ -73,7 +73,7 @@ void register_info(CLI::App& app) {
                             "max_residual_force", "max_residual_relative", "wall_seconds"}) {
         const std::string name = std::string("/stats/") + s;
         if (!f.exists(name)) continue;
-        std::printf("%-22s %.6g %s\n", s, f.read_scalar(name), f.read_attr_string(name, "units").c_str());
+        std::printf("%-22s %.6g %s\n", s, f.read_scalar(name), (f.has_attr(name, "unit") ? f.read_attr_string(name, "unit") : std::string()).c_str());
       }
       if (f.exists("/probes") || f.exists("/events")) print_run(f);
       if (f.exists("/waves") || f.exists("/statics")) print_analysis(f);

@@ -18,7 +18,7 @@
 #include "cli/stages.h"
 #include "probes/packing_io.h"
 #include "probes/recorder.h"
-#include "probes/run_file.h"
+#include "io/run_file.h"
 #include "sim/errors.h"
 #include "sim/interrupt.h"
 #include "sim/prepare.h"
@@ -192,6 +192,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
     setup.contexts.push_back(ctx);
   }
   setup.snapshots = scene.probes.snapshot_every > 0;
+  setup.grain_snapshot_every = scene.probes.grain_snapshot_every;
   Provenance prov{scene.name, resolved_scene_toml(scene), scene.seed, command_line()};
   RunRecorder rec(dir, prov, eng, setup,
                   {{"force_grain", grain}, {"force_x_N", pf.fx}, {"force_y_N", pf.fy}, {"mean_force_N", mean_f},

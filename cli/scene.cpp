@@ -102,6 +102,8 @@ std::vector<Key> keys_of(Scene& s) {
       {"probes.positions", &s.probes.positions, "l", "probe cells 'x,y;x,y' in units of l from the force"},
       range({"probes.every", &s.probes.every, "-", "sample probes every k steps"}, 1, 1e9),
       range({"probes.snapshot_every", &s.probes.snapshot_every, "-", "field snapshot every m steps, 0 = none"}, 0, 1e9),
+      range({"probes.grain_snapshot_every", &s.probes.grain_snapshot_every, "-",
+             "every grain's position, u, velocity and force change with every k-th field snapshot, 0 = none"}, 0, 1e9),
       pos({"probes.snapshot_until", &s.probes.snapshot_until, "s", "no snapshots after this time"}),
       range({"events.arrival_fraction", &s.events.arrival_fraction, "-", "front arrival: fraction of the peak"}, 1e-6, 0.999),
       pos({"events.noise_factor", &s.events.noise_factor, "-", "threshold in noise standard deviations"}),

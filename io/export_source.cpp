@@ -1,7 +1,9 @@
 #include "io/export_source.h"
 
+#include <algorithm>
 #include <cmath>
 
+#include "io/run_file.h"
 #include "probes/h5.h"
 #include "probes/packing_io.h"
 #include "sim/errors.h"
@@ -11,6 +13,7 @@ namespace granwave::io {
 std::string granwave_file_kind(const std::string& path) {
   const auto f = h5::File::open(path);
   if (f.exists("/grains/x")) return "packing";
+  if (f.exists("/reference/x")) check_layout(f);  // a run of an earlier layout: say so first
   if (f.exists("/reference/x") && f.exists("/static/ux")) return "run";
   if (f.exists("/statics/sigma_yy")) return "analysis";
   if (f.exists("/reference/x"))
@@ -40,51 +43,36 @@ ExportSource read_packing_source(const std::string& path) {
 }
 
 ExportSource read_run_source(const std::string& path, const Scene& scene) {
-  const auto f = h5::File::open(path);
+  const RunFile f(path);  // InputError: not a run of this layout
   ExportSource s;
   s.path = path;
   s.material = scene.material;
-  const auto x = f.read_doubles("/reference/x"), y = f.read_doubles("/reference/y");
-  const auto r = f.read_doubles("/reference/radius");
-  const auto wall = f.read_bytes("/reference/is_wall");
-  const std::size_t n = x.size();
-  if (y.size() != n || r.size() != n || wall.size() != n)
-    throw InputError(path + ": /reference datasets differ in length");
-  for (std::size_t a = 0; a < n; ++a) s.grains.add(x[a], y[a], r[a], scene.material.density, wall[a] != 0);
-  const auto box = f.read_doubles("/box");
-  if (box.size() != 2 || !(box[0] > 0) || !(box[1] > 0)) throw InputError(path + ": /box must hold [Lx, Ly] > 0 [m]");
-  s.box.lx = box[0];
-  s.box.ly = box[1];
+  RunReference ref = f.reference();
+  const std::size_t n = ref.x.size();
+  for (std::size_t a = 0; a < n; ++a) s.grains.add(ref.x[a], ref.y[a], ref.radius[a], scene.material.density, ref.is_wall[a] != 0);
+  s.box.lx = f.grid().lx;
+  s.box.ly = f.grid().ly;
   // The run's walls are the packing's: y is periodic only when no grain is frozen.
   s.box.periodic_y = true;
-  for (auto w : wall) s.box.periodic_y = s.box.periodic_y && !w;
-  s.ci = f.read_ints("/reference/contact_i");
-  s.cj = f.read_ints("/reference/contact_j");
-  s.fn = f.read_doubles("/reference/fn");
+  for (auto w : ref.is_wall) s.box.periodic_y = s.box.periodic_y && !w;
+  s.ci = std::move(ref.contact_i);
+  s.cj = std::move(ref.contact_j);
+  s.fn = std::move(ref.fn);
   RunState rs;
-  rs.ux = f.read_doubles("/static/ux");
-  rs.uy = f.read_doubles("/static/uy");
-  rs.dfn = f.read_doubles("/static/dfn");
-  rs.dft = f.read_doubles("/static/dft");
-  if (s.cj.size() != s.ci.size() || s.fn.size() != s.ci.size() || rs.dfn.size() != s.ci.size() ||
-      rs.dft.size() != s.ci.size())
-    throw InputError(path + ": /reference/contact_i, contact_j, fn and /static/dfn, dft differ in length");
-  if (rs.ux.size() != n || rs.uy.size() != n) throw InputError(path + ": /static/ux, uy do not match /reference");
-  // Attributes with their unit suffix; files before that had the bare names.
-  auto attr = [&](const std::string& name, const std::string& old) {
-    if (f.has_attr("/", name)) return f.read_attr_double("/", name);
-    if (f.has_attr("/", old)) return f.read_attr_double("/", old);
-    throw InputError(path + ": has no root attribute " + name);
-  };
-  rs.force_grain = static_cast<int>(f.read_attr_integer("/", "force_grain", 0, static_cast<long>(n) - 1));
-  rs.force_x = attr("force_x_N", "force_x");
-  rs.force_y = attr("force_y_N", "force_y");
-  rs.timestep = attr("timestep_s", "timestep");
+  rs.ux = f.static_displacement_x();
+  rs.uy = f.static_displacement_y();
+  rs.dfn = f.contact_change("dfn");
+  rs.dft = f.contact_change("dft");
+  const RunAttributes at = f.attributes();
+  if (!at.force_grain) throw InputError(path + ": has no root attribute force_grain (a grain index)");
+  rs.force_grain = static_cast<int>(*at.force_grain);
+  rs.force_x = at.force_x;
+  rs.force_y = at.force_y;
+  if (!std::isfinite(at.timestep)) throw InputError(path + ": has no root attribute timestep_s");
+  rs.timestep = at.timestep;
   rs.spec = scene.run;
-  if (f.exists("/events/step")) {
-    const auto step = f.read_doubles("/events/step");
-    for (double v : step) rs.steps = std::max(rs.steps, static_cast<long>(v));
-  }
+  if (f.has_events())
+    for (const RunEvent& e : f.events()) rs.steps = std::max(rs.steps, e.step);
   s.run = std::move(rs);
   return s;
 }

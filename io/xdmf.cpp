@@ -1,8 +1,10 @@
 #include "io/xdmf.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <vector>
 
+#include "io/run_file.h"
 #include "io/text_file.h"
 #include "probes/h5.h"
 #include "sim/errors.h"
@@ -36,21 +38,18 @@ struct Writer {
 }  // namespace
 
 void write_run_xdmf(const std::string& run_h5, const std::string& xdmf_path) {
-  const auto in = h5::File::open(run_h5);
-  for (const char* need : {"/grid", "/reference/x", "/static/sigma_yy", "/static/ux"})
-    if (!in.exists(need))
-      throw InputError(run_h5 + ": has no " + need + "; XDMF describes a complete run.h5");
-  const double cell = in.read_attr_double("/grid", "cell");  // [m]
-  const long nx = in.read_attr_integer("/grid", "nx", 1, 1L << 30), ny = in.read_attr_integer("/grid", "ny", 1, 1L << 30);
-  const long ix_min = in.read_attr_integer("/grid", "ix_min", -(1L << 30), 1L << 30);
-  const long iy_min = in.read_attr_integer("/grid", "iy_min", -(1L << 30), 1L << 30);
-  const double x0 = in.read_attr_double("/grid", "origin_x") + ix_min * cell;  // first cell centre [m]
-  const double y0 = in.read_attr_double("/grid", "origin_y") + iy_min * cell;
-  const std::size_t n = in.read_doubles("/reference/x").size();
-  std::vector<double> times;
-  if (in.exists("/snapshots/time")) times = in.read_doubles("/snapshots/time");
-  const long cells = nx * ny;
-  const std::string dims = "1 " + std::to_string(ny) + " " + std::to_string(nx);
+  const RunFile run(run_h5);  // InputError: not a run of this layout
+  if (!run.has_static())
+    throw InputError(run_h5 + ": has no /static (an interrupted run?); XDMF describes a complete run.h5");
+  const RunGrid& g = run.grid();
+  const long nx = g.nx, ny = g.ny;
+  const double x0 = g.origin_x + g.ix_min * g.cell;  // first cell centre [m]
+  const double y0 = g.origin_y + g.iy_min * g.cell;
+  const std::size_t n = run.grains();
+  const std::vector<double>& times = run.snapshot_times();
+  const std::vector<double>& grain_times = run.grain_snapshot_times();
+  const std::string cells = std::to_string(ny) + " " + std::to_string(nx);
+  const std::string dims = "1 " + cells;
   const std::string ns = std::to_string(n);
 
   namespace fs = std::filesystem;
@@ -58,48 +57,68 @@ void write_run_xdmf(const std::string& run_h5, const std::string& xdmf_path) {
   TextFile f(xdmf_path);
   Writer w{f, fs::absolute(run_h5).lexically_proximate(dir).string()};
   f.printf("<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n");
-  f.printf("<!-- granwave run %s: stress [N/m] (sigma^per - sigma^ref, compression > 0) on the cell centres [m]; "
-           "grains at their reference positions [m] -->\n",
+  f.printf("<!-- granwave run %s: stress [N/m] (response sigma^per - sigma^ref and reference sigma^ref, compression > 0) "
+           "on the cell centres [m]; grains as points [m] with radius [m], displacement u [m], velocity [m/s] and "
+           "force change [N]; times [s] -->\n",
            w.h5.c_str());
   f.printf("<Xdmf Version=\"2.0\">\n  <Domain>\n");
-  const char* comps[] = {"sigma_xx", "sigma_yy", "sigma_xy"};
+  // Row k of a (count, row...) dataset, read as `shape` (a field: "1 ny nx", the mesh's
+  // dimensions, else VTK takes its rows for components).
+  auto slab = [&](std::size_t k, std::size_t count, const std::string& row, const std::string& shape,
+                  const std::string& dataset) {
+    const std::string full = std::to_string(count) + " " + row;
+    const int rank = 2 + static_cast<int>(std::count(row.begin(), row.end(), ' '));  // (count, row...)
+    std::string start = std::to_string(k), stride = "1";
+    for (int r = 1; r < rank; ++r) start += " 0", stride += " 1";
+    f.printf("        <DataItem ItemType=\"HyperSlab\" Dimensions=\"%s\" Type=\"HyperSlab\">\n", shape.c_str());
+    f.printf("          <DataItem Dimensions=\"3 %d\" NumberType=\"Int\" Format=\"XML\">%s %s 1 %s</DataItem>\n", rank,
+             start.c_str(), stride.c_str(), row.c_str());
+    w.hdf(full, dataset);
+    f.printf("        </DataItem>\n");
+  };
   if (!times.empty()) {
     f.printf("    <Grid Name=\"stress\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
     for (std::size_t k = 0; k < times.size(); ++k) {
       f.printf("    <Grid Name=\"stress_%zu\" GridType=\"Uniform\">\n      <Time Value=\"%.17g\"/>\n", k, times[k]);
-      w.mesh(nx, ny, x0, y0, cell);
-      for (const char* c : comps) {
+      w.mesh(nx, ny, x0, y0, g.cell);
+      for (const char* c : stress_components) {
         f.printf("      <Attribute Name=\"%s\" AttributeType=\"Scalar\" Center=\"Node\">\n", c);
-        // Row k of the S x (ny nx) table, read as the (ny, nx) field it is.
-        f.printf("        <DataItem ItemType=\"HyperSlab\" Dimensions=\"%s\" Type=\"HyperSlab\">\n", dims.c_str());
-        f.printf("          <DataItem Dimensions=\"3 2\" NumberType=\"Int\" Format=\"XML\">%zu 0 1 1 1 %ld</DataItem>\n", k,
-                 cells);
-        w.hdf(std::to_string(times.size()) + " " + std::to_string(cells), std::string("/snapshots/") + c);
-        f.printf("        </DataItem>\n      </Attribute>\n");
+        slab(k, times.size(), cells, dims, std::string("/snapshots/") + c);
+        f.printf("      </Attribute>\n");
       }
       f.printf("    </Grid>\n");
     }
     f.printf("    </Grid>\n");
   }
   f.printf("    <Grid Name=\"static\" GridType=\"Uniform\">\n");
-  w.mesh(nx, ny, x0, y0, cell);
-  for (const char* c : comps) {
+  w.mesh(nx, ny, x0, y0, g.cell);
+  for (const char* c : stress_components) {
     f.printf("      <Attribute Name=\"%s\" AttributeType=\"Scalar\" Center=\"Node\">\n", c);
     w.hdf(dims, std::string("/static/") + c, "Float", 8, "        ");
     f.printf("      </Attribute>\n");
   }
+  if (run.has_reference_stress())
+    for (const char* c : stress_components) {
+      f.printf("      <Attribute Name=\"reference_%s\" AttributeType=\"Scalar\" Center=\"Node\">\n", c);
+      w.hdf(dims, std::string("/reference/") + c, "Float", 8, "        ");
+      f.printf("      </Attribute>\n");
+    }
   f.printf("    </Grid>\n");
-  f.printf("    <Grid Name=\"grains\" GridType=\"Uniform\">\n");
-  f.printf("      <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%zu\" NodesPerElement=\"1\"/>\n", n);
-  f.printf("      <Geometry GeometryType=\"X_Y\">\n");
-  w.hdf(ns, "/reference/x", "Float", 8, "        ");
-  w.hdf(ns, "/reference/y", "Float", 8, "        ");
-  f.printf("      </Geometry>\n");
+  auto points_header = [&] {
+    f.printf("      <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%zu\" NodesPerElement=\"1\"/>\n", n);
+  };
   auto scalar = [&](const char* name, const char* dataset, const char* type, int precision) {
     f.printf("      <Attribute Name=\"%s\" AttributeType=\"Scalar\" Center=\"Node\">\n", name);
     w.hdf(ns, dataset, type, precision, "        ");
     f.printf("      </Attribute>\n");
   };
+  // The final state: grains at their reference positions with the final displacement.
+  f.printf("    <Grid Name=\"grains\" GridType=\"Uniform\">\n");
+  points_header();
+  f.printf("      <Geometry GeometryType=\"X_Y\">\n");
+  w.hdf(ns, "/reference/x", "Float", 8, "        ");
+  w.hdf(ns, "/reference/y", "Float", 8, "        ");
+  f.printf("      </Geometry>\n");
   scalar("radius", "/reference/radius", "Float", 8);
   scalar("is_wall", "/reference/is_wall", "UChar", 1);
   scalar("ux", "/static/ux", "Float", 8);
@@ -109,7 +128,29 @@ void write_run_xdmf(const std::string& run_h5, const std::string& xdmf_path) {
   w.hdf(ns, "/static/ux");
   w.hdf(ns, "/static/uy");
   f.printf("        </DataItem>\n      </Attribute>\n");
-  f.printf("    </Grid>\n  </Domain>\n</Xdmf>\n");
+  f.printf("    </Grid>\n");
+  // The grain snapshots: points at their positions then, 2-vectors (VTK pads them with z = 0).
+  if (!grain_times.empty()) {
+    const std::string row = ns + " 2";
+    f.printf("    <Grid Name=\"grain_snapshots\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
+    for (std::size_t k = 0; k < grain_times.size(); ++k) {
+      f.printf("    <Grid Name=\"grains_%zu\" GridType=\"Uniform\">\n      <Time Value=\"%.17g\"/>\n", k, grain_times[k]);
+      points_header();
+      f.printf("      <Geometry GeometryType=\"XY\">\n");
+      slab(k, grain_times.size(), row, row, "/grain_snapshots/position");
+      f.printf("      </Geometry>\n");
+      scalar("radius", "/reference/radius", "Float", 8);
+      scalar("is_wall", "/reference/is_wall", "UChar", 1);
+      for (const char* v : {"displacement", "velocity", "force_change"}) {
+        f.printf("      <Attribute Name=\"%s\" AttributeType=\"Vector\" Center=\"Node\">\n", v);
+        slab(k, grain_times.size(), row, row, std::string("/grain_snapshots/") + v);
+        f.printf("      </Attribute>\n");
+      }
+      f.printf("    </Grid>\n");
+    }
+    f.printf("    </Grid>\n");
+  }
+  f.printf("  </Domain>\n</Xdmf>\n");
   f.commit();
 }
 

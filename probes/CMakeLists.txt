@@ -8,5 +8,7 @@ endif()
 add_library(granwave_probes STATIC ${GRANWAVE_PROBES_SOURCES})
 target_include_directories(granwave_probes PUBLIC ${CMAKE_SOURCE_DIR} ${HDF5_INCLUDE_DIRS}
   ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(granwave_probes PUBLIC granwave_sim ${HDF5_C_LIBRARIES})
+# The recorder writes run.h5 through io/run_file (io builds on probes/h5 until those move to io/:
+# a cycle of static libraries, which CMake links by repeating them).
+target_link_libraries(granwave_probes PUBLIC granwave_sim granwave_io ${HDF5_C_LIBRARIES})
 add_dependencies(granwave_probes granwave_version)

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <stdexcept>
 
 #include "sim/errors.h"
 
@@ -52,20 +53,19 @@ void check(long long status, const std::string& path, const std::string& what) {
 // Fletcher32 checksums on every dataset with data (a damaged file is refused on read, not
 // analysed); they need chunked layout. Chunks of at most 1 MiB (2^17 doubles),
 // whole rows where possible.
-hid_t checksummed_layout(int rank, const hsize_t* dims, std::size_t elem, const std::string& path,
+hid_t checksummed_layout(const std::vector<hsize_t>& dims, std::size_t elem, const std::string& path,
                          const std::string& name) {
   const hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
   check(plist, path, "create properties of " + name);
-  if (rank == 0 || dims[0] == 0 || (rank == 2 && dims[1] == 0)) return plist;  // no data to protect
-  const hsize_t budget = std::max<hsize_t>(1, (hsize_t{1} << 20) / std::max<std::size_t>(elem, 1));
-  hsize_t chunk[2] = {dims[0], rank == 2 ? dims[1] : 1};
-  if (rank == 2) {
-    chunk[1] = std::min(chunk[1], budget);
-    chunk[0] = std::min(chunk[0], std::max<hsize_t>(1, budget / chunk[1]));
-  } else {
-    chunk[0] = std::min(chunk[0], budget);
+  if (dims.empty() || std::find(dims.begin(), dims.end(), hsize_t{0}) != dims.end()) return plist;  // no data to protect
+  // Whole trailing dimensions (rows, fields) first, within the budget.
+  hsize_t budget = std::max<hsize_t>(1, (hsize_t{1} << 20) / std::max<std::size_t>(elem, 1));
+  std::vector<hsize_t> chunk(dims.size());
+  for (std::size_t k = dims.size(); k-- > 0;) {
+    chunk[k] = std::min(dims[k], budget);
+    budget = std::max<hsize_t>(1, budget / chunk[k]);
   }
-  check(H5Pset_chunk(plist, rank, chunk), path, "set chunks of " + name);
+  check(H5Pset_chunk(plist, static_cast<int>(chunk.size()), chunk.data()), path, "set chunks of " + name);
   check(H5Pset_fletcher32(plist), path, "enable checksums of " + name);
   return plist;
 }
@@ -201,37 +201,48 @@ void File::ensure_group(const std::string& group) {
   check(g, where(), "create group " + group);
 }
 
-void File::write_raw(const std::string& name, hid_t type, const void* data, std::size_t rows, std::size_t cols,
-                     const std::string& units, const std::string& description) {
+void File::write_raw(const std::string& name, hid_t type, const void* data, const std::vector<hsize_t>& dims,
+                     const std::string& unit, const std::string& description) {
   ensure_group(parent_of(name));
-  const hsize_t dims[2] = {rows, cols};
-  const int rank = cols ? 2 : 1;
-  Handle space(H5Screate_simple(rank, dims, nullptr), H5Sclose);
+  Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
   check(space, where(), "create dataspace of " + name);
-  Handle plist(checksummed_layout(rank, dims, H5Tget_size(type), where(), name), H5Pclose);
+  Handle plist(checksummed_layout(dims, H5Tget_size(type), where(), name), H5Pclose);
   Handle d(H5Dcreate2(id_, name.c_str(), type, space, H5P_DEFAULT, plist, H5P_DEFAULT), H5Dclose);
   check(d, where(), "create dataset " + name);
-  if (rows > 0 && (cols > 0 || rank == 1))
+  if (std::find(dims.begin(), dims.end(), hsize_t{0}) == dims.end())
     check(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), where(), "write dataset " + name);
-  attr(name, "units", units);
+  attr(name, "unit", unit);
   attr(name, "description", description);
 }
 
 void File::write(const std::string& name, const std::vector<double>& v, const std::string& units,
                  const std::string& description) {
-  write_raw(name, H5T_NATIVE_DOUBLE, v.data(), v.size(), 0, units, description);
+  write_raw(name, H5T_NATIVE_DOUBLE, v.data(), {v.size()}, units, description);
 }
 void File::write(const std::string& name, const std::vector<int>& v, const std::string& units,
                  const std::string& description) {
-  write_raw(name, H5T_NATIVE_INT, v.data(), v.size(), 0, units, description);
+  write_raw(name, H5T_NATIVE_INT, v.data(), {v.size()}, units, description);
+}
+void File::write(const std::string& name, const std::vector<std::int64_t>& v, const std::string& units,
+                 const std::string& description) {
+  write_raw(name, H5T_NATIVE_INT64, v.data(), {v.size()}, units, description);
 }
 void File::write(const std::string& name, const std::vector<std::uint8_t>& v, const std::string& units,
                  const std::string& description) {
-  write_raw(name, H5T_NATIVE_UINT8, v.data(), v.size(), 0, units, description);
+  write_raw(name, H5T_NATIVE_UINT8, v.data(), {v.size()}, units, description);
 }
 void File::write_matrix(const std::string& name, const std::vector<double>& v, std::size_t rows, std::size_t cols,
                         const std::string& units, const std::string& description) {
-  write_raw(name, H5T_NATIVE_DOUBLE, v.data(), rows, cols, units, description);
+  write_raw(name, H5T_NATIVE_DOUBLE, v.data(), {rows, cols}, units, description);
+}
+void File::write_array(const std::string& name, const std::vector<double>& v, const std::vector<std::size_t>& shape,
+                       const std::string& unit, const std::string& description) {
+  const std::vector<hsize_t> dims(shape.begin(), shape.end());
+  std::size_t n = 1;
+  for (auto d : shape) n *= d;
+  if (n != v.size())
+    throw std::logic_error("h5::File::write_array " + name + ": " + std::to_string(v.size()) + " values for its shape");
+  write_raw(name, H5T_NATIVE_DOUBLE, v.data(), dims, unit, description);
 }
 void File::write_strings(const std::string& name, const std::vector<std::string>& v, const std::string& description) {
   std::size_t len = 1;
@@ -242,7 +253,7 @@ void File::write_strings(const std::string& name, const std::vector<std::string>
   check(type, where(), "create string type of " + name);
   check(H5Tset_size(type, len), where(), "size string type of " + name);
   check(H5Tset_strpad(type, H5T_STR_NULLTERM), where(), "pad string type of " + name);
-  write_raw(name, type, buf.data(), v.size(), 0, "1", description);
+  write_raw(name, type, buf.data(), {v.size()}, "1", description);
 }
 
 // Fixed- or variable-length strings (files from other tools may use either).
@@ -298,7 +309,7 @@ void File::write_scalar(const std::string& name, double v, const std::string& un
   Handle d(H5Dcreate2(id_, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
   check(d, where(), "create dataset " + name);
   check(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v), where(), "write dataset " + name);
-  attr(name, "units", units);
+  attr(name, "unit", units);
   attr(name, "description", description);
 }
 
@@ -335,6 +346,57 @@ std::vector<double> File::read_doubles(const std::string& name) const {
   return read_any<double>(id_, name, H5T_NATIVE_DOUBLE, path_);
 }
 std::vector<int> File::read_ints(const std::string& name) const { return read_any<int>(id_, name, H5T_NATIVE_INT, path_); }
+std::vector<std::int64_t> File::read_int64s(const std::string& name) const {
+  return read_any<std::int64_t>(id_, name, H5T_NATIVE_INT64, path_);
+}
+
+std::vector<std::size_t> File::shape(const std::string& name) const {
+  if (!exists(name)) throw InputError(path_ + ": missing dataset " + name);
+  Handle d(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose);
+  if (d < 0) throw InputError(path_ + ": " + name + " is not a dataset");
+  Handle s(H5Dget_space(d), H5Sclose);
+  const int rank = s < 0 ? -1 : H5Sget_simple_extent_ndims(s);
+  if (rank < 0) throw InputError(path_ + ": cannot read the shape of " + name);
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  if (rank > 0) H5Sget_simple_extent_dims(s, dims.data(), nullptr);
+  return {dims.begin(), dims.end()};
+}
+
+std::string File::type_class(const std::string& name) const {
+  if (!exists(name)) throw InputError(path_ + ": missing dataset " + name);
+  Handle d(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose);
+  if (d < 0) throw InputError(path_ + ": " + name + " is not a dataset");
+  Handle t(H5Dget_type(d), H5Tclose);
+  switch (H5Tget_class(t)) {
+    case H5T_INTEGER:
+      return "integer";
+    case H5T_FLOAT:
+      return "float";
+    case H5T_STRING:
+      return "string";
+    default:
+      return "other";
+  }
+}
+
+void File::read_row(const std::string& name, std::size_t k, std::vector<double>& out) const {
+  const auto dims = shape(name);
+  if (dims.empty() || k >= dims[0])
+    throw InputError(path_ + ": row " + std::to_string(k) + " of " + name + " requested but it has " +
+                     std::to_string(dims.empty() ? 0 : dims[0]));
+  std::size_t per_row = 1;
+  for (std::size_t i = 1; i < dims.size(); ++i) per_row *= dims[i];
+  out.resize(per_row);
+  Handle d(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose);
+  Handle fspace(H5Dget_space(d), H5Sclose);
+  std::vector<hsize_t> start(dims.size(), 0), count(dims.begin(), dims.end());
+  start[0] = k;
+  count[0] = 1;
+  herr_t st = H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+  Handle mspace(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), H5Sclose);
+  if (st >= 0 && per_row > 0) st = H5Dread(d, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, out.data());
+  if (st < 0) throw InputError(path_ + ": cannot read row " + std::to_string(k) + " of " + name + " (damaged?): " + hdf5_cause());
+}
 std::vector<std::uint8_t> File::read_bytes(const std::string& name) const {
   return read_any<std::uint8_t>(id_, name, H5T_NATIVE_UINT8, path_);
 }
@@ -396,25 +458,40 @@ long File::read_attr_integer(const std::string& object, const std::string& name,
   return static_cast<long>(v);
 }
 
-Table::Table(File& f, const std::string& name, std::size_t cols, const std::string& units,
+Table::Table(File& f, const std::string& name, std::size_t cols, const std::string& unit,
              const std::string& description, std::size_t chunk_rows)
-    : file_(f.where()), name_(name), cols_(cols) {
+    : Table(f, name, std::vector<std::size_t>{cols}, Type::f64, unit, description, chunk_rows) {}
+
+Table::Table(File& f, const std::string& name, const std::vector<std::size_t>& row_shape, Type type,
+             const std::string& unit, const std::string& description, std::size_t chunk_rows)
+    : file_(f.where()), name_(name), type_(type), row_shape_(row_shape) {
   f.ensure_group(parent_of(name));
-  hsize_t dims[2] = {0, cols}, maxdims[2] = {H5S_UNLIMITED, cols}, chunk[2] = {chunk_rows, cols};
-  Handle space(H5Screate_simple(2, dims, maxdims), H5Sclose);
+  cols_ = 1;
+  for (auto d : row_shape) cols_ *= d;
+  std::vector<hsize_t> dims{0}, maxdims{H5S_UNLIMITED}, chunk{chunk_rows};
+  for (auto d : row_shape) dims.push_back(d), maxdims.push_back(d), chunk.push_back(d);
+  const int rank = static_cast<int>(dims.size());
+  Handle space(H5Screate_simple(rank, dims.data(), maxdims.data()), H5Sclose);
   check(space, file_, "create dataspace of " + name);
   Handle plist(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
   check(plist, file_, "create properties of " + name);
-  check(H5Pset_chunk(plist, 2, chunk), file_, "set chunks of " + name);
+  check(H5Pset_chunk(plist, rank, chunk.data()), file_, "set chunks of " + name);
   check(H5Pset_fletcher32(plist), file_, "enable checksums of " + name);
-  dset_ = H5Dcreate2(f.id(), name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, plist, H5P_DEFAULT);
+  dset_ = H5Dcreate2(f.id(), name.c_str(), type == Type::f64 ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT64, space, H5P_DEFAULT,
+                     plist, H5P_DEFAULT);
   check(dset_, file_, "create table " + name);
-  f.attr(name, "units", units);
+  f.attr(name, "unit", unit);
   f.attr(name, "description", description);
 }
 
 Table::Table(Table&& o) noexcept
-    : file_(std::move(o.file_)), name_(std::move(o.name_)), dset_(o.dset_), cols_(o.cols_), rows_(o.rows_) {
+    : file_(std::move(o.file_)),
+      name_(std::move(o.name_)),
+      type_(o.type_),
+      row_shape_(std::move(o.row_shape_)),
+      dset_(o.dset_),
+      cols_(o.cols_),
+      rows_(o.rows_) {
   o.dset_ = -1;
 }
 
@@ -423,18 +500,29 @@ Table::~Table() {
 }
 
 void Table::append(const double* row) { append_rows(row, 1); }
+void Table::append(const std::int64_t* row) { append_rows(row, 1); }
 
 void Table::append_rows(const double* rows, std::size_t n) {
+  if (type_ != Type::f64) throw std::logic_error("h5::Table " + name_ + ": doubles appended to an integer table");
+  append_raw(rows, n, H5T_NATIVE_DOUBLE);
+}
+void Table::append_rows(const std::int64_t* rows, std::size_t n) {
+  if (type_ != Type::i64) throw std::logic_error("h5::Table " + name_ + ": integers appended to a float table");
+  append_raw(rows, n, H5T_NATIVE_INT64);
+}
+
+void Table::append_raw(const void* rows, std::size_t n, hid_t mem_type) {
   if (n == 0) return;
-  hsize_t newdims[2] = {rows_ + n, cols_};
-  check(H5Dset_extent(dset_, newdims), file_, "extend table " + name_);
+  std::vector<hsize_t> newdims{rows_ + n}, start{rows_}, count{n};
+  for (auto d : row_shape_) newdims.push_back(d), start.push_back(0), count.push_back(d);
+  check(H5Dset_extent(dset_, newdims.data()), file_, "extend table " + name_);
   Handle fspace(H5Dget_space(dset_), H5Sclose);
   check(fspace, file_, "get dataspace of " + name_);
-  hsize_t start[2] = {rows_, 0}, count[2] = {n, cols_};
-  check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr), file_, "select rows of " + name_);
-  Handle mspace(H5Screate_simple(2, count, nullptr), H5Sclose);
+  check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr), file_,
+        "select rows of " + name_);
+  Handle mspace(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), H5Sclose);
   check(mspace, file_, "create dataspace of " + name_);
-  check(H5Dwrite(dset_, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, rows), file_, "append to table " + name_);
+  check(H5Dwrite(dset_, mem_type, mspace, fspace, H5P_DEFAULT, rows), file_, "append to table " + name_);
   rows_ += n;
 }
 

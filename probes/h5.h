@@ -1,6 +1,6 @@
 #pragma once
-/// A thin RAII layer over the HDF5 C API: every dataset carries `units` and `description`
-/// (DESIGN §5), and a file is written under a temporary name and renamed when complete.
+/// A thin RAII layer over the HDF5 C API: every dataset carries `unit` (H5MD's name) and
+/// `description` (DESIGN §5), and a file is written under a temporary name and renamed when complete.
 #include <hdf5.h>
 
 #include <cstdint>
@@ -43,11 +43,16 @@ class File {
              const std::string& description);
   void write(const std::string& name, const std::vector<int>& v, const std::string& units,
              const std::string& description);
+  void write(const std::string& name, const std::vector<std::int64_t>& v, const std::string& units,
+             const std::string& description);
   void write(const std::string& name, const std::vector<std::uint8_t>& v, const std::string& units,
              const std::string& description);
   /// A row-major 2D dataset of rows × cols doubles.
   void write_matrix(const std::string& name, const std::vector<double>& v, std::size_t rows, std::size_t cols,
                     const std::string& units, const std::string& description);
+  /// A row-major dataset of doubles of any rank (`shape`, slowest first).
+  void write_array(const std::string& name, const std::vector<double>& v, const std::vector<std::size_t>& shape,
+                   const std::string& unit, const std::string& description);
   /// A 1D dataset of fixed-length strings (padded to the longest).
   void write_strings(const std::string& name, const std::vector<std::string>& v, const std::string& description);
   std::vector<std::string> read_strings(const std::string& name) const;
@@ -60,6 +65,13 @@ class File {
 
   std::vector<double> read_doubles(const std::string& name) const;
   std::vector<int> read_ints(const std::string& name) const;
+  std::vector<std::int64_t> read_int64s(const std::string& name) const;
+  /// The dimensions of a dataset, slowest first (empty for a scalar); InputError if missing.
+  std::vector<std::size_t> shape(const std::string& name) const;
+  /// "integer", "float", "string" or "other": the class of the dataset's stored type.
+  std::string type_class(const std::string& name) const;
+  /// Row `k` of the first dimension alone (all further dimensions, row-major) into `out`.
+  void read_row(const std::string& name, std::size_t k, std::vector<double>& out) const;
   std::vector<std::uint8_t> read_bytes(const std::string& name) const;
   double read_scalar(const std::string& name) const;
   std::string read_attr_string(const std::string& object, const std::string& name) const;
@@ -71,31 +83,46 @@ class File {
  private:
   File(hid_t id, std::string path, std::string tmp) : id_(id), path_(std::move(path)), tmp_(std::move(tmp)) {}
   void write_attr(const std::string& object, const std::string& name, hid_t type, const void* value);
-  void write_raw(const std::string& name, hid_t type, const void* data, std::size_t rows, std::size_t cols,
-                 const std::string& units, const std::string& description);
+  void write_raw(const std::string& name, hid_t type, const void* data, const std::vector<hsize_t>& dims,
+                 const std::string& unit, const std::string& description);
   hid_t id_ = -1;
   std::string path_;
   std::string tmp_;  // non-empty for a writer not yet committed
 };
 
-/// An extendible, chunked 2D table of doubles (rows appended over time).
+/// An extendible, chunked table: rows of a fixed shape appended over time (a time series).
 class Table {
  public:
+  enum class Type { f64, i64 };
+  /// Rows of `cols` doubles: a T × cols dataset.
   Table(File& f, const std::string& name, std::size_t cols, const std::string& units,
         const std::string& description, std::size_t chunk_rows = 256);
+  /// Rows of shape `row_shape` (empty: one value per row, a 1D dataset of T values).
+  Table(File& f, const std::string& name, const std::vector<std::size_t>& row_shape, Type type,
+        const std::string& unit, const std::string& description, std::size_t chunk_rows = 256);
   Table(Table&& o) noexcept;
   Table(const Table&) = delete;
   ~Table();
-  /// Appends one row of `cols` values.
+  /// Appends one row of `cols()` values.
   void append(const double* row);
+  void append(const std::int64_t* row);
   void append(const std::vector<double>& row) { append(row.data()); }
   /// Appends `n` rows at once (row-major, n × cols values).
   void append_rows(const double* rows, std::size_t n);
+  void append_rows(const std::int64_t* rows, std::size_t n);
   std::size_t rows() const { return rows_; }
+  /// Values per row.
   std::size_t cols() const { return cols_; }
+  Type type() const { return type_; }
+  /// The shape of one row (empty: one value).
+  const std::vector<std::size_t>& row_shape() const { return row_shape_; }
+  const std::string& name() const { return name_; }
 
  private:
+  void append_raw(const void* rows, std::size_t n, hid_t mem_type);
   std::string file_, name_;  // for messages
+  Type type_ = Type::f64;
+  std::vector<std::size_t> row_shape_;
   hid_t dset_ = -1;
   std::size_t cols_ = 0, rows_ = 0;
 };

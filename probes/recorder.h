@@ -1,11 +1,12 @@
 #pragma once
-/// The run recorder: an observer of the response engine that writes run.h5 (probes/run_file.h)
-/// and events.jsonl. It only reads the engine's state (STYLE practice 7).
+/// The run recorder: an observer of the response engine that writes run.h5 (through
+/// io/run_file.h's writer) and events.jsonl. It only reads the engine's state (STYLE practice 7).
 #include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "io/run_file.h"
 #include "probes/coarse_grain.h"
 #include "probes/events.h"
 #include "probes/h5.h"
@@ -16,15 +17,7 @@
 namespace granwave {
 
 /// One recorded event (DESIGN §4): engine events and per-probe A, B, A', B'.
-struct RunEvent {
-  std::string kind;   ///< perturb, A, B, A', B', front, front', equilibrium, hybrid_fallback, max_time, unstable
-  long step = 0;
-  double time = 0.0;  ///< [s]
-  int probe = -1;     ///< probe index, −1 for engine events
-  double value = 0.0; ///< [unit]
-  std::string rule;   ///< the rule that fired, with its parameter values
-  std::string unit;   ///< unit of value: N/m (probe events: σ_yy), N (a force), J (an energy)
-};
+using RunEvent = io::RunEvent;
 
 struct RecorderSetup {
   probes::CellGrid grid;               ///< cells centred on the perturbed grain
@@ -32,6 +25,8 @@ struct RecorderSetup {
   probes::EventRules rules;
   std::vector<probes::ResponseContext> contexts;  ///< one per probe
   bool snapshots = false;
+  /// Every grain's state with every k-th field snapshot (the first included); 0 = none.
+  int grain_snapshot_every = 0;
 };
 
 /// The run loop's own state between steps (besides the engine's): what a resume needs.
@@ -73,7 +68,8 @@ class RunRecorder {
 
   /// Samples every probe (σ response, kinetic energy) and feeds the online detectors.
   void sample(const ResponseEngine& e);
-  /// Stores the whole coarse-grained response field.
+  /// Stores the whole coarse-grained response field, and with every grain_snapshot_every-th
+  /// one every grain's position, displacement, velocity and response force.
   void snapshot(const ResponseEngine& e);
   /// Adds an engine event.
   void event(RunEvent ev);
@@ -82,7 +78,7 @@ class RunRecorder {
   /// Flushes to disk if the last flush is older than `seconds` of wall time.
   void flush_if_due(double seconds = 5.0);
   /// Writes the final static field, per-contact changes and the event table, then renames the
-  /// file: run.h5 when complete, run.<status>.h5 otherwise (so it never looks complete, and an
+  /// file: run.h5 (and run.xdmf describing it) when complete, run.<status>.h5 otherwise (so it never looks complete, and an
   /// earlier complete run.h5 survives). With `loop` (an interrupted run) the file also holds the
   /// resume state. Returns the path written.
   std::string finish(const ResponseEngine& e, const std::string& status, const LoopState* loop = nullptr);
@@ -107,11 +103,6 @@ class RunRecorder {
   const std::vector<probes::Stress>& probe_stress(const ResponseEngine& e);
 
  private:
-  struct NamedTable {
-    const char* name;
-    h5::Table* table;
-  };
-  std::vector<NamedTable> tables() const;
   void write_resume_state(h5::File& f, const ResponseEngine& e, const LoopState& loop) const;
 
   std::string dir_;
@@ -119,11 +110,12 @@ class RunRecorder {
   Provenance provenance_;
   std::string reference_hash_;
   std::string resumed_from_;
-  std::unique_ptr<h5::File> file_;
   RecorderSetup setup_;
+  std::unique_ptr<io::RunWriter> writer_;
   std::unique_ptr<probes::ResponseStress> stress_;
   std::vector<probes::OnlineEventDetector> detectors_;
-  std::unique_ptr<h5::Table> t_time_, t_step_, t_sxx_, t_syy_, t_sxy_, t_ke_, s_time_, s_xx_, s_yy_, s_xy_;
+  long snapshots_taken_ = 0;
+  io::GrainState grains_;  // one grain snapshot, reused
   std::vector<double> row_xx_, row_yy_, row_xy_;  // one sample's probe values [N/m], reused
   std::vector<RunEvent> events_;
   std::chrono::steady_clock::time_point last_flush_;

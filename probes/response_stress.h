@@ -37,6 +37,8 @@ class ResponseStress {
   /// reference contacts near one), for the benchmarks.
   std::size_t walked() const { return near_changes_.size() + near_ref_.size(); }
   const CellGrid& grid() const { return grid_; }
+  /// The reference stress σ^ref on the grid [N/m], compression positive.
+  const StressField& reference_field() const { return ref_field_; }
 
  private:
   /// The reference dyads on the segments displaced by factor·u: the dyads are fixed, only the

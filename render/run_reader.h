@@ -1,6 +1,6 @@
 #pragma once
-/// Reads the granwave files the pictures are drawn from — packing.h5 and run.h5 (DESIGN §5,
-/// probes/run_file.h) — into the render library's plain structs. Nothing here draws; the
+/// Reads the granwave files the pictures are drawn from — packing.h5 and run.h5 (DESIGN §5; run.h5
+/// through io/run_file.h's reader) — into the render library's plain structs. Nothing here draws; the
 /// readers only look at the files (STYLE practice 7) and throw InputError naming the file and
 /// the dataset when something is missing or inconsistent.
 #include <cstddef>
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "probes/h5.h"
+#include "io/run_file.h"
 #include "render/cell_field.h"
 #include "render/packing2d.h"
 
@@ -51,7 +51,7 @@ struct ResponseGrid {
 /// grid never has to fit in memory at once.
 class RunReader {
  public:
-  /// Opens `path`; throws InputError unless it is a run.h5 with /reference and /grid.
+  /// Opens `path`; throws InputError unless it is a run.h5 of this layout (io::RunFile).
   explicit RunReader(const std::string& path);
 
   const std::string& path() const { return path_; }
@@ -64,10 +64,8 @@ class RunReader {
 
   const ResponseGrid& grid() const { return grid_; }
 
-  /// The reference packing with its contacts and forces (/reference). The box comes from /box
-  /// (or /grid@lx, ly); files written before those existed take it from a packing.h5 beside them
-  /// with as many grains, else the x period is inferred from the contacts that cross the
-  /// periodic seam. `box_note` says which.
+  /// The reference packing with its contacts and forces (/reference) in the box /box.
+  /// `box_note` says where the box came from.
   Packing2D reference(std::string* box_note = nullptr) const;
 
   /// Whether the final state (/static) is present (an interrupted run may lack it).
@@ -79,9 +77,9 @@ class RunReader {
   std::vector<ContactChange> force_changes() const;
 
   /// Number of stored snapshots (0 without /snapshots).
-  std::size_t snapshot_count() const { return snapshot_times_.size(); }
+  std::size_t snapshot_count() const { return file_.snapshot_times().size(); }
   /// [s] time of each snapshot.
-  const std::vector<double>& snapshot_times() const { return snapshot_times_; }
+  const std::vector<double>& snapshot_times() const { return file_.snapshot_times(); }
   /// Snapshot k of one component, read alone from the file.
   CellField snapshot(std::size_t k, StressComponent c) const;
   /// Snapshot k's values only (row-major ny × nx), into `out` (resized).
@@ -89,14 +87,8 @@ class RunReader {
 
  private:
   std::string path_;
-  h5::File file_;
+  io::RunFile file_;
   ResponseGrid grid_;
-  std::vector<double> snapshot_times_;
 };
-
-/// The grain centres' x period inferred from reference contacts that cross the periodic seam
-/// (|Δx| larger than half the extent of the grains): each gives Lx = |Δx| + √((Ri+Rj)² − Δy²),
-/// exact up to the (tiny) overlap; the median is returned, 0 if no contact crosses.
-double infer_period_x(const Packing2D& packing);
 
 }  // namespace granwave::render

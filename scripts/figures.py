@@ -3,7 +3,7 @@
 
 Usage: figures.py [--out DIR] FILE.h5 [FILE.h5 ...]      (normally run by `granwave figures`)
 
-Each file is recognised by what it holds (DESIGN §5, probes/run_file.h):
+Each file is recognised by what it holds (DESIGN §5, io/run_file.h):
   packing.h5   /grains, /stats                 -> Fig. 2: Z and phi against p (needs >= 2 packings)
   run.h5       /reference, /probes, /events,   -> Fig. 3a: sigma_yy(t) at the probes, A B A' B' marked
                /static, /grid                  -> Fig. 4a: static sigma_xx, sigma_yy, sigma_xy profiles
@@ -77,11 +77,14 @@ def column(f, name):
 
 
 def units(f, name, default="?"):
-    return attr(f[name], "units", default) if name in f else default
+    return attr(f[name], "unit", default) if name in f else default
 
 
 def slug(name):
     return re.sub(r"[^A-Za-z0-9_.-]+", "_", name).strip("_") or "x"
+
+
+RUN_LAYOUT = 2  # the run.h5 layout version these figures read (io/run_file.h run_file::layout_version)
 
 
 class Input:
@@ -99,6 +102,11 @@ class Input:
             self.kind = "packing"
         elif "reference/x" in f or "probes/time" in f:
             self.kind = "run"
+            version = f.attrs.get("layout_version")
+            if version is None or int(version) != RUN_LAYOUT:
+                found = "1" if version is None else str(int(version))
+                raise BadInput(f"{path}: run.h5 layout version {found}; these figures read layout version "
+                               f"{RUN_LAYOUT} (io/run_file.h): rerun 'granwave run' on its scene to rewrite it")
         elif "granwave_version" in f.attrs or "scene_name" in f.attrs:
             self.kind = "analysis"
         else:
@@ -222,7 +230,7 @@ def fig3a(inp, out, written, skipped):
     legend_ax.legend(handles, labels, fontsize=8, loc="center")
     if has_map:
         static_map(fig.add_subplot(grid[0, 1]), f, pos, colours)
-    fy = f.attrs.get("force_y_N", f.attrs.get("force_y", None))  # bare name: files of earlier versions
+    fy = f.attrs.get("force_y_N")
     force = f", f = {abs(float(fy)):.3g} N" if fy is not None else ""
     where = f"{nprobe} probes"
     if pos is not None and len(pos) == nprobe and np.all(pos[:, 0] == pos[0, 0]):
@@ -394,7 +402,7 @@ def generic_profiles(inp):
             found["error"][comp] = v
         else:
             found["sim"][comp] = v
-            found["unit"] = attr(ds, "units", found["unit"])
+            found["unit"] = attr(ds, "unit", found["unit"])
     if not found or not found["sim"]:
         return None
     keep = [d > 0 for d in found["depths"]]
@@ -575,7 +583,7 @@ def analysis_spectra(inp):
             if a.shape[0] != len(fr):
                 continue
             a = a.T
-        found.append({"group": parent_name, "frequency": fr, "amplitude": a, "unit": attr(amp, "units", "?"),
+        found.append({"group": parent_name, "frequency": fr, "amplitude": a, "unit": attr(amp, "unit", "?"),
                       "name": amp.name.rsplit("/", 1)[-1], "window": attr(amp, "window")})
     return found
 

@@ -40,6 +40,7 @@ struct ProbeSpec {
   std::string positions = "1,-2;1,-4;1,-6;1,-8";  ///< probe cells "x,y;x,y" in units of l from the force
   int every = 10;                     ///< sample the probes every k steps [-]
   int snapshot_every = 0;             ///< whole-field snapshot every m steps; 0 = none [-]
+  int grain_snapshot_every = 0;       ///< every grain's state with every k-th field snapshot; 0 = none [-]
   double snapshot_until = 50e-6;      ///< no snapshots after this time: the wave is gone by then [s]
 };
 

@@ -4,11 +4,10 @@
 #include <cmath>
 #include <random>
 
-#include "analysis/analysis_file.h"
 #include "analysis/elastic.h"
 #include "granwave_version.h"
 #include "probes/coarse_grain.h"
-#include "probes/h5.h"
+#include "io/run_file.h"
 #include "sim/errors.h"
 
 namespace granwave::test {
@@ -50,22 +49,6 @@ probes::ResponseField write_synthetic_run(const std::string& path, const Synthet
   for (auto* v : {&sxx, &syy, &sxy})
     for (double& s : *v) s = (s + sp.noise * gauss(rng)) * f / l;  // [N/m]
 
-  h5::File file = h5::File::create(path);
-  file.attr("/", "granwave_version", std::string(GRANWAVE_VERSION));
-  file.attr("/", "git_hash", std::string(GRANWAVE_GIT_HASH));
-  file.attr("/", "scene_name", std::string("synthetic"));
-  file.attr("/", "scene", sp.scene_text);
-  file.attr("/", "seed", sp.seed);
-  file.attr("/", "command", std::string("write_synthetic_run"));
-  file.attr("/", "status", sp.status);
-  file.attr("/", "force_grain", 0L);
-  file.attr("/", "force_x_N", 0.0);
-  file.attr("/", "force_y_N", -f);
-  file.attr("/", "mean_force_N", f * 1e6);
-  file.attr("/", "timestep_s", sp.dt / 10);
-  file.attr("/", "friction", sp.rough ? 0.3 : 0.0);
-  file.attr("/", "damping_per_s", 2e4);
-
   // Reference grains: the perturbed grain, a touching pair across the periodic seam, one row of
   // wall grains at each wall, and a mobile grain touching each wall grain.
   const double radius = 0.1e-3;
@@ -86,23 +69,6 @@ probes::ResponseField write_synthetic_run(const std::string& path, const Synthet
       fn.push_back(f * 1e6);
     }
   }
-  file.write("/reference/x", gx, "m", "grain centre x");
-  file.write("/reference/y", gy, "m", "grain centre y");
-  file.write("/reference/radius", gr, "m", "grain radius");
-  file.write("/reference/is_wall", wall, "1", "1 = frozen wall grain");
-  file.write("/reference/contact_i", ci, "1", "first grain of each reference contact");
-  file.write("/reference/contact_j", cj, "1", "second grain of each reference contact");
-  file.write("/reference/fn", fn, "N", "normal force of each reference contact");
-
-  file.ensure_group("/grid");
-  file.attr("/grid", "cell", l);
-  file.attr("/grid", "origin_x", ox);
-  file.attr("/grid", "origin_y", oy);
-  file.attr("/grid", "ix_min", static_cast<long>(grid.ix_min));
-  file.attr("/grid", "iy_min", static_cast<long>(grid.iy_min));
-  file.attr("/grid", "nx", static_cast<long>(grid.nx));
-  file.attr("/grid", "ny", static_cast<long>(grid.ny));
-
   // Probe series.
   const std::size_t P = sp.probes.size(), T = static_cast<std::size_t>(std::max(sp.samples, 2));
   std::vector<double> pos, time(T), step(T), ke(T, 0.0), txx(T * P), tyy(T * P), txy(T * P);
@@ -141,22 +107,30 @@ probes::ResponseField write_synthetic_run(const std::string& path, const Synthet
     c.wall_distance = wd;
     c.sign = py < 0 ? 1 : -1;
   }
-  file.write_matrix("/probes/position", pos, P, 2, "l", "probe cells (x, y) relative to the force, y upward");
-  file.write("/probes/time", time, "s", "sample times, t = 0: force switched on");
-  file.write("/probes/step", step, "1", "step of each sample");
-  file.write_matrix("/probes/sigma_xx", txx, T, P, "N/m", "response sigma_xx at the probes");
-  file.write_matrix("/probes/sigma_yy", tyy, T, P, "N/m", "response sigma_yy at the probes");
-  file.write_matrix("/probes/sigma_xy", txy, T, P, "N/m", "response sigma_xy at the probes");
-  file.write("/probes/kinetic_energy", ke, "J", "kinetic energy");
+  const io::RunGrid rgrid{l, ox, oy, grid.ix_min, grid.iy_min, grid.nx, grid.ny, sp.lx * l, sp.strip_height * l};
+  io::RunWriter w(path, {gx, gy, gr, wall, ci, cj, fn}, rgrid, pos, nullptr, io::RunSeries{P, false, false});
+  h5::File& file = w.file();
+  file.attr("/", "granwave_version", std::string(GRANWAVE_VERSION));
+  file.attr("/", "git_hash", std::string(GRANWAVE_GIT_HASH));
+  file.attr("/", "scene_name", std::string("synthetic"));
+  file.attr("/", "scene", sp.scene_text);
+  file.attr("/", "seed", sp.seed);
+  file.attr("/", "command", std::string("write_synthetic_run"));
+  file.attr("/", "status", sp.status);
+  file.attr("/", "force_grain", 0L);
+  file.attr("/", "force_x_N", 0.0);
+  file.attr("/", "force_y_N", -f);
+  file.attr("/", "mean_force_N", f * 1e6);
+  file.attr("/", "timestep_s", sp.dt / 10);
+  file.attr("/", "friction", sp.rough ? 0.3 : 0.0);
+  file.attr("/", "damping_per_s", 2e4);
 
-  const std::size_t rows = static_cast<std::size_t>(ny), cols = static_cast<std::size_t>(grid.nx);
-  file.write_matrix("/static/sigma_xx", sxx, rows, cols, "N/m", "final response sigma_xx");
-  file.write_matrix("/static/sigma_yy", syy, rows, cols, "N/m", "final response sigma_yy");
-  file.write_matrix("/static/sigma_xy", sxy, rows, cols, "N/m", "final response sigma_xy");
-  file.write("/static/ux", std::vector<double>(gx.size(), 0.0), "m", "final displacement x");
-  file.write("/static/uy", std::vector<double>(gx.size(), 0.0), "m", "final displacement y");
-  file.write("/static/dfn", std::vector<double>(fn.size(), 0.0), "N", "change of normal force per reference contact");
-  file.write("/static/dft", std::vector<double>(fn.size(), 0.0), "N", "change of tangential force per reference contact");
+  for (std::size_t i = 0; i < T; ++i) {
+    const auto row = [&](const std::vector<double>& v) { return std::vector<double>(v.begin() + i * P, v.begin() + (i + 1) * P); };
+    w.sample(time[i], static_cast<long>(step[i]), ke[i], row(txx), row(tyy), row(txy));
+  }
+  w.write_static({sxx, syy, sxy}, std::vector<double>(gx.size(), 0.0), std::vector<double>(gx.size(), 0.0),
+                 std::vector<double>(fn.size(), 0.0), std::vector<double>(fn.size(), 0.0));
 
   // Events: what the online detector reports, fed sample by sample.
   std::vector<std::string> kinds{"perturb"}, rules{"force switched on"};
@@ -184,13 +158,12 @@ probes::ResponseField write_synthetic_run(const std::string& path, const Synthet
   ev_time.push_back(time.back());
   ev_probe.push_back(-1);
   ev_value.push_back(0.0);
-  analysis::write_strings(file, "/events/kind", kinds, "1", "event kind");
-  analysis::write_strings(file, "/events/rule", rules, "1", "the rule that fired");
-  file.write("/events/step", ev_step, "1", "step of the event");
-  file.write("/events/time", ev_time, "s", "time of the event");
-  file.write("/events/probe", ev_probe, "1", "probe index, -1: none");
-  file.write("/events/value", ev_value, "N/m", "stress at the event");
-  file.commit();
+  std::vector<io::RunEvent> events;
+  for (std::size_t k = 0; k < kinds.size(); ++k)
+    events.push_back({kinds[k], static_cast<long>(ev_step[k]), ev_time[k], static_cast<int>(ev_probe[k]), ev_value[k],
+                      rules[k], k == 0 ? "N" : "N/m"});
+  io::RunWriter::write_events(file, "/events", events);
+  w.commit(path);
   return field;
 }
 

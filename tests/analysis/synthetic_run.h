@@ -10,7 +10,7 @@
 
 namespace granwave::test {
 
-/// A synthetic run.h5 written exactly as probes/run_file.h lays it out: /static is an elastic strip
+/// A synthetic run.h5 written through the recorder's writer (io/run_file.h): /static is an elastic strip
 /// solution (analysis/elastic.h) plus Gaussian noise; each probe sees a step response whose front
 /// arrives at distance/c after `delay`, overshoots to a peak A, relaxes to B, rises again at the
 /// reflection off the wall on its side (distance + 2·wall distance)/c, and settles (B'), with a

@@ -85,7 +85,7 @@ TEST(ReadRun, SyntheticRunGeometryFieldAndEvents) {
   const ga::RunData run = ga::read_run((dir / "run.h5").string());
   EXPECT_EQ(run.info.status, "complete");
   EXPECT_NEAR(run.info.lx, 41 * spec.cell, 1e-12);
-  EXPECT_EQ(run.info.lx_source, "reference contacts across the periodic seam");
+  EXPECT_EQ(run.info.lx_source, "/box");
   EXPECT_NEAR(run.info.wall_bottom, -20.0, 1e-9);
   EXPECT_NEAR(run.info.wall_top, 20.0, 1e-9);
   EXPECT_NEAR(run.info.force(), spec.force, 1e-18);
@@ -389,8 +389,8 @@ TEST(WriteAnalysis, ThreeFilesWithValidJsonAndDocumentedKeys) {
   EXPECT_NE(report.str().find("m/s"), std::string::npos);
 
   const auto h5 = granwave::h5::File::open((dir / "out" / "analysis.h5").string());
-  EXPECT_EQ(h5.read_attr_string("/statics/fwhm", "units"), "l");
-  EXPECT_EQ(h5.read_attr_string("/waves/spectrum/frequency", "units"), "Hz");
+  EXPECT_EQ(h5.read_attr_string("/statics/fwhm", "unit"), "l");
+  EXPECT_EQ(h5.read_attr_string("/waves/spectrum/frequency", "unit"), "Hz");
   EXPECT_NEAR(h5.read_scalar("/waves/speed/envelope/speed"), spec.wave_speed, 0.01 * spec.wave_speed);
   EXPECT_EQ(h5.read_strings("/fits/below/best").size(), 19u);
 }

@@ -25,7 +25,7 @@ TEST(PrepareStage, RecordsEachPhaseTimeInStatsWithItsUnit) {
   for (const std::string phase : {"gas", "compress", "servo", "newton"}) {
     const std::string name = "/stats/" + phase + "_seconds";
     ASSERT_TRUE(f.exists(name)) << name;
-    EXPECT_EQ(f.read_attr_string(name, "units"), "s") << name;
+    EXPECT_EQ(f.read_attr_string(name, "unit"), "s") << name;
     const double t = f.read_scalar(name);
     EXPECT_GE(t, 0.0) << name;
     sum += t;

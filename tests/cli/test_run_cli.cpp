@@ -52,7 +52,7 @@ TEST(RunCli, RecordsACompleteRunFile) {
   ASSERT_EQ(run(std::string(GRANWAVE_BINARY) + " run " + scene + " --out " + dir), 0);
   auto f = granwave::h5::File::open(dir + "/run.h5");
   EXPECT_EQ(f.read_attr_string("/", "status"), "complete");
-  EXPECT_EQ(f.read_attr_string("/probes/sigma_yy", "units"), "N/m");
+  EXPECT_EQ(f.read_attr_string("/probes/sigma_yy", "unit"), "N/m");
   const auto t = f.read_doubles("/probes/time");
   const auto s = f.read_doubles("/probes/sigma_yy");
   EXPECT_GT(t.size(), 10u);

@@ -51,8 +51,11 @@ def main(xdmf, path):
     reader = XDMFReader(FileNames=[xdmf])
     reader.UpdatePipelineInformation()
     times = np.asarray(reader.TimestepValues)
-    want = h5["/snapshots/time"][:].ravel()
+    want = h5["/snapshots/time"][:]
+    assert want.ndim == 1, want.shape
     assert times.shape == want.shape and np.array_equal(times, want), (times[:3], want[:3])
+    grain_times = h5["/grain_snapshots/time"][:] if "/grain_snapshots" in h5 else np.zeros(0)
+    assert set(grain_times) <= set(want), "grain snapshots are taken with field snapshots"
     g = h5["/grid"].attrs
     nx, ny, cell = int(g["nx"]), int(g["ny"]), float(g["cell"])
     x0 = float(g["origin_x"]) + int(g["ix_min"]) * cell
@@ -60,16 +63,18 @@ def main(xdmf, path):
     for k in (0, len(times) // 2, len(times) - 1):
         reader.UpdatePipeline(times[k])
         b = blocks(sm.Fetch(reader))
-        assert set(b) == {"stress", "static", "grains"}, set(b)
+        # The grain snapshots' block shows at their own times (checked below).
+        assert set(b) - {"grain_snapshots"} == {"stress", "static", "grains"}, set(b)
         img = b["stress"]
         assert img.GetDimensions() == (nx, ny, 1), img.GetDimensions()
         assert np.allclose(img.GetOrigin(), (x0, y0, 0.0), rtol=0, atol=1e-15), img.GetOrigin()
         assert np.allclose(img.GetSpacing()[:2], (cell, cell), rtol=1e-15), img.GetSpacing()
         for c in ("sigma_xx", "sigma_yy", "sigma_xy"):
             got = np.asarray(dsa.WrapDataObject(img).PointData[c])
-            assert np.array_equal(got, h5["/snapshots/" + c][k]), (c, k)
-            st = np.asarray(dsa.WrapDataObject(b["static"]).PointData[c])
-            assert np.array_equal(st, h5["/static/" + c][:].ravel()), c
+            assert np.array_equal(got, h5["/snapshots/" + c][k].ravel()), (c, k)
+            st = dsa.WrapDataObject(b["static"]).PointData
+            assert np.array_equal(np.asarray(st[c]), h5["/static/" + c][:].ravel()), c
+            assert np.array_equal(np.asarray(st["reference_" + c]), h5["/reference/" + c][:].ravel()), c
     grains = dsa.WrapDataObject(b["grains"])
     pts = np.asarray(grains.Points)
     assert np.array_equal(pts[:, 0], h5["/reference/x"][:]) and np.array_equal(pts[:, 1], h5["/reference/y"][:])
@@ -77,7 +82,19 @@ def main(xdmf, path):
     u = np.asarray(grains.PointData["u"])
     assert np.array_equal(u[:, 0], h5["/static/ux"][:]) and np.array_equal(u[:, 1], h5["/static/uy"][:])
     assert not np.any(u[:, 2])
-    print("OK: %d snapshots of %d x %d cells, %d grains" % (len(times), nx, ny, pts.shape[0]))
+    # The grains as points at each grain snapshot: positions then, radius, u, velocity, force change.
+    for j, t in enumerate(grain_times):
+        reader.UpdatePipeline(t)
+        g = dsa.WrapDataObject(blocks(sm.Fetch(reader))["grain_snapshots"])
+        p = np.asarray(g.Points)
+        want = h5["/grain_snapshots/position"][j]
+        assert p.shape == (want.shape[0], 3) and np.array_equal(p[:, :2], want) and not np.any(p[:, 2]), j
+        assert np.array_equal(np.asarray(g.PointData["radius"]), h5["/reference/radius"][:]), j
+        for v in ("displacement", "velocity", "force_change"):
+            got = np.asarray(g.PointData[v])
+            assert got.shape == p.shape and np.array_equal(got[:, :2], h5["/grain_snapshots/" + v][j]), (v, j)
+    print("OK: %d snapshots of %d x %d cells, %d grains, %d grain snapshots" % (len(times), nx, ny, pts.shape[0],
+                                                                              len(grain_times)))
 
 
 if __name__ == "__main__":

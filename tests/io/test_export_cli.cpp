@@ -220,9 +220,14 @@ TEST(ExportCli, LammpsRerunsAFrictionlessTransient) {
 
 TEST(ExportCli, ParaViewReadsTheRunAsATimeSeries) {
   if (!have("pvbatch")) GTEST_SKIP() << "ParaView's pvbatch (Debian packages paraview, python3-paraview) is not installed";
-  const fs::path h5 = run_of("xdmf", "--set run.max_time=4e-6 --set probes.snapshot_every=20");
-  ASSERT_EQ(run(gw() + " export " + h5.string() + " --format xdmf"), 0);
+  const fs::path h5 =
+      run_of("xdmf", "--set run.max_time=4e-6 --set probes.snapshot_every=20 --set probes.grain_snapshot_every=2");
   const fs::path xdmf = h5.parent_path() / "run.xdmf";
+  // The run writes it beside run.h5; export writes the same again.
+  ASSERT_TRUE(fs::exists(xdmf));
+  const fs::path again = h5.parent_path() / "exported.xdmf";
+  ASSERT_EQ(run(gw() + " export " + h5.string() + " --format xdmf --out " + again.string()), 0);
+  EXPECT_EQ(granwave::test::slurp(again), granwave::test::slurp(xdmf));
   // The XML refers to the run file beside it by its relative name.
   EXPECT_NE(granwave::test::slurp(xdmf).find(">run.h5:/snapshots/sigma_yy<"), std::string::npos);
   const std::string script = std::string(GRANWAVE_SOURCE_DIR) + "/tests/io/read_xdmf.py ";
@@ -233,6 +238,46 @@ TEST(ExportCli, ParaViewReadsTheRunAsATimeSeries) {
   ASSERT_EQ(run(gw() + " export " + an.string() + " --format xdmf"), 0);
   EXPECT_EQ(run("pvbatch " + script + (h5.parent_path() / "analysis.xdmf").string() + " " + an.string()), 0);
   EXPECT_EQ(run(gw() + " export " + an.string() + " --format xyz"), 2);  // fields, no grains
+}
+
+// run.h5 as h5py sees it: H5MD-like series (time and step beside each), units, shapes, integers.
+TEST(RunFile, LayoutReadBackWithH5py) {
+  if (run("/usr/bin/python3 -c 'import h5py'") != 0) GTEST_SKIP() << "/usr/bin/python3 has no h5py (python3-h5py)";
+  const fs::path h5 =
+      run_of("layout", "--set run.max_time=3e-6 --set probes.snapshot_every=20 --set probes.grain_snapshot_every=3");
+  const std::string script = std::string(GRANWAVE_SOURCE_DIR) + "/tests/io/check_run_layout.py ";
+  EXPECT_EQ(run("/usr/bin/python3 " + script + h5.string()), 0)
+      << "see: /usr/bin/python3 " << script << h5.string();
+  const File f = File::open(h5.string());
+  const auto s = f.shape("/snapshots/time");
+  ASSERT_EQ(s.size(), 1u);
+  // Grain snapshots with every 3rd field snapshot, the first included.
+  EXPECT_EQ(f.shape("/grain_snapshots/time").at(0), (s[0] + 2) / 3);
+}
+
+// A run.h5 of the layout before version 2 is refused by every reader, naming its layout and
+// what to do, with exit code 2.
+TEST(RunFile, EarlierLayoutIsABadInputNamingItsVersion) {
+  const auto d = granwave::test::fresh_dir("io_export", "old_layout");
+  const std::string old = (d / "run.h5").string();
+  {
+    File f = File::create(old);
+    f.attr("/", "granwave_version", std::string("0.9.0"));
+    f.attr("/", "scene", std::string("name = \"old\"\n"));
+    f.attr("/", "status", std::string("complete"));
+    f.write("/reference/x", std::vector<double>{0.0, 1e-3}, "m", "x");
+    f.write("/static/ux", std::vector<double>{0.0, 0.0}, "m", "ux");
+    f.write_matrix("/probes/time", {0.0, 1e-6}, 2, 1, "s", "sample times");
+    f.commit();
+  }
+  const std::string err = (d / "err.txt").string();
+  for (const std::string& cmd : {gw() + " analyze " + old + " --quiet", gw() + " render " + old,
+                                 gw() + " export " + old + " --format xdmf", gw() + " export " + old + " --format xyz"}) {
+    EXPECT_EQ(std::system((cmd + " > /dev/null 2> " + err).c_str()) >> 8, 2) << cmd;
+    const std::string text = granwave::test::slurp(err);
+    EXPECT_NE(text.find("layout version 1"), std::string::npos) << cmd << ": " << text;
+    EXPECT_NE(text.find("Rerun 'granwave run'"), std::string::npos) << cmd << ": " << text;
+  }
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// The run.h5 / packing.h5 readers against a synthetic file written as probes/run_file.h says.
+// The run.h5 / packing.h5 readers against a synthetic file written through io/run_file.h's writer.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -63,30 +63,27 @@ TEST(RunReader, TakesTheBoxOfTheRun) {
   EXPECT_EQ(note, "box from /box");
 }
 
-TEST(RunReader, InfersThePeriodFromSeamContactsWithoutABox) {
+TEST(RunReader, RefusesARunOfTheEarlierLayoutNamingItsVersion) {
   const test::TempFolder tmp;
-  const auto& dir = tmp.path;
-  const std::string path = (dir / "run.h5").string();
-  test::write_synthetic_run(path, /*box=*/false);
-  std::string note;
-  const Packing2D p = RunReader(path).reference(&note);
-  EXPECT_TRUE(p.periodic_x);
-  // The lattice's period, up to the 0.1 % overlap the estimate ignores.
-  EXPECT_NEAR(p.lx, SyntheticLattice::lx(), 2e-3 * SyntheticLattice::spacing);
-  EXPECT_NE(note.find("inferred"), std::string::npos) << note;
-  EXPECT_EQ(p.contacts.size(), SyntheticLattice().ci.size());
-}
-
-TEST(RunReader, TakesTheBoxOfAPackingBesideIt) {
-  const test::TempFolder tmp;
-  const auto& dir = tmp.path;
-  test::write_synthetic_run((dir / "run.h5").string(), /*box=*/false);
-  test::write_synthetic_packing((dir / "packing.h5").string());
-  std::string note;
-  const Packing2D p = RunReader((dir / "run.h5").string()).reference(&note);
-  EXPECT_DOUBLE_EQ(p.lx, SyntheticLattice::lx());
-  EXPECT_DOUBLE_EQ(p.ly, SyntheticLattice::ly());
-  EXPECT_NE(note.find("packing.h5"), std::string::npos) << note;
+  const std::string path = (tmp.path / "run.h5").string();
+  {
+    // What granwave wrote before layout 2: no layout_version, times as (T, 1).
+    auto f = h5::File::create(path);
+    f.attr("/", "granwave_version", std::string("0.9.0"));
+    f.attr("/", "scene", std::string("name = \"old\"\n"));
+    f.write("/reference/x", std::vector<double>{0.0}, "m", "x");
+    f.write_matrix("/probes/time", {0.0, 1e-6}, 2, 1, "s", "sample times");
+    f.commit();
+  }
+  try {
+    RunReader r(path);
+    FAIL() << "read a run.h5 of layout version 1";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("layout version 1"), std::string::npos) << what;
+    EXPECT_NE(what.find("0.9.0"), std::string::npos) << what;
+    EXPECT_NE(what.find("Rerun 'granwave run'"), std::string::npos) << what;
+  }
 }
 
 TEST(RunReader, ReadsAPackingPicture) {

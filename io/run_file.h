@@ -1,0 +1,221 @@
+#pragma once
+/// run.h5 (DESIGN §5): its layout, its one writer (the recorder and the test fixtures write
+/// through it) and its one reader (analysis, render, export, info, figures' layout check).
+///
+/// Layout version 2 follows H5MD where it fits: every time series sits in a group with its own
+/// `time` [s] and `step` (int64) datasets of the same length T, every dataset carries `unit` and
+/// `description` attributes, counts and indices are integers, fields keep their shape.
+///
+///   /                      attrs: layout = "granwave run", layout_version = 2, granwave_version,
+///                                 git_hash, scene_name, scene (resolved TOML), seed, command,
+///                                 status = complete | interrupted | unstable, force_grain,
+///                                 force_x_N, force_y_N, mean_force_N, timestep_s, friction,
+///                                 damping_per_s, force_amplitude, static_solve_s (the suffix is the unit)
+///   /box                   (2)        [m]   Lx (periodic), Ly
+///   /grid                  attrs: cell [m], origin_x, origin_y [m] (centre of the perturbed grain),
+///                                 ix_min, iy_min, nx, ny, lx, ly [m]; cell (ix, iy) is centred at
+///                                 origin + (ix, iy)·cell
+///   /reference/x, y, radius (N) [m];  is_wall (N) uint8;  contact_i, contact_j (C) int32;  fn (C) [N]
+///   /reference/sigma_xx, sigma_yy, sigma_xy  (ny, nx) [N/m]  coarse-grained σ^ref, compression > 0
+///   /probes/position       (P, 2)     [l]   probe cells (x, y) from the force, y upward
+///   /probes/time (T) [s], step (T) int64;  sigma_xx, sigma_yy, sigma_xy (T, P) [N/m]
+///                          (σ^per − σ^ref, compression > 0);  kinetic_energy (T) [J]
+///   /snapshots/time (S) [s], step (S) int64;  sigma_xx, sigma_yy, sigma_xy (S, ny, nx) [N/m]
+///   /grain_snapshots/time (G) [s], step (G) int64;  position (G, N, 2) [m] (reference + u),
+///                          displacement (G, N, 2) [m], velocity (G, N, 2) [m/s],
+///                          force_change (G, N, 2) [N] (response force on each grain)
+///   /static/sigma_xx, sigma_yy, sigma_xy  (ny, nx) [N/m] final response field
+///   /static/ux, uy (N) [m];  dfn, dft (C) [N] per reference contact
+///   /events/kind, rule, unit (E) strings;  step (E) int64;  time (E) [s];  probe (E) int32 (−1: none);
+///                          value (E) [its row's unit]
+///   /resume                (run.interrupted.h5, run.checkpoint.h5) what `run --resume` needs
+///
+/// A file without layout_version (granwave before layout 2) is refused with InputError naming
+/// its layout and what to do: rerun `granwave run` (the scene is in its `scene` attribute).
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "probes/h5.h"
+
+namespace granwave::run_file {
+inline const std::string status_complete = "complete";
+inline const std::string status_interrupted = "interrupted";
+inline const std::string status_unstable = "unstable";
+/// The layout this granwave writes and reads (root attribute layout_version).
+constexpr long layout_version = 2;
+}  // namespace granwave::run_file
+
+namespace granwave::io {
+
+/// The response grid (/grid): cell (ix, iy) is centred at origin + (ix, iy)·cell.
+struct RunGrid {
+  double cell = 0.0;                      ///< [m] side l
+  double origin_x = 0.0, origin_y = 0.0;  ///< [m] centre of cell (0, 0): the perturbed grain
+  int ix_min = 0, iy_min = 0, nx = 0, ny = 0;
+  double lx = 0.0, ly = 0.0;              ///< [m] the box (also /box)
+  std::size_t size() const { return static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny); }
+};
+
+/// The reference packing (/reference, /box).
+struct RunReference {
+  std::vector<double> x, y, radius;       ///< [m]
+  std::vector<std::uint8_t> is_wall;      ///< 1 = frozen wall grain
+  std::vector<int> contact_i, contact_j;  ///< touching pairs
+  std::vector<double> fn;                 ///< [N] their normal forces
+};
+
+/// A field on the grid, row-major (iy − iy_min)·nx + (ix − ix_min) [N/m].
+struct GridStress {
+  std::vector<double> xx, yy, xy;
+};
+
+/// One grain snapshot: every grain's state, interleaved (x, y) per grain.
+struct GrainState {
+  std::vector<double> position;      ///< [m] reference + u, N × 2
+  std::vector<double> displacement;  ///< [m] u, N × 2
+  std::vector<double> velocity;      ///< [m/s] N × 2
+  std::vector<double> force_change;  ///< [N] response force, N × 2
+};
+
+/// One row of /events (DESIGN §4).
+struct RunEvent {
+  std::string kind;   ///< perturb, A, B, A', B', front, front', equilibrium, hybrid_fallback, max_time, unstable
+  long step = 0;
+  double time = 0.0;  ///< [s]
+  int probe = -1;     ///< probe index, −1 for engine events
+  double value = 0.0; ///< [unit]
+  std::string rule;   ///< the rule that fired, with its parameter values
+  std::string unit;   ///< unit of value: N/m (probe events: σ_yy), N (a force), J (an energy), 1 (a count)
+};
+
+/// InputError unless `f` is of this granwave's run layout (root layout_version): a file of an
+/// earlier layout is named with its version and what to do.
+void check_layout(const h5::File& f);
+/// The event table under `group` of `f` (/events, /resume/events).
+std::vector<RunEvent> read_events(const h5::File& f, const std::string& group);
+
+/// Which time series a run file holds.
+struct RunSeries {
+  std::size_t probes = 0;
+  bool snapshots = false;
+  bool grain_snapshots = false;
+};
+
+/// Writes a run file: `<path>.tmp` until commit (h5::File). The constructor writes the layout
+/// version, the reference, grid, box and probe positions and opens the time series.
+class RunWriter {
+ public:
+  RunWriter(const std::string& path, const RunReference& ref, const RunGrid& grid,
+            const std::vector<double>& probe_position, const GridStress* reference_stress, RunSeries series);
+  ~RunWriter();
+
+  /// The file, for provenance, root attributes and the resume state.
+  h5::File& file() { return *file_; }
+  /// One probe sample: `xx`, `yy`, `xy` hold one value per probe [N/m].
+  void sample(double time, long step, double kinetic_energy, const std::vector<double>& xx,
+              const std::vector<double>& yy, const std::vector<double>& xy);
+  void snapshot(double time, long step, const GridStress& field);
+  void grain_snapshot(double time, long step, const GrainState& state);
+  /// The final state (/static).
+  void write_static(const GridStress& field, const std::vector<double>& ux, const std::vector<double>& uy,
+                    const std::vector<double>& dfn, const std::vector<double>& dft);
+  /// The event table under `group` (/events, /resume/events). std::logic_error for an event without a unit.
+  static void write_events(h5::File& f, const std::string& group, const std::vector<RunEvent>& events);
+
+  /// Copies every time series so far into `to` (a checkpoint).
+  void copy_series(h5::File& to) const;
+  /// Appends the time series of `from` (a checkpoint or interrupted file) to this file's, which
+  /// must be empty; InputError naming `from` if they do not fit.
+  void append_series(const h5::File& from);
+  std::size_t samples() const;
+
+  /// Closes the series and renames the file to `final_path`.
+  void commit(const std::string& final_path);
+
+ private:
+  std::vector<h5::Table*> tables() const;
+  std::unique_ptr<h5::File> file_;
+  RunGrid grid_;
+  std::size_t grains_ = 0;
+  std::unique_ptr<h5::Table> p_time_, p_step_, p_ke_, p_xx_, p_yy_, p_xy_;
+  std::unique_ptr<h5::Table> s_time_, s_step_, s_xx_, s_yy_, s_xy_;
+  std::unique_ptr<h5::Table> g_time_, g_step_, g_pos_, g_u_, g_v_, g_f_;
+};
+
+/// The root attributes of a run file.
+struct RunAttributes {
+  std::string scene_name, scene_text, status, granwave_version, git_hash, command;
+  long seed = 0;
+  double force_x = 0.0, force_y = 0.0;  ///< [N] the point force
+  double mean_force = 0.0;              ///< [N] ⟨f⟩ of the reference (NaN if absent)
+  double timestep = 0.0;                ///< [s] (NaN if absent)
+  double friction = 0.0;                ///< [-]
+  double damping = 0.0;                 ///< [1/s] (NaN if absent)
+  std::optional<std::size_t> force_grain;
+};
+
+/// The probe time series (/probes): sigma_* are T × P row-major [N/m].
+struct ProbeSeries {
+  std::vector<double> position;  ///< [l] P × 2
+  std::vector<double> time;      ///< [s] T
+  std::vector<std::int64_t> step;
+  std::vector<double> kinetic_energy;  ///< [J] T
+  std::vector<double> sigma_xx, sigma_yy, sigma_xy;
+  std::size_t probes() const { return position.size() / 2; }
+};
+
+/// A run file opened for reading. Every accessor checks shapes against the grid and the grains
+/// and throws InputError naming the file and the dataset.
+class RunFile {
+ public:
+  /// Opens `path`: InputError unless it is a run file of layout_version 2.
+  explicit RunFile(const std::string& path);
+  const std::string& path() const { return file_.path(); }
+  const h5::File& file() const { return file_; }
+
+  RunAttributes attributes() const;
+  const RunGrid& grid() const { return grid_; }
+  std::size_t grains() const { return grains_; }
+  RunReference reference() const;
+  bool has_reference_stress() const;
+  GridStress reference_stress() const;
+
+  bool has_probes() const;
+  ProbeSeries probes() const;
+
+  /// Snapshot times [s] (empty without /snapshots); one field at a time from the file.
+  const std::vector<double>& snapshot_times() const { return snapshot_times_; }
+  /// Row k of /snapshots/<component> ("sigma_xx", …), ny × nx row-major, into `out`.
+  void read_snapshot(std::size_t k, const std::string& component, std::vector<double>& out) const;
+
+  const std::vector<double>& grain_snapshot_times() const { return grain_times_; }
+  GrainState grain_snapshot(std::size_t k) const;
+
+  bool has_static() const;
+  bool has_force_changes() const;
+  /// /static/<component> (ny × nx) [N/m].
+  std::vector<double> static_field(const std::string& component) const;
+  std::vector<double> static_displacement_x() const { return grain_vector("/static/ux"); }
+  std::vector<double> static_displacement_y() const { return grain_vector("/static/uy"); }
+  /// /static/dfn or dft: one per reference contact [N].
+  std::vector<double> contact_change(const std::string& name) const;
+
+  bool has_events() const { return file_.exists("/events/kind"); }
+  std::vector<RunEvent> events() const { return read_events(file_, "/events"); }
+
+ private:
+  std::vector<double> grain_vector(const std::string& name) const;
+  h5::File file_;
+  RunGrid grid_;
+  std::size_t grains_ = 0;
+  std::vector<double> snapshot_times_, grain_times_;
+};
+
+/// "sigma_xx", "sigma_yy", "sigma_xy": the components as the datasets name them.
+inline const char* const stress_components[3] = {"sigma_xx", "sigma_yy", "sigma_xy"};
+
+}  // namespace granwave::io
