@@ -386,8 +386,17 @@ void File::read_row(const std::string& name, std::size_t k, std::vector<double>&
                      std::to_string(dims.empty() ? 0 : dims[0]));
   std::size_t per_row = 1;
   for (std::size_t i = 1; i < dims.size(); ++i) per_row *= dims[i];
-  out.resize(per_row);
   Handle d(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose);
+  {
+    // A damaged header can claim rows of any length: the file must store at least one of them
+    // before memory is allocated for it.
+    Handle type(H5Dget_type(d), H5Tclose);
+    const std::size_t size = type < 0 ? 0 : H5Tget_size(type);
+    if (size == 0 || H5Dget_storage_size(d) / size < per_row)
+      throw InputError(path_ + ": dataset " + name + " claims rows of " + std::to_string(per_row) +
+                       " values but the file does not hold them (damaged or truncated file)");
+  }
+  out.resize(per_row);
   Handle fspace(H5Dget_space(d), H5Sclose);
   std::vector<hsize_t> start(dims.size(), 0), count(dims.begin(), dims.end());
   start[0] = k;

@@ -17,6 +17,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 
 #include "analysis/analysis_file.h"
 #include "analysis/report.h"
@@ -155,16 +156,21 @@ TEST(ReadRun, MissingOrGarbledFilesAreInputErrors) {
     std::ofstream(dir / "garbled.h5") << "this is not HDF5\n";
   }
   EXPECT_THROW(ga::read_run((dir / "garbled.h5").string()), granwave::InputError);
-  {
-    auto f = granwave::h5::File::create((dir / "empty.h5").string());
-    f.attr("/", "scene", std::string("name = \"x\"\n"));
-    f.commit();
-  }
-  try {
-    ga::read_run((dir / "empty.h5").string());
-    FAIL() << "expected InputError";
-  } catch (const granwave::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("force_x"), std::string::npos) << e.what();
+  // A run file of the earlier layout (no layout_version), and one of this layout with nothing in it.
+  for (const auto& [name, version, message] : {std::tuple{"old.h5", 0L, "layout version 1"},
+                                                std::tuple{"empty.h5", 2L, "no /reference/x"}}) {
+    {
+      auto f = granwave::h5::File::create((dir / name).string());
+      f.attr("/", "scene", std::string("name = \"x\"\n"));
+      if (version) f.attr("/", "layout_version", version);
+      f.commit();
+    }
+    try {
+      ga::read_run((dir / name).string());
+      ADD_FAILURE() << "expected InputError for " << name;
+    } catch (const granwave::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
   }
 }
 

@@ -1,6 +1,6 @@
-// libFuzzer harness: the readers of run.h5 — analysis/run_data.cpp read_run (`analyze`, `green`)
-// and render/run_reader.cpp RunReader (`render`: grid, reference packing, static field, force
-// changes, every snapshot).
+// libFuzzer harness: the readers of run.h5 — analysis/run_data.cpp read_run (`analyze`, `green`),
+// render/run_reader.cpp RunReader (`render`: grid, reference packing, static field, force
+// changes, every snapshot) and what else io/run_file.h's RunFile reads (grain snapshots).
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -25,6 +25,10 @@ void read_for_render(const std::string& path) {
   std::vector<double> row;
   for (std::size_t k = 0; k < run.snapshot_count(); ++k)
     for (auto c : {StressComponent::xx, StressComponent::yy, StressComponent::xy}) run.read_snapshot_values(k, c, row);
+  const granwave::io::RunFile file(path);
+  for (std::size_t k = 0; k < file.grain_snapshot_times().size(); ++k) file.grain_snapshot(k);
+  if (file.has_reference_stress()) file.reference_stress();
+  if (file.has_probes()) file.probes();
 }
 }  // namespace
 

@@ -47,8 +47,10 @@ TEST(H5FuzzInputs, DamagedFilesAreInputErrors) {
       {"fuzz_run_h5", "crash-attr-huge-grid-nx.h5", "read_run", read_run, "/grid@nx must be an integer in"},
       {"fuzz_run_h5", "crash-attr-huge-grid-nx.h5", "RunReader", run_reader, "/grid@nx must be an integer in"},
       {"fuzz_run_h5", "crash-attr-huge-seed.h5", "read_run", read_run, "/@seed must be an integer in"},
-      {"fuzz_run_h5", "crash-events-huge-step.h5", "read_run", read_run, "/events row 0"},
-      {"fuzz_run_h5", "crash-attr-huge-grid-lx.h5", "read_run", read_run, "is wider than the"},
+      // Steps stored as 1e300 were cast to long; layout 2 stores integers and refuses anything else.
+      {"fuzz_run_h5", "crash-events-float-step.h5", "read_run", read_run, "/events/step must hold integers"},
+      // /box of 1e300 m: the period is checked against the grid before any cell is placed.
+      {"fuzz_run_h5", "crash-box-huge-lx.h5", "read_run", read_run, "is wider than the"},
       {"fuzz_packing_h5", "crash-stats-huge-rattlers.h5", "read_packing_h5", read_packing, "/stats/rattlers is not a count"},
       // /grains/y claims 2^40 values that were never stored: 8 TB were allocated before reading.
       {"fuzz_packing_h5", "crash-unstored-grains-y.h5", "read_packing_h5", read_packing,
