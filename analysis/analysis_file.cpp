@@ -15,6 +15,7 @@
 #include "analysis/report.h"
 #include "analysis/summary.h"
 #include "granwave_version.h"
+#include "io/xdmf.h"
 #include "probes/h5.h"
 #include "sim/errors.h"
 
@@ -241,6 +242,8 @@ std::vector<std::string> write_analysis(const Analysis& a, const std::string& di
   if (ec) throw InputError(dir + ": cannot create the folder: " + ec.message());
   const std::string h5 = dir + "/analysis.h5", js = dir + "/summary.json", md = dir + "/report.md";
   write_h5(a, h5);
+  // ParaView opens the profiles and the elastic references through analysis.xdmf (it points into analysis.h5).
+  io::write_analysis_xdmf(h5, dir + "/analysis.xdmf");
   write_text(js, summary_text(a));
   write_text(md, report_markdown(a));
   return {h5, js, md};

@@ -16,8 +16,8 @@ namespace granwave::analysis {
 void write_strings(h5::File& file, const std::string& name, const std::vector<std::string>& values,
                    const std::string& units, const std::string& description);
 
-/// Writes <dir>/analysis.h5, <dir>/summary.json and <dir>/report.md, each under a temporary name
-/// renamed when complete. Returns the three paths.
+/// Writes <dir>/analysis.h5 (and analysis.xdmf describing it for ParaView), <dir>/summary.json and
+/// <dir>/report.md, each under a temporary name renamed when complete. Returns the paths of the three.
 std::vector<std::string> write_analysis(const Analysis& analysis, const std::string& dir);
 
 }  // namespace granwave::analysis

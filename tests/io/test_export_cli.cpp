@@ -235,7 +235,9 @@ TEST(ExportCli, ParaViewReadsTheRunAsATimeSeries) {
   // The analysis of the same run: its rows and the elastic references.
   const fs::path an = h5.parent_path() / "analysis.h5";
   ASSERT_EQ(run("OMP_NUM_THREADS=1 " + gw() + " analyze " + h5.string() + " --quiet"), 0);
-  ASSERT_EQ(run(gw() + " export " + an.string() + " --format xdmf"), 0);
+  // analyze writes analysis.xdmf beside analysis.h5; export writes the same.
+  ASSERT_EQ(run(gw() + " export " + an.string() + " --format xdmf --out " + (h5.parent_path() / "an.xdmf").string()), 0);
+  EXPECT_EQ(granwave::test::slurp(h5.parent_path() / "an.xdmf"), granwave::test::slurp(h5.parent_path() / "analysis.xdmf"));
   EXPECT_EQ(run("pvbatch " + script + (h5.parent_path() / "analysis.xdmf").string() + " " + an.string()), 0);
   EXPECT_EQ(run(gw() + " export " + an.string() + " --format xyz"), 2);  // fields, no grains
 }
