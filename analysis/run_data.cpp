@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "analysis/number_text.h"
+#include "io/h5.h"
 #include "probes/coarse_grain.h"
 #include "sim/errors.h"
 

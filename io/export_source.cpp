@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "io/h5.h"
+#include "io/packing_io.h"
 #include "io/run_file.h"
-#include "probes/h5.h"
-#include "probes/packing_io.h"
 #include "sim/errors.h"
 
 namespace granwave::io {

@@ -39,7 +39,7 @@
 #include <string>
 #include <vector>
 
-#include "probes/h5.h"
+#include "io/h5.h"
 
 namespace granwave::run_file {
 inline const std::string status_complete = "complete";

@@ -6,6 +6,7 @@
 
 #include "analysis/elastic.h"
 #include "granwave_version.h"
+#include "io/h5.h"
 #include "probes/coarse_grain.h"
 #include "io/run_file.h"
 #include "sim/errors.h"
