@@ -16,6 +16,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 
 #include "analysis/analysis_file.h"
 #include "analysis/report.h"
@@ -84,7 +85,7 @@ TEST(ReadRun, SyntheticRunGeometryFieldAndEvents) {
   const ga::RunData run = ga::read_run((dir / "run.h5").string());
   EXPECT_EQ(run.info.status, "complete");
   EXPECT_NEAR(run.info.lx, 41 * spec.cell, 1e-12);
-  EXPECT_EQ(run.info.lx_source, "reference contacts across the periodic seam");
+  EXPECT_EQ(run.info.lx_source, "/box");
   EXPECT_NEAR(run.info.wall_bottom, -20.0, 1e-9);
   EXPECT_NEAR(run.info.wall_top, 20.0, 1e-9);
   EXPECT_NEAR(run.info.force(), spec.force, 1e-18);
@@ -124,16 +125,21 @@ TEST(ReadRun, MissingOrGarbledFilesAreInputErrors) {
     std::ofstream(dir / "garbled.h5") << "this is not HDF5\n";
   }
   EXPECT_THROW(ga::read_run((dir / "garbled.h5").string()), granwave::InputError);
-  {
-    auto f = granwave::h5::File::create((dir / "empty.h5").string());
-    f.attr("/", "scene", std::string("name = \"x\"\n"));
-    f.commit();
-  }
-  try {
-    ga::read_run((dir / "empty.h5").string());
-    FAIL() << "expected InputError";
-  } catch (const granwave::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("force_x"), std::string::npos) << e.what();
+  // A run file of the earlier layout (no layout_version), and one of this layout with nothing in it.
+  for (const auto& [name, version, message] : {std::tuple{"old.h5", 0L, "layout version 1"},
+                                                std::tuple{"empty.h5", 2L, "no /reference/x"}}) {
+    {
+      auto f = granwave::h5::File::create((dir / name).string());
+      f.attr("/", "scene", std::string("name = \"x\"\n"));
+      if (version) f.attr("/", "layout_version", version);
+      f.commit();
+    }
+    try {
+      ga::read_run((dir / name).string());
+      ADD_FAILURE() << "expected InputError for " << name;
+    } catch (const granwave::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
   }
 }
 
@@ -358,8 +364,8 @@ TEST(WriteAnalysis, ThreeFilesWithValidJsonAndDocumentedKeys) {
   EXPECT_NE(report.str().find("m/s"), std::string::npos);
 
   const auto h5 = granwave::h5::File::open((dir / "out" / "analysis.h5").string());
-  EXPECT_EQ(h5.read_attr_string("/statics/fwhm", "units"), "l");
-  EXPECT_EQ(h5.read_attr_string("/waves/spectrum/frequency", "units"), "Hz");
+  EXPECT_EQ(h5.read_attr_string("/statics/fwhm", "unit"), "l");
+  EXPECT_EQ(h5.read_attr_string("/waves/spectrum/frequency", "unit"), "Hz");
   EXPECT_NEAR(h5.read_scalar("/waves/speed/envelope/speed"), spec.wave_speed, 0.01 * spec.wave_speed);
   EXPECT_EQ(h5.read_strings("/fits/below/best").size(), 19u);
 }

@@ -25,18 +25,18 @@ TEST(PrepareStage, RecordsEachPhaseTimeInStatsWithItsUnit) {
   for (const std::string phase : {"gas", "compress", "servo", "newton"}) {
     const std::string name = "/stats/" + phase + "_seconds";
     ASSERT_TRUE(f.exists(name)) << name;
-    EXPECT_EQ(f.read_attr_string(name, "units"), "s") << name;
+    EXPECT_EQ(f.read_attr_string(name, "unit"), "s") << name;
     const double t = f.read_scalar(name);
     EXPECT_GE(t, 0.0) << name;
     sum += t;
   }
   EXPECT_GT(f.read_scalar("/stats/newton_seconds"), 0.0);
   EXPECT_LE(sum, f.read_scalar("/stats/wall_seconds"));
-  // and the work of each phase, counts (units "1"): the compression and the Newton always work.
+  // and the work of each phase, counts (unit "1"): the compression and the Newton always work.
   for (const std::string count : {"compress_fire_steps", "servo_fire_steps", "newton_iterations"}) {
     const std::string name = "/stats/" + count;
     ASSERT_TRUE(f.exists(name)) << name;
-    EXPECT_EQ(f.read_attr_string(name, "units"), "1") << name;
+    EXPECT_EQ(f.read_attr_string(name, "unit"), "1") << name;
     EXPECT_GE(f.read_scalar(name), 0.0) << name;
   }
   EXPECT_GT(f.read_scalar("/stats/compress_fire_steps"), 0.0);

@@ -12,7 +12,7 @@
 
 #include "../scratch_dir.h"
 #include "io/h5.h"
-#include "probes/run_file.h"
+#include "io/run_file.h"
 #include "tests/sim/sim_test_util.h"
 
 namespace granwave {
