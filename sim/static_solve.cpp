@@ -125,11 +125,7 @@ std::vector<int> grain_order(const Engine& e, const DofMap& map, GrainOrdering h
   std::vector<int> grain_of(n);
   for (std::size_t a = 0; a < map.dof.size(); ++a)
     if (map.dof[a] >= 0) grain_of[map.dof[a]] = static_cast<int>(a);
-#ifdef GRANWAVE_HAVE_CHOLMOD
-  if (how == GrainOrdering::automatic) how = GrainOrdering::metis;
-#else
   if (how == GrainOrdering::automatic) how = GrainOrdering::amd;
-#endif
   std::vector<int> perm(n);  // perm[new] = old, over the map's unknowns
   for (int d = 0; d < n; ++d) perm[d] = d;
   if (how != GrainOrdering::index && n > 0) {

@@ -43,7 +43,6 @@ probes::ResponseField write_synthetic_run(const std::string& path, const Synthet
   field.xx = sol.sigma_xx;
   field.yy = sol.sigma_yy;
   field.xy = sol.sigma_xy;
-  const int ny = grid.ny;
   std::mt19937_64 rng(sp.noise_seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::vector<double> sxx(field.xx), syy(field.yy), sxy(field.xy);
