@@ -1,4 +1,5 @@
 // granwave info: what a scene resolves to, or what an output file holds.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -7,29 +8,35 @@
 #include "cli/common.h"
 #include "cli/scene.h"
 #include "io/h5.h"
+#include "io/run_file.h"
 #include "sim/errors.h"
 
 namespace granwave::cli {
 namespace {
 
-// The numbers of a run.h5 a reader looks for first (README "granwave info"), with their units.
-void print_run(const h5::File& f) {
-  auto attr = [&](const char* name) { return f.has_attr("/", name) ? f.read_attr_double("/", name) : std::nan(""); };
-  if (f.has_attr("/", "status")) std::printf("%-22s %s\n", "status", f.read_attr_string("/", "status").c_str());
-  std::printf("%-22s %.6g s\n", "timestep", attr("timestep_s"));
-  std::printf("%-22s %.6g N (f/<f> = %.6g, <f> = %.6g N)\n", "force",
-              std::hypot(attr("force_x_N"), attr("force_y_N")), attr("force_amplitude"), attr("mean_force_N"));
-  if (f.exists("/probes/time")) {
-    const auto t = f.read_doubles("/probes/time");
-    if (!t.empty()) std::printf("%-22s %zu samples up to t = %.6g s\n", "probe series", t.size(), t.back());
+// The numbers of a run.h5 a reader looks for first (README "granwave info"), with their units,
+// through the one run reader (io/run_file.h): a run of an earlier layout is refused by name.
+void print_run(const std::string& path) {
+  const io::RunFile run(path);
+  const io::RunAttributes a = run.attributes();
+  if (!a.status.empty()) std::printf("%-22s %s\n", "status", a.status.c_str());
+  std::printf("%-22s %.6g s\n", "timestep", a.timestep);
+  const double f = std::hypot(a.force_x, a.force_y);
+  std::printf("%-22s %.6g N (f/<f> = %.6g, <f> = %.6g N)\n", "force", f, f / a.mean_force, a.mean_force);
+  if (run.file().has_attr("/", "static_solve_s"))
+    std::printf("%-22s %.3g s\n", "static solve", run.file().read_attr_double("/", "static_solve_s"));
+  if (run.has_probes()) {
+    const io::ProbeSeries p = run.probes();
+    if (!p.time.empty()) std::printf("%-22s %zu samples up to t = %.6g s\n", "probe series", p.time.size(), p.time.back());
   }
-  if (!f.exists("/events/kind")) return;
-  const auto kind = f.read_strings("/events/kind");
-  const auto step = f.read_doubles("/events/step"), time = f.read_doubles("/events/time");
-  std::printf("%-22s %zu\n", "events", kind.size());
-  if (!step.empty()) std::printf("%-22s %.0f\n", "steps", step.back());
-  for (std::size_t k = 0; k < kind.size() && k < time.size(); ++k)
-    if (kind[k] == "equilibrium") std::printf("%-22s %.6g s\n", "equilibrium at", time[k]);
+  if (!run.has_events()) return;
+  const std::vector<io::RunEvent> events = run.events();
+  long steps = 0;
+  for (const io::RunEvent& e : events) steps = std::max(steps, e.step);
+  std::printf("%-22s %zu\n", "events", events.size());
+  if (!events.empty()) std::printf("%-22s %ld\n", "steps", steps);
+  for (const io::RunEvent& e : events)
+    if (e.kind == "equilibrium") std::printf("%-22s %.6g s\n", "equilibrium at", e.time);
 }
 
 // The headline results of an analysis.h5: the wave speeds and the width slopes.
@@ -75,7 +82,7 @@ void register_info(CLI::App& app) {
         if (!f.exists(name)) continue;
         std::printf("%-22s %.6g %s\n", s, f.read_scalar(name), (f.has_attr(name, "unit") ? f.read_attr_string(name, "unit") : std::string()).c_str());
       }
-      if (f.exists("/probes") || f.exists("/events")) print_run(f);
+      if (f.exists("/probes") || f.exists("/events")) print_run(opts->input);
       if (f.exists("/waves") || f.exists("/statics")) print_analysis(f);
       return;
     }
