@@ -216,6 +216,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   ResponseEngine::LinearValidity lv;
   double solve_seconds = 0.0;
   const char* solver = "";
+  StaticTiming parts;
   auto solve_statically = [&](const std::string& how) {
     const auto t0 = std::chrono::steady_clock::now();
     StaticSolution sol = solve_static_response(pk.grains, pk.box, mat, rs.friction > 0.0, pf, pk.rattler);
@@ -226,6 +227,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
     // event's rule: the events of two identical runs stay the same bits.
     rec.attribute("static_solve_s", solve_seconds);
     solver = sol.solver;
+    parts = sol.seconds;
     lv = eng.linear_validity();
     std::ostringstream rule;
     rule << how << "direct solve K u = f (relative residual " << sol.residual << ", " << sol.refinements
@@ -236,7 +238,9 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
     return rule.str();
   };
   auto print_static = [&] {
-    std::printf("static solve    %.3g s (%s)\n", solve_seconds, solver);
+    std::printf("static solve    %.3g s (%s; CPU s: network %.3g, assembly %.3g, ordering %.3g, factorisation %.3g, "
+                "solve %.3g, refinement %.3g)\n",
+                solve_seconds, solver, parts.network, parts.assemble, parts.order, parts.factor, parts.solve, parts.refine);
     if (lv.opened + lv.sliding + lv.closed > 0)
       std::printf("linear regime   at f = %.3g N the full law would open %d, slide %d and close %d of the %d contacts; "
                   "the linear response ignores that (run.method = \"dynamic\" does not)\n",

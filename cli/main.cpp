@@ -1,4 +1,6 @@
 // granwave: record and analyse how a point force travels through a dense 2D granular packing.
+#include <malloc.h>
+
 #include <csignal>
 #include <cstdio>
 #include <exception>
@@ -61,6 +63,12 @@ class WrappingFormatter : public CLI::Formatter {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Large blocks from the heap, and freed memory kept for the next use: by default glibc maps
+  // every block over 128 kB afresh and returns it on free, so each use pays a page fault per
+  // 4 kB, and on this kind of virtual machine a fault costs microseconds. The static solve of
+  // N = 10⁴ spent 30–45 ms of its 105 ms there (bench/README.md §3). The results do not change.
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);  // [B] blocks up to 1 GiB from the heap
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);  // [B] keep up to 1 GiB of freed memory
   CLI::App app{"granwave " GRANWAVE_VERSION " (" GRANWAVE_GIT_HASH "): stress response of 2D granular packings"};
   app.formatter(std::make_shared<WrappingFormatter>());  // before the subcommands, which copy it
   app.require_subcommand(1);
