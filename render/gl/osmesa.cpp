@@ -60,13 +60,6 @@ void GlContext::release() {
   bound = nullptr;
 }
 
-void GlContext::read(std::uint8_t* rgba) {
-  make_current();
-  glFinish();
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
-}
-
 const char* GlContext::backend() { return "osmesa"; }
 
 }  // namespace granwave::render
