@@ -25,9 +25,9 @@ AnalysisOptions analysis_options(const EventSpec& events, const RunInfo& info);
 struct EnsembleInfo {
   std::vector<long> seeds;
   std::vector<std::string> runs;         ///< run files
-  probes::ScalarStats speed_envelope, speed_correlation, speed_front;  ///< [m/s] over realisations
-  probes::ScalarStats width_slope_below;  ///< [-] W/|y| of each realisation's own field
-  probes::ScalarStats lx, force_height, strip_height;  ///< [l] geometry over realisations
+  ScalarStats speed_envelope, speed_correlation, speed_front;  ///< [m/s] over realisations
+  ScalarStats width_slope_below;  ///< [-] W/|y| of each realisation's own field
+  ScalarStats lx, force_height, strip_height;  ///< [l] geometry over realisations
 };
 
 /// The analysis of a run (kind "run") or of an ensemble mean (kind "ensemble").

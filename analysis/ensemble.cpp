@@ -6,7 +6,7 @@
 
 #include "sim/errors.h"
 
-namespace granwave::probes {
+namespace granwave::analysis {
 
 namespace {
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
@@ -126,4 +126,4 @@ ResponseField average_fields(const std::vector<ResponseField>& fields) {
   return out;
 }
 
-}  // namespace granwave::probes
+}  // namespace granwave::analysis

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-namespace granwave::probes {
+namespace granwave::analysis {
 
 /// Running mean and variance of equally sized samples, point by point (Welford).
 class FieldAccumulator {
@@ -78,4 +78,4 @@ struct ResponseField {
 /// a field is malformed, or no cell is common to all.
 ResponseField average_fields(const std::vector<ResponseField>& fields);
 
-}  // namespace granwave::probes
+}  // namespace granwave::analysis

@@ -101,7 +101,7 @@ RunData read_run(const std::string& path) {
                      " cells of /grid");
 
   // Static field, per unit force.
-  probes::ResponseField& fld = run.field;
+  ResponseField& fld = run.field;
   fld.ix_min = ix_min;
   fld.iy_min = iy_min;
   fld.nx = nx;

@@ -60,7 +60,7 @@ void sanitise_errors(std::vector<Profile>& profiles) {
 
 const char* walls_name(bool rough) { return rough ? "rough" : "smooth"; }
 
-StaticAnalysis analyze_static(const probes::ResponseField& f, const Geometry& g, const AnalysisOptions& o) {
+StaticAnalysis analyze_static(const ResponseField& f, const Geometry& g, const AnalysisOptions& o) {
   f.validate("static field");
   if (!(g.lx > 0 && g.force_height > 0 && g.strip_height > g.force_height))
     throw InputError("static analysis: the geometry must have Lx > 0 and the force strictly between the walls (h0 = " +
@@ -129,9 +129,9 @@ StaticAnalysis analyze_static(const probes::ResponseField& f, const Geometry& g,
         sxy.push_back(s.xy);
       }
   std::sort(sa.symmetry.begin(), sa.symmetry.end(), [](const SymmetryAt& a, const SymmetryAt& b) { return a.distance < b.distance; });
-  sa.symmetry_xx = probes::scalar_stats(sxx);
-  sa.symmetry_yy = probes::scalar_stats(syy);
-  sa.symmetry_xy = probes::scalar_stats(sxy);
+  sa.symmetry_xx = scalar_stats(sxx);
+  sa.symmetry_yy = scalar_stats(syy);
+  sa.symmetry_xy = scalar_stats(sxy);
 
   // Elastic references: the layer (below the force only) and the strip, rough and smooth.
   std::vector<std::vector<double>> sim_xx, sim_yy, sim_xy;

@@ -78,7 +78,7 @@ struct StaticAnalysis {
   WidthSlope slope_below, slope_above;   ///< W/|y| of the simulation [-]
   bool single_peak = false;              ///< every analysed row has exactly one peak
   std::vector<SymmetryAt> symmetry;
-  probes::ScalarStats symmetry_xx, symmetry_yy, symmetry_xy;  ///< over the distances
+  ScalarStats symmetry_xx, symmetry_yy, symmetry_xy;  ///< over the distances
   std::vector<ReferenceComparison> references;  ///< layer_rough, layer_smooth, strip_rough, strip_smooth
   std::string follows;                   ///< "layer" or "strip" (the run's walls), by σ_yy
   std::string closest;                   ///< the reference (of the four) with the smallest rms_yy
@@ -88,7 +88,7 @@ struct StaticAnalysis {
 };
 
 /// Analyses a static field (one run's, or an ensemble mean with its errors).
-StaticAnalysis analyze_static(const probes::ResponseField& field, const Geometry& geometry,
+StaticAnalysis analyze_static(const ResponseField& field, const Geometry& geometry,
                               const AnalysisOptions& options = {});
 
 }  // namespace granwave::analysis

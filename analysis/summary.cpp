@@ -73,7 +73,7 @@ void slope_json(const WidthSlope& s, const std::string& prefix, Json& j) {
   j[prefix + "_points"] = s.n;
 }
 
-Json stats_json(const probes::ScalarStats& s) {
+Json stats_json(const ScalarStats& s) {
   Json j = Json::object();
   j["mean"] = s.mean;
   j["std_dev"] = s.std_dev;

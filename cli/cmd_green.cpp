@@ -113,7 +113,7 @@ bool realisation_complete(const Realisation& r) { return fs::exists(r.dir + "/ru
 /// What one realisation contributes to the ensemble.
 struct Outcome {
   analysis::Analysis analysis;
-  probes::ResponseField field;
+  analysis::ResponseField field;
   std::string run_path;
 };
 
@@ -462,7 +462,7 @@ void run_green(const GreenOptions& o) {
   // Every realisation is made (or, serially, is made here): gather them in order k = 0, 1, ...,
   // so the average is the same bits however they were made.
   Progress bar("green", !quiet);
-  std::vector<probes::ResponseField> fields;
+  std::vector<analysis::ResponseField> fields;
   std::vector<double> c_env, c_cc, c_front, slopes, lx, h0, height;
   analysis::EnsembleInfo ens;
   std::optional<analysis::Analysis> first;
@@ -501,18 +501,18 @@ void run_green(const GreenOptions& o) {
   e.kind = "ensemble";
   e.info = first->info;
   e.options = first->options;
-  ens.speed_envelope = probes::scalar_stats(c_env);
-  ens.speed_correlation = probes::scalar_stats(c_cc);
-  ens.speed_front = probes::scalar_stats(c_front);
-  ens.width_slope_below = probes::scalar_stats(slopes);
-  ens.lx = probes::scalar_stats(lx);
-  ens.force_height = probes::scalar_stats(h0);
-  ens.strip_height = probes::scalar_stats(height);
+  ens.speed_envelope = analysis::scalar_stats(c_env);
+  ens.speed_correlation = analysis::scalar_stats(c_cc);
+  ens.speed_front = analysis::scalar_stats(c_front);
+  ens.width_slope_below = analysis::scalar_stats(slopes);
+  ens.lx = analysis::scalar_stats(lx);
+  ens.force_height = analysis::scalar_stats(h0);
+  ens.strip_height = analysis::scalar_stats(height);
   e.geometry = first->geometry;
   e.geometry.lx = ens.lx.mean;
   e.geometry.force_height = ens.force_height.mean;
   e.geometry.strip_height = ens.strip_height.mean;
-  e.statics = analysis::analyze_static(probes::average_fields(fields), e.geometry, e.options);
+  e.statics = analysis::analyze_static(analysis::average_fields(fields), e.geometry, e.options);
   e.ensemble = ens;
   const auto paths = analysis::write_analysis(e, dir);
   bar.finish(std::to_string(n) + " realisations");

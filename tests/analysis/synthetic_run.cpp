@@ -13,7 +13,7 @@
 
 namespace granwave::test {
 
-probes::ResponseField write_synthetic_run(const std::string& path, const SyntheticRun& sp) {
+analysis::ResponseField write_synthetic_run(const std::string& path, const SyntheticRun& sp) {
   if (!(sp.force_height > 0 && sp.strip_height > sp.force_height)) throw InputError("synthetic run: need 0 < h0 < H");
   if (!(sp.lx >= 3)) throw InputError("synthetic run: need lx >= 3 l");
   const double l = sp.cell, f = sp.force;
@@ -34,7 +34,7 @@ probes::ResponseField write_synthetic_run(const std::string& path, const Synthet
   for (int iy = grid.iy_min; iy < grid.iy_min + grid.ny; ++iy)
     depths.push_back(std::clamp(-double(iy), pb.min_depth(), pb.max_depth()));
   const analysis::elastic::StressProfile sol = analysis::elastic::solve(pb, x, depths);
-  probes::ResponseField field;
+  analysis::ResponseField field;
   field.ix_min = grid.ix_min;
   field.iy_min = grid.iy_min;
   field.nx = grid.nx;

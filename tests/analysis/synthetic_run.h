@@ -49,6 +49,6 @@ struct SyntheticRun {
 };
 
 /// Writes `path` (atomically); returns the stored static field per unit force (before noise).
-probes::ResponseField write_synthetic_run(const std::string& path, const SyntheticRun& spec);
+analysis::ResponseField write_synthetic_run(const std::string& path, const SyntheticRun& spec);
 
 }  // namespace granwave::test

@@ -26,7 +26,6 @@
 #include "tests/analysis/synthetic_run.h"
 
 namespace ga = granwave::analysis;
-namespace gp = granwave::probes;
 namespace gt = granwave::test;
 namespace fs = std::filesystem;
 
@@ -80,7 +79,7 @@ TEST(Summary, NonFiniteNumbersAreNullAndTheTextIsAlwaysJson) {
 TEST(ReadRun, SyntheticRunGeometryFieldAndEvents) {
   const fs::path dir = temp_dir("read");
   gt::SyntheticRun spec;
-  const gp::ResponseField truth = gt::write_synthetic_run((dir / "run.h5").string(), spec);
+  const ga::ResponseField truth = gt::write_synthetic_run((dir / "run.h5").string(), spec);
   ASSERT_FALSE(fs::exists(dir / "run.h5.tmp"));
   const ga::RunData run = ga::read_run((dir / "run.h5").string());
   EXPECT_EQ(run.info.status, "complete");
@@ -183,7 +182,7 @@ TEST(AnalyzeStatic, NoisyElasticStripFitsElasticWithOnePeak) {
   gt::SyntheticRun spec;
   spec.samples = 64;
   spec.noise = 5e-4;  // [1/l]; σ_yy·l/f is 0.3 at |y| = 1 and ≈ 0.02 near the walls
-  const gp::ResponseField clean = gt::write_synthetic_run((dir / "run.h5").string(), spec);
+  const ga::ResponseField clean = gt::write_synthetic_run((dir / "run.h5").string(), spec);
   const ga::RunData run = ga::read_run((dir / "run.h5").string());
   const ga::Geometry g = ga::geometry_of(run.info, spec.nu);
   const ga::StaticAnalysis s = ga::analyze_static(run.field, g, options());
@@ -212,17 +211,17 @@ TEST(AnalyzeStatic, EnsembleErrorsAreFitWeights) {
   const fs::path dir = temp_dir("ensemble");
   gt::SyntheticRun spec;
   spec.samples = 64;
-  const gp::ResponseField clean = gt::write_synthetic_run((dir / "run.h5").string(), spec);
+  const ga::ResponseField clean = gt::write_synthetic_run((dir / "run.h5").string(), spec);
   std::mt19937_64 rng(11);
   std::normal_distribution<double> n(0.0, 2e-3);
-  std::vector<gp::ResponseField> fields;
+  std::vector<ga::ResponseField> fields;
   for (int k = 0; k < 20; ++k) {
-    gp::ResponseField f = clean;
+    ga::ResponseField f = clean;
     for (auto* v : {&f.xx, &f.yy, &f.xy})
       for (double& x : *v) x += n(rng);
     fields.push_back(f);
   }
-  const gp::ResponseField mean = gp::average_fields(fields);
+  const ga::ResponseField mean = ga::average_fields(fields);
   ASSERT_TRUE(mean.has_errors());
   ga::Geometry g;
   g.lx = 41;

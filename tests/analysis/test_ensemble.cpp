@@ -10,14 +10,14 @@
 
 #include "sim/errors.h"
 
-namespace gp = granwave::probes;
+namespace ga = granwave::analysis;
 
 namespace {
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 }
 
 TEST(FieldAccumulator, MeanDeviationAndErrorOfKnownSamples) {
-  gp::FieldAccumulator acc;
+  ga::FieldAccumulator acc;
   acc.add({1.0, 10.0, -2.0});
   acc.add({3.0, 10.0, 2.0});
   acc.add({5.0, 10.0, 6.0});
@@ -38,14 +38,14 @@ TEST(FieldAccumulator, MeanDeviationAndErrorOfKnownSamples) {
 
 TEST(FieldAccumulator, WelfordIsStableForALargeOffset) {
   // Naive Σx² − n x̄² loses every digit here; Welford keeps them.
-  gp::FieldAccumulator acc(1);
+  ga::FieldAccumulator acc(1);
   for (double v : {1e9 + 4.0, 1e9 + 7.0, 1e9 + 13.0, 1e9 + 16.0}) acc.add({v});
   EXPECT_DOUBLE_EQ(acc.mean()[0], 1e9 + 10.0);
   EXPECT_NEAR(acc.std_dev()[0], std::sqrt(30.0), 1e-6);  // (36 + 9 + 9 + 36)/3 = 30
 }
 
 TEST(FieldAccumulator, SkipsNonFiniteValuesPointByPoint) {
-  gp::FieldAccumulator acc(2);
+  ga::FieldAccumulator acc(2);
   acc.add({1.0, kNan});
   acc.add({3.0, 4.0});
   acc.add({kNan, std::numeric_limits<double>::infinity()});
@@ -58,24 +58,24 @@ TEST(FieldAccumulator, SkipsNonFiniteValuesPointByPoint) {
 }
 
 TEST(FieldAccumulator, RejectsASampleOfAnotherSize) {
-  gp::FieldAccumulator acc;
+  ga::FieldAccumulator acc;
   acc.add({1.0, 2.0});
   EXPECT_THROW(acc.add({1.0}), granwave::InputError);
 }
 
 TEST(ScalarStats, OfAList) {
-  const gp::ScalarStats s = gp::scalar_stats({2.0, 4.0, kNan, 6.0});
+  const ga::ScalarStats s = ga::scalar_stats({2.0, 4.0, kNan, 6.0});
   EXPECT_EQ(s.n, 3);
   EXPECT_DOUBLE_EQ(s.mean, 4.0);
   EXPECT_DOUBLE_EQ(s.std_dev, 2.0);
   EXPECT_NEAR(s.std_error, 2.0 / std::sqrt(3.0), 1e-15);
-  EXPECT_TRUE(std::isnan(gp::scalar_stats({}).mean));
+  EXPECT_TRUE(std::isnan(ga::scalar_stats({}).mean));
 }
 
 namespace {
 /// A field whose values encode the cell, v = 100 ix + iy + offset.
-gp::ResponseField coded(int ix_min, int nx, int iy_min, int ny, double offset) {
-  gp::ResponseField f;
+ga::ResponseField coded(int ix_min, int nx, int iy_min, int ny, double offset) {
+  ga::ResponseField f;
   f.ix_min = ix_min;
   f.nx = nx;
   f.iy_min = iy_min;
@@ -94,9 +94,9 @@ gp::ResponseField coded(int ix_min, int nx, int iy_min, int ny, double offset) {
 
 TEST(AverageFields, CellByCellOverTheCommonCells) {
   // Three realisations on grids of different extent; cells are indexed from the force.
-  const std::vector<gp::ResponseField> fields{coded(-3, 7, -5, 11, 0.0), coded(-2, 5, -6, 11, 3.0),
+  const std::vector<ga::ResponseField> fields{coded(-3, 7, -5, 11, 0.0), coded(-2, 5, -6, 11, 3.0),
                                               coded(-4, 9, -4, 8, 6.0)};
-  const gp::ResponseField m = gp::average_fields(fields);
+  const ga::ResponseField m = ga::average_fields(fields);
   EXPECT_EQ(m.ix_min, -2);
   EXPECT_EQ(m.nx, 5);
   EXPECT_EQ(m.iy_min, -4);
@@ -118,16 +118,16 @@ TEST(AverageFields, CellByCellOverTheCommonCells) {
 }
 
 TEST(AverageFields, OneRealisationHasNoErrors) {
-  const gp::ResponseField m = gp::average_fields({coded(-1, 3, -1, 3, 0.0)});
+  const ga::ResponseField m = ga::average_fields({coded(-1, 3, -1, 3, 0.0)});
   EXPECT_FALSE(m.has_errors());
   EXPECT_EQ(m.samples, 1);
   EXPECT_DOUBLE_EQ(m.yy[m.index(1, 1)], 2 * 101.0);
 }
 
 TEST(AverageFields, RejectsEmptyMalformedAndDisjoint) {
-  EXPECT_THROW(gp::average_fields({}), granwave::InputError);
-  gp::ResponseField bad = coded(0, 3, 0, 3, 0);
+  EXPECT_THROW(ga::average_fields({}), granwave::InputError);
+  ga::ResponseField bad = coded(0, 3, 0, 3, 0);
   bad.yy.pop_back();
-  EXPECT_THROW(gp::average_fields({bad}), granwave::InputError);
-  EXPECT_THROW(gp::average_fields({coded(0, 3, 0, 3, 0), coded(5, 3, 0, 3, 0)}), granwave::InputError);
+  EXPECT_THROW(ga::average_fields({bad}), granwave::InputError);
+  EXPECT_THROW(ga::average_fields({coded(0, 3, 0, 3, 0), coded(5, 3, 0, 3, 0)}), granwave::InputError);
 }
