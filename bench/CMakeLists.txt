@@ -12,7 +12,7 @@ target_link_libraries(granwave_bench_response PRIVATE granwave_probes granwave_s
 
 # Exports a packing to LAMMPS, compares forces with LAMMPS dumps, times our engine.
 add_executable(granwave_lammps_crosscheck lammps_crosscheck.cpp)
-target_link_libraries(granwave_lammps_crosscheck PRIVATE granwave_probes granwave_sim)
+target_link_libraries(granwave_lammps_crosscheck PRIVATE granwave_io granwave_sim)
 
 set_target_properties(granwave_bench_engine granwave_bench_response granwave_lammps_crosscheck PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

@@ -7,7 +7,7 @@
 ///   time    --dir DIR --steps N        times N steps of Engine::step on DIR/run.data (--mu overrides
 ///                                      μ_f, --sort 1 reorders grains spatially first, as LAMMPS does)
 ///
-/// Both codes read the same data file: positions, diameters, per-grain densities, velocities.
+/// Both codes read the same data file (io/lammps.h): positions, diameters, densities, velocities.
 ///
 /// Cases:
 ///   static  the packing as prepared, at rest: net and per-contact normal forces (LAMMPS run 0)
@@ -42,6 +42,7 @@
 #include <string>
 #include <vector>
 
+#include "io/lammps.h"
 #include "io/packing_io.h"
 #include "sim/engine.h"
 
@@ -50,38 +51,24 @@ using namespace granwave;
 namespace {
 
 // ---------------------------------------------------------------------------------------------
-// The shared state: a LAMMPS data file with a header line our reader understands.
+// The shared state: a LAMMPS data file (io/lammps.h) whose title line holds what it does not.
 
 /// One case as both codes see it.
 struct CaseState {
   Grains grains;
   Box box;
-  Material material;   // G, ν, μ_f (density is per grain, in the data file)
+  Material material;   // G, ν, μ_f; the density [kg/m³] (one for every grain, as in the data file)
   double dt = 0.0;     // [s]
   double skin = 0.0;   // [m]
-  std::vector<double> density;  // per grain [kg/m³]: m / (4/3 π r³)
 };
 
 void write_data(const std::string& path, const CaseState& s, const std::string& name) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) throw std::runtime_error(path + ": cannot write");
-  const Grains& g = s.grains;
-  std::fprintf(f,
-               "granwave-crosscheck case=%s Lx=%.17g Ly=%.17g periodic_y=%d dt=%.17g skin=%.17g mu=%.17g "
-               "G=%.17g nu=%.17g (SI units)\n\n",
-               name.c_str(), s.box.lx, s.box.ly, s.box.periodic_y ? 1 : 0, s.dt, s.skin, s.material.friction,
-               s.material.shear_modulus, s.material.poisson_ratio);
-  std::fprintf(f, "%zu atoms\n2 atom types\n\n", g.size());
-  // z: a thin periodic slab; LAMMPS 2D wants z = 0 inside it.
-  std::fprintf(f, "0 %.17g xlo xhi\n0 %.17g ylo yhi\n-0.001 0.001 zlo zhi\n\n", s.box.lx, s.box.ly);
-  std::fprintf(f, "Atoms # sphere\n\n");
-  for (std::size_t a = 0; a < g.size(); ++a)
-    std::fprintf(f, "%zu %d %.17g %.17g %.17g %.17g 0\n", a + 1, g.is_wall[a] ? 2 : 1, 2.0 * g.radius[a],
-                 s.density[a], g.x[a], g.y[a]);
-  std::fprintf(f, "\nVelocities\n\n");
-  for (std::size_t a = 0; a < g.size(); ++a)
-    std::fprintf(f, "%zu %.17g %.17g 0 0 0 %.17g\n", a + 1, g.vx[a], g.vy[a], g.omega[a]);
-  std::fclose(f);
+  char title[400];
+  std::snprintf(title, sizeof title,
+                "granwave-crosscheck case=%s dt=%.17g skin=%.17g mu=%.17g G=%.17g nu=%.17g (SI units; types 1/2 "
+                "small/large mobile, 3/4 small/large wall)",
+                name.c_str(), s.dt, s.skin, s.material.friction, s.material.shear_modulus, s.material.poisson_ratio);
+  io::write_lammps_data(path, s.grains, s.box, title, true);
 }
 
 double header_value(const std::string& header, const std::string& key, const std::string& path) {
@@ -90,56 +77,21 @@ double header_value(const std::string& header, const std::string& key, const std
   return std::stod(header.substr(p + key.size() + 2));
 }
 
-/// Reads a data file written by write_data; masses as Grains::add makes them from the density.
+/// Reads a data file written by write_data (io::read_lammps_data with its velocities).
 CaseState read_data(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open (run export first)");
-  std::string header, line;
-  std::getline(in, header);
+  const std::string header = io::read_lammps_title(path);
   if (header.rfind("granwave-crosscheck", 0) != 0) throw std::runtime_error(path + ": not a crosscheck data file");
+  Material m;
+  m.friction = header_value(header, "mu", path);
+  m.shear_modulus = header_value(header, "G", path);
+  m.poisson_ratio = header_value(header, "nu", path);
+  Packing pk = io::read_lammps_data(path, m, true);
   CaseState s;
-  s.box.lx = header_value(header, "Lx", path);
-  s.box.ly = header_value(header, "Ly", path);
-  s.box.periodic_y = header_value(header, "periodic_y", path) != 0.0;
+  s.grains = std::move(pk.grains);
+  s.box = pk.box;
+  s.material = pk.material;
   s.dt = header_value(header, "dt", path);
   s.skin = header_value(header, "skin", path);
-  s.material.friction = header_value(header, "mu", path);
-  s.material.shear_modulus = header_value(header, "G", path);
-  s.material.poisson_ratio = header_value(header, "nu", path);
-  long n = -1;
-  while (std::getline(in, line)) {
-    if (line.find(" atoms") != std::string::npos) n = std::stol(line);
-    if (line.rfind("Atoms", 0) == 0) break;
-  }
-  if (n <= 0) throw std::runtime_error(path + ": no atom count");
-  std::vector<double> vx(n), vy(n), om(n);
-  s.density.resize(n);
-  for (long k = 0; k < n;) {
-    if (!std::getline(in, line)) throw std::runtime_error(path + ": truncated Atoms");
-    if (line.empty()) continue;
-    long id;
-    int type;
-    double d, rho, x, y, z;
-    if (std::sscanf(line.c_str(), "%ld %d %lf %lf %lf %lf %lf", &id, &type, &d, &rho, &x, &y, &z) != 7 || id != k + 1)
-      throw std::runtime_error(path + ": bad Atoms line '" + line + "'");
-    s.grains.add(x, y, 0.5 * d, rho, type == 2);
-    s.density[k] = rho;
-    ++k;
-  }
-  while (std::getline(in, line) && line.rfind("Velocities", 0) != 0) {
-  }
-  for (long k = 0; k < n;) {
-    if (!std::getline(in, line)) throw std::runtime_error(path + ": truncated Velocities");
-    if (line.empty()) continue;
-    long id;
-    double a, b, c, wx, wy, wz;
-    if (std::sscanf(line.c_str(), "%ld %lf %lf %lf %lf %lf %lf", &id, &a, &b, &c, &wx, &wy, &wz) != 7 || id != k + 1)
-      throw std::runtime_error(path + ": bad Velocities line '" + line + "'");
-    s.grains.vx[k] = a;
-    s.grains.vy[k] = b;
-    s.grains.omega[k] = wz;
-    ++k;
-  }
   return s;
 }
 
@@ -165,48 +117,6 @@ struct RunEngine {
   Grains& g;
   std::unique_ptr<Engine> engine;
 };
-
-// ---------------------------------------------------------------------------------------------
-// LAMMPS dumps (last snapshot of a file).
-
-struct Table {
-  std::vector<std::string> columns;
-  std::vector<std::vector<double>> rows;
-  long timestep = -1;
-  int column(const std::string& name) const {
-    for (std::size_t c = 0; c < columns.size(); ++c)
-      if (columns[c] == name) return static_cast<int>(c);
-    throw std::runtime_error("dump has no column " + name);
-  }
-};
-
-Table read_last_snapshot(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open (did LAMMPS run?)");
-  Table t;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("ITEM: TIMESTEP", 0) == 0) {
-      std::getline(in, line);
-      t = Table{};
-      t.timestep = std::stol(line);
-    } else if (line.rfind("ITEM: ATOMS", 0) == 0 || line.rfind("ITEM: ENTRIES", 0) == 0) {
-      std::istringstream hs(line.substr(line.find(' ', 6) + 1));
-      std::string c;
-      while (hs >> c) t.columns.push_back(c);
-    } else if (line.rfind("ITEM:", 0) == 0) {
-      // NUMBER OF ATOMS / BOX BOUNDS: their values come before the column header, so are skipped
-    } else if (!t.columns.empty()) {
-      std::istringstream ls(line);
-      std::vector<double> row;
-      double v;
-      while (ls >> v) row.push_back(v);
-      if (row.size() == t.columns.size()) t.rows.push_back(std::move(row));
-    }
-  }
-  if (t.timestep < 0) throw std::runtime_error(path + ": no snapshot");
-  return t;
-}
 
 // ---------------------------------------------------------------------------------------------
 // Statistics.
@@ -280,11 +190,11 @@ void write_input(const std::string& dir, const std::string& name, const CaseStat
   f << (s.box.periodic_y ? "boundary p p p\n" : "boundary p f p\n");
   f << "atom_style sphere\ncomm_modify vel yes\nnewton on\n";
   f << "read_data " << name << ".data\n";
-  f << "group mobile type 1\ngroup wall type 2\n";
+  f << "group mobile type 1 2\ngroup wall type 3 4\n";
   std::snprintf(buf, sizeof buf, "neighbor %.17g bin\n", s.skin);
   f << buf;
   // Pairs of two wall grains are not in granwave's list either (both are frozen).
-  f << "neigh_modify delay 0 every 1 check yes exclude type 2 2\n";
+  f << "neigh_modify delay 0 every 1 check yes exclude group wall wall\n";
   const std::string mu_text = mu_variable ? "${mu}" : fmt17(s.material.friction);
   if (mu_variable) f << "variable mu index " << fmt17(s.material.friction) << "\n";
   std::snprintf(buf, sizeof buf,
@@ -318,9 +228,6 @@ int run_export(const ExportOptions& o) {
   base.material.friction = o.mu;
   Grains& g = base.grains;
   const std::size_t n = g.size();
-  base.density.resize(n);
-  for (std::size_t a = 0; a < n; ++a)
-    base.density[a] = g.mass[a] / (4.0 / 3.0 * M_PI * g.radius[a] * g.radius[a] * g.radius[a]);
   for (auto* v : {&g.vx, &g.vy, &g.omega}) std::fill(v->begin(), v->end(), 0.0);
 
   // Engine's own dt (derived from the stiffest contact, at rest, frictionless as prepared).
@@ -419,8 +326,8 @@ void compare_case(const std::string& dir, const std::string& name, bool tangenti
   const Grains& g = e.grains();
   const ContactTotals ct = contact_totals(e);
 
-  const Table ta = read_last_snapshot(dir + "/" + name + ".forces.dump");
-  const Table tl = read_last_snapshot(dir + "/" + name + ".pairs.dump");
+  const io::LammpsDump ta = io::read_lammps_dump(dir + "/" + name + ".forces.dump");
+  const io::LammpsDump tl = io::read_lammps_dump(dir + "/" + name + ".pairs.dump");
   if (ta.rows.size() != n) throw std::runtime_error(name + ": LAMMPS dumped " + std::to_string(ta.rows.size()) + " atoms");
   const int cid = ta.column("id"), cm = ta.column("mass"), cx = ta.column("x"), cy = ta.column("y"),
             cfx = ta.column("fx"), cfy = ta.column("fy"), ctq = ta.column("tqz");
@@ -576,7 +483,7 @@ void compare_step2(const std::string& dir) {
   e.step();
   snapshot(h2);
 
-  const Table tl = read_last_snapshot(dir + "/step2.pairs.dump");
+  const io::LammpsDump tl = io::read_lammps_dump(dir + "/step2.pairs.dump");
   const int l1 = tl.column("c_pi[1]"), l2 = tl.column("c_pi[2]"), lf = tl.column("c_pl[2]"),
             lp1 = tl.column("c_pl[3]"), lp2 = tl.column("c_pl[4]");
   std::map<PairKey, std::pair<double, double>> theirs;  // tangential force on the lower index
@@ -659,17 +566,14 @@ void sort_spatially(CaseState& s, std::vector<std::size_t>& order) {
   for (std::size_t a = 0; a < n; ++a) order[a] = a;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t p, std::size_t q) { return key[p] < key[q]; });
   Grains out;
-  std::vector<double> rho(n);
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t a = order[k];
-    out.add(g.x[a], g.y[a], g.radius[a], s.density[a], g.is_wall[a] != 0);
+    out.add(g.x[a], g.y[a], g.radius[a], s.material.density, g.is_wall[a] != 0);
     out.vx[k] = g.vx[a];
     out.vy[k] = g.vy[a];
     out.omega[k] = g.omega[a];
-    rho[k] = s.density[a];
   }
   g = std::move(out);
-  s.density = std::move(rho);
 }
 
 int run_time(const std::string& dir, long steps, int threads, const std::string& lammps_final, double mu, bool sort) {
@@ -696,7 +600,7 @@ int run_time(const std::string& dir, long steps, int threads, const std::string&
   std::printf("  KE start %.9g J, end %.9g J; neighbour rebuilds during the run %ld; dt %.6g s\n", ke0,
               e.kinetic_energy(), e.neighbors().builds - builds0, e.timestep());
   if (!lammps_final.empty()) {
-    const Table t = read_last_snapshot(lammps_final);
+    const io::LammpsDump t = io::read_lammps_dump(lammps_final);
     const Grains& g = e.grains();
     const ContactTotals ct = contact_totals(e);
     std::vector<std::size_t> index_of(n);  // grain (id − 1) → our index

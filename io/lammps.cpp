@@ -24,11 +24,11 @@ double sphere_density(const Grains& g, std::size_t a) {
 }
 
 /// The z slab of a 2D box: LAMMPS wants z = 0 inside it; its size matters to nothing.
-double z_half(const ExportSource& s) { return 0.5 * std::max(s.box.lx, s.box.ly); }
+double z_half(const Box& box) { return 0.5 * std::max(box.lx, box.ly); }
 
 void box_bounds(TextFile& f, const ExportSource& s) {
   f.printf("ITEM: BOX BOUNDS pp %s pp\n", s.box.periodic_y ? "pp" : "ff");
-  f.printf("0 %.17g\n0 %.17g\n%.17g %.17g\n", s.box.lx, s.box.ly, -z_half(s), z_half(s));
+  f.printf("0 %.17g\n0 %.17g\n%.17g %.17g\n", s.box.lx, s.box.ly, -z_half(s.box), z_half(s.box));
 }
 
 std::string stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
@@ -46,23 +46,41 @@ int lammps_type(const Grains& g, std::size_t a, double r_split) {
   return (g.is_wall[a] ? 3 : 1) + large;
 }
 
-void write_lammps_data(const std::string& path, const ExportSource& s) {
-  const Grains& g = s.grains;
+void write_lammps_data(const std::string& path, const Grains& g, const Box& box, const std::string& title,
+                       bool velocities) {
   const double split = lammps_radius_split(g);
+  std::string line = title;
+  std::replace(line.begin(), line.end(), '\n', ' ');
   TextFile f(path);
-  f.printf("LAMMPS data file (atom_style sphere, SI units) from granwave %s export of %s; types 1/2 small/large "
-           "mobile, 3/4 small/large wall grains (frozen)\n\n",
-           GRANWAVE_VERSION, s.path.c_str());
+  f.printf("%s\n\n", line.c_str());
   f.printf("%zu atoms\n4 atom types\n\n", g.size());
-  f.printf("0 %.17g xlo xhi\n0 %.17g ylo yhi\n%.17g %.17g zlo zhi\n\n", s.box.lx, s.box.ly, -z_half(s), z_half(s));
+  f.printf("0 %.17g xlo xhi\n0 %.17g ylo yhi\n%.17g %.17g zlo zhi\n\n", box.lx, box.ly, -z_half(box), z_half(box));
   f.printf("Atoms # sphere\n\n");
   for (std::size_t a = 0; a < g.size(); ++a)
     f.printf("%zu %d %.17g %.17g %.17g %.17g 0\n", a + 1, lammps_type(g, a, split), 2.0 * g.radius[a],
              sphere_density(g, a), g.x[a], g.y[a]);
+  if (velocities) {
+    f.printf("\nVelocities\n\n");
+    for (std::size_t a = 0; a < g.size(); ++a)
+      f.printf("%zu %.17g %.17g 0 0 0 %.17g\n", a + 1, g.vx[a], g.vy[a], g.omega[a]);
+  }
   f.commit();
 }
 
-Packing read_lammps_data(const std::string& path, const Material& m) {
+void write_lammps_data(const std::string& path, const ExportSource& s) {
+  write_lammps_data(path, s.grains, s.box,
+                    std::string("LAMMPS data file (atom_style sphere, SI units) from granwave ") + GRANWAVE_VERSION +
+                        " export of " + s.path + "; types 1/2 small/large mobile, 3/4 small/large wall grains (frozen)");
+}
+
+std::string read_lammps_title(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  if (!in || !std::getline(in, line)) throw InputError(path + ": cannot read its first line");
+  return line;
+}
+
+Packing read_lammps_data(const std::string& path, const Material& m, bool velocities) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open");
   std::string line;
@@ -86,7 +104,13 @@ Packing read_lammps_data(const std::string& path, const Material& m) {
     int line;
   };
   std::vector<Row> rows;
-  bool in_atoms = false, seen_atoms = false, header = true;
+  struct Motion {
+    long id;
+    double vx, vy, omega;
+    int line;
+  };
+  std::vector<Motion> motions;
+  bool in_atoms = false, in_velocities = false, seen_atoms = false, header = true;
   while (std::getline(in, line)) {
     ++lineno;
     const std::string raw = line;
@@ -96,6 +120,7 @@ Packing read_lammps_data(const std::string& path, const Material& m) {
     if (section) {
       header = false;
       in_atoms = t == "Atoms";
+      in_velocities = velocities && t == "Velocities";
       if (in_atoms) {
         if (seen_atoms) throw InputError(at(lineno) + ": a second Atoms section");
         seen_atoms = true;
@@ -125,7 +150,16 @@ Packing read_lammps_data(const std::string& path, const Material& m) {
       }
       continue;  // other header lines (atom types, zlo zhi, bonds, ...) say nothing granwave needs
     }
-    if (!in_atoms) continue;  // Velocities, Masses, ...: a packing is at rest, masses come from the density
+    if (in_velocities) {
+      Motion v{};
+      double vz = 0, wx = 0, wy = 0;
+      if (std::sscanf(t.c_str(), "%ld %lf %lf %lf %lf %lf %lf", &v.id, &v.vx, &v.vy, &vz, &wx, &wy, &v.omega) != 7)
+        throw InputError(at(lineno) + ": expected 'id vx vy vz wx wy wz' (atom_style sphere velocities), got '" + t + "'");
+      v.line = lineno;
+      motions.push_back(v);
+      continue;
+    }
+    if (!in_atoms) continue;  // Masses, ...: masses come from the density (and a packing is at rest)
     Row r{};
     r.line = lineno;
     double z = 0;
@@ -179,11 +213,65 @@ Packing read_lammps_data(const std::string& path, const Material& m) {
     line_of.push_back(r.line);
   }
   pk.box.periodic_y = !any_wall;
+  if (velocities) {
+    if (motions.size() != rows.size())
+      throw InputError(path + ": the Velocities section lists " + std::to_string(motions.size()) + " atoms, the Atoms section " +
+                       std::to_string(rows.size()));
+    std::sort(motions.begin(), motions.end(), [](const Motion& a, const Motion& b) { return a.id < b.id; });
+    for (std::size_t k = 0; k < motions.size(); ++k) {
+      if (motions[k].id != rows[k].id)
+        throw InputError(at(motions[k].line) + ": velocity of atom id " + std::to_string(motions[k].id) +
+                         ", which the Atoms section does not list once");
+      pk.grains.vx[k] = motions[k].vx;
+      pk.grains.vy[k] = motions[k].vy;
+      pk.grains.omega[k] = motions[k].omega;
+    }
+  }
   Material mat = m;
   mat.density = rows.front().rho;
   pk.material = mat;
   check_imported_grains(pk, [&](std::size_t a) { return at(line_of[a]); });
   return pk;
+}
+
+std::size_t LammpsDump::column(const std::string& name) const {
+  for (std::size_t c = 0; c < columns.size(); ++c)
+    if (columns[c] == name) return c;
+  throw InputError(path + ": the dump has no column " + name);
+}
+
+LammpsDump read_lammps_dump(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open");
+  LammpsDump d;
+  std::string line;
+  bool rows_follow = false;  // after ITEM: ATOMS / ENTRIES, until the next ITEM
+  while (std::getline(in, line)) {
+    if (line.rfind("ITEM:", 0) == 0) {
+      rows_follow = false;
+      if (line.rfind("ITEM: TIMESTEP", 0) == 0) {
+        d = LammpsDump{};
+        if (!std::getline(in, line)) break;
+        d.timestep = std::stol(line);
+      } else if (line.rfind("ITEM: ATOMS", 0) == 0 || line.rfind("ITEM: ENTRIES", 0) == 0) {
+        std::istringstream hs(line.substr(line.find(' ', 6) + 1));
+        for (std::string c; hs >> c;) d.columns.push_back(c);
+        rows_follow = true;
+      }
+      continue;  // NUMBER OF ATOMS, BOX BOUNDS: their values are not rows
+    }
+    if (!rows_follow) continue;
+    std::istringstream ls(line);
+    std::vector<double> row;
+    for (double v; ls >> v;) row.push_back(v);
+    if (row.size() != d.columns.size())
+      throw InputError(path + ": a row of " + std::to_string(row.size()) + " numbers under " +
+                       std::to_string(d.columns.size()) + " columns: '" + line + "'");
+    d.rows.push_back(std::move(row));
+  }
+  if (d.timestep < 0) throw InputError(path + ": no snapshot (ITEM: TIMESTEP)");
+  d.path = path;
+  return d;
 }
 
 void write_lammps_dump(const std::string& path, const ExportSource& s) {

@@ -8,6 +8,7 @@
 /// Atom ids are the grain index + 1. Numbers are printed with 17 significant digits, so a
 /// double read back is the same double.
 #include <string>
+#include <vector>
 
 #include "io/export_source.h"
 #include "sim/prepare.h"
@@ -19,14 +20,36 @@ int lammps_type(const Grains& g, std::size_t a, double r_split);
 /// The radius that splits small from large grains [m].
 double lammps_radius_split(const Grains& g);
 
-/// `atom_style sphere` data file: `id type diameter density x y z` (density m / (4/3 π r³)),
-/// box [0, Lx) × [0, Ly), thin z slab.
+/// `atom_style sphere` data file of `grains` in `box`: `id type diameter density x y z` (density
+/// m / (4/3 π r³)), box [0, Lx) × [0, Ly), thin z slab; with `velocities` also a Velocities
+/// section `id vx vy vz wx wy wz` [m/s, rad/s] (vz = wx = wy = 0). `title` is the first line,
+/// which LAMMPS skips (one line: newlines are replaced by spaces).
+void write_lammps_data(const std::string& path, const Grains& grains, const Box& box, const std::string& title,
+                       bool velocities = false);
+/// The grains of a packing or run at rest, titled with the source file.
 void write_lammps_data(const std::string& path, const ExportSource& s);
-/// Reads a data file of `atom_style sphere` (atoms sorted by id; velocities, masses and other
-/// sections ignored; positions relative to xlo, ylo). Types 3 and 4 are frozen walls (then y is
-/// bounded), 1 and 2 mobile. Every grain must have the same density, the material's G and ν are
-/// `m`'s (the data file holds none). InputError naming the file and line for anything else.
-Packing read_lammps_data(const std::string& path, const Material& m);
+/// Reads a data file of `atom_style sphere` (atoms sorted by id; masses and other sections
+/// ignored; positions relative to xlo, ylo). Types 3 and 4 are frozen walls (then y is bounded),
+/// 1 and 2 mobile. Every grain must have the same density, the material's G and ν are `m`'s (the
+/// data file holds none). The Velocities section (v_x, v_y, ω_z) is read with `velocities` (then it
+/// must list every atom), else ignored: a packing is at rest. InputError naming the file and line
+/// for anything else.
+Packing read_lammps_data(const std::string& path, const Material& m, bool velocities = false);
+/// The first line of a data file (its title), for a writer that keeps its own notes there.
+std::string read_lammps_title(const std::string& path);
+
+/// The last snapshot of a LAMMPS dump (`dump custom` ITEM: ATOMS or `dump local` ITEM: ENTRIES):
+/// its columns by name and its rows of numbers.
+struct LammpsDump {
+  long timestep = -1;
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;  ///< one per atom or entry, values in the order of columns
+  /// Index of the column `name`; InputError naming the dump if it has none.
+  std::size_t column(const std::string& name) const;
+  std::string path;
+};
+/// Reads the last snapshot of `path`; InputError naming it if it cannot be opened or holds none.
+LammpsDump read_lammps_dump(const std::string& path);
 
 /// A `dump custom` snapshot: id type x y z radius mass (reference positions), with ux uy [m]
 /// (the final displacement) for a run.

@@ -16,6 +16,7 @@
 
 #include "../scratch_dir.h"
 #include "io/h5.h"
+#include "io/lammps.h"
 
 namespace {
 
@@ -59,29 +60,12 @@ fs::path run_of(const std::string& name, const std::string& sets) {
   return d / "run.h5";
 }
 
-/// The last snapshot of a LAMMPS dump (custom or local): column name → values.
+/// The last snapshot of a LAMMPS dump (custom or local, io::read_lammps_dump): column name → values.
 std::map<std::string, std::vector<double>> read_dump(const fs::path& p) {
-  std::ifstream in(p);
-  std::string line;
-  std::vector<std::string> cols;
+  const granwave::io::LammpsDump d = granwave::io::read_lammps_dump(p.string());
   std::map<std::string, std::vector<double>> out;
-  while (std::getline(in, line)) {
-    if (line.rfind("ITEM: ATOMS", 0) == 0 || line.rfind("ITEM: ENTRIES", 0) == 0) {
-      std::istringstream hs(line.substr(line.find(' ', 6) + 1));
-      cols.clear();
-      out.clear();
-      for (std::string c; hs >> c;) cols.push_back(c);
-    } else if (line.rfind("ITEM:", 0) == 0) {
-      cols.clear();
-    } else if (!cols.empty()) {
-      std::istringstream ls(line);
-      for (const auto& c : cols) {
-        double v;
-        ls >> v;
-        out[c].push_back(v);
-      }
-    }
-  }
+  for (const auto& row : d.rows)
+    for (std::size_t c = 0; c < d.columns.size(); ++c) out[d.columns[c]].push_back(row[c]);
   return out;
 }
 

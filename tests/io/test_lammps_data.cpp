@@ -65,6 +65,44 @@ TEST(LammpsData, RoundTripKeepsEveryDouble) {
   EXPECT_EQ(pk.material->density, 2500.0);
 }
 
+TEST(LammpsData, VelocitiesRoundTripAndAreIgnoredUnlessAsked) {
+  io::ExportSource s = lattice(8, 6, 3);
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> v(0.0, 1e-3);
+  for (std::size_t a = 0; a < s.grains.size(); ++a) s.grains.vx[a] = v(rng), s.grains.vy[a] = v(rng), s.grains.omega[a] = v(rng);
+  const auto path = (test::fresh_dir("io_lammps", "velocities") / "v.data").string();
+  io::write_lammps_data(path, s.grains, s.box, "moving lattice", true);
+  EXPECT_EQ(io::read_lammps_title(path), "moving lattice");
+  const Packing moving = io::read_lammps_data(path, Material{}, true);
+  const Packing at_rest = io::read_lammps_data(path, Material{});
+  ASSERT_EQ(moving.grains.size(), s.grains.size());
+  for (std::size_t a = 0; a < s.grains.size(); ++a) {
+    EXPECT_EQ(moving.grains.vx[a], s.grains.vx[a]) << a;
+    EXPECT_EQ(moving.grains.vy[a], s.grains.vy[a]) << a;
+    EXPECT_EQ(moving.grains.omega[a], s.grains.omega[a]) << a;
+    EXPECT_EQ(at_rest.grains.vx[a], 0.0) << a;
+    EXPECT_EQ(moving.grains.x[a], s.grains.x[a]) << a;
+  }
+  // Asked for velocities, a file without them (a packing export) is refused, naming the counts.
+  const auto rest = (test::fresh_dir("io_lammps", "no_velocities") / "p.data").string();
+  io::write_lammps_data(rest, s);
+  EXPECT_THROW(io::read_lammps_data(rest, Material{}, true), InputError);
+}
+
+TEST(LammpsData, DumpReaderTakesTheLastSnapshot) {
+  const auto p = write_text("dump", "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\n"
+                                    "ITEM: ATOMS id fx\n1 5\n2 6\n"
+                                    "ITEM: TIMESTEP\n7\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\n"
+                                    "ITEM: ATOMS id fx\n2 0.125\n1 -3e-7\n");
+  const io::LammpsDump d = io::read_lammps_dump(p);
+  EXPECT_EQ(d.timestep, 7);
+  ASSERT_EQ(d.rows.size(), 2u);
+  EXPECT_EQ(d.rows[0][d.column("id")], 2.0);
+  EXPECT_EQ(d.rows[1][d.column("fx")], -3e-7);
+  EXPECT_THROW(d.column("fy"), InputError);
+  EXPECT_THROW(io::read_lammps_dump(write_text("dump_bad", "ITEM: TIMESTEP\n1\nITEM: ATOMS id fx\n1\n")), InputError);
+}
+
 TEST(LammpsData, TypesFollowTheSharedConvention) {
   const io::ExportSource s = lattice(6, 4, 1);
   const double split = io::lammps_radius_split(s.grains);
