@@ -131,6 +131,11 @@ void write_h5(const Analysis& a, const std::string& path) {
     f.write_matrix("/statics/sigma_yy_error", flatten(eyy), R, N, "1/l", "standard error of the ensemble mean");
     f.write_matrix("/statics/sigma_xy_error", flatten(exy), R, N, "1/l", "standard error of the ensemble mean");
   }
+  f.write("/statics/map/y", s.map_y, "l", "every row of the static field, heights relative to the force");
+  f.write_matrix("/statics/map/sigma_yy", s.map_yy, s.map_y.size(), N, "1/l",
+                 "sigma_yy * l / f on /statics/map/y x /statics/x, compression positive; NaN in the rows outside the "
+                 "elastic body (centre closer than wall_margin to a wall: wall grains, not a measurement)");
+  f.attr("/statics/map/sigma_yy", "wall_margin_l", a.options.wall_margin);
   f.write("/statics/fwhm", w, "l", "full width at half maximum of sigma_yy (of -sigma_yy above the force); NaN if unbounded");
   f.write("/statics/peaks", pk, "1", "number of significant peaks of +-sigma_yy");
   f.write_scalar("/statics/width_slope_below", s.slope_below.slope_origin, "1", "W/|y| below the force, fit W = k|y|");

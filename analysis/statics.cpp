@@ -60,6 +60,10 @@ void sanitise_errors(std::vector<Profile>& profiles) {
 
 const char* walls_name(bool rough) { return rough ? "rough" : "smooth"; }
 
+bool inside_body(double y, const Geometry& g, double wall_margin) {
+  return y >= -g.force_height + wall_margin && y <= g.strip_height - g.force_height - wall_margin;
+}
+
 StaticAnalysis analyze_static(const ResponseField& f, const Geometry& g, const AnalysisOptions& o) {
   f.validate("static field");
   if (!(g.lx > 0 && g.force_height > 0 && g.strip_height > g.force_height))
@@ -67,14 +71,16 @@ StaticAnalysis analyze_static(const ResponseField& f, const Geometry& g, const A
                      num(g.force_height) + " l, H = " + num(g.strip_height) + " l)");
   StaticAnalysis sa;
   sa.x = f.x;
-  const double y_lo = -g.force_height + o.wall_margin, y_hi = g.strip_height - g.force_height - o.wall_margin;
   for (int iy = f.iy_min; iy < f.iy_min + f.ny; ++iy) {
     const double y = iy;
-    if (iy == 0 || y < y_lo || y > y_hi) continue;
+    const std::size_t off = f.index(f.ix_min, iy), n = static_cast<std::size_t>(f.nx);
+    const bool inside = inside_body(y, g, o.wall_margin);
+    sa.map_y.push_back(y);
+    for (std::size_t j = 0; j < n; ++j) sa.map_yy.push_back(inside ? f.yy[off + j] : kNan);
+    if (iy == 0 || !inside) continue;
     RowProfile row;
     row.y = y;
     row.iy = iy;
-    const std::size_t off = f.index(f.ix_min, iy), n = static_cast<std::size_t>(f.nx);
     auto slice = [&](const std::vector<double>& v) {
       return v.empty() ? std::vector<double>{} : std::vector<double>(v.begin() + long(off), v.begin() + long(off + n));
     };

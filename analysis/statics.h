@@ -43,6 +43,11 @@ Geometry geometry_of(const RunInfo& info, double nu);
 /// "rough" or "smooth".
 const char* walls_name(bool rough);
 
+/// Whether the row of cells centred at height y [l] (relative to the force) lies inside the
+/// elastic body: its centre at least `wall_margin` [l] from either wall. The analysis reads only
+/// these rows; pictures mask the others (walls, not measurements).
+bool inside_body(double y, const Geometry& geometry, double wall_margin);
+
 /// One analysed row of the static field.
 struct RowProfile {
   double y = 0.0;                        ///< [l] height relative to the force (< 0 below)
@@ -75,6 +80,8 @@ struct SymmetryAt {
 struct StaticAnalysis {
   std::vector<double> x;                 ///< [l] column centroids
   std::vector<RowProfile> rows;          ///< analysed rows, ascending y, y = 0 excluded
+  std::vector<double> map_y;             ///< [l] every row of the field, ascending (iy_min, iy_min + 1, ...)
+  std::vector<double> map_yy;            ///< [1/l] σ_yy·l/f on map_y × x, row-major; NaN outside the body (inside_body)
   WidthSlope slope_below, slope_above;   ///< W/|y| of the simulation [-]
   bool single_peak = false;              ///< every analysed row has exactly one peak
   std::vector<SymmetryAt> symmetry;

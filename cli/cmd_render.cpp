@@ -24,6 +24,7 @@
 #include "cli/scene.h"
 #include "analysis/options.h"
 #include "analysis/run_data.h"
+#include "analysis/statics.h"
 #include "render/colormap.h"
 #include "render/field_map.h"
 #include "render/force_chains.h"
@@ -91,7 +92,8 @@ struct RunGeometry {
   double per_unit = 1.0;          // [m/N] l/|f|: σ [N/m] × per_unit = σ·l/f [1]
   double fx = 0.0, fy = -1.0;     // [N] the point force
   double cell = 0.0;              // [m] l
-  double wall_bottom = 0.0, wall_top = 0.0, margin = 0.0;  // [l] relative to the force
+  analysis::Geometry body;        // the walls, in l relative to the force
+  double margin = 0.0;            // [l] analysis::inside_body's wall margin
   std::vector<double> probe_x, probe_y;                     // [l] relative to the force
 };
 
@@ -103,8 +105,7 @@ std::optional<RunGeometry> run_geometry(const std::string& path, std::string& wh
     g.fx = d.info.force_x;
     g.fy = d.info.force_y;
     g.cell = d.info.cell;
-    g.wall_bottom = d.info.wall_bottom;
-    g.wall_top = d.info.wall_top;
+    g.body = analysis::geometry_of(d.info, AnalysisSpec{}.elastic_nu);  // only its walls are used
     g.margin = analysis::AnalysisOptions{}.wall_margin;
     g.probe_x = d.probe_x;
     g.probe_y = d.probe_y;
@@ -117,15 +118,14 @@ std::optional<RunGeometry> run_geometry(const std::string& path, std::string& wh
 }
 
 // The field of `values` [N/m] on the run's grid, per unit force with the wall rows masked (the
-// rows the analysis leaves out: centre closer than wall_margin to a wall, or beyond it).
+// rows the analysis leaves out, analysis::inside_body).
 CellField run_field(const ResponseGrid& grid, std::vector<double> values, const std::optional<RunGeometry>& g) {
   CellField f = grid.field(std::move(values));
   if (!g) return f;
   for (double& v : f.values) v *= g->per_unit;
   f.masked.assign(f.values.size(), 0);
   for (int iy = 0; iy < f.ny; ++iy) {
-    const double h = grid.iy_min + iy;  // [l] row centre relative to the force
-    if (h < g->wall_bottom + g->margin || h > g->wall_top - g->margin)
+    if (!analysis::inside_body(grid.iy_min + iy, g->body, g->margin))
       std::fill_n(f.masked.begin() + static_cast<std::ptrdiff_t>(iy) * f.nx, f.nx, std::uint8_t{1});
   }
   return f;
@@ -409,7 +409,15 @@ void run_render(const RenderOptions& o) {
       if (style.forced_grain && *style.forced_grain >= packing.x.size()) style.forced_grain.reset();
       style.header = "final contact force change after the point force";
       style.marks = picture_marks(run->grid().origin_x, run->grid().origin_y, geometry, false);
-      const auto changes = run->force_changes();
+      auto changes = run->force_changes();
+      if (geometry) {
+        // Per unit force, as the fields are σ·l/f: δf_n/f is the fraction of the point force.
+        const double f = std::hypot(geometry->fx, geometry->fy);
+        for (ContactChange& c : changes) c.dfn /= f;
+        style.symbol = "\xCE\xB4" "f_{n}/f";
+        style.title = "force change " + style.symbol;
+        style.unit = "";
+      }
       save(pictures / "force_changes.png",
            draw_checked(size, [&] { return draw_force_changes(packing, changes, style, size.width, size.height); }));
     } else {
