@@ -185,10 +185,9 @@ Image draw_force_changes(const Packing2D& p, const std::vector<ContactChange>& c
   double v = fixed ? style.range : symmetric_range(deltas, style.percentile);
   if (!(v > 0)) v = 1.0;
   const std::string caption =
-      fixed ? "scale: fixed symmetric \xC2\xB1" + sig3(v) + " N; red compression, blue relief"
-            : "scale: symmetric \xC2\xB1" + sig3(v) + " N, " + sig3(style.percentile) +
-                  "th percentile of |\xCE\xB4"
-                  "f_{n}|; red compression, blue relief";
+      fixed ? "scale: fixed symmetric \xC2\xB1" + sig3(v) + style.unit + "; red compression, blue relief"
+            : "scale: symmetric \xC2\xB1" + sig3(v) + style.unit + ", " + sig3(style.percentile) +
+                  "th percentile of |" + style.symbol + "|; red compression, blue relief";
   const ColorBar bar(style.colormap, -v, v, style.title, caption);
 
   return compose(g, bar, style.header, style.marks, style.background, style.supersample, width, height, layout,

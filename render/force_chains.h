@@ -40,7 +40,7 @@ struct ChainStyle {
 /// Look of a force-change picture (contacts coloured by δf_n, compression red, relief blue).
 struct ChangeStyle {
   Colormap colormap = Colormap::diverging();
-  double range = 0.0;           ///< [N] symmetric colour range ±range; ≤ 0: the percentile
+  double range = 0.0;           ///< [unit] symmetric colour range ±range; ≤ 0: the percentile
   double percentile = 99.0;     ///< [%] of |δf_n| used when range ≤ 0
   double width_at_range = 1.0;  ///< segment width at |δf_n| = range, in mean grain radii
   double min_width_px = 1.0;    ///< [px]
@@ -53,6 +53,10 @@ struct ChangeStyle {
   std::string title =
       "force change \xCE\xB4"
       "f_{n} [N]";
+  std::string unit = " N";      ///< of δf_n as given, after the numbers of the caption ("": per unit force)
+  std::string symbol =
+      "\xCE\xB4"
+      "f_{n}";                    ///< the quantity as given, in the caption ("δf_{n}/f": per unit force)
   std::string header;
   Marks marks;
   int supersample = 2;
