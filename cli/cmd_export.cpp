@@ -43,11 +43,27 @@ void run_export(const ExportOptions& o) {
     std::snprintf(name, sizeof name, default_names.at(o.format).c_str(), stem.c_str());
     out = (fs::path(o.input).parent_path() / name).string();
   }
-  io::refuse_existing(out, o.force);
   std::vector<std::string> wrote{out};
   if (o.format == "xdmf") {
-    kind == "run" ? io::write_run_xdmf(o.input, out) : io::write_analysis_xdmf(o.input, out);
+    auto write = [&](const std::string& path) {
+      kind == "run" ? io::write_run_xdmf(o.input, path) : io::write_analysis_xdmf(o.input, path);
+    };
+    std::error_code ec;
+    if (o.force || !fs::exists(out, ec)) {
+      write(out);
+    } else {
+      // `granwave run` and `analyze` write NAME.xdmf beside their file already: exporting it again
+      // is no error when the file is the one this export would write; a different one needs --force.
+      const std::string fresh = out + ".export";
+      write(fresh);
+      const bool same = io::same_bytes(fresh, out);
+      fs::remove(fresh, ec);
+      if (!same) io::refuse_existing(out, false);
+      if (!o.quiet) std::printf("up to date      %s\n", out.c_str());
+      return;
+    }
   } else {
+    io::refuse_existing(out, o.force);
     io::ExportSource src;
     if (kind == "packing") {
       src = io::read_packing_source(o.input);
@@ -100,7 +116,9 @@ void register_export(CLI::App& app) {
   cmd->add_option("--out", o->out,
                   "output file (default beside the input: NAME.data, .dump, .contacts.dump, .xyz, .csv, in.NAME.lmp, "
                   ".xdmf); an XDMF file refers to the run.h5 by its relative path");
-  cmd->add_flag("--force", o->force, "replace existing output files (refused otherwise)");
+  cmd->add_flag("--force", o->force,
+                "replace existing output files (refused otherwise; an existing XDMF file identical to the one "
+                "exported, as run and analyze write it, is left as it is)");
   cmd->add_flag("--quiet", o->quiet, "print nothing on success");
   cmd->callback([o] { run_export(*o); });
 }

@@ -1,9 +1,12 @@
 #include "io/text_file.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdarg>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "sim/errors.h"
 
@@ -13,6 +16,13 @@ void refuse_existing(const std::string& path, bool overwrite, const std::string&
   std::error_code ec;
   if (!overwrite && std::filesystem::exists(path, ec))
     throw InputError(path + ": exists; pass " + flag + " to replace it");
+}
+
+bool same_bytes(const std::string& a, const std::string& b) {
+  std::ifstream fa(a, std::ios::binary), fb(b, std::ios::binary);
+  if (!fa || !fb) return false;
+  return std::equal(std::istreambuf_iterator<char>(fa), std::istreambuf_iterator<char>(),
+                    std::istreambuf_iterator<char>(fb), std::istreambuf_iterator<char>());
 }
 
 void commit_file(const std::string& tmp, const std::string& path) {

@@ -14,6 +14,9 @@ void refuse_existing(const std::string& path, bool overwrite, const std::string&
 /// replaced. On failure removes `tmp` and throws IoError naming both and the cause.
 void commit_file(const std::string& tmp, const std::string& path);
 
+/// Whether the files `a` and `b` both exist and hold the same bytes.
+bool same_bytes(const std::string& a, const std::string& b);
+
 class TextFile {
  public:
   /// Creates `<path>.tmp`; IoError naming it if that fails.

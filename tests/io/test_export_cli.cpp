@@ -226,6 +226,24 @@ TEST(ExportCli, ParaViewReadsTheRunAsATimeSeries) {
   EXPECT_EQ(run(gw() + " export " + an.string() + " --format xyz"), 2);  // fields, no grains
 }
 
+// `granwave run` writes run.xdmf; exporting it again is no error while it is the same file, and
+// a different file there (edited by hand) is kept unless --force.
+TEST(ExportCli, ReexportingTheRunsOwnXdmfIsNoError) {
+  const fs::path h5 = run_of("reexport", "--set run.max_time=2e-6");
+  const fs::path xdmf = h5.parent_path() / "run.xdmf";
+  ASSERT_TRUE(fs::exists(xdmf));
+  const std::string written = granwave::test::slurp(xdmf);
+  EXPECT_EQ(run(gw() + " export " + h5.string() + " --format xdmf --quiet"), 0);
+  EXPECT_EQ(granwave::test::slurp(xdmf), written);
+  std::ofstream(xdmf, std::ios::app) << "<!-- a note of the user -->\n";
+  EXPECT_EQ(run(gw() + " export " + h5.string() + " --format xdmf --quiet"), 2);
+  EXPECT_NE(granwave::test::slurp(xdmf), written);  // kept
+  EXPECT_EQ(run(gw() + " export " + h5.string() + " --format xdmf --quiet --force"), 0);
+  EXPECT_EQ(granwave::test::slurp(xdmf), written);
+  for (const auto& e : fs::directory_iterator(h5.parent_path()))
+    EXPECT_EQ(e.path().string().find(".export"), std::string::npos) << e.path();  // no scratch file left
+}
+
 // run.h5 as h5py sees it: H5MD-like series (time and step beside each), units, shapes, integers.
 TEST(RunFile, LayoutReadBackWithH5py) {
   if (run("/usr/bin/python3 -c 'import h5py'") != 0) GTEST_SKIP() << "/usr/bin/python3 has no h5py (python3-h5py)";
