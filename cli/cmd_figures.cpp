@@ -1,5 +1,6 @@
 // granwave figures: the paper's plots (Figs. 2, 3a, 4a, 4b, spectra) drawn with matplotlib by
-// scripts/figures.py from whatever the given analysis.h5 / run.h5 / packing.h5 files contain.
+// scripts/figures.py (a driver; one module per figure beside it, scripts/figures_*.py) from
+// whatever the given analysis.h5 / run.h5 / packing.h5 files contain.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -114,7 +115,8 @@ void register_figures(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "figures",
       "Plot the paper's figures as PNG, PDF and SVG with matplotlib (scripts/figures.py, run by /usr/bin/python3) from "
-      "whatever the files contain: sigma_yy(t) at the probes with the A, B, A', B' events (Fig. 3a, run.h5); "
+      "whatever the files contain: sigma_yy(t) at the probes with the A, B, A', B' events (Fig. 3a, run.h5; its inset, "
+      "the static sigma_yy l/f with the wall rows masked, from the run's analysis.h5); "
       "static profiles sigma_xx, sigma_yy, sigma_xy at several depths (Fig. 4a, with the elastic curves of an "
       "analysis.h5); the width W against depth (Fig. 4b); Z and phi against p (Fig. 2, several packing.h5); "
       "probe spectra. What is missing is skipped and said.");

@@ -294,11 +294,11 @@ TEST(FiguresCli, FormatsChoosesTheFilesWritten) {
 }
 
 // scripts/figures.py's rules (labels that do not overlap, the paper's line under the fit, W errors),
-// checked on figures built with its own functions by tests/render/figures_checks.py.
+// checked on figures built with its modules' own functions by tests/scripts/figures_checks.py.
 TEST(FiguresPy, LabelsPaperLineAndWidthErrors) {
   ASSERT_TRUE(have_matplotlib()) << "/usr/bin/python3 has no matplotlib/h5py/numpy; run scripts/setup.sh";
   test::TempFolder tmp;
-  const Result r = granwave_python(std::string(GRANWAVE_SOURCE_DIR) + "/tests/render/figures_checks.py", tmp.path);
+  const Result r = granwave_python(std::string(GRANWAVE_SOURCE_DIR) + "/tests/scripts/figures_checks.py", tmp.path);
   EXPECT_EQ(r.status, 0) << r.out << r.err;
 }
 

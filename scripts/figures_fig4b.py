@@ -1,0 +1,151 @@
+"""Fig. 4b: the width W (FWHM of sigma_yy) against depth from an analysis.h5, with the fitted slopes,
+the elastic references' W, ensemble error bars, and the paper's slopes as pale bands under them."""
+import re
+
+import h5py
+import numpy as np
+import matplotlib.pyplot as plt
+
+from figures_common import LINESTYLES, attr, column, depth_of, scalar, walk
+
+# The paper's reference lines sit under the data and fits, drawn light, so they never hide them.
+PAPER_ZORDER = 1
+
+
+def fwhm_error(x, p, e):
+    """First-order standard error of the FWHM of profile p(x) (peak positive) from its standard errors
+    e(x): each half-maximum crossing moves by sqrt(e_c^2 + (e_peak/2)^2) / |slope| there, the two
+    crossings independently. NaN when a crossing is missing or the slope there vanishes."""
+    k = int(np.nanargmax(p))
+    half = p[k] / 2.0
+    moves = []
+    for step in (-1, 1):
+        i = k
+        while 0 <= i + step < len(p) and p[i + step] > half:
+            i += step
+        j = i + step
+        if not 0 <= j < len(p):
+            return np.nan
+        slope = (p[j] - p[i]) / (x[j] - x[i])
+        a = (half - p[i]) / (p[j] - p[i])
+        e_c = (1 - a) * e[i] + a * e[j]
+        if slope == 0 or not np.isfinite(slope):
+            return np.nan
+        moves.append(np.hypot(e_c, e[k] / 2.0) / abs(slope))
+    return float(np.hypot(*moves))
+
+
+def width_errors(f, y, sign):
+    """W errors of the rows of /statics where sign·y > 0, from /statics/sigma_yy_error (an ensemble), else None."""
+    if "statics/sigma_yy_error" not in f or "statics/x" not in f:
+        return None
+    x = column(f, "statics/x")
+    s = np.asarray(f["statics/sigma_yy"][...], dtype=float).reshape(len(y), len(x))
+    e = np.asarray(f["statics/sigma_yy_error"][...], dtype=float).reshape(len(y), len(x))
+    rows = np.where(sign * y > 0)[0]
+    # Above the force the profile is −σ_yy (the width of the tension lobe), as in /statics/fwhm.
+    return np.array([fwhm_error(x, s[r] * (1 if sign < 0 else -1), e[r]) for r in rows])
+
+
+def statics_widths(inp):
+    """W(y) of analysis.h5: /statics/{y, fwhm, width_slope_below[_error]} and /elastic/<ref>/{y, fwhm};
+    with an ensemble's /statics/sigma_yy_error also the W errors (fwhm_error)."""
+    f = inp.f
+    if "statics/fwhm" not in f or "statics/y" not in f:
+        return None
+    y, w = column(f, "statics/y"), column(f, "statics/fwhm")
+    if len(y) != len(w):
+        return None
+    series = [{"label": "simulation, below the force", "depth": -y[y < 0], "w": w[y < 0], "kind": "sim",
+               "slope": scalar(f, "statics/width_slope_below"), "slope_error": scalar(f, "statics/width_slope_below_error"),
+               "w_error": width_errors(f, y, -1)},
+              {"label": r"simulation, above the force ($-\sigma_{yy}$)", "depth": y[y > 0], "w": w[y > 0],
+               "kind": "above", "slope": scalar(f, "statics/width_slope_above"),
+               "slope_error": scalar(f, "statics/width_slope_above_error"), "w_error": width_errors(f, y, 1)}]
+    walls = attr(f["geometry"], "walls") if "geometry" in f else ""
+    if "elastic" in f:
+        for ref, g in f["elastic"].items():
+            if not isinstance(g, h5py.Group) or "y" not in g or "fwhm" not in g:
+                continue
+            ey, ew = column(g, "y"), column(g, "fwhm")
+            if len(ey) != len(ew):
+                continue
+            series.append({"label": f"elasticity: {ref.replace('_', ', ')} walls", "depth": -ey[ey < 0],
+                           "w": ew[ey < 0], "kind": "elastic", "slope": scalar(g, "width_slope_below"),
+                           "slope_error": None, "faint": bool(walls) and not ref.endswith(walls)})
+    return series
+
+
+def generic_widths(inp):
+    """Fallback: a dataset named width|fwhm|W with a sibling depth|y."""
+    f = inp.f
+    series = []
+    for name, ds in walk(f).items():
+        base = name.rsplit("/", 1)[-1]
+        if not re.fullmatch(r"(?i)(w|width|widths|fwhm)(_(elastic|sim|simulation))?", base):
+            continue
+        parent = f[name.rsplit("/", 1)[0]] if "/" in name else f["/"]
+        w = np.asarray(ds[...], dtype=float).ravel()
+        d = depth_of(parent, len(w))
+        if d is None or len(w) < 2:
+            continue
+        kind = "elastic" if "elastic" in name.lower() else "sim"
+        series.append({"label": name, "depth": d[d > 0], "w": w[d > 0], "kind": kind, "slope": None,
+                       "slope_error": None})
+    return series
+
+
+def fig4b(series):
+    """The figure of the width series (statics_widths or generic_widths), else None (no positive depth)."""
+    fig, ax = plt.subplots(figsize=(7.5, 5.8))
+    errors_shown = False
+    dmax = 0.0
+    r = 0
+    for s in series:
+        good = np.isfinite(s["w"]) & (s["depth"] > 0)
+        d, w = s["depth"][good], s["w"][good]
+        if not len(d):
+            continue
+        dmax = max(dmax, d.max())
+        slope = s["slope"]
+        if slope is None and len(d) >= 2:
+            slope = float(np.sum(d * w) / np.sum(d * d))
+        fit = ""
+        if slope is not None:
+            fit = f": W = {slope:.2f}" + (f" ± {s['slope_error']:.2f}" if s.get("slope_error") else "") + " y"
+        if s["kind"] == "elastic":
+            # As in Fig. 4a: layer solid, strip dashed; references with the other walls faint.
+            style = "--" if "strip" in s["label"] else LINESTYLES[r % len(LINESTYLES)] if "layer" not in s["label"] else "-"
+            ax.plot(d, w, style, lw=1.6 if not s.get("faint") else 0.9, alpha=1.0 if not s.get("faint") else 0.45,
+                    color="0.25" if not s.get("faint") else "0.6", label=s["label"] + fit)
+            r += 1
+        else:
+            line, = ax.plot(d, w, "o" if s["kind"] == "sim" else "s", ms=7 if s["kind"] == "sim" else 5,
+                            mfc=None if s["kind"] == "sim" else "none", label=s["label"] + fit, zorder=3)
+            if s.get("w_error") is not None:
+                ax.errorbar(d, w, yerr=np.asarray(s["w_error"])[good], fmt="none", ecolor=line.get_color(), lw=0.9,
+                            capsize=2.5, zorder=3)
+                errors_shown = True
+            if slope is not None:
+                ax.plot([0, d.max()], [0, slope * d.max()], "--", lw=1.4, color=line.get_color(), zorder=4)
+    if dmax <= 0:
+        plt.close(fig)
+        return None
+    # The paper's slopes as wide pale bands under everything: the fits (dashed, on top) stay visible
+    # even where they coincide with them.
+    yy = np.array([0, dmax])
+    ax.plot(yy, 1.15 * yy, "-", color="tab:orange", lw=5, alpha=0.25, solid_capstyle="butt", zorder=PAPER_ZORDER,
+            label="paper: W = 1.15 y (simulation)")
+    ax.plot(yy, 1.30 * yy, "-", color="0.5", lw=5, alpha=0.25, solid_capstyle="butt", zorder=PAPER_ZORDER,
+            label="paper: W = 1.30 y (elastic)")
+    ax.set_xlabel("depth y [l] (distance from the force)")
+    ax.set_ylabel(r"width W (FWHM of $\sigma_{yy}$) [l]")
+    ax.set_xlim(0, None)
+    ax.set_ylim(0, None)
+    ax.grid(alpha=0.25)
+    ax.legend(fontsize=7.5)
+    ax.set_title("width of the stress profile against depth (Fig. 4b)" +
+                 ("\nerror bars: ensemble standard errors propagated to first order" if errors_shown else ""),
+                 fontsize=11)
+    fig.tight_layout()
+    return fig
