@@ -89,7 +89,7 @@ CaseState read_data(const std::string& path) {
   CaseState s;
   s.grains = std::move(pk.grains);
   s.box = pk.box;
-  s.material = pk.material;
+  s.material = *pk.material;  // read_lammps_data always sets it (G, ν from m, ρ from the file)
   s.dt = header_value(header, "dt", path);
   s.skin = header_value(header, "skin", path);
   return s;
