@@ -24,13 +24,15 @@ import argparse
 import os
 import sys
 
-import figures_common as common
-from figures_common import BadInput, Input, attr, save, say, slug
-from figures_fig2 import fig2
-from figures_fig3a import fig3a
-from figures_fig4a import fig4a, generic_profiles, run_profiles, statics_profiles
-from figures_fig4b import fig4b, generic_widths, statics_widths
-from figures_waves import analysis_spectra, fig_waves, has_waves
+# The figure modules sit beside this driver; `python3 -I` (isolated) does not put its folder on the path.
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import figures_common as common  # noqa: E402 (first: it exits 2 when numpy, h5py or matplotlib is missing)
+from figures_common import BadInput, Input, attr, save, say, slug  # noqa: E402
+from figures_fig2 import fig2  # noqa: E402
+from figures_fig3a import fig3a  # noqa: E402
+from figures_fig4a import fig4a, generic_profiles, run_profiles, statics_profiles  # noqa: E402
+from figures_fig4b import fig4b, generic_widths, statics_widths  # noqa: E402
+from figures_waves import analysis_spectra, fig_waves, has_waves  # noqa: E402
 
 
 def assign_tags(inputs):
