@@ -30,15 +30,10 @@ ExportSource read_packing_source(const std::string& path) {
   s.box = pk.box;
   if (!pk.material) throw InputError(path + ": stores no material (shear_modulus_Pa, poisson_ratio, density_kg_m3)");
   s.material = *pk.material;
-  const auto f = h5::File::open(path);
-  s.ci = f.read_ints("/contacts/i");
-  s.cj = f.read_ints("/contacts/j");
-  s.fn = f.read_doubles("/contacts/fn");
-  if (s.cj.size() != s.ci.size() || s.fn.size() != s.ci.size())
-    throw InputError(path + ": /contacts/i, j, fn differ in length");
-  for (std::size_t c = 0; c < s.ci.size(); ++c)
-    if (s.ci[c] < 0 || s.cj[c] < 0 || static_cast<std::size_t>(std::max(s.ci[c], s.cj[c])) >= s.grains.size())
-      throw InputError(path + ": /contacts row " + std::to_string(c) + " names a grain that does not exist");
+  PackingContacts c = read_packing_contacts(path, s.grains.size());
+  s.ci = std::move(c.i);
+  s.cj = std::move(c.j);
+  s.fn = std::move(c.fn);
   return s;
 }
 

@@ -139,6 +139,22 @@ void check_overlaps(const Packing& pk, const std::function<std::string(std::size
 
 }  // namespace
 
+PackingContacts read_packing_contacts(const std::string& path, std::size_t grains) {
+  const auto f = h5::File::open(path);
+  PackingContacts c;
+  c.i = f.read_ints("/contacts/i");
+  c.j = f.read_ints("/contacts/j");
+  c.fn = f.read_doubles("/contacts/fn");
+  if (c.j.size() != c.i.size() || c.fn.size() != c.i.size())
+    throw InputError(path + ": /contacts/i, j, fn differ in length (" + std::to_string(c.i.size()) + ", " +
+                     std::to_string(c.j.size()) + ", " + std::to_string(c.fn.size()) + ")");
+  for (std::size_t k = 0; k < c.i.size(); ++k)
+    if (c.i[k] < 0 || c.j[k] < 0 || static_cast<std::size_t>(std::max(c.i[k], c.j[k])) >= grains)
+      throw InputError(path + ": /contacts row " + std::to_string(k) + " joins grains " + std::to_string(c.i[k]) + " and " +
+                       std::to_string(c.j[k]) + ", but there are " + std::to_string(grains));
+  return c;
+}
+
 Packing read_packing_h5(const std::string& path) {
   auto f = h5::File::open(path);
   if (!f.exists("/grains/x") && f.exists("/probes"))

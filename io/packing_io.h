@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "sim/contact_law.h"
 #include "sim/prepare.h"
@@ -29,6 +30,15 @@ void write_packing_h5(const std::string& path, const Packing& packing, const Mat
                       const Provenance& provenance);
 /// Reads a packing written by write_packing_h5; throws InputError naming what is missing.
 Packing read_packing_h5(const std::string& path);
+
+/// The contacts of a packing.h5's reference state (/contacts): grain indices i < j, normal force.
+struct PackingContacts {
+  std::vector<int> i, j;
+  std::vector<double> fn;  ///< [N]
+};
+/// Reads /contacts/{i, j, fn} of a packing.h5 of `grains` grains; InputError naming the file if
+/// their lengths differ or a row names a grain that does not exist.
+PackingContacts read_packing_contacts(const std::string& path, std::size_t grains);
 
 /// CSV: first line `# box Lx=<m> Ly=<m>` (free text may follow), header `x,y,radius[,is_wall]`,
 /// one grain per line in metres in [0,Lx)×[0,Ly). `is_wall=1` marks frozen wall grains (y then

@@ -5,34 +5,10 @@
 #include <filesystem>
 #include <limits>
 
+#include "io/packing_io.h"
 #include "sim/errors.h"
 
 namespace granwave::render {
-
-namespace {
-
-std::string str(std::size_t v) { return std::to_string(v); }
-
-std::vector<Contact> read_contacts(const h5::File& f, const std::string& i_name, const std::string& j_name,
-                                   const std::string& fn_name, std::size_t grains) {
-  const auto ci = f.read_ints(i_name);
-  const auto cj = f.read_ints(j_name);
-  const auto fn = f.read_doubles(fn_name);
-  if (cj.size() != ci.size() || fn.size() != ci.size())
-    throw InputError(f.path() + ": " + i_name + ", " + j_name + " and " + fn_name + " have different lengths (" +
-                     str(ci.size()) + ", " + str(cj.size()) + ", " + str(fn.size()) + ")");
-  std::vector<Contact> out(ci.size());
-  for (std::size_t k = 0; k < ci.size(); ++k) {
-    if (ci[k] < 0 || cj[k] < 0 || static_cast<std::size_t>(ci[k]) >= grains ||
-        static_cast<std::size_t>(cj[k]) >= grains)
-      throw InputError(f.path() + ": contact " + str(k) + " joins grains " + std::to_string(ci[k]) + " and " +
-                       std::to_string(cj[k]) + " but there are " + str(grains));
-    out[k] = {static_cast<std::size_t>(ci[k]), static_cast<std::size_t>(cj[k]), fn[k]};
-  }
-  return out;
-}
-
-}  // namespace
 
 FileKind detect_file_kind(const std::string& path) {
   auto f = h5::File::open(path);  // InputError: missing, or not HDF5
@@ -69,23 +45,22 @@ StressComponent parse_component(const std::string& name) {
 }
 
 Packing2D read_packing_picture(const std::string& path) {
-  auto f = h5::File::open(path);
-  if (!f.exists("/grains/x")) throw InputError(path + ": not a packing.h5 (no /grains/x)");
+  if (!h5::File::open(path).exists("/grains/x")) throw InputError(path + ": not a packing.h5 (no /grains/x)");
+  const Packing pk = read_packing_h5(path);  // io/packing_io: the one reader of packing.h5
+  const Grains& g = pk.grains;
   Packing2D p;
-  p.x = f.read_doubles("/grains/x");
-  p.y = f.read_doubles("/grains/y");
-  p.radius = f.read_doubles("/grains/radius");
-  if (f.exists("/grains/is_wall")) p.is_wall = f.read_bytes("/grains/is_wall");
-  const std::size_t n = p.x.size();
-  if (p.y.size() != n || p.radius.size() != n || (!p.is_wall.empty() && p.is_wall.size() != n))
-    throw InputError(path + ": /grains datasets have different lengths");
-  const auto box = f.read_doubles("/box");
-  if (box.size() != 2 || !(box[0] > 0) || !(box[1] > 0))
-    throw InputError(path + ": /box must hold two positive lengths [Lx, Ly]");
-  p.lx = box[0];
-  p.ly = box[1];
+  p.x = g.x;
+  p.y = g.y;
+  p.radius = g.radius;
+  p.is_wall = g.is_wall;
+  p.lx = pk.box.lx;
+  p.ly = pk.box.ly;
+  if (!(p.lx > 0) || !(p.ly > 0)) throw InputError(path + ": /box must hold two positive lengths [Lx, Ly]");
   p.periodic_x = true;
-  p.contacts = read_contacts(f, "/contacts/i", "/contacts/j", "/contacts/fn", n);
+  const PackingContacts c = read_packing_contacts(path, g.size());
+  p.contacts.resize(c.i.size());
+  for (std::size_t k = 0; k < c.i.size(); ++k)
+    p.contacts[k] = {static_cast<std::size_t>(c.i[k]), static_cast<std::size_t>(c.j[k]), c.fn[k]};
   return p;
 }
 
