@@ -33,17 +33,16 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <random>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "io/lammps.h"
 #include "io/packing_io.h"
+#include "io/text_file.h"
 #include "sim/engine.h"
 
 using namespace granwave;
@@ -181,31 +180,13 @@ std::string fmt17(double v) {
 
 void write_input(const std::string& dir, const std::string& name, const CaseState& s, const std::string& body,
                  bool mu_variable = false) {
-  const double cn = 4.0 * s.material.shear_modulus / (1.0 - s.material.poisson_ratio);
-  const double ct = 4.0 * s.material.shear_modulus / (2.0 - s.material.poisson_ratio);
-  std::ofstream f(dir + "/in." + name + ".lmp");
-  char buf[512];
-  f << "# granwave_lammps_crosscheck, case " << name << " (generated)\n";
-  f << "units si\ndimension 2\n";
-  f << (s.box.periodic_y ? "boundary p p p\n" : "boundary p f p\n");
-  f << "atom_style sphere\ncomm_modify vel yes\nnewton on\n";
-  f << "read_data " << name << ".data\n";
-  f << "group mobile type 1 2\ngroup wall type 3 4\n";
-  std::snprintf(buf, sizeof buf, "neighbor %.17g bin\n", s.skin);
-  f << buf;
-  // Pairs of two wall grains are not in granwave's list either (both are frozen).
-  f << "neigh_modify delay 0 every 1 check yes exclude group wall wall\n";
-  const std::string mu_text = mu_variable ? "${mu}" : fmt17(s.material.friction);
-  if (mu_variable) f << "variable mu index " << fmt17(s.material.friction) << "\n";
-  std::snprintf(buf, sizeof buf,
-                "# k_n = C_n/3 = 4G/(3(1-nu)), k_t = C_t = 4G/(2-nu), no damping, xmu = mu_f\n"
-                "pair_style gran/hertz/history %.17g %.17g 0.0 0.0 %s 0\npair_coeff * *\n",
-                cn / 3.0, ct, mu_text.c_str());
-  f << buf;
-  std::snprintf(buf, sizeof buf, "timestep %.17g\n", s.dt);
-  f << buf;
-  f << "fix integrate mobile nve/sphere\nfix plane all enforce2d\n";
-  f << body;
+  io::TextFile f(dir + "/in." + name + ".lmp");
+  f.printf("# granwave_lammps_crosscheck, case %s (generated)\n", name.c_str());
+  if (mu_variable) f.printf("variable mu index %s\n", fmt17(s.material.friction).c_str());
+  f.write(io::lammps_setup({name + ".data", s.material, mu_variable ? "${mu}" : fmt17(s.material.friction),
+                            s.box.periodic_y, s.skin, s.dt}));
+  f.write(body);
+  f.commit();
 }
 
 std::string force_dumps(const std::string& name) {

@@ -302,10 +302,28 @@ void write_lammps_local(const std::string& path, const ExportSource& s) {
   f.commit();
 }
 
-void write_lammps_input(const std::string& path, const std::string& data_file, const ExportSource& s) {
+std::string lammps_setup(const LammpsSetup& s) {
   const Material& m = s.material;
   const double cn = 4.0 * m.shear_modulus / (1.0 - m.poisson_ratio);  // C_n [Pa]
   const double ct = 4.0 * m.shear_modulus / (2.0 - m.poisson_ratio);  // C_t [Pa]
+  char buf[2048];
+  std::snprintf(buf, sizeof buf,
+                "units           si\ndimension       2\nboundary        p %s p\natom_style      sphere\n"
+                "atom_modify     map array\ncomm_modify     vel yes\nnewton          on\n"
+                "read_data       %s\n"
+                "group           mobile type 1 2\ngroup           wall type 3 4\n"
+                "neighbor        %.17g bin      # granwave's skin [m]\n"
+                "neigh_modify    delay 0 every 1 check yes exclude group wall wall\n"
+                "# k_n = C_n/3 = 4G/(3(1-nu)) [Pa], k_t = C_t = 4G/(2-nu) [Pa], no damping, xmu = mu_f\n"
+                "pair_style      gran/hertz/history %.17g %.17g 0.0 0.0 %s 0\npair_coeff      * *\n"
+                "timestep        %.17g    # [s]\n"
+                "fix             integrate mobile nve/sphere\nfix             plane all enforce2d\n",
+                s.periodic_y ? "p" : "f", s.data.c_str(), s.skin, cn / 3.0, ct, s.mu.c_str(), s.timestep);
+  return buf;
+}
+
+void write_lammps_input(const std::string& path, const std::string& data_file, const ExportSource& s) {
+  const Material& m = s.material;
   const Grains& g = s.grains;
   double r_min = g.size() ? *std::min_element(g.radius.begin(), g.radius.end()) : 0.0;
   // The timestep: the run's, or the one granwave's engine derives for this packing.
@@ -333,24 +351,14 @@ void write_lammps_input(const std::string& path, const std::string& data_file, c
       "# friction the two agree only while the history starts from zero.\n");
   f.printf("# Material: G = %.17g Pa, nu = %.17g, density %.17g kg/m^3 (per grain in the data file).\n", m.shear_modulus,
            m.poisson_ratio, m.density);
-  f.printf("units           si\ndimension       2\nboundary        p %s p\natom_style      sphere\n",
-           s.box.periodic_y ? "p" : "f");
-  f.printf("atom_modify     map array\ncomm_modify     vel yes\nnewton          on\n");
   f.printf("variable        data index %s\nvariable        out index %s\n", data_file.c_str(), prefix.c_str());
   const double mu = s.run ? s.run->spec.friction : 0.0;
   f.printf("variable        mu index %.17g        # Coulomb coefficient [-]%s\n", mu,
            s.run ? " (run.friction)" : " (the packing was prepared frictionless)");
-  f.printf("variable        Kn equal %.17g   # C_n/3 [Pa]\nvariable        Kt equal %.17g   # C_t [Pa]\n", cn / 3.0, ct);
-  f.printf("read_data       ${data}\n");
-  f.printf("group           mobile type 1 2\ngroup           wall type 3 4\n");
-  // granwave's list has no pair of two wall grains (both frozen).
-  f.printf("neighbor        %.17g bin      # granwave's skin, 0.3 R_min [m]\n", 0.3 * r_min);
-  f.printf("neigh_modify    delay 0 every 1 check yes exclude group wall wall\n");
-  f.printf("pair_style      gran/hertz/history ${Kn} ${Kt} 0.0 0.0 ${mu} 0\npair_coeff      * *\n");
-  f.printf("timestep        %.17g    # [s] %s\n", dt,
+  f.printf("# timestep: %s; skin 0.3 R_min as granwave's\n",
            s.run ? "the run's (run.timestep / run.dt_safety)" : "granwave's derived dt (dt_safety 0.1)");
+  f.write(lammps_setup({"${data}", m, "${mu}", s.box.periodic_y, 0.3 * r_min, dt}));
   f.printf("compute         du all displace/atom\n");
-  f.printf("fix             integrate mobile nve/sphere\nfix             plane all enforce2d\n");
   f.printf(
       "# The reference state: per-grain forces and torques, and per contact the distance, the normal force and\n"
       "# the tangential force on atom1 (compare with granwave's /contacts or /reference/fn).\n"

@@ -58,6 +58,22 @@ void write_lammps_dump(const std::string& path, const ExportSource& s);
 /// final change of the contact force) for a run.
 void write_lammps_local(const std::string& path, const ExportSource& s);
 
+/// The setup every LAMMPS input of granwave begins with (write_lammps_input's and
+/// bench/lammps_crosscheck's): SI units in 2D, atom_style sphere, read_data, the groups mobile
+/// (types 1, 2) and wall (3, 4), a neighbour list without wall–wall pairs (granwave's has none),
+/// the contact mapping k_n = C_n/3 = 4G/(3(1−ν)), k_t = C_t = 4G/(2−ν) of pair_style
+/// gran/hertz/history with no damping, the timestep, nve/sphere on the mobile grains, enforce2d.
+struct LammpsSetup {
+  std::string data;          ///< read_data's file (or a LAMMPS variable, "${data}")
+  Material material;         ///< G [Pa], ν
+  std::string mu;            ///< Coulomb coefficient: a number or a LAMMPS variable ("${mu}")
+  bool periodic_y = false;   ///< else the box is bounded in y (walls)
+  double skin = 0.0;         ///< [m] neighbour skin
+  double timestep = 0.0;     ///< [s]
+};
+/// The setup's lines (a block of input text ending in a newline).
+std::string lammps_setup(const LammpsSetup& setup);
+
 /// A LAMMPS input reading `data_file` (a path relative to the input's folder): the contact law
 /// k_n = C_n/3, k_t = C_t, walls frozen, a `run 0` that dumps per-grain and per-contact forces
 /// (<prefix>.forces.dump, <prefix>.pairs.dump); for a run, then the damped transient with the
