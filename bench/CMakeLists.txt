@@ -11,7 +11,7 @@ add_executable(granwave_bench_response bench_response.cpp)
 target_link_libraries(granwave_bench_response PRIVATE granwave_probes granwave_sim benchmark::benchmark)
 
 # Exports a packing to LAMMPS, compares forces with LAMMPS dumps, times our engine.
-add_executable(granwave_lammps_crosscheck lammps_crosscheck.cpp)
+add_executable(granwave_lammps_crosscheck lammps_crosscheck.cpp crosscheck_export.cpp crosscheck_compare.cpp crosscheck_time.cpp)
 target_link_libraries(granwave_lammps_crosscheck PRIVATE granwave_io granwave_sim)
 
 set_target_properties(granwave_bench_engine granwave_bench_response granwave_lammps_crosscheck PROPERTIES
