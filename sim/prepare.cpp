@@ -88,22 +88,6 @@ void compress_to(Engine& e, double phi) {
   e.compute_forces();
 }
 
-/// φ between the tightest bracket of the target p_t^{2/3} = target23, linear in p^{2/3} (the
-/// Hertz scaling): below, the densest unjammed φ (p = 0) or lower-pressure jammed state; above,
-/// the loosest higher-pressure one. Without a bracket: `unbracketed`. (Used after jammed states
-/// only: stepping up from an unjammed φ by packing.fraction_step instead of interpolating from
-/// p = 0 avoids regula falsi creeping up from below, measured 1.3× slower at 2e1 N/m.)
-double next_fraction(double phi_unjammed, const std::vector<std::pair<double, double>>& jammed, double target23,
-                     double unbracketed) {
-  double lo_phi = phi_unjammed, lo_q = 0.0, hi_phi = -1.0, hi_q = 0.0;
-  for (const auto& [f, q] : jammed) {
-    if (q < target23 && f > lo_phi) lo_phi = f, lo_q = q;
-    if (q > target23 && (hi_phi < 0.0 || f < hi_phi)) hi_phi = f, hi_q = q;
-  }
-  if (lo_phi > 0.0 && hi_phi > lo_phi) return lo_phi + (target23 - lo_q) * (hi_phi - lo_phi) / (hi_q - lo_q);
-  return unbracketed;
-}
-
 /// A grain held by a single contact cannot be in equilibrium but with that contact open; Newton
 /// only shrinks such a force geometrically (w → w/3 per step on f ∝ w^{3/2}), so it stops with
 /// the contact barely closed at ~force_tolerance·⟨f⟩, a contact that any perturbation opens.
@@ -431,8 +415,7 @@ Packing prepare_packing(const PackingSpec& spec, const Material& material, const
 
   double phi = spec.start_fraction;
   double phi_unjammed = -1.0;
-  std::vector<std::pair<double, double>> jammed;  // (φ, p^{2/3})
-  const double target23 = std::pow(spec.pressure, 2.0 / 3.0);
+  std::vector<std::pair<double, double>> jammed;  // (φ, p [N/m]) of the jammed states relaxed
   auto elapsed = [&] { return std::chrono::duration<double>(clock::now() - t0).count(); };
   int outer = 0;
   bool newton_tried = false;
@@ -456,7 +439,11 @@ Packing prepare_packing(const PackingSpec& spec, const Material& material, const
                     r.iterations, elapsed());
       report("compress", 0.0, line);
       phi_unjammed = phi;
-      phi += spec.fraction_step;
+      // While compressing, step up; once a jammed state lies above, bisect towards it.
+      double above = -1.0;
+      for (const auto& [f, q] : jammed)
+        if (f > phi && (above < 0.0 || f < above)) above = f;
+      phi = above > 0.0 ? 0.5 * (phi + above) : phi + spec.fraction_step;
       continue;
     }
     double rel = std::abs(p - spec.pressure) / spec.pressure;
@@ -508,23 +495,22 @@ Packing prepare_packing(const PackingSpec& spec, const Material& material, const
       phi = phi_unjammed + spec.fraction_step;
       continue;
     }
-    // Far from the target: a step in φ on p^{2/3}, the Hertz scaling. Once the target is
-    // bracketed (an unjammed or lower-pressure φ below, a higher-pressure one above), interpolate
-    // between the tightest bracket: a secant through two barely jammed states, whose loosely
-    // relaxed pressures are mostly noise, can throw φ far past the target near jamming.
-    jammed.emplace_back(phi, std::pow(p, 2.0 / 3.0));
-    double next = next_fraction(phi_unjammed, jammed, target23, -1.0);
-    if (next > 0.0) {
-      // bracketed: interpolated
-    } else if (jammed.size() >= 2) {  // secant through the last two
-      const auto [p1, q1] = jammed[jammed.size() - 2];
-      const auto [p2, q2] = jammed[jammed.size() - 1];
-      next = (q2 != q1) ? p2 + (target23 - q2) * (p2 - p1) / (q2 - q1) : p2 + 1e-4;
-    } else {  // from the jamming point estimate
-      const double phi_j = phi_unjammed > 0.0 ? phi_unjammed : phi - 0.02;
-      const double slope = jammed[0].second / std::max(phi - phi_j, 1e-6);
-      next = phi + (target23 - jammed[0].second) / slope;
+    // Far from the target: one step in φ from the relaxed bulk modulus B = −A dp/dA (dp/dφ =
+    // B / φ) and the Hertz scaling p ∝ (φ − φ_J)^{3/2}, which give φ_J = φ − 3 p φ / (2 B) and
+    // the φ of the target, φ_J + (φ − φ_J)(p_t / p)^{2/3}. A FIRE relaxation costs thousands of
+    // steps, one factorisation ~100: measured, 19 % fewer servo FIRE steps at 2e3 N/m and 24 %
+    // at 2e1 N/m than the secant through loosely relaxed states (bench/README §8). Kept inside
+    // the tightest bracket so far (an unjammed or lower-pressure φ below, a higher-pressure one
+    // above), else bisected.
+    jammed.emplace_back(phi, p);
+    const double phi_j = phi - 1.5 * p * phi / relaxed_bulk_modulus(e);
+    double next = phi_j + (phi - phi_j) * std::pow(spec.pressure / p, 2.0 / 3.0);
+    double lo = phi_unjammed, hi = -1.0;
+    for (const auto& [f, q] : jammed) {
+      if (q < spec.pressure && f > lo) lo = f;
+      if (q > spec.pressure && (hi < 0.0 || f < hi)) hi = f;
     }
+    if (lo > 0.0 && hi > 0.0 && !(next > lo && next < hi)) next = 0.5 * (lo + hi);
     const double max_dphi = 0.02;
     phi = std::clamp(next, phi - max_dphi, phi + max_dphi);
     if (phi <= 0.0) phi = 0.5 * jammed.back().first;

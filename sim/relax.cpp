@@ -115,6 +115,45 @@ RelaxResult relax_fire(Engine& e, double force_tol, long max_steps, double max_m
   return res;
 }
 
+double relaxed_bulk_modulus(const Engine& e) {
+  const Grains& g = e.grains();
+  const HertzMindlin& law = e.law();
+  const DofMap map = make_dof_map(e, false);
+  const int n = map.size();
+  const double area = e.box().area();
+  // ∂²U/∂ε² at fixed grains (Σ k_n r², the centre distances grow as r ε) and its coupling Ξ to
+  // the grains, as in relax_enthalpy's border.
+  Eigen::VectorXd xi = Eigen::VectorXd::Zero(n);
+  double c = 0.0;  // [J]
+  const NeighborList& nl = e.neighbors();
+  const PairForces& pf = e.pair_forces();
+  for (std::size_t q = 0; q < nl.size(); ++q) {
+    if (pf.fn[q] <= 0.0) continue;
+    const int a = nl.i[q], b = nl.j[q];
+    const double kn = law.normal_stiffness_r(pf.w[q], effective_radius(g.radius[a], g.radius[b]));
+    const double r = pf.r[q];
+    c += kn * r * r;
+    for (int k = 0; k < 2; ++k) {
+      const double s = kn * r * (k == 0 ? pf.nx[q] : pf.ny[q]);
+      if (map.dof[b] >= 0) xi[2 * map.dof[b] + k] += s;
+      if (map.dof[a] >= 0) xi[2 * map.dof[a] + k] -= s;
+    }
+  }
+  double relaxed = c;
+  if (n > 0) {
+    Eigen::SparseMatrix<double> K = assemble_stiffness(e, map, false);
+    const double mean_diag = std::max(K.diagonal().sum() / n, 1e-300);
+    Eigen::SparseMatrix<double> unit(n, n);
+    unit.setIdentity();
+    K += (1e-9 * mean_diag) * unit;  // rattlers and the translations
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(K);
+    if (solver.info() == Eigen::Success) relaxed = c - xi.dot(solver.solve(xi));
+  }
+  // U(ε) with the grains relaxed (the Schur complement `relaxed`): dU/dε = −2 A p, so
+  // d²U/dε² = −4 A p − 2 A dp/dε, and B = −A dp/dA = −½ dp/dε = (d²U/dε² + 4 A p) / (4 A).
+  return (relaxed + 4.0 * area * e.pressure()) / (4.0 * area);
+}
+
 RelaxResult relax_enthalpy(Engine& e, double pressure, double force_tol, double pressure_tol, int max_iterations) {
   Grains& g = e.grains();
   const HertzMindlin& law = e.law();

@@ -22,6 +22,11 @@ struct RelaxResult {
 RelaxResult relax_fire(Engine& e, double force_tol, long max_steps, double max_move,
                        const std::function<void(long, double)>& progress = {});
 
+/// The 2D bulk modulus B = −A dp/dA [N/m] of the packing as it is, the grains relaxing
+/// non-affinely with the contact network fixed (the Schur complement of relax_enthalpy's bordered
+/// Hessian): the pressure servo's slope, dp/dφ = B / φ.
+double relaxed_bulk_modulus(const Engine& e);
+
 /// Newton on the enthalpy H = U + P·A of a periodic box: the grains and the box size (isotropic
 /// strain ε, positions and box scaled by 1 + ε) relax together, so the pressure servo and the
 /// force balance converge quadratically in one loop. The Hessian is K (sim/stiffness.h) bordered

@@ -120,12 +120,14 @@ TEST(RunStage, HybridRecordsTheSameTransientAndReachesTheSameFinalState) {
   EXPECT_LT(h.probe_time.size() * 10, d.probe_time.size());  // the transient is a small part of the run
 }
 
-// A force of 1e-2 <f> opens contacts in the transient: the linear solve would miss that, so the
-// hybrid run says so and goes on with the dynamics (here to run.max_time, five times the switch).
+// A force of 1e-1 <f> opens contacts in the transient (the weakest contacts near it carry less;
+// 1e-2 <f> did in one packing of this scene, not in the one the bulk-modulus servo prepares): the
+// linear solve would miss that, so the hybrid run says so and goes on with the dynamics (here to
+// run.max_time, five times the switch).
 TEST(RunStage, HybridGoesOnWithTheDynamicsWhenContactsOpen) {
   const auto dir = test::fresh_dir("run_stage", "hybrid_fallback").string();
   const Scene hyb = cli::parse_scene(kHybridScene, "test",
-                                     {"run.method=\"hybrid\"", "run.force_amplitude=1e-2", "run.max_time=1e-4"});
+                                     {"run.method=\"hybrid\"", "run.force_amplitude=1e-1", "run.max_time=1e-4"});
   cli::stage_prepare(hyb, dir, true);
   cli::stage_run(hyb, dir + "/packing.h5", dir, true);
   const RunResult h = read_run(dir);
