@@ -498,12 +498,13 @@ Packing prepare_packing(const PackingSpec& spec, const Material& material, const
     // Far from the target: one step in φ from the relaxed bulk modulus B = −A dp/dA (dp/dφ =
     // B / φ) and the Hertz scaling p ∝ (φ − φ_J)^{3/2}, which give φ_J = φ − 3 p φ / (2 B) and
     // the φ of the target, φ_J + (φ − φ_J)(p_t / p)^{2/3}. A FIRE relaxation costs thousands of
-    // steps, one factorisation ~100: measured, 19 % fewer servo FIRE steps at 2e3 N/m and 24 %
-    // at 2e1 N/m than the secant through loosely relaxed states (bench/README §8). Kept inside
-    // the tightest bracket so far (an unjammed or lower-pressure φ below, a higher-pressure one
-    // above), else bisected.
+    // steps, the factorisation for B ~100: measured over seeds 1–4 at N = 2500, 19 % fewer servo
+    // FIRE steps at 2e3 N/m and 20 % at 2e1 N/m than the secant through loosely relaxed states,
+    // half at N = 1e4 and 2e1 N/m (bench/README §8.1). Kept inside the tightest bracket so far
+    // (an unjammed or lower-pressure φ below, a higher-pressure one above), else bisected.
     jammed.emplace_back(phi, p);
-    const double phi_j = phi - 1.5 * p * phi / relaxed_bulk_modulus(e);
+    const double bulk = relaxed_bulk_modulus(e);  // [N/m]
+    const double phi_j = bulk > 0.0 ? phi - 1.5 * p * phi / bulk : phi - 0.02;  // else: a guess
     double next = phi_j + (phi - phi_j) * std::pow(spec.pressure / p, 2.0 / 3.0);
     double lo = phi_unjammed, hi = -1.0;
     for (const auto& [f, q] : jammed) {
