@@ -138,7 +138,8 @@ Outcome process(const Realisation& r, bool quiet, Progress& bar, double at, doub
     bar.update(at + 0.2 * share, r.label + ": run");  // a run usually takes a few times its preparation
     RunFlags flags;  // an interrupted run goes on from its resume file (the bits of an uninterrupted one)
     try {
-      flags.resume = r.scene.run.method != "static" && !RunRecorder::resume_source(r.dir).empty();
+      const bool resumable = r.scene.run.method != "static" && r.scene.run.method != "linear";
+      flags.resume = resumable && !RunRecorder::resume_source(r.dir).empty();
     } catch (const InputError&) {  // none, or unreadable: the run starts afresh and replaces it
     }
     stage_run(r.scene, packing_path, r.dir, quiet, flags);

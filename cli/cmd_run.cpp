@@ -21,6 +21,7 @@
 #include "io/run_file.h"
 #include "sim/errors.h"
 #include "sim/interrupt.h"
+#include "sim/linear_dynamics.h"
 #include "sim/prepare.h"
 #include "sim/response.h"
 #include "sim/static_solve.h"
@@ -132,7 +133,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
     throw InputError("key 'run.force_grain': grain " + std::to_string(grain) +
                      " is a rattler (fewer than packing.rattler_min_contacts force-bearing contacts, or none): it "
                      "cannot hold a force, so the run could never reach equilibrium; choose another grain or -1");
-  if (rs.method == "dynamic") {
+  if (rs.method != "static") {
     // The step count must be a number the loop can hold, and one a run can finish.
     const double steps = std::ceil(rs.max_time / eng.timestep());
     const double grain_steps = steps * static_cast<double>(pk.grains.size());
@@ -211,18 +212,23 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   rec.event({"perturb", 0, 0.0, -1, fmag, what.str(), "N"});
   if (flags.resume && rs.method == "static")
     throw InputError("--resume: run.method = \"static\" has no transient to resume; run it again");
+  if (flags.resume && rs.method == "linear")
+    throw InputError("--resume: run.method = \"linear\" is not resumable (its transient is cheap); run it again");
   // The linear static response by a sparse solve (method 3 of DESIGN §3), loaded into the
   // engine; returns the rule of the equilibrium event it makes.
   ResponseEngine::LinearValidity lv;
   double solve_seconds = 0.0;
   const char* solver = "";
   StaticTiming parts;
+  const bool linear = rs.method == "linear";
+  StaticSolution linear_limit;  // linear: the solve, made before the transient for its network
   auto solve_statically = [&](const std::string& how) {
     const auto t0 = std::chrono::steady_clock::now();
-    StaticSolution sol = solve_static_response(pk.grains, pk.box, mat, rs.friction > 0.0, pf, pk.rattler);
+    StaticSolution sol = linear ? linear_limit
+                                : solve_static_response(pk.grains, pk.box, mat, rs.friction > 0.0, pf, pk.rattler);
     throw_if_interrupted();  // the factorisation cannot be stopped midway; its result is not written
     eng.set_linear_response(sol);
-    solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!linear) solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // Assembly, factorisation and refinement; a wall time, so an attribute and not in the
     // event's rule: the events of two identical runs stay the same bits.
     rec.attribute("static_solve_s", solve_seconds);
@@ -260,6 +266,12 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
       std::printf("wrote           %s\n", path.c_str());
     }
     return path;
+  }
+  if (linear) {
+    const auto t0 = std::chrono::steady_clock::now();
+    linear_limit = solve_static_response(pk.grains, pk.box, mat, rs.friction > 0.0, pf, pk.rattler);
+    solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    start_linear_dynamics(eng, linear_limit);
   }
   const bool hybrid = rs.method == "hybrid";
   if (hybrid && rs.record_time <= 0.0 && setup_probe_count == 0)
@@ -345,7 +357,18 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
       }
       const double resid = eng.max_residual_force();
       loop.max_ke = std::max(loop.max_ke, ke);
-      if (hybrid && !hybrid_decided(rec) && (rs.record_time > 0.0 ? eng.time() >= rs.record_time : rec.reflections_in())) {
+      const bool transient_in = rs.record_time > 0.0 ? eng.time() >= rs.record_time : rec.reflections_in();
+      if (linear && (transient_in || (ke < rs.kinetic_tolerance * loop.max_ke && resid < rs.residual_tolerance * fmag))) {
+        // Linear: the final state is the t → ∞ limit of these dynamics, the solve made at the start.
+        const std::string rule = solve_statically(
+            "linear: transient of the linearised dynamics recorded to t = " + format_g(eng.time()) + " s (step " +
+            std::to_string(eng.steps()) + (transient_in ? ", the transient in" : ", at rest") +
+            "); final state, their t -> infinity limit, by the ");
+        rec.event({"equilibrium", eng.steps(), eng.time(), -1, eng.max_residual_force(), rule, "N"});
+        equilibrium = hybrid_switched = true;
+        break;
+      }
+      if (hybrid && !hybrid_decided(rec) && transient_in) {
         // Hybrid: the transient is in. The linear solve gives the final state if the dynamics
         // so far stayed linear (no contact off by more than the floor); else go on.
         const ResponseEngine::NonlinearCount nc = eng.nonlinear_count();
@@ -400,7 +423,8 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
     double bfx, bfy, tfx, tfy;
     eng.wall_forces(bfx, bfy, tfx, tfy);
     std::printf("steps           %ld (dt = %.4g s, simulated %.4g s)\n", eng.steps(), eng.timestep(), eng.time());
-    std::printf("equilibrium     %s\n", hybrid_switched ? "by the static solve after the transient (hybrid)"
+    std::printf("equilibrium     %s\n", hybrid_switched ? (linear ? "by the static solve after the linear transient"
+                                                                  : "by the static solve after the transient (hybrid)")
                                         : equilibrium   ? "reached"
                                                         : "NOT reached (run.max_time)");
     if (hybrid_switched) print_static();

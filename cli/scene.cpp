@@ -80,11 +80,12 @@ std::vector<Key> keys_of(Scene& s) {
       range({"packing.rattler_min_contacts", &s.packing.rattler_min_contacts, "-", "fewer contacts make a rattler"}, 0, 6),
       range({"packing.max_outer_iterations", &s.packing.max_outer_iterations, "-", "pressure-servo iterations"}, 1, 10000),
       {"run.method", &s.run.method, "-",
-       "dynamic (transient to equilibrium), static (direct solve K u = f) or hybrid (the transient until "
+       "dynamic (transient to equilibrium), static (direct solve K u = f), hybrid (the transient until "
        "run.record_time or the reflected events, then the final state by the solve if the transient stayed "
-       "linear)"},
+       "linear) or linear (the linearised dynamics M u'' = f - K u - damping, K fixed, recorded the same way "
+       "until run.record_time, the reflected events or rest, then the final state by the solve)"},
       nonneg({"run.record_time", &s.run.record_time, "s",
-              "hybrid: transient recorded up to this time, 0 = until every probe has its B' event"}),
+              "hybrid, linear: transient recorded up to this time, 0 = until every probe has its B' event"}),
       range({"run.friction", &s.run.friction, "-", "friction coefficient mu_f during the run"}, 0.0, 10.0),
       nonneg({"run.timestep", &s.run.timestep, "s", "timestep, 0 = derived from run.dt_safety"}),
       range({"run.dt_safety", &s.run.dt_safety, "-", "dt x (network frequency bound) / 2pi; Verlet stable below 1/pi"}, 1e-4, 0.3),
@@ -224,8 +225,8 @@ void validate(const Scene& s, const std::string& origin) {
     bad("key 'packing.radius_small' must not exceed 'packing.radius_large'");
   if (s.packing.start_fraction <= s.packing.gas_fraction)
     bad("key 'packing.start_fraction' must exceed 'packing.gas_fraction'");
-  if (s.run.method != "dynamic" && s.run.method != "static" && s.run.method != "hybrid")
-    bad("key 'run.method' must be \"dynamic\", \"static\" or \"hybrid\", got \"" + s.run.method + "\"");
+  if (s.run.method != "dynamic" && s.run.method != "static" && s.run.method != "hybrid" && s.run.method != "linear")
+    bad("key 'run.method' must be \"dynamic\", \"static\", \"hybrid\" or \"linear\", got \"" + s.run.method + "\"");
   // The name is a folder under outputs/: a portable file name that stays there ("..", "/", a
   // leading "-" read as an option by other tools, a leading "." hidden).
   const bool name_ok = !s.name.empty() && s.name.size() <= 100 && s.name[0] != '.' && s.name[0] != '-' &&

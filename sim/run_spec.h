@@ -9,7 +9,9 @@ struct RunSpec {
   std::string method = "dynamic";     ///< "dynamic": the transient (nonlinear, damped) to equilibrium;
                                       ///< "static": the direct solve K u = f (linear, no transient);
                                       ///< "hybrid": the transient, then the final state by the solve
-  double record_time = 0.0;           ///< hybrid: transient recorded up to this time; 0 = until
+                                      ///< "linear": the linearised transient (K fixed,
+                                      ///< sim/linear_dynamics.h), then the final state by the solve
+  double record_time = 0.0;           ///< hybrid, linear: transient recorded up to this time; 0 = until
                                       ///< every probe has its B' event [s]
   double friction = 0.3;              ///< μ_f switched on for the run [-]
   double timestep = 0.0;              ///< [s]; 0 = derived from dt_safety
