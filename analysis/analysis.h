@@ -7,6 +7,7 @@
 /// analysis/analysis_file.h (analysis.h5 and the three files together).
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "analysis/ensemble.h"
@@ -40,6 +41,7 @@ struct Analysis {
   StaticAnalysis statics;
   std::optional<EnsembleInfo> ensemble;  ///< ensemble only
   std::vector<std::string> notes;
+  std::vector<std::pair<std::string, std::string>> attributes;  ///< extra text root attributes of analysis.h5
 };
 
 /// analyze_waves + analyze_static of one run.

@@ -39,6 +39,7 @@ void write_h5(const Analysis& a, const std::string& path) {
   f.attr("/", "scene_name", a.info.scene_name);
   f.attr("/", "scene", a.info.scene_text);
   f.attr("/", "seed", a.info.seed);
+  for (const auto& [name, value] : a.attributes) f.attr("/", name, value);
   f.attr("/", "description", std::string("granwave analyze/green: waves, static response, elastic references, theory fits; "
                                          "x, y in units of the cell l from the force, y upward; stresses per unit force in 1/l"));
   f.ensure_group("/geometry");

@@ -43,6 +43,7 @@
 #include "cli/progress.h"
 #include "cli/scene.h"
 #include "cli/stages.h"
+#include "cli/target_error.h"
 #include "io/h5.h"
 #include "probes/recorder.h"
 #include "sim/errors.h"
@@ -59,7 +60,27 @@ struct GreenOptions {
   int realizations = 0;  // 0: the scene's analysis.realizations
   int jobs = 0;          // 0: split_cores chooses
   int only = -1;         // >= 0: make this realisation only (a process started by --jobs)
+  TargetOptions target;  // --target-error
+  std::vector<std::pair<std::string, std::string>> attributes;  // recorded in analysis.h5 (the choice)
 };
+
+/// The relative standard error of the ensemble in `quantity` (NaN where the ensemble does not
+/// measure it: the A and B times are per realisation only).
+double ensemble_error(const analysis::Analysis& e, const std::string& quantity) {
+  const analysis::EnsembleInfo& ens = *e.ensemble;
+  auto rel = [](const probes::ScalarStats& s) { return s.mean != 0.0 ? s.std_error / std::abs(s.mean) : NAN; };
+  if (quantity == "W") return rel(ens.width_slope_below);
+  if (quantity == "speed") return rel(ens.speed_front);
+  if (quantity == "profile") {
+    double se2 = 0.0, m2 = 0.0;
+    for (const auto& r : e.statics.rows) {
+      if (r.y >= 0.0) continue;
+      for (std::size_t k = 0; k < r.yy.size() && k < r.yy_error.size(); ++k) se2 += r.yy_error[k] * r.yy_error[k], m2 += r.yy[k] * r.yy[k];
+    }
+    return m2 > 0.0 ? std::sqrt(se2 / m2) : NAN;
+  }
+  return NAN;
+}
 
 std::string num(double v) {
   char buf[32];
@@ -430,7 +451,9 @@ void make_on_ranks(const World& world, const Scene& base, const std::string& dir
     throw_for_exit_code(worst, "a realisation on another rank failed (its message above); no average written");
 }
 
-void run_green(const GreenOptions& o) {
+/// Makes the ensemble; returns its relative standard error in --quantity when --target-error is
+/// asked (ensemble_error), else NaN.
+double run_green(const GreenOptions& o) {
   const Scene base = load_scene(o.common.input, o.common.sets);
   apply_threads(o.common, base);
   const int n = o.realizations > 0 ? o.realizations : base.analysis.realizations;
@@ -441,7 +464,7 @@ void run_green(const GreenOptions& o) {
       throw InputError("--only " + std::to_string(o.only) + ": there are " + std::to_string(n) + " realisations");
     Progress bar("green", !quiet);
     process(realisation(base, dir, o.only, n), quiet, bar, 0.0, 1.0);
-    return;
+    return NAN;
   }
   const int threads = o.common.threads > 0 ? o.common.threads : base.threads;
   World world;
@@ -450,7 +473,7 @@ void run_green(const GreenOptions& o) {
                          "realisations in turn (use more ranks)");
     omp_set_num_threads(threads > 0 ? threads : std::max(1, omp_get_num_procs() / world.node_size()));
     make_on_ranks(world, base, dir, n, quiet);
-    if (world.rank() != 0) return;
+    if (world.rank() != 0) return NAN;
   } else {
     const JobSplit split = split_cores(omp_get_num_procs(), n, o.jobs, threads);
     if (o.jobs > 0 && threads > 0 && o.jobs * threads > omp_get_num_procs())
@@ -515,9 +538,17 @@ void run_green(const GreenOptions& o) {
   e.geometry.strip_height = ens.strip_height.mean;
   e.statics = analysis::analyze_static(probes::average_fields(fields), e.geometry, e.options);
   e.ensemble = ens;
+  e.attributes = o.attributes;
+  const double achieved = o.target.error > 0.0 ? ensemble_error(e, o.target.quantity) : NAN;
+  if (o.target.error > 0.0) {
+    char b[160];
+    std::snprintf(b, sizeof b, "%.3g in %s over %d realisations (target %.3g)", achieved, o.target.quantity.c_str(), n,
+                  o.target.error);
+    e.attributes.push_back({"target_achieved_standard_error", b});
+  }
   const auto paths = analysis::write_analysis(e, dir);
   bar.finish(std::to_string(n) + " realisations");
-  if (quiet) return;
+  if (quiet) return achieved;
   const analysis::StaticAnalysis& s = e.statics;
   std::printf("realisations    %d (seeds %ld ... %ld) in %s/realization_*\n", n, ens.seeds.front(), ens.seeds.back(),
               dir.c_str());
@@ -532,6 +563,36 @@ void run_green(const GreenOptions& o) {
   std::printf("follows         the %s; single peak at every depth: %s; best fit below: %s\n", s.follows.c_str(),
               s.single_peak ? "yes" : "no", s.has_fits_below ? analysis::to_string(s.fits_below.best) : "n/a");
   std::printf("wrote           %s, %s, %s\n", paths[0].c_str(), paths[1].c_str(), paths[2].c_str());
+  return achieved;
+}
+
+/// --target-error: the settings and the realisations the trade table predicts, then more
+/// realisations (the finished ones are kept) until the ensemble's own standard error is below it.
+void run_green_to_target(GreenOptions o) {
+  if (o.target.error <= 0.0 || o.only >= 0) {
+    run_green(o);
+    return;
+  }
+  const analysis::TradeChoice c = choose_for_target(o.target, o.common.input, true, o.common.quiet, o.attributes);
+  o.common.sets.insert(o.common.sets.begin(), c.sets.begin(), c.sets.end());
+  if (o.realizations > 0 && o.realizations != c.realizations && !o.common.quiet)
+    std::printf("target error    --realizations %d replaced by the %d the target needs\n", o.realizations, c.realizations);
+  o.realizations = c.realizations;
+  for (;;) {
+    const double achieved = run_green(o);
+    if (!std::isfinite(achieved)) {
+      if (!o.common.quiet)
+        std::printf("target error    %s: the ensemble does not measure it itself; %d realisations by the trade's "
+                    "prediction\n", o.target.quantity.c_str(), o.realizations);
+      return;
+    }
+    if (achieved < o.target.error || o.realizations >= 100000) return;
+    const int more = std::min(100000, static_cast<int>(std::ceil(o.realizations * std::pow(achieved / o.target.error, 2.0) * 1.1)) + 1);
+    if (!o.common.quiet)
+      std::printf("target error    standard error %.3g >= %.3g over %d realisations: going on to %d\n", achieved,
+                  o.target.error, o.realizations, more);
+    o.realizations = more;
+  }
 }
 
 }  // namespace
@@ -563,12 +624,13 @@ void register_green(CLI::App& app) {
   cmd->add_option("--only", o->only, "make realisation K only, no average (what each --jobs process does)")
       ->check(CLI::NonNegativeNumber)
       ->group("");  // internal
+  add_target_options(cmd, o->target);
   add_common_options(cmd, o->common);
   cmd->footer("Scene keys read: all (prepare, run), analysis.realizations, analysis.elastic_nu, events.*.\n"
               "Realisation k uses seed = seed + k and is the same bits however it is made (in turn, --jobs, "
               "mpirun) for the same --threads; here --threads defaults to the cores / --jobs. Under `mpirun -n K` (a build with MPI) rank r makes the "
               "realisations k = r, r + K, ... in turn and rank 0 writes the average; the folder must be shared.");
-  cmd->callback([o] { run_green(*o); });
+  cmd->callback([o] { run_green_to_target(*o); });
 }
 
 }  // namespace granwave::cli

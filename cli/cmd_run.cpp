@@ -16,6 +16,7 @@
 #include "cli/progress.h"
 #include "cli/scene.h"
 #include "cli/stages.h"
+#include "cli/target_error.h"
 #include "io/packing_io.h"
 #include "probes/recorder.h"
 #include "io/run_file.h"
@@ -199,6 +200,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
                   {{"force_grain", grain}, {"force_x_N", pf.fx}, {"force_y_N", pf.fy}, {"mean_force_N", mean_f},
                    {"timestep_s", eng.timestep()}, {"friction", rs.friction}, {"damping_per_s", rs.damping},
                    {"force_amplitude", rs.force_amplitude}});
+  for (const auto& [name, value] : flags.attributes) rec.attribute(name, value);
 
   // Energy scale f²/k for the stability check, k the Hertz stiffness at the mean contact force.
   const double w_typ = std::pow(mean_f / ((2.0 / 3.0) * eng.law().cn() * std::sqrt(scene.packing.radius_large)), 2.0 / 3.0);
@@ -459,9 +461,16 @@ void register_run(CLI::App& app) {
   cmd->add_flag("--allow-material-change", flags->allow_material_change,
                 "run a packing.h5 prepared with another material with the scene's (G, nu; masses rescaled to its "
                 "density); refused otherwise");
+  auto target = std::make_shared<TargetOptions>();
+  add_target_options(cmd, *target);
   add_common_options(cmd, *opts);
-  cmd->callback([opts, packing, flags] {
-    Scene scene = load_scene(opts->input, opts->sets);
+  cmd->callback([opts, packing, flags, target] {
+    std::vector<std::string> sets = opts->sets;
+    if (target->error > 0.0) {
+      const auto choice = choose_for_target(*target, opts->input, false, opts->quiet, flags->attributes);
+      sets.insert(sets.begin(), choice.sets.begin(), choice.sets.end());
+    }
+    Scene scene = load_scene(opts->input, sets);
     apply_threads(*opts, scene);
     const std::string dir = output_dir(*opts, scene);
     const std::string pk = packing->empty() ? dir + "/packing.h5" : *packing;

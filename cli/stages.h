@@ -2,6 +2,7 @@
 /// The pipeline stages as functions, so `green` can chain them (DESIGN §1). Each reads only the
 /// files of the stage before and writes its own atomically; each returns the path it wrote.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cli/scene.h"
@@ -19,6 +20,7 @@ std::string stage_prepare(const Scene& scene, const std::string& dir, bool quiet
 struct RunFlags {
   bool resume = false;
   bool allow_material_change = false;
+  std::vector<std::pair<std::string, std::string>> attributes;  ///< text root attributes of run.h5
 };
 std::string stage_run(const Scene& scene, const std::string& packing_path, const std::string& dir, bool quiet,
                       const RunFlags& flags = {});

@@ -191,6 +191,10 @@ void RunRecorder::event(RunEvent ev) { events_.push_back(std::move(ev)); }
 
 void RunRecorder::attribute(const std::string& name, double value) { writer_->file().attr("/", name, value); }
 
+void RunRecorder::attribute(const std::string& name, const std::string& value) {
+  writer_->file().attr("/", name, value);
+}
+
 void RunRecorder::flush_if_due(double seconds) {
   const auto now = std::chrono::steady_clock::now();
   if (std::chrono::duration<double>(now - last_flush_).count() < seconds) return;

@@ -75,6 +75,8 @@ class RunRecorder {
   void event(RunEvent ev);
   /// Sets a root attribute of the run file; its name ends in its unit (static_solve_s).
   void attribute(const std::string& name, double value);
+  /// Sets a text root attribute of the run file (what --target-error chose).
+  void attribute(const std::string& name, const std::string& value);
   /// Flushes to disk if the last flush is older than `seconds` of wall time.
   void flush_if_due(double seconds = 5.0);
   /// Writes the final static field, per-contact changes and the event table, then renames the

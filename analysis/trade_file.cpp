@@ -1,0 +1,123 @@
+#include "analysis/trade_file.h"
+
+#include <sstream>
+
+#include "granwave_version.h"
+#include "io/h5.h"
+#include "sim/errors.h"
+
+namespace granwave::analysis {
+
+namespace {
+
+const std::vector<std::string> kKnobs = {"dt_safety", "tolerances", "method", "every", "cell", "realizations", "N"};
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ";") + x;
+  return s;
+}
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ';'))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+}  // namespace
+
+void write_trade(const std::string& path, const std::vector<TradePoint>& points, const TradeProvenance& prov) {
+  h5::File f = h5::File::create(path);
+  f.attr("/", "layout", std::string("granwave trade"));
+  f.attr("/", "scene", prov.scene_text);
+  f.attr("/", "scene_name", prov.scene_name);
+  f.attr("/", "seed", prov.seed);
+  f.attr("/", "granwave_version", std::string(GRANWAVE_VERSION));
+  f.attr("/", "git_hash", std::string(GRANWAVE_GIT_HASH));
+  f.attr("/", "command", prov.command);
+  f.attr("/", "quick", static_cast<long>(prov.quick));
+  f.attr("/", "load_average_start", prov.load_start);
+  f.attr("/", "load_average_end", prov.load_end);
+  f.attr("/", "units",
+         std::string("cost_s, cpu_s: s (wall and CPU time of the point: the run, with the preparation where the knob "
+                     "changes the packing); errors: relative [1] against the knob's most accurate setting (last row), "
+                     "realizations: the standard error of the mean; NaN: the quantity does not exist for that point"));
+  for (const auto& knob : kKnobs) {
+    std::vector<std::string> value, sets;
+    std::vector<double> cost, cpu, steps, ew, ep, ea, eb, es;
+    std::vector<std::uint8_t> failed;
+    for (const auto& p : points) {
+      if (p.knob != knob) continue;
+      value.push_back(p.value);
+      sets.push_back(join(p.sets));
+      cost.push_back(p.cost_s);
+      cpu.push_back(p.cpu_s);
+      steps.push_back(p.steps);
+      ew.push_back(p.error.width_slope);
+      ep.push_back(p.error.profile);
+      ea.push_back(p.error.a_time);
+      eb.push_back(p.error.b_time);
+      es.push_back(p.error.speed);
+      failed.push_back(p.failed);
+    }
+    if (value.empty()) continue;
+    const std::string g = "/" + knob;
+    f.ensure_group(g);
+    f.write_strings(g + "/value", value, "the setting, cheapest first, most accurate (the reference) last");
+    f.write_strings(g + "/sets", sets, "the scene overrides of the point, key=value separated by ';'");
+    f.write(g + "/cost_s", cost, "s", "wall time of the point (run; with preparation where the knob changes the packing)");
+    f.write(g + "/cpu_s", cpu, "s", "CPU time of the same, all threads");
+    f.write(g + "/steps", steps, "1", "timesteps of the run(s)");
+    f.write(g + "/failed", failed, "1", "1 = the run was unstable or refused");
+    f.write(g + "/error_W", ew, "1", "relative error in W/|y| below the force");
+    f.write(g + "/error_profile", ep, "1", "relative L2 error of the sigma_yy profile below the force");
+    f.write(g + "/error_a_time", ea, "1", "largest relative error of the A time over the probes");
+    f.write(g + "/error_b_time", eb, "1", "largest relative error of the B time over the probes");
+    f.write(g + "/error_speed", es, "1", "relative error of the event-front wave speed");
+  }
+  f.commit();
+}
+
+std::vector<TradePoint> read_trade(const std::string& path) {
+  const h5::File f = h5::File::open(path);
+  if (!f.has_attr("/", "layout") || f.read_attr_string("/", "layout") != "granwave trade")
+    throw InputError(path + ": not a trade.h5 of granwave trade (root attribute layout)");
+  std::vector<TradePoint> out;
+  for (const auto& knob : kKnobs) {
+    const std::string g = "/" + knob;
+    if (!f.exists(g)) continue;
+    const auto value = f.read_strings(g + "/value"), sets = f.read_strings(g + "/sets");
+    const auto cost = f.read_doubles(g + "/cost_s"), cpu = f.read_doubles(g + "/cpu_s"), steps = f.read_doubles(g + "/steps");
+    const auto ew = f.read_doubles(g + "/error_W"), ep = f.read_doubles(g + "/error_profile");
+    const auto ea = f.read_doubles(g + "/error_a_time"), eb = f.read_doubles(g + "/error_b_time");
+    const auto es = f.read_doubles(g + "/error_speed");
+    const auto failed = f.read_bytes(g + "/failed");
+    const std::size_t n = value.size();
+    for (const auto* v : {&cost, &cpu, &steps, &ew, &ep, &ea, &eb, &es})
+      if (v->size() != n) throw InputError(path + ": the datasets of " + g + " differ in length");
+    if (sets.size() != n || failed.size() != n) throw InputError(path + ": the datasets of " + g + " differ in length");
+    for (std::size_t k = 0; k < n; ++k) {
+      TradePoint p;
+      p.knob = knob;
+      p.value = value[k];
+      p.sets = split(sets[k]);
+      p.cost_s = cost[k];
+      p.cpu_s = cpu[k];
+      p.steps = steps[k];
+      p.failed = failed[k] != 0;
+      p.error.width_slope = ew[k];
+      p.error.profile = ep[k];
+      p.error.a_time = ea[k];
+      p.error.b_time = eb[k];
+      p.error.speed = es[k];
+      out.push_back(std::move(p));
+    }
+  }
+  if (out.empty()) throw InputError(path + ": no knob in the trade file");
+  return out;
+}
+
+}  // namespace granwave::analysis

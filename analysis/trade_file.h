@@ -1,0 +1,29 @@
+#pragma once
+/// trade.h5 (`granwave trade`): one group per knob, one row per setting from cheapest to most
+/// accurate, every dataset with its units; and the reader `--target-error --trade FILE` uses.
+///   /                 attrs: layout = "granwave trade", scene, scene_name, seed, granwave_version,
+///                            git_hash, command, quick, load_average (1 min, at start and end)
+///   /<knob>/value     the setting (text), /<knob>/sets the scene overrides ("a=1;b=2")
+///   /<knob>/cost_s, cpu_s [s], steps [1], failed [1]
+///   /<knob>/error_W, error_profile, error_a_time, error_b_time, error_speed [1] (relative; NaN: none)
+#include <string>
+#include <vector>
+
+#include "analysis/trade.h"
+
+namespace granwave::analysis {
+
+/// What a trade.h5 says besides its points.
+struct TradeProvenance {
+  std::string scene_text, scene_name, command;
+  long seed = 0;
+  bool quick = false;
+  double load_start = 0.0, load_end = 0.0;  ///< 1-min load average [1]
+};
+
+/// Writes `path` (under a temporary name, renamed when complete).
+void write_trade(const std::string& path, const std::vector<TradePoint>& points, const TradeProvenance& prov);
+/// Reads the points of a trade.h5; InputError naming the file if it is not one.
+std::vector<TradePoint> read_trade(const std::string& path);
+
+}  // namespace granwave::analysis
