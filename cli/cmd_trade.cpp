@@ -284,8 +284,7 @@ void run_trade(const TradeOptions& o) {
   std::vector<Setting> tol;
   for (const auto& [k, r] : std::vector<std::pair<std::string, std::string>>{
            {"1e-4", "1e-2"}, {"1e-6", "1e-4"}, {"1e-8", "1e-6"}, {"1e-9", "1e-7"}})
-    tol.push_back({"KE " + k + ", residual " + r + " f",
-                   {"run.method=\"dynamic\"", "run.kinetic_tolerance=" + k, "run.residual_tolerance=" + r}});
+    tol.push_back({"KE " + k + ", residual " + r + " f", {"run.kinetic_tolerance=" + k, "run.residual_tolerance=" + r}});
   knobs.push_back({"tolerances", tol});
   knobs.push_back({"method", values("run.method", {"\"static\"", "\"linear\"", "\"hybrid\"", "\"dynamic\""})});
   knobs.push_back({"every", values("probes.every", q ? std::vector<std::string>{"50", "10", "1"}
@@ -307,7 +306,10 @@ void run_trade(const TradeOptions& o) {
   bar.update(0, "prepare");
   const std::string packing = sw.packing(scene, dir + "/packing", prep_wall, prep_cpu);
   std::vector<TradePoint> pts;
-  for (const auto& [knob, settings] : knobs) sweep_knob(sw, knob, settings, knob == "method" ? std::vector<std::string>{} : base, packing, pts, bar, done, total);
+  // The tolerances act on the dynamics to equilibrium only; the methods are compared as they are.
+  for (const auto& [knob, settings] : knobs)
+    sweep_knob(sw, knob, settings, knob == "tolerances" ? plus(base, dynamic) : knob == "method" ? std::vector<std::string>{} : base,
+               packing, pts, bar, done, total);
 
   // Realisations: seeds seed, seed + 1, …; the error of a mean of n is its standard error, σ of all
   // of them over √n. Each costs its preparation and its run.
