@@ -102,7 +102,7 @@ std::string fingerprint(const std::string& text) {
 
 class Sweep {
  public:
-  Sweep(const Scene& scene, std::string dir, bool quiet) : scene_text_(resolved_scene_toml(scene)), dir_(std::move(dir)), quiet_(quiet) {}
+  Sweep(const Scene& scene, std::string dir) : scene_text_(resolved_scene_toml(scene)), dir_(std::move(dir)) {}
 
   Scene scene_with(const std::vector<std::string>& sets) const { return parse_scene(scene_text_, "trade scene", sets); }
 
@@ -179,7 +179,6 @@ class Sweep {
 
  private:
   std::string scene_text_, dir_;
-  bool quiet_;
   std::map<std::string, Measured> cache_;
 };
 
@@ -266,7 +265,7 @@ void run_trade(const TradeOptions& o) {
   fs::create_directories(dir);
   analysis::TradeProvenance prov{resolved_scene_toml(scene), scene.name, command_line(),
                                  static_cast<long>(scene.seed), o.quick, load_average(), 0.0};
-  Sweep sw(scene, dir, o.common.quiet);
+  Sweep sw(scene, dir);
   const bool q = o.quick;
   // --quick measures the transient knobs on hybrid runs (the same transient, the final state by the
   // solve); the tolerances and the methods need the dynamics to equilibrium.
@@ -370,7 +369,12 @@ void run_trade(const TradeOptions& o) {
       p.cost_s = wall[k], p.cpu_s = cpu[k], p.steps = ms[k].steps;
       p.failed = ms[k].failed;
       p.note = ms[k].note;
-      if (!p.failed && !ms.back().failed) p.error = analysis::trade_error(ms[k].m, ms.back().m);
+      if (ms.back().failed) throw NumericalError("trade: the largest N failed: " + ms.back().note);
+      if (!p.failed) p.error = analysis::trade_error(ms[k].m, ms.back().m);
+      else {
+        const double inf = std::numeric_limits<double>::infinity();
+        p.error = {inf, inf, inf, inf, inf, {}, {}};
+      }
       pts.push_back(std::move(p));
     }
   }

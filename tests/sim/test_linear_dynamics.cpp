@@ -10,6 +10,9 @@
 #include "cli/scene.h"
 #include "cli/stages.h"
 #include "io/h5.h"
+#include "sim/linear_dynamics.h"
+#include "sim/static_solve.h"
+#include "sim_test_util.h"
 #include "../scratch_dir.h"
 
 namespace granwave {
@@ -84,6 +87,45 @@ TEST(LinearDynamics, FollowsTheNonlinearTransientAtASmallForceAndEndsAtTheStatic
     const double p = peak(b);
     for (std::size_t k = 0; k < a.size(); ++k) EXPECT_NEAR(a[k], b[k], 1e-12 * p) << c << " cell " << k;
   }
+}
+
+/// H = ½ vᵀ M v + ½ uᵀ K u − fᵀ u of the linearised dynamics, from the engine's state alone: its
+/// response force is F = f − K u, so ½ uᵀ K u − fᵀ u = −½ uᵀ (f + F) (rotations included).
+double linear_energy(const ResponseEngine& e) {
+  const PointForce& f = e.point_force();
+  double uF = 0.0;
+  for (std::size_t a = 0; a < e.ux.size(); ++a)
+    uF += e.ux[a] * e.fx[a] + e.uy[a] * e.fy[a] + e.theta[a] * e.torque[a];
+  const double uf = e.ux[f.grain] * f.fx + e.uy[f.grain] * f.fy;
+  return e.kinetic_energy() - 0.5 * (uf + uF);
+}
+
+// Without damping the linearised dynamics are Hamiltonian with the energy H above, and velocity
+// Verlet keeps it to O((ω dt)²) of its swing about H = 0 at the start, with no drift: the force
+// really is −∇ of ½ uᵀ K u − fᵀ u (K symmetric, no contact opening or sliding), which the
+// nonlinear dynamics with friction are not. Over 4000 steps (several crossings of the box by the
+// wave) H stays within 2 % of the largest kinetic energy (at dt_safety 0.1, ω dt ≤ 0.63).
+TEST(LinearDynamics, ConservesTheQuadraticEnergyWithoutDamping) {
+  test::SingleThread one;
+  const Packing& pk = test::small_packing(400, 3, true);
+  EngineOptions opt;
+  opt.friction = true;
+  opt.dt_safety = 0.1;
+  opt.damping = 0.0;
+  opt.damping_rot = 0.0;
+  ResponseEngine eng(pk.grains, pk.box, test::glass(), opt);
+  const PointForce f{test::central_grain(pk), 0.0, -1e-6 * pk.stats.mean_force};
+  eng.set_point_force(f);
+  start_linear_dynamics(eng, solve_static_response(pk.grains, pk.box, test::glass(), true, f, pk.rattler));
+  double ke_max = 0.0, h_max = 0.0;
+  for (int k = 0; k < 400; ++k) {
+    eng.step(10);
+    ke_max = std::max(ke_max, eng.kinetic_energy());
+    h_max = std::max(h_max, std::abs(linear_energy(eng)));
+  }
+  ASSERT_GT(ke_max, 0.0);
+  RecordProperty("energy_swing_over_max_kinetic", test::sci(h_max / ke_max));
+  EXPECT_LT(h_max, 0.02 * ke_max);
 }
 
 }  // namespace
