@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <limits>
 #include <map>
 #include <memory>
@@ -122,7 +123,7 @@ class Sweep {
     const double c0 = cpu_seconds();
     stage_prepare(scene, dir, true);
     const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), c = cpu_seconds() - c0;
-    std::ofstream(cost) << w << " " << c << "\n";
+    std::ofstream(cost) << std::setprecision(17) << w << " " << c << "\n";  // read back to the bit
     wall += w, cpu += c;
     return path;
   }
@@ -163,7 +164,7 @@ class Sweep {
         for (const auto& e : d.events) r.steps = std::max(r.steps, static_cast<double>(e.step));
       }
       std::replace(r.note.begin(), r.note.end(), '\n', ' ');
-      std::ofstream(done) << r.wall << " " << r.cpu << " " << r.steps << " " << (r.failed ? 1 : 0) << " " << r.note << "\n";
+      std::ofstream(done) << std::setprecision(17) << r.wall << " " << r.cpu << " " << r.steps << " " << (r.failed ? 1 : 0) << " " << r.note << "\n";
     }
     if (!r.failed) {
       const analysis::RunData d = analysis::read_run(dir + "/run.h5");

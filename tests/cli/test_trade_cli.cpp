@@ -50,6 +50,16 @@ TEST(TradeCli, TargetErrorReachesTheTargetWithLessWorkThanTheDefaults) {
   const auto points = granwave::analysis::read_trade(table);
   for (const char* knob : {"dt_safety", "tolerances", "method", "every", "cell", "realizations", "N"})
     EXPECT_TRUE(std::any_of(points.begin(), points.end(), [&](const auto& p) { return p.knob == knob; })) << knob;
+  // A rerun finds every point measured and runs nothing again: the same costs to the bit (a new
+  // run would have its own wall time).
+  ASSERT_EQ(run_granwave(dir, "trade " + scene + " --quick --no-plot --quiet --out " + (dir / "trade").string(), one).code, 0);
+  const auto again = granwave::analysis::read_trade(table);
+  ASSERT_EQ(again.size(), points.size());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    EXPECT_EQ(again[k].cost_s, points[k].cost_s) << points[k].knob << " " << points[k].value;
+    const double w0 = points[k].error.width_slope, w1 = again[k].error.width_slope;
+    EXPECT_TRUE(w0 == w1 || (std::isnan(w0) && std::isnan(w1))) << points[k].knob << " " << points[k].value;
+  }
 
   ASSERT_EQ(run_granwave(dir, "prepare " + scene + " --quiet --out " + (dir / "p").string(), one).code, 0);
   const std::string pk = " --quiet --packing " + (dir / "p" / "packing.h5").string() + " --out ";
