@@ -25,14 +25,7 @@ ResponseEngine::ResponseEngine(const Grains& reference, const Box& box, const Ma
     opt_.skin = 0.3 * rmin;
   }
   rebuild();
-  if (opt_.dt <= 0.0) {
-    Grains g = ref_;
-    EngineOptions o = opt_;
-    o.dt = 1.0;
-    o.friction = opt_.friction;
-    Engine e(g, box_, material_, o);
-    opt_.dt = safe_timestep(e, opt_.dt_safety);
-  }
+  if (opt_.dt <= 0.0) opt_.dt = safe_timestep(ref_, reference_network(), opt_.friction, opt_.dt_safety);
   choose_kernels();
   compute_forces();
 }
@@ -73,6 +66,24 @@ void ResponseEngine::rebuild() {
   }
   ux_built_ = ux;
   uy_built_ = uy;
+}
+
+LinearNetwork ResponseEngine::reference_network() const {
+  // The reference contacts linearised as an Engine at x_ref would (the same geometry, pair list
+  // and forces, so the same bits of the frequency bound), from the reference pairs.
+  LinearNetwork net;
+  net.pairs = &nl_;
+  net.contact.resize(nl_.size());
+  net.in.assign(nl_.size(), 0);
+  for (std::size_t p = 0; p < nl_.size(); ++p) {
+    if (fnref_[p] <= 0.0) continue;
+    const int a = nl_.i[p], b = nl_.j[p];
+    const double ra = ref_.radius[a], rb = ref_.radius[b];
+    net.contact[p] = linear_contact(contact_geometry(bx_[p], by_[p], ra, rb), fnref_[p], ra, rb, law_);
+    if (!opt_.friction) net.contact[p].kt = 0.0;
+    net.in[p] = 1;
+  }
+  return net;
 }
 
 PairSet ResponseEngine::pair_set() const { return {nl_.i.data(), nl_.j.data(), ref_.radius.data(), ref_.mass.data()}; }

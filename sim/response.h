@@ -24,6 +24,7 @@ namespace granwave {
 // The evaluators (sim/contacts.h), named here only: the kernels live in response.cpp.
 struct PairSet;
 struct ReferencePairs;
+struct LinearNetwork;
 template <bool Friction, bool Dashpot>
 struct ResponseContact;
 
@@ -151,6 +152,7 @@ class ResponseEngine {
   ResponseContact<Friction, Dashpot> nonlinear_contact(double slip_dt) const;
   PairSet pair_set() const;
   ReferencePairs reference_pairs() const;
+  LinearNetwork reference_network() const;
   void choose_kernels();
   bool in_network(std::size_t p) const { return in_network_[p] != 0; }
   void add_dyad_change(std::size_t p, std::vector<DyadChange>& out) const;

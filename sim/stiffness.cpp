@@ -69,26 +69,43 @@ void contact_hessian(const LinearContact& lc, std::array<double, 36>& h) {
 }  // namespace
 
 Eigen::SparseMatrix<double> assemble_stiffness(const Engine& e, const DofMap& map, bool tangential) {
-  const NeighborList& nl = e.neighbors();
-  const int np = static_cast<int>(nl.size());
-  const int k = map.per_grain;
-  const int n = map.count;
+  const int np = static_cast<int>(e.neighbors().size());
   // Each pair's linearised contact in its own slot (the pair loop, serial: a team of its own, so
   // the caller may itself be inside a parallel region, e.g. realisations run side by side).
-  std::vector<StiffnessContact::Result> contact(np);
+  LinearNetwork net;
+  net.pairs = &e.neighbors();
+  net.contact.resize(np);
+  net.in.resize(np);
   NoTally none;
 #pragma omp parallel num_threads(1)
   pair_loop(np, StiffnessContact{&e, &map, tangential},
-            [&](int p, const StiffnessContact::Result& c) { contact[p] = c; }, none);
+            [&](int p, const StiffnessContact::Result& c) {
+              net.contact[p] = c.lc;
+              net.in[p] = c.in;
+            },
+            none);
+  return assemble_stiffness(net, map);
+}
+
+Eigen::SparseMatrix<double> assemble_stiffness(const LinearNetwork& net, const DofMap& map) {
+  const NeighborList& nl = *net.pairs;
+  const int np = static_cast<int>(nl.size());
+  const int k = map.per_grain;
+  const int n = map.count;
+  // A pair of the network with at least one grain in the map (and none dropped) adds its blocks.
+  auto adds = [&](int p) {
+    const int a = nl.i[p], b = nl.j[p];
+    return net.in[p] && (map.dof[a] >= 0 || map.dof[b] >= 0) && !map.is_dropped(a) && !map.is_dropped(b);
+  };
 
   // Each contact's Hessian once, for the four blocks it adds to.
   std::vector<int> slot(np, -1);
   int nin = 0;
   for (int p = 0; p < np; ++p)
-    if (contact[p].in) slot[p] = nin++;
+    if (adds(p)) slot[p] = nin++;
   std::vector<std::array<double, 36>> hess(nin);
   for (int p = 0; p < np; ++p)
-    if (slot[p] >= 0) contact_hessian(contact[p].lc, hess[slot[p]]);
+    if (slot[p] >= 0) contact_hessian(net.contact[p], hess[slot[p]]);
 
   // K straight in compressed columns, no triplets to sort: block column d (grain grain_of[d])
   // holds the blocks of the grain itself and of its mobile neighbours in the network, in
@@ -154,15 +171,17 @@ Eigen::SparseMatrix<double> assemble_stiffness(const Engine& e, const DofMap& ma
   return K;
 }
 
-double max_frequency_bound(const Engine& e, bool friction) {
-  const Grains& g = e.grains();
-  std::vector<std::uint8_t> none(g.size(), 0);
-  // All grains, walls included as if mobile: a bound for every grain's rows.
+namespace {
+/// All grains, walls included as if mobile: the map of a bound for every grain's rows.
+DofMap every_grain(std::size_t n, bool friction) {
   DofMap map;
   map.per_grain = friction ? 3 : 2;
-  map.dof.resize(g.size());
-  for (std::size_t a = 0; a < g.size(); ++a) map.dof[a] = map.count++;
-  const Eigen::SparseMatrix<double> K = assemble_stiffness(e, map, friction);
+  map.dof.resize(n);
+  for (std::size_t a = 0; a < n; ++a) map.dof[a] = map.count++;
+  return map;
+}
+
+double gershgorin_bound(const Grains& g, const DofMap& map, const Eigen::SparseMatrix<double>& K) {
   const int k = map.per_grain;
   auto inertia = [&](int row) {
     const int a = row / k;
@@ -176,9 +195,24 @@ double max_frequency_bound(const Engine& e, bool friction) {
   for (double r : rowsum) m = std::max(m, r);
   return std::sqrt(m);
 }
+}  // namespace
+
+double max_frequency_bound(const Engine& e, bool friction) {
+  const DofMap map = every_grain(e.grains().size(), friction);
+  return gershgorin_bound(e.grains(), map, assemble_stiffness(e, map, friction));
+}
+
+double max_frequency_bound(const Grains& g, const LinearNetwork& net, bool friction) {
+  const DofMap map = every_grain(g.size(), friction);
+  return gershgorin_bound(g, map, assemble_stiffness(net, map));
+}
 
 double safe_timestep(const Engine& e, double dt_safety) {
   return dt_safety * 2.0 * M_PI / max_frequency_bound(e, e.options().friction);
+}
+
+double safe_timestep(const Grains& g, const LinearNetwork& net, bool friction, double dt_safety) {
+  return dt_safety * 2.0 * M_PI / max_frequency_bound(g, net, friction);
 }
 
 }  // namespace granwave
