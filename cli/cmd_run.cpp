@@ -86,6 +86,27 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
                       const RunFlags& flags) {
   Packing pk = read_packing(packing_path, scene.material.density);
   check_packing_material(pk, scene.material, packing_path, flags.allow_material_change);
+  // The run works on the grains in rows of the box (spatial_order: granwave prepare's order), so
+  // neighbours have nearby indices and each thread its own band; an imported packing in any
+  // other order is sorted here, before anything is measured, so it runs the same bits as the
+  // sorted file. `user` maps back: the file's index of each grain of the run, for the grain
+  // numbers the user gives and reads (run.force_grain, messages, every grain-indexed output).
+  std::vector<int> user;  // empty: the file is in the run's order
+  {
+    const std::vector<std::size_t> order = spatial_order(pk.grains, pk.box);
+    bool sorted = true;
+    for (std::size_t k = 0; k < order.size() && sorted; ++k) sorted = order[k] == k;
+    if (!sorted) {
+      pk.grains.permute(order);
+      if (pk.rattler.size() == order.size()) {
+        std::vector<std::uint8_t> r(order.size());
+        for (std::size_t k = 0; k < order.size(); ++k) r[k] = pk.rattler[order[k]];
+        pk.rattler = std::move(r);
+      }
+      user.assign(order.begin(), order.end());
+    }
+  }
+  auto user_grain = [&](int g) { return user.empty() || g < 0 ? g : user[g]; };
   check_memory(run_memory_bytes(static_cast<double>(pk.grains.size())),
                "running " + std::to_string(pk.grains.size()) + " grains of " + packing_path);
   // One measurement of the packing as it is (walls frozen): ⟨f⟩ for the force, and the rattlers
@@ -123,13 +144,19 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
 
   // The point force, f = amplitude × ⟨f⟩ of the reference.
   const double mean_f = stats.mean_force;
-  const int grain = rs.force_grain >= 0 ? rs.force_grain : central_grain(pk.grains, pk.box, loose);
+  const int n_grains = static_cast<int>(pk.grains.size());
+  if (rs.force_grain >= n_grains)
+    throw InputError("key 'run.force_grain': grain " + std::to_string(rs.force_grain) +
+                     " is not a grain of the packing (" + std::to_string(n_grains) + " grains)");
+  int grain = rs.force_grain;  // in the run's order
+  if (grain >= 0 && !user.empty()) grain = static_cast<int>(std::find(user.begin(), user.end(), grain) - user.begin());
+  if (grain < 0) grain = central_grain(pk.grains, pk.box, loose);
   if (grain < 0) throw InputError("the packing has no mobile grain to apply the force to");
-  if (grain >= static_cast<int>(pk.grains.size()) || pk.grains.is_wall[grain])
-    throw InputError("key 'run.force_grain': grain " + std::to_string(grain) + " is not a mobile grain of the packing (" +
-                     std::to_string(pk.grains.size()) + " grains)");
+  if (pk.grains.is_wall[grain])
+    throw InputError("key 'run.force_grain': grain " + std::to_string(user_grain(grain)) +
+                     " is not a mobile grain of the packing (" + std::to_string(n_grains) + " grains)");
   if (loose[grain])
-    throw InputError("key 'run.force_grain': grain " + std::to_string(grain) +
+    throw InputError("key 'run.force_grain': grain " + std::to_string(user_grain(grain)) +
                      " is a rattler (fewer than packing.rattler_min_contacts force-bearing contacts, or none): it "
                      "cannot hold a force, so the run could never reach equilibrium; choose another grain or -1");
   if (rs.method == "dynamic") {
@@ -193,9 +220,10 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   }
   setup.snapshots = scene.probes.snapshot_every > 0;
   setup.grain_snapshot_every = scene.probes.grain_snapshot_every;
+  setup.user_index = user;
   Provenance prov{scene.name, resolved_scene_toml(scene), scene.seed, command_line()};
   RunRecorder rec(dir, prov, eng, setup,
-                  {{"force_grain", grain}, {"force_x_N", pf.fx}, {"force_y_N", pf.fy}, {"mean_force_N", mean_f},
+                  {{"force_grain", user_grain(grain)}, {"force_x_N", pf.fx}, {"force_y_N", pf.fy}, {"mean_force_N", mean_f},
                    {"timestep_s", eng.timestep()}, {"friction", rs.friction}, {"damping_per_s", rs.damping},
                    {"force_amplitude", rs.force_amplitude}});
 
@@ -207,7 +235,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   eng.compute_forces();
   std::ostringstream what;  // 6 significant digits: std::to_string would print 1e-7 N as 0.000000
   what << "point force of " << fmag << " N (f/<f> = " << rs.force_amplitude << ") at angle " << rs.force_angle
-       << " deg on grain " << grain;
+       << " deg on grain " << user_grain(grain);
   rec.event({"perturb", 0, 0.0, -1, fmag, what.str(), "N"});
   if (flags.resume && rs.method == "static")
     throw InputError("--resume: run.method = \"static\" has no transient to resume; run it again");
@@ -404,7 +432,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
                                         : equilibrium   ? "reached"
                                                         : "NOT reached (run.max_time)");
     if (hybrid_switched) print_static();
-    std::printf("point force     %.4g N on grain %d (f/<f> = %.3g)\n", fmag, grain, rs.force_amplitude);
+    std::printf("point force     %.4g N on grain %d (f/<f> = %.3g)\n", fmag, user_grain(grain), rs.force_amplitude);
     std::printf("wall forces     bottom %.6g N, top %.6g N (y, received by the walls); |sum - f_y| = %.3g f\n", bfy, tfy,
                 fmag > 0 ? std::abs(bfy + tfy - pf.fy) / fmag : 0.0);
     int nA = 0;

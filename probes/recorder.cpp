@@ -92,20 +92,29 @@ FolderLock::~FolderLock() {
   ::close(fd_);
 }
 
+template <class T>
+std::vector<T> RunRecorder::in_user_order(const std::vector<T>& v, int per) const {
+  if (setup_.user_index.empty()) return v;
+  std::vector<T> out(v.size());
+  for (std::size_t a = 0; a < setup_.user_index.size(); ++a)
+    for (int c = 0; c < per; ++c) out[per * setup_.user_index[a] + c] = v[per * a + c];
+  return out;
+}
+
 RunRecorder::RunRecorder(const std::string& dir, const Provenance& prov, const ResponseEngine& e, RecorderSetup setup,
                          const std::vector<std::pair<std::string, double>>& root_attrs)
     : dir_(dir), lock_(dir), provenance_(prov), reference_hash_(reference_hash(e)), setup_(std::move(setup)) {
   remove_stale(dir);
   const Grains& g = e.reference();
-  io::RunReference ref{g.x, g.y, g.radius, g.is_wall, {}, {}, {}};
+  io::RunReference ref{in_user_order(g.x), in_user_order(g.y), in_user_order(g.radius), in_user_order(g.is_wall), {}, {}, {}};
   const auto& nl = e.neighbors();
   for (std::size_t p = 0; p < nl.size(); ++p) {
     const int a = nl.i[p], b = nl.j[p];
     const double r = std::hypot(e.box().dx(g.x[a], g.x[b]), e.box().dy(g.y[a], g.y[b]));
     const double w = 0.5 * (g.radius[a] + g.radius[b] - r);
     if (w <= 0.0) continue;
-    ref.contact_i.push_back(a);
-    ref.contact_j.push_back(b);
+    ref.contact_i.push_back(user(a));
+    ref.contact_j.push_back(user(b));
     ref.fn.push_back(e.law().normal_force(w, 2.0 * g.radius[a] * g.radius[b] / (g.radius[a] + g.radius[b])));
   }
   const probes::CellGrid& cg = setup_.grid;
@@ -174,7 +183,13 @@ void RunRecorder::snapshot(const ResponseEngine& e) {
       grains_.force_change[2 * a] = e.fx[a];
       grains_.force_change[2 * a + 1] = e.fy[a];
     }
-    writer_->grain_snapshot(e.time(), e.steps(), grains_);
+    if (setup_.user_index.empty()) {
+      writer_->grain_snapshot(e.time(), e.steps(), grains_);
+    } else {
+      const io::GrainState u{in_user_order(grains_.position, 2), in_user_order(grains_.displacement, 2),
+                             in_user_order(grains_.velocity, 2), in_user_order(grains_.force_change, 2)};
+      writer_->grain_snapshot(e.time(), e.steps(), u);
+    }
   }
   ++snapshots_taken_;
 }
@@ -219,7 +234,7 @@ std::string RunRecorder::finish(const ResponseEngine& e, const std::string& stat
       dft.push_back(e.tangential_force().empty() ? 0.0 : e.tangential_force()[p]);
     }
   }
-  writer_->write_static({fld.xx, fld.yy, fld.xy}, e.ux, e.uy, dfn, dft);
+  writer_->write_static({fld.xx, fld.yy, fld.xy}, in_user_order(e.ux), in_user_order(e.uy), dfn, dft);
   io::RunWriter::write_events(f, "/events", events_);
   f.attr("/", "status", status);
   // Only a complete run replaces run.h5 and events.jsonl; any other ends beside them.

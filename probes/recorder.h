@@ -27,6 +27,10 @@ struct RecorderSetup {
   bool snapshots = false;
   /// Every grain's state with every k-th field snapshot (the first included); 0 = none.
   int grain_snapshot_every = 0;
+  /// The user's index (the packing file's order) of each grain of the engine, when the run
+  /// works in another order (granwave run sorts the grains in space); empty = the same order.
+  /// Every grain-indexed output is written in the user's order.
+  std::vector<int> user_index;
 };
 
 /// The run loop's own state between steps (besides the engine's): what a resume needs.
@@ -104,6 +108,11 @@ class RunRecorder {
 
  private:
   void write_resume_state(h5::File& f, const ResponseEngine& e, const LoopState& loop) const;
+  /// The user's index of the engine's grain a.
+  int user(int a) const { return setup_.user_index.empty() ? a : setup_.user_index[a]; }
+  /// Per-grain values (`per` per grain, interleaved) in the user's order.
+  template <class T>
+  std::vector<T> in_user_order(const std::vector<T>& v, int per = 1) const;
 
   std::string dir_;
   FolderLock lock_;

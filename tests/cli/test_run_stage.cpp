@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
+#include <numeric>
+#include <random>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -11,6 +14,7 @@
 #include "cli/scene.h"
 #include "cli/stages.h"
 #include "io/h5.h"
+#include "io/packing_io.h"
 #include "../scratch_dir.h"
 
 namespace granwave {
@@ -136,6 +140,81 @@ TEST(RunStage, HybridGoesOnWithTheDynamicsWhenContactsOpen) {
   }
   ASSERT_GT(t_fallback, 0.0);
   EXPECT_GT(h.probe_time.back(), 4.0 * t_fallback);  // the dynamics went on past the switch
+}
+
+/// Per-grain values (`per` interleaved) of a run in the user's order `user` mapped to the
+/// sorted file's order: out[sorted[k]] = v[k], where the user's grain k is the sorted file's
+/// grain sorted[k].
+std::vector<double> to_sorted(const std::vector<double>& v, const std::vector<std::size_t>& sorted, int per) {
+  std::vector<double> out(v.size());
+  for (std::size_t k = 0; k < sorted.size(); ++k)
+    for (int c = 0; c < per; ++c) out[per * sorted[k] + c] = v[per * k + c];
+  return out;
+}
+
+// Reference: the same packing in granwave prepare's (spatial) order. An imported packing in any
+// other order is sorted inside `run` (so it gains from a second core like a prepared one); its
+// outputs come back in the user's order. The shuffled file runs the same grains in the same
+// order, so every result is the same bits: the reference packing, the point force's grain, the
+// probe series, every grain snapshot, the final displacements and per-contact force changes,
+// grain for grain through the shuffle. Fails if a grain-indexed output is left in the run's order
+// or the run computes in the file's order (other sums, other round-off).
+TEST(RunStage, ShuffledPackingGivesTheSortedPackingsResultsInTheUsersOrder) {
+  const auto dir = test::fresh_dir("run_stage", "shuffled").string();
+  const Scene scene = cli::parse_scene("name = \"shuffled\"\nseed = 5\n[packing]\nn_grains = 400\n"
+                                       "[probes]\npositions = \"0,-1;1,1\"\nsnapshot_every = 50\ngrain_snapshot_every = 1\n"
+                                       "[run]\nmax_time = 4e-6\nforce_amplitude = 1e-3\n",
+                                       "test");
+  cli::stage_prepare(scene, dir, true);
+  Packing sorted = read_packing_h5(dir + "/packing.h5");
+  write_packing_csv(dir + "/sorted.csv", sorted);
+  std::vector<std::size_t> perm(sorted.grains.size());  // the user's grain k is sorted grain perm[k]
+  std::iota(perm.begin(), perm.end(), std::size_t{0});
+  std::shuffle(perm.begin(), perm.end(), std::mt19937(11));
+  Packing shuffled = sorted;
+  shuffled.grains.permute(perm);
+  shuffled.rattler.clear();  // a CSV carries none: run measures them
+  write_packing_csv(dir + "/shuffled.csv", shuffled);
+  for (const char* name : {"sorted", "shuffled"}) {
+    std::filesystem::create_directories(dir + "/" + name);
+    cli::stage_run(scene, dir + "/" + name + ".csv", dir + "/" + name, true);
+  }
+  const auto a = h5::File::open(dir + "/sorted/run.h5"), b = h5::File::open(dir + "/shuffled/run.h5");
+  // The reference is the user's file, row for row.
+  EXPECT_EQ(b.read_doubles("/reference/x"), shuffled.grains.x);
+  EXPECT_EQ(b.read_doubles("/reference/radius"), shuffled.grains.radius);
+  EXPECT_EQ(to_sorted(b.read_doubles("/reference/y"), perm, 1), a.read_doubles("/reference/y"));
+  const double ga = a.read_attr_double("/", "force_grain"), gb = b.read_attr_double("/", "force_grain");
+  EXPECT_EQ(static_cast<double>(perm[static_cast<std::size_t>(gb)]), ga);
+  EXPECT_EQ(b.read_doubles("/probes/sigma_yy"), a.read_doubles("/probes/sigma_yy"));
+  EXPECT_EQ(b.read_doubles("/probes/kinetic_energy"), a.read_doubles("/probes/kinetic_energy"));
+  for (const char* field : {"/static/ux", "/static/uy"})
+    EXPECT_EQ(to_sorted(b.read_doubles(field), perm, 1), a.read_doubles(field)) << field;
+  const std::vector<double> da = a.read_doubles("/grain_snapshots/displacement");
+  const std::vector<double> db = b.read_doubles("/grain_snapshots/displacement");
+  const std::size_t n = perm.size();
+  ASSERT_EQ(da.size(), db.size());
+  ASSERT_GE(da.size(), 2 * 2 * n);  // two snapshots at least
+  for (std::size_t s = 0; s < da.size() / (2 * n); ++s) {
+    const std::vector<double> one(db.begin() + 2 * n * s, db.begin() + 2 * n * (s + 1));
+    EXPECT_EQ(to_sorted(one, perm, 2), std::vector<double>(da.begin() + 2 * n * s, da.begin() + 2 * n * (s + 1)))
+        << "snapshot " << s;
+  }
+  // Contacts by their grains (in the sorted file's numbering) with the force change they carry.
+  auto contacts = [](const h5::File& f, const std::vector<std::size_t>* to) {
+    const std::vector<int> ci = f.read_ints("/reference/contact_i"), cj = f.read_ints("/reference/contact_j");
+    const std::vector<double> dfn = f.read_doubles("/static/dfn");
+    std::map<std::pair<std::size_t, std::size_t>, double> out;
+    for (std::size_t c = 0; c < ci.size(); ++c) {
+      std::size_t i = static_cast<std::size_t>(ci[c]), j = static_cast<std::size_t>(cj[c]);
+      if (to) i = (*to)[i], j = (*to)[j];
+      out[{std::min(i, j), std::max(i, j)}] = dfn[c];
+    }
+    return out;
+  };
+  const auto ca = contacts(a, nullptr), cb = contacts(b, &perm);
+  EXPECT_GT(ca.size(), n);
+  EXPECT_EQ(ca, cb);
 }
 
 }  // namespace
