@@ -300,7 +300,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   // forces known only to its largest residual r (1e-10 <f> = 1e-4 f at the default f): an error
   // within 10 r of it is the reference's own uncertainty, which the dynamics do not resolve either.
   const double hybrid_floor = std::max(1e-4 * fmag, 10.0 * stats.max_residual);  // [N]
-  eng.set_nonlinear_floor(hybrid_floor);
+  if (hybrid) eng.set_nonlinear_floor(hybrid_floor);  // the dynamic method counts nothing (~5 % of a pair loop)
   LoopState loop;
   if (flags.resume) {
     const std::string from = RunRecorder::resume_source(dir);

@@ -9,6 +9,7 @@
 /// dashpot, the Coulomb-capped tangential spring, the torques (LAMMPS GRANULAR's order).
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "sim/box.h"
 #include "sim/contact_law.h"
@@ -115,11 +116,12 @@ struct NonlinearTally {
 /// branch length (r'² − r²)/(r' + r), the Hertz increment f_ref·((1+x)^{3/2} − 1) with
 /// x = δw / w_ref (hertz_growth), the exact change of the normal (δb·r − b·δr)/(r r'). The
 /// current contact's √w comes from the same square root, √w_n = √w_ref·√(1+x), so the Mindlin
-/// stiffness is k_t,ref·√(1+x). Counts what the linear law would be off by above `floor` [N].
-template <bool Friction, bool Dashpot>
+/// stiffness is k_t,ref·√(1+x). With Count, counts what the linear law would be off by above
+/// `floor` [N] (the hybrid method's check).
+template <bool Friction, bool Dashpot, bool Count = true>
 struct ResponseContact {
   using Result = ContactForce;
-  using Tally = NonlinearTally;
+  using Tally = std::conditional_t<Count, NonlinearTally, NoTally>;
   PairSet pairs;
   ReferencePairs ref;
   const double *ux, *uy, *vx, *vy, *omega;
@@ -129,7 +131,7 @@ struct ResponseContact {
   double slip_dt;  ///< [s]
   double floor;    ///< [N]
 
-  Result operator()(int p, Tally& t) const {
+  Result operator()(int p, [[maybe_unused]] Tally& t) const {
     const int a = pairs.i[p], b = pairs.j[p];
     const double bx = ref.bx[p], by = ref.by[p], r = ref.r[p];
     const double dbx = ux[b] - ux[a], dby = uy[b] - uy[a];
@@ -169,14 +171,16 @@ struct ResponseContact {
     const double fn = fref + dfn;
     // How far the linear law would be off: the tension it would keep on an opened contact, the
     // force of a new one.
-    if (fref > 0.0 && wn <= 0.0) {
-      const double tension = law.normal_stiffness_r(wref, 1.0 / ref.inv_reff[p]) * dr - fref;
-      t.max_excess = std::max(t.max_excess, tension);
-      t.opened += tension > floor;
-    }
-    if (wref <= 0.0 && fn > 0.0) {
-      t.max_excess = std::max(t.max_excess, fn);
-      t.closed += fn > floor;
+    if constexpr (Count) {
+      if (fref > 0.0 && wn <= 0.0) {
+        const double tension = law.normal_stiffness_r(wref, 1.0 / ref.inv_reff[p]) * dr - fref;
+        t.max_excess = std::max(t.max_excess, tension);
+        t.opened += tension > floor;
+      }
+      if (wref <= 0.0 && fn > 0.0) {
+        t.max_excess = std::max(t.max_excess, fn);
+        t.closed += fn > floor;
+      }
     }
     // Change of the unit normal: (δb·r − b·δr) / (r·r').
     const double q = inv_rn * ref.inv_r[p];
@@ -195,10 +199,12 @@ struct ResponseContact {
         const double vt = (vx[b] - vx[a]) * tx + (vy[b] - vy[a]) * ty - (omega[a] * la + omega[b] * lb);
         const double trial = spring[p] - kt * (vt * slip_dt);  // the Mindlin increment
         ft = law.coulomb_cap(trial, fn);
-        // The force the Coulomb cap took off (what the linear law would keep).
-        const double over = std::abs(trial) - std::abs(ft);
-        t.max_excess = std::max(t.max_excess, over);
-        t.slid += over > floor;
+        if constexpr (Count) {
+          // The force the Coulomb cap took off (what the linear law would keep).
+          const double over = std::abs(trial) - std::abs(ft);
+          t.max_excess = std::max(t.max_excess, over);
+          t.slid += over > floor;
+        }
         out.fx += ft * tx;
         out.fy += ft * ty;
       }

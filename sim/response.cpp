@@ -93,8 +93,8 @@ ReferencePairs ResponseEngine::reference_pairs() const {
           inv_w_.data(),  fnref_.data(), ktref_.data(), inv_reff_.data()};
 }
 
-template <bool Friction, bool Dashpot>
-ResponseContact<Friction, Dashpot> ResponseEngine::nonlinear_contact(double slip_dt) const {
+template <bool Friction, bool Dashpot, bool Count>
+ResponseContact<Friction, Dashpot, Count> ResponseEngine::nonlinear_contact(double slip_dt) const {
   return {pair_set(), reference_pairs(), ux.data(), uy.data(), vx.data(), vy.data(), omega.data(), nl_.ft.data(),
           law_, opt_.normal_dashpot, slip_dt, nonlinear_floor_};
 }
@@ -104,6 +104,7 @@ ResponseContact<Friction, Dashpot> ResponseEngine::nonlinear_contact(double slip
 // in the same pass (an open contact drops its history).
 template <bool Friction, class Eval>
 void ResponseEngine::forces(const Eval& eval, bool commit, bool kick) {
+  ft_committed_ = Friction && commit;
   typename Eval::Tally tally;
 #pragma omp parallel
   {
@@ -141,10 +142,13 @@ void ResponseEngine::pair_pass(const Eval& eval, bool commit, typename Eval::Tal
               dfy_[p] = c.fy;
               dfn_[p] = c.fn;
               if constexpr (Friction) {
-                ft_[p] = c.ft;
                 tqa_[p] = c.tqa;
                 tqb_[p] = c.tqb;
-                if (spring) spring[p] = c.ft;
+                // A committed force is the spring itself: stored once (tangential_force()).
+                if (spring)
+                  spring[p] = c.ft;
+                else
+                  ft_[p] = c.ft;
               }
             },
             local);
@@ -184,37 +188,42 @@ void ResponseEngine::accumulate() {
   }
 }
 
-template <bool Linear, bool Friction, bool Dashpot>
+template <bool Linear, bool Friction, bool Dashpot, bool Count>
 auto ResponseEngine::kernel_contact(double slip_dt) const {
   if constexpr (Linear)
     return LinearResponseContact<Friction>{pair_set(), reference_pairs(), in_network_.data(), ux.data(),
                                            uy.data(), theta.data(), law_};
   else
-    return nonlinear_contact<Friction, Dashpot>(slip_dt);
+    return nonlinear_contact<Friction, Dashpot, Count>(slip_dt);
 }
 
-template <bool Linear, bool Friction, bool Dashpot>
+template <bool Linear, bool Friction, bool Dashpot, bool Count>
 void ResponseEngine::evaluate_kernel(double slip_dt, bool commit, bool kick) {
   // The linear forces have no springs to commit.
-  forces<Friction>(kernel_contact<Linear, Friction, Dashpot>(slip_dt), commit && !Linear, kick);
+  forces<Friction>(kernel_contact<Linear, Friction, Dashpot, Count>(slip_dt), commit && !Linear, kick);
 }
 
 void ResponseEngine::choose_kernels() {
   using Eval = void (ResponseEngine::*)(double, bool, bool);
   using Step = void (ResponseEngine::*)(long);
+  // [friction][dashpot][count] of the nonlinear kernels; the linear ones neither damp nor count.
   static constexpr Eval evals[2][2][2] = {
-      {{&ResponseEngine::evaluate_kernel<false, false, false>, &ResponseEngine::evaluate_kernel<false, false, true>},
-       {&ResponseEngine::evaluate_kernel<false, true, false>, &ResponseEngine::evaluate_kernel<false, true, true>}},
-      {{&ResponseEngine::evaluate_kernel<true, false, false>, &ResponseEngine::evaluate_kernel<true, false, false>},
-       {&ResponseEngine::evaluate_kernel<true, true, false>, &ResponseEngine::evaluate_kernel<true, true, false>}}};
+      {{&ResponseEngine::evaluate_kernel<false, false, false, false>, &ResponseEngine::evaluate_kernel<false, false, false, true>},
+       {&ResponseEngine::evaluate_kernel<false, false, true, false>, &ResponseEngine::evaluate_kernel<false, false, true, true>}},
+      {{&ResponseEngine::evaluate_kernel<false, true, false, false>, &ResponseEngine::evaluate_kernel<false, true, false, true>},
+       {&ResponseEngine::evaluate_kernel<false, true, true, false>, &ResponseEngine::evaluate_kernel<false, true, true, true>}}};
   static constexpr Step steps[2][2][2] = {
-      {{&ResponseEngine::step_kernel<false, false, false>, &ResponseEngine::step_kernel<false, false, true>},
-       {&ResponseEngine::step_kernel<false, true, false>, &ResponseEngine::step_kernel<false, true, true>}},
-      {{&ResponseEngine::step_kernel<true, false, false>, &ResponseEngine::step_kernel<true, false, false>},
-       {&ResponseEngine::step_kernel<true, true, false>, &ResponseEngine::step_kernel<true, true, false>}}};
-  const int l = linear_, f = opt_.friction, d = opt_.normal_dashpot > 0.0;
-  evaluate_ = evals[l][f][d];
-  step_ = steps[l][f][d];
+      {{&ResponseEngine::step_kernel<false, false, false, false>, &ResponseEngine::step_kernel<false, false, false, true>},
+       {&ResponseEngine::step_kernel<false, false, true, false>, &ResponseEngine::step_kernel<false, false, true, true>}},
+      {{&ResponseEngine::step_kernel<false, true, false, false>, &ResponseEngine::step_kernel<false, true, false, true>},
+       {&ResponseEngine::step_kernel<false, true, true, false>, &ResponseEngine::step_kernel<false, true, true, true>}}};
+  static constexpr Eval linear_evals[2] = {&ResponseEngine::evaluate_kernel<true, false, false, false>,
+                                           &ResponseEngine::evaluate_kernel<true, true, false, false>};
+  static constexpr Step linear_steps[2] = {&ResponseEngine::step_kernel<true, false, false, false>,
+                                           &ResponseEngine::step_kernel<true, true, false, false>};
+  const int f = opt_.friction, d = opt_.normal_dashpot > 0.0, c = count_nonlinear_;
+  evaluate_ = linear_ ? linear_evals[f] : evals[f][d][c];
+  step_ = linear_ ? linear_steps[f] : steps[f][d][c];
 }
 
 void ResponseEngine::compute_forces() { (this->*evaluate_)(0.0, false, false); }
@@ -235,6 +244,7 @@ void ResponseEngine::part_kick_drift() {
 }
 
 void ResponseEngine::part_pair_forces() {
+  ft_committed_ = false;
   auto run = [&](const auto& eval, auto friction) {
 #pragma omp parallel
     {
@@ -243,9 +253,9 @@ void ResponseEngine::part_pair_forces() {
     }
   };
   if (opt_.friction)
-    run(nonlinear_contact<true, false>(opt_.dt), std::true_type{});
+    run(nonlinear_contact<true, false, false>(opt_.dt), std::true_type{});
   else
-    run(nonlinear_contact<false, false>(opt_.dt), std::false_type{});
+    run(nonlinear_contact<false, false, false>(opt_.dt), std::false_type{});
 }
 
 void ResponseEngine::set_inverse_masses() {
@@ -298,7 +308,7 @@ double ResponseEngine::kick_drift() {
   return umax2;
 }
 
-template <bool Linear, bool Friction, bool Dashpot>
+template <bool Linear, bool Friction, bool Dashpot, bool Count>
 void ResponseEngine::step_kernel(long count) {
   // Splitting: damp ½, kick ½, drift | forces, kick ½, damp ½ (symmetric; exact for the damping).
   // The half-step velocities times dt are the slip over the drift: the springs advance and are
@@ -310,13 +320,14 @@ void ResponseEngine::step_kernel(long count) {
   // as a single one; then a new team goes on.
   const double limit = 0.25 * opt_.skin * opt_.skin;  // [m²]
   const bool commit = Friction && !Linear;
+  ft_committed_ = commit;
   set_inverse_masses();
   struct alignas(64) Max {
     double m2;  // [m²]
   };
   std::vector<Max> umax(static_cast<std::size_t>(omp_get_max_threads()));
   for (long done = 0; done < count;) {
-    const auto eval = kernel_contact<Linear, Friction, Dashpot>(opt_.dt);
+    const auto eval = kernel_contact<Linear, Friction, Dashpot, Count>(opt_.dt);
     typename std::decay_t<decltype(eval)>::Tally tally;
     long taken = 0;  // whole steps the team took
 #pragma omp parallel
@@ -346,7 +357,7 @@ void ResponseEngine::step_kernel(long count) {
     done += taken;
     if (done == count) break;
     rebuild();
-    evaluate_kernel<Linear, Friction, Dashpot>(opt_.dt, commit, true);
+    evaluate_kernel<Linear, Friction, Dashpot, Count>(opt_.dt, commit, true);
     ++steps_;
     time_ += opt_.dt;
     ++done;
@@ -384,7 +395,7 @@ ResponseEngine::LinearValidity ResponseEngine::linear_validity() const {
     }
     const double fn = fnref_[p] + dfn_[p];
     if (fnref_[p] > 0.0 && fn <= 0.0) ++v.opened;
-    if (opt_.friction && fnref_[p] > 0.0 && fn > 0.0 && std::abs(ft_[p]) > law_.mu() * fn) ++v.sliding;
+    if (opt_.friction && fnref_[p] > 0.0 && fn > 0.0 && std::abs(tangential_force()[p]) > law_.mu() * fn) ++v.sliding;
   }
   return v;
 }
@@ -481,7 +492,7 @@ ResponseEngine::State ResponseEngine::save_state() const {
   s.ux_built = ux_built_, s.uy_built = uy_built_;
   s.pair_i = nl_.i, s.pair_j = nl_.j;
   s.spring = nl_.ft;
-  s.dfx = dfx_, s.dfy = dfy_, s.tqa = tqa_, s.tqb = tqb_, s.dfn = dfn_, s.ft = ft_;
+  s.dfx = dfx_, s.dfy = dfy_, s.tqa = tqa_, s.tqb = tqb_, s.dfn = dfn_, s.ft = tangential_force();
   s.nonlinear = nonlinear_;
   return s;
 }
@@ -507,6 +518,7 @@ void ResponseEngine::restore_state(const State& s) {
   fx = s.fx, fy = s.fy, torque = s.torque;
   nl_.ft = s.spring;
   dfx_ = s.dfx, dfy_ = s.dfy, tqa_ = s.tqa, tqb_ = s.tqb, dfn_ = s.dfn, ft_ = s.ft;
+  ft_committed_ = false;
   steps_ = s.steps;
   time_ = s.time;
   nonlinear_ = s.nonlinear;

@@ -25,7 +25,7 @@ namespace granwave {
 struct PairSet;
 struct ReferencePairs;
 struct LinearNetwork;
-template <bool Friction, bool Dashpot>
+template <bool Friction, bool Dashpot, bool Count>
 struct ResponseContact;
 
 /// One contact's response, for the stress: the change of the dyad f⊗b [N·m].
@@ -67,7 +67,13 @@ class ResponseEngine {
     long total() const { return opened + slid + closed; }
   };
   const NonlinearCount& nonlinear_count() const { return nonlinear_; }
-  void set_nonlinear_floor(double newtons) { nonlinear_floor_ = newtons; }
+  /// Counts from now on (until then nothing is counted: the tally costs ~5 % of a pair loop, and
+  /// only the hybrid method reads it).
+  void set_nonlinear_floor(double newtons) {
+    nonlinear_floor_ = newtons;
+    count_nonlinear_ = true;
+    choose_kernels();
+  }
   /// How the full nonlinear law would differ at the current u, for the linear regime's validity:
   /// contacts of the network that would open or slide (|f_t| > μ f_n), gaps that would close.
   struct LinearValidity {
@@ -88,7 +94,7 @@ class ResponseEngine {
   void dyad_changes(std::vector<DyadChange>& out, const std::vector<int>& grains) const;
   /// Change of normal and tangential force per reference neighbour pair [N].
   const std::vector<double>& normal_force_change() const { return dfn_; }
-  const std::vector<double>& tangential_force() const { return ft_; }
+  const std::vector<double>& tangential_force() const { return ft_committed_ ? nl_.ft : ft_; }
 
   const Grains& reference() const { return ref_; }
   const Box& box() const { return box_; }
@@ -132,11 +138,11 @@ class ResponseEngine {
  private:
   // The kernels, one instantiation per physics, picked once by choose_kernels() (no branch on a
   // scene flag per contact or grain): Linear = first order over the static network.
-  template <bool Linear, bool Friction, bool Dashpot>
+  template <bool Linear, bool Friction, bool Dashpot, bool Count>
   void evaluate_kernel(double slip_dt, bool commit, bool kick);
-  template <bool Linear, bool Friction, bool Dashpot>
+  template <bool Linear, bool Friction, bool Dashpot, bool Count>
   void step_kernel(long count);
-  template <bool Linear, bool Friction, bool Dashpot>
+  template <bool Linear, bool Friction, bool Dashpot, bool Count>
   auto kernel_contact(double slip_dt) const;
   template <class Tally>
   void count_nonlinear(const Tally& tally);
@@ -148,8 +154,8 @@ class ResponseEngine {
   double kick_drift();
   template <bool Rotation, bool Kick>
   void accumulate();
-  template <bool Friction, bool Dashpot>
-  ResponseContact<Friction, Dashpot> nonlinear_contact(double slip_dt) const;
+  template <bool Friction, bool Dashpot, bool Count>
+  ResponseContact<Friction, Dashpot, Count> nonlinear_contact(double slip_dt) const;
   PairSet pair_set() const;
   ReferencePairs reference_pairs() const;
   LinearNetwork reference_network() const;
@@ -171,11 +177,13 @@ class ResponseEngine {
   std::vector<double> bx_, by_, r_, inv_r_, wref_, inv_w_, fnref_, ktref_, inv_reff_;
   std::vector<std::uint8_t> in_network_;  // 1: a reference contact of the linear network
   std::vector<double> dfx_, dfy_, tqa_, tqb_, dfn_, ft_;
+  bool ft_committed_ = false;  // the last evaluation committed its tangential forces: they are nl_.ft
   std::vector<double> ux_built_, uy_built_;
   std::vector<double> inv_mass_, inv_inertia_;  // 1 / mass [1/kg], 1 / inertia [1/(kg·m²)], at the first step
   NonlinearCount nonlinear_;
   double nonlinear_floor_ = 0.0;      // [N]
   bool linear_ = false;               // forces to first order over the static network
+  bool count_nonlinear_ = false;      // the kernels count what the linear law would miss
   std::vector<std::uint8_t> dropped_; // grains out of that network
   long steps_ = 0;
   double time_ = 0.0;

@@ -221,6 +221,7 @@ TEST(PairLoop, ResponseRunIsTheSameBitsOnOneAndTwoThreads) {
     o.friction = true;
     o.damping = o.damping_rot = 1e5;
     ResponseEngine e(pk.grains, pk.box, test::glass(), o);
+    e.set_nonlinear_floor(0.0);  // counts every contact the linear law would be off at
     e.set_point_force({test::central_grain(pk), 0.0, -1e-2 * pk.stats.mean_force});
     for (int s = 0; s < 300; ++s) e.step();
     omp_set_num_threads(saved);
@@ -251,6 +252,7 @@ TEST(PairLoop, ManyStepsInOneTeamAreTheSameBitsAsOneByOne) {
     o.friction = true;
     o.damping = o.damping_rot = 1e5;
     ResponseEngine e(pk.grains, pk.box, test::glass(), o);
+    e.set_nonlinear_floor(0.0);
     e.set_point_force({test::central_grain(pk), 0.0, -3.0 * pk.stats.mean_force});
     if (together) {
       e.step(350);
