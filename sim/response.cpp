@@ -13,6 +13,21 @@
 
 namespace granwave {
 
+namespace {
+/// The calling thread's grains [lo, hi) of n in a static share-out (the whole range outside a
+/// parallel region): every loop over the grains takes this one, so a grain's closing kick and its
+/// next opening kick are the same thread's without a barrier between them.
+struct GrainShare {
+  int lo, hi;
+};
+GrainShare grain_share(int n) {
+  const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+  const int q = n / nt, r = n % nt;
+  const int lo = t * q + std::min(t, r);
+  return {lo, lo + q + (t < r ? 1 : 0)};
+}
+}  // namespace
+
 ResponseEngine::ResponseEngine(const Grains& reference, const Box& box, const Material& material, EngineOptions options)
     : ref_(reference), box_(box), material_(material), law_(material), opt_(options) {
   if (!opt_.friction) material_.friction = 0.0;
@@ -156,8 +171,8 @@ void ResponseEngine::pair_pass(const Eval& eval, bool commit, typename Eval::Tal
 
 // Response force per grain, summed over its pairs in a fixed order (deterministic for any thread
 // count), plus the point force; with Kick the closing half-kick and damping of the step follow
-// for the same grain. A worksharing loop of a parallel region without a barrier: the next opening
-// kick_drift of a grain is the same thread's (the same static schedule over the grains).
+// for the same grain. A share of the grains (grain_share) in a parallel region, without a
+// barrier: the next opening kick_drift of a grain is the same thread's (the same share).
 template <bool Rotation, bool Kick>
 void ResponseEngine::accumulate() {
   const int n = static_cast<int>(ref_.size());
@@ -167,8 +182,8 @@ void ResponseEngine::accumulate() {
   const int* first = nl_.adj_first.data();
   const int* pair = nl_.adj_pair.data();
   const int* pfirst = nl_.first.data();
-#pragma omp for schedule(static) nowait
-  for (int a = 0; a < n; ++a) {
+  const GrainShare share = grain_share(n);
+  for (int a = share.lo; a < share.hi; ++a) {
     double sx, sy, tq;
     grain_sum<Rotation>(first, pair, pfirst, a, dfx_.data(), dfy_.data(), tqa_.data(), tqb_.data(), sx, sy, tq);
     if (a == force_.grain) {
@@ -266,8 +281,8 @@ void ResponseEngine::set_inverse_masses() {
   inv_mass_.resize(ref_.size());
   inv_inertia_.resize(ref_.size());
   for (std::size_t a = 0; a < ref_.size(); ++a) {
-    inv_mass_[a] = 1.0 / ref_.mass[a];
-    inv_inertia_[a] = 1.0 / ref_.inertia[a];
+    inv_mass_[a] = ref_.is_wall[a] ? 0.0 : 1.0 / ref_.mass[a];
+    inv_inertia_[a] = ref_.is_wall[a] ? 0.0 : 1.0 / ref_.inertia[a];
   }
 }
 
@@ -282,27 +297,40 @@ void ResponseEngine::part_accumulate() {
 }
 
 // Damp ½, kick ½, drift; returns the largest squared displacement since the pair list's build
-// over this thread's grains [m²]. A worksharing loop of a parallel region, without a barrier.
+// over this thread's grains [m²]. A share of the grains (grain_share) in a parallel region,
+// without a barrier. Branch-free, so it vectorises: a wall grain has 1/m = 1/I = 0 here and
+// starts at rest, so it stays at u = 0.
 template <bool Rotation>
 double ResponseEngine::kick_drift() {
-  const int n = static_cast<int>(ref_.size());
   const double dt = opt_.dt;
   const double damp = std::exp(-0.5 * opt_.damping * dt);
   const double damp_r = std::exp(-0.5 * opt_.damping_rot * dt);
+  const GrainShare share = grain_share(static_cast<int>(ref_.size()));
+  double* __restrict vx_ = vx.data();
+  double* __restrict vy_ = vy.data();
+  double* __restrict ux_ = ux.data();
+  double* __restrict uy_ = uy.data();
+  double* __restrict om = omega.data();
+  double* __restrict th = theta.data();
+  const double* __restrict fx_ = fx.data();
+  const double* __restrict fy_ = fy.data();
+  const double* __restrict tq = torque.data();
+  const double* __restrict im = inv_mass_.data();
+  const double* __restrict ii = inv_inertia_.data();
+  const double* __restrict xb = ux_built_.data();
+  const double* __restrict yb = uy_built_.data();
   double umax2 = 0.0;
-#pragma omp for schedule(static) nowait
-  for (int a = 0; a < n; ++a) {
-    if (ref_.is_wall[a]) continue;
-    const double im = inv_mass_[a];
-    vx[a] = vx[a] * damp + 0.5 * dt * fx[a] * im;
-    vy[a] = vy[a] * damp + 0.5 * dt * fy[a] * im;
-    ux[a] += dt * vx[a];
-    uy[a] += dt * vy[a];
+#pragma omp simd reduction(max : umax2)
+  for (int a = share.lo; a < share.hi; ++a) {
+    vx_[a] = vx_[a] * damp + 0.5 * dt * fx_[a] * im[a];
+    vy_[a] = vy_[a] * damp + 0.5 * dt * fy_[a] * im[a];
+    ux_[a] += dt * vx_[a];
+    uy_[a] += dt * vy_[a];
     if constexpr (Rotation) {
-      omega[a] = omega[a] * damp_r + 0.5 * dt * torque[a] * inv_inertia_[a];
-      theta[a] += dt * omega[a];
+      om[a] = om[a] * damp_r + 0.5 * dt * tq[a] * ii[a];
+      th[a] += dt * om[a];
     }
-    const double ddx = ux[a] - ux_built_[a], ddy = uy[a] - uy_built_[a];
+    const double ddx = ux_[a] - xb[a], ddy = uy_[a] - yb[a];
     umax2 = std::max(umax2, ddx * ddx + ddy * ddy);
   }
   return umax2;
