@@ -352,8 +352,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
       s = last;
       if (snap > 0 && s % snap == 0 && eng.time() <= scene.probes.snapshot_until) rec.snapshot(eng);
       if (s % every != 0) continue;
-      rec.sample(eng);
-      const double ke = eng.kinetic_energy();
+      const double ke = rec.sample(eng);
       loop.max_work = std::max(loop.max_work, std::abs(eng.work_done()));
       // Unstable: NaN, an overlap beyond 20 % of R, or more kinetic energy than the force ever
       // put in (damping only removes energy): the timestep is too large.

@@ -146,7 +146,7 @@ const std::vector<probes::Stress>& RunRecorder::probe_stress(const ResponseEngin
 
 probes::StressField RunRecorder::field(const ResponseEngine& e) const { return stress_->field(e); }
 
-void RunRecorder::sample(const ResponseEngine& e) {
+double RunRecorder::sample(const ResponseEngine& e) {
   const double t = e.time();
   if (!setup_.probe_cells.empty()) {
     const auto& s = probe_stress(e);
@@ -161,7 +161,9 @@ void RunRecorder::sample(const ResponseEngine& e) {
         events_.push_back({ev.kind, static_cast<long>(e.steps()), ev.time, static_cast<int>(k), ev.value, ev.rule, "N/m"});
     }
   }
-  writer_->sample(t, e.steps(), e.kinetic_energy(), row_xx_, row_yy_, row_xy_);
+  const double ke = e.kinetic_energy();
+  writer_->sample(t, e.steps(), ke, row_xx_, row_yy_, row_xy_);
+  return ke;
 }
 
 void RunRecorder::snapshot(const ResponseEngine& e) {

@@ -70,8 +70,9 @@ class RunRecorder {
               RecorderSetup setup, const std::vector<std::pair<std::string, double>>& root_attrs);
   ~RunRecorder();
 
-  /// Samples every probe (σ response, kinetic energy) and feeds the online detectors.
-  void sample(const ResponseEngine& e);
+  /// Samples every probe (σ response, kinetic energy) and feeds the online detectors; returns the
+  /// kinetic energy recorded [J] (the run loop's check needs it: one sum over the grains, not two).
+  double sample(const ResponseEngine& e);
   /// Stores the whole coarse-grained response field, and with every grain_snapshot_every-th
   /// one every grain's position, displacement, velocity and response force.
   void snapshot(const ResponseEngine& e);
