@@ -22,6 +22,7 @@
 
 #include <ctime>
 #include <fstream>
+#include <malloc.h>
 
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
@@ -145,6 +146,10 @@ using IcCg = Eigen::ConjugateGradient<Matrix, Eigen::Lower | Eigen::Upper, Eigen
 }  // namespace
 
 int main(int argc, char** argv) {
+  // As granwave itself does (cli/main.cpp): large blocks from the heap, freed memory kept, so the
+  // parts are not timed with a page fault per fresh 4 kB (which the first-run part pays for all).
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);  // [B]
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);  // [B]
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   granwave::bench::load_fixtures();

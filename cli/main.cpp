@@ -1,7 +1,10 @@
 // granwave: record and analyse how a point force travels through a dense 2D granular packing.
 #include <malloc.h>
+#include <sys/mman.h>
 
 #include <csignal>
+#include <cstdint>
+#include <cstdlib>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -60,6 +63,22 @@ class WrappingFormatter : public CLI::Formatter {
   std::string make_footer(const CLI::App* app) const override { return wrap(CLI::Formatter::make_footer(app), kWidth); }
 };
 
+/// Grows the heap by `bytes` of address space (untouched: no memory is used until written) and
+/// asks the kernel for transparent huge pages there (MADV_HUGEPAGE; this machine's THP mode is
+/// `madvise`), then frees it to the heap, which keeps it (M_TRIM_THRESHOLD): the blocks carved
+/// from it later fault 2 MB at a time instead of 4 kB (glibc's own glibc.malloc.hugetlb=1, which
+/// only the environment can set). The static solve at N = 10⁴, μ = 0.3 took 0.17 s of CPU in its
+/// parts without, 0.11 s with (bench/README.md §3). Nothing changes if the kernel declines.
+void advise_huge_heap(std::size_t bytes) {
+  void* block = std::malloc(bytes);
+  if (!block) return;
+  constexpr std::uintptr_t huge = std::uintptr_t{2} << 20;  // [B]
+  const auto lo = (reinterpret_cast<std::uintptr_t>(block) + huge - 1) & ~(huge - 1);
+  const auto hi = (reinterpret_cast<std::uintptr_t>(block) + bytes) & ~(huge - 1);
+  if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+  std::free(block);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -69,6 +88,7 @@ int main(int argc, char** argv) {
   // N = 10⁴ spent 30–45 ms of its 105 ms there (bench/README.md §3). The results do not change.
   mallopt(M_MMAP_THRESHOLD, 1 << 30);  // [B] blocks up to 1 GiB from the heap
   mallopt(M_TRIM_THRESHOLD, 1 << 30);  // [B] keep up to 1 GiB of freed memory
+  advise_huge_heap(std::size_t{512} << 20);
   CLI::App app{"granwave " GRANWAVE_VERSION " (" GRANWAVE_GIT_HASH "): stress response of 2D granular packings"};
   app.formatter(std::make_shared<WrappingFormatter>());  // before the subcommands, which copy it
   app.require_subcommand(1);
