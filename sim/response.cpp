@@ -429,17 +429,35 @@ ResponseEngine::LinearValidity ResponseEngine::linear_validity() const {
 }
 
 double ResponseEngine::kinetic_energy() const {
-  double e = 0.0;
-  for (std::size_t a = 0; a < ref_.size(); ++a) {
-    if (ref_.is_wall[a]) continue;
-    e += 0.5 * ref_.mass[a] * (vx[a] * vx[a] + vy[a] * vy[a]) + 0.5 * ref_.inertia[a] * omega[a] * omega[a];
+  // Called every probe sample, between the teams of steps: each thread sums its share of the
+  // grains and the shares are added in thread order, so a thread count gives the same bits (one
+  // thread: the serial sum's).
+  const int n = static_cast<int>(ref_.size());
+  struct alignas(64) Part {
+    double e = 0.0;  // [J]
+  };
+  std::vector<Part> part(static_cast<std::size_t>(omp_get_max_threads()));
+#pragma omp parallel
+  {
+    const GrainShare share = grain_share(n);
+    double e = 0.0;
+    for (int a = share.lo; a < share.hi; ++a) {
+      if (ref_.is_wall[a]) continue;
+      e += 0.5 * ref_.mass[a] * (vx[a] * vx[a] + vy[a] * vy[a]) + 0.5 * ref_.inertia[a] * omega[a] * omega[a];
+    }
+    part[static_cast<std::size_t>(omp_get_thread_num())].e = e;
   }
+  double e = 0.0;
+  for (const Part& p : part) e += p.e;
   return e;
 }
 
 double ResponseEngine::max_residual_force() const {
+  // A maximum: the same bits in any order, so a plain parallel reduction.
+  const int n = static_cast<int>(ref_.size());
   double m2 = 0.0;  // [N²] response forces are far from over- and underflow when squared
-  for (std::size_t a = 0; a < ref_.size(); ++a)
+#pragma omp parallel for schedule(static) reduction(max : m2)
+  for (int a = 0; a < n; ++a)
     if (!ref_.is_wall[a]) m2 = std::max(m2, fx[a] * fx[a] + fy[a] * fy[a]);
   return std::sqrt(m2);
 }
