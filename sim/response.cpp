@@ -13,6 +13,21 @@
 
 namespace granwave {
 
+namespace {
+/// The calling thread's grains [lo, hi) of n in a static share-out (the whole range outside a
+/// parallel region): every loop over the grains takes this one, so a grain's closing kick and its
+/// next opening kick are the same thread's without a barrier between them.
+struct GrainShare {
+  int lo, hi;
+};
+GrainShare grain_share(int n) {
+  const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+  const int q = n / nt, r = n % nt;
+  const int lo = t * q + std::min(t, r);
+  return {lo, lo + q + (t < r ? 1 : 0)};
+}
+}  // namespace
+
 ResponseEngine::ResponseEngine(const Grains& reference, const Box& box, const Material& material, EngineOptions options)
     : ref_(reference), box_(box), material_(material), law_(material), opt_(options) {
   if (!opt_.friction) material_.friction = 0.0;
@@ -25,14 +40,7 @@ ResponseEngine::ResponseEngine(const Grains& reference, const Box& box, const Ma
     opt_.skin = 0.3 * rmin;
   }
   rebuild();
-  if (opt_.dt <= 0.0) {
-    Grains g = ref_;
-    EngineOptions o = opt_;
-    o.dt = 1.0;
-    o.friction = opt_.friction;
-    Engine e(g, box_, material_, o);
-    opt_.dt = safe_timestep(e, opt_.dt_safety);
-  }
+  if (opt_.dt <= 0.0) opt_.dt = safe_timestep(ref_, reference_network(), opt_.friction, opt_.dt_safety);
   choose_kernels();
   compute_forces();
 }
@@ -75,6 +83,24 @@ void ResponseEngine::rebuild() {
   uy_built_ = uy;
 }
 
+LinearNetwork ResponseEngine::reference_network() const {
+  // The reference contacts linearised as an Engine at x_ref would (the same geometry, pair list
+  // and forces, so the same bits of the frequency bound), from the reference pairs.
+  LinearNetwork net;
+  net.pairs = &nl_;
+  net.contact.resize(nl_.size());
+  net.in.assign(nl_.size(), 0);
+  for (std::size_t p = 0; p < nl_.size(); ++p) {
+    if (fnref_[p] <= 0.0) continue;
+    const int a = nl_.i[p], b = nl_.j[p];
+    const double ra = ref_.radius[a], rb = ref_.radius[b];
+    net.contact[p] = linear_contact(contact_geometry(bx_[p], by_[p], ra, rb), fnref_[p], ra, rb, law_);
+    if (!opt_.friction) net.contact[p].kt = 0.0;
+    net.in[p] = 1;
+  }
+  return net;
+}
+
 PairSet ResponseEngine::pair_set() const { return {nl_.i.data(), nl_.j.data(), ref_.radius.data(), ref_.mass.data()}; }
 
 ReferencePairs ResponseEngine::reference_pairs() const {
@@ -82,8 +108,8 @@ ReferencePairs ResponseEngine::reference_pairs() const {
           inv_w_.data(),  fnref_.data(), ktref_.data(), inv_reff_.data()};
 }
 
-template <bool Friction, bool Dashpot>
-ResponseContact<Friction, Dashpot> ResponseEngine::nonlinear_contact(double slip_dt) const {
+template <bool Friction, bool Dashpot, bool Count>
+ResponseContact<Friction, Dashpot, Count> ResponseEngine::nonlinear_contact(double slip_dt) const {
   return {pair_set(), reference_pairs(), ux.data(), uy.data(), vx.data(), vy.data(), omega.data(), nl_.ft.data(),
           law_, opt_.normal_dashpot, slip_dt, nonlinear_floor_};
 }
@@ -93,6 +119,7 @@ ResponseContact<Friction, Dashpot> ResponseEngine::nonlinear_contact(double slip
 // in the same pass (an open contact drops its history).
 template <bool Friction, class Eval>
 void ResponseEngine::forces(const Eval& eval, bool commit, bool kick) {
+  ft_committed_ = Friction && commit;
   typename Eval::Tally tally;
 #pragma omp parallel
   {
@@ -130,10 +157,13 @@ void ResponseEngine::pair_pass(const Eval& eval, bool commit, typename Eval::Tal
               dfy_[p] = c.fy;
               dfn_[p] = c.fn;
               if constexpr (Friction) {
-                ft_[p] = c.ft;
                 tqa_[p] = c.tqa;
                 tqb_[p] = c.tqb;
-                if (spring) spring[p] = c.ft;
+                // A committed force is the spring itself: stored once (tangential_force()).
+                if (spring)
+                  spring[p] = c.ft;
+                else
+                  ft_[p] = c.ft;
               }
             },
             local);
@@ -141,8 +171,8 @@ void ResponseEngine::pair_pass(const Eval& eval, bool commit, typename Eval::Tal
 
 // Response force per grain, summed over its pairs in a fixed order (deterministic for any thread
 // count), plus the point force; with Kick the closing half-kick and damping of the step follow
-// for the same grain. A worksharing loop of a parallel region without a barrier: the next opening
-// kick_drift of a grain is the same thread's (the same static schedule over the grains).
+// for the same grain. A share of the grains (grain_share) in a parallel region, without a
+// barrier: the next opening kick_drift of a grain is the same thread's (the same share).
 template <bool Rotation, bool Kick>
 void ResponseEngine::accumulate() {
   const int n = static_cast<int>(ref_.size());
@@ -152,8 +182,8 @@ void ResponseEngine::accumulate() {
   const int* first = nl_.adj_first.data();
   const int* pair = nl_.adj_pair.data();
   const int* pfirst = nl_.first.data();
-#pragma omp for schedule(static) nowait
-  for (int a = 0; a < n; ++a) {
+  const GrainShare share = grain_share(n);
+  for (int a = share.lo; a < share.hi; ++a) {
     double sx, sy, tq;
     grain_sum<Rotation>(first, pair, pfirst, a, dfx_.data(), dfy_.data(), tqa_.data(), tqb_.data(), sx, sy, tq);
     if (a == force_.grain) {
@@ -173,37 +203,42 @@ void ResponseEngine::accumulate() {
   }
 }
 
-template <bool Linear, bool Friction, bool Dashpot>
+template <bool Linear, bool Friction, bool Dashpot, bool Count>
 auto ResponseEngine::kernel_contact(double slip_dt) const {
   if constexpr (Linear)
     return LinearResponseContact<Friction>{pair_set(), reference_pairs(), in_network_.data(), ux.data(),
                                            uy.data(), theta.data(), law_};
   else
-    return nonlinear_contact<Friction, Dashpot>(slip_dt);
+    return nonlinear_contact<Friction, Dashpot, Count>(slip_dt);
 }
 
-template <bool Linear, bool Friction, bool Dashpot>
+template <bool Linear, bool Friction, bool Dashpot, bool Count>
 void ResponseEngine::evaluate_kernel(double slip_dt, bool commit, bool kick) {
   // The linear forces have no springs to commit.
-  forces<Friction>(kernel_contact<Linear, Friction, Dashpot>(slip_dt), commit && !Linear, kick);
+  forces<Friction>(kernel_contact<Linear, Friction, Dashpot, Count>(slip_dt), commit && !Linear, kick);
 }
 
 void ResponseEngine::choose_kernels() {
   using Eval = void (ResponseEngine::*)(double, bool, bool);
   using Step = void (ResponseEngine::*)(long);
+  // [friction][dashpot][count] of the nonlinear kernels; the linear ones neither damp nor count.
   static constexpr Eval evals[2][2][2] = {
-      {{&ResponseEngine::evaluate_kernel<false, false, false>, &ResponseEngine::evaluate_kernel<false, false, true>},
-       {&ResponseEngine::evaluate_kernel<false, true, false>, &ResponseEngine::evaluate_kernel<false, true, true>}},
-      {{&ResponseEngine::evaluate_kernel<true, false, false>, &ResponseEngine::evaluate_kernel<true, false, false>},
-       {&ResponseEngine::evaluate_kernel<true, true, false>, &ResponseEngine::evaluate_kernel<true, true, false>}}};
+      {{&ResponseEngine::evaluate_kernel<false, false, false, false>, &ResponseEngine::evaluate_kernel<false, false, false, true>},
+       {&ResponseEngine::evaluate_kernel<false, false, true, false>, &ResponseEngine::evaluate_kernel<false, false, true, true>}},
+      {{&ResponseEngine::evaluate_kernel<false, true, false, false>, &ResponseEngine::evaluate_kernel<false, true, false, true>},
+       {&ResponseEngine::evaluate_kernel<false, true, true, false>, &ResponseEngine::evaluate_kernel<false, true, true, true>}}};
   static constexpr Step steps[2][2][2] = {
-      {{&ResponseEngine::step_kernel<false, false, false>, &ResponseEngine::step_kernel<false, false, true>},
-       {&ResponseEngine::step_kernel<false, true, false>, &ResponseEngine::step_kernel<false, true, true>}},
-      {{&ResponseEngine::step_kernel<true, false, false>, &ResponseEngine::step_kernel<true, false, false>},
-       {&ResponseEngine::step_kernel<true, true, false>, &ResponseEngine::step_kernel<true, true, false>}}};
-  const int l = linear_, f = opt_.friction, d = opt_.normal_dashpot > 0.0;
-  evaluate_ = evals[l][f][d];
-  step_ = steps[l][f][d];
+      {{&ResponseEngine::step_kernel<false, false, false, false>, &ResponseEngine::step_kernel<false, false, false, true>},
+       {&ResponseEngine::step_kernel<false, false, true, false>, &ResponseEngine::step_kernel<false, false, true, true>}},
+      {{&ResponseEngine::step_kernel<false, true, false, false>, &ResponseEngine::step_kernel<false, true, false, true>},
+       {&ResponseEngine::step_kernel<false, true, true, false>, &ResponseEngine::step_kernel<false, true, true, true>}}};
+  static constexpr Eval linear_evals[2] = {&ResponseEngine::evaluate_kernel<true, false, false, false>,
+                                           &ResponseEngine::evaluate_kernel<true, true, false, false>};
+  static constexpr Step linear_steps[2] = {&ResponseEngine::step_kernel<true, false, false, false>,
+                                           &ResponseEngine::step_kernel<true, true, false, false>};
+  const int f = opt_.friction, d = opt_.normal_dashpot > 0.0, c = count_nonlinear_;
+  evaluate_ = linear_ ? linear_evals[f] : evals[f][d][c];
+  step_ = linear_ ? linear_steps[f] : steps[f][d][c];
 }
 
 void ResponseEngine::compute_forces() { (this->*evaluate_)(0.0, false, false); }
@@ -224,6 +259,7 @@ void ResponseEngine::part_kick_drift() {
 }
 
 void ResponseEngine::part_pair_forces() {
+  ft_committed_ = false;
   auto run = [&](const auto& eval, auto friction) {
 #pragma omp parallel
     {
@@ -232,9 +268,9 @@ void ResponseEngine::part_pair_forces() {
     }
   };
   if (opt_.friction)
-    run(nonlinear_contact<true, false>(opt_.dt), std::true_type{});
+    run(nonlinear_contact<true, false, false>(opt_.dt), std::true_type{});
   else
-    run(nonlinear_contact<false, false>(opt_.dt), std::false_type{});
+    run(nonlinear_contact<false, false, false>(opt_.dt), std::false_type{});
 }
 
 void ResponseEngine::set_inverse_masses() {
@@ -245,8 +281,8 @@ void ResponseEngine::set_inverse_masses() {
   inv_mass_.resize(ref_.size());
   inv_inertia_.resize(ref_.size());
   for (std::size_t a = 0; a < ref_.size(); ++a) {
-    inv_mass_[a] = 1.0 / ref_.mass[a];
-    inv_inertia_[a] = 1.0 / ref_.inertia[a];
+    inv_mass_[a] = ref_.is_wall[a] ? 0.0 : 1.0 / ref_.mass[a];
+    inv_inertia_[a] = ref_.is_wall[a] ? 0.0 : 1.0 / ref_.inertia[a];
   }
 }
 
@@ -261,33 +297,46 @@ void ResponseEngine::part_accumulate() {
 }
 
 // Damp ½, kick ½, drift; returns the largest squared displacement since the pair list's build
-// over this thread's grains [m²]. A worksharing loop of a parallel region, without a barrier.
+// over this thread's grains [m²]. A share of the grains (grain_share) in a parallel region,
+// without a barrier. Branch-free, so it vectorises: a wall grain has 1/m = 1/I = 0 here and
+// starts at rest, so it stays at u = 0.
 template <bool Rotation>
 double ResponseEngine::kick_drift() {
-  const int n = static_cast<int>(ref_.size());
   const double dt = opt_.dt;
   const double damp = std::exp(-0.5 * opt_.damping * dt);
   const double damp_r = std::exp(-0.5 * opt_.damping_rot * dt);
+  const GrainShare share = grain_share(static_cast<int>(ref_.size()));
+  double* __restrict vx_ = vx.data();
+  double* __restrict vy_ = vy.data();
+  double* __restrict ux_ = ux.data();
+  double* __restrict uy_ = uy.data();
+  double* __restrict om = omega.data();
+  double* __restrict th = theta.data();
+  const double* __restrict fx_ = fx.data();
+  const double* __restrict fy_ = fy.data();
+  const double* __restrict tq = torque.data();
+  const double* __restrict im = inv_mass_.data();
+  const double* __restrict ii = inv_inertia_.data();
+  const double* __restrict xb = ux_built_.data();
+  const double* __restrict yb = uy_built_.data();
   double umax2 = 0.0;
-#pragma omp for schedule(static) nowait
-  for (int a = 0; a < n; ++a) {
-    if (ref_.is_wall[a]) continue;
-    const double im = inv_mass_[a];
-    vx[a] = vx[a] * damp + 0.5 * dt * fx[a] * im;
-    vy[a] = vy[a] * damp + 0.5 * dt * fy[a] * im;
-    ux[a] += dt * vx[a];
-    uy[a] += dt * vy[a];
+#pragma omp simd reduction(max : umax2)
+  for (int a = share.lo; a < share.hi; ++a) {
+    vx_[a] = vx_[a] * damp + 0.5 * dt * fx_[a] * im[a];
+    vy_[a] = vy_[a] * damp + 0.5 * dt * fy_[a] * im[a];
+    ux_[a] += dt * vx_[a];
+    uy_[a] += dt * vy_[a];
     if constexpr (Rotation) {
-      omega[a] = omega[a] * damp_r + 0.5 * dt * torque[a] * inv_inertia_[a];
-      theta[a] += dt * omega[a];
+      om[a] = om[a] * damp_r + 0.5 * dt * tq[a] * ii[a];
+      th[a] += dt * om[a];
     }
-    const double ddx = ux[a] - ux_built_[a], ddy = uy[a] - uy_built_[a];
+    const double ddx = ux_[a] - xb[a], ddy = uy_[a] - yb[a];
     umax2 = std::max(umax2, ddx * ddx + ddy * ddy);
   }
   return umax2;
 }
 
-template <bool Linear, bool Friction, bool Dashpot>
+template <bool Linear, bool Friction, bool Dashpot, bool Count>
 void ResponseEngine::step_kernel(long count) {
   // Splitting: damp ½, kick ½, drift | forces, kick ½, damp ½ (symmetric; exact for the damping).
   // The half-step velocities times dt are the slip over the drift: the springs advance and are
@@ -299,13 +348,14 @@ void ResponseEngine::step_kernel(long count) {
   // as a single one; then a new team goes on.
   const double limit = 0.25 * opt_.skin * opt_.skin;  // [m²]
   const bool commit = Friction && !Linear;
+  ft_committed_ = commit;
   set_inverse_masses();
   struct alignas(64) Max {
     double m2;  // [m²]
   };
   std::vector<Max> umax(static_cast<std::size_t>(omp_get_max_threads()));
   for (long done = 0; done < count;) {
-    const auto eval = kernel_contact<Linear, Friction, Dashpot>(opt_.dt);
+    const auto eval = kernel_contact<Linear, Friction, Dashpot, Count>(opt_.dt);
     typename std::decay_t<decltype(eval)>::Tally tally;
     long taken = 0;  // whole steps the team took
 #pragma omp parallel
@@ -335,7 +385,7 @@ void ResponseEngine::step_kernel(long count) {
     done += taken;
     if (done == count) break;
     rebuild();
-    evaluate_kernel<Linear, Friction, Dashpot>(opt_.dt, commit, true);
+    evaluate_kernel<Linear, Friction, Dashpot, Count>(opt_.dt, commit, true);
     ++steps_;
     time_ += opt_.dt;
     ++done;
@@ -373,23 +423,41 @@ ResponseEngine::LinearValidity ResponseEngine::linear_validity() const {
     }
     const double fn = fnref_[p] + dfn_[p];
     if (fnref_[p] > 0.0 && fn <= 0.0) ++v.opened;
-    if (opt_.friction && fnref_[p] > 0.0 && fn > 0.0 && std::abs(ft_[p]) > law_.mu() * fn) ++v.sliding;
+    if (opt_.friction && fnref_[p] > 0.0 && fn > 0.0 && std::abs(tangential_force()[p]) > law_.mu() * fn) ++v.sliding;
   }
   return v;
 }
 
 double ResponseEngine::kinetic_energy() const {
-  double e = 0.0;
-  for (std::size_t a = 0; a < ref_.size(); ++a) {
-    if (ref_.is_wall[a]) continue;
-    e += 0.5 * ref_.mass[a] * (vx[a] * vx[a] + vy[a] * vy[a]) + 0.5 * ref_.inertia[a] * omega[a] * omega[a];
+  // Called every probe sample, between the teams of steps: each thread sums its share of the
+  // grains and the shares are added in thread order, so a thread count gives the same bits (one
+  // thread: the serial sum's).
+  const int n = static_cast<int>(ref_.size());
+  struct alignas(64) Part {
+    double e = 0.0;  // [J]
+  };
+  std::vector<Part> part(static_cast<std::size_t>(omp_get_max_threads()));
+#pragma omp parallel
+  {
+    const GrainShare share = grain_share(n);
+    double e = 0.0;
+    for (int a = share.lo; a < share.hi; ++a) {
+      if (ref_.is_wall[a]) continue;
+      e += 0.5 * ref_.mass[a] * (vx[a] * vx[a] + vy[a] * vy[a]) + 0.5 * ref_.inertia[a] * omega[a] * omega[a];
+    }
+    part[static_cast<std::size_t>(omp_get_thread_num())].e = e;
   }
+  double e = 0.0;
+  for (const Part& p : part) e += p.e;
   return e;
 }
 
 double ResponseEngine::max_residual_force() const {
+  // A maximum: the same bits in any order, so a plain parallel reduction.
+  const int n = static_cast<int>(ref_.size());
   double m2 = 0.0;  // [N²] response forces are far from over- and underflow when squared
-  for (std::size_t a = 0; a < ref_.size(); ++a)
+#pragma omp parallel for schedule(static) reduction(max : m2)
+  for (int a = 0; a < n; ++a)
     if (!ref_.is_wall[a]) m2 = std::max(m2, fx[a] * fx[a] + fy[a] * fy[a]);
   return std::sqrt(m2);
 }
@@ -470,7 +538,7 @@ ResponseEngine::State ResponseEngine::save_state() const {
   s.ux_built = ux_built_, s.uy_built = uy_built_;
   s.pair_i = nl_.i, s.pair_j = nl_.j;
   s.spring = nl_.ft;
-  s.dfx = dfx_, s.dfy = dfy_, s.tqa = tqa_, s.tqb = tqb_, s.dfn = dfn_, s.ft = ft_;
+  s.dfx = dfx_, s.dfy = dfy_, s.tqa = tqa_, s.tqb = tqb_, s.dfn = dfn_, s.ft = tangential_force();
   s.nonlinear = nonlinear_;
   return s;
 }
@@ -496,6 +564,7 @@ void ResponseEngine::restore_state(const State& s) {
   fx = s.fx, fy = s.fy, torque = s.torque;
   nl_.ft = s.spring;
   dfx_ = s.dfx, dfy_ = s.dfy, tqa_ = s.tqa, tqb_ = s.tqb, dfn_ = s.dfn, ft_ = s.ft;
+  ft_committed_ = false;
   steps_ = s.steps;
   time_ = s.time;
   nonlinear_ = s.nonlinear;
