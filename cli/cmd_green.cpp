@@ -68,7 +68,7 @@ struct GreenOptions {
 /// measure it: the A and B times are per realisation only).
 double ensemble_error(const analysis::Analysis& e, const std::string& quantity) {
   const analysis::EnsembleInfo& ens = *e.ensemble;
-  auto rel = [](const probes::ScalarStats& s) { return s.mean != 0.0 ? s.std_error / std::abs(s.mean) : NAN; };
+  auto rel = [](const analysis::ScalarStats& s) { return s.mean != 0.0 ? s.std_error / std::abs(s.mean) : NAN; };
   if (quantity == "W") return rel(ens.width_slope_below);
   if (quantity == "speed") return rel(ens.speed_front);
   if (quantity == "profile") {
