@@ -31,6 +31,9 @@ void print_stats(const PackingStats& s, std::size_t n, int walls, const Box& box
   std::printf("coordination    Z = %.3f excluding %d rattlers (all mobile grains: %.3f)\n", s.z, s.rattlers, s.z_all);
   std::printf("contacts        %d, mean normal force <f> = %.6g N\n", s.contacts, s.mean_force);
   std::printf("residual force  max %.3g N = %.3g <f>\n", s.max_residual, s.max_residual_rel);
+  if (s.friction > 0.0)
+    std::printf("friction        mu_prep = %.4g: torque residual max %.3g <f> R, %.1f %% of the contacts at the "
+                "Coulomb cap\n", s.friction, s.max_torque_residual_rel, 100.0 * s.sliding_fraction);
   if (s.wall_seconds > 0) {
     std::printf("wall time       %.1f s (%d servo iterations)\n", s.wall_seconds, s.outer_iterations);
     std::printf("phases          gas %.2f s, compress %.2f s, servo %.2f s, newton %.2f s\n", s.gas_seconds,
@@ -103,8 +106,9 @@ void register_prepare(CLI::App& app) {
   auto opts = std::make_shared<PrepareOptions>();
   auto* cmd = app.add_subcommand(
       "prepare",
-      "Prepare a jammed frictionless bidisperse packing at the scene's target pressure (gas, compression, "
-      "pressure servo, Newton equilibration to packing.force_tolerance x <f>), freeze the wall layers, and "
+      "Prepare a jammed bidisperse packing at the scene's target pressure (gas, compression, "
+      "pressure servo, Newton equilibration to packing.force_tolerance x <f>; frictionless, or with the tangential "
+      "springs in the equilibrium when packing.friction > 0), freeze the wall layers, and "
       "write <out>/packing.h5 with phi, Z, rattlers, p [N/m], <f> [N] and the max residual force.");
   cmd->add_option("scene", opts->common.input, "scene file (TOML)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--from", opts->from,

@@ -120,6 +120,20 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   opt.damping_rot = rs.damping_rot;
   opt.normal_dashpot = rs.normal_dashpot;
   ResponseEngine eng(pk.grains, pk.box, mat, opt);
+  if (!pk.springs.empty()) {
+    // A frictional preparation: the reference is in equilibrium with its springs, which the run
+    // takes up (dynamic: the springs' change from them; static: the sticking stiffness about the
+    // reference, a contact at the Coulomb cap counted among those the full law would slide).
+    if (!opt.friction)
+      throw InputError(packing_path + ": prepared with friction (packing.friction = " +
+                       std::to_string(pk.stats.friction) + "): its tangential springs hold it in equilibrium, so "
+                       "key 'run.friction' must be > 0 (the same mu, or more)");
+    eng.set_reference_springs(pk.springs);
+    if (rs.friction < pk.stats.friction)
+      warn(packing_path + ": run.friction = " + std::to_string(rs.friction) + " is below the mu_prep = " +
+           std::to_string(pk.stats.friction) + " the packing was prepared with: contacts past the new Coulomb cap "
+           "slide at once");
+  }
 
   // The point force, f = amplitude × ⟨f⟩ of the reference.
   const double mean_f = stats.mean_force;

@@ -79,13 +79,16 @@ std::vector<Key> keys_of(Scene& s) {
       {"packing.walls", &s.packing.walls, "-", "freeze top and bottom layers into rough walls"},
       range({"packing.rattler_min_contacts", &s.packing.rattler_min_contacts, "-", "fewer contacts make a rattler"}, 0, 6),
       range({"packing.max_outer_iterations", &s.packing.max_outer_iterations, "-", "pressure-servo iterations"}, 1, 10000),
+      range({"packing.friction", &s.packing.friction, "-",
+             "mu_prep: friction during the compression, 0 = frictionless (paper); 1e6 = no sliding (mu -> inf)"},
+            0.0, 1e6),
       {"run.method", &s.run.method, "-",
        "dynamic (transient to equilibrium), static (direct solve K u = f) or hybrid (the transient until "
        "run.record_time or the reflected events, then the final state by the solve if the transient stayed "
        "linear)"},
       nonneg({"run.record_time", &s.run.record_time, "s",
               "hybrid: transient recorded up to this time, 0 = until every probe has its B' event"}),
-      range({"run.friction", &s.run.friction, "-", "friction coefficient mu_f during the run"}, 0.0, 10.0),
+      range({"run.friction", &s.run.friction, "-", "friction coefficient mu_f during the run; 1e6 = no sliding"}, 0.0, 1e6),
       nonneg({"run.timestep", &s.run.timestep, "s", "timestep, 0 = derived from run.dt_safety"}),
       range({"run.dt_safety", &s.run.dt_safety, "-", "dt x (network frequency bound) / 2pi; Verlet stable below 1/pi"}, 1e-4, 0.3),
       nonneg({"run.damping", &s.run.damping, "1/s", "global viscous damping on translation"}),

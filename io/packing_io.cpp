@@ -45,7 +45,8 @@ void write_packing_h5(const std::string& path, const Packing& pk, const Material
   f.write("/box", std::vector<double>{pk.box.lx, pk.box.ly}, "m", "box size [Lx, Ly]; x periodic");
   f.attr("/box", "periodic_y", static_cast<long>(pk.box.periodic_y ? 1 : 0));
 
-  // Contacts of the reference state, from the frictionless law.
+  // Contacts of the reference state: the normal forces from the Hertz law, the tangential ones the
+  // prepared springs (zero after a frictionless preparation).
   Grains gc = g;
   Material m = material;
   m.friction = 0.0;
@@ -53,6 +54,7 @@ void write_packing_h5(const std::string& path, const Packing& pk, const Material
   opt.friction = false;
   opt.dt = 1.0;
   Engine e(gc, pk.box, m, opt);
+  const std::vector<double> spring = springs_on(e.neighbors(), pk.springs);
   std::vector<int> ci, cj;
   std::vector<double> fn, ft;
   for (std::size_t p = 0; p < e.neighbors().size(); ++p) {
@@ -60,12 +62,14 @@ void write_packing_h5(const std::string& path, const Packing& pk, const Material
     ci.push_back(e.neighbors().i[p]);
     cj.push_back(e.neighbors().j[p]);
     fn.push_back(e.pair_forces().fn[p]);
-    ft.push_back(e.pair_forces().ft[p]);
+    ft.push_back(spring[p]);
   }
   f.write("/contacts/i", ci, "1", "index of the first grain of the contact");
   f.write("/contacts/j", cj, "1", "index of the second grain (j > i)");
   f.write("/contacts/fn", fn, "N", "normal contact force (Hertz), repulsive positive");
-  f.write("/contacts/ft", ft, "N", "tangential contact force on j along z x n (zero after frictionless preparation)");
+  f.write("/contacts/ft", ft, "N",
+          "tangential contact force on j along z x n: the prepared Mindlin spring (zero after a frictionless "
+          "preparation), taken up by run");
   const PackingStats& s = pk.stats;
   f.write_scalar("/stats/phi", s.phi, "1", "packing fraction: disc area / box area");
   f.write_scalar("/stats/z", s.z, "1", "mean coordination number excluding rattlers");
@@ -77,7 +81,14 @@ void write_packing_h5(const std::string& path, const Packing& pk, const Material
   f.write_scalar("/stats/mean_force", s.mean_force, "N",
                  "<f>: mean normal force of the /contacts (the point force of run is scaled by it)");
   f.write_scalar("/stats/max_residual_force", s.max_residual, "N", "largest net force on a mobile grain");
-  f.write_scalar("/stats/max_residual_relative", s.max_residual_rel, "1", "max residual force / <f>");
+  f.write_scalar("/stats/max_residual_relative", s.max_residual_rel, "1",
+                 "max residual force / <f> (with the tangential springs when /stats/preparation_friction > 0)");
+  f.write_scalar("/stats/max_torque_residual_relative", s.max_torque_residual_rel, "1",
+                 "max |net torque| / R on a mobile grain, over <f> (zero without springs)");
+  f.write_scalar("/stats/preparation_friction", s.friction, "1",
+                 "mu_prep of the compression (0: frictionless; 1e6: no sliding)");
+  f.write_scalar("/stats/sliding_fraction", s.sliding_fraction, "1",
+                 "fraction of the /contacts at the Coulomb cap |ft| = mu_prep fn");
   f.write_scalar("/stats/wall_seconds", s.wall_seconds, "s", "wall-clock time of the preparation");
   f.write_scalar("/stats/gas_seconds", s.gas_seconds, "s", "of which placing the random gas");
   f.write_scalar("/stats/compress_seconds", s.compress_seconds, "s", "of which FIRE up to the first jammed state");
@@ -177,6 +188,25 @@ Packing read_packing_h5(const std::string& path) {
   pk.stats.mean_force = scalar("/stats/mean_force");
   pk.stats.max_residual = scalar("/stats/max_residual_force");
   pk.stats.max_residual_rel = scalar("/stats/max_residual_relative");
+  pk.stats.max_torque_residual_rel = scalar("/stats/max_torque_residual_relative");
+  pk.stats.friction = scalar("/stats/preparation_friction");
+  pk.stats.sliding_fraction = scalar("/stats/sliding_fraction");
+  if (f.exists("/contacts/ft")) {
+    const std::vector<double> ft = f.read_doubles("/contacts/ft");
+    if (std::any_of(ft.begin(), ft.end(), [](double v) { return v != 0.0; })) {
+      const std::vector<int> ci = f.read_ints("/contacts/i"), cj = f.read_ints("/contacts/j");
+      if (ci.size() != ft.size() || cj.size() != ft.size())
+        throw InputError(path + ": /contacts/i, j and ft have different lengths");
+      for (std::size_t c = 0; c < ft.size(); ++c) {
+        if (ci[c] < 0 || cj[c] <= ci[c] || static_cast<std::size_t>(cj[c]) >= n || !std::isfinite(ft[c]))
+          throw InputError(path + ": /contacts row " + std::to_string(c) +
+                           " is not a pair i < j of grains with a finite ft [N]");
+        if (ft[c] != 0.0) pk.springs.push_back({ci[c], cj[c], ft[c]});
+      }
+      std::sort(pk.springs.begin(), pk.springs.end(),
+                [](const TangentialSpring& a, const TangentialSpring& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
+    }
+  }
   if (f.has_attr("/", "shear_modulus_Pa") && f.has_attr("/", "poisson_ratio") && f.has_attr("/", "density_kg_m3")) {
     Material m;
     m.shear_modulus = f.read_attr_double("/", "shear_modulus_Pa");

@@ -27,6 +27,7 @@ struct ReferencePairs {
   const double* fn;    ///< Hertz normal force f_n(w) [N], 0 for a gap
   const double* kt;    ///< Mindlin stiffness C_t (R w)^{1/2} [N/m], 0 for a gap
   const double* inv_reff;  ///< 1 / R, R the effective radius [1/m]
+  const double* ft;    ///< prepared tangential spring f_t,ref on b along t_ref [N] (0: frictionless prep)
 };
 
 /// The pair list and the grains' radii, masses and inertia-free kinematics an evaluator reads.
@@ -185,8 +186,12 @@ struct ResponseContact {
     out.fy = dfn * ny + fref * dny;
     out.fn = dfn;
     if constexpr (Friction) {
+      // The committed spring is the change δ from the prepared spring f_t,ref (zero after a
+      // frictionless preparation), so the response force is the change δ t + f_t,ref (t − t_ref)
+      // and no two large numbers are subtracted while the contact sticks.
       const double ra = pairs.radius[a], rb = pairs.radius[b];
-      double ft = 0.0, la = ra, lb = rb;
+      const double ftr = ref.ft[p];
+      double dft = 0.0, la = ra, lb = rb;
       if (wn > 0.0) {
         const double tx = -ny, ty = nx;
         // Lever arms to the contact point at mid-overlap (ℓ_a + ℓ_b = r: no net moment).
@@ -194,17 +199,39 @@ struct ResponseContact {
         lb = rb - wn;
         const double vt = (vx[b] - vx[a]) * tx + (vy[b] - vy[a]) * ty - (omega[a] * la + omega[b] * lb);
         const double trial = spring[p] - kt * (vt * slip_dt);  // the Mindlin increment
-        ft = law.coulomb_cap(trial, fn);
+        double ft = trial;
+        if (ftr == 0.0) {
+          ft = law.coulomb_cap(trial, fn);
+        } else {
+          ft = law.coulomb_cap(ftr + trial, fn);
+          dft = ft - ftr;
+        }
         // The force the Coulomb cap took off (what the linear law would keep).
-        const double over = std::abs(trial) - std::abs(ft);
+        const double over = std::abs(ftr + trial) - std::abs(ft);
         t.max_excess = std::max(t.max_excess, over);
         t.slid += over > floor;
-        out.fx += ft * tx;
-        out.fy += ft * ty;
+        if (ftr == 0.0) {
+          dft = ft;
+          out.fx += ft * tx;
+          out.fy += ft * ty;
+        } else {
+          out.fx += dft * tx - ftr * dny;
+          out.fy += dft * ty + ftr * dnx;
+        }
+      } else if (ftr != 0.0) {  // opened: the prepared tangential force is gone
+        dft = -ftr;
+        out.fx += ftr * by * ref.inv_r[p];
+        out.fy -= ftr * bx * ref.inv_r[p];
       }
-      out.ft = ft;
-      out.tqa = -la * ft;
-      out.tqb = -lb * ft;
+      out.ft = dft;
+      out.tqa = -la * dft;
+      out.tqb = -lb * dft;
+      if (ftr != 0.0) {
+        // The lever arms' change ℓ − ℓ_ref = w_ref − w_now (= δr/2 while in contact, w_ref once open).
+        const double dl = wn > 0.0 ? 0.5 * dr : wref;
+        out.tqa -= dl * ftr;
+        out.tqb -= dl * ftr;
+      }
     }
     return out;
   }

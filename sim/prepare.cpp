@@ -13,6 +13,7 @@
 
 #include "sim/engine.h"
 #include "sim/errors.h"
+#include "sim/frictional_prepare.h"
 #include "sim/random.h"
 #include "sim/relax.h"
 
@@ -391,6 +392,7 @@ std::vector<std::size_t> spatial_order(const Grains& g, const Box& box) {
 }
 
 Packing prepare_packing(const PackingSpec& spec, const Material& material, const ProgressFn& progress) {
+  if (spec.friction > 0.0) return prepare_frictional_packing(spec, material, progress);
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   auto lap = clock::now();

@@ -9,6 +9,7 @@
 #include "sim/box.h"
 #include "sim/contact_law.h"
 #include "sim/grains.h"
+#include "sim/spring_state.h"
 
 namespace granwave {
 
@@ -31,6 +32,8 @@ struct PackingSpec {
   int rattler_min_contacts = 2;      ///< grains with fewer force-bearing contacts are rattlers
   std::uint64_t seed = 1;            ///< random seed
   int max_outer_iterations = 60;     ///< servo iterations before giving up
+  double friction = 0.0;             ///< μ_prep during the compression [-]; 0 = frictionless (the
+                                     ///< paper), > 0: sim/frictional_prepare.h
 };
 
 /// Statistics of a packing (DESIGN §5 `/stats`). One definition of a contact throughout: a
@@ -48,6 +51,9 @@ struct PackingStats {
   double mean_force = 0.0;         ///< ⟨f⟩ over the force-bearing contacts [N]
   double max_residual = 0.0;       ///< largest |net force| on a mobile grain [N]
   double max_residual_rel = 0.0;   ///< max_residual / ⟨f⟩ [-]
+  double max_torque_residual_rel = 0.0;  ///< largest |net torque| / R on a mobile grain, over ⟨f⟩ [-]
+  double friction = 0.0;           ///< μ_prep the packing was compressed with [-] (0: frictionless)
+  double sliding_fraction = 0.0;   ///< contacts at the Coulomb cap |f_t| = μ_prep f_n, of all [-]
   double wall_seconds = 0.0;       ///< time the preparation took [s]
   double gas_seconds = 0.0;        ///< of which placing the gas and building the engine [s]
   double compress_seconds = 0.0;   ///< FIRE at fixed boxes until the first jammed state [s]
@@ -67,6 +73,8 @@ struct Packing {
   PackingStats stats;
   std::vector<std::uint8_t> rattler;  ///< 1 for rattlers
   std::optional<Material> material;   ///< G, ν, ρ it was prepared with, when the file says (packing.h5)
+  std::vector<TangentialSpring> springs;  ///< the contacts' tangential springs (frictional preparation;
+                                          ///< empty: frictionless, every f_t = 0)
 };
 
 /// The order of the grains in rows of height 2 R_max from the bottom, each row from left to right:

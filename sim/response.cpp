@@ -55,6 +55,7 @@ void ResponseEngine::rebuild() {
     v->assign(np, 0.0);
   in_network_.assign(np, 0);
   ft_ = nl_.ft;
+  ftref_ = springs_ref_.empty() ? std::vector<double>(np, 0.0) : springs_on(nl_, springs_ref_);
   for (std::size_t p = 0; p < np; ++p) {
     const int a = nl_.i[p], b = nl_.j[p];
     bx_[p] = box_.dx(ref_.x[a], ref_.x[b]);
@@ -79,7 +80,14 @@ PairSet ResponseEngine::pair_set() const { return {nl_.i.data(), nl_.j.data(), r
 
 ReferencePairs ResponseEngine::reference_pairs() const {
   return {bx_.data(),     by_.data(),    r_.data(),     inv_r_.data(), wref_.data(),
-          inv_w_.data(),  fnref_.data(), ktref_.data(), inv_reff_.data()};
+          inv_w_.data(),  fnref_.data(), ktref_.data(), inv_reff_.data(), ftref_.data()};
+}
+
+void ResponseEngine::set_reference_springs(const std::vector<TangentialSpring>& springs) {
+  if (!opt_.friction) throw InputError("the packing's tangential springs need friction on in the run (run.friction > 0)");
+  springs_ref_ = springs;
+  ftref_ = springs_on(nl_, springs_ref_);
+  compute_forces();
 }
 
 template <bool Friction, bool Dashpot>
@@ -373,7 +381,7 @@ ResponseEngine::LinearValidity ResponseEngine::linear_validity() const {
     }
     const double fn = fnref_[p] + dfn_[p];
     if (fnref_[p] > 0.0 && fn <= 0.0) ++v.opened;
-    if (opt_.friction && fnref_[p] > 0.0 && fn > 0.0 && std::abs(ft_[p]) > law_.mu() * fn) ++v.sliding;
+    if (opt_.friction && fnref_[p] > 0.0 && fn > 0.0 && std::abs(ftref_[p] + ft_[p]) > law_.mu() * fn) ++v.sliding;
   }
   return v;
 }

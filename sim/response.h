@@ -17,6 +17,7 @@
 #include "sim/engine.h"
 #include "sim/grains.h"
 #include "sim/neighbor_list.h"
+#include "sim/spring_state.h"
 #include "sim/static_solve.h"
 
 namespace granwave {
@@ -37,6 +38,12 @@ class ResponseEngine {
  public:
   /// `reference` must be at rest and in equilibrium; it is copied, and never changes.
   ResponseEngine(const Grains& reference, const Box& box, const Material& material, EngineOptions options);
+
+  /// The reference's prepared tangential springs (a frictional preparation, Packing::springs),
+  /// before the first step: the reference is in equilibrium with them, and the committed springs
+  /// are from then on their change. Needs friction on.
+  void set_reference_springs(const std::vector<TangentialSpring>& springs);
+  const std::vector<TangentialSpring>& reference_springs() const { return springs_ref_; }
 
   void set_point_force(const PointForce& f) { force_ = f; }
   const PointForce& point_force() const { return force_; }
@@ -85,7 +92,8 @@ class ResponseEngine {
   /// The same for the pairs whose first grain is one of `grains` (increasing), in the same order,
   /// at the cost of those pairs only (the probes' neighbourhood, sampled every few steps).
   void dyad_changes(std::vector<DyadChange>& out, const std::vector<int>& grains) const;
-  /// Change of normal and tangential force per reference neighbour pair [N].
+  /// Change of normal and tangential force per reference neighbour pair [N] (tangential: from the
+  /// prepared spring, zero after a frictionless preparation).
   const std::vector<double>& normal_force_change() const { return dfn_; }
   const std::vector<double>& tangential_force() const { return ft_; }
 
@@ -166,7 +174,8 @@ class ResponseEngine {
   PointForce force_;
   // Reference quantities per pair (ReferencePairs), computed once per build, and the response
   // per pair.
-  std::vector<double> bx_, by_, r_, inv_r_, wref_, inv_w_, fnref_, ktref_, inv_reff_;
+  std::vector<double> bx_, by_, r_, inv_r_, wref_, inv_w_, fnref_, ktref_, inv_reff_, ftref_;
+  std::vector<TangentialSpring> springs_ref_;  // the reference's prepared springs, by grain pair
   std::vector<std::uint8_t> in_network_;  // 1: a reference contact of the linear network
   std::vector<double> dfx_, dfy_, tqa_, tqb_, dfn_, ft_;
   std::vector<double> ux_built_, uy_built_;
