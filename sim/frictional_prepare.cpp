@@ -84,6 +84,36 @@ double sum_sq_residual(const Grains& g) {
   return s;
 }
 
+/// A contact at the Coulomb cap slides on: its tangential force follows μ f_n, not the slip, so
+/// its tangent has no Mindlin spring. Takes k_t s sᵀ (s the slip row of the contact over
+/// (x, y, θ) of both grains, as in sim/stiffness.cpp) out of K for those contacts; with the sticking
+/// spring left in, the Newton converged only linearly and crawled near 1e-6 ⟨f⟩ at μ_prep = 0.1.
+/// (The coupling μ ∂f_n/∂w of the cap to the overlap is left out: it would make K unsymmetric.)
+void remove_sliding_springs(const Engine& e, const DofMap& map, Eigen::SparseMatrix<double>& K) {
+  const Grains& g = e.grains();
+  const NeighborList& nl = e.neighbors();
+  const PairForces& pf = e.pair_forces();
+  const HertzMindlin& law = e.law();
+  for (std::size_t p = 0; p < nl.size(); ++p) {
+    if (pf.fn[p] <= 0.0 || std::abs(pf.ft[p]) < (1.0 - 1e-9) * law.mu() * pf.fn[p]) continue;
+    const int a = nl.i[p], b = nl.j[p];
+    const double tx = -pf.ny[p], ty = pf.nx[p];
+    const double kt = law.tangential_stiffness(pf.w[p], effective_radius(g.radius[a], g.radius[b]));
+    const int grain[2] = {a, b};
+    const double row[2][3] = {{-tx, -ty, -(g.radius[a] - pf.w[p])}, {tx, ty, -(g.radius[b] - pf.w[p])}};
+    for (int u = 0; u < 2; ++u) {
+      const int du = map.dof[grain[u]];
+      if (du < 0) continue;
+      for (int v = 0; v < 2; ++v) {
+        const int dv = map.dof[grain[v]];
+        if (dv < 0) continue;
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) K.coeffRef(3 * du + i, 3 * dv + j) -= kt * row[u][i] * row[v][j];
+      }
+    }
+  }
+}
+
 }  // namespace
 
 double max_frictional_residual(const Engine& e) {
@@ -198,7 +228,9 @@ RelaxResult relax_frictional_newton(Engine& e, double force_tol, int max_iterati
     for (std::size_t p = 0; p < nl0.size(); ++p)
       if (e.pair_forces().fn[p] > 0.0) drop[nl0.i[p]] = drop[nl0.j[p]] = 0;
     const DofMap map = make_dof_map(e, true, &drop);
-    const Eigen::SparseMatrix<double> K = assemble_stiffness(e, map, true);
+    Eigen::SparseMatrix<double> K = assemble_stiffness(e, map, true);
+    const Eigen::VectorXd diag = K.diagonal();  // the shift's scale: of the sticking K, never 0
+    remove_sliding_springs(e, map, K);
     const int nk = static_cast<int>(K.rows());
     Eigen::VectorXd rhs(nk);
     for (std::size_t a = 0; a < ng; ++a) {
@@ -208,7 +240,6 @@ RelaxResult relax_frictional_newton(Engine& e, double force_tol, int max_iterati
       rhs[3 * d + 1] = g.fy[a];
       rhs[3 * d + 2] = g.torque[a];
     }
-    const Eigen::VectorXd diag = K.diagonal();
     const std::vector<double> x0 = g.x, y0 = g.y;
     const NeighborList saved = e.neighbors();
     const double m0 = sum_sq_residual(g);
