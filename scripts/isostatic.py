@@ -158,7 +158,47 @@ def main():
         print("isostatic: mu_prep = %g: %d realisations, Z = %s, W/y = %s, cpu %s s" % (
             mu, len(rows), agg["z"]["mean"], agg["width_slope_below"]["mean"], cpu), flush=True)
     json.dump(result, open(os.path.join(a.out, "isostatic.json"), "w"), indent=1)
+    open(os.path.join(a.out, "isostatic_table.md"), "w").write(table(result))
     plot(result, a.out)
+
+
+def table(result):
+    """Markdown tables of the per-mu results: mean ± standard error over the realisations."""
+    def pm(st, scale=1.0, digits=3):
+        if st["mean"] is None:
+            return "–"
+        if st["err"] is None:
+            return "%.*g" % (digits, st["mean"] * scale)
+        return "%.*g ± %.2g" % (digits, st["mean"] * scale, st["err"] * scale)
+
+    def g(v, digits=3):
+        return "–" if v is None else "%.*g" % (digits, v)
+
+    lines = ["| μ_prep | μ_run | R | Z | Z − 3 | φ | at the cap | W/\|y\| (realisations) | W/\|y\| (mean field) | "
+             "χ²_r elastic | χ²_r parabolic | χ²_r hyperbolic | scatter / peak | ‖mean − elastic‖/‖elastic‖ | "
+             "c (front) [m/s] | CPU [s] |", "|" + "---|" * 16]
+    for m in result["mu"]:
+        st, mf = m["stats"], m["mean_field"]
+        z = st["z"]
+        lines.append("| %s | %s | %d | %s | %s | %s | %s | %s | %s ± %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            "∞ (1e6)" if m["mu_prep"] >= 1e5 else "%g" % m["mu_prep"], "%g" % m["mu_run"], z["n"], pm(z),
+            "–" if z["mean"] is None else "%.3g" % (z["mean"] - 3.0), pm(st["phi"], digits=4),
+            pm(st["sliding_fraction"], 100.0, 2) + " %", pm(st["width_slope_below"]),
+            g(mf["width_slope_below"]), g(mf["width_slope_below_error"], 2), g(mf["chi2_elastic"]),
+            g(mf["chi2_parabolic"]), g(mf["chi2_hyperbolic"]), g(mf["fluctuation"], 2), g(mf["elastic_rms_yy"], 2),
+            pm(st["speed_front_m_per_s"], digits=4), "–" if m["cpu_seconds"] is None else "%.0f" % m["cpu_seconds"]))
+    lines += ["", "| μ_prep | " + " | ".join("A at %.2g mm [µs]" % (d * 1e3) for d in
+                                            (result["mu"][0]["rows"][0]["probe_distance_m"]
+                                             if result["mu"] and result["mu"][0]["rows"] else [])) + " | " +
+              " | ".join("B at probe %d [µs]" % (i + 1) for i in range(len(result["mu"][0]["stats"]["B_s"])
+                                                                     if result["mu"] else 0)) + " |"]
+    n = len(result["mu"][0]["stats"]["A_s"]) if result["mu"] else 0
+    lines.append("|" + "---|" * (1 + 2 * n))
+    for m in result["mu"]:
+        lines.append("| %s | %s | %s |" % (
+            "∞" if m["mu_prep"] >= 1e5 else "%g" % m["mu_prep"],
+            " | ".join(pm(s, 1e6) for s in m["stats"]["A_s"]), " | ".join(pm(s, 1e6) for s in m["stats"]["B_s"])))
+    return "\n".join(lines) + "\n"
 
 
 def plot(result, out):
