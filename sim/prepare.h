@@ -108,10 +108,11 @@ void check_memory(double bytes, const std::string& what);
 /// to report from the prepared packing's ⟨f⟩.
 void check_packing_spec(const PackingSpec& spec, const Material& material);
 
-/// Gas → compression with FIRE minimisation to a loose tolerance → pressure servo (secant on
-/// p^{2/3} against φ, the Hertz scaling, while |p − p_t| > p_t / 2) → Newton on the enthalpy
-/// (grains and box size together) to pressure_tolerance and force_tolerance → optional tiling →
-/// walls. Each phase's time is in the stats.
+/// Gas → compression with FIRE minimisation to a loose tolerance → pressure servo (one step in φ
+/// per relaxed state, from its relaxed bulk modulus and p ∝ (φ − φ_J)^{3/2}, the Hertz scaling,
+/// while |p − p_t| > p_t / 2) → Newton on the enthalpy (grains and box size together) to
+/// pressure_tolerance and force_tolerance → optional tiling → walls; with spec.friction > 0 the
+/// frictional preparation instead (sim/frictional_prepare.h). Each phase's time is in the stats.
 Packing prepare_packing(const PackingSpec& spec, const Material& material, const ProgressFn& progress = {});
 
 /// Statistics of a packing at its current state (forces evaluated frictionless).
