@@ -13,5 +13,6 @@ void register_elastic(CLI::App& app);
 void register_green(CLI::App& app);
 void register_info(CLI::App& app);
 void register_export(CLI::App& app);
+void register_paper(CLI::App& app);
 
 }  // namespace granwave::cli

@@ -82,6 +82,7 @@ int main(int argc, char** argv) {
   granwave::cli::register_green(app);
   granwave::cli::register_info(app);
   granwave::cli::register_export(app);
+  granwave::cli::register_paper(app);
   granwave::cli::remember_command_line(argc, argv);
   granwave::install_interrupt_handler();
   try {

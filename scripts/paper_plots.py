@@ -1,0 +1,250 @@
+#!/usr/bin/env python3
+"""The plots of `granwave paper` that only the paper needs (Figs. 2, 3 averaged, 5a, 5b, the size study), PNG.
+
+Usage: paper_plots.py PAPER.json [--out DIR] [--quiet]     (normally run by `granwave paper`)
+
+PAPER.json is written by `granwave paper` (cli/cmd_paper.cpp): the cell statistics, the fits and
+the folders of the ensembles, whose analysis.h5 (mean fields, elastic references), summary.json and
+realization_<k>/run.h5 (probe series) are read here. The plots of one analysis (profiles, W(y),
+spectra) are figures.py's (`granwave figures`), not drawn again. A plot whose data are missing is
+skipped and said. Exit status 0, or 2 on bad input (a module missing, PAPER.json unreadable).
+"""
+import argparse
+import json
+import os
+import sys
+
+try:
+    import numpy as np
+    import h5py
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+except ImportError as e:  # pragma: no cover - depends on the interpreter
+    sys.stderr.write(f"paper_plots.py: the Python module '{e.name}' is missing for {sys.executable}; "
+                     "use Debian's /usr/bin/python3 with python3-numpy, python3-h5py, python3-matplotlib\n")
+    sys.exit(2)
+
+DPI = 130
+QUIET = False
+PAPER_STYLE = dict(color="0.55", ls="--", lw=1, zorder=1)  # the paper's values, light, under the data
+
+
+def say(msg):
+    if not QUIET:
+        print(f"paper_plots: {msg}")
+
+
+def val(m):
+    return np.nan if m is None or m.get("value") is None else m["value"]
+
+
+def err(m):
+    return 0.0 if m is None or m.get("error") is None else m["error"]
+
+
+def save(fig, out, name):
+    path = os.path.join(out, name)
+    fig.tight_layout()
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    say(f"wrote {path}")
+
+
+def fig2(d, out):
+    p = np.array(d["pressures_N_per_m"])
+    cells = d["cells"]
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.6))
+    a1.errorbar(p, [val(c["phi"]) for c in cells], [err(c["phi"]) for c in cells], fmt="o", label="granwave")
+    a1.plot([2e1, 2e2, 2e3], [0.838, 0.842, 0.860], "s", mfc="none", color="0.4", label="paper (text)")
+    a1.set(xscale="log", xlabel="p [N/m]", ylabel="φ", title="packing fraction")
+    a1.legend(fontsize=8)
+    a2.errorbar(p, [val(c["z"]) for c in cells], [err(c["z"]) for c in cells], fmt="o", label="Z, rattlers excluded")
+    a2.errorbar(p, [val(c["z_all"]) for c in cells], [err(c["z_all"]) for c in cells], fmt="^", mfc="none",
+                label="Z, all mobile grains")
+    a2.plot([2e1, 2e2, 2e3], [3.9, 4.1, 4.3], "s", mfc="none", color="0.4", label="paper (text)")
+    pp = np.logspace(np.log10(p[0]), np.log10(p[-1]), 100)
+    fz = d.get("fit_z", {})
+    if fz.get("a") is not None:
+        a2.plot(pp, fz["zc"] + np.exp(fz["ln_A"]) * pp ** fz["a"], "-", lw=1,
+                label=f"Z − 3.8 ∝ p^{fz['a']:.2f}±{fz['a_error'] or 0:.2f}")
+    ff = d.get("fit_z_free", {})
+    if ff.get("a") is not None and ff.get("zc") is not None:
+        a2.plot(pp, ff["zc"] + np.exp(ff["ln_A"]) * pp ** ff["a"], ":", lw=1,
+                label=f"Z_c = {ff['zc']:.2f} free: a = {ff['a']:.2f}")
+    if fz.get("ln_A") is not None:
+        # The paper's exponent through our 2e3 N/m point, for the shape.
+        z3 = val(cells[2]["z"])
+        a2.plot(pp, 3.8 + (z3 - 3.8) * (pp / 2e3) ** 0.27, **PAPER_STYLE, label="paper: a = 0.27, Z_c = 3.8")
+    a2.axhline(4.0, color="0.8", lw=0.8, zorder=0)
+    a2.set(xscale="log", xlabel="p [N/m]", ylabel="Z", title="coordination (Fig. 2)")
+    a2.legend(fontsize=7)
+    save(fig, out, "fig2_phi_z.png")
+
+
+def fig3_mean(d, out):
+    case = d["case_transient"][2]
+    series, events = [], []
+    k = 0
+    while os.path.exists(os.path.join(case, f"realization_{k}", "run.h5")):
+        r = os.path.join(case, f"realization_{k}")
+        with open(os.path.join(r, "summary.json")) as f:
+            s = json.load(f)
+        scale = s["geometry"]["cell_m"] / s["geometry"]["force_N"]  # sigma -> sigma l / f
+        with h5py.File(os.path.join(r, "run.h5"), "r") as h:
+            t = h["probes/time"][...]
+            yy = h["probes/sigma_yy"][...] - h["probes/sigma_yy"][0:1, :]
+            pos = h["probes/position"][...]
+        series.append((t, yy * scale))
+        events.append([[e.get("offline_time_s") for e in p["events"]] for p in s["waves"]["probes"]])
+        k += 1
+    if not series:
+        say(f"skipped fig3_probes_mean.png: no realisations in {case}")
+        return
+    tmax = min(t[-1] for t, _ in series)
+    grid = np.linspace(0.0, tmax, 1500)
+    P = series[0][1].shape[1]
+    fig, ax = plt.subplots(figsize=(7, 4))
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    markers = {0: "^", 1: "o", 2: "v", 3: "s"}
+    for p in range(P):
+        ys = np.array([np.interp(grid, t, y[:, p]) for t, y in series])
+        m = ys.mean(axis=0)
+        se = ys.std(axis=0, ddof=1) / np.sqrt(len(ys)) if len(ys) > 1 else np.zeros_like(m)
+        c = colours[p % len(colours)]
+        ax.plot(grid * 1e6, m, color=c, lw=1, label=f"y = {pos[p][1]:g} l")
+        ax.fill_between(grid * 1e6, m - se, m + se, color=c, alpha=0.25, lw=0)
+        for e in range(4):
+            ts = [ev[p][e] for ev in events if p < len(ev) and e < len(ev[p]) and ev[p][e] is not None]
+            if not ts:
+                continue
+            tm = np.mean(ts)
+            te = np.std(ts, ddof=1) / np.sqrt(len(ts)) if len(ts) > 1 else 0.0
+            ax.errorbar([tm * 1e6], [np.interp(tm, grid, m)], xerr=[te * 1e6], fmt=markers[e], color=c, ms=5,
+                        mfc="none", capsize=2)
+    ax.plot([], [], "k^", mfc="none", label="A"), ax.plot([], [], "ko", mfc="none", label="B")
+    ax.plot([], [], "kv", mfc="none", label="A′"), ax.plot([], [], "ks", mfc="none", label="B′")
+    ax.set(xlabel="t [µs]", ylabel="σ_yy l / f", title=f"Fig. 3a: 2·10³ N/m, mean of {len(series)} realisations, x = 1 l")
+    ax.legend(fontsize=7, ncol=2)
+    save(fig, out, "fig3_probes_mean.png")
+
+
+def fig3_speed(d, out):
+    p = np.array(d["pressures_N_per_m"])
+    c = np.array([val(m) for m in d["speed_front_m_per_s"]])
+    e = np.array([err(m) for m in d["speed_front_m_per_s"]])
+    fig, ax = plt.subplots(figsize=(5, 3.6))
+    ax.errorbar(p, c, e, fmt="o", label="front speed")
+    pp = np.logspace(np.log10(p[0]), np.log10(p[-1]), 50)
+    if np.isfinite(c[2]):
+        ax.plot(pp, c[2] * (pp / 2e3) ** (1 / 6), **PAPER_STYLE, label="Hertz: c ∝ p^{1/6}")
+    fs = d.get("fit_speed", {})
+    if fs.get("b") is not None:
+        ax.plot(pp, np.exp(fs["ln_A"]) * pp ** fs["b"], "-", lw=1, label=f"fit: p^{fs['b']:.3f}")
+    ax.set(xscale="log", yscale="log", xlabel="p [N/m]", ylabel="c [m/s]", title="wave speed")
+    ax.legend(fontsize=8)
+    save(fig, out, "fig3_speed.png")
+
+
+def rows_near(y, depths):
+    return [int(np.argmin(np.abs(y - t))) for t in depths]
+
+
+def fig5_profiles(d, out, key, ref, name, title):
+    p = d["pressures_N_per_m"]
+    L = 2 * d["cell_l"]
+    depths = [-L / 8, -L / 4, -3 * L / 8]
+    fig, axes = plt.subplots(1, 3, figsize=(11, 3.5), sharey=False)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for i, case in enumerate(d[key]):
+        h5 = os.path.join(case, "analysis.h5")
+        if not os.path.exists(h5):
+            continue
+        with h5py.File(h5, "r") as h:
+            x, y, yy = h["statics/x"][...], h["statics/y"][...], h["statics/sigma_yy"][...]
+            ye = h["statics/sigma_yy_error"][...] if "statics/sigma_yy_error" in h else np.zeros_like(yy)
+            rx = h[f"elastic/{ref}/sigma_yy"][...] if f"elastic/{ref}" in h else None
+            ry = h[f"elastic/{ref}/y"][...] if f"elastic/{ref}" in h else None
+        for ax, r in zip(axes, rows_near(y, depths)):
+            ax.errorbar(x, yy[r], ye[r], fmt="o", ms=2.5, color=colours[i], lw=0.6, label=f"{p[i]:g} N/m")
+            if rx is not None:
+                j = int(np.argmin(np.abs(ry - y[r])))
+                ax.plot(x, rx[j], "-", color=colours[i], lw=0.8)
+            ax.set_title(f"y = {y[r]:.1f} l")
+    for ax in axes:
+        ax.set(xlabel="x [l]", ylabel="σ_yy l / f", xlim=(-L / 2, L / 2))
+    axes[0].legend(fontsize=7)
+    fig.suptitle(f"{title} (lines: {ref} elastic)", fontsize=10)
+    save(fig, out, name)
+
+
+def fig5_width(d, out):
+    p = np.array(d["pressures_N_per_m"])
+    fig, ax = plt.subplots(figsize=(5, 3.6))
+    for key, lab, m in (("width_rough", "μ = 0.3, rough (5a)", "o"), ("width_smooth", "μ = 0 (5b)", "s")):
+        ax.errorbar(p, [val(w) for w in d[key]], [err(w) for w in d[key]], fmt=m, mfc="none", label=lab)
+    ax.axhline(1.20, **PAPER_STYLE, label="paper 5a: W = 1.20 y")
+    ax.axhline(1.15, color="0.75", ls=":", lw=1, zorder=1, label="paper 4b: W = 1.15 y")
+    ax.set(xscale="log", xlabel="p [N/m]", ylabel="W / |y|", title=f"width slope, L = {2 * d['cell_l']:.0f} l")
+    ax.legend(fontsize=7)
+    save(fig, out, "fig5_width.png")
+
+
+def fig5b_shear(d, out):
+    p = np.array(d["pressures_N_per_m"])
+    fig, ax = plt.subplots(figsize=(5, 3.6))
+    for key, lab, m in (("wall_shear_smooth_per_l", "μ = 0", "s"), ("wall_shear_rough_per_l", "μ = 0.3", "o")):
+        ax.errorbar(p, [val(w) for w in d[key]], [err(w) for w in d[key]], fmt=m, mfc="none", label=lab)
+    ax.set(xscale="log", yscale="log", xlabel="p [N/m]", ylabel="max |σ_xy| l / f at the bottom wall",
+           title="shear stress at the wall")
+    ax.legend(fontsize=8)
+    save(fig, out, "fig5b_wall_shear.png")
+
+
+def size_profiles(d, out):
+    depth = -d["cell_l"] / 4
+    fig, axes = plt.subplots(1, 3, figsize=(11, 3.5))
+    for case, L in zip(d["case_size"], d["size_l"]):
+        h5 = os.path.join(case, "analysis.h5")
+        if not os.path.exists(h5):
+            continue
+        with h5py.File(h5, "r") as h:
+            x, y = h["statics/x"][...], h["statics/y"][...]
+            r = int(np.argmin(np.abs(y - depth)))
+            for ax, comp in zip(axes, ("sigma_xx", "sigma_yy", "sigma_xy")):
+                s = h[f"statics/{comp}"][r]
+                e = h[f"statics/{comp}_error"][r] if f"statics/{comp}_error" in h else np.zeros_like(s)
+                ax.errorbar(x, s, e, fmt="o-", ms=2, lw=0.6, label=f"L = {L:.0f} l")
+                ax.set(title=f"{comp}, y = {y[r]:.1f} l", xlabel="x [l]", ylabel=f"{comp} l / f")
+    for ax in axes:
+        ax.set_xlim(-d["cell_l"] / 2, d["cell_l"] / 2)
+    axes[0].legend(fontsize=8)
+    save(fig, out, "size_profiles.png")
+
+
+def main(argv):
+    global QUIET
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("paper_json")
+    ap.add_argument("--out", default=None)
+    ap.add_argument("--quiet", action="store_true")
+    a = ap.parse_args(argv)
+    QUIET = a.quiet
+    try:
+        with open(a.paper_json) as f:
+            d = json.load(f)
+    except (OSError, ValueError) as e:
+        sys.stderr.write(f"paper_plots.py: {a.paper_json}: {e}\n")
+        return 2
+    out = a.out or os.path.join(os.path.dirname(os.path.abspath(a.paper_json)), "figures")
+    os.makedirs(out, exist_ok=True)
+    for draw in (fig2, fig3_mean, fig3_speed, fig5_width, fig5b_shear, size_profiles):
+        draw(d, out)
+    fig5_profiles(d, out, "case_rough", "strip_rough", "fig5a_profiles.png", "Fig. 5a: μ = 0.3, rough walls")
+    fig5_profiles(d, out, "case_smooth", "strip_smooth", "fig5b_profiles.png", "Fig. 5b: μ = 0, smooth-wall reference")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

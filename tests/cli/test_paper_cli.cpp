@@ -1,0 +1,153 @@
+// `granwave paper` end to end at its tiny test scale (issue 11 §3): the report has a row for every
+// number and figure of the paper with an agree? verdict, paper.json holds physically ordered cell
+// statistics, a realisation's packing derived from a cell is the one `prepare` makes with the same
+// tiling and walls, and a rerun makes nothing again.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "../scratch_dir.h"
+#include "io/h5.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+const auto* kScratch = granwave::test::remove_scratch_at_exit("paper_cli");
+using granwave::test::run_granwave;
+using granwave::test::slurp;
+
+const std::string kScenes = GRANWAVE_SOURCE_DIR "/scenes/paper";
+
+/// The test scale made once (two processes of one thread: the ctest budget of two cores).
+const fs::path& made() {
+  static const fs::path out = [] {
+    const fs::path d = granwave::test::fresh_dir("paper_cli", "test_scale");
+    const auto r = run_granwave(d, "paper --scale test --no-figures --quiet --jobs 2 --threads 1 --scenes " + kScenes +
+                                       " --out " + (d / "out").string());
+    EXPECT_EQ(r.code, 0) << r.err;
+    return d / "out";
+  }();
+  return out;
+}
+
+/// The rows of report.md's table: the lines between its header and the first blank line.
+std::vector<std::string> table_rows(const std::string& report) {
+  std::istringstream in(report);
+  std::vector<std::string> rows;
+  bool inside = false;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("| figure | quantity | paper | granwave ± error | agree? |", 0) == 0) {
+      inside = true;
+      std::getline(in, line);  // | --- |
+      continue;
+    }
+    if (inside && line.empty()) break;
+    if (inside) rows.push_back(line);
+  }
+  return rows;
+}
+
+std::vector<std::string> cells_of(const std::string& row) {
+  std::vector<std::string> out;
+  std::size_t start = 1;
+  while (start < row.size()) {
+    const std::size_t end = row.find(" | ", start);
+    out.push_back(row.substr(start + (row[start] == ' '), (end == std::string::npos ? row.size() - 2 : end) - start -
+                                                              (row[start] == ' ')));
+    if (end == std::string::npos) break;
+    start = end + 2;
+  }
+  return out;
+}
+
+TEST(PaperCli, ReportHasEveryRowWithAVerdict) {
+  const std::string report = slurp(made() / "report.md");
+  const auto rows = table_rows(report);
+  // Every number and statement of the paper that the report compares (issue 11 §3).
+  const std::vector<std::string> expected{
+      "φ at 2000 N/m", "Z at 2000 N/m", "φ at 200 N/m", "Z at 200 N/m", "φ at 20 N/m", "Z at 20 N/m",
+      "a in Z − Z_c ∼ p^a, Z_c = 3.8", "Z_c with Z_c free", "first maximum A smaller at larger depth",
+      "A, B, A′, B′ at every probe", "exponent b of c ∝ p^b", "a single peak of σ_yy at every depth",
+      "W/|y| (simulation) at 2·10³ N/m", "W/|y| (elastic, layer_rough)", "W/|y| (elastic, strip_rough)",
+      "W/|y| at 20 N/m", "W/|y| at 200 N/m", "W/|y| at 2000 N/m", "W/|y| at 2e+04 N/m", "W/|y| at 2e+05 N/m",
+      "d(W/|y|)/d log₁₀ p", "wall shear stress grows with p (μ = 0)", "smooth-wall elastic fits best at the lowest p",
+      "σ_xx saturates: Δ(L₂, L₃) < Δ(L₁, L₂)", "σ_xy saturates: Δ(L₂, L₃) < Δ(L₁, L₂)",
+      "σ_yy the least size-sensitive component"};
+  ASSERT_EQ(rows.size(), expected.size()) << report;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto c = cells_of(rows[i]);
+    ASSERT_GE(c.size(), 6u) << rows[i];
+    EXPECT_EQ(c[1], expected[i]);
+    // Every row is judged: with the tiny scale's realisations every quantity exists.
+    EXPECT_TRUE(c[4] == "yes" || c[4] == "**no**") << rows[i];
+    EXPECT_NE(c[3], "n/a") << rows[i];
+  }
+  // Every section of the paper is there.
+  for (const char* s : {"## Fig. 2", "## Fig. 3", "## Fig. 4", "## Fig. 5a", "## Fig. 5b", "## Finite size",
+                        "## Where granwave differs from the paper, and why", "## Not done here"})
+    EXPECT_NE(report.find(s), std::string::npos) << s;
+}
+
+TEST(PaperCli, CellStatisticsFollowThePressure) {
+  std::ifstream in(made() / "paper.json");
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_EQ(j["cells"].size(), 5u);
+  auto v = [&](int p, const char* k) { return j["cells"][p][k]["value"].get<double>(); };
+  // Compressing harder packs denser with more contacts (three decades apart: far beyond the
+  // seed-to-seed scatter of ~0.001 in φ and ~0.01 in Z at N = 600).
+  EXPECT_LT(v(0, "phi"), v(2, "phi"));
+  EXPECT_LT(v(2, "phi"), v(4, "phi"));
+  EXPECT_LT(v(0, "z"), v(2, "z"));
+  EXPECT_LT(v(2, "z"), v(4, "z"));
+  for (int p = 0; p < 5; ++p) {
+    // Excluding rattlers (grains with < 2 contacts) can only raise the mean coordination.
+    EXPECT_GE(v(p, "z"), v(p, "z_all") - 1e-12);
+    // Frictionless packings are jammed at Z ≥ 4 minus the few floaters (paper: Z_c ≈ 3.8 to 4).
+    EXPECT_GT(v(p, "z"), 3.7);
+  }
+}
+
+TEST(PaperCli, DerivedPackingIsWhatPrepareMakes) {
+  // Realisation 0 of Fig. 5a at 2e3 N/m: the cell of seed 1 tiled 2 × 2 with walls. `prepare` with
+  // the same keys must give the same grains to the bit.
+  const fs::path d = granwave::test::fresh_dir("paper_cli", "prepare");
+  const auto r = run_granwave(d, "prepare " + kScenes + "/p2e3.toml --set packing.n_grains=600 --set packing.tile_x=2 "
+                                 "--set packing.tile_y=2 --set packing.walls=true --threads 1 --out " + d.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto a = granwave::h5::File::open((d / "packing.h5").string());
+  const auto b = granwave::h5::File::open((made() / "cases/p2e3_L2cell_mu0.3_static/realization_0/packing.h5").string());
+  for (const char* name : {"/grains/x", "/grains/y", "/grains/radius", "/box"}) EXPECT_EQ(a.read_doubles(name), b.read_doubles(name)) << name;
+  EXPECT_EQ(a.read_bytes("/grains/is_wall"), b.read_bytes("/grains/is_wall"));
+  EXPECT_EQ(a.read_scalar("/stats/z"), b.read_scalar("/stats/z"));
+  EXPECT_EQ(a.read_scalar("/stats/pressure"), b.read_scalar("/stats/pressure"));
+}
+
+TEST(PaperCli, RerunMakesNothingAgain) {
+  const fs::path run = made() / "cases/p2e3_L1cell_mu0.3_hybrid/realization_0/run.h5";
+  const fs::path cell = made() / "cells/p2e1/seed_1/packing.h5";
+  ASSERT_TRUE(fs::exists(run) && fs::exists(cell));
+  const auto t_run = fs::last_write_time(run), t_cell = fs::last_write_time(cell);
+  const fs::path d = made().parent_path();
+  const auto r = run_granwave(d, "paper --scale test --no-figures --quiet --jobs 2 --threads 1 --scenes " + kScenes +
+                                     " --out " + made().string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(fs::last_write_time(run), t_run);
+  EXPECT_EQ(fs::last_write_time(cell), t_cell);
+  EXPECT_TRUE(fs::exists(made() / "report.md"));
+}
+
+TEST(PaperCli, UnknownScaleIsRefused) {
+  const fs::path d = granwave::test::fresh_dir("paper_cli", "bad");
+  const auto r = run_granwave(d, "paper --scale huge --out " + (d / "out").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--scale"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d / "out" / "report.md"));
+}
+
+}  // namespace
