@@ -16,6 +16,7 @@
 //     (analysis/paper_report.h), figures by `granwave figures` and scripts/paper_plots.py.
 #include <omp.h>
 #include <signal.h>
+#include <unistd.h>
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -33,6 +34,7 @@
 #include <thread>
 #include <vector>
 
+#include "analysis/elastic.h"
 #include "analysis/number_text.h"
 #include "analysis/paper_report.h"
 #include "cli/commands.h"
@@ -69,6 +71,7 @@ struct PaperOptions {
   std::string launcher;  // e.g. "mpirun -n 4": put before each `granwave green`
   int jobs = 0;          // processes at once (cells, and green's --jobs); 0 = one per core
   int threads = 0;       // threads per process; 0 = cores / jobs
+  int max_realizations = 0;  // > 0: no case has more (and no pressure more cells)
   bool estimate_only = false;
   bool no_figures = false;
   bool quiet = false;
@@ -127,10 +130,11 @@ std::string case_id(int p, int tile, double friction, const std::string& method)
   return kPressureNames[p] + "_L" + std::to_string(tile) + "cell_mu" + (friction > 0 ? "0.3" : "0") + "_" + method;
 }
 
-Plan make_plan(const Scale& s, const std::string& dir, const std::string& scenes) {
+Plan make_plan(const Scale& s, const std::string& dir, const std::string& scenes, int cap) {
   Plan plan{s, dir, scenes, 1, {}, std::vector<int>(kPressures.size(), 0)};
   plan.seed = load_scene(plan.scene_path(kMain)).seed;
   auto add = [&](int p, int tile, double friction, const std::string& method, int n) {
+    if (cap > 0) n = std::min(n, cap);
     plan.cases.push_back({case_id(p, tile, friction, method), p, tile, friction, method, n});
     plan.cells[p] = std::max(plan.cells[p], n);
   };
@@ -261,9 +265,12 @@ void run_tasks(const std::vector<Task>& tasks, int jobs, Progress& bar) {
 }
 
 void make_cells(const Plan& plan, const PaperOptions& o, int jobs, int threads) {
+  // Seed by seed across the pressures: an interrupted run then has every pressure's first seeds.
   std::vector<Task> tasks;
-  for (std::size_t p = 0; p < kPressures.size(); ++p)
-    for (int k = 0; k < plan.cells[p]; ++k) {
+  const int most = *std::max_element(plan.cells.begin(), plan.cells.end());
+  for (int k = 0; k < most; ++k)
+    for (std::size_t p = 0; p < kPressures.size(); ++p) {
+      if (k >= plan.cells[p]) continue;
       const std::string path = plan.cell_path(static_cast<int>(p), k);
       if (fs::exists(path)) continue;
       const std::string dir = fs::path(path).parent_path().string();
@@ -309,6 +316,16 @@ void derive_packing(const std::string& cell, const Scene& scene, const std::stri
                    Provenance{scene.name, resolved_scene_toml(scene), scene.seed, command_line() + " (from " + cell + ")"});
 }
 
+/// The program `name` as execv needs it: itself if it holds a '/', else its first match on PATH.
+std::string on_path(const std::string& name) {
+  if (name.find('/') != std::string::npos) return name;
+  const char* path = std::getenv("PATH");
+  std::istringstream dirs(path ? path : "");
+  for (std::string d; std::getline(dirs, d, ':');)
+    if (!d.empty() && ::access((d + "/" + name).c_str(), X_OK) == 0) return d + "/" + name;
+  throw InputError("--launcher: '" + name + "' is not on PATH");
+}
+
 std::vector<std::string> green_args(const Plan& plan, const Case& c) {
   std::vector<std::string> a{"green", plan.scene_path(c.pressure), "--out", plan.case_dir(c), "--realizations",
                              std::to_string(c.realizations)};
@@ -351,7 +368,12 @@ void make_case(const Plan& plan, const Case& c, const PaperOptions& o, int jobs,
   if (o.quiet) argv.push_back("--quiet");
   if (!o.quiet) std::printf("paper: %s (%d realisations, %s)\n", c.id.c_str(), c.realizations, c.method.c_str());
   std::fflush(stdout);
-  const int code = run_program(argv, {{"OMP_WAIT_POLICY", "PASSIVE"}});
+  // This very binary (/proc/self/exe, even if a rebuild replaced the file), or the launcher found
+  // on PATH, which is then given this binary's path.
+  const int pid = start_program(argv, {{"OMP_WAIT_POLICY", "PASSIVE"}}, "",
+                                o.launcher.empty() ? "/proc/self/exe" : on_path(argv.front()));
+  if (pid < 0) throw std::runtime_error("cannot start " + joined(argv));
+  const int code = wait_program(pid);
   if (code == exit_code::interrupted || code == 128 + SIGINT || code == 128 + SIGTERM) throw Interrupted();
   if (code != 0)
     throw NumericalError("case " + c.id + " failed (exit " + std::to_string(code) + "): " + joined(argv) +
@@ -511,6 +533,24 @@ double profile_difference(const std::string& a_h5, const std::string& b_h5, cons
 }
 
 std::string fmt(double v, int precision = 4) { return analysis::detail::num(v, precision); }
+
+/// W/|y| of an elastic reference below the force: FWHM of σ_yy at depths 2 l … h₀ − 2 l, fitted
+/// through the origin (W = k d, least squares), the measure the analysis applies to the packing.
+double elastic_width_slope(analysis::elastic::ElasticProblem problem) {
+  namespace el = analysis::elastic;
+  const double h0 = problem.kind == el::ElasticProblem::Kind::Layer ? problem.height : problem.resolved_force_height();
+  std::vector<double> depths;
+  for (double d = 2.0; d <= h0 - 2.0 + 1e-9; d += 1.0) depths.push_back(d);
+  if (depths.empty()) return kNaN;
+  const std::vector<double> x = el::grid(problem.width, 0.05);
+  const el::StressProfile r = el::solve(problem, x, depths);
+  double wd = 0, dd = 0;
+  for (std::size_t i = 0; i < depths.size(); ++i) {
+    const double w = el::fwhm(x, r.row(r.sigma_yy, i));
+    if (std::isfinite(w)) wd += w * depths[i], dd += depths[i] * depths[i];
+  }
+  return dd > 0 ? wd / dd : kNaN;
+}
 std::string fm(const Measured& m) { return analysis::format_measured(m); }
 Measured quoted(const std::string& text) { return {std::stod(text), analysis::quoted_precision(text)}; }
 std::vector<double> values(const std::vector<Measured>& m) {
@@ -539,8 +579,12 @@ std::string image(const std::string& rel, const std::string& caption) {
   return "![" + caption + "](" + rel + ")\n\n*" + caption + "*\n\n";
 }
 
+double load_average();
+
 struct Timing {
-  double wall = 0, cpu = 0;  // [s] this command and its children (user + system)
+  double wall = 0, cpu = 0;              // [s] this command and its children (user + system)
+  double total_wall = 0, total_cpu = 0;  // [s] every invocation into this folder, this one included
+  int invocations = 0;
 };
 
 /// Gathers every case, writes paper.json (for scripts/paper_plots.py) and report.md.
@@ -568,7 +612,10 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
     rows.push_back(analysis::make_row("Fig. 2", "φ at " + fmt(kPressures[p]) + " N/m", phi_text[p], quoted(phi_text[p]),
                                       cells[p].phi, fig2_note));
     rows.push_back(analysis::make_row("Fig. 2", "Z at " + fmt(kPressures[p]) + " N/m", z_text[p], quoted(z_text[p]),
-                                      cells[p].z, "rattlers excluded; counted as grains: Z = " + fm(cells[p].z_all)));
+                                      cells[p].z, "rattlers excluded"));
+    rows.push_back(analysis::make_row("Fig. 2", "Z (rattlers counted) at " + fmt(kPressures[p]) + " N/m", z_text[p],
+                                      quoted(z_text[p]), cells[p].z_all,
+                                      "mean over all mobile grains, rattlers' few contacts included"));
   }
   std::vector<Measured> z, za, zmc, zamc;
   for (const auto& c : cells) z.push_back(c.z), za.push_back(c.z_all);
@@ -580,13 +627,22 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
   const double zmin = *std::min_element(zv.begin(), zv.end());
   const analysis::OffsetPowerFit free_fit =
       analysis::fit_offset_power_law(kPressures, zv, errors(z, 1e-3), std::min(3.0, zmin - 1.0), zmin - 1e-3);
+  const std::vector<double> zav = values(za);
+  const double zamin = *std::min_element(zav.begin(), zav.end());
+  const analysis::OffsetPowerFit free_all =
+      analysis::fit_offset_power_law(kPressures, zav, errors(za, 1e-3), std::min(3.0, zamin - 1.0), zamin - 1e-3);
   rows.push_back(analysis::make_row("Fig. 2", "a in Z − Z_c ∼ p^a, Z_c = 3.8", "0.27 ± 0.07", {0.27, 0.07},
                                     {fit_a.slope, fit_a.slope_error},
                                     "rattlers excluded; counted as grains: a = " +
                                         fm({fit_a_all.slope, fit_a_all.slope_error})));
+  rows.push_back(analysis::make_row("Fig. 2", "a in Z − Z_c ∼ p^a, Z_c = 3.8, rattlers counted", "0.27 ± 0.07",
+                                    {0.27, 0.07}, {fit_a_all.slope, fit_a_all.slope_error}, ""));
   rows.push_back(analysis::make_row("Fig. 2", "Z_c with Z_c free", "3.8", quoted("3.8"),
                                     {free_fit.offset, free_fit.offset_error},
-                                    "then a = " + fm({free_fit.fit.slope, free_fit.fit.slope_error})));
+                                    "rattlers excluded; then a = " + fm({free_fit.fit.slope, free_fit.fit.slope_error})));
+  rows.push_back(analysis::make_row("Fig. 2", "Z_c with Z_c free, rattlers counted", "3.8", quoted("3.8"),
+                                    {free_all.offset, free_all.offset_error},
+                                    "then a = " + fm({free_all.fit.slope, free_all.fit.slope_error})));
   // Fig. 3: the transient at 2e3 N/m, and the speed against pressure.
   std::optional<bool> a_decreases;
   if (main.event_values.size() >= 2) {
@@ -700,6 +756,7 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
   pj["fit_z"] = {{"zc", 3.8}, {"a", jnum(fit_a.slope)}, {"a_error", jnum(fit_a.slope_error)},
                  {"ln_A", jnum(fit_a.intercept)}};
   pj["fit_z_all"] = {{"zc", 3.8}, {"a", jnum(fit_a_all.slope)}, {"ln_A", jnum(fit_a_all.intercept)}};
+  pj["fit_z_all_free"] = {{"zc", jnum(free_all.offset)}, {"a", jnum(free_all.fit.slope)}, {"ln_A", jnum(free_all.fit.intercept)}};
   pj["fit_z_free"] = {{"zc", jnum(free_fit.offset)}, {"a", jnum(free_fit.fit.slope)}, {"ln_A", jnum(free_fit.fit.intercept)}};
   pj["fit_speed"] = {{"b", jnum(fit_c.slope)}, {"b_error", jnum(fit_c.slope_error)}, {"ln_A", jnum(fit_c.intercept)}};
   pj["case_size"] = {fs::path(h40).parent_path().string(), fs::path(h80).parent_path().string(),
@@ -724,11 +781,15 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
        "(N = 10⁴, L = 40 l; Fig. 5 at L = 80 l, N = 4·10⁴ by tiling — the paper writes N = 20 000 for L = 80 l there "
        "and N = 40 000 elsewhere; we keep L).\n";
   r << "- Realisations: Fig. 3/4 " << plan.find(kMain, 1, 0.3, "hybrid")->realizations << " (hybrid: the transient, then "
-       "the static solve), wave speed at the other pressures " << plan.scale.speed << ", Fig. 5a " << plan.scale.rough
-    << ", Fig. 5b " << plan.scale.smooth << ", size L₃ " << plan.scale.size
-    << " (static solves). Realisation k of every case at a pressure is the same packing (seed " << plan.seed << " + k).\n";
-  r << "- Cost: " << fmt(timing.wall, 3) << " s wall, " << fmt(timing.cpu, 3) << " s CPU (this command and its "
-       "processes, user + system) on " << omp_get_num_procs() << " cores" << figures_note << ".\n";
+       "the static solve), wave speed at the other pressures " << plan.find(0, 1, 0.3, "hybrid")->realizations
+    << ", Fig. 5a " << plan.find(kMain, 2, 0.3, "static")->realizations << ", Fig. 5b "
+    << plan.find(kMain, 2, 0.0, "static")->realizations << " (paper: 20, 20, 50), size L₃ "
+    << plan.find(kMain, 3, 0.3, "static")->realizations << " (static solves). Realisation k of every case at a pressure is the same packing (seed " << plan.seed << " + k).\n";
+  r << "- Cost (this command and its processes, CPU = user + system): " << fmt(timing.total_wall, 3) << " s wall, "
+    << fmt(timing.total_cpu, 3) << " s CPU over the " << timing.invocations << " invocation(s) that made this folder, "
+    << "the last " << fmt(timing.wall, 3) << " s wall, " << fmt(timing.cpu, 3) << " s CPU; " << omp_get_num_procs()
+    << " cores, load average " << fmt(load_average(), 3) << " at the end (wall times on a shared machine are "
+       "noise; the CPU time is not)" << figures_note << ".\n";
   r << "- agree? is yes when |paper − granwave| ≤ 2 √(σ_paper² + σ_granwave²) (analysis/paper_report.h); a paper "
        "number quoted without error carries half a unit of its last digit; a yes/no agrees when the answers are "
        "the same. σ_granwave is the standard error over realisations (or the fit's, whichever is larger).\n\n";
@@ -806,25 +867,79 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
   fig("size_profiles.png", "σ_xx, σ_yy, σ_xy l/f at one depth for L₁, L₂, L₃");
 
   r << "## Where granwave differs from the paper, and why\n\n";
-  r << "- **φ at 2·10³ N/m**: " << fm(cells[kMain].phi) << " against 0.860. granwave compresses a random gas with "
-       "FIRE and a pressure servo to a Newton-exact equilibrium, frictionless throughout; the paper's protocol "
-       "(Makse et al. 2004) compresses *with shaking*, which removes unstable voids and reaches denser, more "
-       "coordinated states (its Z = 4.3 against our " << fm(cells[kMain].z) << "). That protocol is not in "
-       "granwave yet (issue 11 §3: sim/prepare.cpp, another engineer's), so its φ could not be measured here.\n";
+  r << "- **φ at 2·10³ N/m**: " << fm(cells[kMain].phi) << " against 0.860, while Z agrees (" << fm(cells[kMain].z)
+    << " rattlers excluded, " << fm(cells[kMain].z_all) << " counted, against 4.3). From 2·10¹ to 2·10³ N/m our φ "
+       "grows by " << fmt(cells[kMain].phi.value - cells[0].phi.value, 3) << ", the paper's by 0.022, and at 2·10¹ N/m "
+       "ours is the denser (" << fm(cells[0].phi) << " against 0.838): the paper's packings compress about twice as "
+       "much over the same pressures, which no preparation protocol does at a fixed contact law (φ − φ_J ∝ p^{2/3} "
+       "for Hertz, set by the stiffness C_n = 4G/(1−ν)); it points to a different pressure or stiffness scale (the "
+       "paper quotes 2·10³ N/m as \"10 MPa in 3D\") or size distribution (the paper's R = 0.1 ± 0.01 mm, ours "
+       "0.09 and 0.11 mm in equal numbers). The paper's compression with shaking (Makse et al. 2004) is the other "
+       "candidate; it is not in granwave yet (sim/prepare.cpp is another engineer's), so its φ could not be "
+       "measured here.\n";
   r << "- **W/|y|**: simulation " << fm(main.width) << " against 1.15. The elastic references of the same geometry "
        "give ";
   for (const auto& [name, w] : main.elastic_width) r << name << " " << fmt(w, 3) << ", ";
-  r << "against the paper's 1.30: the layer problem (the paper's: force on the surface of the layer between it and "
-       "one wall) and the strip (the point force inside the body, shared between both halves) differ, and the "
-       "measured W follows the " << at(main.summary, {"elastic", "follows"}).dump() << ". Size: W/|y| = ";
+  r << "against the paper's 1.30: the layer problem (the paper's: the load on the surface of the layer between it "
+       "and one wall) and the strip (the point force inside the body, shared between both halves) differ. The "
+       "measured field follows the " << at(main.summary, {"elastic", "follows"}).dump() << " (relative RMS of σ_yy "
+    << fmt(main.elastic_rms.count("strip_rough") ? main.elastic_rms.at("strip_rough") : kNaN, 3) << " against the "
+       "rough strip, " << fmt(main.elastic_rms.count("layer_rough") ? main.elastic_rms.at("layer_rough") : kNaN, 3)
+    << " against the rough layer), and its W/|y| is the strip's within the error: granwave agrees with elasticity "
+       "of its own geometry, and the paper's 1.30 is the layer's (the table below gives 1.30 for the layer at ν = "
+       "0.28 by our measure, and Flamant's half-plane 1.287: the paper's W is a full width at half maximum too). "
+       "The paper's 1.15 lies below both. Size: W/|y| = ";
   for (int t = 1; t <= 3; ++t) r << fm(w_size[t - 1]) << " at L = " << L(t) << (t < 3 ? ", " : "");
-  r << ". Width measure: granwave's W is the full width at half maximum of the coarse-grained σ_yy (cell l), fitted "
-       "through the origin; the paper's \"half-amplitude spread\" may be a half width (then the paper's 1.15 would "
-       "be half of a FWHM slope of 2.3) or measured on a finer or smoothed profile, and is not defined further. "
-       "The Poisson ratio of the reference (ν = " << fmt(number(at(main.summary, {"geometry", "nu"})), 3)
-    << ") changes the elastic W little, as the paper says (`granwave elastic --nu` to check).\n";
-  r << "- Every other row marked **no** above is a statistical disagreement at this scale's realisations; at "
-       "`--scale quick` the packings are " << L(1) << " wide, so widths and wall effects are those of a smaller box.\n\n";
+  r << " (the strip's own W/|y| also falls as the box widens). Width measure: granwave's W is the full width at "
+       "half maximum of the coarse-grained σ_yy (cell l), fitted through the origin over every analysed depth; the "
+       "paper does not say how it fitted: W = a + k|y| gives k = "
+    << fm({number(at(main.summary, {"statics", "width_slope_below_affine"})),
+           number(at(main.summary, {"statics", "width_slope_below_affine_error"}))})
+    << " with a = " << fmt(number(at(main.summary, {"statics", "width_slope_below_intercept_l"})), 3)
+    << " l. The references above use ν = " << fmt(number(at(main.summary, {"geometry", "nu"})), 3)
+    << " (the paper's ν_e); the table shows how much ν and the problem move the elastic W/|y|.\n";
+  {
+    namespace el = analysis::elastic;
+    el::ElasticProblem base;
+    base.width = number(at(main.summary, {"geometry", "lx_l"}));
+    const double h0 = number(at(main.summary, {"geometry", "force_height_l"}));
+    const double H = number(at(main.summary, {"geometry", "strip_height_l"}));
+    r << "\n  Elastic W/|y| of this geometry (L_x = " << fmt(base.width, 3) << " l, force " << fmt(h0, 3)
+      << " l above the bottom wall, walls " << fmt(H, 3) << " l apart) against ν, same FWHM measure, depths 2 l … h₀ − 2 l "
+         "(Flamant's half-plane: 1.287, independent of ν):\n\n  | ν | layer, rough | strip, rough | layer, smooth | strip, smooth |\n"
+         "  | --- | --- | --- | --- | --- |\n";
+    for (double nu : {0.1, 0.2, 0.28, 0.4}) {
+      r << "  | " << fmt(nu) << " |";
+      for (auto [kind, walls] : {std::pair{el::ElasticProblem::Kind::Layer, el::ElasticProblem::Walls::Rough},
+                                 {el::ElasticProblem::Kind::Strip, el::ElasticProblem::Walls::Rough},
+                                 {el::ElasticProblem::Kind::Layer, el::ElasticProblem::Walls::Smooth},
+                                 {el::ElasticProblem::Kind::Strip, el::ElasticProblem::Walls::Smooth}}) {
+        el::ElasticProblem q = base;
+        q.kind = kind, q.walls = walls, q.nu = nu;
+        q.height = kind == el::ElasticProblem::Kind::Layer ? h0 : H;
+        if (kind == el::ElasticProblem::Kind::Strip) q.force_height = h0;
+        double k = kNaN;
+        try {
+          if (std::isfinite(q.width) && std::isfinite(q.height)) k = elastic_width_slope(q);
+        } catch (const InputError&) {
+        }
+        r << " " << fmt(k, 3) << " |";
+      }
+      r << "\n";
+    }
+    r << "\n";
+  }
+  r << "- **Fig. 5b, frictionless**: the response of one frictionless packing fluctuates far more than a frictional "
+       "one, and the more so the lower the pressure (Z nearer 4): the standard error of the mean σ_yy at 2·10¹ N/m is "
+       "several times the elastic signal, so the FWHM of the mean field (W/|y| "
+    << fm(w5b[0]) << " there) measures the noise, not a width, and the elastic fit is best at the *highest* pressure "
+       "(RMS " << fmt(smooth_rms(4), 3) << " against " << fmt(smooth_rms(0), 3) << "), the reverse of the paper; the "
+       "wall shear is likewise dominated by that noise at low p. This is what a response that becomes elastic only "
+       "beyond a length growing as Z → 4 would give (Ellenbroek, Somfai, van Hecke & van Saarloos, PRL 97, 258001 "
+       "(2006)); " << plan.find(0, 2, 0.0, "static")->realizations << " realisations cannot say more (the paper used "
+       "50).\n";
+  r << "- Every other row marked **no** is at this scale's sizes and realisations: L = " << L(1) << " for Figs. 2-4 "
+       "and " << L(2) << " for Fig. 5.\n\n";
   r << "## Not done here\n\n- The paper's compression-with-shaking preparation as a `prepare` option, and its φ "
        "(sim/prepare.cpp belongs to another engineer's work in progress).\n- The frictional isostatic point "
        "(issue 11 §4).\n- The paper's texture tensor and orientational order parameter.\n";
@@ -871,7 +986,8 @@ std::string draw_figures(const Plan& plan, bool quiet) {
                                 main + "/realization_0/analysis.h5", "--out", figs + "/fig3_4", "--formats", "png"};
   if (quiet) argv.push_back("--quiet");
   std::string note;
-  if (run_program(argv) != 0) note += "; `granwave figures` failed (see above)";
+  const int pid = start_program(argv, {}, "", "/proc/self/exe");
+  if (pid < 0 || wait_program(pid) != 0) note += "; `granwave figures` failed (see above)";
   const std::string script = find_script("paper_plots.py");
   const char* py = std::getenv("GRANWAVE_PYTHON");
   const std::string python = py && *py ? py : "/usr/bin/python3";
@@ -884,12 +1000,30 @@ std::string draw_figures(const Plan& plan, bool quiet) {
 
 double children_cpu_seconds();
 
+/// The 1-minute load average (/proc/loadavg), NaN if unreadable.
+double load_average() {
+  std::ifstream in("/proc/loadavg");
+  double v = kNaN;
+  in >> v;
+  return v;
+}
+
+/// The cost of this folder's earlier invocations (paper_cost.json), to which this one is added.
+Json read_cost(const std::string& dir) {
+  try {
+    return fs::exists(dir + "/paper_cost.json") ? read_json(dir + "/paper_cost.json") : Json::object();
+  } catch (const InputError&) {
+    return Json::object();
+  }
+}
+
 void run_paper(const PaperOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const double cpu0 = children_cpu_seconds();
   const Scale scale = scale_of(o.scale);
   fs::create_directories(o.out);
-  const Plan plan = make_plan(scale, fs::absolute(o.out).lexically_normal().string(), fs::absolute(find_scenes(o.scenes)).string());
+  const Plan plan = make_plan(scale, fs::absolute(o.out).lexically_normal().string(),
+                              fs::absolute(find_scenes(o.scenes)).string(), o.max_realizations);
   const int cores = omp_get_num_procs();
   const int jobs = o.jobs > 0 ? o.jobs : std::max(1, o.threads > 0 ? cores / o.threads : cores);
   const int threads = o.threads > 0 ? o.threads : std::max(1, cores / jobs);
@@ -906,6 +1040,10 @@ void run_paper(const PaperOptions& o) {
   std::printf("estimated cost  %.0f s CPU (cells %.0f s, runs %.0f s), ~%.0f s wall on %.0f cores of an idle machine\n",
               cost.cells + cost.cases, cost.cells, cost.cases, (cost.cells + cost.cases) / slots, slots);
   std::printf("                (model: cmd_paper.cpp prepare_cost, realisation_cost; figures and analysis extra)\n");
+  if ((cost.cells + cost.cases) / slots > 3600.0)
+    std::printf("                more than an hour here: the cells are %.0f%% of it (Fig. 5b's %d frictionless realisations "
+                "need as many packings at each pressure); --max-realizations N caps every case\n",
+                100.0 * cost.cells / (cost.cells + cost.cases), plan.scale.smooth);
   std::fflush(stdout);
   if (o.estimate_only) return;
 
@@ -916,12 +1054,26 @@ void run_paper(const PaperOptions& o) {
   }
   // The report's figures come from paper.json, written with the report: write, draw, rewrite
   // (the second pass embeds the figures and the total cost).
+  const Json earlier = read_cost(plan.dir);
   Timing timing;
+  auto account = [&] {
+    timing.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    timing.cpu = children_cpu_seconds() - cpu0;
+    timing.total_wall = number(at(earlier, {"wall_s"})) + timing.wall;
+    timing.total_cpu = number(at(earlier, {"cpu_s"})) + timing.cpu;
+    timing.invocations = (at(earlier, {"invocations"}).is_number() ? earlier["invocations"].get<int>() : 0) + 1;
+    if (!std::isfinite(timing.total_wall)) timing.total_wall = timing.wall, timing.total_cpu = timing.cpu;
+  };
+  account();
   write_report(plan, timing, "");
   const std::string note = o.no_figures ? " (figures skipped: --no-figures)" : draw_figures(plan, o.quiet);
-  timing.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  timing.cpu = children_cpu_seconds() - cpu0;
+  account();
   write_report(plan, timing, note);
+  io::TextFile cost_file(plan.dir + "/paper_cost.json");
+  cost_file.write(Json{{"wall_s", timing.total_wall}, {"cpu_s", timing.total_cpu}, {"invocations", timing.invocations},
+                       {"description", "wall and CPU (user + system) seconds of every `granwave paper` into this folder"}}
+                      .dump(1) + "\n");
+  cost_file.commit();
   std::printf("wrote           %s/report.md, %s/paper.json, %s/figures/ (%.0f s wall, %.0f s CPU)\n", plan.dir.c_str(),
               plan.dir.c_str(), plan.dir.c_str(), timing.wall, timing.cpu);
 }
@@ -958,6 +1110,9 @@ void register_paper(CLI::App& app) {
   cmd->add_option("--launcher", o->launcher,
                   "command put before each `granwave green`, e.g. \"mpirun -n 8\": the ensembles over MPI ranks "
                   "(the cells stay on this machine, --jobs at once)");
+  cmd->add_option("--max-realizations", o->max_realizations,
+                  "at most N realisations in any case (and cells per pressure): a cheaper full scale, said in the report")
+      ->check(CLI::Range(1, 100000));
   cmd->add_flag("--estimate", o->estimate_only, "print the plan and its estimated cost, and stop");
   cmd->add_flag("--no-figures", o->no_figures, "the report without drawing figures (no Python needed)");
   cmd->add_flag("--quiet", o->quiet, "no progress bars");

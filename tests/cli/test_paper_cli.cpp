@@ -71,8 +71,10 @@ TEST(PaperCli, ReportHasEveryRowWithAVerdict) {
   const auto rows = table_rows(report);
   // Every number and statement of the paper that the report compares (issue 11 §3).
   const std::vector<std::string> expected{
-      "φ at 2000 N/m", "Z at 2000 N/m", "φ at 200 N/m", "Z at 200 N/m", "φ at 20 N/m", "Z at 20 N/m",
-      "a in Z − Z_c ∼ p^a, Z_c = 3.8", "Z_c with Z_c free", "first maximum A smaller at larger depth",
+      "φ at 2000 N/m", "Z at 2000 N/m", "Z (rattlers counted) at 2000 N/m", "φ at 200 N/m", "Z at 200 N/m",
+      "Z (rattlers counted) at 200 N/m", "φ at 20 N/m", "Z at 20 N/m", "Z (rattlers counted) at 20 N/m",
+      "a in Z − Z_c ∼ p^a, Z_c = 3.8", "a in Z − Z_c ∼ p^a, Z_c = 3.8, rattlers counted", "Z_c with Z_c free",
+      "Z_c with Z_c free, rattlers counted", "first maximum A smaller at larger depth",
       "A, B, A′, B′ at every probe", "exponent b of c ∝ p^b", "a single peak of σ_yy at every depth",
       "W/|y| (simulation) at 2·10³ N/m", "W/|y| (elastic, layer_rough)", "W/|y| (elastic, strip_rough)",
       "W/|y| at 20 N/m", "W/|y| at 200 N/m", "W/|y| at 2000 N/m", "W/|y| at 2e+04 N/m", "W/|y| at 2e+05 N/m",
