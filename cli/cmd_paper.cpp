@@ -575,6 +575,17 @@ std::vector<std::string> pngs(const std::string& folder, const std::string& base
   return out;
 }
 
+/// What a figure of figures.py shows, from the start of its file name.
+std::string figure_caption(const std::string& stem) {
+  for (const auto& [prefix, caption] : std::vector<std::pair<std::string, std::string>>{
+           {"fig3a", "Fig. 3a: σ_yy at the probes with A, B, A′, B′"},
+           {"fig4a", "Fig. 4a: static σ_xx, σ_yy, σ_xy profiles and the elastic references"},
+           {"fig4b", "Fig. 4b: the width W against depth with the fitted slopes"},
+           {"spectra", "spectra of the probes and arrival time against distance"}})
+    if (stem.rfind(prefix, 0) == 0) return caption;
+  return stem;
+}
+
 std::string image(const std::string& rel, const std::string& caption) {
   return "![" + caption + "](" + rel + ")\n\n*" + caption + "*\n\n";
 }
@@ -825,8 +836,10 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
   for (std::size_t p = 0; p < np; ++p)
     r << "| " << fmt(kPressures[p]) << " | " << fm(speed[p]) << " | "
       << plan.find(static_cast<int>(p), 1, 0.3, "hybrid")->realizations << " |\n";
-  r << "\n*Spectra and one realisation's events* (`granwave figures` on realisation 0 and on the ensemble):\n\n";
-  for (const auto& png : pngs(figs + "/fig3_4", dir)) r << image(png, fs::path(png).stem().string());
+  r << "\n*One realisation* (`granwave figures` on realisation 0: its probes with the events, its spectra, its "
+       "static profiles and widths):\n\n";
+  for (const auto& png : pngs(figs + "/realisation_0", dir))
+    r << image(png, figure_caption(fs::path(png).stem().string()) + ", realisation 0 (seed " + std::to_string(plan.seed) + ")");
   r << "## Fig. 4: the static response at 2·10³ N/m, L = " << L(1) << "\n\n*Paper:* the elastic solution fits every "
        "component at every depth; W ≈ 1.15 y (simulation), 1.30 y (elastic).\n\n"
        "| reference | W/\\|y\\| | relative RMS of σ_yy |\n| --- | --- | --- |\n| simulation (mean field) | "
@@ -834,8 +847,10 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
   for (const auto& [name, w] : main.elastic_width)
     r << "| " << name << " | " << fmt(w) << " | " << fmt(main.elastic_rms.at(name), 3) << " |\n";
   r << "\nFollows: the " << at(main.summary, {"elastic", "follows"}).dump() << " reference; best joint fit below the "
-    << "force: " << at(main.summary, {"fits", "below", "best"}).dump() << ". (The profile and width figures are those "
-       "of `granwave figures` above.)\n\n";
+    << "force: " << at(main.summary, {"fits", "below", "best"}).dump() << ".\n\n";
+  for (const auto& png : pngs(figs + "/fig4_mean", dir))
+    r << image(png, figure_caption(fs::path(png).stem().string()) + ", mean of " +
+                        std::to_string(plan.find(kMain, 1, 0.3, "hybrid")->realizations) + " realisations");
   r << "## Fig. 5a: frictional grains, rough walls, L = " << L(2) << "\n\n*Paper:* profiles over 20 realisations in "
        "extremely good agreement with the rough-wall elastic solution, no appreciable pressure dependence, W = 1.20 y.\n\n";
   fig("fig5a_profiles.png", "σ_yy l/f at three depths for the five pressures (symbols) and the rough-wall strip solution (lines)");
@@ -980,14 +995,20 @@ std::string find_scenes(const std::string& given) {
 /// ensemble's profiles and widths), and scripts/paper_plots.py for the paper-only plots.
 std::string draw_figures(const Plan& plan, bool quiet) {
   const std::string figs = plan.dir + "/figures";
-  fs::create_directories(figs + "/fig3_4");
   const std::string main = plan.case_dir(*plan.find(kMain, 1, 0.3, "hybrid"));
-  std::vector<std::string> argv{self_path(), "figures", main + "/analysis.h5", main + "/realization_0/run.h5",
-                                main + "/realization_0/analysis.h5", "--out", figs + "/fig3_4", "--formats", "png"};
-  if (quiet) argv.push_back("--quiet");
   std::string note;
-  const int pid = start_program(argv, {}, "", "/proc/self/exe");
-  if (pid < 0 || wait_program(pid) != 0) note += "; `granwave figures` failed (see above)";
+  // The ensemble's mean field (Figs. 4a, 4b), and realisation 0 alone (Fig. 3a, spectra, its own 4a, 4b).
+  for (const auto& [folder, inputs] :
+       {std::pair<std::string, std::vector<std::string>>{"fig4_mean", {main + "/analysis.h5"}},
+        {"realisation_0", {main + "/realization_0/run.h5", main + "/realization_0/analysis.h5"}}}) {
+    fs::create_directories(figs + "/" + folder);
+    std::vector<std::string> argv{self_path(), "figures"};
+    argv.insert(argv.end(), inputs.begin(), inputs.end());
+    argv.insert(argv.end(), {"--out", figs + "/" + folder, "--formats", "png"});
+    if (quiet) argv.push_back("--quiet");
+    const int pid = start_program(argv, {}, "", "/proc/self/exe");
+    if (pid < 0 || wait_program(pid) != 0) note += "; `granwave figures` failed on " + inputs.front() + " (see above)";
+  }
   const std::string script = find_script("paper_plots.py");
   const char* py = std::getenv("GRANWAVE_PYTHON");
   const std::string python = py && *py ? py : "/usr/bin/python3";
