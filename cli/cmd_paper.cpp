@@ -184,8 +184,6 @@ double realisation_cost(const std::string& method, double n) {
   return method == "hybrid" ? 0.4 * std::pow(n / 2500.0, 1.5) : 0.15 * std::pow(n / 2500.0, 1.2);
 }
 
-bool case_complete(const Plan& plan, const Case& c, const std::string& command);
-
 struct Cost {
   double cells = 0, cases = 0;  // [s] CPU of what is left
   int cells_left = 0, realisations_left = 0;

@@ -24,17 +24,6 @@ using granwave::test::slurp;
 
 const std::string kScenes = GRANWAVE_SOURCE_DIR "/scenes/paper";
 
-/// The test scale made once (two processes of one thread: the ctest budget of two cores).
-const fs::path& made() {
-  static const fs::path out = [] {
-    const fs::path d = granwave::test::fresh_dir("paper_cli", "test_scale");
-    const auto r = run_granwave(d, "paper --scale test --no-figures --quiet --jobs 2 --threads 1 --scenes " + kScenes +
-                                       " --out " + (d / "out").string());
-    EXPECT_EQ(r.code, 0) << r.err;
-    return d / "out";
-  }();
-  return out;
-}
 
 /// The rows of report.md's table: the lines between its header and the first blank line.
 std::vector<std::string> table_rows(const std::string& report) {
@@ -66,8 +55,8 @@ std::vector<std::string> cells_of(const std::string& row) {
   return out;
 }
 
-TEST(PaperCli, ReportHasEveryRowWithAVerdict) {
-  const std::string report = slurp(made() / "report.md");
+void report_has_every_row_with_a_verdict(const fs::path& out) {
+  const std::string report = slurp(out / "report.md");
   const auto rows = table_rows(report);
   // Every number and statement of the paper that the report compares (issue 11 §3).
   const std::vector<std::string> expected{
@@ -96,8 +85,8 @@ TEST(PaperCli, ReportHasEveryRowWithAVerdict) {
     EXPECT_NE(report.find(s), std::string::npos) << s;
 }
 
-TEST(PaperCli, CellStatisticsFollowThePressure) {
-  std::ifstream in(made() / "paper.json");
+void cell_statistics_follow_the_pressure(const fs::path& out) {
+  std::ifstream in(out / "paper.json");
   const auto j = nlohmann::json::parse(in);
   ASSERT_EQ(j["cells"].size(), 5u);
   auto v = [&](int p, const char* k) { return j["cells"][p][k]["value"].get<double>(); };
@@ -115,7 +104,7 @@ TEST(PaperCli, CellStatisticsFollowThePressure) {
   }
 }
 
-TEST(PaperCli, DerivedPackingIsWhatPrepareMakes) {
+void derived_packing_is_what_prepare_makes(const fs::path& out) {
   // Realisation 0 of Fig. 5a at 2e3 N/m: the cell of seed 1 tiled 2 × 2 with walls. `prepare` with
   // the same keys must give the same grains to the bit.
   const fs::path d = granwave::test::fresh_dir("paper_cli", "prepare");
@@ -123,25 +112,49 @@ TEST(PaperCli, DerivedPackingIsWhatPrepareMakes) {
                                  "--set packing.tile_y=2 --set packing.walls=true --threads 1 --out " + d.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const auto a = granwave::h5::File::open((d / "packing.h5").string());
-  const auto b = granwave::h5::File::open((made() / "cases/p2e3_L2cell_mu0.3_static/realization_0/packing.h5").string());
+  const auto b = granwave::h5::File::open((out / "cases/p2e3_L2cell_mu0.3_static/realization_0/packing.h5").string());
   for (const char* name : {"/grains/x", "/grains/y", "/grains/radius", "/box"}) EXPECT_EQ(a.read_doubles(name), b.read_doubles(name)) << name;
   EXPECT_EQ(a.read_bytes("/grains/is_wall"), b.read_bytes("/grains/is_wall"));
   EXPECT_EQ(a.read_scalar("/stats/z"), b.read_scalar("/stats/z"));
   EXPECT_EQ(a.read_scalar("/stats/pressure"), b.read_scalar("/stats/pressure"));
 }
 
-TEST(PaperCli, RerunMakesNothingAgain) {
-  const fs::path run = made() / "cases/p2e3_L1cell_mu0.3_hybrid/realization_0/run.h5";
-  const fs::path cell = made() / "cells/p2e1/seed_1/packing.h5";
+void rerun_makes_nothing_again(const fs::path& out) {
+  const fs::path run = out / "cases/p2e3_L1cell_mu0.3_hybrid/realization_0/run.h5";
+  const fs::path cell = out / "cells/p2e1/seed_1/packing.h5";
   ASSERT_TRUE(fs::exists(run) && fs::exists(cell));
   const auto t_run = fs::last_write_time(run), t_cell = fs::last_write_time(cell);
-  const fs::path d = made().parent_path();
-  const auto r = run_granwave(d, "paper --scale test --no-figures --quiet --jobs 2 --threads 1 --scenes " + kScenes +
-                                     " --out " + made().string());
+  const auto r = run_granwave(out.parent_path(), "paper --scale test --no-figures --quiet --jobs 2 --threads 1 --scenes " +
+                                                     kScenes + " --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(fs::last_write_time(run), t_run);
   EXPECT_EQ(fs::last_write_time(cell), t_cell);
-  EXPECT_TRUE(fs::exists(made() / "report.md"));
+  EXPECT_TRUE(fs::exists(out / "report.md"));
+}
+
+// One test: the scale is made once (about a minute of two one-thread processes, the ctest budget
+// of two cores) and every check reads it.
+TEST(PaperCli, TestScaleEndToEnd) {
+  const fs::path d = granwave::test::fresh_dir("paper_cli", "test_scale");
+  const auto r = run_granwave(d, "paper --scale test --no-figures --quiet --jobs 2 --threads 1 --scenes " + kScenes +
+                                     " --out " + (d / "out").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  {
+    SCOPED_TRACE("the report has every row with a verdict");
+    report_has_every_row_with_a_verdict(d / "out");
+  }
+  {
+    SCOPED_TRACE("cell statistics follow the pressure");
+    cell_statistics_follow_the_pressure(d / "out");
+  }
+  {
+    SCOPED_TRACE("a derived packing is what prepare makes");
+    derived_packing_is_what_prepare_makes(d / "out");
+  }
+  {
+    SCOPED_TRACE("a rerun makes nothing again");
+    rerun_makes_nothing_again(d / "out");
+  }
 }
 
 TEST(PaperCli, UnknownScaleIsRefused) {
