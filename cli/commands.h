@@ -14,5 +14,6 @@ void register_green(CLI::App& app);
 void register_info(CLI::App& app);
 void register_export(CLI::App& app);
 void register_trade(CLI::App& app);
+void register_paper(CLI::App& app);
 
 }  // namespace granwave::cli
