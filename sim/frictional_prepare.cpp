@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/compression.h"
 #include "sim/errors.h"
 #include "sim/interrupt.h"
 #include "sim/random.h"
@@ -21,12 +22,6 @@ namespace {
 /// φ of the gas the compression starts from: below the jamming point of any μ (frictionless
 /// bidisperse discs jam near 0.84, infinitely rough ones near 0.77), so it relaxes to no contact.
 constexpr double gas_fraction = 0.70;
-
-double packing_fraction(const Grains& g, const Box& box) {
-  double a = 0.0;
-  for (double r : g.radius) a += M_PI * r * r;
-  return a / box.area();
-}
 
 /// Uniformly random centres (overlaps allowed, relaxed away frictionlessly afterwards), half small
 /// and half large grains in a random order, in a periodic box at φ = gas_fraction.
@@ -45,32 +40,6 @@ void random_gas(const PackingSpec& spec, const Material& mat, Grains& g, Box& bo
     const double x = rng.uniform() * box.lx, y = rng.uniform() * box.ly;
     g.add(x, y, radii[a], mat.density);
   }
-}
-
-/// Affine rescaling of positions and box to the packing fraction phi: an isotropic strain moves
-/// every contact along its normal, so the tangential springs stay as they are.
-void compress_to(Engine& e, double phi) {
-  Grains& g = e.grains();
-  Box box = e.box();
-  const double s = std::sqrt(packing_fraction(g, box) / phi);
-  for (std::size_t a = 0; a < g.size(); ++a) {
-    g.x[a] *= s;
-    g.y[a] *= s;
-  }
-  box.lx *= s;
-  box.ly *= s;
-  e.set_box(box);
-  e.compute_forces();
-}
-
-/// Relative precision of a contact force from positions rounded to ε·L (as prepare.cpp's).
-double round_off_floor(const Engine& e) {
-  const double fbar = e.mean_contact_force();
-  if (fbar <= 0.0) return 0.0;
-  const double r = e.grains().radius[0];
-  const double w = std::pow(fbar / ((2.0 / 3.0) * e.law().cn() * std::sqrt(r)), 2.0 / 3.0);
-  const double L = std::max(e.box().lx, e.box().ly);
-  return 1.5 * 2.0 * std::numeric_limits<double>::epsilon() * L / w;
 }
 
 /// Σ over mobile grains of |F|² + (τ/R)² [N²]: the merit of the Newton's steps.

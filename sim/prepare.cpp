@@ -11,6 +11,7 @@
 
 #include <unistd.h>
 
+#include "sim/compression.h"
 #include "sim/engine.h"
 #include "sim/errors.h"
 #include "sim/frictional_prepare.h"
@@ -68,27 +69,6 @@ void make_gas(const PackingSpec& spec, const Material& mat, Grains& g, Box& box)
   }
 }
 
-double packing_fraction(const Grains& g, const Box& box) {
-  double a = 0.0;
-  for (double r : g.radius) a += M_PI * r * r;
-  return a / box.area();
-}
-
-/// Affine rescaling of positions and box to the packing fraction phi.
-void compress_to(Engine& e, double phi) {
-  Grains& g = e.grains();
-  Box box = e.box();
-  const double s = std::sqrt(packing_fraction(g, box) / phi);
-  for (std::size_t a = 0; a < g.size(); ++a) {
-    g.x[a] *= s;
-    g.y[a] *= s;
-  }
-  box.lx *= s;
-  box.ly *= s;
-  e.set_box(box);
-  e.compute_forces();
-}
-
 /// A grain held by a single contact cannot be in equilibrium but with that contact open; Newton
 /// only shrinks such a force geometrically (w → w/3 per step on f ∝ w^{3/2}), so it stops with
 /// the contact barely closed at ~force_tolerance·⟨f⟩, a contact that any perturbation opens.
@@ -122,19 +102,6 @@ int release_single_contacts(Engine& e) {
   }
   if (moved) e.compute_forces();
   return moved;
-}
-
-/// Relative precision of a contact force from positions rounded to ε·L (L the box size):
-/// δw = 2 ε L over a contact of half overlap w, so δf/f = 1.5 δw/w.
-double round_off_floor(const Engine& e) {
-  const double fbar = e.mean_contact_force();
-  if (fbar <= 0.0) return 0.0;
-  const Grains& g = e.grains();
-  const double r = g.radius[0];
-  // Invert f = (2/3) C_n √R w^{3/2} for the typical half overlap.
-  const double w = std::pow(fbar / ((2.0 / 3.0) * e.law().cn() * std::sqrt(r)), 2.0 / 3.0);
-  const double L = std::max(e.box().lx, e.box().ly);
-  return 1.5 * 2.0 * std::numeric_limits<double>::epsilon() * L / w;
 }
 
 }  // namespace

@@ -1,0 +1,39 @@
+#include "sim/compression.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace granwave {
+
+double packing_fraction(const Grains& g, const Box& box) {
+  double a = 0.0;
+  for (double r : g.radius) a += M_PI * r * r;
+  return a / box.area();
+}
+
+void compress_to(Engine& e, double phi) {
+  Grains& g = e.grains();
+  Box box = e.box();
+  const double s = std::sqrt(packing_fraction(g, box) / phi);
+  for (std::size_t a = 0; a < g.size(); ++a) {
+    g.x[a] *= s;
+    g.y[a] *= s;
+  }
+  box.lx *= s;
+  box.ly *= s;
+  e.set_box(box);
+  e.compute_forces();
+}
+
+double round_off_floor(const Engine& e) {
+  const double fbar = e.mean_contact_force();
+  if (fbar <= 0.0) return 0.0;
+  const double r = e.grains().radius[0];
+  // Invert f = (2/3) C_n √R w^{3/2} for the typical half overlap.
+  const double w = std::pow(fbar / ((2.0 / 3.0) * e.law().cn() * std::sqrt(r)), 2.0 / 3.0);
+  const double L = std::max(e.box().lx, e.box().ly);
+  return 1.5 * 2.0 * std::numeric_limits<double>::epsilon() * L / w;
+}
+
+}  // namespace granwave
