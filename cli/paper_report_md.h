@@ -1,0 +1,20 @@
+#pragma once
+/// `granwave paper`'s report: the gathered numbers against the paper, into <out>/paper.json (for
+/// scripts/paper_plots.py) and <out>/report.md.
+#include <string>
+
+#include "cli/paper_plan.h"
+
+namespace granwave::cli::paper {
+
+/// The cost of making the folder, as the report states it.
+struct Timing {
+  double wall = 0, cpu = 0;              // [s] this command and its children (user + system)
+  double total_wall = 0, total_cpu = 0;  // [s] every invocation into this folder, this one included
+  int invocations = 0;
+};
+
+/// Gathers every case, writes paper.json (for scripts/paper_plots.py) and report.md.
+void write_report(const Plan& plan, const Timing& timing, const std::string& figures_note);
+
+}  // namespace granwave::cli::paper

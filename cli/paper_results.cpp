@@ -1,0 +1,136 @@
+// Gathering `granwave paper`'s numbers from the cells' and ensembles' files.
+#include "cli/paper_results.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include "io/h5.h"
+#include "sim/errors.h"
+
+namespace granwave::cli::paper {
+
+double number(const Json& j) { return j.is_number() ? j.get<double>() : kNaN; }
+const Json& at(const Json& j, const std::vector<std::string>& path) {
+  static const Json null;
+  const Json* p = &j;
+  for (const auto& key : path) {
+    if (!p->is_object() || !p->contains(key)) return null;
+    p = &(*p)[key];
+  }
+  return *p;
+}
+Json read_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot read");
+  try {
+    return Json::parse(in);
+  } catch (const Json::exception& e) {
+    throw InputError(path + ": not JSON: " + e.what());
+  }
+}
+
+CellStats cell_stats(const Plan& plan, int p) {
+  std::vector<double> phi, z, za, rf, pr;
+  for (int k = 0; k < plan.cells[p]; ++k) {
+    const h5::File f = h5::File::open(plan.cell_path(p, k));
+    phi.push_back(f.read_scalar("/stats/phi"));
+    z.push_back(f.read_scalar("/stats/z"));
+    za.push_back(f.read_scalar("/stats/z_all"));
+    rf.push_back(f.read_scalar("/stats/rattlers") / static_cast<double>(f.shape("/grains/x").at(0)));
+    pr.push_back(f.read_scalar("/stats/pressure"));
+  }
+  return {analysis::mean_error(phi), analysis::mean_error(z), analysis::mean_error(za), analysis::mean_error(rf),
+          analysis::mean_error(pr), plan.cells[p]};
+}
+
+CaseResult case_result(const Plan& plan, const Case& c) {
+  const std::string dir = plan.case_dir(c);
+  CaseResult r;
+  r.summary = read_json(dir + "/summary.json");
+  const Json& s = r.summary;
+  const double w = number(at(s, {"statics", "width_slope_below"}));
+  const double we = number(at(s, {"statics", "width_slope_below_error"}));
+  const double wr = number(at(s, {"ensemble", "width_slope_below", "std_error"}));
+  r.width = {w, std::max(std::isfinite(we) ? we : 0.0, std::isfinite(wr) ? wr : 0.0)};
+  r.speed = {number(at(s, {"ensemble", "speed_front_m_per_s", "mean"})),
+             number(at(s, {"ensemble", "speed_front_m_per_s", "std_error"}))};
+  r.single_peak = at(s, {"statics", "single_peak"}).is_boolean() && at(s, {"statics", "single_peak"}).get<bool>();
+  const Json& refs = at(s, {"elastic", "references"});
+  if (refs.is_object())
+    for (const auto& [name, ref] : refs.items()) {
+      r.elastic_width[name] = number(at(ref, {"width_slope_below"}));
+      r.elastic_rms[name] = number(at(ref, {"rms_yy"}));
+    }
+  // The wall shear: the analysed row nearest the bottom wall of the mean field.
+  const h5::File f = h5::File::open(dir + "/analysis.h5");
+  const std::vector<double> y = f.read_doubles("/statics/y");
+  const std::vector<double> xy = f.read_doubles("/statics/sigma_xy");
+  const std::vector<double> xye = f.exists("/statics/sigma_xy_error") ? f.read_doubles("/statics/sigma_xy_error")
+                                                                      : std::vector<double>(xy.size(), 0.0);
+  if (!y.empty()) {
+    const std::size_t row = static_cast<std::size_t>(std::min_element(y.begin(), y.end()) - y.begin());
+    const std::size_t nx = xy.size() / y.size();
+    r.wall_shear = {0.0, 0.0};
+    for (std::size_t i = 0; i < nx; ++i) {
+      const double v = std::abs(xy[row * nx + i]);
+      if (std::isfinite(v) && v > r.wall_shear.value) r.wall_shear = {v, xye[row * nx + i]};
+    }
+  }
+  // Events per probe over the realisations (their own summary.json).
+  if (c.method == "hybrid") {
+    std::vector<std::vector<std::vector<double>>> t, v;  // [probe][kind][realisation]
+    for (int k = 0; k < c.realizations; ++k) {
+      const Json rs = read_json(dir + "/realization_" + std::to_string(k) + "/summary.json");
+      const double force = number(at(rs, {"geometry", "force_N"})), cell = number(at(rs, {"geometry", "cell_m"}));
+      const Json& probes = at(rs, {"waves", "probes"});
+      if (!probes.is_array()) continue;
+      t.resize(std::max(t.size(), probes.size()), std::vector<std::vector<double>>(4));
+      v.resize(t.size(), std::vector<std::vector<double>>(4));
+      r.probe_depth.resize(t.size(), kNaN);
+      for (std::size_t p = 0; p < probes.size(); ++p) {
+        r.probe_depth[p] = -number(probes[p]["y_l"]);
+        const Json& ev = probes[p]["events"];
+        for (std::size_t e = 0; e < ev.size() && e < 4; ++e) {
+          const double time = number(ev[e]["offline_time_s"]), value = number(ev[e]["offline_value_N_per_m"]);
+          if (std::isfinite(time)) t[p][e].push_back(time), v[p][e].push_back(value * cell / force);
+        }
+      }
+    }
+    for (std::size_t p = 0; p < t.size(); ++p) {
+      r.events.emplace_back(), r.event_values.emplace_back();
+      for (int e = 0; e < 4; ++e) {
+        r.events.back().push_back(analysis::mean_error(t[p][e]));
+        r.event_values.back().push_back(analysis::mean_error(v[p][e]));
+      }
+    }
+  }
+  return r;
+}
+
+double profile_difference(const std::string& a_h5, const std::string& b_h5, const std::string& component, double half) {
+  const h5::File fa = h5::File::open(a_h5), fb = h5::File::open(b_h5);
+  const auto xa = fa.read_doubles("/statics/x"), ya = fa.read_doubles("/statics/y"), sa = fa.read_doubles("/statics/" + component);
+  const auto xb = fb.read_doubles("/statics/x"), yb = fb.read_doubles("/statics/y"), sb = fb.read_doubles("/statics/" + component);
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < ya.size(); ++i) {
+    if (ya[i] >= 0) continue;  // below the force
+    std::size_t j = 0;
+    while (j < yb.size() && std::abs(yb[j] - ya[i]) > 0.25) ++j;
+    if (j == yb.size()) continue;
+    for (std::size_t c = 0; c < xa.size(); ++c) {
+      if (std::abs(xa[c]) > half) continue;
+      const auto it = std::lower_bound(xb.begin(), xb.end(), xa[c]);
+      if (it == xb.begin() || it == xb.end()) continue;
+      const std::size_t hi = static_cast<std::size_t>(it - xb.begin()), lo = hi - 1;
+      const double f = (xa[c] - xb[lo]) / (xb[hi] - xb[lo]);
+      const double vb = (1 - f) * sb[j * xb.size() + lo] + f * sb[j * xb.size() + hi];
+      const double va = sa[i * xa.size() + c];
+      if (!std::isfinite(va) || !std::isfinite(vb)) continue;
+      num += (va - vb) * (va - vb), den += vb * vb;
+    }
+  }
+  return den > 0 ? std::sqrt(num / den) : kNaN;
+}
+
+}  // namespace granwave::cli::paper

@@ -1,0 +1,52 @@
+#pragma once
+/// `granwave paper`'s numbers gathered from the files the cells and ensembles wrote: the cells'
+/// statistics (packing.h5), each case's summary.json and analysis.h5, its realisations' events.
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "analysis/paper_report.h"
+#include "cli/paper_plan.h"
+
+namespace granwave::cli::paper {
+
+using analysis::Measured;
+using Json = nlohmann::json;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// A JSON number, NaN if it is not one (null, missing).
+double number(const Json& j);
+/// j[path[0]][path[1]]..., null if any key is missing.
+const Json& at(const Json& j, const std::vector<std::string>& path);
+/// The JSON file at `path`; InputError if unreadable or not JSON.
+Json read_json(const std::string& path);
+
+/// Statistics of the cells of one pressure (Fig. 2).
+struct CellStats {
+  Measured phi, z, z_all, rattler_fraction, pressure;
+  int n = 0;
+};
+CellStats cell_stats(const Plan& plan, int p);
+
+/// The numbers of one finished case.
+struct CaseResult {
+  Json summary;                  // the ensemble's summary.json
+  Measured width;                // W/|y| below the force: mean field's slope, error the larger of its fit error and the realisations' standard error
+  Measured speed;                // front speed over realisations [m/s]
+  std::map<std::string, double> elastic_width;  // W/|y| of each elastic reference
+  std::map<std::string, double> elastic_rms;    // relative RMS of sigma_yy against each
+  bool single_peak = false;
+  Measured wall_shear;           // max_x |sigma_xy| l/f on the row nearest the bottom wall
+  std::vector<std::vector<Measured>> events;  // [probe][A, B, A', B'] time [s]
+  std::vector<std::vector<Measured>> event_values;  // the same, value per unit force [1/l]
+  std::vector<double> probe_depth;               // [l]
+};
+CaseResult case_result(const Plan& plan, const Case& c);
+
+/// ‖a − b‖/‖b‖ of one component over rows at the same depths and |x| ≤ `half` l, b interpolated
+/// linearly onto a's columns (the boxes differ, so do the column centroids).
+double profile_difference(const std::string& a_h5, const std::string& b_h5, const std::string& component, double half);
+
+}  // namespace granwave::cli::paper
