@@ -455,9 +455,12 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
        "50).\n";
   r << "- Every other row marked **no** is at this scale's sizes and realisations: L = " << L(1) << " for Figs. 2-4 "
        "and " << L(2) << " for Fig. 5.\n\n";
+  r << "## Beyond the paper\n\n- The frictional isostatic point (issue 11 §4): packings prepared with friction "
+       "(`packing.friction`) and their stress response against Z − Z_c are in the source tree's "
+       "docs/paper/isostatic.md, made by scripts/isostatic.py.\n\n";
   r << "## Not done here\n\n- The paper's compression-with-shaking preparation as a `prepare` option, and its φ "
-       "(sim/prepare.cpp belongs to another engineer's work in progress).\n- The frictional isostatic point "
-       "(issue 11 §4).\n- The paper's texture tensor and orientational order parameter.\n";
+       "(sim/prepare.cpp belongs to another engineer's work in progress).\n- The paper's texture tensor and "
+       "orientational order parameter.\n";
   io::TextFile f(dir + "/report.md");
   f.write(r.str());
   f.commit();

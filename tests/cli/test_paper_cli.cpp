@@ -81,7 +81,8 @@ void report_has_every_row_with_a_verdict(const fs::path& out) {
   }
   // Every section of the paper is there.
   for (const char* s : {"## Fig. 2", "## Fig. 3", "## Fig. 4", "## Fig. 5a", "## Fig. 5b", "## Finite size",
-                        "## Where granwave differs from the paper, and why", "## Not done here"})
+                        "## Where granwave differs from the paper, and why", "## Beyond the paper",
+                        "## Not done here"})
     EXPECT_NE(report.find(s), std::string::npos) << s;
 }
 
