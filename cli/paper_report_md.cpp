@@ -390,8 +390,7 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
        "for Hertz, set by the stiffness C_n = 4G/(1−ν)); it points to a different pressure or stiffness scale (the "
        "paper quotes 2·10³ N/m as \"10 MPa in 3D\") or size distribution (the paper's R = 0.1 ± 0.01 mm, ours "
        "0.09 and 0.11 mm in equal numbers). The paper's compression with shaking (Makse et al. 2004) is the other "
-       "candidate; it is not in granwave yet (sim/prepare.cpp is another engineer's), so its φ could not be "
-       "measured here.\n";
+       "candidate; granwave has no such preparation yet, so its φ could not be measured here.\n";
   r << "- **W/|y|**: simulation " << fm(main.width) << " against 1.15. The elastic references of the same geometry "
        "give ";
   for (const auto& [name, w] : main.elastic_width) r << name << " " << fmt(w, 3) << ", ";
@@ -458,8 +457,8 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
   r << "## Beyond the paper\n\n- The frictional isostatic point (issue 11 §4): packings prepared with friction "
        "(`packing.friction`) and their stress response against Z − Z_c are in the source tree's "
        "docs/paper/isostatic.md, made by scripts/isostatic.py.\n\n";
-  r << "## Not done here\n\n- The paper's compression-with-shaking preparation as a `prepare` option, and its φ "
-       "(sim/prepare.cpp belongs to another engineer's work in progress).\n- The paper's texture tensor and "
+  r << "## Not done here\n\n- The paper's compression-with-shaking preparation as a `prepare` option, and its φ."
+       "\n- The paper's texture tensor and "
        "orientational order parameter.\n";
   io::TextFile f(dir + "/report.md");
   f.write(r.str());

@@ -99,14 +99,8 @@ void derive_packing(const std::string& cell, const Scene& scene, const std::stri
   pk.stats = measure_packing(pk.grains, pk.box, scene.material, scene.packing.rattler_min_contacts, &pk.rattler);
   pk.stats.pressure = phases.pressure;  // the periodic cell's, as prepare reports it
   pk.stats.wall_seconds = phases.wall_seconds;
-  pk.stats.gas_seconds = phases.gas_seconds;
-  pk.stats.compress_seconds = phases.compress_seconds;
-  pk.stats.servo_seconds = phases.servo_seconds;
-  pk.stats.newton_seconds = phases.newton_seconds;
   pk.stats.outer_iterations = phases.outer_iterations;
-  pk.stats.compress_fire_steps = phases.compress_fire_steps;
-  pk.stats.servo_fire_steps = phases.servo_fire_steps;
-  pk.stats.newton_iterations = phases.newton_iterations;
+  keep_phase_record(pk.stats, phases);
   write_packing_h5(path, pk, scene.material,
                    Provenance{scene.name, resolved_scene_toml(scene), scene.seed, command_line() + " (from " + cell + ")"});
 }

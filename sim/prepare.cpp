@@ -342,6 +342,16 @@ std::vector<std::size_t> spatial_order(const Grains& g, const Box& box) {
   return order;
 }
 
+void keep_phase_record(PackingStats& to, const PackingStats& from) {
+  to.gas_seconds = from.gas_seconds;
+  to.compress_seconds = from.compress_seconds;
+  to.servo_seconds = from.servo_seconds;
+  to.newton_seconds = from.newton_seconds;
+  to.compress_fire_steps = from.compress_fire_steps;
+  to.servo_fire_steps = from.servo_fire_steps;
+  to.newton_iterations = from.newton_iterations;
+}
+
 Packing prepare_packing(const PackingSpec& spec, const Material& material, const ProgressFn& progress) {
   if (spec.friction > 0.0) return prepare_frictional_packing(spec, material, progress);
   using clock = std::chrono::steady_clock;
@@ -501,13 +511,7 @@ Packing prepare_packing(const PackingSpec& spec, const Material& material, const
   // as /contacts in packing.h5 and as `run` measures.
   const PackingStats phases = out.stats;
   out.stats = measure_packing(out.grains, out.box, material, spec.rattler_min_contacts, &out.rattler);
-  out.stats.gas_seconds = phases.gas_seconds;
-  out.stats.compress_seconds = phases.compress_seconds;
-  out.stats.servo_seconds = phases.servo_seconds;
-  out.stats.newton_seconds = phases.newton_seconds;
-  out.stats.compress_fire_steps = phases.compress_fire_steps;
-  out.stats.servo_fire_steps = phases.servo_fire_steps;
-  out.stats.newton_iterations = phases.newton_iterations;
+  keep_phase_record(out.stats, phases);
   out.stats.pressure = cell_pressure;
   out.stats.outer_iterations = outer + 1;
   out.stats.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -115,6 +115,10 @@ void check_packing_spec(const PackingSpec& spec, const Material& material);
 /// frictional preparation instead (sim/frictional_prepare.h). Each phase's time is in the stats.
 Packing prepare_packing(const PackingSpec& spec, const Material& material, const ProgressFn& progress = {});
 
+/// Copies what the preparation recorded of its own phases (the seconds and the work counters of
+/// gas, compress, servo and newton) from `from` into `to`, after `to` was measured anew.
+void keep_phase_record(PackingStats& to, const PackingStats& from);
+
 /// Statistics of a packing at its current state (forces evaluated frictionless).
 PackingStats measure_packing(const Grains& g, const Box& box, const Material& material,
                              int rattler_min_contacts, std::vector<std::uint8_t>* rattler = nullptr);
