@@ -1,10 +1,18 @@
 #include "sim/compression.h"
 
 #include <algorithm>
+#include <utility>
 #include <cmath>
 #include <limits>
 
 namespace granwave {
+
+std::vector<double> bidisperse_radii(const PackingSpec& spec, Random& rng) {
+  std::vector<double> radii(spec.n_grains);
+  for (int a = 0; a < spec.n_grains; ++a) radii[a] = a < spec.n_grains / 2 ? spec.radius_small : spec.radius_large;
+  for (int a = spec.n_grains - 1; a > 0; --a) std::swap(radii[a], radii[rng.below(a + 1)]);  // Fisher–Yates
+  return radii;
+}
 
 double packing_fraction(const Grains& g, const Box& box) {
   double a = 0.0;

@@ -4,8 +4,16 @@
 #include "sim/box.h"
 #include "sim/engine.h"
 #include "sim/grains.h"
+#include "sim/prepare.h"
+#include "sim/random.h"
+
+#include <vector>
 
 namespace granwave {
+
+/// The gas's radii [m]: half spec.radius_small, half spec.radius_large, in a random order
+/// (Fisher–Yates with rng).
+std::vector<double> bidisperse_radii(const PackingSpec& spec, Random& rng);
 
 /// Area fraction φ of the grains in the box [-].
 double packing_fraction(const Grains& g, const Box& box);

@@ -27,9 +27,7 @@ constexpr double gas_fraction = 0.70;
 /// and half large grains in a random order, in a periodic box at φ = gas_fraction.
 void random_gas(const PackingSpec& spec, const Material& mat, Grains& g, Box& box) {
   Random rng(spec.seed);
-  std::vector<double> radii(spec.n_grains);
-  for (int a = 0; a < spec.n_grains; ++a) radii[a] = a < spec.n_grains / 2 ? spec.radius_small : spec.radius_large;
-  for (int a = spec.n_grains - 1; a > 0; --a) std::swap(radii[a], radii[rng.below(a + 1)]);  // Fisher–Yates
+  const std::vector<double> radii = bidisperse_radii(spec, rng);
   double area = 0.0;
   for (double r : radii) area += M_PI * r * r;
   box.lx = std::sqrt(area / gas_fraction / spec.aspect);

@@ -25,9 +25,7 @@ namespace {
 /// Random sequential addition of non-overlapping discs: the initial gas.
 void make_gas(const PackingSpec& spec, const Material& mat, Grains& g, Box& box) {
   Random rng(spec.seed);
-  std::vector<double> radii(spec.n_grains);
-  for (int a = 0; a < spec.n_grains; ++a) radii[a] = a < spec.n_grains / 2 ? spec.radius_small : spec.radius_large;
-  for (int a = spec.n_grains - 1; a > 0; --a) std::swap(radii[a], radii[rng.below(a + 1)]);  // Fisher–Yates
+  const std::vector<double> radii = bidisperse_radii(spec, rng);
   double area = 0.0;
   for (double r : radii) area += M_PI * r * r;
   const double box_area = area / spec.gas_fraction;
