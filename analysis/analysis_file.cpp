@@ -15,6 +15,8 @@
 #include "granwave_version.h"
 #include "io/h5.h"
 #include "io/text_file.h"
+#include "io/folder_lock.h"
+#include "io/result_set.h"
 #include "io/xdmf.h"
 #include "sim/errors.h"
 
@@ -222,12 +224,17 @@ std::vector<std::string> write_analysis(const Analysis& a, const std::string& di
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw InputError(dir + ": cannot create the folder: " + ec.message());
+  const io::FolderLock lock(dir, "analyze");  // the command's own, if it took it first
   const std::string h5 = dir + "/analysis.h5", js = dir + "/summary.json", md = dir + "/report.md";
-  write_h5(a, h5);
+  // One result set: the four files reach their final names together or not at all.
+  io::ResultSet set(dir);
+  const std::string staged = set.stage(h5);
+  write_h5(a, staged);
   // ParaView opens the profiles and the elastic references through analysis.xdmf (it points into analysis.h5).
-  io::write_analysis_xdmf(h5, dir + "/analysis.xdmf");
-  write_text(js, summary_text(a));
-  write_text(md, report_markdown(a));
+  io::write_analysis_xdmf(staged, set.stage(dir + "/analysis.xdmf"), "analysis.h5");
+  write_text(set.stage(js), summary_text(a));
+  write_text(set.stage(md), report_markdown(a));
+  set.commit();
   return {h5, js, md};
 }
 

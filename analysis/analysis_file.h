@@ -9,7 +9,8 @@
 namespace granwave::analysis {
 
 /// Writes <dir>/analysis.h5 (and analysis.xdmf describing it for ParaView), <dir>/summary.json and
-/// <dir>/report.md, each under a temporary name renamed when complete. Returns the paths of the three.
+/// <dir>/report.md as one result set (io::ResultSet: all four replace an earlier analysis together
+/// or none does), under the folder's lock (io::FolderLock). Returns the paths of the three.
 std::vector<std::string> write_analysis(const Analysis& analysis, const std::string& dir);
 
 }  // namespace granwave::analysis

@@ -32,6 +32,15 @@ std::string num(double v) {
 }
 
 void run_analyze(const AnalyzeOptions& o) {
+  std::string dir = o.out;
+  if (dir.empty()) {
+    dir = std::filesystem::path(o.input).parent_path().string();
+    if (dir.empty()) dir = ".";
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw InputError("--out " + dir + ": cannot create the folder: " + ec.message());
+  lock_folder_for_process(dir, "analyze");
   const analysis::RunData run = analysis::read_run(o.input);
   // ν and the event rules come from the scene the run was made with (its root @scene), so the
   // offline events are judged by the rules the online detector used.
@@ -41,11 +50,6 @@ void run_analyze(const AnalyzeOptions& o) {
   apply_threads(threads, scene);
   const analysis::AnalysisOptions options = analysis::analysis_options(scene.events, run.info);
   const analysis::Analysis a = analysis::analyze_run(run, scene.analysis.elastic_nu, options);
-  std::string dir = o.out;
-  if (dir.empty()) {
-    dir = std::filesystem::path(o.input).parent_path().string();
-    if (dir.empty()) dir = ".";
-  }
   const auto paths = analysis::write_analysis(a, dir);
   if (o.quiet) return;
   const analysis::StaticAnalysis& s = a.statics;

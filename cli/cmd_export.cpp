@@ -4,6 +4,7 @@
 #include <map>
 
 #include "cli/commands.h"
+#include "cli/common.h"
 #include "cli/scene.h"
 #include "io/export_source.h"
 #include "io/grain_tables.h"
@@ -42,6 +43,10 @@ void run_export(const ExportOptions& o) {
     char name[512];
     std::snprintf(name, sizeof name, default_names.at(o.format).c_str(), stem.c_str());
     out = (fs::path(o.input).parent_path() / name).string();
+  }
+  {
+    const std::string folder = fs::path(out).parent_path().string();
+    lock_folder_for_process(folder.empty() ? "." : folder, "export");
   }
   std::vector<std::string> wrote{out};
   if (o.format == "xdmf") {

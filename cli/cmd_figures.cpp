@@ -94,6 +94,7 @@ void run_figures(const FiguresOptions& o) {
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throw InputError("--out " + out.string() + ": cannot create the folder: " + ec.message());
+  lock_folder_for_process(out.string(), "figures");
 
   std::vector<std::string> argv{python, script, "--out", out.string()};
   if (o.quiet) argv.push_back("--quiet");

@@ -44,6 +44,7 @@
 #include "cli/scene.h"
 #include "cli/stages.h"
 #include "cli/target_error.h"
+#include "io/folder_lock.h"
 #include "io/h5.h"
 #include "probes/recorder.h"
 #include "sim/errors.h"
@@ -144,6 +145,8 @@ Outcome process(const Realisation& r, bool quiet, Progress& bar, double at, doub
   std::error_code ec;
   fs::create_directories(r.dir, ec);
   if (ec) throw InputError(r.dir + ": cannot create the folder: " + ec.message());
+  // Its own folder's lock (a `green --jobs` process takes it; the parent holds only <out>'s).
+  const io::FolderLock lock(r.dir, "green");
   const std::string run_path = r.dir + "/run.h5", packing_path = r.dir + "/packing.h5";
   std::string done;
   if (!fs::exists(run_path)) {
@@ -432,7 +435,7 @@ double run_green(const GreenOptions& o) {
   const Scene base = load_scene(o.common.input, o.common.sets);
   apply_threads(o.common, base);
   const int n = o.realizations > 0 ? o.realizations : base.analysis.realizations;
-  const std::string dir = output_dir(o.common, base);
+  const std::string dir = output_dir(o.common, base, "");  // locked below where the average is written
   const bool quiet = o.common.quiet;
   if (o.only >= 0) {  // one realisation, in a process of `green --jobs`
     if (o.only >= n)
@@ -447,9 +450,11 @@ double run_green(const GreenOptions& o) {
     if (o.jobs > 1) warn("--jobs " + std::to_string(o.jobs) + " is ignored under mpirun: each rank makes its "
                          "realisations in turn (use more ranks)");
     omp_set_num_threads(threads > 0 ? threads : std::max(1, omp_get_num_procs() / world.node_size()));
+    if (world.rank() == 0) lock_folder_for_process(dir, "green");  // rank 0 writes the average
     make_on_ranks(world, base, dir, n, quiet);
     if (world.rank() != 0) return NAN;
   } else {
+    lock_folder_for_process(dir, "green");  // <out>: the average; each realisation's folder has its own
     const JobSplit split = split_cores(omp_get_num_procs(), n, o.jobs, threads);
     if (o.jobs > 0 && threads > 0 && o.jobs * threads > omp_get_num_procs())
       warn("--jobs " + std::to_string(o.jobs) + " x " + std::to_string(threads) + " threads is more than the " +

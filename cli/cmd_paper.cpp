@@ -39,6 +39,7 @@
 #include "cli/paper_report_md.h"
 #include "cli/paper_results.h"
 #include "cli/paper_run.h"
+#include "io/folder_lock.h"
 #include "io/text_file.h"
 #include "sim/errors.h"
 #include "sim/interrupt.h"
@@ -142,7 +143,7 @@ void run_paper(const PaperOptions& o) {
   fs::create_directories(o.out);
   // Two `paper` runs in one folder would make the same cells and cases side by side; the second
   // is refused before it writes anything (an estimate writes nothing and needs no lock).
-  std::optional<FolderLock> lock;
+  std::optional<io::FolderLock> lock;
   if (!o.estimate_only) lock.emplace(fs::absolute(o.out).lexically_normal().string(), "paper");
   const Plan plan = make_plan(scale, fs::absolute(o.out).lexically_normal().string(),
                               fs::absolute(find_scenes(o.scenes)).string(), o.max_realizations);

@@ -7,7 +7,9 @@
 #include "cli/progress.h"
 #include "cli/scene.h"
 #include "cli/stages.h"
+#include "io/folder_lock.h"
 #include "io/lammps.h"
+#include "io/result_set.h"
 #include "io/packing_io.h"
 #include "sim/errors.h"
 #include "sim/prepare.h"
@@ -78,8 +80,11 @@ std::string write_prepared(const Scene& scene, const Packing& pk, const std::str
                   path.c_str(), pk.stats.mean_force, w_r, hertz_warn_overlap, pk.stats.phi);
     warn(line);
   }
-  write_packing_h5(path, pk, scene.material, prov);
-  if (csv) write_packing_csv(dir + "/packing.csv", pk);
+  // packing.h5 and its CSV are one result set: both replace earlier ones together, or neither does.
+  io::ResultSet set(dir);
+  write_packing_h5(set.stage(path), pk, scene.material, prov);
+  if (csv) write_packing_csv(set.stage(dir + "/packing.csv"), pk);
+  set.commit();
   if (!quiet) {
     int walls = 0;
     for (auto w : pk.grains.is_wall) walls += w;
@@ -92,13 +97,14 @@ std::string write_prepared(const Scene& scene, const Packing& pk, const std::str
 void run_prepare(const PrepareOptions& o) {
   Scene scene = load_scene(o.common.input, o.common.sets);
   apply_threads(o.common, scene);
-  const std::string dir = output_dir(o.common, scene);
+  const std::string dir = output_dir(o.common, scene, "prepare");
   write_prepared(scene, make_packing(scene, o.from, o.common.quiet, o.allow_material_change), dir, o.csv, false);
 }
 
 }  // namespace
 
 std::string stage_prepare(const Scene& scene, const std::string& dir, bool quiet) {
+  const io::FolderLock lock(dir, "prepare");  // the command's own, if it took it
   return write_prepared(scene, make_packing(scene, "", quiet), dir, false, quiet);
 }
 

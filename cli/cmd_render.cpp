@@ -25,6 +25,9 @@
 #include "analysis/options.h"
 #include "analysis/run_data.h"
 #include "analysis/statics.h"
+#include "io/folder_lock.h"
+#include "io/result_set.h"
+#include "io/text_file.h"
 #include "render/colormap.h"
 #include "render/field_map.h"
 #include "render/force_chains.h"
@@ -213,8 +216,9 @@ double film_range(const RunReader& run, StressComponent c, double percentile, co
   return symmetric_range(sample, percentile);
 }
 
-// Removes frame_NNNNN.png left by an earlier, longer film, so the folder holds this film only.
-int remove_stale_frames(const fs::path& dir, std::size_t frames) {
+// frame_NNNNN.png left by an earlier, longer film: superseded by this one, so the folder holds
+// this film only once it is committed.
+int supersede_stale_frames(const fs::path& dir, std::size_t frames, io::ResultSet& set) {
   int removed = 0;
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
@@ -223,7 +227,7 @@ int remove_stale_frames(const fs::path& dir, std::size_t frames) {
     char tail[8] = {0};
     if (name.size() == 15 && std::sscanf(name.c_str(), "frame_%5lu.%3s", &k, tail) == 2 && std::string(tail) == "png" &&
         k >= frames) {
-      fs::remove(entry.path(), ec);
+      set.supersede(entry.path().string());
       ++removed;
     }
   }
@@ -340,6 +344,13 @@ void run_render(const RenderOptions& o) {
   const bool want_frames = o.frames || o.movie;
 
   const std::string& input = o.common.input;
+  const fs::path dir = o.common.out.empty()
+                           ? (fs::path(input).parent_path().empty() ? fs::path(".") : fs::path(input).parent_path())
+                           : fs::path(o.common.out);
+  make_dir(dir);
+  lock_folder_for_process(dir.string(), "render");
+  // Every picture and frame is one result set: all replace the earlier ones together, or none does.
+  io::ResultSet set(dir.string());
   const FileKind kind = detect_file_kind(input);
   std::vector<std::string> notes;
 
@@ -364,9 +375,6 @@ void run_render(const RenderOptions& o) {
   const Size size = size_flag ? *size_flag : Size{settings.width, settings.height};
   const double percentile = settings.percentile;
 
-  const fs::path dir = o.common.out.empty()
-                           ? (fs::path(input).parent_path().empty() ? fs::path(".") : fs::path(input).parent_path())
-                           : fs::path(o.common.out);
   const fs::path pictures = dir / "pictures";
   make_dir(pictures);
   Progress log("render", !o.common.quiet);
@@ -381,7 +389,7 @@ void run_render(const RenderOptions& o) {
   for (const auto& n : notes) log.note(n);
   Written written;
   auto save = [&](const fs::path& path, const Image& image) {
-    write_png(path.string(), image);
+    write_png(set.stage(path.string()), image);
     written.pictures.push_back(path.string());
   };
 
@@ -450,8 +458,8 @@ void run_render(const RenderOptions& o) {
     const fs::path frames_dir = dir / "frames";
     make_dir(frames_dir);
     const std::size_t frames = run->snapshot_count();
-    const int removed = remove_stale_frames(frames_dir, frames);
-    if (removed) log.note("removed " + std::to_string(removed) + " frames left by a longer earlier film");
+    const int removed = supersede_stale_frames(frames_dir, frames, set);
+    if (removed) log.note("removing " + std::to_string(removed) + " frames left by a longer earlier film");
     std::size_t sampled = 0;
     double range = film_range(*run, film_component, percentile, geometry, &sampled);
     std::string scale_note;
@@ -491,7 +499,7 @@ void run_render(const RenderOptions& o) {
                                     : "no front yet";
       style.header = std::string(stamp) + "   " + front + "   frame " + std::to_string(k + 1) + "/" + std::to_string(frames);
       Image image = draw_checked(size, [&] { return draw_field(field, style, size.width, size.height); });
-      writers.push((frames_dir / frame_name(k)).string(), std::move(image));
+      writers.push(set.stage((frames_dir / frame_name(k)).string()), std::move(image));
       bar.update(static_cast<double>(k + 1) / static_cast<double>(frames),
                  "frame " + std::to_string(k + 1) + "/" + std::to_string(frames) + ", " + stamp);
     }
@@ -506,20 +514,30 @@ void run_render(const RenderOptions& o) {
     written.frames = frames;
     written.frames_first = (frames_dir / frame_name(0)).string();
     written.frames_last = (frames_dir / frame_name(frames - 1)).string();
+  }
+  set.commit();
 
-    if (o.movie) {
+  if (o.movie) {
+    const fs::path frames_dir = dir / "frames";
+    {
       const std::string ffmpeg = find_on_path("ffmpeg");
       if (ffmpeg.empty()) {
         std::printf("note            ffmpeg is not installed (not on PATH): movie.mp4 not made; the frames are in %s\n",
                     frames_dir.string().c_str());
       } else {
-        const std::string movie = (pictures / "movie.mp4").string();
+        // From the committed frames, into a temporary name renamed when ffmpeg succeeded.
+        const std::string movie = (pictures / "movie.mp4").string(), tmp = io::temporary_name(movie);
         char fps[32];
         std::snprintf(fps, sizeof fps, "%g", o.fps);
         const int rc = run_program({ffmpeg, "-y", "-loglevel", "error", "-framerate", fps, "-i",
                                     (frames_dir / "frame_%05d.png").string(), "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2",
-                                    "-c:v", "libx264", "-pix_fmt", "yuv420p", movie});
-        if (rc != 0) throw std::runtime_error("ffmpeg failed (exit status " + std::to_string(rc) + ") making " + movie);
+                                    "-c:v", "libx264", "-pix_fmt", "yuv420p", "-f", "mp4", tmp});
+        if (rc != 0) {
+          std::error_code ec;
+          fs::remove(tmp, ec);
+          throw std::runtime_error("ffmpeg failed (exit status " + std::to_string(rc) + ") making " + movie);
+        }
+        io::commit_file(tmp, movie);
         written.movie = movie;
       }
     }

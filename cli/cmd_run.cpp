@@ -17,6 +17,7 @@
 #include "cli/scene.h"
 #include "cli/stages.h"
 #include "cli/target_error.h"
+#include "io/folder_lock.h"
 #include "io/packing_io.h"
 #include "probes/recorder.h"
 #include "io/run_file.h"
@@ -86,6 +87,7 @@ std::string unstable_advice(const RunSpec& rs, double start_overlap, double time
 
 std::string stage_run(const Scene& scene, const std::string& packing_path, const std::string& dir, bool quiet,
                       const RunFlags& flags) {
+  const io::FolderLock lock(dir, "run");  // before anything is read: the command's own, if it took it
   Packing pk = read_packing(packing_path, scene.material.density);
   check_packing_material(pk, scene.material, packing_path, flags.allow_material_change);
   // The run works on the grains in rows of the box (spatial_order: granwave prepare's order), so
@@ -513,7 +515,7 @@ void register_run(CLI::App& app) {
     }
     Scene scene = load_scene(opts->input, sets);
     apply_threads(*opts, scene);
-    const std::string dir = output_dir(*opts, scene);
+    const std::string dir = output_dir(*opts, scene, "run");
     const std::string pk = packing->empty() ? dir + "/packing.h5" : *packing;
     if (!std::filesystem::exists(pk))
       throw InputError(pk + ": no packing; run 'granwave prepare " + opts->input + "' first or pass --packing");

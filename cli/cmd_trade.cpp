@@ -262,8 +262,9 @@ void run_trade(const TradeOptions& o) {
   Scene scene = load_scene(o.common.input, o.common.sets);
   apply_threads(o.common, scene);
   CommonOptions oc = o.common;
-  const std::string dir = oc.out.empty() ? output_dir(oc, scene) + "/trade" : output_dir(oc, scene);
+  const std::string dir = oc.out.empty() ? output_dir(oc, scene, "") + "/trade" : output_dir(oc, scene, "");
   fs::create_directories(dir);
+  lock_folder_for_process(dir, "trade");
   analysis::TradeProvenance prov{resolved_scene_toml(scene), scene.name, command_line(),
                                  static_cast<long>(scene.seed), o.quick, load_average(), 0.0};
   Sweep sw(scene, dir);

@@ -15,9 +15,11 @@
 #include <cstring>
 
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 #include <thread>
 
+#include "io/folder_lock.h"
 #include "sim/errors.h"
 #include "sim/interrupt.h"
 
@@ -54,7 +56,13 @@ void add_common_options(CLI::App* cmd, CommonOptions& o) {
   cmd->add_flag("--quiet", o.quiet, "no progress bar");
 }
 
-std::string output_dir(const CommonOptions& o, const Scene& s) {
+void lock_folder_for_process(const std::string& dir, const std::string& command) {
+  // Held until exit: the command writes the folder to its end; the kernel releases it then.
+  static auto* held = new std::vector<std::unique_ptr<io::FolderLock>>;
+  held->push_back(std::make_unique<io::FolderLock>(dir, command));
+}
+
+std::string output_dir(const CommonOptions& o, const Scene& s, const std::string& command) {
   const std::string dir = o.out.empty() ? "outputs/" + s.name : o.out;
   const std::string flag = o.out.empty() ? "key 'name': outputs/" + s.name : "--out " + dir;
   if (std::filesystem::exists(dir) && !std::filesystem::is_directory(dir))
@@ -62,6 +70,7 @@ std::string output_dir(const CommonOptions& o, const Scene& s) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw InputError(flag + ": cannot create the folder: " + ec.message());
+  if (!command.empty()) lock_folder_for_process(dir, command);
   return dir;
 }
 
@@ -165,34 +174,6 @@ void run_processes(const std::vector<ProcessTask>& tasks, int jobs, const Proces
     }
   }
   if (stopping) throw Interrupted();
-}
-
-FolderLock::FolderLock(const std::string& dir, const std::string& command) {
-  const std::string path = dir + "/.lock";
-  // Close-on-exec: the programs this process starts do not hold the lock after it ends.
-  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw InputError(dir + ": cannot open the lock file " + path + ": " + std::strerror(errno));
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    const int why = errno;
-    char text[32] = {};
-    const ssize_t n = ::pread(fd_, text, sizeof text - 1, 0);
-    ::close(fd_);
-    fd_ = -1;
-    if (why != EWOULDBLOCK) throw InputError(dir + ": cannot lock " + path + ": " + std::strerror(why));
-    const long pid = n > 0 ? std::strtol(text, nullptr, 10) : 0;
-    const std::string who = pid > 0 ? "pid " + std::to_string(pid) : "pid not yet written";
-    throw InputError("--out " + dir + ": another `granwave " + command + "` (" + who + ") is running in this folder (it "
-                     "holds " + path + "); wait for it to end, or stop it" +
-                     (pid > 0 ? " (kill -INT " + std::to_string(pid) + ")" : "") +
-                     " and rerun: a rerun goes on from what it made; or give another --out");
-  }
-  const std::string pid = std::to_string(::getpid()) + "\n";
-  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size()))
-    warn("cannot write the pid into " + path + ": " + std::strerror(errno) + " (the lock holds all the same)");
-}
-
-FolderLock::~FolderLock() {
-  if (fd_ >= 0) ::close(fd_);
 }
 
 std::string command_line() { return g_command; }

@@ -23,8 +23,11 @@ struct CommonOptions {
 CLI::Validator thread_count();
 /// Adds --set, --out, --threads, --quiet to a subcommand.
 void add_common_options(CLI::App* cmd, CommonOptions& o);
-/// Output folder: --out or outputs/<scene name>; created if missing.
-std::string output_dir(const CommonOptions& o, const Scene& s);
+/// Output folder: --out or outputs/<scene name>; created if missing, then locked for the rest of
+/// the process (io::FolderLock, named for `command`; none if empty) before any file in it is touched.
+std::string output_dir(const CommonOptions& o, const Scene& s, const std::string& command);
+/// Locks `dir` (io::FolderLock) until the process ends; for folders a command writes besides its --out.
+void lock_folder_for_process(const std::string& dir, const std::string& command);
 /// Applies the thread count (option, else scene, else all cores).
 void apply_threads(const CommonOptions& o, const Scene& s);
 /// A warning on stderr (also with --quiet): the command goes on.
@@ -67,20 +70,6 @@ struct ProcessEvents {
 /// ended it throws Interrupted. std::runtime_error if a process cannot be started.
 void run_processes(const std::vector<ProcessTask>& tasks, int jobs, const ProcessEvents& on = {});
 
-/// An exclusive flock(2) on `<dir>/.lock`, held while the object lives: the kernel releases it
-/// when the process ends however it ends (a crash or SIGKILL too), so a dead holder's lock never
-/// blocks. The file holds the holder's pid (it is left in place: removing it would race). Throws
-/// InputError naming the folder, `command` and the holder's pid if another process holds it.
-class FolderLock {
- public:
-  FolderLock(const std::string& dir, const std::string& command);
-  ~FolderLock();
-  FolderLock(const FolderLock&) = delete;
-  FolderLock& operator=(const FolderLock&) = delete;
-
- private:
-  int fd_ = -1;
-};
 /// The command line, for provenance.
 std::string command_line();
 void remember_command_line(int argc, char** argv);

@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "io/folder_lock.h"
+#include "io/result_set.h"
 #include "io/text_file.h"
 #include "sim/errors.h"
 
@@ -143,6 +145,10 @@ std::vector<T> read_any(hid_t file, const std::string& name, hid_t type, const s
 }  // namespace
 
 File File::open(const std::string& path) {
+  {
+    const std::string dir = std::filesystem::path(path).parent_path().string();
+    io::settle_folder(dir.empty() ? "." : dir);
+  }
   if (!std::filesystem::exists(path)) throw InputError(path + ": no such file");
   if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError(path + ": not an HDF5 file");
   hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
@@ -151,7 +157,7 @@ File File::open(const std::string& path) {
 }
 
 File File::create(const std::string& path) {
-  const std::string tmp = path + ".tmp";
+  const std::string tmp = io::temporary_name(path);
   hid_t id = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (id < 0) throw IoError(tmp + ": cannot create file: " + hdf5_cause() + " (is the folder writable?)");
   return File(id, path, tmp);

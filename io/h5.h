@@ -9,7 +9,7 @@
 
 namespace granwave::h5 {
 
-/// An HDF5 file. Writers create `<path>.tmp` and `commit()` renames it to its final name; a
+/// An HDF5 file. Writers create a temporary file (io::temporary_name) and `commit()` renames it to its final name; a
 /// writer destroyed without commit removes the temporary file, so no half-written file looks
 /// complete and an earlier file of the final name survives any failure. Every dataset with data
 /// is chunked with a Fletcher32 checksum (a damaged file fails to read, InputError naming it).
@@ -17,8 +17,9 @@ namespace granwave::h5 {
 class File {
  public:
   /// Opens for reading; throws InputError naming the file if it is not a readable HDF5 file.
+  /// A result set whose commit was cut short in its folder is completed first (io::settle_folder).
   static File open(const std::string& path);
-  /// Creates `<path>.tmp` for writing.
+  /// Creates its temporary file for writing.
   static File create(const std::string& path);
   File(File&& o) noexcept;
   File& operator=(File&&) = delete;

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "io/folder_lock.h"
 #include "sim/errors.h"
 
 namespace granwave::io {
@@ -33,7 +34,7 @@ void commit_file(const std::string& tmp, const std::string& path) {
   throw IoError(tmp + ": cannot rename to " + path + ": " + ec.message());
 }
 
-TextFile::TextFile(std::string path) : path_(std::move(path)), tmp_(path_ + ".tmp") {
+TextFile::TextFile(std::string path) : path_(std::move(path)), tmp_(temporary_name(path_)) {
   f_ = std::fopen(tmp_.c_str(), "wb");
   if (!f_) throw IoError(tmp_ + ": cannot create file: " + std::strerror(errno));
 }

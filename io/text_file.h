@@ -1,5 +1,6 @@
 #pragma once
-/// Outputs written under `<path>.tmp` and renamed when complete (DESIGN §5): an existing file of
+/// Outputs written under a temporary name unique to the process (io/folder_lock.h's
+/// temporary_name) and renamed when complete (DESIGN §5): an existing file of
 /// the final name is refused unless overwriting was asked for, and survives any failure. Every
 /// writer of granwave (text, PNG, HDF5) ends through commit_file.
 #include <cstdio>
@@ -19,7 +20,7 @@ bool same_bytes(const std::string& a, const std::string& b);
 
 class TextFile {
  public:
-  /// Creates `<path>.tmp`; IoError naming it if that fails.
+  /// Creates its temporary file; IoError naming it if that fails.
   explicit TextFile(std::string path);
   /// Removes the temporary file unless commit() was called.
   ~TextFile();

@@ -37,7 +37,7 @@ struct Writer {
 
 }  // namespace
 
-void write_run_xdmf(const std::string& run_h5, const std::string& xdmf_path) {
+void write_run_xdmf(const std::string& run_h5, const std::string& xdmf_path, const std::string& h5_name) {
   const RunFile run(run_h5);  // InputError: not a run of this layout
   if (!run.has_static())
     throw InputError(run_h5 + ": has no /static (an interrupted run?); XDMF describes a complete run.h5");
@@ -55,7 +55,7 @@ void write_run_xdmf(const std::string& run_h5, const std::string& xdmf_path) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::absolute(xdmf_path).parent_path();
   TextFile f(xdmf_path);
-  Writer w{f, fs::absolute(run_h5).lexically_proximate(dir).string()};
+  Writer w{f, !h5_name.empty() ? h5_name : fs::absolute(run_h5).lexically_proximate(dir).string()};
   f.printf("<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n");
   f.printf("<!-- granwave run %s: stress [N/m] (response sigma^per - sigma^ref and reference sigma^ref, compression > 0) "
            "on the cell centres [m]; grains as points [m] with radius [m], displacement u [m], velocity [m/s] and "
@@ -154,7 +154,7 @@ void write_run_xdmf(const std::string& run_h5, const std::string& xdmf_path) {
   f.commit();
 }
 
-void write_analysis_xdmf(const std::string& analysis_h5, const std::string& xdmf_path) {
+void write_analysis_xdmf(const std::string& analysis_h5, const std::string& xdmf_path, const std::string& h5_name) {
   const auto in = h5::File::open(analysis_h5);
   for (const char* need : {"/statics/x", "/statics/y", "/statics/sigma_yy"})
     if (!in.exists(need)) throw InputError(analysis_h5 + ": has no " + need + "; not an analysis.h5 with statics");
@@ -164,7 +164,8 @@ void write_analysis_xdmf(const std::string& analysis_h5, const std::string& xdmf
     if (in.exists(std::string("/elastic/") + r + "/sigma_yy")) names.push_back(r);
   namespace fs = std::filesystem;
   TextFile f(xdmf_path);
-  Writer w{f, fs::absolute(analysis_h5).lexically_proximate(fs::absolute(xdmf_path).parent_path()).string()};
+  Writer w{f, !h5_name.empty() ? h5_name
+                               : fs::absolute(analysis_h5).lexically_proximate(fs::absolute(xdmf_path).parent_path()).string()};
   f.printf("<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n");
   f.printf("<!-- granwave analysis %s: static response per unit force sigma l / f [1/l] on the analysed rows, x and y "
            "in units of l from the force (y upward), and the elastic references -->\n",

@@ -19,12 +19,14 @@ namespace granwave::io {
 ///     (/grain_snapshots/position [m]) with radius, is_wall and the vectors displacement [m],
 ///     velocity [m/s] and force_change [N].
 /// InputError naming the file if it lacks what it describes.
-void write_run_xdmf(const std::string& run_h5, const std::string& xdmf_path);
+/// `h5_name` (if given) is the name the XML refers to instead: the final name of a file still
+/// staged (io::ResultSet).
+void write_run_xdmf(const std::string& run_h5, const std::string& xdmf_path, const std::string& h5_name = "");
 
 /// Writes `xdmf_path` describing an analysis.h5: "statics", the analysed rows /statics/sigma_*
 /// (σ·l/f [1/l]) on the rectilinear mesh /statics/x, /statics/y (in l from the force, y upward,
 /// z = 0), and one grid per elastic reference /elastic/<name>/sigma_* on /statics/x and its own
 /// rows /elastic/<name>/y.
-void write_analysis_xdmf(const std::string& analysis_h5, const std::string& xdmf_path);
+void write_analysis_xdmf(const std::string& analysis_h5, const std::string& xdmf_path, const std::string& h5_name = "");
 
 }  // namespace granwave::io

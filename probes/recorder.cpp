@@ -1,9 +1,5 @@
 #include "probes/recorder.h"
 
-#include <fcntl.h>
-#include <sys/file.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -18,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/result_set.h"
 #include "io/text_file.h"
 #include "io/xdmf.h"
 #include "sim/errors.h"
@@ -48,22 +45,6 @@ std::string reference_hash(const ResponseEngine& e) {
   return buf;
 }
 
-// Removes what a killed run (SIGKILL, power loss) left behind, and says so: the file is garbage,
-// but its name tells the user what happened.
-void remove_stale(const std::string& dir) {
-  std::error_code ec;
-  std::vector<std::filesystem::path> stale;
-  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
-    const std::string name = entry.path().filename().string();
-    const bool ours = name.rfind("run.", 0) == 0 || name.rfind("events.", 0) == 0;
-    if (ours && name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0) stale.push_back(entry.path());
-  }
-  for (const auto& p : stale) {
-    std::fprintf(stderr, "granwave: note: removing %s, left by a run that did not finish (killed?)\n", p.c_str());
-    std::filesystem::remove(p, ec);
-  }
-}
-
 // events.jsonl is small: written whole to a temporary file, checked, then renamed.
 void write_events_jsonl(const std::string& path, const std::vector<RunEvent>& events) {
   io::TextFile out(path);
@@ -76,22 +57,6 @@ void write_events_jsonl(const std::string& path, const std::vector<RunEvent>& ev
 }
 }  // namespace
 
-FolderLock::FolderLock(const std::string& dir) : path_(dir + "/.granwave-run.lock") {
-  fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw IoError(path_ + ": cannot create the run lock: " + std::strerror(errno));
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    ::close(fd_);
-    fd_ = -1;
-    throw InputError(dir + ": another granwave run is writing to this folder; wait for it, or give --out another folder");
-  }
-}
-
-FolderLock::~FolderLock() {
-  if (fd_ < 0) return;
-  ::unlink(path_.c_str());
-  ::close(fd_);
-}
-
 template <class T>
 std::vector<T> RunRecorder::in_user_order(const std::vector<T>& v, int per) const {
   if (setup_.user_index.empty()) return v;
@@ -103,8 +68,7 @@ std::vector<T> RunRecorder::in_user_order(const std::vector<T>& v, int per) cons
 
 RunRecorder::RunRecorder(const std::string& dir, const Provenance& prov, const ResponseEngine& e, RecorderSetup setup,
                          const std::vector<std::pair<std::string, double>>& root_attrs)
-    : dir_(dir), lock_(dir), provenance_(prov), reference_hash_(reference_hash(e)), setup_(std::move(setup)) {
-  remove_stale(dir);
+    : dir_(dir), lock_(dir, "run"), provenance_(prov), reference_hash_(reference_hash(e)), setup_(std::move(setup)) {
   const Grains& g = e.reference();
   io::RunReference ref{in_user_order(g.x), in_user_order(g.y), in_user_order(g.radius), in_user_order(g.is_wall), {}, {}, {}};
   const auto& nl = e.neighbors();
@@ -243,21 +207,25 @@ std::string RunRecorder::finish(const ResponseEngine& e, const std::string& stat
   writer_->write_static({fld.xx, fld.yy, fld.xy}, in_user_order(e.ux), in_user_order(e.uy), dfn, dft);
   io::RunWriter::write_events(f, "/events", events_);
   f.attr("/", "status", status);
-  // Only a complete run replaces run.h5 and events.jsonl; any other ends beside them.
+  // Only a complete run replaces run.h5 and events.jsonl; any other ends beside them. Either is
+  // one result set: its files reach their final names together or not at all.
   const bool complete = status == run_file::status_complete;
   const std::string final_path = dir_ + (complete ? "/run.h5" : "/run." + status + ".h5");
-  writer_->commit(final_path);
+  io::ResultSet set(dir_);
+  const std::string staged = set.stage(final_path);
+  writer_->commit(staged);
   // ParaView opens the run as a time series through run.xdmf (it points into run.h5).
-  if (complete) io::write_run_xdmf(final_path, dir_ + "/run.xdmf");
-  write_events_jsonl(dir_ + (complete ? "/events.jsonl" : "/events." + status + ".jsonl"), events_);
-  // The checkpoint is older than what was just written; a completed resume supersedes its source.
-  std::error_code ec;
-  std::filesystem::remove(dir_ + "/" + run_files::checkpoint, ec);
-  if (complete && !resumed_from_.empty()) {
-    std::filesystem::remove(resumed_from_, ec);
-    if (resumed_from_ == dir_ + "/" + run_files::interrupted)
-      std::filesystem::remove(dir_ + "/events." + run_file::status_interrupted + ".jsonl", ec);
-  }
+  if (complete) io::write_run_xdmf(staged, set.stage(dir_ + "/run.xdmf"), "run.h5");
+  write_events_jsonl(set.stage(dir_ + (complete ? "/events.jsonl" : "/events." + status + ".jsonl")), events_);
+  // The checkpoint is older than what was just written; a complete run supersedes the partial
+  // and diagnostic files of earlier runs (a resume's source among them).
+  set.supersede(dir_ + "/" + run_files::checkpoint);
+  if (complete)
+    for (const std::string& s : {run_file::status_interrupted, run_file::status_unstable}) {
+      set.supersede(dir_ + "/run." + s + ".h5");
+      set.supersede(dir_ + "/events." + s + ".jsonl");
+    }
+  set.commit();
   return final_path;
 }
 
@@ -379,7 +347,6 @@ void RunRecorder::resume(const std::string& path, ResponseEngine& e, LoopState& 
   }
   loop.max_work = src.read_attr_double("/resume", "max_work");
   loop.max_ke = src.read_attr_double("/resume", "max_ke");
-  resumed_from_ = path;
 }
 
 }  // namespace granwave

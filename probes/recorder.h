@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "io/folder_lock.h"
 #include "io/h5.h"
 #include "io/packing_io.h"
 #include "io/run_file.h"
@@ -47,25 +48,11 @@ inline const char* const checkpoint = "run.checkpoint.h5";
 inline const char* const interrupted = "run.interrupted.h5";
 }  // namespace run_files
 
-/// An exclusive lock on `<dir>/.granwave-run.lock` for as long as a run writes the folder: a
-/// second run into the same folder is refused (InputError) instead of taking the first one's
-/// temporary files for leftovers. The kernel drops the lock when the process dies, however.
-class FolderLock {
- public:
-  explicit FolderLock(const std::string& dir);
-  ~FolderLock();
-  FolderLock(const FolderLock&) = delete;
-  FolderLock& operator=(const FolderLock&) = delete;
-
- private:
-  std::string path_;
-  int fd_ = -1;
-};
-
 class RunRecorder {
  public:
-  /// Creates `<dir>/run.h5.tmp` and writes the reference, grid and provenance. Temporary files
-  /// left by a killed run are named on stderr and removed.
+  /// Takes the folder's lock (io::FolderLock: shared with the command's, which takes it before
+  /// reading anything), creates the run file under a temporary name and writes the reference,
+  /// grid and provenance.
   RunRecorder(const std::string& dir, const Provenance& provenance, const ResponseEngine& engine,
               RecorderSetup setup, const std::vector<std::pair<std::string, double>>& root_attrs);
   ~RunRecorder();
@@ -84,10 +71,12 @@ class RunRecorder {
   void attribute(const std::string& name, const std::string& value);
   /// Flushes to disk if the last flush is older than `seconds` of wall time.
   void flush_if_due(double seconds = 5.0);
-  /// Writes the final static field, per-contact changes and the event table, then renames the
-  /// file: run.h5 (and run.xdmf describing it) when complete, run.<status>.h5 otherwise (so it never looks complete, and an
-  /// earlier complete run.h5 survives). With `loop` (an interrupted run) the file also holds the
-  /// resume state. Returns the path written.
+  /// Writes the final static field, per-contact changes and the event table, and commits the run
+  /// as one result set (io::ResultSet): run.h5, run.xdmf and events.jsonl when complete (which
+  /// supersede the checkpoint and an earlier run's run.interrupted.h5 / run.unstable.h5 and their
+  /// events), run.<status>.h5 and events.<status>.jsonl otherwise (so it never looks complete,
+  /// and an earlier complete set survives whole). With `loop` (an interrupted run) the file also
+  /// holds the resume state. Returns the path written.
   std::string finish(const ResponseEngine& e, const std::string& status, const LoopState* loop = nullptr);
 
   /// Writes `<dir>/run.checkpoint.h5` atomically: the samples so far and the resume state.
@@ -118,10 +107,9 @@ class RunRecorder {
   std::vector<T> in_user_order(const std::vector<T>& v, int per = 1) const;
 
   std::string dir_;
-  FolderLock lock_;
+  io::FolderLock lock_;
   Provenance provenance_;
   std::string reference_hash_;
-  std::string resumed_from_;
   RecorderSetup setup_;
   std::unique_ptr<io::RunWriter> writer_;
   std::unique_ptr<probes::ResponseStress> stress_;

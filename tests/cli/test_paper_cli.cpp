@@ -134,14 +134,14 @@ void derived_packing_is_what_prepare_makes(const fs::path& out) {
 
 const std::string kTestScale = "paper --scale test --no-figures --quiet --jobs 2 --threads 1 --scenes " + kScenes + " --out ";
 
-/// A process that holds `dir`/.lock as `granwave paper` does (flock, its pid in the file) until it
+/// A process that holds `dir`/.granwave.lock as `granwave paper` does (flock, its pid in the file) until it
 /// is killed; returns its pid once it holds the lock.
 pid_t hold_lock(const fs::path& dir) {
   int ready[2];
   if (::pipe(ready) != 0) return -1;
   const pid_t pid = ::fork();
   if (pid == 0) {
-    const int fd = ::open((dir / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
+    const int fd = ::open((dir / ".granwave.lock").c_str(), O_RDWR | O_CREAT, 0644);
     if (fd < 0 || ::flock(fd, LOCK_EX) != 0) ::_exit(1);
     char text[32];
     const int n = std::snprintf(text, sizeof text, "%d\n", static_cast<int>(::getpid()));
@@ -171,22 +171,22 @@ std::set<std::string> listing(const fs::path& dir) {
 }
 
 // A folder held by another `paper`: exit 2, the folder and the holder's pid named, nothing written
-// or lost (the folder's files and the holder's pid in .lock as they were).
+// or lost (the folder's files and the holder's pid in .granwave.lock as they were).
 TEST(PaperCli, SecondPaperInAHeldFolderIsRefusedAndWritesNothing) {
   const fs::path out = granwave::test::fresh_dir("paper_cli", "held") / "out";
   fs::create_directories(out);
   { std::ofstream(out / "earlier.txt") << "made before"; }
   const pid_t holder = hold_lock(out);
   ASSERT_GT(holder, 0);
-  const std::string lock_before = slurp(out / ".lock");
+  const std::string lock_before = slurp(out / ".granwave.lock");
   const auto r = run_granwave(out.parent_path(), kTestScale + out.string());
   EXPECT_EQ(kill_hard(holder), SIGKILL);
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find(out.string()), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("pid " + std::to_string(holder)), std::string::npos) << r.err;
-  EXPECT_EQ(listing(out), (std::set<std::string>{".lock", "earlier.txt"}));
+  EXPECT_EQ(listing(out), (std::set<std::string>{".granwave.lock", "earlier.txt"}));
   EXPECT_EQ(slurp(out / "earlier.txt"), "made before");
-  EXPECT_EQ(slurp(out / ".lock"), lock_before);
+  EXPECT_EQ(slurp(out / ".granwave.lock"), lock_before);
 }
 
 /// Starts `granwave paper` at the test scale into `out` in the background; its pid.
@@ -233,7 +233,7 @@ TEST(PaperCli, TestScaleEndToEnd) {
     SCOPED_TRACE("a second paper into the folder is refused while the first runs");
     // The first holds the lock once its pid is in .lock (it takes the lock before writing anything).
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (slurp(d / "out/.lock") != std::to_string(first) + "\n" && std::chrono::steady_clock::now() < until)
+    while (slurp(d / "out/.granwave.lock") != std::to_string(first) + "\n" && std::chrono::steady_clock::now() < until)
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     const auto second = run_granwave(d, kTestScale + (d / "out").string());
     EXPECT_EQ(second.code, 2) << second.err;

@@ -98,7 +98,8 @@ TEST(ResumeCli, KilledAndResumedFromTheCheckpointGivesTheSameBits) {
   ASSERT_FALSE(fs::exists(f.b / "run.interrupted.h5"));
   r = run_granwave(f.b, run_b + " --resume");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.err.find("run.h5.tmp"), std::string::npos) << "the killed run's leftover is named: " << r.err;
+  EXPECT_NE(r.err.find("removing " + (f.b / "run.h5.").string()), std::string::npos)
+      << "the killed run's leftover is named: " << r.err;
   EXPECT_TRUE(same_bits((f.a / "run.h5").string(), (f.b / "run.h5").string()));
   EXPECT_FALSE(fs::exists(f.b / "run.checkpoint.h5"));
 }

@@ -25,6 +25,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
+/// Whether `dir` holds a temporary file of `name` (name.<pid>-<hex>.tmp, io::temporary_name).
+bool has_temporary(const std::string& dir, const std::string& name) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string f = e.path().filename().string();
+    if (f.rfind(name + ".", 0) == 0 && f.size() > 4 && f.compare(f.size() - 4, 4, ".tmp") == 0) return true;
+  }
+  return false;
+}
+
 std::string tmp_dir(const std::string& name) {
   const fs::path p = fs::temp_directory_path() / ("granwave_run_cli_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(p);
@@ -59,7 +69,7 @@ TEST(RunCli, RecordsACompleteRunFile) {
   EXPECT_EQ(s.size(), 2 * t.size());
   EXPECT_FALSE(f.read_strings("/events/kind").empty());
   EXPECT_TRUE(fs::exists(dir + "/events.jsonl"));
-  EXPECT_FALSE(fs::exists(dir + "/run.h5.tmp"));
+  EXPECT_FALSE(has_temporary(dir, "run.h5"));
   fs::remove_all(dir);
 }
 
@@ -78,7 +88,7 @@ TEST(RunCli, InterruptedRunExits130AndKeepsAReadableFile) {
     _exit(127);
   }
   // Wait until the run has started recording, then interrupt it.
-  for (int i = 0; i < 300 && !fs::exists(dir + "/run.h5.tmp"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  for (int i = 0; i < 300 && !has_temporary(dir, "run.h5"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   kill(pid, SIGINT);
   int st = 0;
@@ -211,7 +221,7 @@ TEST_P(RerunSignal, InterruptedRerunKeepsTheCompleteRun) {
                          "run.residual_tolerance=1e-300", "--set", "probes.every=200000"},
                         dir + "/stderr.txt");
   ASSERT_GT(c.pid, 0);
-  for (int i = 0; i < 600 && !fs::exists(dir + "/run.h5.tmp"); ++i)
+  for (int i = 0; i < 600 && !has_temporary(dir, "run.h5"); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   std::this_thread::sleep_for(std::chrono::milliseconds(1000));
   kill(c.pid, sig);
@@ -226,7 +236,7 @@ TEST_P(RerunSignal, InterruptedRerunKeepsTheCompleteRun) {
   EXPECT_TRUE(slurp(dir + "/run.h5") == old_run) << "the complete run.h5 was replaced or damaged";
   EXPECT_TRUE(slurp(dir + "/events.jsonl") == old_events);
   EXPECT_TRUE(fs::exists(dir + "/events.interrupted.jsonl"));
-  EXPECT_FALSE(fs::exists(dir + "/run.h5.tmp"));
+  EXPECT_FALSE(has_temporary(dir, "run.h5"));
   auto f = granwave::h5::File::open(dir + "/run.interrupted.h5");
   EXPECT_EQ(f.read_attr_string("/", "status"), "interrupted");
   EXPECT_GE(f.read_doubles("/probes/time").size(), 1u);
@@ -270,7 +280,7 @@ TEST(RunCli, LeftoverTemporaryFileIsNamedAndRemoved) {
   EXPECT_EQ(wait_exit(c), 0);
   const std::string err = slurp(c.err_file);
   EXPECT_NE(err.find(dir + "/run.h5.tmp"), std::string::npos) << err;
-  EXPECT_FALSE(fs::exists(dir + "/run.h5.tmp"));
+  EXPECT_FALSE(has_temporary(dir, "run.h5"));
   fs::remove_all(dir);
 }
 
@@ -284,11 +294,11 @@ TEST(RunCli, WriteFailureIsAnIoErrorThatKeepsTheEarlierRun) {
   const int code = wait_exit(c);
   const std::string err = slurp(c.err_file);
   EXPECT_EQ(code, 4) << err;
-  EXPECT_NE(err.find(dir + "/run.h5.tmp"), std::string::npos) << err;
+  EXPECT_NE(err.find(dir + "/run.h5."), std::string::npos) << err;
   EXPECT_NE(err.find(std::strerror(EFBIG)), std::string::npos) << err;
   EXPECT_EQ(err.find("internal error"), std::string::npos) << err;
   EXPECT_TRUE(slurp(dir + "/run.h5") == old_run);
-  EXPECT_FALSE(fs::exists(dir + "/run.h5.tmp"));
+  EXPECT_FALSE(has_temporary(dir, "run.h5"));
   fs::remove_all(dir);
 }
 
@@ -304,10 +314,10 @@ TEST(RunCli, FullDiskIsAnIoError) {
   const Child c = spawn({"run", dir + "/scene.toml", "--out", disk, "--packing", dir + "/packing.h5"}, dir + "/stderr.txt");
   const int code = wait_exit(c);
   const std::string err = slurp(c.err_file);
-  const bool left = fs::exists(disk + "/run.h5") || fs::exists(disk + "/run.h5.tmp");
+  const bool left = fs::exists(disk + "/run.h5") || has_temporary(disk, "run.h5");
   std::system(("umount " + disk).c_str());
   EXPECT_EQ(code, 4) << err;
-  EXPECT_NE(err.find(disk + "/run.h5.tmp"), std::string::npos) << err;
+  EXPECT_NE(err.find(disk + "/run.h5."), std::string::npos) << err;
   EXPECT_NE(err.find(std::strerror(ENOSPC)), std::string::npos) << err;
   EXPECT_FALSE(left);
   fs::remove_all(dir);
@@ -356,15 +366,17 @@ TEST(RunCli, SecondRunIntoTheSameFolderIsRefused) {
   const Child first = spawn({"run", scene, "--out", dir, "--set", "run.max_time=1e-3", "--set",
                              "run.residual_tolerance=1e-300", "--quiet"},
                             dir + "/first.txt");
-  for (int i = 0; i < 600 && !fs::exists(dir + "/run.h5.tmp"); ++i)
+  for (int i = 0; i < 600 && !has_temporary(dir, "run.h5"); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  ASSERT_TRUE(fs::exists(dir + "/run.h5.tmp"));
+  ASSERT_TRUE(has_temporary(dir, "run.h5"));
   const Child second = spawn({"run", scene, "--out", dir, "--quiet"}, dir + "/second.txt");
   EXPECT_EQ(wait_exit(second), 2);
-  EXPECT_NE(slurp(dir + "/second.txt").find("another granwave run is writing to this folder"), std::string::npos)
+  EXPECT_NE(slurp(dir + "/second.txt").find(dir + ": another granwave (pid " + std::to_string(first.pid) +
+                                            ") is writing to this folder"),
+            std::string::npos)
       << slurp(dir + "/second.txt");
-  EXPECT_TRUE(fs::exists(dir + "/run.h5.tmp"));  // the first run's file is untouched
+  EXPECT_TRUE(has_temporary(dir, "run.h5"));  // the first run's file is untouched
   EXPECT_EQ(wait_exit(first), 0) << slurp(dir + "/first.txt");
-  EXPECT_FALSE(fs::exists(dir + "/.granwave-run.lock"));
+  EXPECT_TRUE(fs::exists(dir + "/.granwave.lock"));  // never removed: every run locks the same file
   fs::remove_all(dir);
 }
