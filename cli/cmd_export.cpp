@@ -45,8 +45,10 @@ void run_export(const ExportOptions& o) {
     out = (fs::path(o.input).parent_path() / name).string();
   }
   {
+    // A missing folder is not created: the write then fails as such (exit 4).
     const std::string folder = fs::path(out).parent_path().string();
-    lock_folder_for_process(folder.empty() ? "." : folder, "export");
+    std::error_code ec;
+    if (fs::is_directory(folder.empty() ? "." : folder, ec)) lock_folder_for_process(folder.empty() ? "." : folder, "export");
   }
   std::vector<std::string> wrote{out};
   if (o.format == "xdmf") {

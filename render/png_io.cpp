@@ -27,7 +27,7 @@ void write_png(const std::string& path, const Image& image) {
   // the format), never tIME: the bytes depend on the pixels alone.
   const int ok = png_image_write_to_stdio(&png, file.stream(), 0, image.rgba.data(),
                                           static_cast<png_int_32>(image.width * 4), nullptr);
-  if (!ok) throw IoError(path + ".tmp: write failed: " + png.message);  // ~TextFile removes it
+  if (!ok) throw IoError(path + ": write failed: " + png.message);  // ~TextFile removes its temporary
   file.commit();
 }
 

@@ -6,7 +6,7 @@
 
 namespace granwave::render {
 
-/// Writes `image` as an 8-bit RGBA PNG. The file is written to "<path>.tmp" and renamed
+/// Writes `image` as an 8-bit RGBA PNG. The file is written to a temporary name and renamed
 /// over `path` when complete, so a crash never leaves a truncated PNG under the real name.
 /// Throws std::runtime_error on any failure (the temporary file is removed).
 void write_png(const std::string& path, const Image& image);

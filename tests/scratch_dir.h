@@ -30,6 +30,20 @@ inline ::testing::Environment* remove_scratch_at_exit(const std::string& suite) 
   return ::testing::AddGlobalTestEnvironment(new Remove(suite));
 }
 
+/// Whether a temporary file of `path` is left beside it: `<path>.<pid>-<hex>.tmp`
+/// (io::temporary_name) or the fixed `<path>.tmp` of earlier versions.
+inline bool has_temporary_of(const std::string& path) {
+  const std::filesystem::path p(path);
+  const std::filesystem::path dir = p.parent_path().empty() ? std::filesystem::path(".") : p.parent_path();
+  const std::string name = p.filename().string();
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string f = e.path().filename().string();
+    if (f.rfind(name + ".", 0) == 0 && f.size() > 4 && f.compare(f.size() - 4, 4, ".tmp") == 0) return true;
+  }
+  return false;
+}
+
 /// A fresh, empty folder `name` under the suite's root.
 inline std::filesystem::path fresh_dir(const std::string& suite, const std::string& name) {
   const auto d = scratch_root(suite) / name;

@@ -80,7 +80,7 @@ TEST(ReadRun, SyntheticRunGeometryFieldAndEvents) {
   const fs::path dir = temp_dir("read");
   gt::SyntheticRun spec;
   const ga::ResponseField truth = gt::write_synthetic_run((dir / "run.h5").string(), spec);
-  ASSERT_FALSE(fs::exists(dir / "run.h5.tmp"));
+  ASSERT_FALSE(granwave::test::has_temporary_of((dir / "run.h5").string()));
   const ga::RunData run = ga::read_run((dir / "run.h5").string());
   EXPECT_EQ(run.info.status, "complete");
   EXPECT_NEAR(run.info.lx, 41 * spec.cell, 1e-12);

@@ -48,10 +48,12 @@ std::string replace_all(std::string s, const std::string& from, const std::strin
 }
 
 /// Every regular file under `dir`, relative to it.
+/// The files under `dir` but the output folders' lock files (io/folder_lock.h: taken, empty of
+/// results, before a command reads its input; they hold only the last holder's pid).
 std::vector<std::string> files_under(const fs::path& dir) {
   std::vector<std::string> out;
   for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (!e.is_directory()) out.push_back(fs::relative(e.path(), dir).string());
+    if (!e.is_directory() && e.path().filename() != ".granwave.lock") out.push_back(fs::relative(e.path(), dir).string());
   return out;
 }
 

@@ -50,7 +50,7 @@ TEST(H5Write, AnEarlierFileSurvivesUntilTheNewOneIsCommitted) {
     EXPECT_TRUE(slurp(path) == old);
   }  // destroyed without commit: the temporary file goes, the old one stays
   EXPECT_TRUE(slurp(path) == old);
-  EXPECT_FALSE(fs::exists(path + ".tmp"));
+  EXPECT_FALSE(granwave::test::has_temporary_of(path));
   {
     h5::File f = h5::File::create(path);
     f.write("/x", ramp(30), "m", "new, kept aside");
@@ -152,10 +152,10 @@ TEST(H5Write, WriteFailureIsAnIoErrorAndNoCrash) {
   ASSERT_TRUE(WIFEXITED(st)) << "killed by signal " << (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
   ASSERT_EQ(WEXITSTATUS(st), 0) << "10: not reached, 11: no error, 12: not an IoError";
   const std::string msg = slurp(msg_file);
-  EXPECT_NE(msg.find(path + ".tmp"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(path + "."), std::string::npos) << msg;
   EXPECT_NE(msg.find(std::strerror(EFBIG)), std::string::npos) << msg;
   EXPECT_FALSE(fs::exists(path));
-  EXPECT_FALSE(fs::exists(path + ".tmp"));
+  EXPECT_FALSE(granwave::test::has_temporary_of(path));
 }
 
 }  // namespace

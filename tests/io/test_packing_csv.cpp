@@ -40,7 +40,7 @@ TEST(PackingCsv, RoundTripIsBitIdenticalAndKeepsTheWalls) {
   const fs::path d = test::fresh_dir("packing_csv", "roundtrip");
   const Packing pk = four_grains();
   write_packing_csv((d / "p.csv").string(), pk);
-  EXPECT_FALSE(fs::exists(d / "p.csv.tmp"));
+  EXPECT_FALSE(granwave::test::has_temporary_of((d / "p.csv").string()));
   const double rho = 1000;  // another density than the writer's: masses follow the reader's
   const Packing back = read_packing_csv((d / "p.csv").string(), rho);
   ASSERT_EQ(back.grains.size(), pk.grains.size());

@@ -8,6 +8,7 @@
 
 #include "render/png_io.h"
 #include "render_test_util.h"
+#include "../scratch_dir.h"
 
 namespace granwave::render {
 namespace {
@@ -30,7 +31,7 @@ TEST(PngIo, RoundTripKeepsSizeAndPixels) {
   const Image img = test_pattern(37, 23);  // odd sizes catch row-stride mistakes
   const std::string path = (dir / "pattern.png").string();
   write_png(path, img);
-  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+  EXPECT_FALSE(granwave::test::has_temporary_of(path));
   const Image back = read_png(path);
   EXPECT_EQ(back.width, 37);
   EXPECT_EQ(back.height, 23);
