@@ -231,7 +231,7 @@ TEST(PaperCli, TestScaleEndToEnd) {
   ASSERT_GT(first, 0);
   {
     SCOPED_TRACE("a second paper into the folder is refused while the first runs");
-    // The first holds the lock once its pid is in .lock (it takes the lock before writing anything).
+    // The first holds the lock once its pid is in .granwave.lock (it takes the lock before writing anything).
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
     while (slurp(d / "out/.granwave.lock") != std::to_string(first) + "\n" && std::chrono::steady_clock::now() < until)
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
