@@ -14,6 +14,7 @@
 
 #include "analysis/elastic.h"
 #include "cli/commands.h"
+#include "cli/common.h"
 #include "granwave_version.h"
 #include "io/h5.h"
 #include "io/text_file.h"
@@ -47,6 +48,10 @@ std::string fmt(double v) {
   return s.str();
 }
 
+/// The largest grid elastic makes: 1e7 points are ~0.24 GB of stresses in memory and ~0.6 GB of
+/// CSV; the paper's largest box (L = 120 l, H = 60 l, step 0.5 l) is 1.4e4.
+constexpr double kMaxGridPoints = 1e7;
+
 /// Checks every value, naming the flag; returns the problem to solve.
 ElasticProblem resolve(const ElasticOptions& o, bool force_height_given) {
   auto fail = [](const std::string& msg) { throw InputError(msg); };
@@ -62,6 +67,21 @@ ElasticProblem resolve(const ElasticOptions& o, bool force_height_given) {
   if (o.modes < 0) fail("--modes must be >= 0 (0 = automatic), got " + std::to_string(o.modes));
   if (!(std::isfinite(o.step) && o.step > 0 && o.step <= o.width))
     fail("--step must satisfy 0 < step <= width (in l), got " + fmt(o.step));
+  // The grid is every integer depth times width/step + 1 points, three stresses each, kept in
+  // memory and written twice (CSV ~60 bytes a point): its size is known before any work, so a
+  // grid that would not fit (or whose depth count overflows an integer) is refused here.
+  const double depth_count = std::floor(o.height), point_count = std::floor(o.width / o.step) + 1;
+  if (depth_count > kMaxGridPoints)
+    fail("--height " + fmt(o.height) + " l means " + fmt(depth_count) + " integer depths, more than the " +
+         fmt(kMaxGridPoints) + " grid points elastic writes; lower --height");
+  if (point_count > kMaxGridPoints)
+    fail("--width " + fmt(o.width) + " l / --step " + fmt(o.step) + " l means " + fmt(point_count) +
+         " points in x, more than the " + fmt(kMaxGridPoints) + " grid points elastic writes; lower --width or raise --step");
+  if (depth_count * point_count > kMaxGridPoints)
+    fail("--height " + fmt(o.height) + " l with --width " + fmt(o.width) + " l / --step " + fmt(o.step) + " l is " +
+         fmt(depth_count) + " depths x " + fmt(point_count) + " points = " + fmt(depth_count * point_count) +
+         " grid points (~" + fmt(std::ceil(depth_count * point_count * 84e-9)) + " GB in memory and files), more "
+         "than the " + fmt(kMaxGridPoints) + " elastic writes; lower --height or --width, or raise --step");
   if (force_height_given) {
     if (p.kind != ElasticProblem::Kind::Strip) fail("--force-height applies to --problem strip only");
     if (!(o.force_height > 0 && o.force_height < o.height))
@@ -140,6 +160,7 @@ void write_h5(const fs::path& path, const elastic::StressProfile& r, const Elast
 
 void run(const ElasticOptions& o, bool force_height_given) {
   const ElasticProblem p = resolve(o, force_height_given);
+  check_out_folder(o.out, "--out " + o.out, false);  // before the solve
   const std::vector<double> depths = integer_depths(p);
   if (depths.empty()) throw InputError("--height: no integer depth lies inside the body");
   const std::vector<double> x = elastic::grid(p.width, o.step);
@@ -147,9 +168,7 @@ void run(const ElasticOptions& o, bool force_height_given) {
   const std::string params = describe(p, o.problem, o.walls);
 
   const fs::path dir(o.out);
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw InputError("--out: cannot create directory " + dir.string() + ": " + ec.message());
+  check_out_folder(o.out, "--out " + o.out);
   // Each under a temporary name until complete.
   write_csv(dir / "elastic.csv", r, params);
   write_h5(dir / "elastic.h5", r, p, o.problem, o.walls, params);

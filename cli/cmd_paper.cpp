@@ -139,7 +139,7 @@ void run_paper(const PaperOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const double cpu0 = children_cpu_seconds();
   const Scale scale = scale_of(o.scale);
-  fs::create_directories(o.out);
+  check_out_folder(o.out, "--out " + o.out, !o.estimate_only);  // an estimate writes nothing
   // Two `paper` runs in one folder would make the same cells and cases side by side; the second
   // is refused before it writes anything (an estimate writes nothing and needs no lock).
   std::optional<FolderLock> lock;

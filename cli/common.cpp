@@ -54,14 +54,33 @@ void add_common_options(CLI::App* cmd, CommonOptions& o) {
   cmd->add_flag("--quiet", o.quiet, "no progress bar");
 }
 
+void check_out_folder(const std::string& dir, const std::string& flag, bool create) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status link = fs::symlink_status(dir, ec);
+  const fs::file_status target = fs::status(dir, ec);
+  if (ec == std::errc::too_many_symbolic_link_levels)
+    throw InputError(flag + ": a loop of symbolic links (" + ec.message() + ")");
+  if (ec && ec != std::errc::no_such_file_or_directory)  // ENOTDIR, EACCES, ...
+    throw InputError(flag + ": " + ec.message());
+  if (fs::is_symlink(link) && !fs::exists(target))
+    throw InputError(flag + ": a symbolic link to " + fs::read_symlink(dir, ec).string() + ", which does not exist");
+  if (fs::exists(target) && !fs::is_directory(target)) throw InputError(flag + ": exists and is not a folder");
+  if (!create) return;
+  fs::create_directories(dir, ec);
+  // Made or not writable for want of rights or a writable file system: the I/O error (4) the
+  // first write would give, before any work; any other reason is in the path given (2).
+  const bool io = ec == std::errc::read_only_file_system || ec == std::errc::permission_denied ||
+                  ec == std::errc::operation_not_permitted || ec == std::errc::no_space_on_device;
+  if (ec && io) throw IoError(flag + ": cannot create the folder: " + ec.message());
+  if (ec) throw InputError(flag + ": cannot create the folder: " + ec.message());
+  if (::access(dir.c_str(), W_OK) != 0)
+    throw IoError(flag + ": cannot write in the folder: " + std::string(std::strerror(errno)));
+}
+
 std::string output_dir(const CommonOptions& o, const Scene& s) {
   const std::string dir = o.out.empty() ? "outputs/" + s.name : o.out;
-  const std::string flag = o.out.empty() ? "key 'name': outputs/" + s.name : "--out " + dir;
-  if (std::filesystem::exists(dir) && !std::filesystem::is_directory(dir))
-    throw InputError(flag + ": exists and is not a folder");
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw InputError(flag + ": cannot create the folder: " + ec.message());
+  check_out_folder(dir, o.out.empty() ? "key 'name': outputs/" + s.name : "--out " + dir);
   return dir;
 }
 

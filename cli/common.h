@@ -25,6 +25,11 @@ CLI::Validator thread_count();
 void add_common_options(CLI::App* cmd, CommonOptions& o);
 /// Output folder: --out or outputs/<scene name>; created if missing.
 std::string output_dir(const CommonOptions& o, const Scene& s);
+/// Creates output folder `dir` (named `flag` in messages: "--out DIR") unless `create` is false,
+/// after checking it can be one: a dangling symbolic link, a loop of them or a file is bad input
+/// (2); a folder that cannot be made or written (read-only file system, permissions) an I/O
+/// error (4), both before any work.
+void check_out_folder(const std::string& dir, const std::string& flag, bool create = true);
 /// Applies the thread count (option, else scene, else all cores).
 void apply_threads(const CommonOptions& o, const Scene& s);
 /// A warning on stderr (also with --quiet): the command goes on.
