@@ -43,6 +43,14 @@ void run_export(const ExportOptions& o) {
     std::snprintf(name, sizeof name, default_names.at(o.format).c_str(), stem.c_str());
     out = (fs::path(o.input).parent_path() / name).string();
   }
+  // Written over its own input, even with --force, the export would destroy what it reads.
+  auto refuse_own_input = [&](const std::string& path) {
+    std::error_code ec;
+    if (fs::equivalent(path, o.input, ec))
+      throw InputError("--out: " + path + " is the input file " + o.input +
+                       " itself; the export would overwrite what it reads (choose another --out)");
+  };
+  refuse_own_input(out);
   std::vector<std::string> wrote{out};
   if (o.format == "xdmf") {
     auto write = [&](const std::string& path) {
@@ -83,6 +91,7 @@ void run_export(const ExportOptions& o) {
       std::string prefix = fs::path(out).stem().string();
       if (prefix.rfind("in.", 0) == 0) prefix = prefix.substr(3);
       const std::string data = (fs::path(out).parent_path() / (prefix + ".data")).string();
+      refuse_own_input(data);
       io::refuse_existing(data, o.force);
       io::write_lammps_data(data, src);
       io::write_lammps_input(out, fs::path(data).filename().string(), src);
