@@ -451,6 +451,10 @@ double run_green(const GreenOptions& o) {
     if (world.rank() != 0) return NAN;
   } else {
     const JobSplit split = split_cores(omp_get_num_procs(), n, o.jobs, threads);
+    if (o.jobs > max_jobs(omp_get_num_procs()))
+      warn("--jobs " + std::to_string(o.jobs) + " is capped at " + std::to_string(max_jobs(omp_get_num_procs())) +
+           " processes (4 x the " + std::to_string(omp_get_num_procs()) + " cores): more would only share them, each "
+           "with its own packing in memory");
     if (o.jobs > 0 && threads > 0 && o.jobs * threads > omp_get_num_procs())
       warn("--jobs " + std::to_string(o.jobs) + " x " + std::to_string(threads) + " threads is more than the " +
            std::to_string(omp_get_num_procs()) + " cores: the jobs share them");
@@ -572,11 +576,13 @@ void run_green_to_target(GreenOptions o) {
 
 }  // namespace
 
+int max_jobs(int cores) { return 4 * std::max(cores, 1); }
+
 JobSplit split_cores(int cores, int realizations, int jobs, int threads) {
   cores = std::max(cores, 1);
   JobSplit s;
   s.jobs = jobs > 0 ? jobs : threads > 0 ? std::max(1, cores / threads) : cores;
-  s.jobs = std::max(1, std::min(s.jobs, realizations));
+  s.jobs = std::max(1, std::min({s.jobs, realizations, max_jobs(cores)}));
   s.threads = threads > 0 ? threads : std::max(1, cores / s.jobs);
   return s;
 }

@@ -96,6 +96,9 @@ TEST(GreenSplit, JobsTimesThreadsFitTheCoresAndUseThem) {
   EXPECT_EQ(both.jobs, 3);
   EXPECT_EQ(both.threads, 2);
   EXPECT_EQ(split_cores(2, 1, 5, 0).jobs, 1);
+  // --jobs 100000 started that many processes: capped at 4 x the cores (the command warns).
+  EXPECT_EQ(split_cores(2, 100000, 100000, 0).jobs, 8);
+  EXPECT_EQ(split_cores(2, 100000, 100000, 1).jobs, 8);
 }
 
 TEST(GreenCli, JobsGiveTheSerialRealisationsBitForBit) {
