@@ -1,6 +1,8 @@
 #include "cli/target_error.h"
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 #include "analysis/trade_file.h"
@@ -13,6 +15,12 @@ void add_target_options(CLI::App* cmd, TargetOptions& o) {
                   "choose the fastest settings (run.dt_safety, the equilibrium tolerances, run.method, probes.every"
                   "; green: and the realisations) whose measured relative error in --quantity stays below this, from "
                   "a trade table (granwave trade); --set keys still win")
+      ->check(CLI::Validator(
+          [](std::string& v) {  // CLI::Range lets NaN through (every comparison with it is false)
+            const double e = std::strtod(v.c_str(), nullptr);
+            return std::isfinite(e) ? std::string() : "must be a finite number, got " + v;
+          },
+          "FINITE"))
       ->check(CLI::Range(1e-12, 10.0));
   cmd->add_option("--quantity", o.quantity, "what --target-error bounds: W (W/y), profile (sigma_yy, relative L2), "
                                             "arrival (A and B times) or speed")
