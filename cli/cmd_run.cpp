@@ -17,6 +17,7 @@
 #include "cli/scene.h"
 #include "cli/stages.h"
 #include "cli/target_error.h"
+#include "io/h5.h"
 #include "io/packing_io.h"
 #include "probes/recorder.h"
 #include "io/run_file.h"
@@ -143,6 +144,20 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   opt.damping_rot = rs.damping_rot;
   opt.normal_dashpot = rs.normal_dashpot;
   ResponseEngine eng(pk.grains, pk.box, mat, opt);
+  if (rs.timestep > 0.0) {
+    // Past 2/omega_max velocity Verlet amplifies the stiffest mode every step: the run either blows
+    // up or, at a timestep far past it, flies apart between samples and "completes" with a wrong
+    // answer. Refused before any step, with the bound.
+    const double bound = eng.stability_bound();
+    if (!(rs.timestep <= bound)) {
+      std::ostringstream o;
+      o << "key 'run.timestep': " << rs.timestep << " s is past the stability bound 2/omega_max = " << bound
+        << " s of this packing's contacts (velocity Verlet, omega_max the contact network's frequency bound); use at "
+           "most " << bound << " s, or 0 to derive it from run.dt_safety (" << rs.dt_safety << ": "
+        << bound * M_PI * rs.dt_safety << " s)";
+      throw InputError(o.str());
+    }
+  }
   if (!pk.springs.empty()) {
     // A frictional preparation: the reference is in equilibrium with its springs, which the run
     // takes up (dynamic: the springs' change from them; static: the sticking stiffness about the
@@ -332,6 +347,19 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   LoopState loop;
   if (flags.resume) {
     const std::string from = RunRecorder::resume_source(dir);
+    {
+      // Only the keys that shape the run must match: render.*, analysis.*, threads (resume
+      // notes another count), name and run.checkpoint_every do not change its bits.
+      const std::string stored = h5::File::open(from).read_attr_string("/", "scene");
+      const auto diff = scene_differences(parse_scene(stored, from + " (scene attribute)"), scene,
+                                          {"render", "analysis", "threads", "name", "run.checkpoint_every"});
+      if (!diff.empty()) {
+        std::string list;
+        for (const auto& d : diff) list += (list.empty() ? "" : "; ") + d;
+        throw InputError(from + ": was recorded with another resolved scene: " + list +
+                         "; resume needs the same values of the keys that shape the run");
+      }
+    }
     rec.resume(from, eng, loop);
     if (!quiet) std::printf("resuming       %s at step %ld (t = %.4g s)\n", from.c_str(), eng.steps(), eng.time());
   } else {

@@ -336,9 +336,8 @@ void RunRecorder::resume(const std::string& path, ResponseEngine& e, LoopState& 
   const h5::File src = h5::File::open(path);
   io::check_layout(src);
   if (!src.has_attr("/resume", "step")) throw InputError(path + ": holds no resume state");
-  if (src.read_attr_string("/", "scene") != provenance_.scene_text)
-    throw InputError(path + ": was recorded with another resolved scene (compare its 'scene' attribute with the "
-                            "scene and --set options now); resume needs the same scene");
+  // The scene is compared key by key by the caller (cli/cmd_run.cpp), which knows the keys that
+  // do not shape the run.
   if (src.read_attr_string("/resume", "reference_hash") != reference_hash_)
     throw InputError(path + ": was recorded on another packing; resume needs the same packing");
   const long threads = static_cast<long>(src.read_attr_double("/resume", "threads"));

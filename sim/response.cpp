@@ -45,6 +45,10 @@ ResponseEngine::ResponseEngine(const Grains& reference, const Box& box, const Ma
   compute_forces();
 }
 
+double ResponseEngine::stability_bound() const {
+  return safe_timestep(ref_, reference_network(), opt_.friction, 1.0 / M_PI);
+}
+
 void ResponseEngine::rebuild() {
   // Pairs from the current positions x_ref + u; reference quantities always from x_ref.
   Grains cur = ref_;

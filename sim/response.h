@@ -109,6 +109,9 @@ class ResponseEngine {
   const NeighborList& neighbors() const { return nl_; }
   const HertzMindlin& law() const { return law_; }
   double timestep() const { return opt_.dt; }
+  /// The largest timestep velocity Verlet is stable at on the reference network: 2 / ω_max, ω_max
+  /// its frequency bound (safe_timestep at dt_safety = 1/π, sim/stiffness.h) [s].
+  double stability_bound() const;
   void set_timestep(double dt) { opt_.dt = dt; }
   double damping() const { return opt_.damping; }
   bool friction() const { return opt_.friction; }

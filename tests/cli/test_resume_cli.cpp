@@ -120,6 +120,7 @@ TEST(ResumeCli, NothingToResumeOrAnotherSceneOrPackingIsRefused) {
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("run.interrupted.h5"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("another resolved scene"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("key 'run.friction' = 0.3 there, 0.2 now"), std::string::npos) << "names the key: " << r.err;
   const fs::path other = granwave::test::fresh_dir("resume_cli", "refuse_other");
   ASSERT_EQ(run_granwave(other, "prepare " + f.scene.string() + " --out " + other.string() + " --set seed=4").code, 0);
   r = run_granwave(f.b, run_b + " --packing " + (other / "packing.h5").string() + " --resume");
@@ -127,6 +128,11 @@ TEST(ResumeCli, NothingToResumeOrAnotherSceneOrPackingIsRefused) {
   EXPECT_NE(r.err.find("another packing"), std::string::npos) << r.err;
   EXPECT_TRUE(slurp(f.b / "run.interrupted.h5") == before) << "a refused resume changes nothing";
   EXPECT_FALSE(fs::exists(f.b / "run.h5"));
+  // Keys that do not shape the run may differ (--set threads as --threads does): it resumes.
+  r = run_granwave(f.b, run_b + " --packing " + pk +
+                            " --resume --set render.width=512 --set analysis.elastic_nu=0.3 --set threads=1");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(f.b / "run.h5"));
 }
 
 }  // namespace

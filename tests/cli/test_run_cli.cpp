@@ -105,11 +105,12 @@ TEST(RunCli, MissingPackingIsBadInput) {
 }  // namespace
 
 namespace {
-// A timestep far beyond the Verlet limit (ω·dt ≫ 2) blows up: the run stops with exit code 3,
-// a message, and a diagnostic file that does not look complete.
+// A force of 1e3 <f> drives the grain through its neighbours: the run stops with exit code 3,
+// a message, and a diagnostic file that does not look complete. (A timestep past the Verlet
+// limit is refused before any step: test_bad_input_cli.cpp.)
 TEST(RunCli, UnstableRunExits3WithADiagnosticFile) {
   const std::string dir = tmp_dir("unstable");
-  const std::string scene = write_scene(dir, "[run]\ntimestep = 3e-7\n");
+  const std::string scene = write_scene(dir, "[run]\nforce_amplitude = 1e3\n");
   ASSERT_EQ(run(std::string(GRANWAVE_BINARY) + " prepare " + scene + " --out " + dir), 0);
   EXPECT_EQ(run(std::string(GRANWAVE_BINARY) + " run " + scene + " --out " + dir), 3);
   EXPECT_FALSE(fs::exists(dir + "/run.h5"));
@@ -254,7 +255,7 @@ TEST(RunCli, PrepareStopsOnSigterm) {
 TEST(RunCli, UnstableRerunKeepsTheCompleteRun) {
   const std::string dir = complete_run("rerun_unstable");
   const std::string old_run = slurp(dir + "/run.h5"), old_events = slurp(dir + "/events.jsonl");
-  EXPECT_EQ(run(std::string(GRANWAVE_BINARY) + " run " + dir + "/scene.toml --out " + dir + " --set run.timestep=3e-7"), 3);
+  EXPECT_EQ(run(std::string(GRANWAVE_BINARY) + " run " + dir + "/scene.toml --out " + dir + " --set run.force_amplitude=1e3"), 3);
   EXPECT_TRUE(slurp(dir + "/run.h5") == old_run);
   EXPECT_TRUE(slurp(dir + "/events.jsonl") == old_events);
   EXPECT_TRUE(fs::exists(dir + "/run.unstable.h5"));
