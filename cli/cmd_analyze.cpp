@@ -32,6 +32,7 @@ std::string num(double v) {
 }
 
 void run_analyze(const AnalyzeOptions& o) {
+  check_set_sections(o.sets, {"analysis", "events", "threads"}, "analyze");
   const analysis::RunData run = analysis::read_run(o.input);
   // ν and the event rules come from the scene the run was made with (its root @scene), so the
   // offline events are judged by the rules the online detector used.

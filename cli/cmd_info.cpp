@@ -69,6 +69,11 @@ void register_info(CLI::App& app) {
     if (ext == ".h5") {
       if (!opts->sets.empty()) throw InputError("--set applies to a scene input, not to " + opts->input);
       auto f = h5::File::open(opts->input);
+      bool granwave_file = f.has_attr("/", "granwave_version");
+      for (const char* g : {"/grains", "/reference", "/probes", "/events", "/waves", "/statics"}) granwave_file |= f.exists(g);
+      if (!granwave_file)
+        throw InputError(opts->input + ": an HDF5 file, but not one of granwave's: no granwave_version attribute and "
+                         "none of /grains (packing.h5), /reference, /probes (run.h5), /statics (analysis.h5)");
       for (const char* a : {"granwave_version", "git_hash", "scene_name", "seed", "command"}) {
         if (!f.has_attr("/", a)) continue;
         if (std::string(a) == "seed")

@@ -51,6 +51,10 @@ Packing make_packing(const Scene& scene, const std::string& from, bool quiet, bo
     check_packing_material(pk, scene.material, from, allow_material_change);
     check_memory(run_memory_bytes(static_cast<double>(pk.grains.size())), "importing " + from);
     pk.stats = measure_packing(pk.grains, pk.box, scene.material, scene.packing.rattler_min_contacts, &pk.rattler);
+    // `run` needs <f> for its force and a mobile grain to apply it to: refused here, not there.
+    if (!(pk.stats.mean_force > 0.0))
+      throw InputError(from + ": " + std::to_string(pk.grains.size()) +
+                       " grain(s) with no force-bearing contact (<f> = 0 N): not a jammed packing, no force scale");
     return pk;
   }
   PackingSpec spec = scene.packing;
@@ -61,6 +65,12 @@ Packing make_packing(const Scene& scene, const std::string& from, bool quiet, bo
     bar.update(stage == "servo" ? f : 0.0, stage);
   });
   bar.finish();
+  std::size_t mobile = 0;
+  for (auto w : pk.grains.is_wall) mobile += !w;
+  if (mobile == 0)
+    throw InputError("key 'packing.wall_thickness': the walls froze all " + std::to_string(pk.grains.size()) +
+                     " grains of the packing (box " + std::to_string(pk.box.ly) + " m high); thinner walls leave "
+                     "mobile grains between them");
   return pk;
 }
 

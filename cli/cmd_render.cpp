@@ -75,6 +75,7 @@ Size parse_size(const std::string& text) {
 // --set applied on top. A stored scene this version cannot read falls back to the defaults.
 RenderSpec render_settings(const std::string& stored_scene, const std::string& origin,
                            const std::vector<std::string>& sets, std::vector<std::string>& notes) {
+  check_set_sections(sets, {"render"}, "render");
   if (!stored_scene.empty()) {
     try {
       return parse_scene(stored_scene, origin + " (stored scene)", sets).render;

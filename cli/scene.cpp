@@ -102,7 +102,9 @@ std::vector<Key> keys_of(Scene& s) {
       nonneg({"run.damping", &s.run.damping, "1/s", "global viscous damping on translation"}),
       nonneg({"run.damping_rot", &s.run.damping_rot, "1/s", "global viscous damping on rotation"}),
       range({"run.normal_dashpot", &s.run.normal_dashpot, "-", "contact dashpot, fraction of critical"}, 0.0, 1.0),
-      nonneg({"run.force_amplitude", &s.run.force_amplitude, "-", "point force f / <f>"}),
+      // Beyond 1e3 <f> the grain is shot through the packing in a few steps, and the run crawls
+      // through ever larger pair lists and stress cells before any check can see it.
+      range({"run.force_amplitude", &s.run.force_amplitude, "-", "point force f / <f>"}, 0.0, 1e3),
       range({"run.force_angle", &s.run.force_angle, "deg", "direction of the force from +x (-90 = down)"}, -360, 360),
       range({"run.force_grain", &s.run.force_grain, "-", "grain index, -1 = nearest the centre"}, -1, 1e9),
       pos({"run.max_time", &s.run.max_time, "s", "simulated time limit"}),
@@ -233,6 +235,16 @@ void validate(const Scene& s, const std::string& origin) {
   auto bad = [&](const std::string& m) { throw InputError(origin + ": " + m); };
   if (s.packing.radius_small > s.packing.radius_large)
     bad("key 'packing.radius_small' must not exceed 'packing.radius_large'");
+  // Both radii come from a bidisperse mixture: a ratio past 10 (an imported packing's radii must
+  // lie within 0.1 .. 10 x their median) makes cells of the small grains' size hold the large
+  // ones, and the preparation runs for long before it fails.
+  if (s.packing.radius_large > 10.0 * s.packing.radius_small) {
+    std::ostringstream m;
+    m << "key 'packing.radius_large': " << s.packing.radius_large << " m is "
+      << s.packing.radius_large / s.packing.radius_small << " x packing.radius_small = " << s.packing.radius_small
+      << " m; the two radii may differ by at most 10 x";
+    bad(m.str());
+  }
   if (s.packing.start_fraction <= s.packing.gas_fraction)
     bad("key 'packing.start_fraction' must exceed 'packing.gas_fraction'");
   if (s.packing.protocol != "quench" && s.packing.protocol != "shake")
@@ -264,6 +276,9 @@ Scene parse_scene(const std::string& text, const std::string& origin, const std:
     throw InputError(where(origin, e.source()) + ": TOML syntax: " + std::string(e.description()));
   }
   for (const auto& o : overrides) {
+    // TOML would read a second line as a second key, which the snippet below then drops.
+    if (o.find_first_of("\r\n") != std::string::npos)
+      throw InputError("--set '" + o + "': holds a line break; give one key=value per --set");
     const auto eq = o.find('=');
     if (eq == std::string::npos || eq == 0) throw InputError("--set '" + o + "': expected key=value");
     const std::string key = o.substr(0, eq);
@@ -342,6 +357,47 @@ std::string resolved_scene_toml(const Scene& scene) {
     o << "  # [" << k.unit << "] " << k.help << "\n";
   }
   return o.str();
+}
+
+std::vector<std::string> scene_differences(const Scene& was, const Scene& now, const std::vector<std::string>& ignore) {
+  Scene a = was, b = now;
+  const auto ka = keys_of(a), kb = keys_of(b);
+  auto text = [](const Key& k) {
+    std::ostringstream o;
+    o.precision(17);
+    std::visit([&](auto* p) { o << *p; }, k.target);
+    return o.str();
+  };
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < ka.size() && i < kb.size(); ++i) {
+    const std::string& key = ka[i].name;
+    const std::string sec = key.substr(0, key.find('.'));
+    if (std::find(ignore.begin(), ignore.end(), sec) != ignore.end()) continue;
+    if (std::find(ignore.begin(), ignore.end(), key) != ignore.end()) continue;
+    const std::string x = text(ka[i]), y = text(kb[i]);
+    if (x != y) out.push_back("key '" + key + "' = " + x + " there, " + y + " now");
+  }
+  return out;
+}
+
+void check_set_sections(const std::vector<std::string>& overrides, const std::vector<std::string>& sections,
+                        const std::string& command) {
+  Scene s;
+  const auto keys = keys_of(s);
+  for (const auto& o : overrides) {
+    const std::string key = o.substr(0, o.find('='));
+    bool known = false;
+    for (const auto& k : keys) known |= k.name == key;
+    if (!known) continue;  // parse_scene names it, with a did-you-mean
+    const auto dot = key.find('.');
+    const std::string sec = dot == std::string::npos ? key : key.substr(0, dot);
+    if (std::find(sections.begin(), sections.end(), sec) != sections.end()) continue;
+    std::string list;
+    for (const auto& x : sections) list += (list.empty() ? "" : ", ") + x + (x == "threads" ? "" : ".*");
+    throw InputError("--set '" + o + "': " + command + " reads only the keys " + list + " of the stored scene; key '" +
+                     key + "' does not change what it does (it was fixed when the file was made: rerun the stage "
+                     "that uses it)");
+  }
 }
 
 std::string scene_key_reference() {

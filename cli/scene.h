@@ -40,6 +40,14 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
 Scene parse_scene(const std::string& text, const std::string& origin, const std::vector<std::string>& overrides = {});
 /// The fully resolved scene as TOML, every key with its unit: stored in every output file.
 std::string resolved_scene_toml(const Scene& s);
+/// The keys whose values differ between scenes `was` and `now`, outside `ignore` (sections such
+/// as "render", or top-level keys such as "threads"), each as "key 'k' = <was> there, <now> now".
+std::vector<std::string> scene_differences(const Scene& was, const Scene& now, const std::vector<std::string>& ignore);
+/// Refuses a --set of a known key outside `sections` (e.g. {"render"}): a command that reads a
+/// finished file uses only those keys, and any other would be ignored without a word. `command`
+/// names it in the message.
+void check_set_sections(const std::vector<std::string>& overrides, const std::vector<std::string>& sections,
+                        const std::string& command);
 /// One line per key: `key = default  # [unit] help` (for `--help` and the README).
 std::string scene_key_reference();
 

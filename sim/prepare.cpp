@@ -244,12 +244,32 @@ void check_packing_spec(const PackingSpec& spec, const Material& material) {
   const double side = side_rel * spec.radius_large;  // [m]
   if (side_rel <= 4.0) {
     const double n_min = std::floor(16.0 * spec.radius_large * spec.radius_large * phi_max * stretch / (M_PI * r2)) + 1;
+    if (!(n_min <= 1e8)) {  // no packing.n_grains helps: the aspect is at fault
+      std::snprintf(buf, sizeof buf,
+                    "key 'packing.aspect': %.3g makes the shorter side of the periodic cell under 4 R_large for any "
+                    "packing.n_grains up to 1e8 (it would need n_grains >= %.3g); use an aspect nearer 1",
+                    spec.aspect, n_min);
+      throw InputError(buf);
+    }
     std::snprintf(buf, sizeof buf,
                   "key 'packing.n_grains': %d grains make a periodic cell of side %.3g m at phi = %.2f, not more than "
                   "4 R_large = %.3g m: a grain would touch two periodic images of one neighbour, which the pair list "
                   "(minimum image) cannot represent; use n_grains >= %.0f for these radii and aspect",
                   spec.n_grains, side, phi_max, 4.0 * spec.radius_large, n_min);
     throw InputError(buf);
+  }
+  if (spec.walls) {
+    // The two frozen layers must leave grains between them: with the loosest cell the servo
+    // makes (phi ~ 0.8, the tallest box), walls of 2 t or more freeze every grain.
+    const double t = spec.wall_thickness > 0.0 ? spec.wall_thickness : 2.0 * spec.radius_large;
+    const double height = std::sqrt(spec.n_grains * M_PI * r2 * spec.aspect / 0.8) * spec.tile_y;  // [m]
+    if (2.0 * t >= height) {
+      std::snprintf(buf, sizeof buf,
+                    "key 'packing.wall_thickness': %.3g m at top and bottom freezes every grain of a box ~%.3g m "
+                    "high (packing.n_grains, aspect, tile_y); leave mobile grains between the walls: at most ~%.3g m",
+                    t, height, 0.25 * height);
+      throw InputError(buf);
+    }
   }
   const double n_total = static_cast<double>(spec.n_grains) * spec.tile_x * spec.tile_y;
   std::snprintf(buf, sizeof buf, "preparing packing.n_grains x tile_x x tile_y = %.4g grains", n_total);
