@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "io/h5.h"
 #include "io/packing_io.h"
 #include "tests/scratch_dir.h"
 
@@ -134,7 +135,21 @@ Inputs make_inputs() {
     ls[2].back() = '2';
     variant("wall2.csv", ls);
   }
+  variant("one.csv", {lines[0], lines[1], lines[2]});
+  const std::string lmp_head = "title\n\n2 atoms\n4 atom types\n0 0.003 xlo xhi\n0 0.003 ylo yhi\n-0.5 0.5 zlo zhi\n\n"
+                               "Atoms # sphere\n\n";
+  write(g / "type7.data", lmp_head + "1 7 2e-4 2500 1e-3 1e-3 0\n2 1 2e-4 2500 2e-3 2e-3 0\n");
+  write(g / "dup_id.data", lmp_head + "1 1 2e-4 2500 1e-3 1e-3 0\n1 1 2e-4 2500 2e-3 2e-3 0\n");
+  write(g / "no_atoms.data", lmp_head);
   write(g / "notes.txt", "not a packing\n");
+  {  // an HDF5 file of someone else's
+    granwave::h5::File f = granwave::h5::File::create((g / "other.h5").string());
+    f.write("/data", std::vector<double>{1.0, 2.0}, "1", "not granwave's");
+    f.commit();
+  }
+  fs::create_symlink(g / "nowhere", g / "dangling");
+  fs::create_symlink(g / "loop2", g / "loop1");
+  fs::create_symlink(g / "loop1", g / "loop2");
   write(g / "garbage.h5", "hello, not HDF5\n");
   write(g / "trunc.h5", slurp(g / "packing.h5").substr(0, 3000));
   write(g / "empty.toml", "");
@@ -233,8 +248,37 @@ std::vector<Case> table(const Inputs& in) {
       {"run_keeps_earlier_result", R + "--set run.max_time=1e300", 2, {"run.max_time"}, {"out/run.h5"}, true},
       {"force_1e3_mean", R + "--set run.force_amplitude=1e3", 3, {"lower run.force_amplitude"}, unstable, false,
        {"dt_safety"}},
-      {"timestep_too_large", R + "--set run.timestep=1e-5", 3, {"run.timestep = 1e-05 s is too large"}, unstable, false,
+      // a user timestep past 2/omega_max: refused before any step, with the bound (1e-4 and 2.5
+      // ran to "complete" with half the right W/|y|; 1e300 failed in the coarse-graining)
+      {"timestep_too_large", R + "--set run.timestep=1e-5", 2, {"key 'run.timestep'", "stability bound"}, {}, false,
        {"force_amplitude"}},
+      {"timestep_1e-4", R + "--set run.timestep=1e-4", 2, {"key 'run.timestep'", "stability bound 2/omega_max ="}},
+      {"timestep_2.5", R + "--set run.timestep=2.5", 2, {"key 'run.timestep'", "stability bound"}},
+      {"timestep_1e300", R + "--set run.timestep=1e300", 2, {"key 'run.timestep'", "stability bound"}, {}, false,
+       {"coarse-graining"}},
+      // a force past 1e3 <f> ran on for ever (1e5: slower and slower; 1e7: deaf to SIGTERM)
+      {"force_1e5_mean", R + "--set run.force_amplitude=1e5", 2, {"run.force_amplitude", "<= 1000"}},
+      {"force_1e7_mean", R + "--set run.force_amplitude=1e7", 2, {"run.force_amplitude", "<= 1000"}},
+      {"force_1e300_mean", R + "--set run.force_amplitude=1e300", 2, {"run.force_amplitude", "<= 1000"}},
+      {"target_error_nan", R + "--target-error nan", 2, {"--target-error", "finite"}},
+      // preparations that would freeze every grain, blame the wrong key, or run long to fail
+      {"wall_thickness_huge", P + "--set packing.wall_thickness=1e300", 2, {"packing.wall_thickness", "every grain"}},
+      {"aspect_huge", P + "--set packing.aspect=1e300", 2, {"key 'packing.aspect'"}, {}, false,
+       {"key 'packing.n_grains'"}},
+      {"radii_ratio", P + "--set packing.radius_large=1 --set packing.radius_small=9e-5", 2,
+       {"key 'packing.radius_large'", "10 x"}},
+      {"lammps_unknown_type", P + "--from {g}/type7.data", 2, {"type7.data:11:", "atom type 7"}},
+      {"lammps_duplicate_id", P + "--from {g}/dup_id.data", 2, {"dup_id.data:1", "atom id 1 also on line"}},
+      {"lammps_empty_atoms", P + "--from {g}/no_atoms.data", 2, {"no_atoms.data", "holds 0"}},
+      {"csv_one_grain", P + "--from {g}/one.csv", 2, {"one.csv", "no force-bearing contact"}},
+      {"set_newline", P + "--set 'packing.pressure=2e3\npacking.n_grains=9'", 2, {"--set", "line break"}},
+      // --out: links that lead nowhere, and a folder that cannot be made (4, as a failed write)
+      {"out_dangling_link", "prepare {s} --out {g}/dangling --quiet", 2, {"--out", "does not exist"}},
+      {"out_link_loop", "prepare {s} --out {g}/loop1 --quiet", 2, {"--out", "loop of symbolic links"}},
+      {"out_not_permitted", "prepare {s} --out /sys/granwave_out --quiet", 4, {"--out", "cannot create the folder"}},
+      {"paper_estimate_out_file", "paper --estimate --out {g}/notes.txt", 2, {"--out", "not a folder"}},
+      {"export_over_its_input", "export {d}/out/run.h5 --format csv --out {d}/out/run.h5 --force", 2,
+       {"--out", "input file"}, {"out/run.h5"}, true},
       // analyze, render, figures, elastic, green, info
       {"analyze_packing", "analyze {g}/packing.h5 --out {d}/out --quiet", 2, {"packing.h5"}},
       {"analyze_garbage", "analyze {g}/garbage.h5 --out {d}/out --quiet", 2, {"garbage.h5"}},
@@ -262,8 +306,25 @@ std::vector<Case> table(const Inputs& in) {
       {"elastic_out_is_a_file", "elastic --problem layer --height 10 --width 20 --out {g}/notes.txt", 2,
        {"--out", "notes.txt"}},
       {"elastic_height", "elastic --problem layer --height -1 --width 20 --out {d}/out", 2, {"--height"}},
+      // grids whose size is known up front: 1e6 grew to GB, 1e300 overflowed the depths, the
+      // others ended in std::bad_alloc
+      {"elastic_height_1e6", "elastic --problem layer --height 1e6 --width 20 --out {d}/out", 2,
+       {"--height", "grid points", "GB"}},
+      {"elastic_height_1e300", "elastic --problem layer --height 1e300 --width 20 --out {d}/out", 2,
+       {"--height", "integer depths"}},
+      {"elastic_width_1e300", "elastic --problem layer --height 10 --width 1e300 --out {d}/out", 2,
+       {"--width", "points in x"}},
+      {"elastic_step_1e-9", "elastic --problem layer --height 10 --width 20 --step 1e-9 --out {d}/out", 2,
+       {"--step", "points in x"}},
+      {"elastic_out_dangling_link", "elastic --problem layer --height 10 --width 20 --out {g}/dangling", 2,
+       {"--out", "does not exist"}},
       {"green_realizations", "green {s} --realizations -1 --out {d}/out --quiet", 2, {"--realizations", "100000"}},
       {"info_garbage", "info {g}/garbage.h5", 2, {"garbage.h5"}},
+      {"info_other_h5", "info {g}/other.h5", 2, {"other.h5", "not one of granwave's"}},
+      {"render_set_run_key", "render {g}/run.h5 --out {d}/out --quiet --set run.friction=0.1", 2,
+       {"run.friction", "render reads only"}},
+      {"analyze_set_packing_key", "analyze {g}/run.h5 --out {d}/out --quiet --set packing.pressure=1", 2,
+       {"packing.pressure", "analyze reads only"}},
       {"info_set_on_a_file", "info {g}/packing.h5 --set packing.pressure=1", 2, {"--set", "packing.h5"}},
       {"info_unknown_set", "info {s} --set packing.bogus=1", 2, {"packing.bogus"}},
       {"unknown_command", "bogus {s}", 2, {"'bogus'", "prepare"}},
@@ -299,6 +360,7 @@ TEST(BadInputCli, EveryCaseExitsWithItsCodeNamesTheCauseAndWritesNothing) {
     }
   }
   EXPECT_EQ(slurp(in.g / "notes.txt"), notes);  // --out on a file left it alone
+  EXPECT_FALSE(fs::exists(in.g / "nowhere"));    // nor made the target of a dangling link
 }
 
 // Legal but suspicious inputs go on with a warning on stderr that names the file and the figure.
