@@ -362,11 +362,21 @@ std::string resolved_scene_toml(const Scene& scene) {
 std::vector<std::string> scene_differences(const Scene& was, const Scene& now, const std::vector<std::string>& ignore) {
   Scene a = was, b = now;
   const auto ka = keys_of(a), kb = keys_of(b);
-  auto text = [](const Key& k) {
-    std::ostringstream o;
-    o.precision(17);
-    std::visit([&](auto* p) { o << *p; }, k.target);
-    return o.str();
+  auto text = [](const Key& k) {  // a double as the shortest text that reads back to it
+    std::string out;
+    std::visit(
+        [&](auto* p) {
+          for (int prec = 6; prec <= 17; ++prec) {
+            std::ostringstream o;
+            o.precision(prec);
+            o << *p;
+            out = o.str();
+            if constexpr (!std::is_same_v<std::remove_pointer_t<decltype(p)>, double>) break;
+            else if (std::strtod(out.c_str(), nullptr) == *p) break;
+          }
+        },
+        k.target);
+    return out;
   };
   std::vector<std::string> out;
   for (std::size_t i = 0; i < ka.size() && i < kb.size(); ++i) {
