@@ -32,6 +32,7 @@ std::string num(double v) {
 }
 
 void run_analyze(const AnalyzeOptions& o) {
+  check_set_sections(o.sets, {"analysis", "events", "threads"}, "analyze");
   std::string dir = o.out;
   if (dir.empty()) {
     dir = std::filesystem::path(o.input).parent_path().string();

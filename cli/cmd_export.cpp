@@ -44,6 +44,14 @@ void run_export(const ExportOptions& o) {
     std::snprintf(name, sizeof name, default_names.at(o.format).c_str(), stem.c_str());
     out = (fs::path(o.input).parent_path() / name).string();
   }
+  // Written over its own input, even with --force, the export would destroy what it reads.
+  auto refuse_own_input = [&](const std::string& path) {
+    std::error_code ec;
+    if (fs::equivalent(path, o.input, ec))
+      throw InputError("--out: " + path + " is the input file " + o.input +
+                       " itself; the export would overwrite what it reads (choose another --out)");
+  };
+  refuse_own_input(out);
   {
     // A missing folder is not created: the write then fails as such (exit 4).
     const std::string folder = fs::path(out).parent_path().string();
@@ -90,6 +98,7 @@ void run_export(const ExportOptions& o) {
       std::string prefix = fs::path(out).stem().string();
       if (prefix.rfind("in.", 0) == 0) prefix = prefix.substr(3);
       const std::string data = (fs::path(out).parent_path() / (prefix + ".data")).string();
+      refuse_own_input(data);
       io::refuse_existing(data, o.force);
       io::write_lammps_data(data, src);
       io::write_lammps_input(out, fs::path(data).filename().string(), src);
