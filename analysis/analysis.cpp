@@ -18,6 +18,7 @@ Analysis analyze_run(const RunData& run, double nu, const AnalysisOptions& optio
     a.notes.push_back("the run's status is '" + run.info.status + "', not 'complete': its static field may not be final");
   a.waves = analyze_waves(run, options);
   a.statics = analyze_static(run.field, a.geometry, options);
+  a.estimates = static_estimates({run.field}, a.statics, a.geometry);
   return a;
 }
 

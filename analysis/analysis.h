@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "analysis/ensemble.h"
+#include "analysis/estimators.h"
 #include "analysis/options.h"
 #include "analysis/run_data.h"
 #include "analysis/statics.h"
@@ -27,7 +28,6 @@ struct EnsembleInfo {
   std::vector<long> seeds;
   std::vector<std::string> runs;         ///< run files
   ScalarStats speed_envelope, speed_correlation, speed_front;  ///< [m/s] over realisations
-  ScalarStats width_slope_below;  ///< [-] W/|y| of each realisation's own field
   ScalarStats lx, force_height, strip_height;  ///< [l] geometry over realisations
 };
 
@@ -39,6 +39,7 @@ struct Analysis {
   AnalysisOptions options;
   std::optional<WaveAnalysis> waves;     ///< run only
   StaticAnalysis statics;
+  StaticEstimates estimates;             ///< of the ensemble's mean response (one run: k = 1)
   std::optional<EnsembleInfo> ensemble;  ///< ensemble only
   std::vector<std::string> notes;
   std::vector<std::pair<std::string, std::string>> attributes;  ///< extra text root attributes of analysis.h5

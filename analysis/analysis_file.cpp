@@ -30,6 +30,45 @@ std::vector<double> flatten(const std::vector<std::vector<double>>& rows) {
   return out;
 }
 
+/// One estimate as a group of scalars: value, error, plain, bias (docs/estimators.md).
+void write_estimate(h5::File& f, const std::string& g, const Estimate& e, const std::string& units,
+                    const std::string& description) {
+  f.write_scalar(g + "/value", e.value, units, description + " (jackknife bias-corrected; one run: the plain value)");
+  f.write_scalar(g + "/error", e.error, units, "its standard error (jackknife over realisations; one run: the fit's)");
+  f.write_scalar(g + "/plain", e.plain, units, "the statistic of the mean field, uncorrected");
+  f.write_scalar(g + "/bias", e.bias, units, "the jackknife's bias estimate of plain (plain - value)");
+  f.attr(g, "realizations", e.realizations);
+}
+
+void write_estimates(h5::File& f, const StaticEstimates& e) {
+  write_estimate(f, "/estimates/width_slope_below", e.width_slope_below, "1", "W/|y| below the force");
+  f.attr("/estimates", "method", e.method);
+  f.attr("/estimates", "realizations", e.realizations);
+  write_estimate(f, "/estimates/width_slope_above", e.width_slope_above, "1", "W/|y| above the force");
+  std::vector<double> ck, cv, ce;
+  for (const ConvergencePoint& p : e.width_convergence)
+    ck.push_back(static_cast<double>(p.realizations)), cv.push_back(p.estimate.value), ce.push_back(p.estimate.error);
+  f.write("/estimates/width_convergence/realizations", ck, "1", "the first k realisations (k/4, k/2, k)");
+  f.write("/estimates/width_convergence/value", cv, "1", "W/|y| below the force from them");
+  f.write("/estimates/width_convergence/error", ce, "1", "its standard error");
+  std::vector<double> w, we, p, pe;
+  for (std::size_t r = 0; r < e.row_y.size(); ++r)
+    w.push_back(e.row_width[r].value), we.push_back(e.row_width[r].error), p.push_back(e.row_peak[r].value),
+        pe.push_back(e.row_peak[r].error);
+  f.write("/estimates/rows/y", e.row_y, "l", "heights of the rows relative to the force");
+  f.write("/estimates/rows/width", w, "l", "W(y), the width model's FWHM");
+  f.write("/estimates/rows/width_error", we, "l", "its standard error");
+  f.write("/estimates/rows/peak", p, "1/l", "the width model's peak of +-sigma_yy * l / f");
+  f.write("/estimates/rows/peak_error", pe, "1/l", "its standard error");
+  for (std::size_t r = 0; r < e.references.size(); ++r)
+    for (auto [c, m] : {std::pair{"xx", &e.misfit_xx[r]}, {"yy", &e.misfit_yy[r]}, {"xy", &e.misfit_xy[r]}})
+      write_estimate(f, "/estimates/misfit/" + e.references[r] + "/" + c, *m, "1",
+                     std::string("||mean - ref|| / ||ref|| of sigma_") + c + " below the force, noise removed");
+  write_estimate(f, "/estimates/wall_shear", e.wall_shear, "1/l",
+                 "fitted peak |sigma_xy| * l / f on the analysed row nearest the bottom wall (rough-wall strip shape)");
+  f.attr("/estimates/wall_shear", "row_y_l", e.wall_row_y);
+}
+
 void write_h5(const Analysis& a, const std::string& path) {
   h5::File f = h5::File::create(path);
   f.attr("/", "granwave_version", std::string(GRANWAVE_VERSION));
@@ -125,11 +164,12 @@ void write_h5(const Analysis& a, const std::string& path) {
 
   const StaticAnalysis& s = a.statics;
   const std::size_t R = s.rows.size(), N = s.x.size();
-  std::vector<double> ry, w, pk;
+  std::vector<double> ry, w, fw, pk;
   std::vector<std::vector<double>> xx, yy, xy, exx, eyy, exy;
   for (const RowProfile& r : s.rows) {
     ry.push_back(r.y);
     w.push_back(r.fwhm.width);
+    fw.push_back(r.width.width);
     pk.push_back(r.peaks);
     xx.push_back(r.xx), yy.push_back(r.yy), xy.push_back(r.xy);
     if (!r.yy_error.empty()) exx.push_back(r.xx_error), eyy.push_back(r.yy_error), exy.push_back(r.xy_error);
@@ -149,7 +189,8 @@ void write_h5(const Analysis& a, const std::string& path) {
                  "sigma_yy * l / f on /statics/map/y x /statics/x, compression positive; NaN in the rows outside the "
                  "elastic body (centre closer than wall_margin to a wall: wall grains, not a measurement)");
   f.attr("/statics/map/sigma_yy", "wall_margin_l", a.options.wall_margin);
-  f.write("/statics/fwhm", w, "l", "full width at half maximum of sigma_yy (of -sigma_yy above the force); NaN if unbounded");
+  f.write("/statics/width", fw, "l", "W(y): FWHM of the width model fitted to sigma_yy (to -sigma_yy above the force); NaN if unbounded");
+  f.write("/statics/fwhm", w, "l", "FWHM of the sampled sigma_yy (noise narrows it; not an estimate of the mean's width)");
   f.write("/statics/peaks", pk, "1", "number of significant peaks of +-sigma_yy");
   f.write_scalar("/statics/width_slope_below", s.slope_below.slope_origin, "1", "W/|y| below the force, fit W = k|y|");
   f.write_scalar("/statics/width_slope_below_error", s.slope_below.slope_origin_error, "1", "its standard error");
@@ -168,14 +209,18 @@ void write_h5(const Analysis& a, const std::string& path) {
     f.write_matrix(g + "/sigma_xx", flatten(r.xx), r.y.size(), N, "1/l", "elastic sigma_xx per unit force on /statics/x");
     f.write_matrix(g + "/sigma_yy", flatten(r.yy), r.y.size(), N, "1/l", "elastic sigma_yy per unit force on /statics/x");
     f.write_matrix(g + "/sigma_xy", flatten(r.xy), r.y.size(), N, "1/l", "elastic sigma_xy per unit force on /statics/x");
-    f.write(g + "/fwhm", r.fwhm, "l", "FWHM of +-sigma_yy per row");
-    f.write_scalar(g + "/width_slope_below", r.slope_below.slope_origin, "1", "W/|y| below the force");
+    f.write(g + "/fwhm", r.fwhm, "l", "FWHM of the sampled +-sigma_yy per row (exact: no noise)");
+    f.write(g + "/width", r.width, "l", "FWHM of the width model fitted to +-sigma_yy per row, as the simulation's");
+    f.write_scalar(g + "/width_slope_below", r.slope_below.slope_origin, "1", "W/|y| below the force of the fitted widths");
+    f.write_scalar(g + "/fwhm_slope_below", r.fwhm_slope_below.slope_origin, "1", "W/|y| below the force of the sampled FWHM");
     f.write_scalar(g + "/rms_yy", r.rms_yy, "1", "||sim - ref|| / ||ref|| of sigma_yy below the force");
     f.attr(g, "height_l", r.problem.height);
     f.attr(g, "force_height_l", r.problem.resolved_force_height());
     f.attr(g, "nu", r.problem.nu);
     f.attr(g, "load_width_l", r.problem.load_width);
   }
+
+  write_estimates(f, a.estimates);
 
   for (auto [side, has, c] : {std::tuple{"below", s.has_fits_below, &s.fits_below}, {"above", s.has_fits_above, &s.fits_above}}) {
     if (!has) continue;

@@ -219,6 +219,12 @@ FitResult finish(const Problem& pb, const Outcome& o, const std::vector<int>& fr
   const MatrixXd& vec = eig.eigenvectors();
   const double tol = 1e-12 * std::max(ev.cwiseAbs().maxCoeff(), 1e-300);
   const double scale = pts.weighted ? 1.0 : (res.dof > 0 ? res.chi2 / res.dof : kNan);
+  MatrixXd cov = MatrixXd::Zero(nf, nf);
+  for (Eigen::Index k = 0; k < nf; ++k)
+    if (ev[k] > tol) cov += vec.col(k) * vec.col(k).transpose() / ev[k];
+  res.covariance.resize(static_cast<std::size_t>(nf * nf));
+  for (Eigen::Index a = 0; a < nf; ++a)
+    for (Eigen::Index b = 0; b < nf; ++b) res.covariance[static_cast<std::size_t>(a * nf + b)] = cov(a, b) * scale;
   for (Eigen::Index c = 0; c < nf; ++c) {
     double var = 0.0;
     for (Eigen::Index k = 0; k < nf; ++k) {
@@ -330,6 +336,60 @@ Problem elastic_problem(const Points& pts, const VectorXd& ref) {
   return pb;
 }
 
+// The width model (fit_width): Pearson VII with its periodic images.
+constexpr int kImages = 4;
+constexpr double kMinExponent = 1.0, kMaxExponent = 40.0;
+
+/// c_m = Γ(m)/(√π Γ(m − ½)), the normalisation of (1 + u²)^−m.
+double pearson_norm(double m) { return std::exp(std::lgamma(m) - std::lgamma(m - 0.5)) / std::sqrt(kPi); }
+
+/// ψ(x) = d ln Γ/dx for x > 0: the recurrence ψ(x) = ψ(x + 1) − 1/x up to x ≥ 6, then the
+/// asymptotic series (error < 1e-12 there).
+double digamma(double x) {
+  double shift = 0.0;
+  for (; x < 6.0; x += 1.0) shift -= 1.0 / x;
+  const double r = 1.0 / x, r2 = r * r;
+  return shift + std::log(x) - 0.5 * r - r2 * (1.0 / 12 - r2 * (1.0 / 120 - r2 * (1.0 / 252 - r2 / 240)));
+}
+
+/// Σ_n (1 + ((x + nL)/b)²)^−m and its derivatives in b and m (L = 0: the n = 0 term only).
+void pearson_sum(double x, double b, double m, double period, double& value, double& d_b, double& d_m) {
+  value = d_b = d_m = 0.0;
+  const int images = period > 0 ? kImages : 0;
+  for (int n = -images; n <= images; ++n) {
+    const double u = (x + n * period) / b, q = 1.0 + u * u, lq = std::log1p(u * u);
+    const double t = std::exp(-m * lq);
+    value += t;
+    d_b += 2.0 * m * t * u * u / (q * b);  // ∂/∂b of q^−m, q = 1 + x²/b²
+    d_m -= t * lq;
+  }
+}
+
+Problem width_problem(const Points& pts, double period) {
+  Problem pb;
+  pb.pts = &pts;
+  pb.model = Model::width;
+  pb.names = {"amplitude", "b", "m"};
+  pb.amplitude_index = 0;
+  pb.valid = [](const VectorXd& p) {
+    return std::isfinite(p[0]) && p[1] > 0 && std::isfinite(p[1]) && p[2] >= kMinExponent && p[2] <= kMaxExponent;
+  };
+  pb.eval = [&pts, period](const VectorXd& p, VectorXd& model, MatrixXd& j) {
+    const double a = p[0], b = p[1], m = p[2];
+    const double c = pearson_norm(m), dlc = digamma(m) - digamma(m - 0.5);  // d ln c_m / dm
+    for (Eigen::Index i = 0; i < model.size(); ++i) {
+      const double x = pts.x[static_cast<std::size_t>(i)];
+      double s, ds, dm;
+      pearson_sum(x, b, m, period, s, ds, dm);
+      model[i] = a * c / b * s;
+      j(i, 0) = c / b * s;
+      j(i, 1) = a * c * (ds / b - s / (b * b));
+      j(i, 2) = a * c / b * (dlc * s + dm);
+    }
+  };
+  return pb;
+}
+
 /// Rough shape of one profile, for starting points.
 struct Shape {
   double area = 0;       // [f] signed ∫ v dx
@@ -417,6 +477,7 @@ const char* to_string(Model model) {
     case Model::parabolic: return "parabolic";
     case Model::hyperbolic: return "hyperbolic";
     case Model::elastic: return "elastic";
+    case Model::width: return "width";
   }
   return "?";
 }
@@ -556,6 +617,92 @@ FitResult fit_elastic_joint(const std::vector<Profile>& profiles,
   VectorXd start(1);
   start << (den > 0 ? rw.dot(pts.data.cwiseProduct(pts.weight)) / den : 1.0);
   return best_of(elastic_problem(pts, ref), {start}, options);
+}
+
+double width_model(double x, double amplitude, double b, double m, double period) {
+  double s, unused, unused_m;
+  pearson_sum(x, b, m, period, s, unused, unused_m);
+  return amplitude * pearson_norm(m) / b * s;
+}
+
+namespace {
+
+/// Half width at half maximum of the fitted curve (symmetric about 0): the x in (0, L/2) where it
+/// falls to half its value at 0, by bisection; NaN if it stays above half up to L/2.
+double half_width(double a, double b, double m, double period) {
+  const double half = 0.5 * width_model(0.0, a, b, m, period);
+  double lo = 0.0, hi = period > 0 ? 0.5 * period : b * 1e3;
+  if (width_model(hi, a, b, m, period) > half) return kNan;
+  for (int it = 0; it < 200 && hi - lo > 1e-14 * hi; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (width_model(mid, a, b, m, period) > half ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+WidthFit fit_width(const Profile& profile, double period, const std::vector<double>& start) {
+  if (!(period >= 0.0) || !std::isfinite(period)) throw InputError("width fit: the period must be finite and >= 0");
+  Profile unweighted = profile;
+  unweighted.error.clear();
+  const Points pts = gather({unweighted});
+  const Shape s = shape_of(unweighted);
+  const double a0 = s.area > 0 ? s.area : std::max(*std::max_element(profile.value.begin(), profile.value.end()), 0.0) * s.dx;
+  const double w0 = std::isfinite(s.s_fwhm) ? s.s_fwhm * kFwhmPerSigma : 1.3 * s.ay;  // FWHM of the samples, or Flamant's
+  std::vector<VectorXd> starts;
+  if (start.size() == 3) {
+    starts.push_back(Eigen::Map<const VectorXd>(start.data(), 3));
+  } else {
+    for (double m : {1.0, 2.0, 5.0}) {
+      VectorXd p(3);
+      p << (a0 > 0 ? a0 : 1.0), 0.5 * w0 / std::sqrt(std::pow(2.0, 1.0 / m) - 1.0), m;
+      starts.push_back(p);
+    }
+  }
+  WidthFit out;
+  const Problem problem = width_problem(pts, period);
+  out.fit = best_of(problem, starts, FitOptions{});
+  if (out.fit.params.size() != 3) return out;
+  if (!profile.error.empty()) {
+    // Known errors of the points: the covariance of the unweighted least-squares parameters is the
+    // sandwich (JᵀJ)⁻¹ Jᵀ diag(err²) J (JᵀJ)⁻¹, not the residual-scaled (JᵀJ)⁻¹.
+    VectorXd model(pts.data.size());
+    MatrixXd j(pts.data.size(), 3);
+    problem.eval(Eigen::Map<const VectorXd>(out.fit.params.data(), 3), model, j);
+    const MatrixXd a = (j.transpose() * j).completeOrthogonalDecomposition().pseudoInverse();
+    VectorXd e2(pts.data.size());
+    for (Eigen::Index i = 0; i < e2.size(); ++i) e2[i] = profile.error[static_cast<std::size_t>(i)] * profile.error[static_cast<std::size_t>(i)];
+    const MatrixXd cov = a * (j.transpose() * e2.asDiagonal() * j) * a;
+    for (int r = 0; r < 3; ++r) {
+      out.fit.std_errors[static_cast<std::size_t>(r)] = std::sqrt(cov(r, r));
+      for (int c = 0; c < 3; ++c) out.fit.covariance[static_cast<std::size_t>(r * 3 + c)] = cov(r, c);
+    }
+  }
+  const double a = out.fit.params[0], b = out.fit.params[1], m = out.fit.params[2];
+  out.width = 2.0 * half_width(a, b, m, period);
+  out.peak = width_model(0.0, a, b, m, period);
+  // Delta method: gradients of the width and the peak by central differences in each parameter.
+  double gw[3], gp[3];
+  const double base[3] = {a, b, m};
+  for (int k = 0; k < 3; ++k) {
+    double up[3] = {a, b, m}, dn[3] = {a, b, m};
+    const double h = 1e-6 * std::max(std::abs(base[k]), 1e-12);
+    up[k] += h;
+    dn[k] -= h;
+    gw[k] = (half_width(up[0], up[1], up[2], period) - half_width(dn[0], dn[1], dn[2], period)) / h;  // 2·hwhm / 2h
+    gp[k] = (width_model(0.0, up[0], up[1], up[2], period) - width_model(0.0, dn[0], dn[1], dn[2], period)) / (2.0 * h);
+  }
+  double vw = 0.0, vp = 0.0;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) {
+      const double cov = out.fit.covariance[static_cast<std::size_t>(r * 3 + c)];
+      vw += gw[r] * cov * gw[c];
+      vp += gp[r] * cov * gp[c];
+    }
+  out.width_error = vw >= 0 ? std::sqrt(vw) : kNan;
+  out.peak_error = vp >= 0 ? std::sqrt(vp) : kNan;
+  return out;
 }
 
 TheoryComparison compare_theories(const std::vector<Profile>& profiles,

@@ -25,8 +25,9 @@
 namespace granwave::analysis {
 
 /// The three theories.
-enum class Model { parabolic, hyperbolic, elastic };
-/// "parabolic", "hyperbolic", "elastic".
+/// `width` is not a theory: the smooth peak the widths are measured on (fit_width).
+enum class Model { parabolic, hyperbolic, elastic, width };
+/// "parabolic", "hyperbolic", "elastic", "width".
 const char* to_string(Model model);
 
 /// Result of one least-squares fit.
@@ -36,6 +37,7 @@ struct FitResult {
   std::vector<std::string> names;   ///< fitted parameters (fixed ones are not listed)
   std::vector<double> params;       ///< values, same order
   std::vector<double> std_errors;   ///< standard errors; +inf if not determined by the data
+  std::vector<double> covariance;   ///< of the fitted parameters, row-major n_params²; scaled as std_errors
   double amplitude = nan;           ///< [f] the amplitude used, fitted or fixed
   double rms = nan;                 ///< [f/l] RMS of model − data (unweighted)
   double chi2 = nan;                ///< Σ((model − data)/error)², error = 1 when none given
@@ -83,6 +85,39 @@ FitResult fit_hyperbolic_joint(const std::vector<Profile>& profiles,
 FitResult fit_elastic_joint(const std::vector<Profile>& profiles,
                             const std::vector<std::vector<double>>& references,
                             const FitOptions& options = {});
+
+/// The width of a row (issue 18): a smooth single peak fitted to the profile, so that its full
+/// width at half maximum is a smooth function of the data. The FWHM of the sampled profile is not:
+/// its maximum is the largest of several noisy samples and its half-maximum crossings move to the
+/// first noisy sample below half, so noise narrows it (the bias that made W/|y| of an ensemble mean
+/// grow with the number of realisations averaged).
+///
+/// The peak is Pearson VII, v(x) = A c_m / b · (1 + (x/b)²)^−m with c_m = Γ(m)/(√π Γ(m − ½)) (so that
+/// ∫v dx = A), centred on the force (x = 0), summed over the periodic images x + nL, |n| ≤ 4, when a
+/// period L is given (the rows of a run are periodic in x). m = 2, b = |y| is Flamant's half-plane
+/// profile; m → ∞ a Gaussian; m = 1 a Lorentzian; m is fitted within [1, 40]. The fit is unweighted
+/// (profile.error is not used), so the quantity it estimates is the same for any number of
+/// realisations averaged: the least-squares peak of this family closest to the mean profile.
+struct WidthFit {
+  static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  FitResult fit;             ///< parameters "amplitude" A [f], "b" [l], "m" [-]
+  double width = nan;        ///< [l] FWHM of the fitted curve, its images included; NaN if it does
+                             ///< not fall to half within ±L/2
+  double width_error = nan;  ///< [l] from the fit covariance (scaled by the residual variance)
+  double peak = nan;         ///< [f/l] the fitted curve at x = 0
+  double peak_error = nan;   ///< [f/l] likewise
+};
+
+/// The value of the width model at x (parameters as in WidthFit; period 0: no images).
+double width_model(double x, double amplitude, double b, double m, double period);
+
+/// Fits the width model to a positive-peaked profile (pass −σ_yy above the force). `period` [l]:
+/// L of the periodic row, or 0 for none. The fit is unweighted; profile.error, when given, is the
+/// standard error of each point and makes the parameters' covariance the sandwich estimate of
+/// those errors instead of the residual-scaled one. `start`: {A, b, m} to start from (e.g. the
+/// fit of a similar profile), else three starts from the sampled FWHM. Throws InputError on
+/// malformed profiles, NumericalError if no start converges to a finite cost.
+WidthFit fit_width(const Profile& profile, double period, const std::vector<double>& start = {});
 
 /// Which theory describes the data best, at each height and jointly. "Best" is the lowest
 /// reduced χ² (the residual per degree of freedom, so a model with more parameters must earn

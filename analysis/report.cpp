@@ -62,6 +62,35 @@ std::string wave_speed_guidance() {
          "fewer than three probe distances or a standard error of more than a few % none of them is reliable.\n";
 }
 
+namespace {
+
+std::string estimate_text(const Estimate& e) {
+  std::string t = pm(e.value, e.error);
+  if (std::isfinite(e.bias)) t += " (bias " + num(-e.bias, 2) + " corrected)";
+  return t;
+}
+
+/// The estimates of the ensemble-mean response (analysis/estimators.h), with W/|y|'s convergence.
+void estimates_section(std::ostringstream& md, const StaticEstimates& e) {
+  md << "### Estimates of the mean response (" << e.method << ", " << e.realizations << " realisation"
+     << (e.realizations == 1 ? "" : "s") << "; docs/estimators.md)\n\n";
+  md << "| quantity | estimate ± standard error |\n| --- | --- |\n";
+  md << "| W/\\|y\\| below the force | **" << estimate_text(e.width_slope_below) << "** |\n";
+  md << "| W/\\|y\\| above the force | " << estimate_text(e.width_slope_above) << " |\n";
+  if (std::isfinite(e.wall_row_y))
+    md << "| wall shear, fitted peak \\|σ_xy\\|·l/f at y = " << num(e.wall_row_y) << " l [1/l] | " << estimate_text(e.wall_shear) << " |\n";
+  for (std::size_t r = 0; r < e.references.size(); ++r)
+    md << "| misfit of σ_yy against " << e.references[r] << (e.realizations > 1 ? ", noise removed" : "") << " | "
+       << estimate_text(e.misfit_yy[r]) << " |\n";
+  md << "\nW/|y| below from the first k realisations:";
+  for (const ConvergencePoint& p : e.width_convergence) md << " k = " << p.realizations << ": " << pm(p.estimate.value, p.estimate.error) << ";";
+  md << (e.width_convergence.size() < 2 ? " one point only.\n\n"
+         : e.settled ? " **settled** (each within 2 errors of the last).\n\n"
+                     : " **not settled**: an earlier estimate is more than 2 errors from the last; add realisations.\n\n");
+}
+
+}  // namespace
+
 std::string report_markdown(const Analysis& a) {
   std::ostringstream md;
   const RunInfo& in = a.info;
@@ -138,9 +167,10 @@ std::string report_markdown(const Analysis& a) {
   md << "Stresses per unit force, σ·l/f in 1/l (multiply by f/l = " << num(in.force() / in.cell) << " N/m"
      << (a.ensemble ? " for the first realisation" : "") << " for N/m), compression positive";
   if (!s.rows.empty() && !s.rows.front().yy_error.empty()) md << "; ensemble mean with standard errors used as fit weights";
-  md << ". Rows whose cells lie fully inside the packing, y ≠ 0; W = FWHM of σ_yy (of −σ_yy above the force).\n\n";
-  md << "| y [l] | σ_yy(peak) [1/l] | ∫σ_yy dx / f | σ_xx(0) [1/l] | max \\|σ_xy\\| [1/l] | W [l] | W/\\|y\\| | peaks |\n";
-  md << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  md << ". Rows whose cells lie fully inside the packing, y ≠ 0; W = FWHM of the width model fitted to σ_yy (to −σ_yy "
+        "above the force; docs/estimators.md), FWHM = that of the sampled profile, which noise narrows.\n\n";
+  md << "| y [l] | σ_yy(peak) [1/l] | ∫σ_yy dx / f | σ_xx(0) [1/l] | max \\|σ_xy\\| [1/l] | W [l] | W/\\|y\\| | FWHM [l] | peaks |\n";
+  md << "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   std::size_t i0 = 0;
   for (std::size_t j = 0; j < s.x.size(); ++j)
     if (std::abs(s.x[j]) < std::abs(s.x[i0])) i0 = j;
@@ -149,14 +179,15 @@ std::string report_markdown(const Analysis& a) {
     for (std::size_t j = 0; j + 1 < s.x.size(); ++j) area += 0.5 * (r.yy[j] + r.yy[j + 1]) * (s.x[j + 1] - s.x[j]);
     for (double v : r.xy) mxy = std::max(mxy, std::abs(v));
     md << "| " << num(r.y) << " | " << num(r.fwhm.peak_value * (r.y > 0 ? -1 : 1)) << " | " << num(area, 3) << " | "
-       << num(r.xx[i0]) << " | " << num(mxy) << " | " << num(r.fwhm.width) << " | " << num(r.fwhm.width / std::abs(r.y), 3)
-       << " | " << r.peaks << " |\n";
+       << num(r.xx[i0]) << " | " << num(mxy) << " | " << num(r.width.width) << " | " << num(r.width.width / std::abs(r.y), 3)
+       << " | " << num(r.fwhm.width) << " | " << r.peaks << " |\n";
   }
   md << "\nWidth slope (least squares, W = k|y|): below the force **W/|y| = " << pm(s.slope_below.slope_origin, s.slope_below.slope_origin_error)
      << "** (" << s.slope_below.n << " rows; with intercept k = " << pm(s.slope_below.slope, s.slope_below.slope_error)
      << ", a = " << pm(s.slope_below.intercept, s.slope_below.intercept_error) << " l); above W/|y| = "
      << pm(s.slope_above.slope_origin, s.slope_above.slope_origin_error) << " (" << s.slope_above.n
-     << " rows). Paper: 1.15 (simulation), 1.30 (elastic), 1.20 across pressures.\n\n";
+     << " rows) of this field's widths; the estimate with its error over realisations is under Estimates.\n\n";
+  estimates_section(md, a.estimates);
   md << "Peaks of σ_yy: " << (s.single_peak ? "**one at every depth** (elastic or parabolic, not hyperbolic)"
                                              : "not a single peak at every depth (see the table)") << ".\n\n";
   if (!s.symmetry.empty()) {
@@ -205,7 +236,7 @@ std::string report_markdown(const Analysis& a) {
     for (long sd : e.seeds) md << " " << sd;
     md << "). Per-realisation results (mean ± standard error):\n\n| quantity | mean ± s.e. | std. dev. | n |\n| --- | --- | --- | --- |\n";
     for (auto [name, st] : {std::pair{"wave speed, envelope [m/s]", &e.speed_envelope}, {"wave speed, correlation [m/s]", &e.speed_correlation},
-                            {"wave speed, event front [m/s]", &e.speed_front}, {"W/\\|y\\| below, own field [–]", &e.width_slope_below}})
+                            {"wave speed, event front [m/s]", &e.speed_front}})
       md << "| " << name << " | " << pm(st->mean, st->std_error) << " | " << num(st->std_dev) << " | " << st->n << " |\n";
   }
 
@@ -224,6 +255,35 @@ std::string report_markdown(const Analysis& a) {
         "- `summary.json`: the numbers a script wants, documented below.\n- `report.md`: this report.\n\n";
   md << summary_docs();
   return md.str();
+}
+
+std::string width_estimate_lines(const StaticEstimates& e) {
+  std::ostringstream out;
+  const Estimate& b = e.width_slope_below;
+  out << "width           W/|y| = " << pm(b.value, b.error) << " below the force, "
+      << pm(e.width_slope_above.value, e.width_slope_above.error) << " above (" << e.method;
+  if (e.realizations > 1) out << ", " << e.realizations << " realisations, bias " << num(-b.bias, 2) << " corrected";
+  out << ")\n";
+  if (e.width_convergence.size() > 1) {
+    out << "convergence     W/|y| below from the first";
+    for (const ConvergencePoint& p : e.width_convergence)
+      out << " " << p.realizations << ": " << pm(p.estimate.value, p.estimate.error) << ";";
+    out << (e.settled ? " settled\n" : " NOT settled (an earlier estimate is more than 2 errors away): add realisations\n");
+  }
+  return out.str();
+}
+
+std::string reference_lines(const StaticAnalysis& s, const StaticEstimates& e) {
+  std::ostringstream out;
+  for (const ReferenceComparison& r : s.references) {
+    out << "elastic " << r.name << std::string(r.name.size() < 13 ? 13 - r.name.size() : 1, ' ') << "W/|y| = "
+        << num(r.slope_below.slope_origin) << " (sampled FWHM " << num(r.fwhm_slope_below.slope_origin)
+        << "), misfit of sigma_yy ";
+    for (std::size_t k = 0; k < e.references.size(); ++k)
+      if (e.references[k] == r.name) out << pm(e.misfit_yy[k].value, e.misfit_yy[k].error);
+    out << (e.realizations > 1 ? " (noise removed)\n" : "\n");
+  }
+  return out.str();
 }
 
 }  // namespace granwave::analysis

@@ -2,6 +2,8 @@
 /// report.md: the analysis for a person to read.
 #include <string>
 
+#include "analysis/estimators.h"
+
 #include "analysis/analysis.h"
 
 namespace granwave::analysis {
@@ -10,5 +12,13 @@ namespace granwave::analysis {
 std::string report_markdown(const Analysis& analysis);
 /// Which of the three wave speeds to quote and when they agree (report.md; README "Outputs").
 std::string wave_speed_guidance();
+
+/// The terminal lines of W/|y| (estimate, error, bias, convergence) that `analyze`, `green`,
+/// `paper` and `trade` print, each starting with a 16-column label and ending with a newline.
+std::string width_estimate_lines(const StaticEstimates& e);
+
+/// The terminal lines of the elastic references: their W/|y| (fitted as the simulation's) and the
+/// misfit of σ_yy against each (noise removed for an ensemble).
+std::string reference_lines(const StaticAnalysis& s, const StaticEstimates& e);
 
 }  // namespace granwave::analysis

@@ -58,6 +58,20 @@ void sanitise_errors(std::vector<Profile>& profiles) {
 
 }  // namespace
 
+WidthFit fitted_width(const std::vector<double>& x, const std::vector<double>& positive, double y, double period,
+                      std::vector<std::string>& notes) {
+  Profile p;
+  p.y = y;
+  p.x = x;
+  p.value = positive;
+  try {
+    return fit_width(p, period);
+  } catch (const NumericalError& e) {
+    notes.push_back("row y = " + num(y) + " l: no width (" + e.what() + ")");
+    return {};
+  }
+}
+
 const char* walls_name(bool rough) { return rough ? "rough" : "smooth"; }
 
 bool inside_body(double y, const Geometry& g, double wall_margin) {
@@ -101,6 +115,7 @@ StaticAnalysis analyze_static(const ResponseField& f, const Geometry& g, const A
     if (y > 0)
       for (double& v : pos) v = -v;
     row.fwhm = fwhm(f.x, pos);
+    row.width = fitted_width(f.x, pos, y, g.lx, sa.notes);
     row.peaks = count_peaks(f.x, pos, o.peak_prominence);
     sa.rows.push_back(std::move(row));
   }
@@ -112,7 +127,7 @@ StaticAnalysis analyze_static(const ResponseField& f, const Geometry& g, const A
   std::vector<const RowProfile*> below, above;
   for (const RowProfile& r : sa.rows) {
     (r.y < 0 ? db : da).push_back(std::abs(r.y));
-    (r.y < 0 ? wb : wa).push_back(r.fwhm.width);
+    (r.y < 0 ? wb : wa).push_back(r.width.width);
     (r.y < 0 ? below : above).push_back(&r);
   }
   sa.slope_below = width_slope(db, wb);
@@ -167,7 +182,7 @@ StaticAnalysis analyze_static(const ResponseField& f, const Geometry& g, const A
       if (depths.empty()) continue;
       const elastic::StressProfile sol = elastic::solve(p, f.x, depths);
       rc.modes = sol.modes;
-      std::vector<double> rdb, rwb, rda, rwa;
+      std::vector<double> rdb, rwb, rda, rwa, rfb;
       std::vector<std::vector<double>> ref_xx, ref_yy, ref_xy;
       for (std::size_t i = 0; i < depths.size(); ++i) {
         rc.xx.push_back(sol.row(sol.sigma_xx, i));
@@ -177,8 +192,10 @@ StaticAnalysis analyze_static(const ResponseField& f, const Geometry& g, const A
         if (rc.y[i] > 0)
           for (double& v : pos) v = -v;
         rc.fwhm.push_back(fwhm(f.x, pos).width);
+        rc.width.push_back(fitted_width(f.x, pos, rc.y[i], g.lx, sa.notes).width);
         (rc.y[i] < 0 ? rdb : rda).push_back(std::abs(rc.y[i]));
-        (rc.y[i] < 0 ? rwb : rwa).push_back(rc.fwhm.back());
+        (rc.y[i] < 0 ? rwb : rwa).push_back(rc.width.back());
+        if (rc.y[i] < 0) rfb.push_back(rc.fwhm.back());
         if (rc.y[i] < 0) {
           ref_xx.push_back(rc.xx.back());
           ref_yy.push_back(rc.yy.back());
@@ -187,6 +204,7 @@ StaticAnalysis analyze_static(const ResponseField& f, const Geometry& g, const A
       }
       rc.slope_below = width_slope(rdb, rwb);
       rc.slope_above = width_slope(rda, rwa);
+      rc.fwhm_slope_below = width_slope(rdb, rfb);
       rc.rms_xx = relative_rms(sim_xx, ref_xx);
       rc.rms_yy = relative_rms(sim_yy, ref_yy);
       rc.rms_xy = relative_rms(sim_xy, ref_xy);

@@ -2,8 +2,9 @@
 ///
 /// Statics (from /static, per unit force σ·l/f [1/l], x and y in l from the force, y upward): the
 /// rows strictly inside the elastic body (cell centre at least `wall_margin` from a wall), above
-/// and below the force; per row the FWHM W of σ_yy (of −σ_yy above the force, where it is
-/// dilatation) and the number of peaks; the slopes W/|y| below and above; the up–down symmetry
+/// and below the force; per row the width W of σ_yy (of −σ_yy above the force, where it is
+/// dilatation: the FWHM of the width model fitted to the row, analysis/profile_fit.h fit_width) and
+/// the number of peaks; the slopes W/|y| below and above; the up–down symmetry
 /// (analysis/static_profile.h symmetry, where it is defined).
 ///
 /// Elastic references (analysis/elastic.h) with the run's geometry: (a) the layer between the force
@@ -54,7 +55,8 @@ struct RowProfile {
   int iy = 0;                            ///< row index
   std::vector<double> xx, yy, xy;        ///< [1/l] per unit force
   std::vector<double> xx_error, yy_error, xy_error;  ///< [1/l] (ensemble only)
-  Fwhm fwhm;                             ///< of σ_yy (below) or −σ_yy (above) [l]
+  Fwhm fwhm;                             ///< of the sampled σ_yy (below) or −σ_yy (above) [l]: noise narrows it
+  WidthFit width;                        ///< the width model fitted to ±σ_yy: W(y) is width.width [l]
   int peaks = 0;                         ///< significant peaks of ±σ_yy
 };
 
@@ -64,8 +66,10 @@ struct ReferenceComparison {
   elastic::ElasticProblem problem;
   std::vector<double> y;                 ///< [l] rows where it was evaluated (heights relative to the force)
   std::vector<std::vector<double>> xx, yy, xy;  ///< [1/l] per row, on the simulation's x
-  std::vector<double> fwhm;              ///< [l] W of ±σ_yy per row (NaN if unbounded)
-  WidthSlope slope_below, slope_above;   ///< W/|y| (above: strip only)
+  std::vector<double> fwhm;              ///< [l] FWHM of the sampled ±σ_yy per row (NaN if unbounded)
+  std::vector<double> width;             ///< [l] W of the width model fitted to each row, as the simulation's
+  WidthSlope slope_below, slope_above;   ///< W/|y| of the fitted widths, as the simulation's (above: strip only)
+  WidthSlope fwhm_slope_below;           ///< W/|y| of the sampled FWHM (exact for this noiseless field)
   double rms_xx = 0, rms_yy = 0, rms_xy = 0;  ///< [-] ‖sim − ref‖/‖ref‖ over the rows below the force
   int modes = 0;                         ///< Fourier modes summed
 };
@@ -82,7 +86,7 @@ struct StaticAnalysis {
   std::vector<RowProfile> rows;          ///< analysed rows, ascending y, y = 0 excluded
   std::vector<double> map_y;             ///< [l] every row of the field, ascending (iy_min, iy_min + 1, ...)
   std::vector<double> map_yy;            ///< [1/l] σ_yy·l/f on map_y × x, row-major; NaN outside the body (inside_body)
-  WidthSlope slope_below, slope_above;   ///< W/|y| of the simulation [-]
+  WidthSlope slope_below, slope_above;   ///< W/|y| of the simulation's fitted widths [-] (analysis/estimators.h)
   bool single_peak = false;              ///< every analysed row has exactly one peak
   std::vector<SymmetryAt> symmetry;
   ScalarStats symmetry_xx, symmetry_yy, symmetry_xy;  ///< over the distances
@@ -93,6 +97,11 @@ struct StaticAnalysis {
   TheoryComparison fits_below, fits_above;  ///< on σ_yy, elastic = strip with the run's walls
   std::vector<std::string> notes;
 };
+
+/// The width model fitted to a row's positive-peaked profile (±σ_yy) of period `period` [l]; a
+/// failed fit gives NaN widths and a note.
+WidthFit fitted_width(const std::vector<double>& x, const std::vector<double>& positive, double y, double period,
+                      std::vector<std::string>& notes);
 
 /// Analyses a static field (one run's, or an ensemble mean with its errors).
 StaticAnalysis analyze_static(const ResponseField& field, const Geometry& geometry,

@@ -73,6 +73,54 @@ void slope_json(const WidthSlope& s, const std::string& prefix, Json& j) {
   j[prefix + "_points"] = s.n;
 }
 
+Json estimate_json(const Estimate& e) {
+  Json j = Json::object();
+  j["value"] = e.value;
+  j["error"] = e.error;
+  j["plain"] = e.plain;
+  j["bias"] = e.bias;
+  j["realizations"] = e.realizations;
+  return j;
+}
+
+Json estimates_json(const StaticEstimates& e) {
+  Json j = Json::object();
+  j["method"] = e.method;
+  j["realizations"] = e.realizations;
+  j["width_slope_below"] = estimate_json(e.width_slope_below);
+  j["width_slope_above"] = estimate_json(e.width_slope_above);
+  Json conv = Json::array();
+  for (const ConvergencePoint& p : e.width_convergence) conv.push_back(estimate_json(p.estimate));
+  j["width_slope_below_convergence"] = conv;
+  j["settled"] = e.settled;
+  Json rows = Json::object(), y = Json::array(), w = Json::array(), we = Json::array(), pk = Json::array(), pe = Json::array();
+  for (std::size_t r = 0; r < e.row_y.size(); ++r) {
+    y.push_back(e.row_y[r]);
+    w.push_back(e.row_width[r].value);
+    we.push_back(e.row_width[r].error);
+    pk.push_back(e.row_peak[r].value);
+    pe.push_back(e.row_peak[r].error);
+  }
+  rows["y_l"] = y;
+  rows["width_l"] = w;
+  rows["width_error_l"] = we;
+  rows["peak_per_l"] = pk;
+  rows["peak_error_per_l"] = pe;
+  j["rows"] = rows;
+  Json mis = Json::object();
+  for (std::size_t r = 0; r < e.references.size(); ++r) {
+    Json m = Json::object();
+    m["xx"] = estimate_json(e.misfit_xx[r]);
+    m["yy"] = estimate_json(e.misfit_yy[r]);
+    m["xy"] = estimate_json(e.misfit_xy[r]);
+    mis[e.references[r]] = m;
+  }
+  j["misfit"] = mis;
+  j["wall_shear_per_l"] = estimate_json(e.wall_shear);
+  j["wall_row_y_l"] = e.wall_row_y;
+  return j;
+}
+
 Json stats_json(const ScalarStats& s) {
   Json j = Json::object();
   j["mean"] = s.mean;
@@ -168,10 +216,12 @@ Json summary_json(const Analysis& a) {
 
   const StaticAnalysis& s = a.statics;
   Json st = Json::object();
-  Json y = Json::array(), wd = Json::array(), pk = Json::array(), yy0 = Json::array(), area = Json::array();
+  Json y = Json::array(), wd = Json::array(), fw = Json::array(), pk = Json::array(), yy0 = Json::array(),
+       area = Json::array();
   for (const RowProfile& r : s.rows) {
     y.push_back(r.y);
     wd.push_back(r.fwhm.width);
+    fw.push_back(r.width.width);
     pk.push_back(r.peaks);
     yy0.push_back(r.fwhm.peak_value * (r.y > 0 ? -1.0 : 1.0));
     double sum = 0;
@@ -179,6 +229,7 @@ Json summary_json(const Analysis& a) {
     area.push_back(sum);
   }
   st["rows_y_l"] = y;
+  st["width_l"] = fw;
   st["fwhm_l"] = wd;
   st["peaks"] = pk;
   st["peak_sigma_yy_per_l"] = yy0;
@@ -213,6 +264,7 @@ Json summary_json(const Analysis& a) {
     rj["height_l"] = r.problem.height;
     rj["force_height_l"] = r.problem.resolved_force_height();
     slope_json(r.slope_below, "width_slope_below", rj);
+    slope_json(r.fwhm_slope_below, "fwhm_slope_below", rj);
     if (r.problem.kind == elastic::ElasticProblem::Kind::Strip) slope_json(r.slope_above, "width_slope_above", rj);
     rj["rms_xx"] = r.rms_xx;
     rj["rms_yy"] = r.rms_yy;
@@ -222,6 +274,8 @@ Json summary_json(const Analysis& a) {
   }
   el["references"] = refs;
   root["elastic"] = el;
+
+  root["estimates"] = estimates_json(a.estimates);
 
   Json fits = Json::object();
   if (s.has_fits_below) fits["below"] = comparison_json(s.fits_below);
@@ -241,7 +295,6 @@ Json summary_json(const Analysis& a) {
     ej["speed_envelope_m_per_s"] = stats_json(e.speed_envelope);
     ej["speed_correlation_m_per_s"] = stats_json(e.speed_correlation);
     ej["speed_front_m_per_s"] = stats_json(e.speed_front);
-    ej["width_slope_below"] = stats_json(e.width_slope_below);
     ej["lx_l"] = stats_json(e.lx);
     ej["force_height_l"] = stats_json(e.force_height);
     ej["strip_height_l"] = stats_json(e.strip_height);
@@ -298,11 +351,12 @@ computed are `null`. x, y are measured from the perturbed grain, y upward (y < 0
 | `waves.delay_*_s` | s | intercept of that fit |
 | `waves.events_stored`, `waves.events_match` | – | the run stored A/B/A'/B' events; all offline events match them within `event_tolerance_s` (null if none stored) |
 | `statics.rows_y_l` | l | heights of the analysed rows (cells fully inside the packing, y ≠ 0) |
-| `statics.fwhm_l` | l | full width at half maximum of σ_yy (of −σ_yy above the force), null if unbounded |
+| `statics.width_l` | l | W(y): FWHM of the width model fitted to σ_yy (to −σ_yy above the force), null if unbounded (docs/estimators.md) |
+| `statics.fwhm_l` | l | FWHM of the sampled σ_yy: noise narrows it, so it is not an estimate of the mean response's width |
 | `statics.peaks` | – | number of peaks of ±σ_yy per row (prominence ≥ 25 % of the maximum) |
 | `statics.peak_sigma_yy_per_l` | 1/l | σ_yy·l/f at the peak of each row |
 | `statics.force_fraction` | – | ∫σ_yy dx / f per row: the fraction of the force crossing it (negative above) |
-| `statics.width_slope_below`, `_error` | – | W/\|y\| below the force: least-squares slope of W = k\|y\| |
+| `statics.width_slope_below`, `_error` | – | W/\|y\| below the force of this field: least-squares slope of W = k\|y\| (the estimate with its resampling error: `estimates`) |
 | `statics.width_slope_below_affine`, `_affine_error`, `_intercept_l`, `_points` | –, –, l, – | fit W = a + k\|y\| |
 | `statics.width_slope_above*` | – | the same above the force |
 | `statics.single_peak` | – | every analysed row has one peak |
@@ -314,7 +368,8 @@ computed are `null`. x, y are measured from the perturbed grain, y upward (y < 0
 | `elastic.load_width_l` | l | standard deviation of the Gaussian load |
 | `elastic.references.<name>` | | `layer_rough`, `layer_smooth`, `strip_rough`, `strip_smooth` |
 | `….height_l`, `….force_height_l` | l | height of the body, height of the force above its bottom wall |
-| `….width_slope_below*`, `….width_slope_above*` | – | W/\|y\| of the reference, same fits as the simulation's |
+| `….width_slope_below*`, `….width_slope_above*` | – | W/\|y\| of the reference's fitted widths, as the simulation's |
+| `….fwhm_slope_below*` | – | W/\|y\| of the reference's sampled FWHM (exact: the reference has no noise) |
 | `….rms_xx`, `rms_yy`, `rms_xy` | – | ‖σ_sim − σ_ref‖/‖σ_ref‖ over the rows below the force |
 | `….modes` | – | Fourier modes summed |
 | `fits.below`, `fits.above` | | σ_yy fitted per row and jointly (elastic = strip with the run's walls, parabolic, hyperbolic) |
@@ -325,8 +380,14 @@ computed are `null`. x, y are measured from the perturbed grain, y upward (y < 0
 | `fits.weighted` | – | the fits used per-point standard errors (ensemble) |
 | `ensemble.realizations`, `seeds`, `runs` | – | (kind `ensemble`) the realisations averaged |
 | `ensemble.speed_*_m_per_s` | m/s | `mean`, `std_dev`, `std_error`, `n` of the per-realisation wave speeds |
-| `ensemble.width_slope_below` | – | the same for each realisation's own W/\|y\| |
 | `ensemble.{lx,force_height,strip_height}_l` | l | the geometry over the realisations (the mean is used) |
+| `estimates.method`, `realizations` | – | `jackknife over realisations` (ensemble) or `fit (one run)`; k |
+| `estimates.<name>` | | each an estimate of the ensemble-mean response (docs/estimators.md): `value` (jackknife bias-corrected), `error` (jackknife standard error over realisations; one run: the fit's), `plain` (the statistic of the mean field), `bias` (plain − value), `realizations` |
+| `estimates.width_slope_below`, `width_slope_above` | – | W/\|y\| |
+| `estimates.width_slope_below_convergence` | – | the W/\|y\| estimate from the first ⌈k/4⌉, ⌈k/2⌉ and k realisations; `settled`: each within 2 errors of the last |
+| `estimates.rows.y_l`, `width_l`, `width_error_l`, `peak_per_l`, `peak_error_per_l` | l, l, l, 1/l, 1/l | W(y) and the fitted peak of ±σ_yy·l/f per row, with errors |
+| `estimates.misfit.<reference>.{xx,yy,xy}` | – | ‖μ − σ_ref‖/‖σ_ref‖ below the force with the noise removed (one run: not removed) |
+| `estimates.wall_shear_per_l`, `wall_row_y_l` | 1/l, l | fitted peak \|σ_xy\|·l/f on the analysed row nearest the bottom wall (the rough-wall strip's shape), and that row |
 | `notes`, `waves.notes`, `statics.notes` | – | what could not be computed, and why |
 )";
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "analysis/analysis.h"
+#include "analysis/report.h"
 #include "analysis/analysis_file.h"
 #include "cli/commands.h"
 #include "cli/common.h"
@@ -58,13 +59,8 @@ void run_analyze(const AnalyzeOptions& o) {
                                         : w.events_match     ? "offline A, B, A', B' match the run's"
                                                              : "offline A, B, A', B' do NOT match the run's (see report.md)");
   }
-  std::printf("width           W/|y| = %s +- %s below the force, %s +- %s above (%d and %d rows)\n",
-              num(s.slope_below.slope_origin).c_str(), num(s.slope_below.slope_origin_error).c_str(),
-              num(s.slope_above.slope_origin).c_str(), num(s.slope_above.slope_origin_error).c_str(), s.slope_below.n,
-              s.slope_above.n);
-  for (const auto& r : s.references)
-    std::printf("elastic %-12s W/|y| = %s, relative RMS of sigma_yy %s\n", r.name.c_str(),
-                num(r.slope_below.slope_origin).c_str(), num(r.rms_yy).c_str());
+  std::fputs(analysis::width_estimate_lines(a.estimates).c_str(), stdout);
+  std::fputs(analysis::reference_lines(s, a.estimates).c_str(), stdout);
   std::printf("follows         the %s (%s walls); single peak at every depth: %s\n", s.follows.c_str(),
               a.geometry.rough ? "rough" : "smooth", s.single_peak ? "yes" : "no");
   if (s.has_fits_below)

@@ -38,6 +38,7 @@
 #include "analysis/analysis.h"
 #include "analysis/analysis_file.h"
 #include "analysis/ensemble.h"
+#include "analysis/report.h"
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "cli/progress.h"
@@ -69,7 +70,10 @@ struct GreenOptions {
 double ensemble_error(const analysis::Analysis& e, const std::string& quantity) {
   const analysis::EnsembleInfo& ens = *e.ensemble;
   auto rel = [](const analysis::ScalarStats& s) { return s.mean != 0.0 ? s.std_error / std::abs(s.mean) : NAN; };
-  if (quantity == "W") return rel(ens.width_slope_below);
+  if (quantity == "W") {
+    const analysis::Estimate& w = e.estimates.width_slope_below;
+    return w.value != 0.0 ? w.error / std::abs(w.value) : NAN;
+  }
   if (quantity == "speed") return rel(ens.speed_front);
   if (quantity == "profile") {
     double se2 = 0.0, m2 = 0.0;
@@ -462,7 +466,7 @@ double run_green(const GreenOptions& o) {
   // so the average is the same bits however they were made.
   Progress bar("green", !quiet);
   std::vector<analysis::ResponseField> fields;
-  std::vector<double> c_env, c_cc, c_front, slopes, lx, h0, height;
+  std::vector<double> c_env, c_cc, c_front, lx, h0, height;
   analysis::EnsembleInfo ens;
   std::optional<analysis::Analysis> first;
   Failures failed;
@@ -484,7 +488,6 @@ double run_green(const GreenOptions& o) {
       c_cc.push_back(a.waves->correlation.speed);
       c_front.push_back(a.waves->front.speed);
     }
-    slopes.push_back(a.statics.slope_below.slope_origin);
     lx.push_back(a.geometry.lx);
     h0.push_back(a.geometry.force_height);
     height.push_back(a.geometry.strip_height);
@@ -503,7 +506,6 @@ double run_green(const GreenOptions& o) {
   ens.speed_envelope = analysis::scalar_stats(c_env);
   ens.speed_correlation = analysis::scalar_stats(c_cc);
   ens.speed_front = analysis::scalar_stats(c_front);
-  ens.width_slope_below = analysis::scalar_stats(slopes);
   ens.lx = analysis::scalar_stats(lx);
   ens.force_height = analysis::scalar_stats(h0);
   ens.strip_height = analysis::scalar_stats(height);
@@ -512,6 +514,7 @@ double run_green(const GreenOptions& o) {
   e.geometry.force_height = ens.force_height.mean;
   e.geometry.strip_height = ens.strip_height.mean;
   e.statics = analysis::analyze_static(analysis::average_fields(fields), e.geometry, e.options);
+  e.estimates = analysis::static_estimates(fields, e.statics, e.geometry);
   e.ensemble = ens;
   e.attributes = o.attributes;
   const double achieved = o.target.error > 0.0 ? ensemble_error(e, o.target.quantity) : NAN;
@@ -527,14 +530,11 @@ double run_green(const GreenOptions& o) {
   const analysis::StaticAnalysis& s = e.statics;
   std::printf("realisations    %d (seeds %ld ... %ld) in %s/realization_*\n", n, ens.seeds.front(), ens.seeds.back(),
               dir.c_str());
-  std::printf("wave speed      %s +- %s m/s (envelope, mean +- standard error over realisations)\n",
-              num(ens.speed_envelope.mean).c_str(), num(ens.speed_envelope.std_error).c_str());
-  std::printf("width           W/|y| = %s +- %s below the force (mean field), realisations %s +- %s\n",
-              num(s.slope_below.slope_origin).c_str(), num(s.slope_below.slope_origin_error).c_str(),
-              num(ens.width_slope_below.mean).c_str(), num(ens.width_slope_below.std_error).c_str());
-  for (const auto& r : s.references)
-    std::printf("elastic %-12s W/|y| = %s, relative RMS of sigma_yy %s\n", r.name.c_str(),
-                num(r.slope_below.slope_origin).c_str(), num(r.rms_yy).c_str());
+  if (ens.speed_envelope.n > 0)
+    std::printf("wave speed      %s +- %s m/s (envelope, mean +- standard error over realisations)\n",
+                num(ens.speed_envelope.mean).c_str(), num(ens.speed_envelope.std_error).c_str());
+  std::fputs(analysis::width_estimate_lines(e.estimates).c_str(), stdout);
+  std::fputs(analysis::reference_lines(s, e.estimates).c_str(), stdout);
   std::printf("follows         the %s; single peak at every depth: %s; best fit below: %s\n", s.follows.c_str(),
               s.single_peak ? "yes" : "no", s.has_fits_below ? analysis::to_string(s.fits_below.best) : "n/a");
   std::printf("wrote           %s, %s, %s\n", paths[0].c_str(), paths[1].c_str(), paths[2].c_str());
