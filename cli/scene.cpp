@@ -84,8 +84,9 @@ std::vector<Key> keys_of(Scene& s) {
             0.0, 1e6),
       {"packing.protocol", &s.packing.protocol, "-",
        "quench (the gas compressed at once to packing.start_fraction and relaxed) or shake (then each grain kicked "
-       "at random packing.shake_cycles times, each kick relaxed and kept if the pressure fell: the paper's "
-       "compression with shaking); then both the servo and Newton to packing.pressure"},
+       "at random packing.shake_cycles times, each kick relaxed and kept if the pressure fell: granwave's own "
+       "design, not the paper's, whose shaking is its frictionless compression); then both the servo and Newton to "
+       "packing.pressure"},
       range({"packing.shake_amplitude", &s.packing.shake_amplitude, "-",
              "shake: largest random kick of a grain, over packing.radius_small"}, 1e-6, 2.0),
       range({"packing.shake_cycles", &s.packing.shake_cycles, "-", "shake: random kicks, each relaxed with FIRE"}, 1, 100000),

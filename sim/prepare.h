@@ -36,6 +36,7 @@ struct PackingSpec {
                                      ///< paper), > 0: sim/frictional_prepare.h
   std::string protocol = "quench";   ///< "quench": compressed at once to start_fraction and relaxed;
                                      ///< "shake": then kicked at random, sim/shake_prepare.h
+                                     ///< (granwave's own design, not the paper's)
   double shake_amplitude = 1.0;      ///< largest kick of a grain over radius_small [-] ("shake")
   int shake_cycles = 20;             ///< random kicks, each relaxed [-] ("shake")
 };
@@ -117,7 +118,8 @@ void check_packing_spec(const PackingSpec& spec, const Material& material);
 /// while |p − p_t| > p_t / 2) → Newton on the enthalpy (grains and box size together) to
 /// pressure_tolerance and force_tolerance → optional tiling → walls; with spec.friction > 0 the
 /// frictional preparation instead (sim/frictional_prepare.h); with spec.protocol "shake" the
-/// first jammed state shaken (sim/shake_prepare.h), the servo on from there. Each phase's time is in the stats.
+/// first jammed state shaken (sim/shake_prepare.h, granwave's own design, not the paper's), the
+/// servo on from there. Each phase's time is in the stats.
 Packing prepare_packing(const PackingSpec& spec, const Material& material, const ProgressFn& progress = {});
 
 /// Copies what the preparation recorded of its own phases (the seconds and the work counters of

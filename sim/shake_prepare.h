@@ -1,8 +1,10 @@
 #pragma once
-/// Compression with shaking (packing.protocol = "shake"): the paper's preparation "tries to mimic
+/// Compression with shaking (packing.protocol = "shake"), granwave's own design, not the paper's.
+/// The paper's preparation "sets the friction between particles to zero" and so "tries to mimic
 /// the shaking that is usually applied to the packings in experiments to remove unstable voids"
-/// (Gland, Wang, Makse; after Makse, Gland, Johnson, Schwartz, PRE 70, 061302, 2004, whose text
-/// was not at hand: what a shake is here is granwave's choice). The quench compresses the gas at
+/// (Gland, Wang, Makse; after Makse, Gland, Johnson, Schwartz, PRE 70, 061302, 2004): its shaking
+/// is the frictionless compression, which the quench is. What a shake is here (random kicks) is
+/// granwave's choice, a further protocol to measure how much the preparation moves φ. The quench compresses the gas at
 /// once to packing.start_fraction, above jamming, and relaxes it: the packing stops in the
 /// nearest minimum. Shaking then kicks every grain by a random displacement and relaxes again,
 /// packing.shake_cycles times, keeping a kick only when the relaxed packing presses less at the
