@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "analysis/number_text.h"
+#include "analysis/paper_values.h"
 #include "analysis/summary.h"
 #include "granwave_version.h"
 
@@ -156,7 +157,9 @@ std::string report_markdown(const Analysis& a) {
      << "** (" << s.slope_below.n << " rows; with intercept k = " << pm(s.slope_below.slope, s.slope_below.slope_error)
      << ", a = " << pm(s.slope_below.intercept, s.slope_below.intercept_error) << " l); above W/|y| = "
      << pm(s.slope_above.slope_origin, s.slope_above.slope_origin_error) << " (" << s.slope_above.n
-     << " rows). Paper: 1.15 (simulation), 1.30 (elastic), 1.20 across pressures.\n\n";
+     << " rows). Paper (" << paper_values_file() << "): " << paper_value("width_simulation").text
+     << " (simulation), " << paper_value("width_elastic").text << " (elastic), " << paper_value("width_pressures").text
+     << " across pressures.\n\n";
   md << "Peaks of σ_yy: " << (s.single_peak ? "**one at every depth** (elastic or parabolic, not hyperbolic)"
                                              : "not a single peak at every depth (see the table)") << ".\n\n";
   if (!s.symmetry.empty()) {

@@ -7,6 +7,7 @@ import numpy as np
 import matplotlib.pyplot as plt
 
 from figures_common import LINESTYLES, attr, column, depth_of, scalar, walk
+from paper_values import entry
 
 # The paper's reference lines sit under the data and fits, drawn light, so they never hide them.
 PAPER_ZORDER = 1
@@ -134,10 +135,11 @@ def fig4b(series):
     # The paper's slopes as wide pale bands under everything: the fits (dashed, on top) stay visible
     # even where they coincide with them.
     yy = np.array([0, dmax])
-    ax.plot(yy, 1.15 * yy, "-", color="tab:orange", lw=5, alpha=0.25, solid_capstyle="butt", zorder=PAPER_ZORDER,
-            label="paper: W = 1.15 y (simulation)")
-    ax.plot(yy, 1.30 * yy, "-", color="0.5", lw=5, alpha=0.25, solid_capstyle="butt", zorder=PAPER_ZORDER,
-            label="paper: W = 1.30 y (elastic)")
+    w_sim, w_el = entry("width_simulation")["text"], entry("width_elastic")["text"]
+    ax.plot(yy, float(w_sim) * yy, "-", color="tab:orange", lw=5, alpha=0.25, solid_capstyle="butt", zorder=PAPER_ZORDER,
+            label=f"paper: W = {w_sim} y (simulation)")
+    ax.plot(yy, float(w_el) * yy, "-", color="0.5", lw=5, alpha=0.25, solid_capstyle="butt", zorder=PAPER_ZORDER,
+            label=f"paper: W = {w_el} y (elastic, half-plane)")
     ax.set_xlabel("depth y [l] (distance from the force)")
     ax.set_ylabel(r"width W (FWHM of $\sigma_{yy}$) [l]")
     ax.set_xlim(0, None)
