@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <utility>
@@ -125,6 +126,83 @@ OffsetPowerFit fit_offset_power_law(const std::vector<double>& x, const std::vec
   return out;
 }
 
+Measured with_systematic(const Measured& m, double s) {
+  const double e = std::isfinite(m.error) ? m.error : 0.0;
+  return {m.value, std::sqrt(e * e + s * s)};
+}
+
+Backbone backbone(std::size_t n, const std::vector<int>& i, const std::vector<int>& j, int min_contacts) {
+  std::vector<std::uint8_t> out(n, 0);
+  std::vector<int> deg(n, 0);
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::fill(deg.begin(), deg.end(), 0);
+    for (std::size_t k = 0; k < i.size() && k < j.size(); ++k) {
+      const auto a = static_cast<std::size_t>(i[k]), b = static_cast<std::size_t>(j[k]);
+      if (a >= n || b >= n || out[a] || out[b]) continue;
+      ++deg[a], ++deg[b];
+    }
+    for (std::size_t a = 0; a < n; ++a)
+      if (!out[a] && deg[a] < min_contacts) out[a] = 1, changed = true;
+  }
+  long ends = 0, kept = 0;
+  for (std::size_t a = 0; a < n; ++a)
+    if (!out[a]) ends += deg[a], ++kept;
+  return {kept ? static_cast<double>(ends) / static_cast<double>(kept) : kNaN,
+          n ? static_cast<double>(n - static_cast<std::size_t>(kept)) / static_cast<double>(n) : kNaN};
+}
+
+double half_plane_width_slope(const std::vector<double>& depths, double load_width, double step) {
+  double wd = 0.0, dd = 0.0;
+  for (double d : depths) {
+    if (!(d > 0.0)) continue;
+    const double half = 4.0 * d + 8.0 * load_width;
+    std::vector<double> x, s;
+    for (double v = -half; v <= half + 1e-12; v += step) x.push_back(v);
+    auto flamant = [d](double u) { return (2.0 / M_PI) / d / std::pow(1.0 + (u / d) * (u / d), 2.0); };
+    for (double v : x) {
+      if (!(load_width > 0.0)) {
+        s.push_back(flamant(v));
+        continue;
+      }
+      // ∫ Q(u) σ(v − u) du, Q the unit Gaussian of standard deviation s, by the midpoint rule on ±8 s.
+      const int m = 400;
+      const double h = 16.0 * load_width / m;
+      double acc = 0.0;
+      for (int k = 0; k < m; ++k) {
+        const double u = -8.0 * load_width + (k + 0.5) * h;
+        acc += std::exp(-0.5 * (u / load_width) * (u / load_width)) * flamant(v - u) * h;
+      }
+      s.push_back(acc / (std::sqrt(2.0 * M_PI) * load_width));
+    }
+    // FWHM by linear interpolation of the half-maximum crossings (elastic::fwhm's rule).
+    const std::size_t top = static_cast<std::size_t>(std::max_element(s.begin(), s.end()) - s.begin());
+    const double h = 0.5 * s[top];
+    double left = kNaN, right = kNaN;
+    for (std::size_t k = top; k > 0; --k)
+      if (s[k - 1] < h) { left = x[k - 1] + (h - s[k - 1]) / (s[k] - s[k - 1]) * step; break; }
+    for (std::size_t k = top; k + 1 < s.size(); ++k)
+      if (s[k + 1] < h) { right = x[k] + (s[k] - h) / (s[k] - s[k + 1]) * step; break; }
+    if (std::isfinite(left) && std::isfinite(right)) wd += (right - left) * d, dd += d * d;
+  }
+  return dd > 0.0 ? wd / dd : kNaN;
+}
+
+std::string gap_words(const Measured& a, const Measured& b) {
+  const double ea = std::isfinite(a.error) ? a.error : 0.0, eb = std::isfinite(b.error) ? b.error : 0.0;
+  const double sigma = std::sqrt(ea * ea + eb * eb), gap = std::abs(a.value - b.value);
+  if (!std::isfinite(a.value) || !std::isfinite(b.value)) return "not comparable (a value is missing)";
+  char buf[160];
+  const int decimals = sigma > 0.0 ? std::max(0, 1 - static_cast<int>(std::floor(std::log10(2.0 * sigma)))) : 4;
+  if (agree(a, b) == Agreement::yes)
+    std::snprintf(buf, sizeof buf, "within the error (|Δ| = %.*f ≤ 2σ = %.*f)", decimals, gap, decimals, 2.0 * sigma);
+  else if (sigma > 0.0)
+    std::snprintf(buf, sizeof buf, "|Δ| = %.*f, %.1f σ", decimals, gap, gap / sigma);
+  else
+    std::snprintf(buf, sizeof buf, "|Δ| = %.4g, both exact", gap);
+  return buf;
+}
+
 PaperRow make_row(std::string figure, std::string quantity, std::string paper_text, const Measured& paper,
                   const Measured& ours, std::string note) {
   PaperRow r{std::move(figure), std::move(quantity), std::move(paper_text), paper, ours, "", Agreement::unknown,
@@ -139,6 +217,20 @@ PaperRow make_yes_no_row(std::string figure, std::string quantity, bool paper, s
              {ours ? (*ours ? 1.0 : 0.0) : kNaN, 0.0}, ours ? (*ours ? "yes" : "no") : "n/a", Agreement::unknown,
              std::move(note)};
   r.agreement = agree(r.paper, r.ours);
+  return r;
+}
+
+PaperRow make_bound_row(std::string figure, std::string quantity, std::string paper_text, const Measured& ours,
+                        const std::string& symbol, std::string note) {
+  PaperRow r{std::move(figure), std::move(quantity), std::move(paper_text), {kNaN, 0.0}, ours, "", Agreement::unknown,
+             std::move(note)};
+  if (!std::isfinite(ours.value) || !std::isfinite(ours.error)) {
+    r.ours_text = "n/a";
+    return r;
+  }
+  const double bound = std::abs(ours.value) + 2.0 * ours.error;
+  r.ours_text = "|" + symbol + "| < " + format_measured({bound, 0.0}) + " (2σ; " + format_measured(ours) + ")";
+  r.agreement = std::abs(ours.value) <= 2.0 * ours.error ? Agreement::yes : Agreement::no;
   return r;
 }
 
@@ -157,6 +249,11 @@ std::string format_measured(const Measured& m) {
   else
     std::snprintf(buf, sizeof buf, "%.*f ± %.*f", decimals, m.value, decimals, m.error);
   return buf;
+}
+
+std::string row_sentence(const PaperRow& r) {
+  return "**" + r.quantity + "**: " + (r.ours_text.empty() ? format_measured(r.ours) : r.ours_text) +
+         " against the paper's " + r.paper_text + ", " + gap_words(r.ours, r.paper);
 }
 
 std::string rows_markdown(const std::vector<PaperRow>& rows) {

@@ -50,6 +50,37 @@ struct OffsetPowerFit {
 OffsetPowerFit fit_offset_power_law(const std::vector<double>& x, const std::vector<double>& y,
                                     const std::vector<double>& sigma, double lo, double hi);
 
+/// A systematic error added in quadrature to a statistical one: √(σ² + s²).
+Measured with_systematic(const Measured& m, double s);
+
+/// How far the preparation protocol alone moves φ: the shaken and the quenched preparations of
+/// the same seeds differ by 0.003 at both 2·10¹ and 2·10³ N/m (bench/README §8.2: N = 2 500, seeds
+/// 1–4, +0.0030 and +0.0023; N = 10⁴, seed 1, +0.0030). Neither is the paper's protocol, so every
+/// φ compared with the paper carries it as a systematic error.
+constexpr double kPhiProtocolSpread = 0.003;
+
+/// The mean coordination of a packing's backbone: grains with fewer than `min_contacts`
+/// force-bearing contacts among the grains left are removed, repeatedly (rattlers), and Z is the
+/// mean contact count of the rest among themselves. Contacts are the pairs (i[k], j[k]) of grains
+/// 0 … n−1, all mobile (a periodic cell). min_contacts 0 removes nothing: the mean over all grains.
+struct Backbone {
+  double z = 0.0;                ///< mean coordination of the grains kept [-]
+  double removed_fraction = 0.0; ///< rattlers removed, over n [-]
+};
+Backbone backbone(std::size_t n, const std::vector<int>& i, const std::vector<int>& j, int min_contacts);
+
+/// The Flamant half-plane's width slope measured as granwave measures its elastic references: the
+/// FWHM of σ_yy = (2/π)(1/d)(1 + (x/d)²)⁻² (Johnson, Contact Mechanics §2.2), convolved with a
+/// Gaussian load of standard deviation `load_width` (0: the point force), sampled every `step` on
+/// |x| ≤ 4 d + 8 s at each of `depths`, and fitted through the origin (W = k d, least squares).
+/// For the point force every depth gives 2√(√2 − 1) = 1.2872; the load widens the shallow rows.
+double half_plane_width_slope(const std::vector<double>& depths, double load_width, double step);
+
+/// The words of a comparison of `a` with `b` in prose, from the rule of `agree` (k = 2):
+/// "within the error (|Δ| = g ≤ 2σ = b)" when |a − b| ≤ 2σ, σ = √(σ_a² + σ_b²), else
+/// "|Δ| = g, n σ" (n to one decimal); the numbers to the precision of the larger error.
+std::string gap_words(const Measured& a, const Measured& b);
+
 /// One row of report.md's table: the paper's value (as the paper writes it, and as a number with
 /// its error), granwave's, whether they agree, and why not where we know.
 struct PaperRow {
@@ -69,6 +100,17 @@ PaperRow make_row(std::string figure, std::string quantity, std::string paper_te
 /// A yes/no row: agrees when granwave's answer is the paper's; unknown when ours is missing.
 PaperRow make_yes_no_row(std::string figure, std::string quantity, bool paper, std::optional<bool> ours,
                          std::string note);
+
+/// A row for a claim without a number that bounds an effect ("no appreciable pressure
+/// dependence"): granwave's estimate `ours` of the effect is shown as its 2σ bound
+/// "|symbol| < |b| + 2σ_b (b = …)", and it agrees when the effect is consistent with none,
+/// |b| ≤ 2σ_b (the paper gives no number to set a tolerance by).
+PaperRow make_bound_row(std::string figure, std::string quantity, std::string paper_text, const Measured& ours,
+                        const std::string& symbol, std::string note);
+
+/// The prose of a row, from the very strings its table line prints:
+/// "**quantity**: <granwave> against the paper's <paper>, <gap_words(ours, paper)>".
+std::string row_sentence(const PaperRow& r);
 
 /// "v ± e" with the error's two significant digits setting the value's; "n/a" when missing.
 std::string format_measured(const Measured& m);

@@ -10,15 +10,18 @@
 #include <map>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
 #include "analysis/elastic.h"
 #include "analysis/number_text.h"
 #include "analysis/paper_report.h"
+#include "analysis/paper_values.h"
 #include "cli/paper_results.h"
 #include "granwave_version.h"
 #include "io/text_file.h"
+#include "sim/prepare.h"
 #include "sim/errors.h"
 
 namespace granwave::cli::paper {
@@ -51,7 +54,34 @@ double elastic_width_slope(analysis::elastic::ElasticProblem problem) {
   return dd > 0 ? wd / dd : kNaN;
 }
 std::string fm(const Measured& m) { return analysis::format_measured(m); }
-Measured quoted(const std::string& text) { return {std::stod(text), analysis::quoted_precision(text)}; }
+
+/// The elastic width slopes in the paper's geometry: its square of side L = size_l with the force
+/// at the centre, rough walls L/2 below and above, ν = `nu` (the paper's ν_e if not finite), the
+/// references' Gaussian load, depths 2 l … L/2 − 2 l (elastic_width_slope's range).
+struct PaperGeometry {
+  double size = 0, nu = 0, load_width = 0;
+  std::vector<double> depths;
+  double half_plane = kNaN, layer = kNaN, strip = kNaN;
+};
+PaperGeometry paper_geometry(double nu) {
+  namespace el = analysis::elastic;
+  PaperGeometry g;
+  g.size = analysis::paper_value("size_l").measured.value;
+  g.nu = std::isfinite(nu) ? nu : analysis::paper_value("nu_e").measured.value;
+  el::ElasticProblem q;
+  q.width = g.size, q.nu = g.nu, q.walls = el::ElasticProblem::Walls::Rough;
+  g.load_width = q.load_width;
+  for (double d = 2.0; d <= g.size / 2.0 - 2.0 + 1e-9; d += 1.0) g.depths.push_back(d);
+  g.half_plane = analysis::half_plane_width_slope(g.depths, g.load_width, 0.05);
+  q.kind = el::ElasticProblem::Kind::Layer, q.height = g.size / 2.0;
+  g.layer = elastic_width_slope(q);
+  q.kind = el::ElasticProblem::Kind::Strip, q.height = g.size, q.force_height = g.size / 2.0;
+  g.strip = elastic_width_slope(q);
+  return g;
+}
+/// The paper's value of a key of scenes/paper/paper_values.json, and its text as printed.
+Measured pv(const std::string& key) { return analysis::paper_value(key).measured; }
+std::string pt(const std::string& key) { return analysis::paper_value(key).shown(); }
 std::vector<double> values(const std::vector<Measured>& m) {
   std::vector<double> v;
   for (const auto& x : m) v.push_back(x.value);
@@ -114,47 +144,38 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
   auto L = [&](int tile) { return fmt(cell_l * tile, 3) + " l"; };
 
   std::vector<PaperRow> rows;
-  const std::string fig2_note = std::to_string(cells[kMain].n) + " seeds of N = " + std::to_string(plan.scale.n_cell) +
-                                " (periodic cell, rattlers: < 2 contacts, excluded)";
-  // Fig. 2 and its text.
-  const char* phi_text[] = {"0.838", "0.842", "0.860"};
-  const char* z_text[] = {"3.9", "4.1", "4.3"};
+  // Fig. 2 and its text. The paper's Z counts its floaters ("Z_c a little smaller than 4, because
+  // of the existence of floaters"): its rows compare with Z over all mobile grains. Its φ is one
+  // protocol's; ours carries the spread that the protocol alone makes (kPhiProtocolSpread).
+  std::vector<Measured> phi_compared;
+  for (const auto& c : cells) phi_compared.push_back(analysis::with_systematic(c.phi, analysis::kPhiProtocolSpread));
   for (int p = kMain; p >= 0; --p) {
-    rows.push_back(analysis::make_row("Fig. 2", "φ at " + fmt(kPressures[p]) + " N/m", phi_text[p], quoted(phi_text[p]),
-                                      cells[p].phi, fig2_note));
-    rows.push_back(analysis::make_row("Fig. 2", "Z at " + fmt(kPressures[p]) + " N/m", z_text[p], quoted(z_text[p]),
-                                      cells[p].z, "rattlers excluded"));
-    rows.push_back(analysis::make_row("Fig. 2", "Z (rattlers counted) at " + fmt(kPressures[p]) + " N/m", z_text[p],
-                                      quoted(z_text[p]), cells[p].z_all,
-                                      "mean over all mobile grains, rattlers' few contacts included"));
+    const std::string phi_key = "phi_" + kPressureNames[p].substr(1), z_key = "z_" + kPressureNames[p].substr(1);
+    rows.push_back(analysis::make_row("Fig. 2", "φ at " + fmt(kPressures[p]) + " N/m", pt(phi_key), pv(phi_key),
+                                      phi_compared[p],
+                                      std::to_string(cells[p].n) + " seeds of N = " + std::to_string(plan.scale.n_cell) +
+                                          ": s.e. " + fmt(cells[p].phi.error, 2) + " ⊕ protocol spread " +
+                                          fmt(analysis::kPhiProtocolSpread) + " (bench/README §8.2)"));
+    rows.push_back(analysis::make_row("Fig. 2", "Z at " + fmt(kPressures[p]) + " N/m", pt(z_key), pv(z_key), cells[p].z_all,
+                                      "all mobile grains, floaters counted (as the paper's); backbone " +
+                                          fm(cells[p].z_backbone)));
   }
-  std::vector<Measured> z, za, zmc, zamc;
-  for (const auto& c : cells) z.push_back(c.z), za.push_back(c.z_all);
-  for (std::size_t p = 0; p < np; ++p)
-    zmc.push_back({z[p].value - 3.8, z[p].error}), zamc.push_back({za[p].value - 3.8, za[p].error});
-  const analysis::LineFit fit_a = analysis::fit_power_law(kPressures, values(zmc), errors(zmc, 1e-3));
+  const double zc = pv("z_c").value;
+  std::vector<Measured> za, zamc, zb;
+  for (const auto& c : cells) za.push_back(c.z_all), zb.push_back(c.z_backbone);
+  for (std::size_t p = 0; p < np; ++p) zamc.push_back({za[p].value - zc, za[p].error});
   const analysis::LineFit fit_a_all = analysis::fit_power_law(kPressures, values(zamc), errors(zamc, 1e-3));
-  const std::vector<double> zv = values(z);
-  const double zmin = *std::min_element(zv.begin(), zv.end());
-  const analysis::OffsetPowerFit free_fit =
-      analysis::fit_offset_power_law(kPressures, zv, errors(z, 1e-3), std::min(3.0, zmin - 1.0), zmin - 1e-3);
-  const std::vector<double> zav = values(za);
-  const double zamin = *std::min_element(zav.begin(), zav.end());
-  const analysis::OffsetPowerFit free_all =
-      analysis::fit_offset_power_law(kPressures, zav, errors(za, 1e-3), std::min(3.0, zamin - 1.0), zamin - 1e-3);
-  rows.push_back(analysis::make_row("Fig. 2", "a in Z − Z_c ∼ p^a, Z_c = 3.8", "0.27 ± 0.07", {0.27, 0.07},
-                                    {fit_a.slope, fit_a.slope_error},
-                                    "rattlers excluded; counted as grains: a = " +
-                                        fm({fit_a_all.slope, fit_a_all.slope_error})));
-  rows.push_back(analysis::make_row("Fig. 2", "a in Z − Z_c ∼ p^a, Z_c = 3.8, rattlers counted", "0.27 ± 0.07",
-                                    {0.27, 0.07}, {fit_a_all.slope, fit_a_all.slope_error}, ""));
-  rows.push_back(analysis::make_row("Fig. 2", "Z_c with Z_c free", "3.8", quoted("3.8"),
-                                    {free_fit.offset, free_fit.offset_error},
-                                    "rattlers excluded; then a = " + fm({free_fit.fit.slope, free_fit.fit.slope_error})));
-  rows.push_back(analysis::make_row("Fig. 2", "Z_c with Z_c free, rattlers counted", "3.8", quoted("3.8"),
-                                    {free_all.offset, free_all.offset_error},
-                                    "then a = " + fm({free_all.fit.slope, free_all.fit.slope_error})));
-  // Fig. 3: the transient at 2e3 N/m, and the speed against pressure.
+  auto free_fit_of = [&](const std::vector<Measured>& z) {
+    const std::vector<double> v = values(z);
+    const double lowest = *std::min_element(v.begin(), v.end());
+    return analysis::fit_offset_power_law(kPressures, v, errors(z, 1e-3), std::min(3.0, lowest - 1.0), lowest - 1e-3);
+  };
+  const analysis::OffsetPowerFit free_all = free_fit_of(za), free_backbone = free_fit_of(zb);
+  rows.push_back(analysis::make_row("Fig. 2", "a in Z − Z_c ∼ p^a, Z_c = " + pt("z_c"), pt("z_exponent"), pv("z_exponent"),
+                                    {fit_a_all.slope, fit_a_all.slope_error}, "Z over all mobile grains"));
+  rows.push_back(analysis::make_row("Fig. 2", "Z_c with Z_c free", pt("z_c"), pv("z_c"), {free_all.offset, free_all.offset_error},
+                                    "Z over all mobile grains; then a = " + fm({free_all.fit.slope, free_all.fit.slope_error})));
+  // Fig. 3: the transient at 2e3 N/m.
   std::optional<bool> a_decreases;
   if (main.event_values.size() >= 2) {
     a_decreases = true;
@@ -172,34 +193,48 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
       for (const auto& e : pr) all_events = *all_events && std::isfinite(e.value);
   }
   rows.push_back(analysis::make_yes_no_row("Fig. 3a", "A, B, A′, B′ at every probe", true, all_events, "offline event rules"));
+  // The speed against pressure is beyond the paper (it states no exponent; it cites the 3D
+  // effective-medium moduli ∝ p^{1/3}, so c ∝ p^{1/6}): fitted only where Hertz holds, the
+  // pressures whose cells prepare does not warn about (w/R ≤ hertz_warn_overlap).
   std::vector<Measured> speed;
-  for (std::size_t p = 0; p < np; ++p) speed.push_back(of(static_cast<int>(p), 1, 0.3, "hybrid").speed);
-  const analysis::LineFit fit_c = analysis::fit_power_law(kPressures, values(speed), errors(speed, 1.0));
-  rows.push_back(analysis::make_row("Fig. 3", "exponent b of c ∝ p^b", "1/6 (Hertz)", {1.0 / 6.0, 0.0},
-                                    {fit_c.slope, fit_c.slope_error}, "front speed, L = " + L(1)));
-  // Fig. 4.
+  std::vector<double> hertz_p, hertz_c, hertz_e;
+  for (std::size_t p = 0; p < np; ++p) {
+    speed.push_back(of(static_cast<int>(p), 1, 0.3, "hybrid").speed);
+    if (!cells[p].hertz) continue;
+    hertz_p.push_back(kPressures[p]), hertz_c.push_back(speed.back().value);
+    hertz_e.push_back(std::max(std::isfinite(speed.back().error) ? speed.back().error : 0.0, 1.0));
+  }
+  const analysis::LineFit fit_c = analysis::fit_power_law(hertz_p, hertz_c, hertz_e);
+  const Measured speed_reference{pv("emt_moduli_exponent").value / 2.0, 0.0};  // c = √(modulus/ρ)
+  // Fig. 3b, 4.
   rows.push_back(analysis::make_yes_no_row("Fig. 3b", "a single peak of σ_yy at every depth", true, main.single_peak,
                                            "mean field at 2·10³ N/m, L = " + L(1)));
-  rows.push_back(analysis::make_row("Fig. 4b", "W/|y| (simulation) at 2·10³ N/m", "1.15", quoted("1.15"), main.width,
+  rows.push_back(analysis::make_row("Fig. 4b", "W/|y| (simulation) at 2·10³ N/m", pt("width_simulation"),
+                                    pv("width_simulation"), main.width,
                                     "FWHM of σ_yy, fit W = k|y| below the force, L = " + L(1)));
-  for (const char* ref : {"layer_rough", "strip_rough"})
-    rows.push_back(analysis::make_row("Fig. 4b", "W/|y| (elastic, " + std::string(ref) + ")", "1.30", quoted("1.30"),
-                                      {main.elastic_width.count(ref) ? main.elastic_width.at(ref) : kNaN, 0.0},
-                                      "ν = " + fmt(number(at(main.summary, {"geometry", "nu"})), 3) + ", same width measure"));
+  // The paper's elastic width is the half-plane's (Flamant), in its geometry and depth range; our
+  // layer and strip, in the paper's geometry and in ours, are shown beside it (Fig. 4 below).
+  const PaperGeometry pg = paper_geometry(number(at(main.summary, {"geometry", "nu"})));
+  rows.push_back(analysis::make_row("Fig. 4b", "W/|y| (elastic, half-plane, the paper's depths)", pt("width_elastic"),
+                                    pv("width_elastic"), {pg.half_plane, 0.0},
+                                    "Flamant, FWHM 2√(√2−1) = 1.2872 for a point force; Gaussian load s = " +
+                                        fmt(pg.load_width) + " l, depths " + fmt(pg.depths.front()) + " … " +
+                                        fmt(pg.depths.back()) + " l"));
   // Fig. 5a, 5b.
   std::vector<Measured> w5a, w5b, shear;
   for (std::size_t p = 0; p < np; ++p) {
     w5a.push_back(of(static_cast<int>(p), 2, 0.3, "static").width);
     w5b.push_back(of(static_cast<int>(p), 2, 0.0, "static").width);
     shear.push_back(of(static_cast<int>(p), 2, 0.0, "static").wall_shear);
-    rows.push_back(analysis::make_row("Fig. 5a", "W/|y| at " + fmt(kPressures[p]) + " N/m", "1.20", quoted("1.20"),
-                                      w5a.back(), "μ = 0.3, rough walls, L = " + L(2)));
+    rows.push_back(analysis::make_row("Fig. 5a", "W/|y| at " + fmt(kPressures[p]) + " N/m", pt("width_pressures"),
+                                      pv("width_pressures"), w5a.back(), "μ = 0.3, rough walls, L = " + L(2)));
   }
   std::vector<double> lp;
   for (double p : kPressures) lp.push_back(std::log10(p));
   const analysis::LineFit w_trend = analysis::fit_line(lp, values(w5a), errors(w5a, 1e-3));
-  rows.push_back(analysis::make_row("Fig. 5a", "d(W/|y|)/d log₁₀ p", "0 (no appreciable p dependence)", {0.0, 0.0},
-                                    {w_trend.slope, w_trend.slope_error}, "weighted line through the five W/|y|"));
+  rows.push_back(analysis::make_bound_row("Fig. 5a", "d(W/|y|)/d log₁₀ p", pt("width_pressure_dependence"),
+                                          {w_trend.slope, w_trend.slope_error}, "d(W/|y|)/d log₁₀ p",
+                                          "weighted line through the five W/|y|; agrees when consistent with 0 at 2σ"));
   const analysis::LineFit shear_fit = analysis::fit_power_law(kPressures, values(shear), errors(shear, 1e-12));
   std::optional<bool> shear_grows;
   if (std::isfinite(shear_fit.slope)) shear_grows = shear_fit.slope > 2.0 * shear_fit.slope_error;
@@ -243,17 +278,22 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
 
   // paper.json: what the plots need.
   Json pj;
-  pj["format"] = "granwave-paper/1";
+  pj["format"] = "granwave-paper/2";
   pj["scale"] = plan.scale.name;
   pj["granwave_version"] = GRANWAVE_VERSION;
   pj["git_hash"] = GRANWAVE_GIT_HASH;
+  pj["paper_values"] = analysis::paper_values_file();
   pj["pressures_N_per_m"] = kPressures;
   pj["cell_grains"] = plan.scale.n_cell;
   pj["cell_l"] = jnum(cell_l);
+  pj["backbone_min_contacts"] = kBackboneMinContacts;
   for (std::size_t p = 0; p < np; ++p) {
     Json c;
-    c["phi"] = jm(cells[p].phi), c["z"] = jm(cells[p].z), c["z_all"] = jm(cells[p].z_all);
-    c["rattler_fraction"] = jm(cells[p].rattler_fraction), c["seeds"] = cells[p].n;
+    c["phi"] = jm(cells[p].phi), c["phi_compared"] = jm(phi_compared[p]), c["z"] = jm(cells[p].z);
+    c["z_all"] = jm(cells[p].z_all), c["z_backbone"] = jm(cells[p].z_backbone);
+    c["rattler_fraction"] = jm(cells[p].rattler_fraction), c["backbone_rattler_fraction"] = jm(cells[p].backbone_rattlers);
+    c["rattler_min_contacts"] = cells[p].rattler_min_contacts, c["seeds"] = cells[p].n;
+    c["overlap_ratio"] = jnum(cells[p].overlap), c["hertz"] = cells[p].hertz;
     pj["cells"].push_back(c);
     pj["speed_front_m_per_s"].push_back(jm(speed[p]));
     pj["width_rough"].push_back(jm(w5a[p]));
@@ -264,12 +304,20 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
     pj["case_rough"].push_back(plan.case_dir(*plan.find(static_cast<int>(p), 2, 0.3, "static")));
     pj["case_smooth"].push_back(plan.case_dir(*plan.find(static_cast<int>(p), 2, 0.0, "static")));
   }
-  pj["fit_z"] = {{"zc", 3.8}, {"a", jnum(fit_a.slope)}, {"a_error", jnum(fit_a.slope_error)},
-                 {"ln_A", jnum(fit_a.intercept)}};
-  pj["fit_z_all"] = {{"zc", 3.8}, {"a", jnum(fit_a_all.slope)}, {"ln_A", jnum(fit_a_all.intercept)}};
+  pj["fit_z_all"] = {{"zc", zc}, {"a", jnum(fit_a_all.slope)}, {"a_error", jnum(fit_a_all.slope_error)},
+                     {"ln_A", jnum(fit_a_all.intercept)}};
   pj["fit_z_all_free"] = {{"zc", jnum(free_all.offset)}, {"a", jnum(free_all.fit.slope)}, {"ln_A", jnum(free_all.fit.intercept)}};
-  pj["fit_z_free"] = {{"zc", jnum(free_fit.offset)}, {"a", jnum(free_fit.fit.slope)}, {"ln_A", jnum(free_fit.fit.intercept)}};
-  pj["fit_speed"] = {{"b", jnum(fit_c.slope)}, {"b_error", jnum(fit_c.slope_error)}, {"ln_A", jnum(fit_c.intercept)}};
+  pj["fit_z_backbone_free"] = {{"zc", jnum(free_backbone.offset)}, {"a", jnum(free_backbone.fit.slope)},
+                               {"ln_A", jnum(free_backbone.fit.intercept)}};
+  pj["fit_speed"] = {{"b", jnum(fit_c.slope)}, {"b_error", jnum(fit_c.slope_error)}, {"ln_A", jnum(fit_c.intercept)},
+                     {"pressures_N_per_m", hertz_p}, {"reference_b", speed_reference.value},
+                     {"description", "c = A p^b over the pressures where Hertz holds (w/R <= " + fmt(hertz_warn_overlap) +
+                                         "); reference_b: half the effective-medium moduli exponent the paper cites "
+                                         "(3D), beyond the paper"}};
+  pj["width_trend"] = {{"slope", jnum(w_trend.slope)}, {"slope_error", jnum(w_trend.slope_error)}};
+  pj["elastic_paper_geometry"] = {{"size_l", pg.size}, {"load_width_l", pg.load_width}, {"depths_l", pg.depths},
+                                  {"half_plane", jnum(pg.half_plane)}, {"layer_rough", jnum(pg.layer)},
+                                  {"strip_rough", jnum(pg.strip)}, {"nu", pg.nu}};
   pj["case_size"] = {fs::path(h40).parent_path().string(), fs::path(h80).parent_path().string(),
                      fs::path(h120).parent_path().string()};
   pj["size_l"] = {jnum(cell_l), jnum(2 * cell_l), jnum(3 * cell_l)};
@@ -279,31 +327,48 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
     f.commit();
   }
 
-  // report.md
+  // report.md: its prose quotes the rows of its table (row_sentence) and the numbers of its other
+  // tables, never a number of its own.
+  auto row = [&](const std::string& quantity) -> const PaperRow& {
+    for (const auto& x : rows)
+      if (x.quantity == quantity) return x;
+    throw std::logic_error("paper report: no row '" + quantity + "'");
+  };
   std::ostringstream r;
   int agreeing = 0, differing = 0, unknown = 0;
-  for (const auto& row : rows)
-    (row.agreement == analysis::Agreement::yes ? agreeing : row.agreement == analysis::Agreement::no ? differing : unknown)++;
+  for (const auto& x : rows)
+    (x.agreement == analysis::Agreement::yes ? agreeing : x.agreement == analysis::Agreement::no ? differing : unknown)++;
+  const auto* main_case = plan.find(kMain, 1, 0.3, "hybrid");
   r << "# The paper reproduced: `granwave paper --scale " << plan.scale.name << "`\n\n";
   r << "Gland, Wang & Makse, *Numerical Study of the Stress Response of Two-Dimensional Dense Granular Packings*, "
-       "against granwave " GRANWAVE_VERSION " (" GRANWAVE_GIT_HASH ").\n\n";
+       "against granwave " GRANWAVE_VERSION " (" GRANWAVE_GIT_HASH "). The paper's values and their words are "
+       "those of " << analysis::paper_values_file() << ".\n\n";
   r << "- Scale `" << plan.scale.name << "`: periodic cells of N = " << plan.scale.n_cell << " (L = " << L(1)
     << "), Fig. 5 and the size study tile them (L = " << L(2) << ", " << L(3) << "). The paper's sizes are `--scale full` "
-       "(N = 10⁴, L = 40 l; Fig. 5 at L = 80 l, N = 4·10⁴ by tiling — the paper writes N = 20 000 for L = 80 l there "
-       "and N = 40 000 elsewhere; we keep L).\n";
-  r << "- Realisations: Fig. 3/4 " << plan.find(kMain, 1, 0.3, "hybrid")->realizations << " (hybrid: the transient, then "
-       "the static solve), wave speed at the other pressures " << plan.find(0, 1, 0.3, "hybrid")->realizations
-    << ", Fig. 5a " << plan.find(kMain, 2, 0.3, "static")->realizations << ", Fig. 5b "
-    << plan.find(kMain, 2, 0.0, "static")->realizations << " (paper: 20, 20, 50), size L₃ "
-    << plan.find(kMain, 3, 0.3, "static")->realizations << " (static solves). Realisation k of every case at a pressure is the same packing (seed " << plan.seed << " + k).\n";
+       "(N = 10⁴, L = " << pt("size_l") << " l; Fig. 5 at L = 80 l, N = 4·10⁴ by tiling — the paper writes N = 20 000 for "
+       "L = 80 l there and N = 40 000 elsewhere; we keep L).\n";
+  r << "- Preparation: each cell is compressed frictionless (`packing.protocol = \"quench\"`), which is the paper's "
+       "protocol as it describes it (" << analysis::paper_value("preparation").where << ": “"
+    << analysis::paper_value("preparation").quote << "”): its shaking is that frictionless compression. "
+       "granwave's `packing.protocol = \"shake\"` (random kicks, kept when the pressure falls) is granwave's own "
+       "design, not the paper's, and is not used here.\n";
+  r << "- Realisations: Fig. 3/4 " << main_case->realizations << " (hybrid: the transient, then the static solve), "
+       "wave speed at the other pressures " << plan.find(0, 1, 0.3, "hybrid")->realizations << ", Fig. 5a "
+    << plan.find(kMain, 2, 0.3, "static")->realizations << ", Fig. 5b " << plan.find(kMain, 2, 0.0, "static")->realizations
+    << " (paper: " << pt("realizations_main") << ", " << pt("realizations_rough") << ", " << pt("realizations_smooth")
+    << "), size L₃ " << plan.find(kMain, 3, 0.3, "static")->realizations << " (static solves). Realisation k of every "
+       "case at a pressure is the same packing (seed " << plan.seed << " + k).\n";
   r << "- Cost (this command and its processes, CPU = user + system): " << fmt(timing.total_wall, 3) << " s wall, "
     << fmt(timing.total_cpu, 3) << " s CPU over the " << timing.invocations << " invocation(s) that made this folder, "
     << "the last " << fmt(timing.wall, 3) << " s wall, " << fmt(timing.cpu, 3) << " s CPU; " << omp_get_num_procs()
     << " cores, load average " << fmt(load_average(), 3) << " at the end (wall times on a shared machine are "
        "noise; the CPU time is not)" << figures_note << ".\n";
-  r << "- agree? is yes when |paper − granwave| ≤ 2 √(σ_paper² + σ_granwave²) (analysis/paper_report.h); a paper "
-       "number quoted without error carries half a unit of its last digit; a yes/no agrees when the answers are "
-       "the same. σ_granwave is the standard error over realisations (or the fit's, whichever is larger).\n\n";
+  r << "- agree? is yes when |paper − granwave| ≤ 2σ, σ = √(σ_paper² + σ_granwave²) (analysis/paper_report.h); a "
+       "paper number quoted without error carries half a unit of its last digit; a yes/no agrees when the answers "
+       "are the same; a claim without a number (\"no appreciable …\") agrees when granwave's effect is consistent "
+       "with none at 2σ, and granwave's column gives its 2σ bound. σ_granwave is the standard error over "
+       "realisations (or the fit's, whichever is larger), for φ combined with the preparation protocol's spread "
+       "±" << fmt(analysis::kPhiProtocolSpread) << " (bench/README §8.2).\n\n";
   r << "## Paper against granwave\n\n" << agreeing << " agree, " << differing << " differ, " << unknown
     << " cannot be judged.\n\n" << analysis::rows_markdown(rows) << "\n";
 
@@ -312,14 +377,34 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
     if (fs::exists(figs + "/" + name)) r << image("figures/" + name, caption);
     else r << "*(" << name << " not drawn" << figures_note << ")*\n\n";
   };
+  auto said = [&](std::initializer_list<const char*> keys) {
+    std::string out, last;
+    for (const char* k : keys) {
+      const auto& v = analysis::paper_value(k);
+      if (v.quote == last) continue;
+      out += "*Paper* (" + v.where + "): “" + v.quote + "”\n\n";
+      last = v.quote;
+    }
+    return out;
+  };
   r << "## Fig. 2: packing fraction and coordination against pressure\n\n"
-       "*Paper:* Z(p) − Z_c ∼ p^{0.27±0.07} with Z_c = 3.8 for frictionless packings; Z ≈ 4.3, φ ≈ 0.860 at "
-       "2·10³ N/m; Z ≈ 4.1, 3.9 and φ ≈ 0.842, 0.838 at 2·10², 2·10¹ N/m.\n\n";
-  fig("fig2_phi_z.png", "φ and Z (rattlers excluded, and counted as grains) against p, mean ± standard error over seeds, with the fits");
-  r << "| p [N/m] | seeds | φ | Z (rattlers excluded) | Z (all mobile grains) | rattlers / N |\n| --- | --- | --- | --- | --- | --- |\n";
+    << said({"z_exponent", "z_c", "z_2e3", "phi_2e3", "z_2e1"});
+  fig("fig2_phi_z.png", "φ and Z (over all mobile grains, and the backbone) against p, mean ± standard error over seeds, with the fits");
+  r << "Z is counted three ways: over **all mobile grains** (floaters counted: the paper's Z, whose Z_c lies below "
+       "4 because of its floaters; the rows above), over the **backbone** (rattlers, grains with fewer than "
+    << kBackboneMinContacts << " = d + 1 force-bearing contacts, removed repeatedly: a frictionless disc needs three "
+       "non-collinear contacts to be stably held), and the cells' own /stats/z (fewer than "
+    << cells[kMain].rattler_min_contacts << " contacts removed, `packing.rattler_min_contacts`, the static solve's rule). "
+       "The backbone is the isostatic count: with Z_c free it gives Z_c = "
+    << fm({free_backbone.offset, free_backbone.offset_error}) << ", a = " << fm({free_backbone.fit.slope, free_backbone.fit.slope_error})
+    << " (isostatic: 2d = 4).\n\n";
+  r << "| p [N/m] | seeds | φ ± s.e. | φ ± (s.e. ⊕ protocol) | Z, all mobile grains | Z, backbone (< " << kBackboneMinContacts
+    << ") | /stats/z (< " << cells[kMain].rattler_min_contacts << ") | backbone rattlers / N |\n"
+       "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (std::size_t p = 0; p < np; ++p)
-    r << "| " << fmt(kPressures[p]) << " | " << cells[p].n << " | " << fm(cells[p].phi) << " | " << fm(cells[p].z)
-      << " | " << fm(cells[p].z_all) << " | " << fm(cells[p].rattler_fraction) << " |\n";
+    r << "| " << fmt(kPressures[p]) << " | " << cells[p].n << " | " << fm(cells[p].phi) << " | " << fm(phi_compared[p])
+      << " | " << fm(cells[p].z_all) << " | " << fm(cells[p].z_backbone) << " | " << fm(cells[p].z) << " | "
+      << fm(cells[p].backbone_rattlers) << " |\n";
   r << "\n## Fig. 3: the transient at 2·10³ N/m\n\n*Paper:* σ_yy(x = 1, y, t) below the force: a first maximum A at the "
        "front, a fast oscillation, a slow relaxation B, the reflected peak A′ and the relaxation B′; A smaller at "
        "larger depth.\n\n";
@@ -330,29 +415,40 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
     for (int e = 0; e < 4; ++e) r << " | " << fm({main.events[p][e].value * 1e6, main.events[p][e].error * 1e6});
     r << " | " << fm(main.event_values[p][0]) << " |\n";
   }
-  r << "\n*Wave speed against pressure* (front speed; Hertz: c ∝ p^{1/6}):\n\n";
-  fig("fig3_speed.png", "front wave speed against p, mean ± standard error, with c ∝ p^{1/6} through 2·10³ N/m and the fit");
-  r << "| p [N/m] | c [m/s] | realisations |\n| --- | --- | --- |\n";
-  for (std::size_t p = 0; p < np; ++p)
-    r << "| " << fmt(kPressures[p]) << " | " << fm(speed[p]) << " | "
-      << plan.find(static_cast<int>(p), 1, 0.3, "hybrid")->realizations << " |\n";
   r << "\n*One realisation* (`granwave figures` on realisation 0: its probes with the events, its spectra, its "
        "static profiles and widths):\n\n";
   for (const auto& png : pngs(figs + "/realisation_0", dir))
     r << image(png, figure_caption(fs::path(png).stem().string()) + ", realisation 0 (seed " + std::to_string(plan.seed) + ")");
-  r << "## Fig. 4: the static response at 2·10³ N/m, L = " << L(1) << "\n\n*Paper:* the elastic solution fits every "
-       "component at every depth; W ≈ 1.15 y (simulation), 1.30 y (elastic).\n\n"
-       "| reference | W/\\|y\\| | relative RMS of σ_yy |\n| --- | --- | --- |\n| simulation (mean field) | "
-    << fm(main.width) << " | |\n";
+  r << "## Fig. 4: the static response at 2·10³ N/m, L = " << L(1) << "\n\n" << said({"width_simulation", "width_elastic"});
+  r << "The paper's elastic W/|y| is Flamant's half-plane: its FWHM is 2√(√2 − 1) |y| = 1.2872 |y| at every depth "
+       "for a point force, whatever ν. A finite layer fitted down to its clamped base is narrower and the strip "
+       "(the force inside the body) wider. Elastic W/|y| by the same FWHM measure, fitted through the origin over "
+       "depths 2 l … h₀ − 2 l:\n\n"
+       "| reference | the paper's geometry (L = " << fmt(pg.size) << " l, force at the centre, depths " << fmt(pg.depths.front())
+    << " … " << fmt(pg.depths.back()) << " l, ν = " << fmt(pg.nu) << ") | this run's geometry (L = " << L(1)
+    << ", ν = " << fmt(number(at(main.summary, {"geometry", "nu"})), 3) << ") | relative RMS of σ_yy, this run |\n"
+       "| --- | --- | --- | --- |\n"
+       "| half-plane (Flamant) | " << fmt(pg.half_plane) << " | | |\n";
+  auto elastic_of = [&](const std::string& name) {
+    return main.elastic_width.count(name) ? main.elastic_width.at(name) : kNaN;
+  };
+  auto rms_of = [&](const CaseResult& c, const std::string& name) {
+    return c.elastic_rms.count(name) ? c.elastic_rms.at(name) : kNaN;
+  };
+  r << "| layer_rough | " << fmt(pg.layer) << " | " << fmt(elastic_of("layer_rough")) << " | "
+    << fmt(rms_of(main, "layer_rough"), 3) << " |\n| strip_rough | " << fmt(pg.strip) << " | "
+    << fmt(elastic_of("strip_rough")) << " | " << fmt(rms_of(main, "strip_rough"), 3) << " |\n";
   for (const auto& [name, w] : main.elastic_width)
-    r << "| " << name << " | " << fmt(w) << " | " << fmt(main.elastic_rms.at(name), 3) << " |\n";
+    if (name != "layer_rough" && name != "strip_rough")
+      r << "| " << name << " | | " << fmt(w) << " | " << fmt(rms_of(main, name), 3) << " |\n";
+  r << "| simulation (mean field) | | " << fm(main.width) << " | |\n";
   r << "\nFollows: the " << at(main.summary, {"elastic", "follows"}).dump() << " reference; best joint fit below the "
     << "force: " << at(main.summary, {"fits", "below", "best"}).dump() << ".\n\n";
   for (const auto& png : pngs(figs + "/fig4_mean", dir))
     r << image(png, figure_caption(fs::path(png).stem().string()) + ", mean of " +
-                        std::to_string(plan.find(kMain, 1, 0.3, "hybrid")->realizations) + " realisations");
-  r << "## Fig. 5a: frictional grains, rough walls, L = " << L(2) << "\n\n*Paper:* profiles over 20 realisations in "
-       "extremely good agreement with the rough-wall elastic solution, no appreciable pressure dependence, W = 1.20 y.\n\n";
+                        std::to_string(main_case->realizations) + " realisations");
+  r << "## Fig. 5a: frictional grains, rough walls, L = " << L(2) << "\n\n"
+    << said({"width_pressure_dependence", "width_pressures"});
   fig("fig5a_profiles.png", "σ_yy l/f at three depths for the five pressures (symbols) and the rough-wall strip solution (lines)");
   fig("fig5_width.png", "W/|y| against p: Fig. 5a (μ = 0.3, rough) and 5b (μ = 0, smooth reference)");
   r << "| p [N/m] | W/\\|y\\| μ = 0.3 | RMS vs strip_rough | W/\\|y\\| μ = 0 | RMS vs strip_smooth | wall \\|σ_xy\\| l/f, μ = 0 | μ = 0.3 |\n"
@@ -360,21 +456,24 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
   for (std::size_t p = 0; p < np; ++p) {
     const auto& a = of(static_cast<int>(p), 2, 0.3, "static");
     const auto& b = of(static_cast<int>(p), 2, 0.0, "static");
-    auto rms = [](const CaseResult& c, const std::string& n) { return c.elastic_rms.count(n) ? c.elastic_rms.at(n) : kNaN; };
-    r << "| " << fmt(kPressures[p]) << " | " << fm(a.width) << " | " << fmt(rms(a, "strip_rough"), 3) << " | "
-      << fm(b.width) << " | " << fmt(rms(b, "strip_smooth"), 3) << " | " << fm(b.wall_shear) << " | " << fm(a.wall_shear)
+    r << "| " << fmt(kPressures[p]) << " | " << fm(a.width) << " | " << fmt(rms_of(a, "strip_rough"), 3) << " | "
+      << fm(b.width) << " | " << fmt(rms_of(b, "strip_smooth"), 3) << " | " << fm(b.wall_shear) << " | " << fm(a.wall_shear)
       << " |\n";
   }
-  r << "\n## Fig. 5b: frictionless grains, smooth-wall reference, L = " << L(2) << "\n\n*Paper:* 50 realisations; a small "
-       "pressure dependence, better agreement with the smooth-wall solution at the lowest pressure; a shear stress at "
-       "the walls of frozen grains that grows with pressure.\n\n";
+  r << "\nThe pressure dependence: a weighted line through the five W/|y| (μ = 0.3) against log₁₀ p has the slope "
+    << fm({w_trend.slope, w_trend.slope_error}) << ", so |d(W/|y|)/d log₁₀ p| < "
+    << analysis::format_measured({std::abs(w_trend.slope) + 2.0 * w_trend.slope_error, 0.0})
+    << " at 2σ over the four decades.\n\n";
+  r << "## Fig. 5b: frictionless grains, smooth-wall reference, L = " << L(2) << "\n\n*Paper:* "
+    << pt("realizations_smooth") << " realisations; a small pressure dependence, better agreement with the smooth-wall "
+       "solution at the lowest pressure; a shear stress at the walls of frozen grains that grows with pressure.\n\n";
   fig("fig5b_profiles.png", "σ_yy l/f at three depths for the five pressures, μ = 0, and the smooth-wall strip solution");
   fig("fig5b_wall_shear.png", "max |σ_xy| l/f on the row nearest the bottom wall against p");
   r << "## Finite size at 2·10³ N/m\n\n*Paper:* L = 40 … 120 l: no appreciable size effect on σ_yy, slight effects on "
        "σ_xx and σ_xy saturating above 80 l.\n\n| L | W/\\|y\\| | realisations |\n| --- | --- | --- |\n";
   for (int t = 1; t <= 3; ++t)
     r << "| " << L(t) << " | " << fm(w_size[t - 1]) << " | "
-      << (t == 1 ? plan.find(kMain, 1, 0.3, "hybrid") : plan.find(kMain, t, 0.3, "static"))->realizations << " |\n";
+      << (t == 1 ? main_case : plan.find(kMain, t, 0.3, "static"))->realizations << " |\n";
   r << "\nΔ(a, b) = ‖σ_a − σ_b‖/‖σ_b‖ over the rows below the force, |x| ≤ " << fmt(half) << " l:\n\n"
        "| component | Δ(L₁, L₂) | Δ(L₂, L₃) |\n| --- | --- | --- |\n";
   for (const auto& [comp, d] : diff) r << "| " << comp << " | " << fmt(d.first, 3) << " | " << fmt(d.second, 3) << " |\n";
@@ -382,52 +481,42 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
   fig("size_profiles.png", "σ_xx, σ_yy, σ_xy l/f at one depth for L₁, L₂, L₃");
 
   r << "## Where granwave differs from the paper, and why\n\n";
-  r << "- **φ at 2·10³ N/m**: " << fm(cells[kMain].phi) << " against 0.860, while Z agrees (" << fm(cells[kMain].z)
-    << " rattlers excluded, " << fm(cells[kMain].z_all) << " counted, against 4.3). From 2·10¹ to 2·10³ N/m our φ "
-       "grows by " << fmt(cells[kMain].phi.value - cells[0].phi.value, 3) << ", the paper's by 0.022, and at 2·10¹ N/m "
-       "ours is the denser (" << fm(cells[0].phi) << " against 0.838): the paper's packings compress about twice as "
-       "much over the same pressures, which no preparation protocol does at a fixed contact law (φ − φ_J ∝ p^{2/3} "
-       "for Hertz, set by the stiffness C_n = 4G/(1−ν)); it points to a different pressure or stiffness scale (the "
-       "paper quotes 2·10³ N/m as \"10 MPa in 3D\") or size distribution (the paper's R = 0.1 ± 0.01 mm, ours "
-       "0.09 and 0.11 mm in equal numbers). The paper's compression with shaking (Makse et al. 2004) is the other "
-       "candidate, measured with `packing.protocol = \"shake\"` (bench/README §8.2: the quench's first jammed "
-       "state kicked 20 times, each kick kept if it lowered the pressure): φ rises by 0.003 at both pressures "
-       "(N = 2 500, seeds 1–4: 0.8527 → 0.8557 at 2·10³ N/m, 0.8428 → 0.8451 at 2·10¹ N/m; N = 10⁴, seed 1: "
-       "0.8522 → 0.8552), Z by under 0.01: towards 0.860 at 2·10³ N/m, but away from 0.838 at 2·10¹ N/m. Shaking "
-       "moves the jamming point, not the growth with p, so it closes 40 % of the gap at 2·10³ N/m and none of the "
-       "difference in slope.\n";
-  r << "- **W/|y|**: simulation " << fm(main.width) << " against 1.15. The elastic references of the same geometry "
-       "give ";
-  for (const auto& [name, w] : main.elastic_width) r << name << " " << fmt(w, 3) << ", ";
-  r << "against the paper's 1.30: the layer problem (the paper's: the load on the surface of the layer between it "
-       "and one wall) and the strip (the point force inside the body, shared between both halves) differ. The "
-       "measured field follows the " << at(main.summary, {"elastic", "follows"}).dump() << " (relative RMS of σ_yy "
-    << fmt(main.elastic_rms.count("strip_rough") ? main.elastic_rms.at("strip_rough") : kNaN, 3) << " against the "
-       "rough strip, " << fmt(main.elastic_rms.count("layer_rough") ? main.elastic_rms.at("layer_rough") : kNaN, 3)
-    << " against the rough layer), and its W/|y| is the strip's within the error: granwave agrees with elasticity "
-       "of its own geometry, and the paper's 1.30 is the layer's (the table below gives 1.30 for the layer at ν = "
-       "0.28 by our measure, and Flamant's half-plane 1.287: the paper's W is a full width at half maximum too). "
-       "The paper's 1.15 lies below both. Size: W/|y| = ";
+  const std::string phi_hi = "φ at " + fmt(kPressures[kMain]) + " N/m", phi_lo = "φ at " + fmt(kPressures[0]) + " N/m";
+  r << "- " << analysis::row_sentence(row(phi_hi)) << "; " << analysis::row_sentence(row(phi_lo)) << "; "
+    << analysis::row_sentence(row("Z at " + fmt(kPressures[kMain]) + " N/m")) << ". From 2·10¹ to 2·10³ N/m our φ grows "
+       "by " << fmt(cells[kMain].phi.value - cells[0].phi.value, 3) << ", the paper's by "
+    << fmt(pv("phi_2e3").value - pv("phi_2e1").value, 3) << ": the paper's packings compress more over the same "
+       "pressures, which no preparation protocol does at a fixed contact law (φ − φ_J ∝ p^{2/3} for Hertz, set by "
+       "the stiffness C_n = 4G/(1−ν)); it points to a different pressure or stiffness scale (the paper quotes "
+       "2·10³ N/m as \"10 MPa in 3D\") or size distribution (the paper's R = 0.1 ± 0.01 mm, ours 0.09 and 0.11 mm "
+       "in equal numbers). The preparation moves φ by ±" << fmt(analysis::kPhiProtocolSpread) << " (granwave's own "
+       "shaking design, `packing.protocol = \"shake\"`, against the quench, bench/README §8.2): that spread is in the "
+       "error of every φ row, and it moves the jamming point, not φ's growth with p.\n";
+  r << "- " << analysis::row_sentence(row("W/|y| (simulation) at 2·10³ N/m")) << ". "
+    << analysis::row_sentence(row("W/|y| (elastic, half-plane, the paper's depths)"))
+    << ": the paper's elastic width is the half-plane's, and a finite body changes it (the paper's geometry: layer "
+    << fmt(pg.layer, 3) << ", strip " << fmt(pg.strip, 3) << "). The measured field follows the "
+    << at(main.summary, {"elastic", "follows"}).dump() << " (relative RMS of σ_yy " << fmt(rms_of(main, "strip_rough"), 3)
+    << " against the rough strip, " << fmt(rms_of(main, "layer_rough"), 3) << " against the rough layer); its W/|y|, "
+    << fm(main.width) << " against the rough strip's " << fmt(elastic_of("strip_rough")) << " in this run's geometry, is "
+    << analysis::gap_words(main.width, {elastic_of("strip_rough"), 0.0}) << ". Size: W/|y| = ";
   for (int t = 1; t <= 3; ++t) r << fm(w_size[t - 1]) << " at L = " << L(t) << (t < 3 ? ", " : "");
-  r << " (the strip's own W/|y| also falls as the box widens). Width measure: granwave's W is the full width at "
-       "half maximum of the coarse-grained σ_yy (cell l), fitted through the origin over every analysed depth; the "
-       "paper does not say how it fitted: W = a + k|y| gives k = "
+  r << ". Width measure: granwave's W is the full width at half maximum of the coarse-grained σ_yy (cell l), fitted "
+       "through the origin over every analysed depth; the paper does not say how it fitted: W = a + k|y| gives k = "
     << fm({number(at(main.summary, {"statics", "width_slope_below_affine"})),
            number(at(main.summary, {"statics", "width_slope_below_affine_error"}))})
-    << " with a = " << fmt(number(at(main.summary, {"statics", "width_slope_below_intercept_l"})), 3)
-    << " l. The references above use ν = " << fmt(number(at(main.summary, {"geometry", "nu"})), 3)
-    << " (the paper's ν_e); the table shows how much ν and the problem move the elastic W/|y|.\n";
+    << " with a = " << fmt(number(at(main.summary, {"statics", "width_slope_below_intercept_l"})), 3) << " l.\n";
   {
     namespace el = analysis::elastic;
     el::ElasticProblem base;
     base.width = number(at(main.summary, {"geometry", "lx_l"}));
     const double h0 = number(at(main.summary, {"geometry", "force_height_l"}));
     const double H = number(at(main.summary, {"geometry", "strip_height_l"}));
-    r << "\n  Elastic W/|y| of this geometry (L_x = " << fmt(base.width, 3) << " l, force " << fmt(h0, 3)
+    r << "\n  Elastic W/|y| of this run's geometry (L_x = " << fmt(base.width, 3) << " l, force " << fmt(h0, 3)
       << " l above the bottom wall, walls " << fmt(H, 3) << " l apart) against ν, same FWHM measure, depths 2 l … h₀ − 2 l "
-         "(Flamant's half-plane: 1.287, independent of ν):\n\n  | ν | layer, rough | strip, rough | layer, smooth | strip, smooth |\n"
+         "(the half-plane's does not depend on ν):\n\n  | ν | layer, rough | strip, rough | layer, smooth | strip, smooth |\n"
          "  | --- | --- | --- | --- | --- |\n";
-    for (double nu : {0.1, 0.2, 0.28, 0.4}) {
+    for (double nu : {0.1, 0.2, pv("nu_e").value, 0.4}) {
       r << "  | " << fmt(nu) << " |";
       for (auto [kind, walls] : {std::pair{el::ElasticProblem::Kind::Layer, el::ElasticProblem::Walls::Rough},
                                  {el::ElasticProblem::Kind::Strip, el::ElasticProblem::Walls::Rough},
@@ -449,22 +538,34 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
     r << "\n";
   }
   r << "- **Fig. 5b, frictionless**: the response of one frictionless packing fluctuates far more than a frictional "
-       "one, and the more so the lower the pressure (Z nearer 4): the standard error of the mean σ_yy at 2·10¹ N/m is "
-       "several times the elastic signal, so the FWHM of the mean field (W/|y| "
-    << fm(w5b[0]) << " there) measures the noise, not a width, and the elastic fit is best at the *highest* pressure "
-       "(RMS " << fmt(smooth_rms(4), 3) << " against " << fmt(smooth_rms(0), 3) << "), the reverse of the paper; the "
-       "wall shear is likewise dominated by that noise at low p. This is what a response that becomes elastic only "
-       "beyond a length growing as Z → 4 would give (Ellenbroek, Somfai, van Hecke & van Saarloos, PRL 97, 258001 "
-       "(2006)); " << plan.find(0, 2, 0.0, "static")->realizations << " realisations cannot say more (the paper used "
-       "50).\n";
+       "one, and the more so the lower the pressure (Z nearer 4): the FWHM of the mean field at 2·10¹ N/m (W/|y| "
+    << fm(w5b[0]) << ") measures the noise more than a width, and the smooth-wall elastic fit has the relative RMS "
+    << fmt(smooth_rms(0), 3) << " at 2·10¹ N/m against " << fmt(smooth_rms(4), 3) << " at 2·10⁵ N/m (the paper: best "
+       "at the lowest pressure). A response that becomes elastic only beyond a length growing as Z → 4 would give "
+       "this (Ellenbroek, Somfai, van Hecke & van Saarloos, PRL 97, 258001 (2006)); "
+    << plan.find(0, 2, 0.0, "static")->realizations << " realisations cannot say more (the paper used "
+    << pt("realizations_smooth") << ").\n";
   r << "- Every other row marked **no** is at this scale's sizes and realisations: L = " << L(1) << " for Figs. 2-4 "
        "and " << L(2) << " for Fig. 5.\n\n";
-  r << "## Beyond the paper\n\n- The frictional isostatic point (issue 11 §4): packings prepared with friction "
-       "(`packing.friction`) and their stress response against Z − Z_c are in the source tree's "
-       "docs/paper/isostatic.md, made by scripts/isostatic.py.\n\n";
-  r << "## Not done here\n\n- The figures above from shaken packings: `packing.protocol = \"shake\"` is measured on "
-       "single preparations (bench/README §8.2), costs 6× the quench's CPU at N = 10⁴, and this command prepares with "
-       "the quench.\n- The paper's texture tensor and orientational order parameter.\n";
+  r << "## Beyond the paper\n\n";
+  r << "- **Wave speed against pressure**: not a claim of the paper, which states no exponent; it cites effective-"
+       "medium moduli of 3D packings (" << analysis::paper_value("emt_moduli_exponent").where << ": “"
+    << analysis::paper_value("emt_moduli_exponent").quote << "”), whence c = √(M/ρ) ∝ p^{"
+    << fmt(speed_reference.value, 3) << "}, a 3D effective-medium figure tried on our 2D packings. Fitted only over the "
+       "pressures where Hertz holds, whose cells prepare does not warn about (w/R of ⟨f⟩ ≤ " << fmt(hertz_warn_overlap)
+    << "): b = " << fm({fit_c.slope, fit_c.slope_error}) << " over " << hertz_p.size() << " pressures, "
+    << analysis::gap_words({fit_c.slope, fit_c.slope_error}, speed_reference) << " from " << fmt(speed_reference.value, 3)
+    << ".\n\n";
+  fig("fig3_speed.png", "front wave speed against p, mean ± standard error, the fit over the pressures where Hertz holds, and p^{1/6} through 2·10³ N/m");
+  r << "| p [N/m] | c [m/s] | realisations | w/R of ⟨f⟩ | in the fit |\n| --- | --- | --- | --- | --- |\n";
+  for (std::size_t p = 0; p < np; ++p)
+    r << "| " << fmt(kPressures[p]) << " | " << fm(speed[p]) << " | "
+      << plan.find(static_cast<int>(p), 1, 0.3, "hybrid")->realizations << " | " << fmt(cells[p].overlap, 3) << " | "
+      << (cells[p].hertz ? "yes" : "no: past Hertz") << " |\n";
+  r << "\n- The frictional isostatic point (issue 11 §4): packings prepared with friction (`packing.friction`) and "
+       "their stress response against Z − Z_c are in the source tree's docs/paper/isostatic.md, made by "
+       "scripts/isostatic.py.\n\n";
+  r << "## Not done here\n\n- The paper's texture tensor and orientational order parameter.\n";
   io::TextFile f(dir + "/report.md");
   f.write(r.str());
   f.commit();

@@ -5,7 +5,10 @@
 #include <cmath>
 #include <fstream>
 
+#include "cli/scene.h"
 #include "io/h5.h"
+#include "io/packing_io.h"
+#include "sim/prepare.h"
 #include "sim/errors.h"
 
 namespace granwave::cli::paper {
@@ -31,17 +34,37 @@ Json read_json(const std::string& path) {
 }
 
 CellStats cell_stats(const Plan& plan, int p) {
-  std::vector<double> phi, z, za, rf, pr;
+  std::vector<double> phi, z, za, rf, pr, zb, rb;
+  const Scene scene = load_scene(plan.scene_path(p));
+  CellStats out;
+  out.rattler_min_contacts = scene.packing.rattler_min_contacts;
+  out.overlap = 0.0;
+  out.hertz = plan.cells[p] > 0;
   for (int k = 0; k < plan.cells[p]; ++k) {
-    const h5::File f = h5::File::open(plan.cell_path(p, k));
+    const std::string path = plan.cell_path(p, k);
+    const h5::File f = h5::File::open(path);
+    const std::size_t n = f.shape("/grains/x").at(0);
     phi.push_back(f.read_scalar("/stats/phi"));
     z.push_back(f.read_scalar("/stats/z"));
     za.push_back(f.read_scalar("/stats/z_all"));
-    rf.push_back(f.read_scalar("/stats/rattlers") / static_cast<double>(f.shape("/grains/x").at(0)));
+    rf.push_back(f.read_scalar("/stats/rattlers") / static_cast<double>(n));
     pr.push_back(f.read_scalar("/stats/pressure"));
+    const PackingContacts c = read_packing_contacts(path, n);
+    const analysis::Backbone b = analysis::backbone(n, c.i, c.j, kBackboneMinContacts);
+    zb.push_back(b.z), rb.push_back(b.removed_fraction);
+    // The overlap prepare warns about (cli/cmd_prepare.cpp): w/R of ⟨f⟩ at the mean radius.
+    const std::vector<double> radius = f.read_doubles("/grains/radius");
+    double r_mean = 0.0;
+    for (double r : radius) r_mean += r / static_cast<double>(radius.size());
+    const double w_r = overlap_ratio(f.read_scalar("/stats/mean_force"), r_mean, scene.material);
+    out.overlap = std::max(out.overlap, w_r);
+    out.hertz = out.hertz && w_r <= hertz_warn_overlap;
   }
-  return {analysis::mean_error(phi), analysis::mean_error(z), analysis::mean_error(za), analysis::mean_error(rf),
-          analysis::mean_error(pr), plan.cells[p]};
+  out.phi = analysis::mean_error(phi), out.z = analysis::mean_error(z), out.z_all = analysis::mean_error(za);
+  out.rattler_fraction = analysis::mean_error(rf), out.pressure = analysis::mean_error(pr);
+  out.z_backbone = analysis::mean_error(zb), out.backbone_rattlers = analysis::mean_error(rb);
+  out.n = plan.cells[p];
+  return out;
 }
 
 CaseResult case_result(const Plan& plan, const Case& c) {

@@ -23,9 +23,20 @@ const Json& at(const Json& j, const std::vector<std::string>& path);
 /// The JSON file at `path`; InputError if unreadable or not JSON.
 Json read_json(const std::string& path);
 
+/// The rattler rule of the report's backbone Z: a frictionless disc is held in stable balance by
+/// no fewer than d + 1 = 3 contacts (two can only be collinear and opposite), so grains with fewer
+/// are removed, repeatedly. The cells' own /stats/z uses the scene's packing.rattler_min_contacts
+/// (2 by default, the static solve's rule: a grain with two contacts still passes force on).
+/// The paper's Z counts its floaters, so it is compared with Z over all mobile grains (/stats/z_all).
+constexpr int kBackboneMinContacts = 3;
+
 /// Statistics of the cells of one pressure (Fig. 2).
 struct CellStats {
   Measured phi, z, z_all, rattler_fraction, pressure;
+  Measured z_backbone, backbone_rattlers;  // rattlers: fewer than kBackboneMinContacts contacts
+  int rattler_min_contacts = 0;            // the cells' own rule (their /stats/z)
+  double overlap = kNaN;                   // largest w/R of ⟨f⟩ over the seeds (sim/prepare.h overlap_ratio)
+  bool hertz = false;                      // every seed's w/R ≤ hertz_warn_overlap (prepare does not warn)
   int n = 0;
 };
 CellStats cell_stats(const Plan& plan, int p);

@@ -26,6 +26,8 @@ except ImportError as e:  # pragma: no cover - depends on the interpreter
                      "use Debian's /usr/bin/python3 with python3-numpy, python3-h5py, python3-matplotlib\n")
     sys.exit(2)
 
+from paper_values import entry, paper  # noqa: E402  (scenes/paper/paper_values.json)
+
 DPI = 130
 QUIET = False
 PAPER_STYLE = dict(color="0.55", ls="--", lw=1, zorder=1)  # the paper's values, light, under the data
@@ -56,27 +58,35 @@ def fig2(d, out):
     p = np.array(d["pressures_N_per_m"])
     cells = d["cells"]
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.6))
-    a1.errorbar(p, [val(c["phi"]) for c in cells], [err(c["phi"]) for c in cells], fmt="o", label="granwave")
-    a1.plot([2e1, 2e2, 2e3], [0.838, 0.842, 0.860], "s", mfc="none", color="0.4", label="paper (text)")
+    # φ with its error as compared: the seeds' standard error and the preparation protocol's spread.
+    a1.errorbar(p, [val(c["phi"]) for c in cells], [err(c.get("phi_compared", c["phi"])) for c in cells], fmt="o",
+                label="granwave (± s.e. ⊕ protocol)")
+    keys = ("2e1", "2e2", "2e3")
+    pp_paper = [entry("phi_" + k)["pressure_N_per_m"] for k in keys]
+    a1.plot(pp_paper, [paper("phi_" + k) for k in keys], "s", mfc="none", color="0.4", label="paper (text)")
     a1.set(xscale="log", xlabel="p [N/m]", ylabel="φ", title="packing fraction")
     a1.legend(fontsize=8)
-    a2.errorbar(p, [val(c["z"]) for c in cells], [err(c["z"]) for c in cells], fmt="o", label="Z, rattlers excluded")
-    a2.errorbar(p, [val(c["z_all"]) for c in cells], [err(c["z_all"]) for c in cells], fmt="^", mfc="none",
-                label="Z, all mobile grains")
-    a2.plot([2e1, 2e2, 2e3], [3.9, 4.1, 4.3], "s", mfc="none", color="0.4", label="paper (text)")
+    # The paper's Z counts its floaters: Z over all mobile grains is the one compared.
+    a2.errorbar(p, [val(c["z_all"]) for c in cells], [err(c["z_all"]) for c in cells], fmt="o",
+                label="Z, all mobile grains (as the paper's)")
+    nmin = d.get("backbone_min_contacts", 3)
+    a2.errorbar(p, [val(c["z_backbone"]) for c in cells], [err(c["z_backbone"]) for c in cells], fmt="^", mfc="none",
+                label=f"Z, backbone (< {nmin} contacts removed)")
+    a2.plot(pp_paper, [paper("z_" + k) for k in keys], "s", mfc="none", color="0.4", label="paper (text)")
+    zc, ex = paper("z_c"), paper("z_exponent")
     pp = np.logspace(np.log10(p[0]), np.log10(p[-1]), 100)
-    fz = d.get("fit_z", {})
+    fz = d.get("fit_z_all", {})
     if fz.get("a") is not None:
         a2.plot(pp, fz["zc"] + np.exp(fz["ln_A"]) * pp ** fz["a"], "-", lw=1,
-                label=f"Z − 3.8 ∝ p^{fz['a']:.2f}±{fz['a_error'] or 0:.2f}")
-    ff = d.get("fit_z_free", {})
+                label=f"Z − {fz['zc']:g} ∝ p^{fz['a']:.2f}±{fz['a_error'] or 0:.2f}")
+    ff = d.get("fit_z_all_free", {})
     if ff.get("a") is not None and ff.get("zc") is not None:
         a2.plot(pp, ff["zc"] + np.exp(ff["ln_A"]) * pp ** ff["a"], ":", lw=1,
                 label=f"Z_c = {ff['zc']:.2f} free: a = {ff['a']:.2f}")
-    if fz.get("ln_A") is not None:
+    z3 = val(cells[2]["z_all"])
+    if np.isfinite(z3):
         # The paper's exponent through our 2e3 N/m point, for the shape.
-        z3 = val(cells[2]["z"])
-        a2.plot(pp, 3.8 + (z3 - 3.8) * (pp / 2e3) ** 0.27, **PAPER_STYLE, label="paper: a = 0.27, Z_c = 3.8")
+        a2.plot(pp, zc + (z3 - zc) * (pp / 2e3) ** ex, **PAPER_STYLE, label=f"paper: a = {ex:g}, Z_c = {zc:g}")
     a2.axhline(4.0, color="0.8", lw=0.8, zorder=0)
     a2.set(xscale="log", xlabel="p [N/m]", ylabel="Z", title="coordination (Fig. 2)")
     a2.legend(fontsize=7)
@@ -135,14 +145,19 @@ def fig3_speed(d, out):
     c = np.array([val(m) for m in d["speed_front_m_per_s"]])
     e = np.array([err(m) for m in d["speed_front_m_per_s"]])
     fig, ax = plt.subplots(figsize=(5, 3.6))
-    ax.errorbar(p, c, e, fmt="o", label="front speed")
-    pp = np.logspace(np.log10(p[0]), np.log10(p[-1]), 50)
-    if np.isfinite(c[2]):
-        ax.plot(pp, c[2] * (pp / 2e3) ** (1 / 6), **PAPER_STYLE, label="Hertz: c ∝ p^{1/6}")
     fs = d.get("fit_speed", {})
+    used = np.isin(p, fs.get("pressures_N_per_m", p))
+    ax.errorbar(p[used], c[used], e[used], fmt="o", label="front speed (Hertz holds: fitted)")
+    if (~used).any():
+        ax.errorbar(p[~used], c[~used], e[~used], fmt="x", color="0.5", label="past Hertz (w/R > 0.05): not fitted")
+    pp = np.logspace(np.log10(p[0]), np.log10(p[-1]), 50)
+    b_ref = fs.get("reference_b")
+    if np.isfinite(c[2]) and b_ref is not None:
+        ax.plot(pp, c[2] * (pp / 2e3) ** b_ref, **PAPER_STYLE,
+                label=f"effective medium (3D, beyond the paper): p^{b_ref:.3f}")
     if fs.get("b") is not None:
         ax.plot(pp, np.exp(fs["ln_A"]) * pp ** fs["b"], "-", lw=1, label=f"fit: p^{fs['b']:.3f}")
-    ax.set(xscale="log", yscale="log", xlabel="p [N/m]", ylabel="c [m/s]", title="wave speed")
+    ax.set(xscale="log", yscale="log", xlabel="p [N/m]", ylabel="c [m/s]", title="wave speed (beyond the paper)")
     ax.legend(fontsize=8)
     save(fig, out, "fig3_speed.png")
 
@@ -184,8 +199,9 @@ def fig5_width(d, out):
     fig, ax = plt.subplots(figsize=(5, 3.6))
     for key, lab, m in (("width_rough", "μ = 0.3, rough (5a)", "o"), ("width_smooth", "μ = 0 (5b)", "s")):
         ax.errorbar(p, [val(w) for w in d[key]], [err(w) for w in d[key]], fmt=m, mfc="none", label=lab)
-    ax.axhline(1.20, **PAPER_STYLE, label="paper 5a: W = 1.20 y")
-    ax.axhline(1.15, color="0.75", ls=":", lw=1, zorder=1, label="paper 4b: W = 1.15 y")
+    w5, w4 = entry("width_pressures")["text"], entry("width_simulation")["text"]
+    ax.axhline(float(w5), **PAPER_STYLE, label=f"paper 5a: W = {w5} y")
+    ax.axhline(float(w4), color="0.75", ls=":", lw=1, zorder=1, label=f"paper 4b: W = {w4} y")
     ax.set(xscale="log", xlabel="p [N/m]", ylabel="W / |y|", title=f"width slope, L = {2 * d['cell_l']:.0f} l")
     ax.legend(fontsize=7)
     save(fig, out, "fig5_width.png")
