@@ -94,6 +94,17 @@ std::vector<double> errors(const std::vector<Measured>& m, double floor) {
   return v;
 }
 
+/// W/|y| at k/4, k/2 and k realisations (summary.json estimates.width_slope_below_convergence),
+/// for a row's note: how far the estimate has settled.
+std::string convergence_note(const CaseResult& c) {
+  if (c.width_convergence.empty()) return "convergence k/4, k/2, k: n/a (no estimates in summary.json)";
+  std::string out = "convergence k/4, k/2, k:";
+  for (std::size_t i = 0; i < c.width_convergence.size(); ++i)
+    out += std::string(i ? "," : "") + " " + analysis::format_measured(c.width_convergence[i]) + " (" +
+           std::to_string(c.width_convergence_k[i]) + ")";
+  return out;
+}
+
 /// The PNG files of a folder, sorted, as paths relative to `base`.
 std::vector<std::string> pngs(const std::string& folder, const std::string& base) {
   std::vector<std::string> out;
@@ -211,7 +222,8 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
                                            "mean field at 2·10³ N/m, L = " + L(1)));
   rows.push_back(analysis::make_row("Fig. 4b", "W/|y| (simulation) at 2·10³ N/m", pt("width_simulation"),
                                     pv("width_simulation"), main.width,
-                                    "FWHM of σ_yy, fit W = k|y| below the force, L = " + L(1)));
+                                    "FWHM of σ_yy, fit W = k|y| below the force, L = " + L(1) + "; " +
+                                        convergence_note(main)));
   // The paper's elastic width is the half-plane's (Flamant), in its geometry and depth range; our
   // layer and strip, in the paper's geometry and in ours, are shown beside it (Fig. 4 below).
   const PaperGeometry pg = paper_geometry(number(at(main.summary, {"geometry", "nu"})));
@@ -227,7 +239,9 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
     w5b.push_back(of(static_cast<int>(p), 2, 0.0, "static").width);
     shear.push_back(of(static_cast<int>(p), 2, 0.0, "static").wall_shear);
     rows.push_back(analysis::make_row("Fig. 5a", "W/|y| at " + fmt(kPressures[p]) + " N/m", pt("width_pressures"),
-                                      pv("width_pressures"), w5a.back(), "μ = 0.3, rough walls, L = " + L(2)));
+                                      pv("width_pressures"), w5a.back(),
+                                      "μ = 0.3, rough walls, L = " + L(2) + "; " +
+                                          convergence_note(of(static_cast<int>(p), 2, 0.3, "static"))));
   }
   std::vector<double> lp;
   for (double p : kPressures) lp.push_back(std::log10(p));

@@ -76,6 +76,14 @@ CaseResult case_result(const Plan& plan, const Case& c) {
   const double we = number(at(s, {"statics", "width_slope_below_error"}));
   const double wr = number(at(s, {"ensemble", "width_slope_below", "std_error"}));
   r.width = {w, std::max(std::isfinite(we) ? we : 0.0, std::isfinite(wr) ? wr : 0.0)};
+  // The ensemble's estimator (per-row width fit, jackknife over realisations) where it wrote one.
+  if (const Json& est = at(s, {"estimates", "width_slope_below"}); est.is_object())
+    r.width = {number(at(est, {"value"})), number(at(est, {"error"}))};
+  if (const Json& conv = at(s, {"estimates", "width_slope_below_convergence"}); conv.is_array())
+    for (const Json& c : conv) {
+      r.width_convergence.push_back({number(at(c, {"value"})), number(at(c, {"error"}))});
+      r.width_convergence_k.push_back(at(c, {"realizations"}).is_number() ? c["realizations"].get<int>() : 0);
+    }
   r.speed = {number(at(s, {"ensemble", "speed_front_m_per_s", "mean"})),
              number(at(s, {"ensemble", "speed_front_m_per_s", "std_error"}))};
   r.single_peak = at(s, {"statics", "single_peak"}).is_boolean() && at(s, {"statics", "single_peak"}).get<bool>();
@@ -100,6 +108,8 @@ CaseResult case_result(const Plan& plan, const Case& c) {
       if (std::isfinite(v) && v > r.wall_shear.value) r.wall_shear = {v, xye[row * nx + i]};
     }
   }
+  if (const Json& ws = at(s, {"estimates", "wall_shear_per_l"}); ws.is_object())
+    r.wall_shear = {number(at(ws, {"value"})), number(at(ws, {"error"}))};
   // Events per probe over the realisations (their own summary.json).
   if (c.method == "hybrid") {
     std::vector<std::vector<std::vector<double>>> t, v;  // [probe][kind][realisation]

@@ -44,12 +44,16 @@ CellStats cell_stats(const Plan& plan, int p);
 /// The numbers of one finished case.
 struct CaseResult {
   Json summary;                  // the ensemble's summary.json
-  Measured width;                // W/|y| below the force: mean field's slope, error the larger of its fit error and the realisations' standard error
+  Measured width;                // W/|y| below the force: summary.json estimates.width_slope_below where the
+                                 // ensemble wrote it, else the mean field's slope with the larger of its fit
+                                 // error and the realisations' standard error
+  std::vector<Measured> width_convergence;  // estimates.width_slope_below_convergence: at k/4, k/2, k
+  std::vector<int> width_convergence_k;     // their realisations
   Measured speed;                // front speed over realisations [m/s]
   std::map<std::string, double> elastic_width;  // W/|y| of each elastic reference
   std::map<std::string, double> elastic_rms;    // relative RMS of sigma_yy against each
   bool single_peak = false;
-  Measured wall_shear;           // max_x |sigma_xy| l/f on the row nearest the bottom wall
+  Measured wall_shear;           // estimates.wall_shear_per_l where written, else max_x |sigma_xy| l/f on the row nearest the bottom wall
   std::vector<std::vector<Measured>> events;  // [probe][A, B, A', B'] time [s]
   std::vector<std::vector<Measured>> event_values;  // the same, value per unit force [1/l]
   std::vector<double> probe_depth;               // [l]
