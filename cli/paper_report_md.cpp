@@ -254,7 +254,7 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
   if (std::isfinite(shear_fit.slope)) shear_grows = shear_fit.slope > 2.0 * shear_fit.slope_error;
   rows.push_back(analysis::make_yes_no_row(
       "Fig. 5b", "wall shear stress grows with p (μ = 0)", true, shear_grows,
-      "max |σ_xy| l/f on the row nearest the bottom wall ∝ p^" + fm({shear_fit.slope, shear_fit.slope_error})));
+      "fitted peak |σ_xy| l/f on the row nearest the bottom wall ∝ p^" + fm({shear_fit.slope, shear_fit.slope_error})));
   const auto smooth_rms = [&](int p) {
     const auto& m = of(p, 2, 0.0, "static").elastic_rms;
     return m.count("strip_smooth") ? m.at("strip_smooth") : kNaN;
@@ -482,7 +482,7 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
     << pt("realizations_smooth") << " realisations; a small pressure dependence, better agreement with the smooth-wall "
        "solution at the lowest pressure; a shear stress at the walls of frozen grains that grows with pressure.\n\n";
   fig("fig5b_profiles.png", "σ_yy l/f at three depths for the five pressures, μ = 0, and the smooth-wall strip solution");
-  fig("fig5b_wall_shear.png", "max |σ_xy| l/f on the row nearest the bottom wall against p");
+  fig("fig5b_wall_shear.png", "fitted peak |σ_xy| l/f on the row nearest the bottom wall against p");
   r << "## Finite size at 2·10³ N/m\n\n*Paper:* L = 40 … 120 l: no appreciable size effect on σ_yy, slight effects on "
        "σ_xx and σ_xy saturating above 80 l.\n\n| L | W/\\|y\\| | realisations |\n| --- | --- | --- |\n";
   for (int t = 1; t <= 3; ++t)

@@ -72,13 +72,10 @@ CaseResult case_result(const Plan& plan, const Case& c) {
   CaseResult r;
   r.summary = read_json(dir + "/summary.json");
   const Json& s = r.summary;
-  const double w = number(at(s, {"statics", "width_slope_below"}));
-  const double we = number(at(s, {"statics", "width_slope_below_error"}));
-  const double wr = number(at(s, {"ensemble", "width_slope_below", "std_error"}));
-  r.width = {w, std::max(std::isfinite(we) ? we : 0.0, std::isfinite(wr) ? wr : 0.0)};
-  // The ensemble's estimator (per-row width fit, jackknife over realisations) where it wrote one.
-  if (const Json& est = at(s, {"estimates", "width_slope_below"}); est.is_object())
-    r.width = {number(at(est, {"value"})), number(at(est, {"error"}))};
+  // The ensemble's estimates (analysis/estimators.h: per-row width fit, jackknife over realisations).
+  const Json& est = at(s, {"estimates", "width_slope_below"});
+  if (!est.is_object()) throw InputError(dir + "/summary.json: no estimates (made by an older granwave: rerun its green)");
+  r.width = {number(at(est, {"value"})), number(at(est, {"error"}))};
   if (const Json& conv = at(s, {"estimates", "width_slope_below_convergence"}); conv.is_array())
     for (const Json& c : conv) {
       r.width_convergence.push_back({number(at(c, {"value"})), number(at(c, {"error"}))});
@@ -91,25 +88,10 @@ CaseResult case_result(const Plan& plan, const Case& c) {
   if (refs.is_object())
     for (const auto& [name, ref] : refs.items()) {
       r.elastic_width[name] = number(at(ref, {"width_slope_below"}));
-      r.elastic_rms[name] = number(at(ref, {"rms_yy"}));
+      r.elastic_rms[name] = number(at(s, {"estimates", "misfit", name, "yy", "value"}));  // noise removed
     }
-  // The wall shear: the analysed row nearest the bottom wall of the mean field.
-  const h5::File f = h5::File::open(dir + "/analysis.h5");
-  const std::vector<double> y = f.read_doubles("/statics/y");
-  const std::vector<double> xy = f.read_doubles("/statics/sigma_xy");
-  const std::vector<double> xye = f.exists("/statics/sigma_xy_error") ? f.read_doubles("/statics/sigma_xy_error")
-                                                                      : std::vector<double>(xy.size(), 0.0);
-  if (!y.empty()) {
-    const std::size_t row = static_cast<std::size_t>(std::min_element(y.begin(), y.end()) - y.begin());
-    const std::size_t nx = xy.size() / y.size();
-    r.wall_shear = {0.0, 0.0};
-    for (std::size_t i = 0; i < nx; ++i) {
-      const double v = std::abs(xy[row * nx + i]);
-      if (std::isfinite(v) && v > r.wall_shear.value) r.wall_shear = {v, xye[row * nx + i]};
-    }
-  }
-  if (const Json& ws = at(s, {"estimates", "wall_shear_per_l"}); ws.is_object())
-    r.wall_shear = {number(at(ws, {"value"})), number(at(ws, {"error"}))};
+  const Json& ws = at(s, {"estimates", "wall_shear_per_l"});
+  r.wall_shear = {number(at(ws, {"value"})), number(at(ws, {"error"}))};
   // Events per probe over the realisations (their own summary.json).
   if (c.method == "hybrid") {
     std::vector<std::vector<std::vector<double>>> t, v;  // [probe][kind][realisation]

@@ -1,4 +1,4 @@
-"""Fig. 4b: the width W (FWHM of sigma_yy) against depth from an analysis.h5, with the fitted slopes,
+"""Fig. 4b: the width W (FWHM of the width model fitted to sigma_yy) against depth from an analysis.h5, with the fitted slopes,
 the elastic references' W, ensemble error bars, and the paper's slopes as pale bands under them."""
 import re
 
@@ -13,62 +13,28 @@ from paper_values import entry
 PAPER_ZORDER = 1
 
 
-def fwhm_error(x, p, e):
-    """First-order standard error of the FWHM of profile p(x) (peak positive) from its standard errors
-    e(x): each half-maximum crossing moves by sqrt(e_c^2 + (e_peak/2)^2) / |slope| there, the two
-    crossings independently. NaN when a crossing is missing or the slope there vanishes."""
-    k = int(np.nanargmax(p))
-    half = p[k] / 2.0
-    moves = []
-    for step in (-1, 1):
-        i = k
-        while 0 <= i + step < len(p) and p[i + step] > half:
-            i += step
-        j = i + step
-        if not 0 <= j < len(p):
-            return np.nan
-        slope = (p[j] - p[i]) / (x[j] - x[i])
-        a = (half - p[i]) / (p[j] - p[i])
-        e_c = (1 - a) * e[i] + a * e[j]
-        if slope == 0 or not np.isfinite(slope):
-            return np.nan
-        moves.append(np.hypot(e_c, e[k] / 2.0) / abs(slope))
-    return float(np.hypot(*moves))
-
-
-def width_errors(f, y, sign):
-    """W errors of the rows of /statics where sign·y > 0, from /statics/sigma_yy_error (an ensemble), else None."""
-    if "statics/sigma_yy_error" not in f or "statics/x" not in f:
-        return None
-    x = column(f, "statics/x")
-    s = np.asarray(f["statics/sigma_yy"][...], dtype=float).reshape(len(y), len(x))
-    e = np.asarray(f["statics/sigma_yy_error"][...], dtype=float).reshape(len(y), len(x))
-    rows = np.where(sign * y > 0)[0]
-    # Above the force the profile is −σ_yy (the width of the tension lobe), as in /statics/fwhm.
-    return np.array([fwhm_error(x, s[r] * (1 if sign < 0 else -1), e[r]) for r in rows])
-
-
 def statics_widths(inp):
-    """W(y) of analysis.h5: /statics/{y, fwhm, width_slope_below[_error]} and /elastic/<ref>/{y, fwhm};
-    with an ensemble's /statics/sigma_yy_error also the W errors (fwhm_error)."""
+    """W(y) of analysis.h5: the estimates of the mean response, /estimates/rows/{y, width, width_error} and
+    /estimates/width_slope_{below,above}/{value, error} (docs/estimators.md), and the elastic references'
+    widths fitted the same way, /elastic/<ref>/{y, width, width_slope_below}."""
     f = inp.f
-    if "statics/fwhm" not in f or "statics/y" not in f:
+    if "estimates/rows/width" not in f or "estimates/rows/y" not in f:
         return None
-    y, w = column(f, "statics/y"), column(f, "statics/fwhm")
+    y, w, e = column(f, "estimates/rows/y"), column(f, "estimates/rows/width"), column(f, "estimates/rows/width_error")
     if len(y) != len(w):
         return None
     series = [{"label": "simulation, below the force", "depth": -y[y < 0], "w": w[y < 0], "kind": "sim",
-               "slope": scalar(f, "statics/width_slope_below"), "slope_error": scalar(f, "statics/width_slope_below_error"),
-               "w_error": width_errors(f, y, -1)},
+               "slope": scalar(f, "estimates/width_slope_below/value"),
+               "slope_error": scalar(f, "estimates/width_slope_below/error"), "w_error": e[y < 0]},
               {"label": r"simulation, above the force ($-\sigma_{yy}$)", "depth": y[y > 0], "w": w[y > 0],
-               "kind": "above", "slope": scalar(f, "statics/width_slope_above"),
-               "slope_error": scalar(f, "statics/width_slope_above_error"), "w_error": width_errors(f, y, 1)}]
+               "kind": "above", "slope": scalar(f, "estimates/width_slope_above/value"),
+               "slope_error": scalar(f, "estimates/width_slope_above/error"), "w_error": e[y > 0]}]
     walls = attr(f["geometry"], "walls") if "geometry" in f else ""
     if "elastic" in f:
         for ref, g in f["elastic"].items():
-            if not isinstance(g, h5py.Group) or "y" not in g or "fwhm" not in g:
+            if not isinstance(g, h5py.Group) or "y" not in g or "width" not in g:
                 continue
-            ey, ew = column(g, "y"), column(g, "fwhm")
+            ey, ew = column(g, "y"), column(g, "width")
             if len(ey) != len(ew):
                 continue
             series.append({"label": f"elasticity: {ref.replace('_', ', ')} walls", "depth": -ey[ey < 0],

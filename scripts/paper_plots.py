@@ -212,7 +212,7 @@ def fig5b_shear(d, out):
     fig, ax = plt.subplots(figsize=(5, 3.6))
     for key, lab, m in (("wall_shear_smooth_per_l", "μ = 0", "s"), ("wall_shear_rough_per_l", "μ = 0.3", "o")):
         ax.errorbar(p, [val(w) for w in d[key]], [err(w) for w in d[key]], fmt=m, mfc="none", label=lab)
-    ax.set(xscale="log", yscale="log", xlabel="p [N/m]", ylabel="max |σ_xy| l / f at the bottom wall",
+    ax.set(xscale="log", yscale="log", xlabel="p [N/m]", ylabel="fitted peak |σ_xy| l / f at the bottom wall",
            title="shear stress at the wall")
     ax.legend(fontsize=8)
     save(fig, out, "fig5b_wall_shear.png")

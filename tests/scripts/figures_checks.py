@@ -51,18 +51,6 @@ def paper_line_under_the_fit():
     plt.close(fig)
 
 
-def width_error_propagates_the_profile_errors():
-    # A tent of height 1 and slope 1/4: the half maximum is crossed at x = ±2 where |slope| = 1/4. With a
-    # uniform error e each crossing moves by sqrt(e² + (e/2)²)/(1/4), the two independently.
-    x = np.arange(-6.0, 7.0)
-    p = np.maximum(0.0, 1.0 - np.abs(x) / 4.0)
-    e = np.full_like(x, 0.01)
-    want = np.sqrt(2.0) * np.hypot(0.01, 0.005) / 0.25
-    got = figures_fig4b.fwhm_error(x, p, e)
-    assert abs(got - want) < 1e-12, f"fwhm_error {got}, expected {want}"
-    assert np.isnan(figures_fig4b.fwhm_error(x[:5], p[:5], e[:5])), "a profile without its right half has no W error"
-
-
 def inset_is_per_unit_force_with_the_wall_rows_masked():
     # An analysis.h5 whose /statics/map has two NaN rows (the walls, as analysis/statics.cpp masks
     # them) and values of order 0.1 (σ·l/f): the inset shows them masked (not as zero, which is a
@@ -99,7 +87,7 @@ def inset_is_per_unit_force_with_the_wall_rows_masked():
     shutil.rmtree(folder)
 
 
-CHECKS = [labels_do_not_overlap, paper_line_under_the_fit, width_error_propagates_the_profile_errors,
+CHECKS = [labels_do_not_overlap, paper_line_under_the_fit,
           inset_is_per_unit_force_with_the_wall_rows_masked]
 
 if __name__ == "__main__":
