@@ -1,5 +1,6 @@
 #include "analysis/trade_file.h"
 
+#include <limits>
 #include <sstream>
 
 #include "granwave_version.h"
@@ -41,6 +42,9 @@ void write_trade(const std::string& path, const std::vector<TradePoint>& points,
   f.attr("/", "quick", static_cast<long>(prov.quick));
   f.attr("/", "load_average_start", prov.load_start);
   f.attr("/", "load_average_end", prov.load_end);
+  std::string depends;
+  for (const auto& [key, value] : prov.depends_on) depends += key + " = " + value + "\n";
+  f.attr("/", "depends_on", depends);
   f.attr("/", "units",
          std::string("cost_s, cpu_s: s (wall and CPU time of the point: the run, with the preparation where the knob "
                      "changes the packing); errors: relative [1] against the knob's most accurate setting (last row), "
@@ -79,6 +83,29 @@ void write_trade(const std::string& path, const std::vector<TradePoint>& points,
     f.write(g + "/error_speed", es, "1", "relative error of the event-front wave speed");
   }
   f.commit();
+}
+
+TradeProvenance read_trade_provenance(const std::string& path) {
+  const h5::File f = h5::File::open(path);
+  if (!f.has_attr("/", "layout") || f.read_attr_string("/", "layout") != "granwave trade")
+    throw InputError(path + ": not a trade.h5 of granwave trade (root attribute layout)");
+  TradeProvenance p;
+  auto text = [&](const char* name) { return f.has_attr("/", name) ? f.read_attr_string("/", name) : std::string(); };
+  p.scene_text = text("scene");
+  p.scene_name = text("scene_name");
+  p.command = text("command");
+  if (f.has_attr("/", "seed")) p.seed = f.read_attr_integer("/", "seed", 0, std::numeric_limits<long>::max());
+  if (f.has_attr("/", "quick")) p.quick = f.read_attr_integer("/", "quick", 0, 1) != 0;
+  if (f.has_attr("/", "load_average_start")) p.load_start = f.read_attr_double("/", "load_average_start");
+  if (f.has_attr("/", "load_average_end")) p.load_end = f.read_attr_double("/", "load_average_end");
+  std::stringstream lines(text("depends_on"));
+  std::string line;
+  while (std::getline(lines, line)) {
+    const auto eq = line.find(" = ");
+    if (eq == std::string::npos) throw InputError(path + ": root attribute depends_on: '" + line + "' is not 'key = value'");
+    p.depends_on.emplace_back(line.substr(0, eq), line.substr(eq + 3));
+  }
+  return p;
 }
 
 std::vector<TradePoint> read_trade(const std::string& path) {

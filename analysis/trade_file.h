@@ -2,11 +2,15 @@
 /// trade.h5 (`granwave trade`): one group per knob, one row per setting from cheapest to most
 /// accurate, every dataset with its units; and the reader `--target-error --trade FILE` uses.
 ///   /                 attrs: layout = "granwave trade", scene, scene_name, seed, granwave_version,
-///                            git_hash, command, quick, load_average (1 min, at start and end)
+///                            git_hash, command, quick, load_average (1 min, at start and end),
+///                            depends_on ("key = value" lines: the scene keys the table holds for
+///                            only, e.g. packing.pressure, run.friction; --target-error refuses a
+///                            scene that differs in one)
 ///   /<knob>/value     the setting (text), /<knob>/sets the scene overrides ("a=1;b=2")
 ///   /<knob>/cost_s, cpu_s [s], steps [1], failed [1]
 ///   /<knob>/error_W, error_profile, error_a_time, error_b_time, error_speed [1] (relative; NaN: none)
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "analysis/trade.h"
@@ -19,11 +23,16 @@ struct TradeProvenance {
   long seed = 0;
   bool quick = false;
   double load_start = 0.0, load_end = 0.0;  ///< 1-min load average [1]
+  /// The scene keys the measured errors depend on, with their values as TOML text, in order
+  /// (cli/target_error.h trade_dependencies); empty in a table written before they were recorded.
+  std::vector<std::pair<std::string, std::string>> depends_on;
 };
 
 /// Writes `path` (under a temporary name, renamed when complete).
 void write_trade(const std::string& path, const std::vector<TradePoint>& points, const TradeProvenance& prov);
 /// Reads the points of a trade.h5; InputError naming the file if it is not one.
 std::vector<TradePoint> read_trade(const std::string& path);
+/// Reads what a trade.h5 says about how it was made (scene_text empty if it does not record it).
+TradeProvenance read_trade_provenance(const std::string& path);
 
 }  // namespace granwave::analysis

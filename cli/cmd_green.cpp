@@ -548,7 +548,7 @@ void run_green_to_target(GreenOptions o) {
     run_green(o);
     return;
   }
-  const analysis::TradeChoice c = choose_for_target(o.target, o.common.input, true, o.common.quiet, o.attributes);
+  const analysis::TradeChoice c = choose_for_target(o.target, o.common.input, o.common.sets, true, o.common.quiet, o.attributes);
   o.common.sets.insert(o.common.sets.begin(), c.sets.begin(), c.sets.end());
   if (o.realizations > 0 && o.realizations != c.realizations && !o.common.quiet)
     std::printf("target error    --realizations %d replaced by the %d the target needs\n", o.realizations, c.realizations);

@@ -508,7 +508,7 @@ void register_run(CLI::App& app) {
   cmd->callback([opts, packing, flags, target] {
     std::vector<std::string> sets = opts->sets;
     if (target->error > 0.0) {
-      const auto choice = choose_for_target(*target, opts->input, false, opts->quiet, flags->attributes);
+      const auto choice = choose_for_target(*target, opts->input, opts->sets, false, opts->quiet, flags->attributes);
       sets.insert(sets.begin(), choice.sets.begin(), choice.sets.end());
     }
     Scene scene = load_scene(opts->input, sets);

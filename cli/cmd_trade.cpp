@@ -29,6 +29,7 @@
 #include "cli/progress.h"
 #include "cli/scene.h"
 #include "cli/stages.h"
+#include "cli/target_error.h"
 #include "io/text_file.h"
 #include "sim/errors.h"
 
@@ -265,7 +266,8 @@ void run_trade(const TradeOptions& o) {
   const std::string dir = oc.out.empty() ? output_dir(oc, scene) + "/trade" : output_dir(oc, scene);
   fs::create_directories(dir);
   analysis::TradeProvenance prov{resolved_scene_toml(scene), scene.name, command_line(),
-                                 static_cast<long>(scene.seed), o.quick, load_average(), 0.0};
+                                 static_cast<long>(scene.seed), o.quick, load_average(), 0.0,
+                                 trade_dependencies(scene)};
   Sweep sw(scene, dir);
   const bool q = o.quick;
   // --quick measures the transient knobs on hybrid runs (the same transient, the final state by the
@@ -405,7 +407,9 @@ void register_trade(CLI::App& app) {
       "Measure the speed/accuracy trade of a scene: for each knob (run.dt_safety, the equilibrium tolerances, "
       "run.method, probes.every, the cell l to 3 l, the realisations, N), from cheapest to most accurate, the wall "
       "and CPU time [s] and the relative error against its most accurate setting in W/y, the sigma_yy profile "
-      "(relative L2), the A and B times and the wave speed (realisations: the standard error). Writes trade.h5, "
+      "(relative L2), the A and B times and the wave speed (realisations: the standard error). The scene's "
+      "packing.n_grains, pressure, friction, walls, tile_x, tile_y, run.friction and method are recorded: "
+      "--target-error refuses the table for a scene that differs in them. Writes trade.h5, "
       "trade.md and trade.png (error against time per knob) into <out> (default outputs/<name>/trade); points "
       "already measured there are reused.");
   cmd->add_option("scene", o->common.input, "scene file (TOML)")->required()->check(CLI::ExistingFile);

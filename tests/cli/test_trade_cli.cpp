@@ -107,4 +107,37 @@ TEST(TradeCli, TargetErrorReachesTheTargetWithLessWorkThanTheDefaults) {
   EXPECT_LT(std::stod(achieved), 0.2) << achieved;
 }
 
+// A trade table holds for the scene it was measured on. The committed scenes/default.trade.h5 was
+// measured on the default scene (2·10³ N/m, μ = 0.3): asked for the default scene at 20 N/m
+// without friction, --target-error must refuse before any work (exit 2), name both keys with the
+// table's and the scene's values, and say how to make this scene's table; the default scene
+// itself is accepted (the run then stops for want of a packing, after the choice).
+TEST(TradeCli, TargetErrorRefusesATableOfAnotherScene) {
+  const fs::path dir = granwave::test::fresh_dir("trade_cli", "other_scene");
+  const std::string scene = std::string(GRANWAVE_SOURCE_DIR) + "/scenes/default.toml";
+  const std::string other = " --set packing.pressure=20 --set run.friction=0";
+  for (const char* cmd : {"run", "green"}) {  // run first: without the refusal green would make its ensemble
+    const auto r = run_granwave(dir, std::string(cmd) + " " + scene + other + " --target-error 0.05 --quantity W --out " +
+                                         (dir / cmd).string());
+    ASSERT_NE(r.err.find("was measured on another scene"), std::string::npos) << cmd << ": " << r.err;
+    EXPECT_EQ(r.code, 2) << cmd << ": " << r.err;
+    EXPECT_NE(r.err.find("default.trade.h5"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("packing.pressure: 2000 in the table, 20 in this scene"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("run.friction: 0.3 in the table, 0 in this scene"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("packing.n_grains"), std::string::npos) << "the same N is not a difference: " << r.err;
+    EXPECT_NE(r.err.find("granwave trade " + scene + other), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--trade "), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / cmd / "realization_0")) << cmd;
+  }
+  // The default scene matches its table: no refusal; the run fails later, for want of a packing.
+  const auto same = run_granwave(dir, "run " + scene + " --target-error 0.05 --out " + (dir / "same").string());
+  EXPECT_EQ(same.err.find("another scene"), std::string::npos) << same.err;
+  EXPECT_NE(same.err.find("no packing"), std::string::npos) << same.err;
+  // --trade-anyway: used with a warning naming the difference, then the same want of a packing.
+  const auto anyway = run_granwave(dir, "run " + scene + other + " --target-error 0.05 --trade-anyway --out " +
+                                            (dir / "anyway").string());
+  EXPECT_NE(anyway.err.find("run.friction: 0.3 in the table, 0 in this scene"), std::string::npos) << anyway.err;
+  EXPECT_NE(anyway.err.find("no packing"), std::string::npos) << anyway.err;
+}
+
 }  // namespace
