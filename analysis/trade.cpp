@@ -123,50 +123,141 @@ std::pair<double, double> mean_sd(const std::vector<double>& v) {
   return {mean, std::sqrt(q / (n - 1))};
 }
 
-/// σ/√n over |mean| of one quantity across the realisations.
-double se_relative(const std::vector<double>& v, int n) {
-  const auto [mean, sd] = mean_sd(v);
+/// The mean of the finite values of v[first, first + count) (NaN if none).
+double mean_of(const std::vector<double>& v, std::size_t first, std::size_t count) {
+  double s = 0.0;
+  int n = 0;
+  for (std::size_t i = first; i < first + count && i < v.size(); ++i)
+    if (std::isfinite(v[i])) s += v[i], ++n;
+  return n > 0 ? s / n : nan;
+}
+
+/// The standard error of the mean of the same values, relative to |mean| (NaN with fewer than two).
+double se_relative(const std::vector<double>& v, std::size_t first, std::size_t count) {
+  const auto [mean, sd] = mean_sd(std::vector<double>(v.begin() + first, v.begin() + first + count));
+  int n = 0;
+  for (std::size_t i = first; i < first + count; ++i) n += std::isfinite(v[i]);
   return std::isfinite(mean) && mean != 0.0 ? sd / std::sqrt(static_cast<double>(n)) / std::abs(mean) : nan;
 }
 
-}  // namespace
+/// √(mean of the squares) of the finite values (NaN if none).
+double rms_finite(const std::vector<double>& v) {
+  double s = 0.0;
+  int n = 0;
+  for (double x : v)
+    if (std::isfinite(x)) s += x * x, ++n;
+  return n > 0 ? std::sqrt(s / n) : nan;
+}
 
-TradeError realisation_error(const std::vector<TradeMeasure>& runs, int n) {
-  if (runs.size() < 2 || n < 1) throw InputError("realisation_error: needs two realisations or more and n >= 1");
-  TradeError e;
+/// What one group of realisations gives: its relative error against all of them and its own
+/// stated relative error, per quantity.
+struct GroupErrors {
+  TradeError measured, stated;
+};
+
+/// The group [first, first + k) of `runs` against all of them. `all_w` is the W/y estimate of all;
+/// `cells` every run's σ_yy/f at the first run's cells (cells[run][cell]).
+GroupErrors group_errors(const std::vector<TradeMeasure>& runs, std::size_t first, std::size_t k,
+                         const WidthEstimator& width, double all_w, const std::vector<std::vector<double>>& cells) {
+  const std::size_t n = runs.size();
+  GroupErrors g;
   std::vector<double> w, c;
   for (const auto& r : runs) w.push_back(r.width_slope), c.push_back(r.speed);
-  e.width_slope = se_relative(w, n);
-  e.speed = se_relative(c, n);
-  // Arrivals: per probe (realisations share the probes' places in l).
-  std::vector<double> ra, rb;
+  if (width) {
+    const GroupEstimate e = width(first, k);
+    g.measured.width_slope = relative(e.value, all_w);
+    g.stated.width_slope = e.value != 0.0 ? e.error / std::abs(e.value) : nan;
+  } else {
+    g.measured.width_slope = relative(mean_of(w, first, k), all_w);
+    g.stated.width_slope = se_relative(w, first, k);
+  }
+  g.measured.speed = relative(mean_of(c, first, k), mean_of(c, 0, n));
+  g.stated.speed = se_relative(c, first, k);
+  // Arrivals: per probe (the realisations share the probes' places in l), the largest over them.
+  std::vector<double> ma, mb, sa, sb;
   for (std::size_t p = 0; p < runs.front().a_time.size(); ++p) {
     std::vector<double> a, b;
     for (const auto& r : runs) {
       a.push_back(p < r.a_time.size() ? r.a_time[p] : nan);
       b.push_back(p < r.b_time.size() ? r.b_time[p] : nan);
     }
-    const auto [ma, sa] = mean_sd(a);
-    const auto [mb, sb] = mean_sd(b);
-    e.a_time_s.push_back(sa / std::sqrt(static_cast<double>(n)));
-    e.b_time_s.push_back(sb / std::sqrt(static_cast<double>(n)));
-    ra.push_back(se_relative(a, n));
-    rb.push_back(se_relative(b, n));
+    const double ga = mean_of(a, first, k), gb = mean_of(b, first, k);
+    ma.push_back(relative(ga, mean_of(a, 0, n)));
+    mb.push_back(relative(gb, mean_of(b, 0, n)));
+    g.measured.a_time_s.push_back(ga - mean_of(a, 0, n));
+    g.measured.b_time_s.push_back(gb - mean_of(b, 0, n));
+    sa.push_back(se_relative(a, first, k));
+    sb.push_back(se_relative(b, first, k));
   }
-  e.a_time = max_finite(ra);
-  e.b_time = max_finite(rb);
-  // The profile: every realisation's field at the first one's cells.
-  const TradeMeasure& first = runs.front();
-  double se2 = 0.0, m2 = 0.0;
-  for (std::size_t k = 0; k < first.yy.size(); ++k) {
+  g.measured.a_time = max_finite(ma);
+  g.measured.b_time = max_finite(mb);
+  g.stated.a_time = max_finite(sa);
+  g.stated.b_time = max_finite(sb);
+  // The profile: the group's mean field against all's, and its standard error, relative L2.
+  double d2 = 0.0, a2 = 0.0, se2 = 0.0, g2 = 0.0;
+  for (std::size_t cell = 0; cell < cells.front().size(); ++cell) {
     std::vector<double> v;
-    for (const auto& r : runs) v.push_back(interpolate_below(r, first.x[k], first.y[k]));
-    const auto [mean, sd] = mean_sd(v);
-    if (!std::isfinite(mean) || !std::isfinite(sd)) continue;
-    se2 += sd * sd / n;
-    m2 += mean * mean;
+    for (std::size_t r = 0; r < n; ++r) v.push_back(cells[r][cell]);
+    const double all = mean_of(v, 0, n), mine = mean_of(v, first, k);
+    if (!std::isfinite(all) || !std::isfinite(mine)) continue;
+    d2 += (mine - all) * (mine - all);
+    a2 += all * all;
+    g2 += mine * mine;
+    const auto [m, sd] = mean_sd(std::vector<double>(v.begin() + first, v.begin() + first + k));
+    se2 += std::isfinite(sd) ? sd * sd / k : nan;
   }
-  e.profile = m2 > 0.0 ? std::sqrt(se2 / m2) : nan;
+  g.measured.profile = a2 > 0.0 ? std::sqrt(d2 / a2) : nan;
+  g.stated.profile = g2 > 0.0 ? std::sqrt(se2 / g2) : nan;
+  return g;
+}
+
+}  // namespace
+
+std::vector<int> realisation_counts(int largest) {
+  std::vector<int> out;
+  for (int k = 1; k < largest; k *= 2) out.push_back(k);
+  out.push_back(largest);
+  return out;
+}
+
+TradeError realisation_error(const std::vector<TradeMeasure>& runs, int k, const WidthEstimator& width,
+                             TradeError* stated) {
+  if (runs.empty() || k < 1 || static_cast<std::size_t>(k) > runs.size())
+    throw InputError("realisation_error: needs 1 <= k <= the number of realisations");
+  const std::size_t n = runs.size(), groups = std::max<std::size_t>(1, n / k);
+  std::vector<double> w;
+  for (const auto& r : runs) w.push_back(r.width_slope);
+  const double all_w = width ? width(0, n).value : mean_of(w, 0, n);
+  const TradeMeasure& first = runs.front();
+  std::vector<std::vector<double>> cells(n);
+  for (std::size_t r = 0; r < n; ++r)
+    for (std::size_t c = 0; c < first.yy.size(); ++c) cells[r].push_back(interpolate_below(runs[r], first.x[c], first.y[c]));
+  std::vector<GroupErrors> gs;
+  for (std::size_t g = 0; g < groups; ++g) gs.push_back(group_errors(runs, g * k, k, width, all_w, cells));
+  auto rms = [&](auto field) {
+    std::vector<double> v;
+    for (const auto& g : gs) v.push_back(field(g));
+    return rms_finite(v);
+  };
+  TradeError e;
+  e.width_slope = rms([](const GroupErrors& g) { return g.measured.width_slope; });
+  e.profile = rms([](const GroupErrors& g) { return g.measured.profile; });
+  e.a_time = rms([](const GroupErrors& g) { return g.measured.a_time; });
+  e.b_time = rms([](const GroupErrors& g) { return g.measured.b_time; });
+  e.speed = rms([](const GroupErrors& g) { return g.measured.speed; });
+  for (std::size_t p = 0; p < first.a_time.size(); ++p) {
+    e.a_time_s.push_back(rms([&](const GroupErrors& g) { return g.measured.a_time_s[p]; }));
+    e.b_time_s.push_back(rms([&](const GroupErrors& g) { return g.measured.b_time_s[p]; }));
+  }
+  if (stated) {
+    TradeError& s = *stated;
+    s = TradeError{};
+    s.width_slope = rms([](const GroupErrors& g) { return g.stated.width_slope; });
+    s.profile = rms([](const GroupErrors& g) { return g.stated.profile; });
+    s.a_time = rms([](const GroupErrors& g) { return g.stated.a_time; });
+    s.b_time = rms([](const GroupErrors& g) { return g.stated.b_time; });
+    s.speed = rms([](const GroupErrors& g) { return g.stated.speed; });
+  }
   return e;
 }
 
@@ -204,19 +295,44 @@ TradeChoice choose_settings(const std::vector<TradePoint>& table, double target,
     c.why.push_back(line);
   }
   if (ensemble) {
-    // σ relative of one realisation, from the sweep's largest count: error(n) · √n.
-    const TradePoint* last = nullptr;
+    // The realisation sweep, fewest first; its last row is the reference (all K, error 0), so only
+    // the rows before it are measured errors.
+    std::vector<const TradePoint*> rows;
     for (const auto& p : table)
-      if (p.knob == "realizations" && std::isfinite(p.error.of(quantity))) last = &p;
-    if (!last) throw InputError("the trade table has no realisation sweep for " + quantity + ": cannot size the ensemble");
-    const double sigma = last->error.of(quantity) * std::sqrt(std::stod(last->value));
-    c.realizations = std::max(2, static_cast<int>(std::floor(std::pow(sigma / target, 2.0))) + 1);  // SE strictly below
-    c.realization_error = sigma / std::sqrt(static_cast<double>(c.realizations));
-    std::snprintf(line, sizeof line,
-                  "realizations = %d: one realisation scatters by %.3g (relative, in %s, from %s realisations of the "
-                  "trade), so %d give a standard error %.3g < %.3g",
-                  c.realizations, sigma, quantity.c_str(), last->value.c_str(), c.realizations, c.realization_error,
-                  target);
+      if (p.knob == "realizations") rows.push_back(&p);
+    if (rows.size() < 2) throw InputError("the trade table has no realisation sweep: cannot size the ensemble");
+    const TradePoint* ref = rows.back();
+    rows.pop_back();
+    const TradePoint* pick = nullptr;
+    const TradePoint* largest = nullptr;  // the largest k with a measured error
+    for (const TradePoint* p : rows) {
+      const double e = p->error.of(quantity);
+      if (!std::isfinite(e)) continue;
+      largest = p;
+      if (e < target) {
+        pick = p;
+        break;
+      }
+    }
+    if (!largest) throw InputError("the trade table's realisation sweep measures no error in " + quantity + ": cannot size the ensemble");
+    if (pick) {
+      // Two at least, so that the ensemble states its own error.
+      c.realizations = std::max(2, std::stoi(pick->value));
+      c.realization_error = pick->error.of(quantity);
+      std::snprintf(line, sizeof line,
+                    "realizations = %d: the fewest whose measured error in %s, %.3g (their estimate against that of "
+                    "all %s realisations of the trade), is below %.3g",
+                    c.realizations, quantity.c_str(), c.realization_error, ref->value.c_str(), target);
+    } else {
+      const int k = std::stoi(largest->value);
+      const double e = largest->error.of(quantity);
+      c.realizations = std::max(k + 1, static_cast<int>(std::ceil(k * std::pow(e / target, 2.0))));
+      c.realization_error = e * std::sqrt(static_cast<double>(k) / c.realizations);
+      std::snprintf(line, sizeof line,
+                    "realizations = %d: no count of the trade's sweep is below %.3g in %s (%d realisations: measured "
+                    "%.3g against all %s), so %d scaled as noise, which assumes the bias is gone by then",
+                    c.realizations, target, quantity.c_str(), k, e, ref->value.c_str(), k);
+    }
     c.why.push_back(line);
   }
   return c;

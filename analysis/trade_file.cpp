@@ -48,10 +48,12 @@ void write_trade(const std::string& path, const std::vector<TradePoint>& points,
   f.attr("/", "units",
          std::string("cost_s, cpu_s: s (wall and CPU time of the point: the run, with the preparation where the knob "
                      "changes the packing); errors: relative [1] against the knob's most accurate setting (last row), "
-                     "realizations: the standard error of the mean; NaN: the quantity does not exist for that point"));
+                     "realizations: the estimate of n realisations against that of all of them (the last row), the RMS over "
+                     "disjoint groups of n, bias and noise, beside stated_*: the groups' own stated standard errors; "
+                     "NaN: the quantity does not exist for that point"));
   for (const auto& knob : kKnobs) {
     std::vector<std::string> value, sets;
-    std::vector<double> cost, cpu, steps, ew, ep, ea, eb, es;
+    std::vector<double> cost, cpu, steps, ew, ep, ea, eb, es, sw, sp, sa, sb, ss;
     std::vector<std::uint8_t> failed;
     for (const auto& p : points) {
       if (p.knob != knob) continue;
@@ -65,6 +67,11 @@ void write_trade(const std::string& path, const std::vector<TradePoint>& points,
       ea.push_back(p.error.a_time);
       eb.push_back(p.error.b_time);
       es.push_back(p.error.speed);
+      sw.push_back(p.stated.width_slope);
+      sp.push_back(p.stated.profile);
+      sa.push_back(p.stated.a_time);
+      sb.push_back(p.stated.b_time);
+      ss.push_back(p.stated.speed);
       failed.push_back(p.failed);
     }
     if (value.empty()) continue;
@@ -81,6 +88,13 @@ void write_trade(const std::string& path, const std::vector<TradePoint>& points,
     f.write(g + "/error_a_time", ea, "1", "largest relative error of the A time over the probes");
     f.write(g + "/error_b_time", eb, "1", "largest relative error of the B time over the probes");
     f.write(g + "/error_speed", es, "1", "relative error of the event-front wave speed");
+    if (knob != "realizations") continue;
+    const std::string of = " of the mean of n realisations, the RMS over disjoint groups of n of their own";
+    f.write(g + "/stated_W", sw, "1", "stated relative standard error of W/|y|" + of);
+    f.write(g + "/stated_profile", sp, "1", "stated relative L2 standard error of the sigma_yy profile" + of);
+    f.write(g + "/stated_a_time", sa, "1", "largest stated relative standard error of the A time" + of);
+    f.write(g + "/stated_b_time", sb, "1", "largest stated relative standard error of the B time" + of);
+    f.write(g + "/stated_speed", ss, "1", "stated relative standard error of the wave speed" + of);
   }
   f.commit();
 }
@@ -122,8 +136,12 @@ std::vector<TradePoint> read_trade(const std::string& path) {
     const auto ea = f.read_doubles(g + "/error_a_time"), eb = f.read_doubles(g + "/error_b_time");
     const auto es = f.read_doubles(g + "/error_speed");
     const auto failed = f.read_bytes(g + "/failed");
+    const bool has_stated = f.exists(g + "/stated_W");
+    const auto nans = std::vector<double>(value.size(), std::numeric_limits<double>::quiet_NaN());
+    auto stated = [&](const char* name) { return has_stated ? f.read_doubles(g + "/stated_" + name) : nans; };
+    const auto sw = stated("W"), sp = stated("profile"), sa = stated("a_time"), sb = stated("b_time"), ss = stated("speed");
     const std::size_t n = value.size();
-    for (const auto* v : {&cost, &cpu, &steps, &ew, &ep, &ea, &eb, &es})
+    for (const auto* v : {&cost, &cpu, &steps, &ew, &ep, &ea, &eb, &es, &sw, &sp, &sa, &sb, &ss})
       if (v->size() != n) throw InputError(path + ": the datasets of " + g + " differ in length");
     if (sets.size() != n || failed.size() != n) throw InputError(path + ": the datasets of " + g + " differ in length");
     for (std::size_t k = 0; k < n; ++k) {
@@ -140,6 +158,11 @@ std::vector<TradePoint> read_trade(const std::string& path) {
       p.error.a_time = ea[k];
       p.error.b_time = eb[k];
       p.error.speed = es[k];
+      p.stated.width_slope = sw[k];
+      p.stated.profile = sp[k];
+      p.stated.a_time = sa[k];
+      p.stated.b_time = sb[k];
+      p.stated.speed = ss[k];
       out.push_back(std::move(p));
     }
   }

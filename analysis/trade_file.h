@@ -8,7 +8,10 @@
 ///                            scene that differs in one)
 ///   /<knob>/value     the setting (text), /<knob>/sets the scene overrides ("a=1;b=2")
 ///   /<knob>/cost_s, cpu_s [s], steps [1], failed [1]
-///   /<knob>/error_W, error_profile, error_a_time, error_b_time, error_speed [1] (relative; NaN: none)
+///   /<knob>/error_W, error_profile, error_a_time, error_b_time, error_speed [1] (relative; NaN: none;
+///                     realizations: the estimate of n against that of all, analysis::realisation_error)
+///   /realizations/stated_W, stated_profile, stated_a_time, stated_b_time, stated_speed [1]: the
+///                     groups' own stated standard errors beside the measured ones
 #include <string>
 #include <utility>
 #include <vector>

@@ -1,4 +1,4 @@
-// granwave trade: the speed/accuracy trade of a scene measured knob by knob (issue 11 §1): for each
+// granwave trade: the speed/accuracy trade of a scene measured knob by knob: for each
 // setting of a knob, from cheapest to most accurate, the cost of the run and its error against the
 // knob's most accurate setting in W/y, the sigma_yy profile, the A and B times and the wave speed.
 // Writes trade.h5, trade.md and (with matplotlib) trade.png; finished points are kept and skipped.
@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "analysis/analysis.h"
+#include "analysis/ensemble.h"
 #include "analysis/trade.h"
 #include "analysis/trade_file.h"
 #include "cli/commands.h"
@@ -91,6 +92,9 @@ struct Measured {
   bool failed = false;
   std::string note;
   TradeMeasure m;
+  analysis::ResponseField field;  // the static response (the ensemble's estimators read it)
+  analysis::Geometry geometry;
+  analysis::AnalysisOptions options;
 };
 
 /// FNV-1a of `text`: a folder name that is the same for the same run in every trade.
@@ -172,6 +176,9 @@ class Sweep {
       const analysis::Analysis a =
           analysis::analyze_run(d, scene.analysis.elastic_nu, analysis::analysis_options(scene.events, d.info));
       r.m = analysis::trade_measure(a);
+      r.field = d.field;
+      r.geometry = a.geometry;
+      r.options = a.options;
     }
     cache_[dir] = r;
     return r;
@@ -183,6 +190,22 @@ class Sweep {
   std::string scene_text_, dir_;
   std::map<std::string, Measured> cache_;
 };
+
+/// W/|y| of an ensemble of `runs` as green states it: the static analysis of their mean field on
+/// their mean geometry.
+analysis::GroupEstimate ensemble_width(const std::vector<Measured>& runs) {
+  std::vector<analysis::ResponseField> fields;
+  analysis::Geometry g = runs.front().geometry;
+  g.lx = g.force_height = g.strip_height = 0.0;
+  for (const auto& r : runs) {
+    fields.push_back(r.field);
+    g.lx += r.geometry.lx / runs.size();
+    g.force_height += r.geometry.force_height / runs.size();
+    g.strip_height += r.geometry.strip_height / runs.size();
+  }
+  const analysis::StaticAnalysis s = analysis::analyze_static(analysis::average_fields(fields), g, runs.front().options);
+  return {s.slope_below.slope_origin, s.slope_below.slope_origin_error};
+}
 
 std::vector<std::string> plus(std::vector<std::string> a, const std::vector<std::string>& b) {
   a.insert(a.end(), b.begin(), b.end());
@@ -229,8 +252,9 @@ void write_markdown(const std::string& path, const std::vector<TradePoint>& pts,
            "time of the run (with the preparation where the knob changes the packing), measured at a 1-min load "
            "average of %.1f (start) to %.1f (end) on this machine: wall times are noise under load, CPU times and "
            "steps are the work. Errors are relative to the knob's most accurate setting (the last row, 0 by "
-           "definition), except realizations: the standard error of the mean of n. `-`: the quantity does not "
-           "exist (a static run has no transient; probes elsewhere).\n\n",
+           "definition), except realizations: the estimate of n realisations against that of all of them (the "
+           "last row), the RMS over disjoint groups of n, so bias and noise, with the groups' own stated standard "
+           "error in brackets. `-`: the quantity does not exist (a static run has no transient; probes elsewhere).\n\n",
            prov.quick ? " (--quick: the transient knobs on hybrid runs)" : "", prov.load_start, prov.load_end);
   std::string knob;
   auto e = [](double v) { return std::isfinite(v) ? fmt(v) : std::isinf(v) ? std::string("unstable") : std::string("-"); };
@@ -241,9 +265,14 @@ void write_markdown(const std::string& path, const std::vector<TradePoint>& pts,
                "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",
                knob.c_str());
     }
+    // Realisations: the measured error, and the stated one beside it.
+    auto cell = [&](double measured, double stated) {
+      return p.knob == "realizations" && std::isfinite(stated) ? e(measured) + " (stated " + fmt(stated) + ")" : e(measured);
+    };
     f.printf("| %s | %s | %s | %.0f | %s | %s | %s | %s | %s |\n", p.value.c_str(), fmt(p.cost_s).c_str(),
-             fmt(p.cpu_s).c_str(), p.steps, e(p.error.width_slope).c_str(), e(p.error.profile).c_str(),
-             e(p.error.a_time).c_str(), e(p.error.b_time).c_str(), e(p.error.speed).c_str());
+             fmt(p.cpu_s).c_str(), p.steps, cell(p.error.width_slope, p.stated.width_slope).c_str(),
+             cell(p.error.profile, p.stated.profile).c_str(), cell(p.error.a_time, p.stated.a_time).c_str(),
+             cell(p.error.b_time, p.stated.b_time).c_str(), cell(p.error.speed, p.stated.speed).c_str());
   }
   f.commit();
 }
@@ -296,11 +325,13 @@ void run_trade(const TradeOptions& o) {
     cell.push_back({fmt(f) + " l", {"probes.cell=" + fmt(f * scene.probes.cell),
                                     "probes.positions=\"" + rescaled_probes(scene.probes.positions, f) + "\""}});
   knobs.push_back({"cell", cell});
-  const std::vector<int> counts = q ? std::vector<int>{1, 2, 5} : std::vector<int>{1, 2, 5, 10, 20, 50};
+  // Realisations: 1, 2, 4, … against all; the groups of each count are disjoint, so the larger
+  // counts have few (quick: 8 of 1, 4 of 2, 2 of 4).
+  const int realisations = q ? 8 : 64;
   const std::vector<double> sizes = q ? std::vector<double>{1, 1.5} : std::vector<double>{1, 2, 3, 4};
   double total = 0;
   for (const auto& k : knobs) total += k.second.size();
-  total += counts.back() + sizes.size();
+  total += realisations + sizes.size();
 
   Progress bar("trade", !o.common.quiet);
   double done = 0;
@@ -313,11 +344,12 @@ void run_trade(const TradeOptions& o) {
     sweep_knob(sw, knob, settings, knob == "tolerances" ? plus(base, dynamic) : knob == "method" ? std::vector<std::string>{} : base,
                packing, pts, bar, done, total);
 
-  // Realisations: seeds seed, seed + 1, …; the error of a mean of n is its standard error, σ of all
-  // of them over √n. Each costs its preparation and its run.
+  // Realisations: seeds seed, seed + 1, …; the error of k of them is their estimate against that
+  // of all of them (analysis::realisation_error), W/y estimated as green estimates it. Each costs
+  // its preparation and its run.
   std::vector<Measured> reals;
   std::vector<double> real_wall, real_cpu;
-  for (int k = 0; k < counts.back(); ++k) {
+  for (int k = 0; k < realisations; ++k) {
     bar.update(done / total, "realisation " + std::to_string(k + 1));
     double w = k == 0 ? prep_wall : 0, c = k == 0 ? prep_cpu : 0;
     std::vector<std::string> sets = plus(base, {"seed=" + std::to_string(scene.seed + k)});
@@ -332,16 +364,19 @@ void run_trade(const TradeOptions& o) {
   {
     std::vector<TradeMeasure> all;
     for (const auto& m : reals) all.push_back(m.m);
+    const analysis::WidthEstimator width = [&reals](std::size_t first, std::size_t count) {
+      return ensemble_width(std::vector<Measured>(reals.begin() + first, reals.begin() + first + count));
+    };
     double w = 0, c = 0, s = 0;
     int k = 0;
-    for (int n : counts) {
+    for (int n : analysis::realisation_counts(realisations)) {
       for (; k < n; ++k) w += real_wall[k], c += real_cpu[k], s += reals[k].steps;
       TradePoint p;
       p.knob = "realizations";
       p.value = std::to_string(n);
       p.sets = {};
       p.cost_s = w, p.cpu_s = c, p.steps = s;
-      p.error = analysis::realisation_error(all, n);
+      p.error = analysis::realisation_error(all, n, width, &p.stated);
       pts.push_back(std::move(p));
     }
   }
@@ -407,14 +442,15 @@ void register_trade(CLI::App& app) {
       "Measure the speed/accuracy trade of a scene: for each knob (run.dt_safety, the equilibrium tolerances, "
       "run.method, probes.every, the cell l to 3 l, the realisations, N), from cheapest to most accurate, the wall "
       "and CPU time [s] and the relative error against its most accurate setting in W/y, the sigma_yy profile "
-      "(relative L2), the A and B times and the wave speed (realisations: the standard error). The scene's "
-      "packing.n_grains, pressure, friction, walls, tile_x, tile_y, run.friction and method are recorded: "
-      "--target-error refuses the table for a scene that differs in them. Writes trade.h5, "
+      "(relative L2), the A and B times and the wave speed (realisations 1, 2, 4, ...: their estimate against that "
+      "of all of them, bias and noise, beside their stated standard error). The scene's packing.n_grains, pressure, "
+      "friction, walls, tile_x, tile_y, run.friction and method are recorded: --target-error refuses the table "
+      "for a scene that differs in them. Writes trade.h5, "
       "trade.md and trade.png (error against time per knob) into <out> (default outputs/<name>/trade); points "
       "already measured there are reused.");
   cmd->add_option("scene", o->common.input, "scene file (TOML)")->required()->check(CLI::ExistingFile);
   cmd->add_flag("--quick", o->quick,
-                "fewer settings per knob, 5 realisations, L x 1 and 1.5, the transient knobs on hybrid runs: a few "
+                "fewer settings per knob, 8 realisations, L x 1 and 1.5, the transient knobs on hybrid runs: a few "
                 "minutes on the default scene");
   cmd->add_flag("--no-plot", [o](std::int64_t) { o->plot = false; }, "skip trade.png");
   add_common_options(cmd, o->common);
