@@ -112,6 +112,7 @@ TradeProvenance read_trade_provenance(const std::string& path) {
   if (f.has_attr("/", "quick")) p.quick = f.read_attr_integer("/", "quick", 0, 1) != 0;
   if (f.has_attr("/", "load_average_start")) p.load_start = f.read_attr_double("/", "load_average_start");
   if (f.has_attr("/", "load_average_end")) p.load_end = f.read_attr_double("/", "load_average_end");
+  p.measured_realisations = f.exists("/realizations/stated_W");
   std::stringstream lines(text("depends_on"));
   std::string line;
   while (std::getline(lines, line)) {

@@ -29,6 +29,9 @@ struct TradeProvenance {
   /// The scene keys the measured errors depend on, with their values as TOML text, in order
   /// (cli/target_error.h trade_dependencies); empty in a table written before they were recorded.
   std::vector<std::pair<std::string, std::string>> depends_on;
+  /// The realisation sweep holds measured errors (against all K, with stated_*); false in a table
+  /// whose sweep is the standard error σ/√k of per-packing values, which misses the bias.
+  bool measured_realisations = false;
 };
 
 /// Writes `path` (under a temporary name, renamed when complete).

@@ -48,8 +48,9 @@ void add_target_options(CLI::App* cmd, TargetOptions& o) {
       ->check(CLI::ExistingFile);
   cmd->add_flag("--trade-anyway", o.trade_anyway,
                 "use the trade table even if it was measured on a scene that differs in a key its errors depend on "
-                "(packing.n_grains, pressure, friction, walls, tile_x, tile_y; run.friction, method), with a "
-                "warning: refused otherwise (exit 2), as its errors need not hold for this scene");
+                "(packing.n_grains, pressure, friction, walls, tile_x, tile_y; run.friction, method), or (green) whose "
+                "realisation sweep predates the measured error of k realisations, with a warning: refused otherwise "
+                "(exit 2), as its errors need not hold");
 }
 
 std::string trade_table_path(const TargetOptions& o, const std::string& scene_path) {
@@ -114,6 +115,17 @@ analysis::TradeChoice choose_for_target(const TargetOptions& o, const std::strin
     std::string joined;
     for (const auto& d : differ) joined += (joined.empty() ? "" : "; ") + d;
     attributes.push_back({"target_trade_scene_differs", joined});
+  }
+  if (ensemble && !analysis::read_trade_provenance(table).measured_realisations) {
+    const std::string what = "--target-error: the realisation sweep of " + table +
+                             " is the standard error sigma/sqrt(k) of per-packing values, which misses the bias "
+                             "of the ensemble's estimator";
+    if (!o.trade_anyway)
+      throw InputError(what + "; rerun the granwave trade that made it (its command attribute; into the same --out, "
+                              "the points it measured are reused) to measure the error of k realisations against all, or pass "
+                              "--trade-anyway to use it regardless");
+    warn(what + " (--trade-anyway: used regardless)");
+    attributes.push_back({"target_trade_realisations", "standard errors, no bias"});
   }
   const analysis::TradeChoice c = analysis::choose_settings(analysis::read_trade(table), o.error, o.quantity, ensemble);
   std::string chosen, why;
