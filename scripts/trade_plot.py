@@ -48,7 +48,7 @@ def main(src, dst):
     name = f.attrs.get("scene_name", "")
     name = name.decode() if isinstance(name, bytes) else name
     fig.suptitle(f"speed/accuracy trade of scene {name} (errors against each knob's most accurate setting; "
-                 f"realizations: standard error)", fontsize=10)
+                 f"realizations: k against all K)", fontsize=10)
     fig.tight_layout()
     fig.savefig(dst, dpi=110)
 
