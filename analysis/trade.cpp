@@ -37,7 +37,7 @@ int bracket(const std::vector<double>& a, double v) {
 TradeMeasure trade_measure(const Analysis& a) {
   TradeMeasure m;
   const double l = a.info.cell;  // [m]
-  m.width_slope = a.statics.slope_below.slope_origin;
+  m.width_slope = a.estimates.width_slope_below.value;  // as analyze and green state it
   m.speed = a.waves ? a.waves->front.speed : nan;
   if (a.waves)
     for (const ProbeWaves& p : a.waves->probes) {
@@ -194,6 +194,7 @@ GroupErrors group_errors(const std::vector<TradeMeasure>& runs, std::size_t firs
   g.stated.a_time = max_finite(sa);
   g.stated.b_time = max_finite(sb);
   // The profile: the group's mean field against all's, and its standard error, relative L2.
+  // (A cell some realisations do not reach counts where two of the group have it.)
   double d2 = 0.0, a2 = 0.0, se2 = 0.0, g2 = 0.0;
   for (std::size_t cell = 0; cell < cells.front().size(); ++cell) {
     std::vector<double> v;
@@ -202,12 +203,15 @@ GroupErrors group_errors(const std::vector<TradeMeasure>& runs, std::size_t firs
     if (!std::isfinite(all) || !std::isfinite(mine)) continue;
     d2 += (mine - all) * (mine - all);
     a2 += all * all;
-    g2 += mine * mine;
     const auto [m, sd] = mean_sd(std::vector<double>(v.begin() + first, v.begin() + first + k));
-    se2 += std::isfinite(sd) ? sd * sd / k : nan;
+    if (!std::isfinite(sd)) continue;
+    int have = 0;
+    for (std::size_t r = first; r < first + k; ++r) have += std::isfinite(v[r]);
+    se2 += sd * sd / have;
+    g2 += m * m;
   }
   g.measured.profile = a2 > 0.0 ? std::sqrt(d2 / a2) : nan;
-  g.stated.profile = g2 > 0.0 ? std::sqrt(se2 / g2) : nan;
+  g.stated.profile = k > 1 && g2 > 0.0 ? std::sqrt(se2 / g2) : nan;
   return g;
 }
 

@@ -23,6 +23,7 @@
 
 #include "analysis/analysis.h"
 #include "analysis/ensemble.h"
+#include "analysis/estimators.h"
 #include "analysis/trade.h"
 #include "analysis/trade_file.h"
 #include "cli/commands.h"
@@ -191,7 +192,8 @@ class Sweep {
   std::map<std::string, Measured> cache_;
 };
 
-/// W/|y| of an ensemble of `runs` as green states it: the static analysis of their mean field on
+/// W/|y| of an ensemble of `runs` as green states it: analysis::static_estimates of their fields
+/// (jackknife bias-corrected over them, for two or more) on the analysis of their mean field on
 /// their mean geometry.
 analysis::GroupEstimate ensemble_width(const std::vector<Measured>& runs) {
   std::vector<analysis::ResponseField> fields;
@@ -204,7 +206,8 @@ analysis::GroupEstimate ensemble_width(const std::vector<Measured>& runs) {
     g.strip_height += r.geometry.strip_height / runs.size();
   }
   const analysis::StaticAnalysis s = analysis::analyze_static(analysis::average_fields(fields), g, runs.front().options);
-  return {s.slope_below.slope_origin, s.slope_below.slope_origin_error};
+  const analysis::Estimate w = analysis::static_estimates(fields, s, g).width_slope_below;
+  return {w.value, w.error};
 }
 
 std::vector<std::string> plus(std::vector<std::string> a, const std::vector<std::string>& b) {
