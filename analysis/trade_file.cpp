@@ -1,5 +1,6 @@
 #include "analysis/trade_file.h"
 
+#include <limits>
 #include <sstream>
 
 #include "granwave_version.h"
@@ -41,13 +42,18 @@ void write_trade(const std::string& path, const std::vector<TradePoint>& points,
   f.attr("/", "quick", static_cast<long>(prov.quick));
   f.attr("/", "load_average_start", prov.load_start);
   f.attr("/", "load_average_end", prov.load_end);
+  std::string depends;
+  for (const auto& [key, value] : prov.depends_on) depends += key + " = " + value + "\n";
+  f.attr("/", "depends_on", depends);
   f.attr("/", "units",
          std::string("cost_s, cpu_s: s (wall and CPU time of the point: the run, with the preparation where the knob "
                      "changes the packing); errors: relative [1] against the knob's most accurate setting (last row), "
-                     "realizations: the standard error of the mean; NaN: the quantity does not exist for that point"));
+                     "realizations: the estimate of n realisations against that of all of them (the last row), the RMS over "
+                     "disjoint groups of n, bias and noise, beside stated_*: the groups' own stated standard errors; "
+                     "NaN: the quantity does not exist for that point"));
   for (const auto& knob : kKnobs) {
     std::vector<std::string> value, sets;
-    std::vector<double> cost, cpu, steps, ew, ep, ea, eb, es;
+    std::vector<double> cost, cpu, steps, ew, ep, ea, eb, es, sw, sp, sa, sb, ss;
     std::vector<std::uint8_t> failed;
     for (const auto& p : points) {
       if (p.knob != knob) continue;
@@ -61,6 +67,11 @@ void write_trade(const std::string& path, const std::vector<TradePoint>& points,
       ea.push_back(p.error.a_time);
       eb.push_back(p.error.b_time);
       es.push_back(p.error.speed);
+      sw.push_back(p.stated.width_slope);
+      sp.push_back(p.stated.profile);
+      sa.push_back(p.stated.a_time);
+      sb.push_back(p.stated.b_time);
+      ss.push_back(p.stated.speed);
       failed.push_back(p.failed);
     }
     if (value.empty()) continue;
@@ -77,8 +88,39 @@ void write_trade(const std::string& path, const std::vector<TradePoint>& points,
     f.write(g + "/error_a_time", ea, "1", "largest relative error of the A time over the probes");
     f.write(g + "/error_b_time", eb, "1", "largest relative error of the B time over the probes");
     f.write(g + "/error_speed", es, "1", "relative error of the event-front wave speed");
+    if (knob != "realizations") continue;
+    const std::string of = " of the mean of n realisations, the RMS over disjoint groups of n of their own";
+    f.write(g + "/stated_W", sw, "1", "stated relative standard error of W/|y|" + of);
+    f.write(g + "/stated_profile", sp, "1", "stated relative L2 standard error of the sigma_yy profile" + of);
+    f.write(g + "/stated_a_time", sa, "1", "largest stated relative standard error of the A time" + of);
+    f.write(g + "/stated_b_time", sb, "1", "largest stated relative standard error of the B time" + of);
+    f.write(g + "/stated_speed", ss, "1", "stated relative standard error of the wave speed" + of);
   }
   f.commit();
+}
+
+TradeProvenance read_trade_provenance(const std::string& path) {
+  const h5::File f = h5::File::open(path);
+  if (!f.has_attr("/", "layout") || f.read_attr_string("/", "layout") != "granwave trade")
+    throw InputError(path + ": not a trade.h5 of granwave trade (root attribute layout)");
+  TradeProvenance p;
+  auto text = [&](const char* name) { return f.has_attr("/", name) ? f.read_attr_string("/", name) : std::string(); };
+  p.scene_text = text("scene");
+  p.scene_name = text("scene_name");
+  p.command = text("command");
+  if (f.has_attr("/", "seed")) p.seed = f.read_attr_integer("/", "seed", 0, std::numeric_limits<long>::max());
+  if (f.has_attr("/", "quick")) p.quick = f.read_attr_integer("/", "quick", 0, 1) != 0;
+  if (f.has_attr("/", "load_average_start")) p.load_start = f.read_attr_double("/", "load_average_start");
+  if (f.has_attr("/", "load_average_end")) p.load_end = f.read_attr_double("/", "load_average_end");
+  p.measured_realisations = f.exists("/realizations/stated_W");
+  std::stringstream lines(text("depends_on"));
+  std::string line;
+  while (std::getline(lines, line)) {
+    const auto eq = line.find(" = ");
+    if (eq == std::string::npos) throw InputError(path + ": root attribute depends_on: '" + line + "' is not 'key = value'");
+    p.depends_on.emplace_back(line.substr(0, eq), line.substr(eq + 3));
+  }
+  return p;
 }
 
 std::vector<TradePoint> read_trade(const std::string& path) {
@@ -95,8 +137,12 @@ std::vector<TradePoint> read_trade(const std::string& path) {
     const auto ea = f.read_doubles(g + "/error_a_time"), eb = f.read_doubles(g + "/error_b_time");
     const auto es = f.read_doubles(g + "/error_speed");
     const auto failed = f.read_bytes(g + "/failed");
+    const bool has_stated = f.exists(g + "/stated_W");
+    const auto nans = std::vector<double>(value.size(), std::numeric_limits<double>::quiet_NaN());
+    auto stated = [&](const char* name) { return has_stated ? f.read_doubles(g + "/stated_" + name) : nans; };
+    const auto sw = stated("W"), sp = stated("profile"), sa = stated("a_time"), sb = stated("b_time"), ss = stated("speed");
     const std::size_t n = value.size();
-    for (const auto* v : {&cost, &cpu, &steps, &ew, &ep, &ea, &eb, &es})
+    for (const auto* v : {&cost, &cpu, &steps, &ew, &ep, &ea, &eb, &es, &sw, &sp, &sa, &sb, &ss})
       if (v->size() != n) throw InputError(path + ": the datasets of " + g + " differ in length");
     if (sets.size() != n || failed.size() != n) throw InputError(path + ": the datasets of " + g + " differ in length");
     for (std::size_t k = 0; k < n; ++k) {
@@ -113,6 +159,11 @@ std::vector<TradePoint> read_trade(const std::string& path) {
       p.error.a_time = ea[k];
       p.error.b_time = eb[k];
       p.error.speed = es[k];
+      p.stated.width_slope = sw[k];
+      p.stated.profile = sp[k];
+      p.stated.a_time = sa[k];
+      p.stated.b_time = sb[k];
+      p.stated.speed = ss[k];
       out.push_back(std::move(p));
     }
   }
