@@ -391,11 +391,19 @@ TEST(WriteAnalysis, ThreeFilesWithValidJsonAndDocumentedKeys) {
         "statics.symmetry.mean_yy", "elastic.follows", "elastic.references.layer_rough.width_slope_below",
         "elastic.references.strip_rough.width_slope_below", "elastic.references.strip_smooth.rms_yy",
         "fits.below.best", "fits.below.joint.elastic.reduced_chi2", "fits.below.joint.parabolic.D_l",
-        "fits.below.joint.hyperbolic.c", "fits.above.best", "fits.below.per_row.best"})
+        "fits.below.joint.hyperbolic.c", "fits.above.best", "fits.below.per_row.best", "statics.width_l",
+        "estimates.width_slope_below.value", "estimates.width_slope_below.error", "estimates.misfit.strip_rough.yy.value",
+        "estimates.wall_shear_per_l.value", "estimates.rows.width_l"})
     EXPECT_TRUE(keys.count(key)) << key;
   // Every documented key prefix exists (the docs table names them in backticks).
   const std::string docs = ga::summary_docs();
   EXPECT_NE(docs.find("`waves.speed_{envelope,correlation,front}_m_per_s`"), std::string::npos);
+  // The README's table of the keys is this one, not a copy that went stale.
+  std::ifstream readme_in(std::string(GRANWAVE_SOURCE_DIR) + "/README.md");
+  std::stringstream readme;
+  readme << readme_in.rdbuf();
+  EXPECT_NE(readme.str().find(docs.substr(docs.find('\n') + 1)), std::string::npos)
+      << "README.md's summary.json section differs from analysis/summary.cpp summary_docs()";
   EXPECT_NE(text.str().find("\"follows\": \"strip\""), std::string::npos);
   EXPECT_NE(text.str().find("\"events_match\": true"), std::string::npos);
 

@@ -448,7 +448,7 @@ TEST(ConcurrencyCli, RenderWriteErrorLeavesNoPicture) {
 // was removed.
 TEST(ConcurrencyCli, ACompleteRunRemovesStaleInterruptedAndUnstableFiles) {
   const fs::path d = run_folder("stale_partial");
-  EXPECT_EQ(run(run_args(d, {"run.timestep=3e-7"}), (d / "err.txt").string()), 3) << slurp(d / "err.txt");
+  EXPECT_EQ(run(run_args(d, {"run.force_amplitude=1e3"}), (d / "err.txt").string()), 3) << slurp(d / "err.txt");
   ASSERT_TRUE(fs::exists(d / "run.unstable.h5"));
   EXPECT_EQ(run(run_args(d), (d / "err.txt").string(), {"GRANWAVE_TEST_INTERRUPT_AT_STEP=5"}), 130)
       << slurp(d / "err.txt");
