@@ -222,7 +222,7 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
                                            "mean field at 2·10³ N/m, L = " + L(1)));
   rows.push_back(analysis::make_row("Fig. 4b", "W/|y| (simulation) at 2·10³ N/m", pt("width_simulation"),
                                     pv("width_simulation"), main.width,
-                                    "FWHM of σ_yy, fit W = k|y| below the force, L = " + L(1) + "; " +
+                                    "W = FWHM of the width model fitted to σ_yy, W = k|y| below the force, jackknife over realisations (docs/estimators.md), L = " + L(1) + "; " +
                                         convergence_note(main)));
   // The paper's elastic width is the half-plane's (Flamant), in its geometry and depth range; our
   // layer and strip, in the paper's geometry and in ours, are shown beside it (Fig. 4 below).
@@ -262,7 +262,7 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
   std::optional<bool> low_better;
   if (std::isfinite(smooth_rms(0)) && std::isfinite(smooth_rms(4))) low_better = smooth_rms(0) < smooth_rms(4);
   rows.push_back(analysis::make_yes_no_row("Fig. 5b", "smooth-wall elastic fits best at the lowest p", true, low_better,
-                                           "relative RMS of σ_yy against strip_smooth: " + fmt(smooth_rms(0), 3) +
+                                           "misfit of σ_yy (noise removed) against strip_smooth: " + fmt(smooth_rms(0), 3) +
                                                " at 2·10¹, " + fmt(smooth_rms(4), 3) + " at 2·10⁵ N/m"));
   // Finite size.
   const std::string h40 = plan.case_dir(*plan.find(kMain, 1, 0.3, "hybrid")) + "/analysis.h5";
@@ -440,7 +440,7 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
        "depths 2 l … h₀ − 2 l:\n\n"
        "| reference | the paper's geometry (L = " << fmt(pg.size) << " l, force at the centre, depths " << fmt(pg.depths.front())
     << " … " << fmt(pg.depths.back()) << " l, ν = " << fmt(pg.nu) << ") | this run's geometry (L = " << L(1)
-    << ", ν = " << fmt(number(at(main.summary, {"geometry", "nu"})), 3) << ") | relative RMS of σ_yy, this run |\n"
+    << ", ν = " << fmt(number(at(main.summary, {"geometry", "nu"})), 3) << ") | misfit of σ_yy (noise removed), this run |\n"
        "| --- | --- | --- | --- |\n"
        "| half-plane (Flamant) | " << fmt(pg.half_plane) << " | | |\n";
   auto elastic_of = [&](const std::string& name) {
@@ -510,13 +510,15 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
     << analysis::row_sentence(row("W/|y| (elastic, half-plane, the paper's depths)"))
     << ": the paper's elastic width is the half-plane's, and a finite body changes it (the paper's geometry: layer "
     << fmt(pg.layer, 3) << ", strip " << fmt(pg.strip, 3) << "). The measured field follows the "
-    << at(main.summary, {"elastic", "follows"}).dump() << " (relative RMS of σ_yy " << fmt(rms_of(main, "strip_rough"), 3)
+    << at(main.summary, {"elastic", "follows"}).dump() << " (misfit of σ_yy, noise removed, " << fmt(rms_of(main, "strip_rough"), 3)
     << " against the rough strip, " << fmt(rms_of(main, "layer_rough"), 3) << " against the rough layer); its W/|y|, "
     << fm(main.width) << " against the rough strip's " << fmt(elastic_of("strip_rough")) << " in this run's geometry, is "
     << analysis::gap_words(main.width, {elastic_of("strip_rough"), 0.0}) << ". Size: W/|y| = ";
   for (int t = 1; t <= 3; ++t) r << fm(w_size[t - 1]) << " at L = " << L(t) << (t < 3 ? ", " : "");
-  r << ". Width measure: granwave's W is the full width at half maximum of the coarse-grained σ_yy (cell l), fitted "
-       "through the origin over every analysed depth; the paper does not say how it fitted: W = a + k|y| gives k = "
+  r << ". Width measure: granwave's W is the full width at half maximum of a smooth peak (Pearson VII with the box's "
+       "periodic images) fitted to each row of the coarse-grained mean σ_yy (cell l), W/|y| its slope through the origin "
+       "over every analysed depth, its error the jackknife's over realisations (docs/estimators.md); the paper says "
+       "\"the half-amplitude spread\" and not how it fitted: W = a + k|y| on the mean field's widths gives k = "
     << fm({number(at(main.summary, {"statics", "width_slope_below_affine"})),
            number(at(main.summary, {"statics", "width_slope_below_affine_error"}))})
     << " with a = " << fmt(number(at(main.summary, {"statics", "width_slope_below_intercept_l"})), 3) << " l.\n";
@@ -552,8 +554,8 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
     r << "\n";
   }
   r << "- **Fig. 5b, frictionless**: the response of one frictionless packing fluctuates far more than a frictional "
-       "one, and the more so the lower the pressure (Z nearer 4): the FWHM of the mean field at 2·10¹ N/m (W/|y| "
-    << fm(w5b[0]) << ") measures the noise more than a width, and the smooth-wall elastic fit has the relative RMS "
+       "one, and the more so the lower the pressure (Z nearer 4): W/|y| of the mean field at 2·10¹ N/m is "
+    << fm(w5b[0]) << ", and the smooth-wall elastic reference's misfit (noise removed) is "
     << fmt(smooth_rms(0), 3) << " at 2·10¹ N/m against " << fmt(smooth_rms(4), 3) << " at 2·10⁵ N/m (the paper: best "
        "at the lowest pressure). A response that becomes elastic only beyond a length growing as Z → 4 would give "
        "this (Ellenbroek, Somfai, van Hecke & van Saarloos, PRL 97, 258001 (2006)); "
