@@ -170,7 +170,7 @@ std::string report_markdown(const Analysis& a) {
   if (!s.rows.empty() && !s.rows.front().yy_error.empty()) md << "; ensemble mean with standard errors used as fit weights";
   md << ". Rows whose cells lie fully inside the packing, y ≠ 0; W = FWHM of the width model fitted to σ_yy (to −σ_yy "
         "above the force; docs/estimators.md), FWHM = that of the sampled profile, which noise narrows.\n\n";
-  md << "| y [l] | σ_yy(peak) [1/l] | ∫σ_yy dx / f | σ_xx(0) [1/l] | max \\|σ_xy\\| [1/l] | W [l] | W/\\|y\\| | FWHM [l] | peaks |\n";
+  md << "| y [l] | σ_yy(0), fitted [1/l] | ∫σ_yy dx / f | σ_xx(0) [1/l] | max \\|σ_xy\\| [1/l] | W [l] | W/\\|y\\| | FWHM [l] | peaks |\n";
   md << "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   std::size_t i0 = 0;
   for (std::size_t j = 0; j < s.x.size(); ++j)
@@ -179,7 +179,7 @@ std::string report_markdown(const Analysis& a) {
     double area = 0, mxy = 0;
     for (std::size_t j = 0; j + 1 < s.x.size(); ++j) area += 0.5 * (r.yy[j] + r.yy[j + 1]) * (s.x[j + 1] - s.x[j]);
     for (double v : r.xy) mxy = std::max(mxy, std::abs(v));
-    md << "| " << num(r.y) << " | " << num(r.fwhm.peak_value * (r.y > 0 ? -1 : 1)) << " | " << num(area, 3) << " | "
+    md << "| " << num(r.y) << " | " << num(r.width.peak * (r.y > 0 ? -1 : 1)) << " | " << num(area, 3) << " | "
        << num(r.xx[i0]) << " | " << num(mxy) << " | " << num(r.width.width) << " | " << num(r.width.width / std::abs(r.y), 3)
        << " | " << num(r.fwhm.width) << " | " << r.peaks << " |\n";
   }

@@ -223,7 +223,7 @@ Json summary_json(const Analysis& a) {
     wd.push_back(r.fwhm.width);
     fw.push_back(r.width.width);
     pk.push_back(r.peaks);
-    yy0.push_back(r.fwhm.peak_value * (r.y > 0 ? -1.0 : 1.0));
+    yy0.push_back(r.width.peak * (r.y > 0 ? -1.0 : 1.0));
     double sum = 0;
     for (std::size_t j = 0; j + 1 < s.x.size(); ++j) sum += 0.5 * (r.yy[j] + r.yy[j + 1]) * (s.x[j + 1] - s.x[j]);
     area.push_back(sum);
@@ -354,7 +354,7 @@ computed are `null`. x, y are measured from the perturbed grain, y upward (y < 0
 | `statics.width_l` | l | W(y): FWHM of the width model fitted to σ_yy (to −σ_yy above the force), null if unbounded (docs/estimators.md) |
 | `statics.fwhm_l` | l | FWHM of the sampled σ_yy: noise narrows it, so it is not an estimate of the mean response's width |
 | `statics.peaks` | – | number of peaks of ±σ_yy per row (prominence ≥ 25 % of the maximum) |
-| `statics.peak_sigma_yy_per_l` | 1/l | σ_yy·l/f at the peak of each row |
+| `statics.peak_sigma_yy_per_l` | 1/l | σ_yy·l/f of each row at x = 0 from the width model fitted to it (the sampled maximum is biased up by noise) |
 | `statics.force_fraction` | – | ∫σ_yy dx / f per row: the fraction of the force crossing it (negative above) |
 | `statics.width_slope_below`, `_error` | – | W/\|y\| below the force of this field: least-squares slope of W = k\|y\| (the estimate with its resampling error: `estimates`) |
 | `statics.width_slope_below_affine`, `_affine_error`, `_intercept_l`, `_points` | –, –, l, – | fit W = a + k\|y\| |
