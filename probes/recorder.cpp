@@ -80,7 +80,9 @@ RunRecorder::RunRecorder(const std::string& dir, const Provenance& prov, const R
     ref.contact_i.push_back(user(a));
     ref.contact_j.push_back(user(b));
     ref.fn.push_back(e.law().normal_force(w, 2.0 * g.radius[a] * g.radius[b] / (g.radius[a] + g.radius[b])));
+    ref_pairs_.emplace_back(a, b);
   }
+  ref_fn_ = ref.fn;
   const probes::CellGrid& cg = setup_.grid;
   const io::RunGrid grid{cg.cell, cg.x0, cg.y0, cg.ix_min, cg.iy_min, cg.nx, cg.ny, e.box().lx, e.box().ly};
   std::vector<double> pos;
@@ -191,17 +193,25 @@ std::string RunRecorder::finish(const ResponseEngine& e, const std::string& stat
     for (const auto& ev : detectors_[k].finish())
       events_.push_back({ev.kind, static_cast<long>(e.steps()), ev.time, static_cast<int>(k), ev.value, ev.rule, "N/m"});
   const auto fld = field(e);
-  // Per reference contact (same order as /reference/contact_i, _j).
-  std::vector<double> dfn, dft;
+  // Per reference contact, in the order of /reference/contact_i, _j, matched by grain pair: the
+  // pair list now may have lost some (grains pushed apart by more than the skin, as in an unstable
+  // run). Such a contact is open: its force is gone, the change is minus the reference force.
+  std::vector<double> dfn(ref_pairs_.size()), dft(ref_pairs_.size());
   {
     const auto& nl = e.neighbors();
-    const Grains& g = e.reference();
-    for (std::size_t p = 0; p < nl.size(); ++p) {
-      const int a = nl.i[p], b = nl.j[p];
-      const double r = std::hypot(e.box().dx(g.x[a], g.x[b]), e.box().dy(g.y[a], g.y[b]));
-      if (0.5 * (g.radius[a] + g.radius[b] - r) <= 0.0) continue;
-      dfn.push_back(e.normal_force_change()[p]);
-      dft.push_back(e.tangential_force().empty() ? 0.0 : e.tangential_force()[p]);
+    const auto& springs = e.reference_springs();  // sorted by (i, j)
+    std::size_t p = 0;  // both lists are sorted by (i, j)
+    for (std::size_t k = 0; k < ref_pairs_.size(); ++k) {
+      const auto [a, b] = ref_pairs_[k];
+      while (p < nl.size() && std::make_pair(nl.i[p], nl.j[p]) < ref_pairs_[k]) ++p;
+      if (p < nl.size() && nl.i[p] == a && nl.j[p] == b) {
+        dfn[k] = e.normal_force_change()[p];
+        dft[k] = e.tangential_force().empty() ? 0.0 : e.tangential_force()[p];
+        continue;
+      }
+      dfn[k] = -ref_fn_[k];
+      const auto it = std::find_if(springs.begin(), springs.end(), [&](const TangentialSpring& s) { return s.i == a && s.j == b; });
+      dft[k] = it == springs.end() ? 0.0 : -it->ft;
     }
   }
   writer_->write_static({fld.xx, fld.yy, fld.xy}, in_user_order(e.ux), in_user_order(e.uy), dfn, dft);

@@ -118,6 +118,10 @@ class RunRecorder {
   io::GrainState grains_;  // one grain snapshot, reused
   std::vector<double> row_xx_, row_yy_, row_xy_;  // one sample's probe values [N/m], reused
   std::vector<RunEvent> events_;
+  /// The reference contacts (engine's grain numbers, sorted by (i, j), the order of
+  /// /reference/contact_i) and their normal force [N]: /static/dfn and dft are written for these.
+  std::vector<std::pair<int, int>> ref_pairs_;
+  std::vector<double> ref_fn_;
   std::chrono::steady_clock::time_point last_flush_;
 };
 

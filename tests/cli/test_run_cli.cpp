@@ -129,6 +129,15 @@ TEST(RunCli, UnstableRunExits3WithADiagnosticFile) {
   EXPECT_EQ(f.read_attr_string("/", "status"), "unstable");
   const auto kinds = f.read_strings("/events/kind");
   EXPECT_NE(std::find(kinds.begin(), kinds.end(), "unstable"), kinds.end());
+  // /static/dfn and dft are per reference contact even though the grains left their pair list
+  // (before, they followed the current list: a shape that render and export refused).
+  const std::size_t contacts = f.read_ints("/reference/contact_i").size();
+  EXPECT_EQ(f.read_doubles("/static/dfn").size(), contacts);
+  EXPECT_EQ(f.read_doubles("/static/dft").size(), contacts);
+  const std::string unstable = dir + "/run.unstable.h5";
+  EXPECT_EQ(run(std::string(GRANWAVE_BINARY) + " render " + unstable + " --size 128x128 --quiet --out " + dir + "/pictures"), 0);
+  EXPECT_EQ(run(std::string(GRANWAVE_BINARY) + " export " + unstable + " --format csv --out " + dir + "/unstable.csv"), 0);
+  EXPECT_GT(fs::file_size(dir + "/unstable.csv"), 0u);
   fs::remove_all(dir);
 }
 }  // namespace
