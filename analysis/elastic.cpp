@@ -23,6 +23,7 @@
 #include <string>
 
 #include "sim/errors.h"
+#include "sim/interrupt.h"
 
 namespace granwave::analysis::elastic {
 namespace {
@@ -257,6 +258,7 @@ StressProfile solve(const ElasticProblem& problem, const std::vector<double>& x,
       return spec[(std::size_t(f) * nd + i) * std::size_t(nh) + std::size_t(b)];
     };
     for (int n = 1; n <= M; ++n) {
+      throw_if_interrupted();  // up to kMaxModes modes over a grid of up to 1e7 points
       mode_amplitudes(n, amp);
       const double turns = std::fmod(double(n) * (x0 / L), 1.0);
       const std::complex<double> phase = std::polar(1.0, 2 * kPi * turns);  // e^{i k x0}
@@ -281,6 +283,7 @@ StressProfile solve(const ElasticProblem& problem, const std::vector<double>& x,
     const double h = L / double(N);
     for (int f = 0; f < kFields; ++f)
       for (std::size_t i = 0; i < nd; ++i) {
+        if (interrupt_requested()) break;  // thrown below, once FFTW's buffers are freed
         for (long b = 0; b < nh; ++b) {
           in[b][0] = bin(f, i, b).real();
           in[b][1] = bin(f, i, b).imag();
@@ -295,9 +298,11 @@ StressProfile solve(const ElasticProblem& problem, const std::vector<double>& x,
     fftw_destroy_plan(plan);
     fftw_free(in);
     fftw_free(res);
+    throw_if_interrupted();
   } else {
     // Any other set of points: direct summation, trigonometric values shared by all depths.
     for (int n = 1; n <= M; ++n) {
+      throw_if_interrupted();
       mode_amplitudes(n, amp);
       const double k = 2 * kPi * n / L;
       for (std::size_t j = 0; j < nx; ++j) {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <memory>
 
+#include "sim/interrupt.h"
+
 namespace granwave::probes {
 
 namespace {
@@ -96,7 +98,15 @@ ResponseStress::ResponseStress(const CellGrid& grid, const std::vector<Probe>& p
   // Computed once: the reference contacts, their dyads, and their coarse-grained field.
   ref_ = reference_contacts(e, ends_);
   ref_field_ = StressField::zeros(grid_);
-  accumulate_stress(grid_, ref_.data(), ref_.size(), ref_field_);
+  // In chunks, polling the interrupt flag between them (a large packing or a fine grid makes this
+  // long); each cell still sums its contacts in order: the same bits as in one call.
+  const int slow_ms = test_slow_loop_ms("reference_stress");
+  const std::size_t chunk = slow_ms > 0 ? 1 : 4096;
+  for (std::size_t k = 0; k < ref_.size(); k += chunk) {
+    throw_if_interrupted();
+    test_sleep_ms(slow_ms);
+    accumulate_stress(grid_, ref_.data() + k, std::min(chunk, ref_.size() - k), ref_field_);
+  }
   if (!probes.empty()) {
     sampler_ = std::make_unique<ProbeSampler>(grid_, probes);
     ref_probes_ = sampler_->sample(ref_.data(), ref_.size());

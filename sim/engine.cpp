@@ -42,7 +42,8 @@ void Engine::set_friction(double mu) {
 }
 
 void Engine::rebuild_neighbors() {
-  build_neighbor_list(g_, box_, opt_.skin, nl_);
+  // Engines prepare packings, which keep nothing of an interrupted preparation: stoppable anywhere.
+  build_neighbor_list(g_, box_, opt_.skin, nl_, true);
   const std::size_t np = nl_.size();
   for (auto* v : {&pf_.fn, &pf_.ft, &pf_.nx, &pf_.ny, &pf_.r, &pf_.w, &pfx_, &pfy_, &ptq_i_, &ptq_j_}) v->assign(np, 0.0);
   prefactor_.clear();  // compute_net_forces' per-pair Hertz prefactors, remade on first use

@@ -1,7 +1,12 @@
 #include "sim/interrupt.h"
 
 #include <atomic>
+#include <chrono>
 #include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <thread>
 
 #include "sim/errors.h"
 
@@ -26,5 +31,15 @@ void throw_if_interrupted() {
   if (interrupt_requested()) throw Interrupted();
 }
 void request_interrupt() { g_interrupted.store(1, std::memory_order_relaxed); }
+int test_slow_loop_ms(const char* loop) {
+  const char* env = std::getenv("GRANWAVE_TEST_SLOW_LOOP");
+  if (!env || std::strcmp(env, loop) != 0) return 0;
+  std::fprintf(stderr, "granwave: test: GRANWAVE_TEST_SLOW_LOOP: slowing %s\n", loop);
+  std::fflush(stderr);
+  return 100;
+}
+void test_sleep_ms(int ms) {
+  if (ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(ms));
+}
 
 }  // namespace granwave

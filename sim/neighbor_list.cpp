@@ -4,9 +4,11 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "sim/interrupt.h"
+
 namespace granwave {
 
-void build_neighbor_list(const Grains& g, const Box& box, double skin, NeighborList& list) {
+void build_neighbor_list(const Grains& g, const Box& box, double skin, NeighborList& list, bool stoppable) {
   const int n = static_cast<int>(g.size());
   double rmax = 0.0;
   for (double r : g.radius) rmax = std::max(rmax, r);
@@ -39,9 +41,14 @@ void build_neighbor_list(const Grains& g, const Box& box, double skin, NeighborL
   for (int a = 0; a < n; ++a) cell_members[fill[cell_of[a]]++] = a;  // ascending within a cell
 
   // Per-grain neighbour lists, built in parallel, each sorted by j: deterministic.
+  // An exception cannot leave an OpenMP region: a raised flag makes every thread skip the rest of
+  // its grains (one relaxed load per grain), and the throw follows the region.
   std::vector<std::vector<int>> partners(n);
+  const int slow_ms = stoppable ? test_slow_loop_ms("neighbor_list") : 0;
 #pragma omp parallel for schedule(dynamic, 256)
   for (int a = 0; a < n; ++a) {
+    if (stoppable && interrupt_requested()) continue;
+    test_sleep_ms(slow_ms);
     auto& out = partners[a];
     const int ix = cell_of[a] % ncx, iy = cell_of[a] / ncx;
     int visited[9];
@@ -71,6 +78,7 @@ void build_neighbor_list(const Grains& g, const Box& box, double skin, NeighborL
     }
     std::sort(out.begin(), out.end());
   }
+  if (stoppable) throw_if_interrupted();
 
   // Assemble the CSR, carrying the tangential history by merging old and new sorted rows.
   std::vector<int> first(n + 1, 0);

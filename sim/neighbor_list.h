@@ -27,7 +27,11 @@ struct NeighborList {
 
 /// Rebuilds the list, carrying the tangential history of pairs that survive. Pairs of two wall
 /// grains are left out (both are frozen, their mutual force never matters).
-void build_neighbor_list(const Grains& g, const Box& box, double skin, NeighborList& list);
+/// `stoppable`: every thread polls the interrupt flag and skips its remaining grains once it is
+/// raised; then Interrupted is thrown, `list` left as it was. Only where no step is half done (a
+/// resume continues from the state between whole steps, so a build inside a step must finish).
+void build_neighbor_list(const Grains& g, const Box& box, double skin, NeighborList& list,
+                         bool stoppable = false);
 
 /// True when some grain has moved more than skin/2 since the last build (a contact may be missed).
 bool needs_rebuild(const Grains& g, const Box& box, const NeighborList& list);

@@ -39,7 +39,7 @@ ResponseEngine::ResponseEngine(const Grains& reference, const Box& box, const Ma
     for (double r : ref_.radius) rmin = std::min(rmin, r);
     opt_.skin = 0.3 * rmin;
   }
-  rebuild();
+  rebuild(true);
   if (opt_.dt <= 0.0) opt_.dt = safe_timestep(ref_, reference_network(), opt_.friction, opt_.dt_safety);
   choose_kernels();
   compute_forces();
@@ -49,7 +49,7 @@ double ResponseEngine::stability_bound() const {
   return safe_timestep(ref_, reference_network(), opt_.friction, 1.0 / M_PI);
 }
 
-void ResponseEngine::rebuild() {
+void ResponseEngine::rebuild(bool stoppable) {
   // Pairs from the current positions x_ref + u; reference quantities always from x_ref.
   Grains cur = ref_;
   for (std::size_t a = 0; a < cur.size(); ++a) {
@@ -61,7 +61,7 @@ void ResponseEngine::rebuild() {
   nl_.first = old.first;
   nl_.j = old.j;
   nl_.ft = old.ft;  // carries the tangential history over the rebuild
-  build_neighbor_list(cur, box_, opt_.skin, nl_);
+  build_neighbor_list(cur, box_, opt_.skin, nl_, stoppable);
   const std::size_t np = nl_.size();
   for (auto* v : {&bx_, &by_, &r_, &inv_r_, &wref_, &inv_w_, &fnref_, &ktref_, &inv_reff_, &dfx_, &dfy_, &tqa_, &tqb_, &dfn_})
     v->assign(np, 0.0);

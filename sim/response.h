@@ -174,7 +174,8 @@ class ResponseEngine {
   bool in_network(std::size_t p) const { return in_network_[p] != 0; }
   void add_dyad_change(std::size_t p, std::vector<DyadChange>& out) const;
   void set_inverse_masses();
-  void rebuild();
+  /// The pair list from the current positions; `stoppable` only outside a step (the constructor).
+  void rebuild(bool stoppable = false);
 
   Grains ref_;
   Box box_;

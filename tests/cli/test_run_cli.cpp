@@ -255,6 +255,73 @@ TEST_P(RerunSignal, InterruptedRerunKeepsTheCompleteRun) {
 INSTANTIATE_TEST_SUITE_P(SigintAndSigterm, RerunSignal, ::testing::Values(SIGINT, SIGTERM),
                          [](const auto& info) { return info.param == SIGINT ? "SIGINT" : "SIGTERM"; });
 
+/// The shared packing's folder gets a scene and a copy of the packing (prepared once per process).
+std::string packed_folder(const std::string& name) {
+  static const std::string packing = [] {
+    const std::string d = granwave::test::fresh_dir("run_cli", "setup_packing").string();
+    EXPECT_EQ(run(std::string(GRANWAVE_BINARY) + " prepare " + write_scene(d, "") + " --out " + d), 0);
+    return d + "/packing.h5";
+  }();
+  const std::string dir = tmp_dir(name);
+  write_scene(dir, "[run]\nmax_time = 2e-5\n");
+  fs::copy_file(packing, dir + "/packing.h5");
+  return dir;
+}
+
+class SlowSetupLoop : public ::testing::TestWithParam<const char*> {};
+
+// The loops a run makes before its first step poll the flag too: the pair-list build (inside an
+// OpenMP region, where an exception cannot leave: every thread skips the rest, the throw follows)
+// and the reference stress field. GRANWAVE_TEST_SLOW_LOOP makes the named loop sleep 100 ms per
+// grain or contact, so on one thread it lasts 30 s (300 grains) or about 60 s (the contacts) on
+// any machine: the signal, sent once the loop announces itself, lands inside it. Exit 130 within
+// 5 s of it (one iteration is 0.1 s; the rest is process exit on a loaded machine); the old loops
+// ran to their end first.
+TEST_P(SlowSetupLoop, SigtermInsideASetupLoopExits130Soon) {
+  const std::string loop = GetParam();
+  const std::string dir = packed_folder("slow_" + loop);
+  setenv("GRANWAVE_TEST_SLOW_LOOP", loop.c_str(), 1);
+  const Child c = spawn({"run", dir + "/scene.toml", "--out", dir, "--threads", "1"}, dir + "/stderr.txt");
+  unsetenv("GRANWAVE_TEST_SLOW_LOOP");
+  ASSERT_GT(c.pid, 0);
+  bool inside = false;
+  for (int i = 0; i < 3000 && !inside; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    inside = slurp(c.err_file).find("slowing " + loop) != std::string::npos;
+  }
+  ASSERT_TRUE(inside) << slurp(c.err_file);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  kill(c.pid, SIGTERM);
+  double took = 0.0;
+  const int code = wait_exit_within(c, std::chrono::seconds(5), took);
+  ASSERT_NE(code, -1) << "the run went on for 5 s after SIGTERM inside " << loop;
+  std::printf("SIGTERM inside %s -> exit in %.3f s\n", loop.c_str(), took);
+  EXPECT_EQ(code, 130) << slurp(c.err_file);
+  EXPECT_FALSE(fs::exists(dir + "/run.h5"));
+  EXPECT_FALSE(has_temporary(dir, "run.h5"));
+  fs::remove_all(dir);
+}
+INSTANTIATE_TEST_SUITE_P(PairListAndReferenceStress, SlowSetupLoop, ::testing::Values("neighbor_list", "reference_stress"),
+                         [](const auto& info) { return std::string(info.param); });
+
+// elastic polls the flag once per Fourier mode: 5e7 modes at 100 depths (minutes of work) stop
+// within 5 s of SIGTERM, with exit 130 and no elastic.csv.
+TEST(RunCli, ElasticStopsOnSigterm) {
+  const std::string dir = tmp_dir("elastic_term");
+  const Child c = spawn({"elastic", "--height", "100", "--width", "10", "--step", "1", "--modes", "50000000", "--out", dir},
+                        dir + "/stderr.txt");
+  ASSERT_GT(c.pid, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  kill(c.pid, SIGTERM);
+  double took = 0.0;
+  const int code = wait_exit_within(c, std::chrono::seconds(5), took);
+  ASSERT_NE(code, -1) << "elastic went on for 5 s after SIGTERM";
+  std::printf("SIGTERM -> exit in %.3f s\n", took);
+  EXPECT_EQ(code, 130) << slurp(c.err_file);
+  EXPECT_FALSE(fs::exists(dir + "/elastic.csv"));
+  fs::remove_all(dir);
+}
+
 // prepare polls the flag in its FIRE loop too: SIGTERM during a preparation that would take far
 // longer gives exit 130 and no packing.h5.
 TEST(RunCli, PrepareStopsOnSigterm) {
