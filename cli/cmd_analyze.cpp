@@ -12,6 +12,7 @@
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "cli/scene.h"
+#include "io/h5.h"
 #include "sim/errors.h"
 
 namespace granwave::cli {
@@ -43,6 +44,8 @@ void run_analyze(const AnalyzeOptions& o) {
   std::filesystem::create_directories(dir, ec);
   if (ec) throw InputError("--out " + dir + ": cannot create the folder: " + ec.message());
   lock_folder_for_process(dir, "analyze");
+  // Every dataset once, the ones the analysis does not use too: a damaged run is refused whole.
+  const std::size_t verified = h5::File::open(o.input).verify_all_datasets();
   const analysis::RunData run = analysis::read_run(o.input);
   // ν and the event rules come from the scene the run was made with (its root @scene), so the
   // offline events are judged by the rules the online detector used.
@@ -64,6 +67,7 @@ void run_analyze(const AnalyzeOptions& o) {
                                         : w.events_match     ? "offline A, B, A', B' match the run's"
                                                              : "offline A, B, A', B' do NOT match the run's (see report.md)");
   }
+  std::printf("checksums       all %zu datasets of %s read and verified\n", verified, o.input.c_str());
   std::fputs(analysis::width_estimate_lines(a.estimates).c_str(), stdout);
   std::fputs(analysis::reference_lines(s, a.estimates).c_str(), stdout);
   std::printf("follows         the %s (%s walls); single peak at every depth: %s\n", s.follows.c_str(),

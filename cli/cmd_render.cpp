@@ -26,6 +26,7 @@
 #include "analysis/run_data.h"
 #include "analysis/statics.h"
 #include "io/folder_lock.h"
+#include "io/h5.h"
 #include "io/result_set.h"
 #include "io/text_file.h"
 #include "render/colormap.h"
@@ -354,6 +355,9 @@ void run_render(const RenderOptions& o) {
   io::ResultSet set(dir.string());
   const FileKind kind = detect_file_kind(input);
   std::vector<std::string> notes;
+  // Every dataset once, those not drawn too: a damaged file is refused, not half drawn.
+  notes.push_back("checksums of all " + std::to_string(h5::File::open(input).verify_all_datasets()) + " datasets of " +
+                  input + " verified");
 
   std::optional<RunReader> run;
   std::string scene_text;

@@ -105,8 +105,7 @@ std::string parent_of(const std::string& name) {
 // A damaged header can claim any number of values: unless the data are compressed, the file must
 // store them all. Checked before memory is allocated for them (else a flipped bit asks for TB);
 // on failure the dataset and its dataspace are closed.
-void check_stored(hid_t d, hid_t space, const std::string& name, const std::string& path) {
-  const hssize_t n = space < 0 ? -1 : H5Sget_simple_extent_npoints(space);
+bool stored_fully(hid_t d, hssize_t n) {
   const hid_t type = H5Dget_type(d), dcpl = H5Dget_create_plist(d);
   const std::size_t size = type < 0 ? 0 : H5Tget_size(type);
   bool compressed = false;
@@ -119,8 +118,12 @@ void check_stored(hid_t d, hid_t space, const std::string& name, const std::stri
   }
   if (dcpl >= 0) H5Pclose(dcpl);
   if (type >= 0) H5Tclose(type);
-  const bool ok = n >= 0 && size > 0 && (compressed || H5Dget_storage_size(d) / size >= static_cast<hsize_t>(n));
-  if (!ok) {
+  return n >= 0 && size > 0 && (compressed || H5Dget_storage_size(d) / size >= static_cast<hsize_t>(n));
+}
+
+void check_stored(hid_t d, hid_t space, const std::string& name, const std::string& path) {
+  const hssize_t n = space < 0 ? -1 : H5Sget_simple_extent_npoints(space);
+  if (!stored_fully(d, n)) {
     if (space >= 0) H5Sclose(space);
     H5Dclose(d);
     throw InputError(path + ": dataset " + name + " claims " + std::to_string(n) +
@@ -373,6 +376,90 @@ std::vector<double> File::read_doubles(const std::string& name) const {
 std::vector<int> File::read_ints(const std::string& name) const { return read_any<int>(id_, name, H5T_NATIVE_INT, path_); }
 std::vector<std::int64_t> File::read_int64s(const std::string& name) const {
   return read_any<std::int64_t>(id_, name, H5T_NATIVE_INT64, path_);
+}
+
+void File::require_no_zero_chunk(const std::string& name, const std::vector<double>& v) const {
+  Handle d(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose);
+  if (d < 0) throw InputError(path_ + ": missing dataset " + name);
+  Handle dcpl(H5Dget_create_plist(d), H5Pclose);
+  std::size_t chunk = v.size();  // a contiguous dataset: one piece
+  if (dcpl >= 0 && H5Pget_layout(dcpl) == H5D_CHUNKED) {
+    hsize_t dims[H5S_MAX_RANK];
+    const int rank = H5Pget_chunk(dcpl, H5S_MAX_RANK, dims);
+    if (rank > 0) {
+      chunk = 1;
+      for (int k = 0; k < rank; ++k) chunk *= static_cast<std::size_t>(dims[k]);
+    }
+  }
+  chunk = std::max<std::size_t>(chunk, 1);
+  for (std::size_t start = 0; start < v.size(); start += chunk) {
+    const std::size_t end = std::min(v.size(), start + chunk);
+    if (end - start < 2) continue;  // one zero value may be real (a grain at x = 0)
+    if (std::all_of(v.begin() + long(start), v.begin() + long(end), [](double x) { return x == 0.0; }))
+      throw InputError(path_ + ": dataset " + name + ": values " + std::to_string(start) + ".." + std::to_string(end - 1) +
+                       (end - start == v.size() ? " (all of them)" : " (one whole chunk)") +
+                       " are zero, which they cannot be (damaged file: a chunk zeroed with its checksum)");
+  }
+}
+
+std::size_t File::verify_all_datasets() const {
+  std::vector<std::string> names;
+  H5Lvisit(
+      id_, H5_INDEX_NAME, H5_ITER_NATIVE,
+      [](hid_t group, const char* name, const H5L_info_t* link, void* out) -> herr_t {
+        if (link->type != H5L_TYPE_HARD) return 0;
+        H5O_info_t info;
+        if (H5Oget_info_by_name2(group, name, &info, H5O_INFO_BASIC, H5P_DEFAULT) >= 0 && info.type == H5O_TYPE_DATASET)
+          static_cast<std::vector<std::string>*>(out)->push_back(std::string("/") + name);
+        return 0;
+      },
+      &names);
+  H5Eclear2(H5E_DEFAULT);
+  for (const std::string& name : names) {
+    Handle d(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose);
+    if (d < 0) throw InputError(path_ + ": cannot open dataset " + name + " (damaged?): " + hdf5_cause());
+    Handle space(H5Dget_space(d), H5Sclose);
+    Handle type(H5Dget_type(d), H5Tclose);
+    if (space < 0 || type < 0) throw InputError(path_ + ": cannot read dataset " + name + " (damaged?): " + hdf5_cause());
+    const hssize_t n = H5Sget_simple_extent_npoints(space);
+    if (n <= 0) continue;
+    if (H5Tis_variable_str(type) > 0) {
+      read_strings(name);  // the same read, with the strings reclaimed
+      continue;
+    }
+    if (!stored_fully(d, n))
+      throw InputError(path_ + ": dataset " + name + " claims " + std::to_string(n) +
+                       " values but the file does not hold them (damaged or truncated file)");
+    // Slabs of whole rows of the first dimension, at most ~16 MB each: a large snapshot series is
+    // not held in memory at once.
+    const int rank = H5Sget_simple_extent_ndims(space);
+    std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 1)), 1);
+    if (rank > 0) H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+    const std::size_t elem = H5Tget_size(type);
+    std::size_t row_bytes = elem;
+    for (std::size_t k = 1; k < dims.size(); ++k) row_bytes *= static_cast<std::size_t>(dims[k]);
+    const hsize_t rows_per = std::max<hsize_t>(1, (16u << 20) / std::max<std::size_t>(row_bytes, 1));
+    std::vector<unsigned char> buf;
+    for (hsize_t r = 0; r < dims[0]; r += rows_per) {
+      std::vector<hsize_t> start(dims.size(), 0), count(dims);
+      start[0] = r;
+      count[0] = std::min(rows_per, dims[0] - r);
+      buf.resize(static_cast<std::size_t>(count[0]) * row_bytes);
+      herr_t st = 0;
+      if (rank > 0) {
+        Handle fs(H5Scopy(space), H5Sclose);
+        Handle ms(H5Screate_simple(rank, count.data(), nullptr), H5Sclose);
+        st = H5Sselect_hyperslab(fs, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+        if (st >= 0) st = H5Dread(d, type, ms, fs, H5P_DEFAULT, buf.data());
+      } else {
+        st = H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data());
+      }
+      if (st < 0)
+        throw InputError(path_ + ": cannot read dataset " + name + " (damaged? its checksum or storage is wrong): " +
+                         hdf5_cause());
+    }
+  }
+  return names.size();
 }
 
 std::vector<std::size_t> File::shape(const std::string& name) const {

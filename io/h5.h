@@ -84,6 +84,14 @@ class File {
   long read_attr_integer(const std::string& object, const std::string& name, long lo, long hi) const;
   bool has_attr(const std::string& object, const std::string& name) const;
 
+  /// InputError naming the file and dataset `name` if a whole chunk of `v` (its values, read
+  /// already) with at least two values is zero. For data that cannot be zero there (positions,
+  /// radii, masses, contact forces): a chunk zeroed with its Fletcher32 checksum passes HDF5's check.
+  void require_no_zero_chunk(const std::string& name, const std::vector<double>& v) const;
+  /// Reads every dataset of the file once, so each chunk's checksum is verified; InputError naming
+  /// the file and the first dataset that cannot be read. Returns how many datasets were read.
+  std::size_t verify_all_datasets() const;
+
  private:
   File(hid_t id, std::string path, std::string tmp) : id_(id), path_(std::move(path)), tmp_(std::move(tmp)) {}
   void write_attr(const std::string& object, const std::string& name, hid_t type, const void* value);

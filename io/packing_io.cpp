@@ -180,6 +180,12 @@ Packing read_packing_h5(const std::string& path) {
   g.is_wall = f.read_bytes("/grains/is_wall");
   if (g.y.size() != n || g.radius.size() != n || g.mass.size() != n || g.is_wall.size() != n)
     throw InputError(path + ": /grains datasets have different lengths");
+  // A chunk zeroed with its checksum reads back without error: refused here, as values these
+  // cannot all be (grains on one point, or of no size or mass).
+  f.require_no_zero_chunk("/grains/x", g.x);
+  f.require_no_zero_chunk("/grains/y", g.y);
+  f.require_no_zero_chunk("/grains/radius", g.radius);
+  f.require_no_zero_chunk("/grains/mass", g.mass);
   if (f.exists("/grains/is_rattler")) pk.rattler = f.read_bytes("/grains/is_rattler");
   g.inertia.resize(n);
   for (std::size_t a = 0; a < n; ++a) g.inertia[a] = 0.4 * g.mass[a] * g.radius[a] * g.radius[a];

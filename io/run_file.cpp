@@ -384,6 +384,16 @@ RunReference RunFile::reference() const {
   require_shape(f, "/reference/fn", {C});
   r.contact_j = f.read_ints("/reference/contact_j");
   r.fn = f.read_doubles("/reference/fn");
+  // A chunk zeroed with its checksum passes HDF5's check: refused as values these cannot all be
+  // (grains on one point or of no size; a touching contact carries a force; a grain touching itself).
+  f.require_no_zero_chunk("/reference/x", r.x);
+  f.require_no_zero_chunk("/reference/y", r.y);
+  f.require_no_zero_chunk("/reference/radius", r.radius);
+  f.require_no_zero_chunk("/reference/fn", r.fn);
+  for (std::size_t k = 0; k < C; ++k)
+    if (r.contact_i[k] == r.contact_j[k])
+      throw InputError(path() + ": reference contact " + str(k) + " joins grain " + std::to_string(r.contact_i[k]) +
+                       " to itself (damaged file: /reference/contact_i or contact_j)");
   for (std::size_t k = 0; k < C; ++k)
     if (r.contact_i[k] < 0 || r.contact_j[k] < 0 || static_cast<std::size_t>(r.contact_i[k]) >= grains_ ||
         static_cast<std::size_t>(r.contact_j[k]) >= grains_)
