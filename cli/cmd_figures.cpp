@@ -15,6 +15,8 @@
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "io/h5.h"
+#include "io/packing_io.h"
+#include "io/run_file.h"
 #include "sim/errors.h"
 
 namespace granwave::cli {
@@ -65,7 +67,15 @@ std::string find_script(std::vector<std::string>& tried) {
 
 
 void run_figures(const FiguresOptions& o) {
-  for (const auto& in : o.inputs) h5::File::open(in);  // InputError: missing or not HDF5
+  // Checked here, before Python starts: missing, not HDF5, truncated, a checksum that fails, a
+  // run's or packing's chunk zeroed with its checksum. Each an InputError naming the file, where
+  // h5py would end the script in a traceback.
+  for (const auto& in : o.inputs) {
+    const h5::File f = h5::File::open(in);
+    f.verify_all_datasets();
+    if (f.exists("/reference/x")) io::RunFile(in).reference();
+    else if (f.exists("/grains/x")) read_packing_h5(in);
+  }
   std::string python = o.python;
   if (python.empty()) {
     const char* env = std::getenv("GRANWAVE_PYTHON");

@@ -152,7 +152,15 @@ def main(argv):
     for inp in inputs:
         say(f"{inp.path}: {inp.kind}{' (scene ' + inp.scene + ')' if inp.scene else ''}")
     skipped = []
-    written = draw(inputs, out, skipped)
+    try:
+        written = draw(inputs, out, skipped)
+    except (OSError, KeyError, ValueError, TypeError, IndexError) as e:
+        # h5py's errors on a damaged or truncated file, which granwave's own check did not catch
+        # (the script run by hand): one line naming the inputs, not a traceback.
+        names = ", ".join(i.path for i in inputs)
+        sys.stderr.write(f"figures.py: error: cannot draw from {names} (damaged or truncated file?): "
+                         f"{type(e).__name__}: {e}\n")
+        return 2
     for s in skipped:
         print(f"figures: skipped {s}")  # also with --quiet: a figure is missing
     if not written:

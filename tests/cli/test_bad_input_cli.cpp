@@ -58,6 +58,38 @@ std::vector<std::string> files_under(const fs::path& dir) {
   return out;
 }
 
+/// Overwrites the stored bytes of the first chunk of `dataset` in a copy `to` of `from`: all with
+/// zeros (the data and its Fletcher32 checksum, which HDF5 then accepts), or one byte flipped (the
+/// checksum then fails when the chunk is read).
+void damage_first_chunk(const fs::path& from, const fs::path& to, const std::string& dataset, bool zero) {
+  fs::copy_file(from, to, fs::copy_options::overwrite_existing);
+  haddr_t addr = HADDR_UNDEF;
+  hsize_t size = 0;
+  {
+    const hid_t f = H5Fopen(to.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    const hid_t d = H5Dopen2(f, dataset.c_str(), H5P_DEFAULT);
+    const hid_t space = H5Dget_space(d);
+    hsize_t offset[H5S_MAX_RANK] = {};
+    unsigned mask = 0;
+    if (d < 0 || H5Dget_chunk_info(d, space, 0, offset, &mask, &addr, &size) < 0) ADD_FAILURE() << to << ": no chunk of " << dataset;
+    H5Sclose(space);
+    H5Dclose(d);
+    H5Fclose(f);
+  }
+  std::fstream io(to, std::ios::in | std::ios::out | std::ios::binary);
+  io.seekp(static_cast<std::streamoff>(addr));
+  if (zero) {
+    const std::string zeros(size, '\0');
+    io.write(zeros.data(), static_cast<std::streamsize>(size));
+  } else {
+    io.seekg(static_cast<std::streamoff>(addr));
+    char c = 0;
+    io.get(c);
+    io.seekp(static_cast<std::streamoff>(addr));
+    io.put(static_cast<char>(c ^ 0x40));
+  }
+}
+
 struct Case {
   std::string name;
   std::string args;                  // {d}: this case's (empty) folder, {g}: the shared good one, {s}: tiny.toml
@@ -154,6 +186,11 @@ Inputs make_inputs() {
   fs::create_symlink(g / "loop1", g / "loop2");
   write(g / "garbage.h5", "hello, not HDF5\n");
   write(g / "trunc.h5", slurp(g / "packing.h5").substr(0, 3000));
+  damage_first_chunk(g / "packing.h5", g / "zero_x.h5", "/grains/x", true);
+  damage_first_chunk(g / "run.h5", g / "zero_ref_x.h5", "/reference/x", true);
+  damage_first_chunk(g / "run.h5", g / "zero_ref_fn.h5", "/reference/fn", true);
+  damage_first_chunk(g / "run.h5", g / "flip_dft.h5", "/static/dft", false);
+  damage_first_chunk(g / "run.h5", g / "flip_sigma_yy.h5", "/static/sigma_yy", false);
   write(g / "empty.toml", "");
   write(g / "dots.toml", "name = \"..\"\n[packing]\nn_grains = 200\n");
   write(g / "syntax.toml", "name = \"a\"\n[packing\nn_grains = 200\n");
@@ -282,6 +319,25 @@ std::vector<Case> table(const Inputs& in) {
       {"export_over_its_input", "export {d}/out/run.h5 --format csv --out {d}/out/run.h5 --force", 2,
        {"--out", "input file"}, {"out/run.h5"}, true},
       // analyze, render, figures, elastic, green, info
+      // a chunk zeroed with its checksum (HDF5 accepts it) where the values cannot be all zero
+      {"packing_zeroed_x_chunk", P + "--from {g}/zero_x.h5", 2, {"zero_x.h5", "/grains/x", "zero"}},
+      {"run_zeroed_x_chunk", "run {s} --packing {g}/zero_x.h5 --out {d}/out --quiet", 2,
+       {"zero_x.h5", "/grains/x", "zero"}},
+      {"analyze_zeroed_reference_x", "analyze {g}/zero_ref_x.h5 --out {d}/out --quiet", 2,
+       {"zero_ref_x.h5", "/reference/x", "zero"}},
+      {"analyze_zeroed_reference_fn", "analyze {g}/zero_ref_fn.h5 --out {d}/out --quiet", 2,
+       {"zero_ref_fn.h5", "/reference/fn", "zero"}},
+      {"render_zeroed_reference_x", "render {g}/zero_ref_x.h5 --out {d}/out --quiet", 2, {"zero_ref_x.h5", "/reference/x"}},
+      {"render_zeroed_x_chunk", "render {g}/zero_x.h5 --out {d}/out --quiet", 2, {"zero_x.h5", "/grains/x"}},
+      {"export_zeroed_reference_x", "export {g}/zero_ref_x.h5 --format csv --out {d}/out/r.csv", 2, {"zero_ref_x.h5", "/reference/x"}},
+      // a dataset the command does not otherwise read: its checksum is still verified
+      {"analyze_damaged_unread_dft", "analyze {g}/flip_dft.h5 --out {d}/out --quiet", 2, {"flip_dft.h5", "/static/dft"}},
+      {"render_damaged_unread_dft", "render {g}/flip_dft.h5 --out {d}/out --quiet", 2, {"flip_dft.h5", "/static/dft"}},
+      // figures: a one-line refusal naming the file, never a Python traceback
+      {"figures_damaged_run", "figures {g}/flip_sigma_yy.h5 --out {d}/out", 2, {"granwave: error:", "flip_sigma_yy.h5",
+       "/static/sigma_yy"}, {}, false, {"Traceback"}},
+      {"figures_zeroed_reference", "figures {g}/zero_ref_x.h5 --out {d}/out", 2, {"zero_ref_x.h5", "/reference/x"},
+       {}, false, {"Traceback"}},
       {"analyze_packing", "analyze {g}/packing.h5 --out {d}/out --quiet", 2, {"packing.h5"}},
       {"analyze_garbage", "analyze {g}/garbage.h5 --out {d}/out --quiet", 2, {"garbage.h5"}},
       {"analyze_truncated", "analyze {g}/trunc.h5 --out {d}/out --quiet", 2, {"trunc.h5"}},
