@@ -107,13 +107,13 @@ def fig4b(series):
     ax.plot(yy, float(w_el) * yy, "-", color="0.5", lw=5, alpha=0.25, solid_capstyle="butt", zorder=PAPER_ZORDER,
             label=f"paper: W = {w_el} y (elastic, half-plane)")
     ax.set_xlabel("depth y [l] (distance from the force)")
-    ax.set_ylabel(r"width W (FWHM of $\sigma_{yy}$) [l]")
+    ax.set_ylabel(r"width W (FWHM of the peak fitted to $\sigma_{yy}$) [l]")
     ax.set_xlim(0, None)
     ax.set_ylim(0, None)
     ax.grid(alpha=0.25)
     ax.legend(fontsize=7.5)
     ax.set_title("width of the stress profile against depth (Fig. 4b)" +
-                 ("\nerror bars: ensemble standard errors propagated to first order" if errors_shown else ""),
+                 ("\nerror bars: the estimates' standard errors (docs/estimators.md)" if errors_shown else ""),
                  fontsize=11)
     fig.tight_layout()
     return fig
