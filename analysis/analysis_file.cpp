@@ -66,6 +66,9 @@ void write_estimates(h5::File& f, const StaticEstimates& e) {
     for (auto [c, m] : {std::pair{"xx", &e.misfit_xx[r]}, {"yy", &e.misfit_yy[r]}, {"xy", &e.misfit_xy[r]}})
       write_estimate(f, "/estimates/misfit/" + e.references[r] + "/" + c, *m, "1",
                      std::string("||mean - ref|| / ||ref|| of sigma_") + c + " below the force, noise removed");
+  for (auto [c, m] : {std::pair{"xx", &e.symmetry_xx}, {"yy", &e.symmetry_yy}, {"xy", &e.symmetry_xy}})
+    write_estimate(f, std::string("/estimates/symmetry/") + c, *m, "1",
+                   std::string("up-down symmetry of sigma_") + c + " pooled over the mirrored rows, noise removed");
   write_estimate(f, "/estimates/wall_shear", e.wall_shear, "1/l",
                  "fitted peak |sigma_xy| * l / f on the analysed row nearest the bottom wall (rough-wall strip shape)");
   f.attr("/estimates/wall_shear", "row_y_l", e.wall_row_y);

@@ -33,7 +33,9 @@ struct Layout {
   std::size_t peak_at(std::size_t r) const { return 2 + rows() + r; }
   std::size_t misfit_at(std::size_t ref, int component) const { return 2 + 2 * rows() + 3 * ref + component; }
   std::size_t wall_at() const { return 2 + 2 * rows() + 3 * references.size(); }
-  std::size_t size() const { return wall_at() + 1; }
+  std::size_t symmetry_at(int component) const { return wall_at() + 1 + component; }
+  std::size_t size() const { return symmetry_at(2) + 1; }
+  std::vector<std::pair<int, int>> mirrored;  // (row below, row above) at the same |y|
 };
 
 Layout layout_of(const StaticAnalysis& s, const Geometry& g) {
@@ -58,6 +60,9 @@ Layout layout_of(const StaticAnalysis& s, const Geometry& g) {
     l.references.push_back(std::move(ref));
     if (rc.name == "strip_rough") rough_strip = &rc;
   }
+  for (std::size_t b = 0; b < l.row_iy.size(); ++b)
+    for (std::size_t a = 0; a < l.row_iy.size(); ++a)
+      if (l.row_iy[b] < 0 && l.row_iy[a] == -l.row_iy[b]) l.mirrored.push_back({l.row_iy[b], l.row_iy[a]});
   if (!l.below.empty()) {
     l.wall_iy = l.row_iy[l.below.front()];
     if (rough_strip)
@@ -167,6 +172,26 @@ std::vector<double> statistics(const Layout& l, const ResponseField& mean, const
     }
     out[l.wall_at()] = rr > 0 ? std::abs(sr / rr) * peak : kNan;
     err[l.wall_at()] = rr > 0 && known ? std::sqrt(rvr) / rr * peak : kNan;
+  }
+  // Up–down symmetry pooled over the mirrored rows: ‖b + p a‖²/‖b‖² (p = +1 for the odd σ_xx,
+  // σ_yy, −1 for the even σ_xy; statics.h symmetry), each square without its noise part.
+  for (int c = 0; c < 3; ++c) {
+    const std::vector<double>& v = c == 0 ? mean.xx : c == 1 ? mean.yy : mean.xy;
+    const std::vector<double>& var = c == 0 ? var_xx : c == 1 ? var_yy : var_xy;
+    const double p = c == 2 ? -1.0 : 1.0;
+    double num = 0.0, num_noise = 0.0, den = 0.0, den_noise = 0.0, var_num = 0.0;
+    for (const auto& [ib, ia] : l.mirrored) {
+      const std::vector<double> b = row_of(mean, v, ib), a = row_of(mean, v, ia);
+      const std::vector<double> vb = row_of(mean, var, ib), va = row_of(mean, var, ia);
+      for (std::size_t j = 0; j < b.size(); ++j) {
+        const double d = b[j] + p * a[j];
+        num += d * d, num_noise += vb[j] + va[j], den += b[j] * b[j], den_noise += vb[j];
+        var_num += 4.0 * std::max(d * d - vb[j] - va[j], 0.0) * (vb[j] + va[j]) + 2.0 * (vb[j] + va[j]) * (vb[j] + va[j]);
+      }
+    }
+    const double d2 = den - den_noise;
+    out[l.symmetry_at(c)] = d2 > 0 ? (num - num_noise) / d2 : kNan;
+    err[l.symmetry_at(c)] = d2 > 0 && known ? std::sqrt(var_num) / d2 : kNan;
   }
   if (pass.errors) *pass.errors = std::move(err);
   return out;
@@ -323,6 +348,11 @@ StaticEstimates assemble(const Layout& l, const std::vector<ResponseField>& fiel
     e.misfit_xx.push_back(misfit(j, l.misfit_at(r, 0), k));
     e.misfit_yy.push_back(misfit(j, l.misfit_at(r, 1), k));
     e.misfit_xy.push_back(misfit(j, l.misfit_at(r, 2), k));
+  }
+  if (!l.mirrored.empty()) {
+    e.symmetry_xx = misfit(j, l.symmetry_at(0), k);
+    e.symmetry_yy = misfit(j, l.symmetry_at(1), k);
+    e.symmetry_xy = misfit(j, l.symmetry_at(2), k);
   }
   if (!l.wall_shape.empty()) {
     e.wall_shear = estimate(j, l.wall_at(), k);

@@ -15,7 +15,9 @@
 /// - the wall shear: the amplitude of the rough-wall elastic σ_xy fitted (linear least squares) to
 ///   the analysed row nearest the bottom wall, times the reference's max |σ_xy| on that row (the
 ///   fitted peak, where max |σ_xy| of the samples is biased up by noise);
-/// - the row peak: the fitted curve's value at x = 0.
+/// - the row peak: the fitted curve's value at x = 0;
+/// - the up–down symmetry: √(Σ‖σ(x,−|y|) ± σ(x,|y|)‖² / Σ‖σ(x,−|y|)‖²) over the mirrored rows (+ for
+///   σ_xx, σ_yy, − for σ_xy: statics.h symmetry), both sums without their noise parts.
 ///
 /// Errors: the delete-one jackknife over realisations, θ_J = kθ − (k − 1)θ̄₍₋ᵢ₎ (bias-corrected),
 /// SE_J = √((k − 1)/k Σ(θ₍₋ᵢ₎ − θ̄₍₋ᵢ₎)²), so rows of one packing are resampled together (their
@@ -57,6 +59,7 @@ struct StaticEstimates {
   std::vector<Estimate> row_peak;        ///< [1/l] fitted peak of ±σ_yy·l/f of each row
   std::vector<std::string> references;   ///< names of the elastic references (statics.references)
   std::vector<Estimate> misfit_xx, misfit_yy, misfit_xy;  ///< [-] noise-free relative RMS, per reference
+  Estimate symmetry_xx, symmetry_yy, symmetry_xy;  ///< [-] up–down symmetry pooled over the mirrored rows, noise removed
   Estimate wall_shear;                   ///< [1/l] fitted peak |σ_xy|·l/f on the row nearest the bottom wall
   double wall_row_y = Estimate::nan;     ///< [l] that row
 };

@@ -80,6 +80,10 @@ void estimates_section(std::ostringstream& md, const StaticEstimates& e) {
   md << "| W/\\|y\\| above the force | " << estimate_text(e.width_slope_above) << " |\n";
   if (std::isfinite(e.wall_row_y))
     md << "| wall shear, fitted peak \\|σ_xy\\|·l/f at y = " << num(e.wall_row_y) << " l [1/l] | " << estimate_text(e.wall_shear) << " |\n";
+  if (std::isfinite(e.symmetry_yy.plain))
+    md << "| up–down symmetry of σ_xx, σ_yy, σ_xy (0 = mirror image" << (e.realizations > 1 ? ", noise removed" : "")
+       << ") | " << estimate_text(e.symmetry_xx) << "; " << estimate_text(e.symmetry_yy) << "; "
+       << estimate_text(e.symmetry_xy) << " |\n";
   for (std::size_t r = 0; r < e.references.size(); ++r)
     md << "| misfit of σ_yy against " << e.references[r] << (e.realizations > 1 ? ", noise removed" : "") << " | "
        << estimate_text(e.misfit_yy[r]) << " |\n";

@@ -116,6 +116,11 @@ Json estimates_json(const StaticEstimates& e) {
     mis[e.references[r]] = m;
   }
   j["misfit"] = mis;
+  Json sym = Json::object();
+  sym["xx"] = estimate_json(e.symmetry_xx);
+  sym["yy"] = estimate_json(e.symmetry_yy);
+  sym["xy"] = estimate_json(e.symmetry_xy);
+  j["symmetry"] = sym;
   j["wall_shear_per_l"] = estimate_json(e.wall_shear);
   j["wall_row_y_l"] = e.wall_row_y;
   return j;
@@ -387,6 +392,7 @@ computed are `null`. x, y are measured from the perturbed grain, y upward (y < 0
 | `estimates.width_slope_below_convergence` | – | the W/\|y\| estimate from the first ⌈k/4⌉, ⌈k/2⌉ and k realisations; `settled`: each within 2 errors of the last |
 | `estimates.rows.y_l`, `width_l`, `width_error_l`, `peak_per_l`, `peak_error_per_l` | l, l, l, 1/l, 1/l | W(y) and the fitted peak of ±σ_yy·l/f per row, with errors |
 | `estimates.misfit.<reference>.{xx,yy,xy}` | – | ‖μ − σ_ref‖/‖σ_ref‖ below the force with the noise removed (one run: not removed) |
+| `estimates.symmetry.{xx,yy,xy}` | – | up–down symmetry pooled over the mirrored rows (as `statics.symmetry`), noise removed (one run: not removed) |
 | `estimates.wall_shear_per_l`, `wall_row_y_l` | 1/l, l | fitted peak \|σ_xy\|·l/f on the analysed row nearest the bottom wall (the rough-wall strip's shape), and that row |
 | `notes`, `waves.notes`, `statics.notes` | – | what could not be computed, and why |
 )";

@@ -234,3 +234,25 @@ TEST(Estimators, WallShearIsTheFittedAmplitudeNotTheNoisyMaximum) {
   for (double v : mean.rows.front().xy) noisy_max = std::max(noisy_max, std::abs(v));
   EXPECT_GT(noisy_max, peak + 2.0 * w.error) << "the sampled maximum's bias";
 }
+
+TEST(Estimators, SymmetryWithTheNoiseRemovedIsZeroForAMirrorSymmetricMean) {
+  // The strip with the force halfway between its walls: σ_xx, σ_yy are exactly odd and σ_xy even
+  // in y, so the symmetry of μ is 0. The naive ratio of a noisy mean is not; the estimate is,
+  // within its error.
+  const ga::Geometry g = strip_geometry();
+  const ga::ResponseField truth = strip_field(g);
+  const ga::StaticAnalysis exact = ga::analyze_static(truth, g);
+  EXPECT_LT(ga::static_estimates({truth}, exact, g).symmetry_yy.plain, 1e-6);
+  double peak10 = 0.0;
+  for (double v : exact.rows[9].yy) peak10 = std::max(peak10, v);
+  std::mt19937_64 rng(13);
+  for (int k : {2, 8}) {
+    const auto fields = noisy(truth, k, 0.15 * peak10, rng);
+    const ga::StaticEstimates e = ga::static_estimates(fields, exact, g);
+    for (const ga::Estimate* s : {&e.symmetry_xx, &e.symmetry_yy, &e.symmetry_xy})
+      EXPECT_LE(s->value, 4.0 * s->error) << "k = " << k << ": " << s->value << " +- " << s->error;
+    const double naive = ga::analyze_static(ga::average_fields(fields), g).symmetry_yy.mean;
+    EXPECT_GT(naive, 0.1) << "the naive ratio's bias";
+    EXPECT_LT(e.symmetry_yy.value + e.symmetry_yy.error, 0.5 * naive) << "the estimate resolves the bias";
+  }
+}
