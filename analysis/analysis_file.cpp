@@ -74,6 +74,102 @@ void write_estimates(h5::File& f, const StaticEstimates& e) {
   f.attr("/estimates/wall_shear", "row_y_l", e.wall_row_y);
 }
 
+/// /statics (rows, map, widths, symmetry) and /elastic/<reference>.
+void write_statics(h5::File& f, const Analysis& a) {
+  const StaticAnalysis& s = a.statics;
+  const std::size_t R = s.rows.size(), N = s.x.size();
+  std::vector<double> ry, w, fw, pk;
+  std::vector<std::vector<double>> xx, yy, xy, exx, eyy, exy;
+  for (const RowProfile& r : s.rows) {
+    ry.push_back(r.y);
+    w.push_back(r.fwhm.width);
+    fw.push_back(r.width.width);
+    pk.push_back(r.peaks);
+    xx.push_back(r.xx), yy.push_back(r.yy), xy.push_back(r.xy);
+    if (!r.yy_error.empty()) exx.push_back(r.xx_error), eyy.push_back(r.yy_error), exy.push_back(r.xy_error);
+  }
+  f.write("/statics/x", s.x, "l", "column centroids relative to the force");
+  f.write("/statics/y", ry, "l", "heights of the analysed rows relative to the force (y < 0 below)");
+  f.write_matrix("/statics/sigma_xx", flatten(xx), R, N, "1/l", "sigma_xx * l / f per row, compression positive");
+  f.write_matrix("/statics/sigma_yy", flatten(yy), R, N, "1/l", "sigma_yy * l / f per row, compression positive");
+  f.write_matrix("/statics/sigma_xy", flatten(xy), R, N, "1/l", "sigma_xy * l / f per row");
+  if (!eyy.empty()) {
+    f.write_matrix("/statics/sigma_xx_error", flatten(exx), R, N, "1/l", "standard error of the ensemble mean");
+    f.write_matrix("/statics/sigma_yy_error", flatten(eyy), R, N, "1/l", "standard error of the ensemble mean");
+    f.write_matrix("/statics/sigma_xy_error", flatten(exy), R, N, "1/l", "standard error of the ensemble mean");
+  }
+  f.write("/statics/map/y", s.map_y, "l", "every row of the static field, heights relative to the force");
+  f.write_matrix("/statics/map/sigma_yy", s.map_yy, s.map_y.size(), N, "1/l",
+                 "sigma_yy * l / f on /statics/map/y x /statics/x, compression positive; NaN in the rows outside the "
+                 "elastic body (centre closer than wall_margin to a wall: wall grains, not a measurement)");
+  f.attr("/statics/map/sigma_yy", "wall_margin_l", a.options.wall_margin);
+  f.write("/statics/width", fw, "l", "W(y): FWHM of the width model fitted to sigma_yy (to -sigma_yy above the force); NaN if unbounded");
+  f.write("/statics/fwhm", w, "l", "FWHM of the sampled sigma_yy (noise narrows it; not an estimate of the mean's width)");
+  f.write("/statics/peaks", pk, "1", "number of significant peaks of +-sigma_yy");
+  f.write_scalar("/statics/width_slope_below", s.slope_below.slope_origin, "1", "W/|y| below the force, fit W = k|y|");
+  f.write_scalar("/statics/width_slope_below_error", s.slope_below.slope_origin_error, "1", "its standard error");
+  f.write_scalar("/statics/width_slope_above", s.slope_above.slope_origin, "1", "W/|y| above the force, fit W = k|y|");
+  f.write_scalar("/statics/width_slope_above_error", s.slope_above.slope_origin_error, "1", "its standard error");
+  std::vector<double> sd, sx, sy, sxy;
+  for (const SymmetryAt& m : s.symmetry) sd.push_back(m.distance), sx.push_back(m.xx), sy.push_back(m.yy), sxy.push_back(m.xy);
+  f.write("/statics/symmetry/distance", sd, "l", "|y| of the compared rows");
+  f.write("/statics/symmetry/xx", sx, "1", "||s(x,-|y|) + s(x,|y|)|| / ||s(x,-|y|)|| for sigma_xx (odd)");
+  f.write("/statics/symmetry/yy", sy, "1", "the same for sigma_yy (odd)");
+  f.write("/statics/symmetry/xy", sxy, "1", "||s(x,-|y|) - s(x,|y|)|| / ||s(x,-|y|)|| for sigma_xy (even)");
+
+  for (const ReferenceComparison& r : s.references) {
+    const std::string g = "/elastic/" + r.name;
+    f.write(g + "/y", r.y, "l", "rows where the reference was evaluated (heights relative to the force)");
+    f.write_matrix(g + "/sigma_xx", flatten(r.xx), r.y.size(), N, "1/l", "elastic sigma_xx per unit force on /statics/x");
+    f.write_matrix(g + "/sigma_yy", flatten(r.yy), r.y.size(), N, "1/l", "elastic sigma_yy per unit force on /statics/x");
+    f.write_matrix(g + "/sigma_xy", flatten(r.xy), r.y.size(), N, "1/l", "elastic sigma_xy per unit force on /statics/x");
+    f.write(g + "/fwhm", r.fwhm, "l", "FWHM of the sampled +-sigma_yy per row (exact: no noise)");
+    f.write(g + "/width", r.width, "l", "FWHM of the width model fitted to +-sigma_yy per row, as the simulation's");
+    f.write_scalar(g + "/width_slope_below", r.slope_below.slope_origin, "1", "W/|y| below the force of the fitted widths");
+    f.write_scalar(g + "/fwhm_slope_below", r.fwhm_slope_below.slope_origin, "1", "W/|y| below the force of the sampled FWHM");
+    f.write_scalar(g + "/rms_yy", r.rms_yy, "1", "||sim - ref|| / ||ref|| of sigma_yy below the force");
+    f.attr(g, "height_l", r.problem.height);
+    f.attr(g, "force_height_l", r.problem.resolved_force_height());
+    f.attr(g, "nu", r.problem.nu);
+    f.attr(g, "load_width_l", r.problem.load_width);
+  }
+}
+
+/// /fits/{below,above}: the theory fits per row and jointly.
+void write_fits(h5::File& f, const StaticAnalysis& s) {
+
+  for (auto [side, has, c] : {std::tuple{"below", s.has_fits_below, &s.fits_below}, {"above", s.has_fits_above, &s.fits_above}}) {
+    if (!has) continue;
+    const std::string g = std::string("/fits/") + side;
+    std::vector<double> y, ce, cp, ch, pa, pd, hc, hw, ea;
+    std::vector<std::string> best;
+    for (const auto& h : c->heights) {
+      y.push_back(h.y);
+      ce.push_back(h.elastic.reduced_chi2), cp.push_back(h.parabolic.reduced_chi2), ch.push_back(h.hyperbolic.reduced_chi2);
+      pd.push_back(h.parabolic.param("D"));
+      pa.push_back(h.parabolic.amplitude);
+      hc.push_back(h.hyperbolic.param("c"));
+      hw.push_back(h.hyperbolic.param("w"));
+      ea.push_back(h.elastic.amplitude);
+      best.push_back(to_string(h.best));
+    }
+    f.write(g + "/y", y, "l", "row heights");
+    f.write(g + "/reduced_chi2_elastic", ce, "1", "reduced chi^2 of the elastic (strip) fit per row");
+    f.write(g + "/reduced_chi2_parabolic", cp, "1", "reduced chi^2 of the parabolic fit per row");
+    f.write(g + "/reduced_chi2_hyperbolic", ch, "1", "reduced chi^2 of the hyperbolic fit per row");
+    f.write(g + "/parabolic_D", pd, "l", "parabolic diffusion length D (s^2 = 2 D |y|) per row");
+    f.write(g + "/parabolic_amplitude", pa, "1", "parabolic amplitude (fraction of f) per row");
+    f.write(g + "/hyperbolic_c", hc, "1", "hyperbolic slope c of the characteristics per row");
+    f.write(g + "/hyperbolic_w", hw, "l", "hyperbolic peak width per row");
+    f.write(g + "/elastic_amplitude", ea, "1", "elastic amplitude (fraction of f) per row");
+    f.write_variable_strings(g + "/best", best, "1", "model with the lowest reduced chi^2 per row");
+    f.attr(g, "best_joint", std::string(to_string(c->best)));
+    f.attr(g, "joint_reduced_chi2_elastic", c->elastic.reduced_chi2);
+    f.attr(g, "joint_reduced_chi2_parabolic", c->parabolic.reduced_chi2);
+    f.attr(g, "joint_reduced_chi2_hyperbolic", c->hyperbolic.reduced_chi2);
+  }
+}
+
 void write_h5(const Analysis& a, const std::string& path) {
   h5::File f = h5::File::create(path);
   f.attr("/", "granwave_version", std::string(GRANWAVE_VERSION));
@@ -167,96 +263,9 @@ void write_h5(const Analysis& a, const std::string& path) {
     f.attr("/waves/events/match", "tolerance", a.options.event_tolerance * w.dt);
   }
 
-  const StaticAnalysis& s = a.statics;
-  const std::size_t R = s.rows.size(), N = s.x.size();
-  std::vector<double> ry, w, fw, pk;
-  std::vector<std::vector<double>> xx, yy, xy, exx, eyy, exy;
-  for (const RowProfile& r : s.rows) {
-    ry.push_back(r.y);
-    w.push_back(r.fwhm.width);
-    fw.push_back(r.width.width);
-    pk.push_back(r.peaks);
-    xx.push_back(r.xx), yy.push_back(r.yy), xy.push_back(r.xy);
-    if (!r.yy_error.empty()) exx.push_back(r.xx_error), eyy.push_back(r.yy_error), exy.push_back(r.xy_error);
-  }
-  f.write("/statics/x", s.x, "l", "column centroids relative to the force");
-  f.write("/statics/y", ry, "l", "heights of the analysed rows relative to the force (y < 0 below)");
-  f.write_matrix("/statics/sigma_xx", flatten(xx), R, N, "1/l", "sigma_xx * l / f per row, compression positive");
-  f.write_matrix("/statics/sigma_yy", flatten(yy), R, N, "1/l", "sigma_yy * l / f per row, compression positive");
-  f.write_matrix("/statics/sigma_xy", flatten(xy), R, N, "1/l", "sigma_xy * l / f per row");
-  if (!eyy.empty()) {
-    f.write_matrix("/statics/sigma_xx_error", flatten(exx), R, N, "1/l", "standard error of the ensemble mean");
-    f.write_matrix("/statics/sigma_yy_error", flatten(eyy), R, N, "1/l", "standard error of the ensemble mean");
-    f.write_matrix("/statics/sigma_xy_error", flatten(exy), R, N, "1/l", "standard error of the ensemble mean");
-  }
-  f.write("/statics/map/y", s.map_y, "l", "every row of the static field, heights relative to the force");
-  f.write_matrix("/statics/map/sigma_yy", s.map_yy, s.map_y.size(), N, "1/l",
-                 "sigma_yy * l / f on /statics/map/y x /statics/x, compression positive; NaN in the rows outside the "
-                 "elastic body (centre closer than wall_margin to a wall: wall grains, not a measurement)");
-  f.attr("/statics/map/sigma_yy", "wall_margin_l", a.options.wall_margin);
-  f.write("/statics/width", fw, "l", "W(y): FWHM of the width model fitted to sigma_yy (to -sigma_yy above the force); NaN if unbounded");
-  f.write("/statics/fwhm", w, "l", "FWHM of the sampled sigma_yy (noise narrows it; not an estimate of the mean's width)");
-  f.write("/statics/peaks", pk, "1", "number of significant peaks of +-sigma_yy");
-  f.write_scalar("/statics/width_slope_below", s.slope_below.slope_origin, "1", "W/|y| below the force, fit W = k|y|");
-  f.write_scalar("/statics/width_slope_below_error", s.slope_below.slope_origin_error, "1", "its standard error");
-  f.write_scalar("/statics/width_slope_above", s.slope_above.slope_origin, "1", "W/|y| above the force, fit W = k|y|");
-  f.write_scalar("/statics/width_slope_above_error", s.slope_above.slope_origin_error, "1", "its standard error");
-  std::vector<double> sd, sx, sy, sxy;
-  for (const SymmetryAt& m : s.symmetry) sd.push_back(m.distance), sx.push_back(m.xx), sy.push_back(m.yy), sxy.push_back(m.xy);
-  f.write("/statics/symmetry/distance", sd, "l", "|y| of the compared rows");
-  f.write("/statics/symmetry/xx", sx, "1", "||s(x,-|y|) + s(x,|y|)|| / ||s(x,-|y|)|| for sigma_xx (odd)");
-  f.write("/statics/symmetry/yy", sy, "1", "the same for sigma_yy (odd)");
-  f.write("/statics/symmetry/xy", sxy, "1", "||s(x,-|y|) - s(x,|y|)|| / ||s(x,-|y|)|| for sigma_xy (even)");
-
-  for (const ReferenceComparison& r : s.references) {
-    const std::string g = "/elastic/" + r.name;
-    f.write(g + "/y", r.y, "l", "rows where the reference was evaluated (heights relative to the force)");
-    f.write_matrix(g + "/sigma_xx", flatten(r.xx), r.y.size(), N, "1/l", "elastic sigma_xx per unit force on /statics/x");
-    f.write_matrix(g + "/sigma_yy", flatten(r.yy), r.y.size(), N, "1/l", "elastic sigma_yy per unit force on /statics/x");
-    f.write_matrix(g + "/sigma_xy", flatten(r.xy), r.y.size(), N, "1/l", "elastic sigma_xy per unit force on /statics/x");
-    f.write(g + "/fwhm", r.fwhm, "l", "FWHM of the sampled +-sigma_yy per row (exact: no noise)");
-    f.write(g + "/width", r.width, "l", "FWHM of the width model fitted to +-sigma_yy per row, as the simulation's");
-    f.write_scalar(g + "/width_slope_below", r.slope_below.slope_origin, "1", "W/|y| below the force of the fitted widths");
-    f.write_scalar(g + "/fwhm_slope_below", r.fwhm_slope_below.slope_origin, "1", "W/|y| below the force of the sampled FWHM");
-    f.write_scalar(g + "/rms_yy", r.rms_yy, "1", "||sim - ref|| / ||ref|| of sigma_yy below the force");
-    f.attr(g, "height_l", r.problem.height);
-    f.attr(g, "force_height_l", r.problem.resolved_force_height());
-    f.attr(g, "nu", r.problem.nu);
-    f.attr(g, "load_width_l", r.problem.load_width);
-  }
-
+  write_statics(f, a);
   write_estimates(f, a.estimates);
-
-  for (auto [side, has, c] : {std::tuple{"below", s.has_fits_below, &s.fits_below}, {"above", s.has_fits_above, &s.fits_above}}) {
-    if (!has) continue;
-    const std::string g = std::string("/fits/") + side;
-    std::vector<double> y, ce, cp, ch, pa, pd, hc, hw, ea;
-    std::vector<std::string> best;
-    for (const auto& h : c->heights) {
-      y.push_back(h.y);
-      ce.push_back(h.elastic.reduced_chi2), cp.push_back(h.parabolic.reduced_chi2), ch.push_back(h.hyperbolic.reduced_chi2);
-      pd.push_back(h.parabolic.param("D"));
-      pa.push_back(h.parabolic.amplitude);
-      hc.push_back(h.hyperbolic.param("c"));
-      hw.push_back(h.hyperbolic.param("w"));
-      ea.push_back(h.elastic.amplitude);
-      best.push_back(to_string(h.best));
-    }
-    f.write(g + "/y", y, "l", "row heights");
-    f.write(g + "/reduced_chi2_elastic", ce, "1", "reduced chi^2 of the elastic (strip) fit per row");
-    f.write(g + "/reduced_chi2_parabolic", cp, "1", "reduced chi^2 of the parabolic fit per row");
-    f.write(g + "/reduced_chi2_hyperbolic", ch, "1", "reduced chi^2 of the hyperbolic fit per row");
-    f.write(g + "/parabolic_D", pd, "l", "parabolic diffusion length D (s^2 = 2 D |y|) per row");
-    f.write(g + "/parabolic_amplitude", pa, "1", "parabolic amplitude (fraction of f) per row");
-    f.write(g + "/hyperbolic_c", hc, "1", "hyperbolic slope c of the characteristics per row");
-    f.write(g + "/hyperbolic_w", hw, "l", "hyperbolic peak width per row");
-    f.write(g + "/elastic_amplitude", ea, "1", "elastic amplitude (fraction of f) per row");
-    f.write_variable_strings(g + "/best", best, "1", "model with the lowest reduced chi^2 per row");
-    f.attr(g, "best_joint", std::string(to_string(c->best)));
-    f.attr(g, "joint_reduced_chi2_elastic", c->elastic.reduced_chi2);
-    f.attr(g, "joint_reduced_chi2_parabolic", c->parabolic.reduced_chi2);
-    f.attr(g, "joint_reduced_chi2_hyperbolic", c->hyperbolic.reduced_chi2);
-  }
+  write_fits(f, a.statics);
   f.commit();
 }
 

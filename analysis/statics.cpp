@@ -78,6 +78,72 @@ bool inside_body(double y, const Geometry& g, double wall_margin) {
   return y >= -g.force_height + wall_margin && y <= g.strip_height - g.force_height - wall_margin;
 }
 
+namespace {
+
+/// The four elastic references (layer and strip, rough and smooth walls) on the field's columns and
+/// rows, each compared with the simulation below the force: widths, W/|y| and relative RMS.
+void compare_references(const ResponseField& f, const Geometry& g, const AnalysisOptions& o,
+                        const std::vector<const RowProfile*>& below, StaticAnalysis& sa) {
+  // Elastic references: the layer (below the force only) and the strip, rough and smooth.
+  std::vector<std::vector<double>> sim_xx, sim_yy, sim_xy;
+  for (const RowProfile* b : below) {
+    sim_xx.push_back(b->xx);
+    sim_yy.push_back(b->yy);
+    sim_xy.push_back(b->xy);
+  }
+  for (bool strip : {false, true})
+    for (bool rough : {true, false}) {
+      ReferenceComparison rc;
+      rc.name = std::string(strip ? "strip_" : "layer_") + walls_name(rough);
+      elastic::ElasticProblem& p = rc.problem;
+      p.kind = strip ? elastic::ElasticProblem::Kind::Strip : elastic::ElasticProblem::Kind::Layer;
+      p.walls = rough ? elastic::ElasticProblem::Walls::Rough : elastic::ElasticProblem::Walls::Smooth;
+      p.height = strip ? g.strip_height : g.force_height;
+      p.width = g.lx;
+      p.nu = g.nu;
+      p.load_width = o.load_width;
+      p.force_height = strip ? g.force_height : -1.0;
+      std::vector<double> depths;
+      for (const RowProfile& r : sa.rows)
+        if (strip || r.y < 0) {
+          rc.y.push_back(r.y);
+          depths.push_back(-r.y);
+        }
+      if (depths.empty()) continue;
+      const elastic::StressProfile sol = elastic::solve(p, f.x, depths);
+      rc.modes = sol.modes;
+      std::vector<double> rdb, rwb, rda, rwa, rfb;
+      std::vector<std::vector<double>> ref_xx, ref_yy, ref_xy;
+      for (std::size_t i = 0; i < depths.size(); ++i) {
+        rc.xx.push_back(sol.row(sol.sigma_xx, i));
+        rc.yy.push_back(sol.row(sol.sigma_yy, i));
+        rc.xy.push_back(sol.row(sol.sigma_xy, i));
+        std::vector<double> pos = rc.yy.back();
+        if (rc.y[i] > 0)
+          for (double& v : pos) v = -v;
+        rc.fwhm.push_back(fwhm(f.x, pos).width);
+        rc.width.push_back(fitted_width(f.x, pos, rc.y[i], g.lx, sa.notes).width);
+        (rc.y[i] < 0 ? rdb : rda).push_back(std::abs(rc.y[i]));
+        (rc.y[i] < 0 ? rwb : rwa).push_back(rc.width.back());
+        if (rc.y[i] < 0) rfb.push_back(rc.fwhm.back());
+        if (rc.y[i] < 0) {
+          ref_xx.push_back(rc.xx.back());
+          ref_yy.push_back(rc.yy.back());
+          ref_xy.push_back(rc.xy.back());
+        }
+      }
+      rc.slope_below = width_slope(rdb, rwb);
+      rc.slope_above = width_slope(rda, rwa);
+      rc.fwhm_slope_below = width_slope(rdb, rfb);
+      rc.rms_xx = relative_rms(sim_xx, ref_xx);
+      rc.rms_yy = relative_rms(sim_yy, ref_yy);
+      rc.rms_xy = relative_rms(sim_xy, ref_xy);
+      sa.references.push_back(std::move(rc));
+    }
+}
+
+}  // namespace
+
 StaticAnalysis analyze_static(const ResponseField& f, const Geometry& g, const AnalysisOptions& o) {
   f.validate("static field");
   if (!(g.lx > 0 && g.force_height > 0 && g.strip_height > g.force_height))
@@ -154,62 +220,7 @@ StaticAnalysis analyze_static(const ResponseField& f, const Geometry& g, const A
   sa.symmetry_yy = scalar_stats(syy);
   sa.symmetry_xy = scalar_stats(sxy);
 
-  // Elastic references: the layer (below the force only) and the strip, rough and smooth.
-  std::vector<std::vector<double>> sim_xx, sim_yy, sim_xy;
-  for (const RowProfile* b : below) {
-    sim_xx.push_back(b->xx);
-    sim_yy.push_back(b->yy);
-    sim_xy.push_back(b->xy);
-  }
-  for (bool strip : {false, true})
-    for (bool rough : {true, false}) {
-      ReferenceComparison rc;
-      rc.name = std::string(strip ? "strip_" : "layer_") + walls_name(rough);
-      elastic::ElasticProblem& p = rc.problem;
-      p.kind = strip ? elastic::ElasticProblem::Kind::Strip : elastic::ElasticProblem::Kind::Layer;
-      p.walls = rough ? elastic::ElasticProblem::Walls::Rough : elastic::ElasticProblem::Walls::Smooth;
-      p.height = strip ? g.strip_height : g.force_height;
-      p.width = g.lx;
-      p.nu = g.nu;
-      p.load_width = o.load_width;
-      p.force_height = strip ? g.force_height : -1.0;
-      std::vector<double> depths;
-      for (const RowProfile& r : sa.rows)
-        if (strip || r.y < 0) {
-          rc.y.push_back(r.y);
-          depths.push_back(-r.y);
-        }
-      if (depths.empty()) continue;
-      const elastic::StressProfile sol = elastic::solve(p, f.x, depths);
-      rc.modes = sol.modes;
-      std::vector<double> rdb, rwb, rda, rwa, rfb;
-      std::vector<std::vector<double>> ref_xx, ref_yy, ref_xy;
-      for (std::size_t i = 0; i < depths.size(); ++i) {
-        rc.xx.push_back(sol.row(sol.sigma_xx, i));
-        rc.yy.push_back(sol.row(sol.sigma_yy, i));
-        rc.xy.push_back(sol.row(sol.sigma_xy, i));
-        std::vector<double> pos = rc.yy.back();
-        if (rc.y[i] > 0)
-          for (double& v : pos) v = -v;
-        rc.fwhm.push_back(fwhm(f.x, pos).width);
-        rc.width.push_back(fitted_width(f.x, pos, rc.y[i], g.lx, sa.notes).width);
-        (rc.y[i] < 0 ? rdb : rda).push_back(std::abs(rc.y[i]));
-        (rc.y[i] < 0 ? rwb : rwa).push_back(rc.width.back());
-        if (rc.y[i] < 0) rfb.push_back(rc.fwhm.back());
-        if (rc.y[i] < 0) {
-          ref_xx.push_back(rc.xx.back());
-          ref_yy.push_back(rc.yy.back());
-          ref_xy.push_back(rc.xy.back());
-        }
-      }
-      rc.slope_below = width_slope(rdb, rwb);
-      rc.slope_above = width_slope(rda, rwa);
-      rc.fwhm_slope_below = width_slope(rdb, rfb);
-      rc.rms_xx = relative_rms(sim_xx, ref_xx);
-      rc.rms_yy = relative_rms(sim_yy, ref_yy);
-      rc.rms_xy = relative_rms(sim_xy, ref_xy);
-      sa.references.push_back(std::move(rc));
-    }
+  compare_references(f, g, o, below, sa);
   auto find_ref = [&](const std::string& name) -> const ReferenceComparison* {
     for (const auto& r : sa.references)
       if (r.name == name) return &r;
