@@ -135,6 +135,47 @@ Json stats_json(const ScalarStats& s) {
   return j;
 }
 
+/// summary.json's `statics`: the rows, widths, peaks, slopes and symmetry of the field analysed.
+Json statics_json(const StaticAnalysis& s) {
+  Json st = Json::object();
+  Json y = Json::array(), wd = Json::array(), fw = Json::array(), pk = Json::array(), yy0 = Json::array(),
+       area = Json::array();
+  for (const RowProfile& r : s.rows) {
+    y.push_back(r.y);
+    wd.push_back(r.fwhm.width);
+    fw.push_back(r.width.width);
+    pk.push_back(r.peaks);
+    yy0.push_back(r.width.peak * (r.y > 0 ? -1.0 : 1.0));
+    double sum = 0;
+    for (std::size_t j = 0; j + 1 < s.x.size(); ++j) sum += 0.5 * (r.yy[j] + r.yy[j + 1]) * (s.x[j + 1] - s.x[j]);
+    area.push_back(sum);
+  }
+  st["rows_y_l"] = y;
+  st["width_l"] = fw;
+  st["fwhm_l"] = wd;
+  st["peaks"] = pk;
+  st["peak_sigma_yy_per_l"] = yy0;
+  st["force_fraction"] = area;
+  slope_json(s.slope_below, "width_slope_below", st);
+  slope_json(s.slope_above, "width_slope_above", st);
+  st["single_peak"] = s.single_peak;
+  Json sym = Json::object();
+  Json sd = Json::array(), sx = Json::array(), sy = Json::array(), sxy = Json::array();
+  for (const SymmetryAt& m : s.symmetry) sd.push_back(m.distance), sx.push_back(m.xx), sy.push_back(m.yy), sxy.push_back(m.xy);
+  sym["distance_l"] = sd;
+  sym["xx"] = sx;
+  sym["yy"] = sy;
+  sym["xy"] = sxy;
+  sym["mean_xx"] = s.symmetry_xx.mean;
+  sym["mean_yy"] = s.symmetry_yy.mean;
+  sym["mean_xy"] = s.symmetry_xy.mean;
+  st["symmetry"] = sym;
+  Json snotes = Json::array();
+  for (const auto& n : s.notes) snotes.push_back(n);
+  st["notes"] = snotes;
+  return st;
+}
+
 }  // namespace
 
 Json summary_json(const Analysis& a) {
@@ -220,43 +261,7 @@ Json summary_json(const Analysis& a) {
   }
 
   const StaticAnalysis& s = a.statics;
-  Json st = Json::object();
-  Json y = Json::array(), wd = Json::array(), fw = Json::array(), pk = Json::array(), yy0 = Json::array(),
-       area = Json::array();
-  for (const RowProfile& r : s.rows) {
-    y.push_back(r.y);
-    wd.push_back(r.fwhm.width);
-    fw.push_back(r.width.width);
-    pk.push_back(r.peaks);
-    yy0.push_back(r.width.peak * (r.y > 0 ? -1.0 : 1.0));
-    double sum = 0;
-    for (std::size_t j = 0; j + 1 < s.x.size(); ++j) sum += 0.5 * (r.yy[j] + r.yy[j + 1]) * (s.x[j + 1] - s.x[j]);
-    area.push_back(sum);
-  }
-  st["rows_y_l"] = y;
-  st["width_l"] = fw;
-  st["fwhm_l"] = wd;
-  st["peaks"] = pk;
-  st["peak_sigma_yy_per_l"] = yy0;
-  st["force_fraction"] = area;
-  slope_json(s.slope_below, "width_slope_below", st);
-  slope_json(s.slope_above, "width_slope_above", st);
-  st["single_peak"] = s.single_peak;
-  Json sym = Json::object();
-  Json sd = Json::array(), sx = Json::array(), sy = Json::array(), sxy = Json::array();
-  for (const SymmetryAt& m : s.symmetry) sd.push_back(m.distance), sx.push_back(m.xx), sy.push_back(m.yy), sxy.push_back(m.xy);
-  sym["distance_l"] = sd;
-  sym["xx"] = sx;
-  sym["yy"] = sy;
-  sym["xy"] = sxy;
-  sym["mean_xx"] = s.symmetry_xx.mean;
-  sym["mean_yy"] = s.symmetry_yy.mean;
-  sym["mean_xy"] = s.symmetry_xy.mean;
-  st["symmetry"] = sym;
-  Json snotes = Json::array();
-  for (const auto& n : s.notes) snotes.push_back(n);
-  st["notes"] = snotes;
-  root["statics"] = st;
+  root["statics"] = statics_json(s);
 
   Json el = Json::object();
   el["walls"] = walls_name(a.geometry.rough);
