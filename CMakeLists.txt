@@ -78,11 +78,13 @@ add_custom_target(granwave_version ALL
   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/granwave_version.h
   COMMENT "granwave version header")
 
+add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(probes)
 add_subdirectory(io)
 add_subdirectory(analysis)
 add_subdirectory(render)
+add_subdirectory(run)
 add_subdirectory(cli)
 
 if(GRANWAVE_BUILD_TESTS)

@@ -4,7 +4,7 @@ namespace granwave::analysis {
 
 AnalysisOptions analysis_options(const EventSpec& events, const RunInfo& info) {
   AnalysisOptions o;
-  o.rules = event_rules(events, info.force(), info.cell);
+  o.rules = probes::event_rules(events, info.force(), info.cell);
   return o;
 }
 

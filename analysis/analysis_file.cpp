@@ -18,7 +18,7 @@
 #include "io/folder_lock.h"
 #include "io/result_set.h"
 #include "io/xdmf.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::analysis {
 

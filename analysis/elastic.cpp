@@ -22,8 +22,8 @@
 #include <sstream>
 #include <string>
 
-#include "sim/errors.h"
-#include "sim/interrupt.h"
+#include "core/errors.h"
+#include "core/interrupt.h"
 
 namespace granwave::analysis::elastic {
 namespace {

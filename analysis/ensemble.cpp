@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::analysis {
 

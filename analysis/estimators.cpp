@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "analysis/profile_fit.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::analysis {
 

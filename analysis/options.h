@@ -1,5 +1,5 @@
 #pragma once
-/// The parameters of the analysis, and the event rules of a scene as the run applies them.
+/// The parameters of the analysis.
 #include <cstddef>
 
 #include "analysis/spectrum.h"
@@ -8,7 +8,7 @@
 
 namespace granwave {
 
-/// What a scene's `analysis` keys set (DESIGN §4; cli/scene.h parses them).
+/// What a scene's `analysis` keys set (DESIGN §4; run/scene.h parses them).
 struct AnalysisSpec {
   double elastic_nu = 0.28;           ///< Poisson ratio of the elastic reference [-]
   int realizations = 20;              ///< seeds for `granwave green` [-]
@@ -17,10 +17,6 @@ struct AnalysisSpec {
 }  // namespace granwave
 
 namespace granwave::analysis {
-
-/// The event rules of a scene (its `events` keys) as the run applies them: the threshold is a
-/// fraction of f/l, so min_amplitude = threshold · force / cell [N/m].
-probes::EventRules event_rules(const EventSpec& spec, double force, double cell);
 
 /// Parameters of the analysis; every one has a unit.
 struct AnalysisOptions {
@@ -31,7 +27,7 @@ struct AnalysisOptions {
   double envelope_fraction = 0.5;   ///< [-] envelope arrival: fraction of the envelope's maximum
   double event_tolerance = 2.0;     ///< [samples] offline and stored event times match within this
   SpectralWindow window = SpectralWindow::hann;  ///< taper of the spectra
-  probes::EventRules rules;         ///< event rules for the offline detection (event_rules() of the run's scene)
+  probes::EventRules rules;         ///< event rules for the offline detection (probes::event_rules() of the run's scene)
 };
 
 }  // namespace granwave::analysis

@@ -7,7 +7,7 @@
 #include <limits>
 #include <utility>
 
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::analysis {
 

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "paper_values_json.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::analysis {
 

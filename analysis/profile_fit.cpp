@@ -6,7 +6,7 @@
 #include <functional>
 #include <string>
 
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::analysis {
 namespace {

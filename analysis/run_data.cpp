@@ -9,7 +9,7 @@
 #include "analysis/number_text.h"
 #include "io/h5.h"
 #include "probes/coarse_grain.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::analysis {
 

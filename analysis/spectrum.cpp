@@ -11,7 +11,7 @@
 #include <numeric>
 #include <string>
 
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::analysis {
 namespace {

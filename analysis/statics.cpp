@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "analysis/number_text.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::analysis {
 

@@ -5,7 +5,7 @@
 
 #include "granwave_version.h"
 #include "io/h5.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::analysis {
 

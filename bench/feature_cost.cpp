@@ -51,7 +51,7 @@
 #include <vector>
 
 #include "analysis/options.h"
-#include "cli/scene.h"
+#include "run/scene.h"
 #include "cli/stages.h"
 #include "io/h5.h"
 #include "io/packing_io.h"
@@ -247,7 +247,7 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(work);
   Setup s;
   s.work = work;
-  s.scene = cli::load_scene(scene_path);
+  s.scene = granwave::load_scene(scene_path);
   if (packing_path.empty()) {
     std::fprintf(stderr, "preparing N = %d from %s ...\n", s.scene.packing.n_grains, scene_path.c_str());
     s.packing = prepare_packing(s.scene.packing, s.scene.material);
@@ -265,7 +265,7 @@ int main(int argc, char** argv) {
   s.force = {grain, fmag * std::cos(ang), fmag * std::sin(ang)};
   const double l = s.scene.probes.cell, x0 = s.packing.grains.x[grain], y0 = s.packing.grains.y[grain];
   s.grid = probes::make_periodic_grid(x0, y0, l, s.packing.box.lx, 0.0, s.packing.box.ly);
-  s.rules = analysis::event_rules(s.scene.events, fmag, l);
+  s.rules = probes::event_rules(s.scene.events, fmag, l);
   for (const auto& c : cli::parse_probes(s.scene.probes.positions)) {
     s.probes.push_back({c});
     probes::ResponseContext ctx;

@@ -11,9 +11,9 @@
 #include "analysis/analysis_file.h"
 #include "cli/commands.h"
 #include "cli/common.h"
-#include "cli/scene.h"
+#include "run/scene.h"
 #include "io/h5.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::cli {
 

@@ -18,7 +18,7 @@
 #include "granwave_version.h"
 #include "io/h5.h"
 #include "io/text_file.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::cli {
 namespace {

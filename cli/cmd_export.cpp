@@ -5,14 +5,14 @@
 
 #include "cli/commands.h"
 #include "cli/common.h"
-#include "cli/scene.h"
+#include "run/scene.h"
 #include "io/export_source.h"
 #include "io/grain_tables.h"
 #include "io/h5.h"
 #include "io/lammps.h"
 #include "io/text_file.h"
 #include "io/xdmf.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::cli {
 

@@ -17,7 +17,7 @@
 #include "io/h5.h"
 #include "io/packing_io.h"
 #include "io/run_file.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::cli {
 

@@ -42,14 +42,14 @@
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "cli/progress.h"
-#include "cli/scene.h"
+#include "run/scene.h"
 #include "cli/stages.h"
 #include "cli/target_error.h"
 #include "io/folder_lock.h"
 #include "io/h5.h"
 #include "probes/recorder.h"
-#include "sim/errors.h"
-#include "sim/interrupt.h"
+#include "core/errors.h"
+#include "core/interrupt.h"
 
 namespace granwave::cli {
 

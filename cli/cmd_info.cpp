@@ -6,10 +6,10 @@
 
 #include "cli/commands.h"
 #include "cli/common.h"
-#include "cli/scene.h"
+#include "run/scene.h"
 #include "io/h5.h"
 #include "io/run_file.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::cli {
 namespace {

@@ -41,8 +41,8 @@
 #include "cli/paper_run.h"
 #include "io/folder_lock.h"
 #include "io/text_file.h"
-#include "sim/errors.h"
-#include "sim/interrupt.h"
+#include "core/errors.h"
+#include "core/interrupt.h"
 
 namespace granwave::cli {
 

@@ -5,13 +5,13 @@
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "cli/progress.h"
-#include "cli/scene.h"
+#include "run/scene.h"
 #include "cli/stages.h"
 #include "io/folder_lock.h"
 #include "io/lammps.h"
 #include "io/result_set.h"
 #include "io/packing_io.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 #include "sim/prepare.h"
 
 namespace granwave::cli {

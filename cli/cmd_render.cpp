@@ -21,7 +21,7 @@
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "cli/progress.h"
-#include "cli/scene.h"
+#include "run/scene.h"
 #include "analysis/options.h"
 #include "analysis/run_data.h"
 #include "analysis/statics.h"
@@ -35,8 +35,8 @@
 #include "render/png_io.h"
 #include "render/run_reader.h"
 #include "render/ticks.h"
-#include "sim/errors.h"
-#include "sim/interrupt.h"
+#include "core/errors.h"
+#include "core/interrupt.h"
 
 namespace granwave::cli {
 

@@ -14,7 +14,7 @@
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "cli/progress.h"
-#include "cli/scene.h"
+#include "run/scene.h"
 #include "cli/stages.h"
 #include "cli/target_error.h"
 #include "io/folder_lock.h"
@@ -22,8 +22,8 @@
 #include "io/packing_io.h"
 #include "probes/recorder.h"
 #include "io/run_file.h"
-#include "sim/errors.h"
-#include "sim/interrupt.h"
+#include "core/errors.h"
+#include "core/interrupt.h"
 #include "sim/linear_dynamics.h"
 #include "sim/prepare.h"
 #include "sim/response.h"
@@ -230,7 +230,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
       throw InputError("key 'probes.positions': probe (" + std::to_string(c.ix) + "," + std::to_string(c.iy) +
                        ") is outside the packing");
   // The same mapping as the offline analysis uses, so online and offline events agree.
-  setup.rules = analysis::event_rules(scene.events, fmag, l);
+  setup.rules = probes::event_rules(scene.events, fmag, l);
   for (const auto& c : setup.probe_cells) {
     probes::ResponseContext ctx;
     ctx.t0 = 0.0;

@@ -29,11 +29,11 @@
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "cli/progress.h"
-#include "cli/scene.h"
+#include "run/scene.h"
 #include "cli/stages.h"
 #include "cli/target_error.h"
 #include "io/text_file.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::cli {
 

@@ -20,8 +20,8 @@
 #include <thread>
 
 #include "io/folder_lock.h"
-#include "sim/errors.h"
-#include "sim/interrupt.h"
+#include "core/errors.h"
+#include "core/interrupt.h"
 
 namespace granwave::cli {
 
@@ -99,8 +99,6 @@ void apply_threads(const CommonOptions& o, const Scene& s) {
   const int n = o.threads > 0 ? o.threads : s.threads;
   if (n > 0) omp_set_num_threads(n);
 }
-
-void warn(const std::string& message) { std::fprintf(stderr, "granwave: warning: %s\n", message.c_str()); }
 
 int start_program(const std::vector<std::string>& argv, const std::vector<std::pair<std::string, std::string>>& env,
                   const std::string& output, const std::string& program) {

@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "cli/scene.h"
+#include "run/scene.h"
 
 namespace granwave::cli {
 
@@ -36,8 +36,6 @@ void lock_folder_for_process(const std::string& dir, const std::string& command)
 void check_out_folder(const std::string& dir, const std::string& flag, bool create = true);
 /// Applies the thread count (option, else scene, else all cores).
 void apply_threads(const CommonOptions& o, const Scene& s);
-/// A warning on stderr (also with --quiet): the command goes on.
-void warn(const std::string& message);
 /// Runs a program with arguments (no shell) and extra environment variables; returns its exit
 /// status, 127 if it could not start, 128 + signal if it was killed, −1 if fork failed.
 int run_program(const std::vector<std::string>& argv,
@@ -72,7 +70,7 @@ struct ProcessEvents {
 };
 /// Runs the tasks in order, at most `jobs` at once, until all have ended; a failed one does not
 /// stop the others (what to make of exit codes is the caller's, in `ended`). On SIGINT/SIGTERM
-/// (sim/interrupt.h) nothing more starts, the running ones get SIGTERM, and once they have all
+/// (core/interrupt.h) nothing more starts, the running ones get SIGTERM, and once they have all
 /// ended it throws Interrupted. std::runtime_error if a process cannot be started.
 void run_processes(const std::vector<ProcessTask>& tasks, int jobs, const ProcessEvents& on = {});
 

@@ -15,8 +15,8 @@
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "granwave_version.h"
-#include "sim/errors.h"
-#include "sim/interrupt.h"
+#include "core/errors.h"
+#include "core/interrupt.h"
 
 namespace {
 

@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "cli/scene.h"
-#include "sim/errors.h"
+#include "run/scene.h"
+#include "core/errors.h"
 
 namespace granwave::cli::paper {
 

@@ -22,7 +22,7 @@
 #include "granwave_version.h"
 #include "io/text_file.h"
 #include "sim/prepare.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::cli::paper {
 

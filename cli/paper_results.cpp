@@ -5,11 +5,11 @@
 #include <cmath>
 #include <fstream>
 
-#include "cli/scene.h"
+#include "run/scene.h"
 #include "io/h5.h"
 #include "io/packing_io.h"
 #include "sim/prepare.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::cli::paper {
 

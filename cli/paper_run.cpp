@@ -16,11 +16,11 @@
 
 #include "cli/common.h"
 #include "cli/progress.h"
-#include "cli/scene.h"
+#include "run/scene.h"
 #include "io/packing_io.h"
 #include "io/text_file.h"
-#include "sim/errors.h"
-#include "sim/interrupt.h"
+#include "core/errors.h"
+#include "core/interrupt.h"
 #include "sim/prepare.h"
 
 namespace granwave::cli::paper {

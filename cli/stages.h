@@ -5,7 +5,7 @@
 #include <utility>
 #include <vector>
 
-#include "cli/scene.h"
+#include "run/scene.h"
 #include "probes/coarse_grain.h"
 
 namespace granwave::cli {

@@ -7,7 +7,7 @@
 
 #include "analysis/trade_file.h"
 #include "cli/common.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::cli {
 

@@ -9,7 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "analysis/trade.h"
-#include "cli/scene.h"
+#include "run/scene.h"
 
 namespace granwave::cli {
 

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "io/result_set.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::io {
 

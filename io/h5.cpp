@@ -10,7 +10,7 @@
 #include "io/folder_lock.h"
 #include "io/result_set.h"
 #include "io/text_file.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::h5 {
 

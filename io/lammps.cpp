@@ -13,7 +13,7 @@
 #include "io/packing_io.h"
 #include "io/text_file.h"
 #include "sim/engine.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::io {
 

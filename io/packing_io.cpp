@@ -15,7 +15,7 @@
 #include "io/h5.h"
 #include "io/text_file.h"
 #include "sim/engine.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave {
 

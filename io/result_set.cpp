@@ -7,7 +7,7 @@
 
 #include "io/folder_lock.h"
 #include "io/text_file.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::io {
 

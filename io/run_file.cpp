@@ -5,7 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::io {
 

@@ -9,7 +9,7 @@
 #include <iterator>
 
 #include "io/folder_lock.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::io {
 

@@ -7,7 +7,7 @@
 #include "io/h5.h"
 #include "io/run_file.h"
 #include "io/text_file.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::io {
 

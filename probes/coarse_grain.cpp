@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::probes {
 namespace {

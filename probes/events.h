@@ -53,6 +53,8 @@
 #include <string>
 #include <vector>
 
+#include "probes/probe_spec.h"
+
 namespace granwave::probes {
 
 /// Thresholds of the event rules; every one has a unit and a default the scene may override.
@@ -74,6 +76,10 @@ struct EventRules {
   /// Throws InputError naming the field if a value is out of range.
   void validate() const;
 };
+
+/// The event rules of a scene (its `events` keys) as the run applies them: the threshold is a
+/// fraction of f/l, so min_amplitude = threshold · force / cell [N/m].
+EventRules event_rules(const EventSpec& spec, double force, double cell);
 
 /// What is known about the probe and the run besides its series.
 struct ResponseContext {

@@ -1,5 +1,5 @@
 #pragma once
-/// What a scene's `probes` and `events` keys set for the online observation (cli/scene.h parses
+/// What a scene's `probes` and `events` keys set for the online observation (run/scene.h parses
 /// them; SI, with defaults).
 #include <string>
 

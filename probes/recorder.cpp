@@ -17,7 +17,7 @@
 #include "io/result_set.h"
 #include "io/text_file.h"
 #include "io/xdmf.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave {
 

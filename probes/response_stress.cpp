@@ -4,7 +4,7 @@
 #include <cmath>
 #include <memory>
 
-#include "sim/interrupt.h"
+#include "core/interrupt.h"
 
 namespace granwave::probes {
 

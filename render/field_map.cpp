@@ -10,7 +10,7 @@
 #include "render/force_chains.h"
 #include "render/frame_layout.h"
 #include "render/ticks.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::render {
 

@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "io/text_file.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::render {
 

@@ -1,5 +1,5 @@
 #pragma once
-/// What a scene's `render` keys set (cli/scene.h parses them).
+/// What a scene's `render` keys set (run/scene.h parses them).
 
 namespace granwave {
 

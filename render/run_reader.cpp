@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "io/packing_io.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::render {
 

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "sim/compression.h"
-#include "sim/errors.h"
-#include "sim/interrupt.h"
+#include "core/errors.h"
+#include "core/interrupt.h"
 #include "sim/random.h"
 #include "sim/stiffness.h"
 

@@ -13,7 +13,7 @@
 
 #include "sim/compression.h"
 #include "sim/engine.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 #include "sim/frictional_prepare.h"
 #include "sim/random.h"
 #include "sim/relax.h"

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "sim/interrupt.h"
+#include "core/interrupt.h"
 #include "sim/static_solve.h"
 #include "sim/stiffness.h"
 

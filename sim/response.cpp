@@ -2,7 +2,7 @@
 
 #include "sim/contacts.h"
 #include "sim/pair_loop.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 #include "sim/stiffness.h"
 
 #include <algorithm>

@@ -1,5 +1,5 @@
 #pragma once
-/// What a scene's `run` keys set (cli/scene.h parses them; SI, with defaults).
+/// What a scene's `run` keys set (run/scene.h parses them; SI, with defaults).
 #include <string>
 
 namespace granwave {

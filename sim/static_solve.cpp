@@ -11,7 +11,7 @@
 #include <limits>
 #include <string>
 
-#include "sim/errors.h"
+#include "core/errors.h"
 #include "sim/stiffness.h"
 
 namespace granwave {

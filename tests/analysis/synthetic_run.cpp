@@ -9,7 +9,7 @@
 #include "io/h5.h"
 #include "probes/coarse_grain.h"
 #include "io/run_file.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::test {
 

@@ -22,7 +22,7 @@
 #include "analysis/report.h"
 #include "analysis/summary.h"
 #include "io/h5.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 #include "tests/analysis/synthetic_run.h"
 
 namespace ga = granwave::analysis;

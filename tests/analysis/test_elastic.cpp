@@ -14,7 +14,7 @@
 
 #include "analysis/static_profile.h"
 #include "analysis/summary.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::analysis::elastic {
 namespace {

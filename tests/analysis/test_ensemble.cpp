@@ -8,7 +8,7 @@
 #include <limits>
 #include <vector>
 
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace ga = granwave::analysis;
 

@@ -9,7 +9,7 @@
 #include <limits>
 #include <vector>
 
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace ga = granwave::analysis;
 

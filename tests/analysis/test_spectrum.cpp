@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "analysis/spectrum.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::analysis {
 namespace {

@@ -9,7 +9,7 @@
 #include <random>
 #include <vector>
 
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace ga = granwave::analysis;
 

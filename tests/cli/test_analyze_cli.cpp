@@ -14,7 +14,7 @@
 
 #include "tests/scratch_dir.h"
 #include "analysis/options.h"
-#include "cli/scene.h"
+#include "run/scene.h"
 #include "tests/analysis/synthetic_run.h"
 
 namespace fs = std::filesystem;
@@ -42,12 +42,12 @@ bool is_json(const std::string& t) { return nlohmann::json::accept(t); }
 /// event rules), so the offline events can match the stored ones.
 void synthetic_run(const fs::path& path, const granwave::Scene& scene, double noise, std::uint64_t noise_seed) {
   granwave::test::SyntheticRun spec;
-  spec.scene_text = granwave::cli::resolved_scene_toml(scene);
+  spec.scene_text = granwave::resolved_scene_toml(scene);
   spec.seed = static_cast<long>(scene.seed);
   spec.noise = noise;
   spec.noise_seed = noise_seed;
   spec.samples = 2000;
-  spec.rules = ga::event_rules(scene.events, spec.force, spec.cell);
+  spec.rules = granwave::probes::event_rules(scene.events, spec.force, spec.cell);
   granwave::test::write_synthetic_run(path.string(), spec);
 }
 
@@ -64,7 +64,7 @@ TEST(AnalyzeCli, MissingOrGarbledRunFileExits2) {
 
 TEST(AnalyzeCli, WritesThreeFilesWithValidSummary) {
   const fs::path dir = temp_dir("ok");
-  const granwave::Scene scene = granwave::cli::parse_scene("name = \"synthetic\"\n", "test");
+  const granwave::Scene scene = granwave::parse_scene("name = \"synthetic\"\n", "test");
   synthetic_run(dir / "run.h5", scene, 5e-4, 3);
   ASSERT_EQ(run_granwave("analyze " + (dir / "run.h5").string() + " --out " + (dir / "out").string()), 0);
   for (const char* f : {"analysis.h5", "summary.json", "report.md"}) EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
@@ -87,7 +87,7 @@ TEST(AnalyzeCli, WritesThreeFilesWithValidSummary) {
 TEST(GreenCli, ResumesExistingRealisationsAndAverages) {
   const fs::path dir = temp_dir("green");
   std::ofstream(dir / "scene.toml") << "name = \"gtest_green\"\nseed = 5\n[analysis]\nrealizations = 3\n";
-  const granwave::Scene base = granwave::cli::load_scene((dir / "scene.toml").string());
+  const granwave::Scene base = granwave::load_scene((dir / "scene.toml").string());
   for (int k = 0; k < 3; ++k) {
     granwave::Scene s = base;
     s.seed = base.seed + k;

@@ -30,7 +30,7 @@
 #include "../scratch_dir.h"
 #include "analysis/number_text.h"
 #include "analysis/paper_report.h"
-#include "cli/scene.h"
+#include "run/scene.h"
 #include "io/h5.h"
 #include "io/packing_io.h"
 #include "sim/prepare.h"
@@ -233,7 +233,7 @@ void speed_exponent_is_beyond_the_paper_where_hertz_holds(const fs::path& out) {
   const auto j = paper_json(out);
   std::vector<double> hertz_p, c, e;
   for (std::size_t p = 0; p < kPressures.size(); ++p) {
-    const auto scene = granwave::cli::load_scene(kScenes + "/" + kPressureNames[p] + ".toml");
+    const auto scene = granwave::load_scene(kScenes + "/" + kPressureNames[p] + ".toml");
     bool holds = true;
     for (const char* seed : {"seed_1", "seed_2"}) {
       const std::string cell = (out / "cells" / kPressureNames[p] / seed / "packing.h5").string();

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "cli/scene.h"
+#include "run/scene.h"
 #include "cli/stages.h"
 #include "io/h5.h"
 #include "../scratch_dir.h"
@@ -18,7 +18,7 @@ const auto* const kScratch = test::remove_scratch_at_exit("prepare_stage");
 // non-negative, and together no more than the whole preparation's /stats/wall_seconds.
 TEST(PrepareStage, RecordsEachPhaseTimeInStatsWithItsUnit) {
   const auto dir = test::fresh_dir("prepare_stage", "phases").string();
-  const Scene scene = cli::parse_scene("name = \"phases\"\nseed = 2\n[packing]\nn_grains = 200\n", "test");
+  const Scene scene = granwave::parse_scene("name = \"phases\"\nseed = 2\n[packing]\nn_grains = 200\n", "test");
   cli::stage_prepare(scene, dir, true);
   const auto f = h5::File::open(dir + "/packing.h5");
   double sum = 0.0;

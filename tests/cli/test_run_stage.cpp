@@ -14,7 +14,7 @@
 #include "analysis/run_data.h"
 #include "analysis/spectrum.h"
 #include "analysis/waves.h"
-#include "cli/scene.h"
+#include "run/scene.h"
 #include "cli/stages.h"
 #include "io/h5.h"
 #include "io/packing_io.h"
@@ -28,7 +28,7 @@ const auto* const kScratch = test::remove_scratch_at_exit("run_stage");
 /// Kinetic energy at the end of a run over its maximum, with global damping off.
 double final_kinetic_fraction(double dashpot) {
   const auto dir = test::fresh_dir("run_stage", "dashpot_" + std::to_string(dashpot)).string();
-  const Scene scene = cli::parse_scene("name = \"dashpot\"\nseed = 3\n[packing]\nn_grains = 200\n"
+  const Scene scene = granwave::parse_scene("name = \"dashpot\"\nseed = 3\n[packing]\nn_grains = 200\n"
                                   "[probes]\npositions = \"0,-1\"\n[run]\ndamping = 0.0\ndamping_rot = 0.0\nmax_time = 2e-5\nforce_amplitude = 1e-4\n",
                                   "test", {"run.normal_dashpot=" + std::to_string(dashpot)});
   cli::stage_prepare(scene, dir, true);
@@ -56,7 +56,7 @@ TEST(RunStage, NormalDashpotDissipatesTheResponse) {
 // on the default scene.
 TEST(RunStage, StatsContactsAndRunForceShareOneMeanForce) {
   const auto dir = test::fresh_dir("run_stage", "mean_force").string();
-  const Scene scene = cli::parse_scene("name = \"meanf\"\nseed = 2\n[packing]\nn_grains = 200\n"
+  const Scene scene = granwave::parse_scene("name = \"meanf\"\nseed = 2\n[packing]\nn_grains = 200\n"
                                        "[probes]\npositions = \"0,-1\"\n[run]\nmethod = \"static\"\n", "test");
   cli::stage_prepare(scene, dir, true);
   const auto pk = h5::File::open(dir + "/packing.h5");
@@ -106,8 +106,8 @@ const char* kHybridScene = "name = \"hybrid\"\nseed = 4\n[packing]\nn_grains = 1
 // its floor at a few contacts), after a small fraction of the steps.
 TEST(RunStage, HybridRecordsTheSameTransientAndReachesTheSameFinalState) {
   const auto dir = test::fresh_dir("run_stage", "hybrid").string();
-  const Scene dyn = cli::parse_scene(kHybridScene, "test");
-  const Scene hyb = cli::parse_scene(kHybridScene, "test", {"run.method=\"hybrid\""});
+  const Scene dyn = granwave::parse_scene(kHybridScene, "test");
+  const Scene hyb = granwave::parse_scene(kHybridScene, "test", {"run.method=\"hybrid\""});
   cli::stage_prepare(dyn, dir, true);
   std::filesystem::create_directories(dir + "/dyn");
   std::filesystem::create_directories(dir + "/hyb");
@@ -156,7 +156,7 @@ TEST(RunStage, HybridRecordsTheSameTransientAndReachesTheSameFinalState) {
 // run.max_time, five times the switch).
 TEST(RunStage, HybridGoesOnWithTheDynamicsWhenContactsOpen) {
   const auto dir = test::fresh_dir("run_stage", "hybrid_fallback").string();
-  const Scene hyb = cli::parse_scene(kHybridScene, "test",
+  const Scene hyb = granwave::parse_scene(kHybridScene, "test",
                                      {"run.method=\"hybrid\"", "run.force_amplitude=1e-1", "run.max_time=1e-4"});
   cli::stage_prepare(hyb, dir, true);
   cli::stage_run(hyb, dir + "/packing.h5", dir, true);
@@ -189,7 +189,7 @@ std::vector<double> to_sorted(const std::vector<double>& v, const std::vector<st
 // or the run computes in the file's order (other sums, other round-off).
 TEST(RunStage, ShuffledPackingGivesTheSortedPackingsResultsInTheUsersOrder) {
   const auto dir = test::fresh_dir("run_stage", "shuffled").string();
-  const Scene scene = cli::parse_scene("name = \"shuffled\"\nseed = 5\n[packing]\nn_grains = 400\n"
+  const Scene scene = granwave::parse_scene("name = \"shuffled\"\nseed = 5\n[packing]\nn_grains = 400\n"
                                        "[probes]\npositions = \"0,-1;1,1\"\nsnapshot_every = 50\ngrain_snapshot_every = 1\n"
                                        "[run]\nmax_time = 4e-6\nforce_amplitude = 1e-3\n",
                                        "test");

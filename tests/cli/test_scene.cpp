@@ -1,20 +1,20 @@
-// Scene parsing (cli/scene.h): every bad input is an InputError naming the key and, for scene
+// Scene parsing (run/scene.h): every bad input is an InputError naming the key and, for scene
 // text, the line; --set overrides; the resolved scene reads back to the same scene.
-#include "cli/scene.h"
+#include "run/scene.h"
 
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
 
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace {
 
 using granwave::InputError;
 using granwave::Scene;
-using granwave::cli::parse_scene;
-using granwave::cli::resolved_scene_toml;
+using granwave::parse_scene;
+using granwave::resolved_scene_toml;
 
 /// The message of the InputError that parsing throws, or "" (and a test failure) if none.
 std::string error_of(const std::string& text, const std::vector<std::string>& sets = {}) {
@@ -34,7 +34,7 @@ bool has(const std::string& message, const std::string& part) { return message.f
 
 }  // namespace
 
-// Reference: the defaults of cli/scene.h. An empty scene is valid and is the defaults.
+// Reference: the defaults of run/scene.h. An empty scene is valid and is the defaults.
 TEST(Scene, EmptySceneIsTheDefaults) {
   const Scene s = parse_scene("", "empty.toml");
   const Scene d;

@@ -7,8 +7,8 @@
 #include <sstream>
 #include <string>
 
-#include "cli/scene.h"
-#include "sim/errors.h"
+#include "run/scene.h"
+#include "core/errors.h"
 
 namespace {
 
@@ -27,8 +27,8 @@ std::string corpus_file(const std::string& name) {
 // find the shortest exact text, throws out_of_range on it: every command died with an internal
 // error. The resolved text must read back to the same double.
 TEST(SceneFuzzInputs, SubnormalValueRoundTrips) {
-  const auto s = granwave::cli::parse_scene(corpus_file("crash-subnormal-pressure.toml"), "crash.toml");
+  const auto s = granwave::parse_scene(corpus_file("crash-subnormal-pressure.toml"), "crash.toml");
   ASSERT_EQ(s.packing.pressure, 1e-310);
-  const auto r = granwave::cli::parse_scene(granwave::cli::resolved_scene_toml(s), "resolved.toml");
+  const auto r = granwave::parse_scene(granwave::resolved_scene_toml(s), "resolved.toml");
   EXPECT_EQ(r.packing.pressure, s.packing.pressure);
 }

@@ -4,7 +4,7 @@
 # ). Each harness reads one kind of file; its seed corpus is corpus/<harness>/.
 set(GRANWAVE_FUZZ_HARNESSES fuzz_scene fuzz_csv fuzz_packing_h5 fuzz_run_h5)
 # The scene harness needs only the parser, not the whole CLI library.
-add_executable(fuzz_scene fuzz_scene.cpp ${CMAKE_SOURCE_DIR}/cli/scene.cpp)
+add_executable(fuzz_scene fuzz_scene.cpp ${CMAKE_SOURCE_DIR}/run/scene.cpp)
 target_include_directories(fuzz_scene PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(fuzz_scene PRIVATE tomlplusplus::tomlplusplus)
 add_executable(fuzz_csv fuzz_csv.cpp)

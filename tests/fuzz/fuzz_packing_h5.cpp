@@ -7,7 +7,7 @@
 #include "fuzz_input.h"
 #include "io/packing_io.h"
 #include "render/run_reader.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto& path = granwave::fuzz::write_input(data, size, ".h5");

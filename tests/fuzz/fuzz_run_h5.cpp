@@ -8,7 +8,7 @@
 #include "fuzz_input.h"
 #include "analysis/run_data.h"
 #include "render/run_reader.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace {
 void read_for_render(const std::string& path) {

@@ -16,7 +16,7 @@
 
 #include "../scratch_dir.h"
 #include "io/h5.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave {
 namespace {

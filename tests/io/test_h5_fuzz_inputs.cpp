@@ -10,7 +10,7 @@
 #include "analysis/run_data.h"
 #include "io/packing_io.h"
 #include "render/run_reader.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace {
 

@@ -8,7 +8,7 @@
 
 #include "../scratch_dir.h"
 #include "io/lammps.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace {
 

@@ -9,7 +9,7 @@
 
 #include "../scratch_dir.h"
 #include "io/packing_io.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave {
 namespace {

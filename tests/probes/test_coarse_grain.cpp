@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace gp = granwave::probes;
 

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "probes/events.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::probes {
 namespace {

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/scene.h"
+#include "run/scene.h"
 #include "io/h5.h"
 #include "io/packing_io.h"
 #include "io/run_file.h"
@@ -100,13 +100,13 @@ inline void write_synthetic_packing(const std::string& path) {
 inline void write_synthetic_run(const std::string& path) {
   using L = SyntheticLattice;
   const L g;
-  const Scene scene = cli::parse_scene("name = \"synthetic\"\n[render]\nwidth = 200\nheight = 160\n", "synthetic");
+  const Scene scene = granwave::parse_scene("name = \"synthetic\"\n[render]\nwidth = 200\nheight = 160\n", "synthetic");
   const io::RunGrid grid{2.0 * L::radius, g.x[L::forced], g.y[L::forced], L::ix_min, L::iy_min, L::nx, L::ny, L::lx(), L::ly()};
   const std::vector<double> position{0, -1, 0, -2};
   io::RunWriter w(path, {g.x, g.y, g.radii, g.wall, g.ci, g.cj, g.fn}, grid, position, nullptr,
                   io::RunSeries{L::probes, true, false});
   h5::File& f = w.file();
-  write_provenance(f, Provenance{scene.name, cli::resolved_scene_toml(scene), 7, "test"});
+  write_provenance(f, Provenance{scene.name, granwave::resolved_scene_toml(scene), 7, "test"});
   f.attr("/", "status", std::string("complete"));
   f.attr("/", "force_grain", static_cast<long>(L::forced));
   f.attr("/", "force_x_N", 0.0);

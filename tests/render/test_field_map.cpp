@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "render/field_map.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::render {
 namespace {

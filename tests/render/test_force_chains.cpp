@@ -10,7 +10,7 @@
 #include "render/force_chains.h"
 #include "render/png_io.h"
 #include "render_test_util.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::render {
 namespace {

@@ -12,7 +12,7 @@
 #include "render/force_chains.h"
 #include "render/marks.h"
 #include "render/ticks.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave::render {
 namespace {

@@ -6,7 +6,7 @@
 
 #include "render/run_reader.h"
 #include "render_test_util.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 #include "synthetic_run.h"
 
 namespace granwave::render {

@@ -641,7 +641,7 @@ TEST(Engine, BitIdenticalForAnyThreadCount) {
 }
 
 // The derived timestep must be stable for every dt_safety a scene may set (run.dt_safety ≤
-// 0.32, cli/scene.cpp), with and without friction. Velocity Verlet is stable for ω dt < 2 in
+// 0.32, run/scene.cpp), with and without friction. Velocity Verlet is stable for ω dt < 2 in
 // every mode of the network; a mode beyond that grows by |λ| > 1 per step. Reference: near
 // equilibrium, with no damping, the kinetic energy cannot exceed the initial K(0) (elastic
 // energy only grows from its minimum; sliding only dissipates); allowed 2 K(0). Contacts must

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sim/errors.h"
+#include "core/errors.h"
 #include "sim/response.h"
 #include "sim_test_util.h"
 

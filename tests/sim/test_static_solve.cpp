@@ -11,7 +11,7 @@
 #include "probes/response_stress.h"
 #include "sim/prepare.h"
 #include "sim/response.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 #include "sim/random.h"
 #include "sim/static_solve.h"
 #include "sim/stiffness.h"

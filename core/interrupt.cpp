@@ -1,4 +1,4 @@
-#include "sim/interrupt.h"
+#include "core/interrupt.h"
 
 #include <atomic>
 #include <chrono>
@@ -8,7 +8,7 @@
 #include <cstring>
 #include <thread>
 
-#include "sim/errors.h"
+#include "core/errors.h"
 
 namespace granwave {
 namespace {

@@ -1,4 +1,4 @@
-#include "cli/scene.h"
+#include "run/scene.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,10 +11,9 @@
 #include <toml++/toml.h>
 #include <variant>
 
-#include "cli/common.h"
-#include "sim/errors.h"
+#include "core/errors.h"
 
-namespace granwave::cli {
+namespace granwave {
 
 namespace {
 
@@ -419,4 +418,4 @@ std::string scene_key_reference() {
   return o.str();
 }
 
-}  // namespace granwave::cli
+}  // namespace granwave

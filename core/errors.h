@@ -1,5 +1,5 @@
 #pragma once
-/// Error kinds shared by every module; the CLI maps each to its exit code (DESIGN §6).
+/// Error kinds shared by every module, and the warning; the CLI maps each to its exit code (DESIGN §6).
 #include <stdexcept>
 #include <string>
 
@@ -33,5 +33,8 @@ constexpr int numerical_failure = 3;
 constexpr int io_error = 4;
 constexpr int interrupted = 130;
 }  // namespace exit_code
+
+/// A warning on stderr (also with --quiet): the command goes on.
+void warn(const std::string& message);
 
 }  // namespace granwave

@@ -29,9 +29,6 @@ struct Scene {
   RenderSpec render;
 };
 
-}  // namespace granwave
-
-namespace granwave::cli {
 
 /// Reads `path`, applies `overrides` ("key=value", TOML values), validates. Throws InputError
 /// naming the file, line and key for unknown keys, wrong types and out-of-range values.
@@ -51,4 +48,4 @@ void check_set_sections(const std::vector<std::string>& overrides, const std::ve
 /// One line per key: `key = default  # [unit] help` (for `--help` and the README).
 std::string scene_key_reference();
 
-}  // namespace granwave::cli
+}  // namespace granwave
