@@ -85,6 +85,7 @@ add_subdirectory(io)
 add_subdirectory(analysis)
 add_subdirectory(render)
 add_subdirectory(run)
+add_subdirectory(studies)
 add_subdirectory(cli)
 
 if(GRANWAVE_BUILD_TESTS)

@@ -1,7 +1,7 @@
 #pragma once
 /// The arithmetic of `granwave paper`'s report (the paper against granwave, issue 11 §3): values
 /// with standard errors, whether two of them agree, the power-law fits of Figs. 2 and 3, and the
-/// table of report.md. Pure functions; cli/paper_results.cpp gathers the numbers.
+/// table of report.md. Pure functions; studies/paper_results.cpp gathers the numbers.
 #include <optional>
 #include <string>
 #include <vector>

@@ -2,7 +2,7 @@ file(GLOB GRANWAVE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c
 list(REMOVE_ITEM GRANWAVE_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(granwave_cli STATIC ${GRANWAVE_CLI_SOURCES})
 target_include_directories(granwave_cli PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(granwave_cli PUBLIC granwave_run granwave_render granwave_analysis granwave_io granwave_probes granwave_sim)
+target_link_libraries(granwave_cli PUBLIC granwave_studies granwave_run granwave_render granwave_analysis granwave_io granwave_probes granwave_sim)
 target_link_libraries(granwave_cli PUBLIC CLI11::CLI11)
 if(MPI_C_FOUND)
   # PUBLIC: the tests learn from it that the binary can run under mpirun.

@@ -18,6 +18,7 @@
 #include "io/packing_io.h"
 #include "io/run_file.h"
 #include "core/errors.h"
+#include "core/process.h"
 
 namespace granwave::cli {
 

@@ -15,9 +15,9 @@
 //  3. the report: cell statistics and case summaries gathered, compared with the paper
 //     (analysis/paper_report.h), figures by `granwave figures` and scripts/paper_plots.py.
 //
-// The pieces: cli/paper_plan.* (scales, cases, cost), cli/paper_run.* (cells and cases as
-// subprocesses), cli/paper_results.* (the numbers from their files), cli/paper_report_md.*
-// (paper.json and report.md); here the driver and the command line.
+// The study is a library (studies/): paper_plan.* (scales, cases, cost), paper_run.* (cells and
+// cases as subprocesses), paper_results.* (the numbers from their files), paper_report_md.*
+// (paper.json and report.md); here the command line, the driver and what it prints.
 #include <omp.h>
 #include <sys/resource.h>
 
@@ -35,13 +35,14 @@
 
 #include "cli/commands.h"
 #include "cli/common.h"
-#include "cli/paper_plan.h"
-#include "cli/paper_report_md.h"
-#include "cli/paper_results.h"
-#include "cli/paper_run.h"
+#include "studies/paper_plan.h"
+#include "studies/paper_report_md.h"
+#include "studies/paper_results.h"
+#include "studies/paper_run.h"
 #include "io/folder_lock.h"
 #include "io/text_file.h"
 #include "core/errors.h"
+#include "core/process.h"
 #include "core/interrupt.h"
 
 namespace granwave::cli {
@@ -49,7 +50,7 @@ namespace granwave::cli {
 namespace {
 
 namespace fs = std::filesystem;
-using namespace paper;
+using namespace studies::paper;
 
 struct PaperOptions {
   std::string scale = "quick";

@@ -4,7 +4,8 @@
 
 #include "cli/commands.h"
 #include "cli/common.h"
-#include "cli/progress.h"
+#include "core/process.h"
+#include "core/progress.h"
 #include "run/scene.h"
 #include "cli/stages.h"
 #include "io/folder_lock.h"

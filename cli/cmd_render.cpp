@@ -20,7 +20,8 @@
 
 #include "cli/commands.h"
 #include "cli/common.h"
-#include "cli/progress.h"
+#include "core/process.h"
+#include "core/progress.h"
 #include "run/scene.h"
 #include "analysis/options.h"
 #include "analysis/run_data.h"

@@ -3,7 +3,7 @@
 
 Usage: paper_plots.py PAPER.json [--out DIR] [--quiet]     (normally run by `granwave paper`)
 
-PAPER.json is written by `granwave paper` (cli/paper_report_md.cpp): the cell statistics, the fits and
+PAPER.json is written by `granwave paper` (studies/paper_report_md.cpp): the cell statistics, the fits and
 the folders of the ensembles, whose analysis.h5 (mean fields, elastic references), summary.json and
 realization_<k>/run.h5 (probe series) are read here. The plots of one analysis (profiles, W(y),
 spectra) are figures.py's (`granwave figures`), not drawn again. A plot whose data are missing is

@@ -3,9 +3,9 @@
 /// green`, each a subprocess of this binary, resumable (what exists is not made again).
 #include <string>
 
-#include "cli/paper_plan.h"
+#include "studies/paper_plan.h"
 
-namespace granwave::cli::paper {
+namespace granwave::studies::paper {
 
 /// How the work is spread over the machine.
 struct Workers {
@@ -22,4 +22,4 @@ void make_cells(const Plan& plan, const Workers& w);
 /// are derived from the cells first.
 void make_case(const Plan& plan, const Case& c, const Workers& w);
 
-}  // namespace granwave::cli::paper
+}  // namespace granwave::studies::paper

@@ -3,9 +3,9 @@
 /// scripts/paper_plots.py) and <out>/report.md.
 #include <string>
 
-#include "cli/paper_plan.h"
+#include "studies/paper_plan.h"
 
-namespace granwave::cli::paper {
+namespace granwave::studies::paper {
 
 /// The cost of making the folder, as the report states it.
 struct Timing {
@@ -17,4 +17,4 @@ struct Timing {
 /// Gathers every case, writes paper.json (for scripts/paper_plots.py) and report.md.
 void write_report(const Plan& plan, const Timing& timing, const std::string& figures_note);
 
-}  // namespace granwave::cli::paper
+}  // namespace granwave::studies::paper

@@ -3,7 +3,7 @@
 #include <chrono>
 #include <string>
 
-namespace granwave::cli {
+namespace granwave {
 
 class Progress {
  public:
@@ -23,4 +23,4 @@ class Progress {
   double last_fraction_ = 0.0;
 };
 
-}  // namespace granwave::cli
+}  // namespace granwave

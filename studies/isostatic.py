@@ -10,7 +10,7 @@ joint elastic / parabolic / hyperbolic fits of sigma_yy below the force, the wav
 and B times at the probes, and writes OUT/isostatic.json and the figures OUT/isostatic_*.png.
 Re-running resumes: `granwave green` skips the realisations already made.
 
-  /usr/bin/python3 scripts/isostatic.py [--mu 0,0.1,0.3,1,1e6] [--realizations 8] [--out DIR]
+  /usr/bin/python3 studies/isostatic.py [--mu 0,0.1,0.3,1,1e6] [--realizations 8] [--out DIR]
 """
 import argparse
 import json

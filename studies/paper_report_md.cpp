@@ -1,5 +1,5 @@
 // `granwave paper`'s report.md and paper.json from the gathered numbers.
-#include "cli/paper_report_md.h"
+#include "studies/paper_report_md.h"
 
 #include <omp.h>
 
@@ -18,13 +18,13 @@
 #include "analysis/number_text.h"
 #include "analysis/paper_report.h"
 #include "analysis/paper_values.h"
-#include "cli/paper_results.h"
+#include "studies/paper_results.h"
 #include "granwave_version.h"
 #include "io/text_file.h"
 #include "sim/prepare.h"
 #include "core/errors.h"
 
-namespace granwave::cli::paper {
+namespace granwave::studies::paper {
 
 namespace {
 
@@ -580,11 +580,11 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
       << (cells[p].hertz ? "yes" : "no: past Hertz") << " |\n";
   r << "\n- The frictional isostatic point (issue 11 §4): packings prepared with friction (`packing.friction`) and "
        "their stress response against Z − Z_c are in the source tree's docs/paper/isostatic.md, made by "
-       "scripts/isostatic.py.\n\n";
+       "studies/isostatic.py.\n\n";
   r << "## Not done here\n\n- The paper's texture tensor and orientational order parameter.\n";
   io::TextFile f(dir + "/report.md");
   f.write(r.str());
   f.commit();
 }
 
-}  // namespace granwave::cli::paper
+}  // namespace granwave::studies::paper

@@ -1,5 +1,5 @@
 // Gathering `granwave paper`'s numbers from the cells' and ensembles' files.
-#include "cli/paper_results.h"
+#include "studies/paper_results.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +11,7 @@
 #include "sim/prepare.h"
 #include "core/errors.h"
 
-namespace granwave::cli::paper {
+namespace granwave::studies::paper {
 
 double number(const Json& j) { return j.is_number() ? j.get<double>() : kNaN; }
 const Json& at(const Json& j, const std::vector<std::string>& path) {
@@ -148,4 +148,4 @@ double profile_difference(const std::string& a_h5, const std::string& b_h5, cons
   return den > 0 ? std::sqrt(num / den) : kNaN;
 }
 
-}  // namespace granwave::cli::paper
+}  // namespace granwave::studies::paper

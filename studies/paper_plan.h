@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace granwave::cli::paper {
+namespace granwave::studies::paper {
 
 /// The paper's pressures [N/m] and their scene files (scenes/paper/p2e1.toml ...).
 inline const std::vector<double> kPressures{2e1, 2e2, 2e3, 2e4, 2e5};
@@ -71,4 +71,4 @@ struct Cost {
 };
 Cost estimate(const Plan& plan);
 
-}  // namespace granwave::cli::paper
+}  // namespace granwave::studies::paper

@@ -1,5 +1,5 @@
 // Making the plan of `granwave paper`: its cells and cases as subprocesses of this binary.
-#include "cli/paper_run.h"
+#include "studies/paper_run.h"
 
 #include <signal.h>
 #include <unistd.h>
@@ -14,8 +14,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "cli/common.h"
-#include "cli/progress.h"
+#include "core/process.h"
+#include "core/progress.h"
 #include "run/scene.h"
 #include "io/packing_io.h"
 #include "io/text_file.h"
@@ -23,7 +23,7 @@
 #include "core/interrupt.h"
 #include "sim/prepare.h"
 
-namespace granwave::cli::paper {
+namespace granwave::studies::paper {
 
 namespace fs = std::filesystem;
 
@@ -163,4 +163,4 @@ void make_case(const Plan& plan, const Case& c, const Workers& w) {
   marker.commit();
 }
 
-}  // namespace granwave::cli::paper
+}  // namespace granwave::studies::paper

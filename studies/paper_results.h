@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "analysis/paper_report.h"
-#include "cli/paper_plan.h"
+#include "studies/paper_plan.h"
 
-namespace granwave::cli::paper {
+namespace granwave::studies::paper {
 
 using analysis::Measured;
 using Json = nlohmann::json;
@@ -64,4 +64,4 @@ CaseResult case_result(const Plan& plan, const Case& c);
 /// linearly onto a's columns (the boxes differ, so do the column centroids).
 double profile_difference(const std::string& a_h5, const std::string& b_h5, const std::string& component, double half);
 
-}  // namespace granwave::cli::paper
+}  // namespace granwave::studies::paper

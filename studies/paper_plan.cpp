@@ -1,5 +1,5 @@
 // The plan of `granwave paper` and its cost model.
-#include "cli/paper_plan.h"
+#include "studies/paper_plan.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include "run/scene.h"
 #include "core/errors.h"
 
-namespace granwave::cli::paper {
+namespace granwave::studies::paper {
 
 namespace fs = std::filesystem;
 
@@ -105,4 +105,4 @@ Cost estimate(const Plan& plan) {
   return cost;
 }
 
-}  // namespace granwave::cli::paper
+}  // namespace granwave::studies::paper

@@ -1,4 +1,4 @@
-#include "cli/progress.h"
+#include "core/progress.h"
 
 #include <unistd.h>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
-namespace granwave::cli {
+namespace granwave {
 
 namespace {
 std::string format_seconds(double s) {
@@ -59,4 +59,4 @@ void Progress::finish(const std::string& status) {
                status.c_str());
 }
 
-}  // namespace granwave::cli
+}  // namespace granwave
