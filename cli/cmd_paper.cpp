@@ -16,8 +16,9 @@
 //     (analysis/paper_report.h), figures by `granwave figures` and scripts/paper_plots.py.
 //
 // The study is a library (studies/): paper_plan.* (scales, cases, cost), paper_run.* (cells and
-// cases as subprocesses), paper_results.* (the numbers from their files), paper_report_md.*
-// (paper.json and report.md); here the command line, the driver and what it prints.
+// cases as subprocesses), paper_results.* (the numbers from their files), paper_findings.* (the
+// fits and elastic widths derived from them), paper_report_md.* (paper.json and report.md); here
+// the command line, the driver and what it prints.
 #include <omp.h>
 #include <sys/resource.h>
 

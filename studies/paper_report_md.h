@@ -1,6 +1,6 @@
 #pragma once
-/// `granwave paper`'s report: the gathered numbers against the paper, into <out>/paper.json (for
-/// scripts/paper_plots.py) and <out>/report.md.
+/// `granwave paper`'s report: its findings (paper_findings.h) against the paper, into
+/// <out>/paper.json (for scripts/paper_plots.py) and <out>/report.md.
 #include <string>
 
 #include "studies/paper_plan.h"
@@ -14,7 +14,7 @@ struct Timing {
   int invocations = 0;
 };
 
-/// Gathers every case, writes paper.json (for scripts/paper_plots.py) and report.md.
+/// Gathers the findings of every cell and case, writes paper.json and report.md.
 void write_report(const Plan& plan, const Timing& timing, const std::string& figures_note);
 
 }  // namespace granwave::studies::paper

@@ -120,7 +120,8 @@ TEST(PaperValues, NoOtherTypedCopy) {
         v.kind != ga::PaperKind::bound)
       texts.push_back(v.text);
   ASSERT_GE(texts.size(), 11u);
-  for (const char* file : {"studies/paper_report_md.cpp", "studies/paper_results.cpp", "analysis/paper_report.cpp",
+  for (const char* file : {"studies/paper_report_md.cpp", "studies/paper_findings.cpp", "studies/paper_results.cpp",
+                           "studies/paper_plan.cpp", "analysis/paper_report.cpp",
                            "analysis/report.cpp", "scripts/paper_plots.py", "scripts/figures_fig2.py",
                            "scripts/figures_fig4b.py"}) {
     const std::string src = slurp_file(std::string(GRANWAVE_SOURCE_DIR "/") + file);
