@@ -215,9 +215,11 @@ void register_paper(CLI::App& app) {
       "(profiles, W(y), elastic layer and strip), Fig. 5a/5b (five pressures, frictional / frictionless), and the finite "
       "size study, into <out>/report.md (the table paper | granwave +- error | agree?), paper.json and figures/. "
       "Prints its estimated cost first; resumable: a rerun makes only what is missing.");
+  const Scale full = scale_of("full");  // the paper's cell and realisations (scenes/paper/paper_values.json)
   cmd->add_option("--scale", o->scale,
-                  "quick: N = 2 500 cells (L = 20 l), few realisations, a few minutes; full: the paper's N = 10^4 "
-                  "(L = 40 l, Fig. 5 at 80 l) and 20 (50) realisations")
+                  "quick: N = 2 500 cells (L = 20 l), few realisations, a few minutes; full: the paper's N = " +
+                      std::to_string(full.n_cell) + " (Fig. 5 on 2 x 2 cells) and " + std::to_string(full.transient) +
+                      " (" + std::to_string(full.smooth) + " frictionless) realisations")
       ->capture_default_str()
       ->check(CLI::IsMember({"quick", "full", "test"}));  // test: a tiny scale for the test suite
   cmd->add_option("--out", o->out, "output folder")->capture_default_str();

@@ -85,8 +85,8 @@ def fig2(d, out):
                 label=f"Z_c = {ff['zc']:.2f} free: a = {ff['a']:.2f}")
     z3 = val(cells[2]["z_all"])
     if np.isfinite(z3):
-        # The paper's exponent through our 2e3 N/m point, for the shape.
-        a2.plot(pp, zc + (z3 - zc) * (pp / 2e3) ** ex, **PAPER_STYLE, label=f"paper: a = {ex:g}, Z_c = {zc:g}")
+        # The paper's exponent through our point at its main pressure, for the shape.
+        a2.plot(pp, zc + (z3 - zc) * (pp / p[2]) ** ex, **PAPER_STYLE, label=f"paper: a = {ex:g}, Z_c = {zc:g}")
     a2.axhline(4.0, color="0.8", lw=0.8, zorder=0)
     a2.set(xscale="log", xlabel="p [N/m]", ylabel="Z", title="coordination (Fig. 2)")
     a2.legend(fontsize=7)
@@ -153,7 +153,7 @@ def fig3_speed(d, out):
     pp = np.logspace(np.log10(p[0]), np.log10(p[-1]), 50)
     b_ref = fs.get("reference_b")
     if np.isfinite(c[2]) and b_ref is not None:
-        ax.plot(pp, c[2] * (pp / 2e3) ** b_ref, **PAPER_STYLE,
+        ax.plot(pp, c[2] * (pp / p[2]) ** b_ref, **PAPER_STYLE,
                 label=f"effective medium (3D, beyond the paper): p^{b_ref:.3f}")
     if fs.get("b") is not None:
         ax.plot(pp, np.exp(fs["ln_A"]) * pp ** fs["b"], "-", lw=1, label=f"fit: p^{fs['b']:.3f}")

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "analysis/paper_values.h"
 #include "run/scene.h"
 #include "core/errors.h"
 
@@ -14,9 +15,14 @@ namespace granwave::studies::paper {
 namespace fs = std::filesystem;
 
 Scale scale_of(const std::string& name) {
-  // full: the paper's N = 10⁴ cell (L = 40 l), 20 realisations (50 frictionless), L = 80 l for
-  // Fig. 5 (N = 4·10⁴ by tiling: the paper's N = 20 000 there would be L ≈ 57 l; we keep L).
-  if (name == "full") return {name, 10000, "1,-2;1,-4;1,-6;1,-8", 20, 5, 20, 50, 20};
+  // full: the paper's N = 10⁴ cell (L = 40 l) and its realisations (scenes/paper/paper_values.json),
+  // L = 80 l for Fig. 5 (N = 4·10⁴ by tiling: the paper's N = 20 000 there would be L ≈ 57 l; we
+  // keep L).
+  if (name == "full") {
+    auto paper = [](const char* key) { return static_cast<int>(std::lround(analysis::paper_value(key).measured.value)); };
+    return {name, paper("grains_main"), "1,-2;1,-4;1,-6;1,-8", paper("realizations_main"), 5,
+            paper("realizations_rough"), paper("realizations_smooth"), 20};
+  }
   if (name == "quick") return {name, 2500, "1,-2;1,-3;1,-4;1,-6", 6, 2, 4, 6, 4};
   if (name == "test") return {name, 600, "1,-1;1,-2;1,-3", 2, 1, 2, 2, 2};
   throw InputError("--scale " + name + ": use quick or full");

@@ -41,6 +41,16 @@ std::string fm(const Measured& m) { return analysis::format_measured(m); }
 Measured pv(const std::string& key) { return analysis::paper_value(key).measured; }
 std::string pt(const std::string& key) { return analysis::paper_value(key).shown(); }
 
+/// An integer's digits in groups of three ("20000" → "20 000").
+std::string grouped(const std::string& digits) {
+  std::string out;
+  for (std::size_t i = 0; i < digits.size(); ++i) {
+    if (i > 0 && (digits.size() - i) % 3 == 0) out += ' ';
+    out += digits[i];
+  }
+  return out;
+}
+
 /// The side of `tile` cells, as the report writes it.
 std::string length_text(const Findings& f, int tile) { return fmt(f.cell_l * tile, 3) + " l"; }
 
@@ -317,8 +327,9 @@ void ReportMd::header(const Timing& timing) {
        "those of " << analysis::paper_values_file() << ".\n\n";
   r << "- Scale `" << plan_.scale.name << "`: periodic cells of N = " << plan_.scale.n_cell << " (L = " << L(1)
     << "), Fig. 5 and the size study tile them (L = " << L(2) << ", " << L(3) << "). The paper's sizes are `--scale full` "
-       "(N = 10⁴, L = " << pt("size_l") << " l; Fig. 5 at L = 80 l, N = 4·10⁴ by tiling — the paper writes N = 20 000 for "
-       "L = 80 l there and N = 40 000 elsewhere; we keep L).\n";
+       "(N = 10⁴, L = " << pt("size_l") << " l; Fig. 5 at L = " << pt("size_fig5_l") << " l, N = 4·10⁴ by tiling — the "
+       "paper writes N = " << grouped(pt("grains_fig5")) << " for L = " << pt("size_fig5_l") << " l there and N = "
+    << grouped(pt("grains_saturation")) << " elsewhere; we keep L).\n";
   r << "- Preparation: each cell is compressed frictionless (`packing.protocol = \"quench\"`), which is the paper's "
        "protocol as it describes it (" << analysis::paper_value("preparation").where << ": “"
     << analysis::paper_value("preparation").quote << "”): its shaking is that frictionless compression. "
@@ -444,8 +455,9 @@ void ReportMd::fig5() {
 
 void ReportMd::size() {
   auto& r = r_;
-  r << "## Finite size at 2·10³ N/m\n\n*Paper:* L = 40 … 120 l: no appreciable size effect on σ_yy, slight effects on "
-       "σ_xx and σ_xy saturating above 80 l.\n\n| L | W/\\|y\\| | realisations |\n| --- | --- | --- |\n";
+  r << "## Finite size at 2·10³ N/m\n\n*Paper:* L = " << pt("size_l") << " … " << pt("size_largest_l")
+    << " l: no appreciable size effect on σ_yy, slight effects on σ_xx and σ_xy saturating above "
+    << pt("size_saturation_l") << " l.\n\n| L | W/\\|y\\| | realisations |\n| --- | --- | --- |\n";
   for (int t = 1; t <= 3; ++t)
     r << "| " << L(t) << " | " << fm(f_.width_size[t - 1]) << " | "
       << (t == 1 ? &main_case() : plan_.find(kMain, t, 0.3, "static"))->realizations << " |\n";
@@ -470,8 +482,8 @@ void ReportMd::differences() {
     << fmt(pv("phi_2e3").value - pv("phi_2e1").value, 3) << ": the paper's packings compress more over the same "
        "pressures, which no preparation protocol does at a fixed contact law (φ − φ_J ∝ p^{2/3} for Hertz, set by "
        "the stiffness C_n = 4G/(1−ν)); it points to a different pressure or stiffness scale (the paper quotes "
-       "2·10³ N/m as \"10 MPa in 3D\") or size distribution (the paper's R = 0.1 ± 0.01 mm, ours 0.09 and 0.11 mm "
-       "in equal numbers). The preparation moves φ by ±" << fmt(analysis::kPhiProtocolSpread) << " (granwave's own "
+       "2·10³ N/m as \"" << pt("pressure_3d") << "\") or size distribution (the paper's R = " << pt("radius_mm")
+    << " mm, ours 0.09 and 0.11 mm in equal numbers). The preparation moves φ by ±" << fmt(analysis::kPhiProtocolSpread) << " (granwave's own "
        "shaking design, `packing.protocol = \"shake\"`, against the quench, bench/README §8.2): that spread is in the "
        "error of every φ row, and it moves the jamming point, not φ's growth with p.\n";
   r << "- " << analysis::row_sentence(row("W/|y| (simulation) at 2·10³ N/m")) << ". "
