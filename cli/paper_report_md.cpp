@@ -579,7 +579,7 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
       << plan.find(static_cast<int>(p), 1, 0.3, "hybrid")->realizations << " | " << fmt(cells[p].overlap, 3) << " | "
       << (cells[p].hertz ? "yes" : "no: past Hertz") << " |\n";
   r << "\n- The frictional isostatic point (issue 11 §4): packings prepared with friction (`packing.friction`) and "
-       "their stress response against Z − Z_c are in the source tree's docs/paper/isostatic.md, made by "
+       "their stress response against Z − Z_c are in the source tree's examples/paper/isostatic.md, made by "
        "scripts/isostatic.py.\n\n";
   r << "## Not done here\n\n- The paper's texture tensor and orientational order parameter.\n";
   io::TextFile f(dir + "/report.md");

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The Green function near the frictional isostatic point (issue 11 §4; docs/paper/isostatic.md).
+"""The Green function near the frictional isostatic point (issue 11 §4; examples/paper/isostatic.md).
 
 For each preparation friction mu_prep it runs `granwave green` on the default scene (N = 2500,
 L ~ 20 l, p = 2e3 N/m) with packing.friction = mu_prep, run.friction = max(mu_prep, 0.3) (the
