@@ -14,7 +14,7 @@
 namespace granwave::cli {
 namespace {
 
-// The numbers of a run.h5 a reader looks for first (README "granwave info"), with their units,
+// The numbers of a run.h5 a reader looks for first (docs/commands/info.md), with their units,
 // through the one run reader (io/run_file.h): a run of an earlier layout is refused by name.
 void print_run(const std::string& path) {
   const io::RunFile run(path);
@@ -62,9 +62,18 @@ void register_info(CLI::App& app) {
   auto* cmd = app.add_subcommand("info",
                                  "Print the fully resolved scene (every key with its unit), or the provenance and "
                                  "statistics stored in a granwave HDF5 file.");
-  cmd->add_option("input", opts->input, "scene.toml or a granwave .h5 file")->required()->check(CLI::ExistingFile);
+  cmd->add_option("input", opts->input, "scene.toml or a granwave .h5 file")->check(CLI::ExistingFile);
   cmd->add_option("--set", opts->sets, "override a scene key (scene input only)");
-  cmd->callback([opts] {
+  auto keys = std::make_shared<bool>(false);
+  cmd->add_flag("--keys", *keys, "print every scene key with its default, unit, range and meaning as a Markdown table "
+                                 "(docs/scene_keys.md), instead of reading an input");
+  cmd->callback([opts, keys] {
+    if (*keys) {
+      if (!opts->input.empty() || !opts->sets.empty()) throw InputError("--keys takes no input and no --set");
+      std::fputs(scene_key_markdown().c_str(), stdout);
+      return;
+    }
+    if (opts->input.empty()) throw InputError("info: give a scene.toml or a granwave .h5 file (or --keys)");
     const auto ext = std::filesystem::path(opts->input).extension().string();
     if (ext == ".h5") {
       if (!opts->sets.empty()) throw InputError("--set applies to a scene input, not to " + opts->input);

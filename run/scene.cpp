@@ -359,25 +359,32 @@ std::string resolved_scene_toml(const Scene& scene) {
   return o.str();
 }
 
+namespace {
+
+// A key's value as text, a double as the shortest text that reads back to it.
+std::string value_text(const Key& k) {
+  std::string out;
+  std::visit(
+      [&](auto* p) {
+        for (int prec = 6; prec <= 17; ++prec) {
+          std::ostringstream o;
+          o.precision(prec);
+          o << *p;
+          out = o.str();
+          if constexpr (!std::is_same_v<std::remove_pointer_t<decltype(p)>, double>) break;
+          else if (std::strtod(out.c_str(), nullptr) == *p) break;
+        }
+      },
+      k.target);
+  return out;
+}
+
+}  // namespace
+
 std::vector<std::string> scene_differences(const Scene& was, const Scene& now, const std::vector<std::string>& ignore) {
   Scene a = was, b = now;
   const auto ka = keys_of(a), kb = keys_of(b);
-  auto text = [](const Key& k) {  // a double as the shortest text that reads back to it
-    std::string out;
-    std::visit(
-        [&](auto* p) {
-          for (int prec = 6; prec <= 17; ++prec) {
-            std::ostringstream o;
-            o.precision(prec);
-            o << *p;
-            out = o.str();
-            if constexpr (!std::is_same_v<std::remove_pointer_t<decltype(p)>, double>) break;
-            else if (std::strtod(out.c_str(), nullptr) == *p) break;
-          }
-        },
-        k.target);
-    return out;
-  };
+  const auto text = value_text;
   std::vector<std::string> out;
   for (std::size_t i = 0; i < ka.size() && i < kb.size(); ++i) {
     const std::string& key = ka[i].name;
@@ -415,6 +422,35 @@ std::string scene_key_reference() {
   auto keys = keys_of(s);
   std::ostringstream o;
   for (const auto& k : keys) o << "  " << k.name << "  [" << k.unit << "]  " << k.help << "\n";
+  return o.str();
+}
+
+std::string scene_key_markdown() {
+  Scene s;
+  const auto keys = keys_of(s);
+  auto bound = [](double v) {
+    std::ostringstream o;
+    o << v;
+    return o.str();
+  };
+  std::ostringstream o;
+  o << "| key | default | unit | range | meaning |\n| --- | --- | --- | --- | --- |\n";
+  for (const auto& k : keys) {
+    std::string range = "–";
+    if (std::isfinite(k.min) && std::isfinite(k.max))
+      range = (k.min_exclusive ? "(" : "[") + bound(k.min) + ", " + bound(k.max) + (k.max_exclusive ? ")" : "]");
+    else if (std::isfinite(k.min))
+      range = (k.min_exclusive ? "> " : "≥ ") + bound(k.min);
+    else if (std::holds_alternative<std::uint64_t*>(k.target))
+      range = "≥ 0";
+    std::string help = k.help;
+    for (std::size_t at = help.find('|'); at != std::string::npos; at = help.find('|', at + 2))
+      help.replace(at, 1, "\\|");
+    std::string value = value_text(k);
+    if (std::holds_alternative<std::string*>(k.target)) value = "\"" + value + "\"";
+    if (std::holds_alternative<bool*>(k.target)) value = value == "1" ? "true" : "false";
+    o << "| `" << k.name << "` | `" << value << "` | " << k.unit << " | " << range << " | " << help << " |\n";
+  }
   return o.str();
 }
 

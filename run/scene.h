@@ -45,7 +45,10 @@ std::vector<std::string> scene_differences(const Scene& was, const Scene& now, c
 /// names it in the message.
 void check_set_sections(const std::vector<std::string>& overrides, const std::vector<std::string>& sections,
                         const std::string& command);
-/// One line per key: `key = default  # [unit] help` (for `--help` and the README).
+/// One line per key: `key  [unit]  help` (for `--help`).
 std::string scene_key_reference();
+/// Every key as a Markdown table row: key, default, unit, range, meaning (docs/scene_keys.md,
+/// `granwave info --keys`).
+std::string scene_key_markdown();
 
 }  // namespace granwave

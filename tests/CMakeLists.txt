@@ -31,6 +31,8 @@ if(TARGET granwave_render_osmesa AND TARGET granwave_render_egl AND TARGET test_
     GRANWAVE_RENDER_SAMPLE_EGL="$<TARGET_FILE:render_sample_egl>")
 endif()
 
+add_subdirectory(docs)
+
 if(GRANWAVE_FUZZ)
   add_subdirectory(fuzz)
 endif()
