@@ -398,12 +398,12 @@ TEST(WriteAnalysis, ThreeFilesWithValidJsonAndDocumentedKeys) {
   // Every documented key prefix exists (the docs table names them in backticks).
   const std::string docs = ga::summary_docs();
   EXPECT_NE(docs.find("`waves.speed_{envelope,correlation,front}_m_per_s`"), std::string::npos);
-  // The README's table of the keys is this one, not a copy that went stale.
-  std::ifstream readme_in(std::string(GRANWAVE_SOURCE_DIR) + "/README.md");
-  std::stringstream readme;
-  readme << readme_in.rdbuf();
-  EXPECT_NE(readme.str().find(docs.substr(docs.find('\n') + 1)), std::string::npos)
-      << "README.md's summary.json section differs from analysis/summary.cpp summary_docs()";
+  // docs/formats.md's table of the keys is this one, not a copy that went stale.
+  std::ifstream formats_in(std::string(GRANWAVE_SOURCE_DIR) + "/docs/formats.md");
+  std::stringstream formats;
+  formats << formats_in.rdbuf();
+  EXPECT_NE(formats.str().find(docs.substr(docs.find('\n') + 1)), std::string::npos)
+      << "docs/formats.md's summary.json section differs from analysis/summary.cpp summary_docs()";
   EXPECT_NE(text.str().find("\"follows\": \"strip\""), std::string::npos);
   EXPECT_NE(text.str().find("\"events_match\": true"), std::string::npos);
 

@@ -547,7 +547,7 @@ TEST(ElasticLayer, PointForceIsFlamantNearTheSurface) {
 // Reference: the Kelvin field of a downward point force, mirrored about the force: σ_xx and σ_yy
 // are odd in y (compression below, the same dilatation above), σ_xy even. The symmetry measure
 // is 0 for it with the parities analyze uses, 2 with the wrong ones; the summary.json docs (also in
-// report.md) and the README state that sign rule: + for xx, yy; − for xy.
+// report.md) and docs/formats.md state that sign rule: + for xx, yy; − for xy.
 TEST(ElasticAnalytic, SymmetryMeasureOfTheKelvinFieldAndItsDocs) {
   using analysis::Parity;
   std::vector<double> bxx, byy, bxy, axx, ayy, axy;
@@ -567,10 +567,10 @@ TEST(ElasticAnalytic, SymmetryMeasureOfTheKelvinFieldAndItsDocs) {
       "| `statics.symmetry.{xx,yy,xy}`, `mean_*` | – | ‖σ(x,−\\|y\\|) ± σ(x,\\|y\\|)‖/‖σ(x,−\\|y\\|)‖ (+ for xx, yy; − for xy): 0 = "
       "mirror image |";
   EXPECT_NE(analysis::summary_docs().find(row), std::string::npos) << "report.md: " << row;
-  std::ifstream in(std::string(GRANWAVE_SOURCE_DIR) + "/README.md");
-  std::stringstream readme;
-  readme << in.rdbuf();
-  EXPECT_NE(readme.str().find(row), std::string::npos) << "README.md: " << row;
+  std::ifstream in(std::string(GRANWAVE_SOURCE_DIR) + "/docs/formats.md");
+  std::stringstream formats;
+  formats << in.rdbuf();
+  EXPECT_NE(formats.str().find(row), std::string::npos) << "docs/formats.md: " << row;
 }
 
 }  // namespace

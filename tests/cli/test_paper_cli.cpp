@@ -485,7 +485,8 @@ TEST(PaperCli, TestScaleEndToEnd) {
 }
 
 // The paper's shaking is its frictionless compression: `packing.protocol = "shake"` is granwave's
-// own design, and every description of it says so (the key's help, README, bench/README).
+// own design, and every description of it says so (the key's help, the README, every page of docs/ and of the
+// benchmarks).
 TEST(PaperCli, ShakeProtocolIsCalledGranwavesOwn) {
   const fs::path d = granwave::test::fresh_dir("paper_cli", "shake_words");
   const fs::path help_file = d / "help.txt";
@@ -497,8 +498,12 @@ TEST(PaperCli, ShakeProtocolIsCalledGranwavesOwn) {
   std::string entry = help.substr(key, next - key);
   for (char& ch : entry) if (ch == '\n') ch = ' ';
   EXPECT_NE(entry.find("granwave's own design, not the paper's"), std::string::npos) << entry;
-  for (const char* doc : {"README.md", "bench/README.md"})
-    shake_is_called_granwaves_own(slurp(fs::path(GRANWAVE_SOURCE_DIR) / doc), doc);
+  const fs::path src(GRANWAVE_SOURCE_DIR);
+  std::vector<fs::path> docs = {src / "README.md", src / "bench/README.md"};
+  for (const char* folder : {"docs", "bench/results"})
+    for (const auto& e : fs::recursive_directory_iterator(src / folder))
+      if (e.path().extension() == ".md") docs.push_back(e.path());
+  for (const fs::path& doc : docs) shake_is_called_granwaves_own(slurp(doc), doc.string());
 }
 
 TEST(PaperCli, UnknownScaleIsRefused) {
