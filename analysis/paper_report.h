@@ -54,7 +54,7 @@ OffsetPowerFit fit_offset_power_law(const std::vector<double>& x, const std::vec
 Measured with_systematic(const Measured& m, double s);
 
 /// How far the preparation protocol alone moves φ: the shaken and the quenched preparations of
-/// the same seeds differ by 0.003 at both 2·10¹ and 2·10³ N/m (bench/README §8.2: N = 2 500, seeds
+/// the same seeds differ by 0.003 at both 2·10¹ and 2·10³ N/m (bench/results/2026-12-22.md: N = 2 500, seeds
 /// 1–4, +0.0030 and +0.0023; N = 10⁴, seed 1, +0.0030). Neither is the paper's protocol, so every
 /// φ compared with the paper carries it as a systematic error.
 constexpr double kPhiProtocolSpread = 0.003;

@@ -10,7 +10,7 @@ namespace granwave::analysis {
 
 /// The human report (Markdown), ending with the documentation of summary.json.
 std::string report_markdown(const Analysis& analysis);
-/// Which of the three wave speeds to quote and when they agree (report.md; README "Outputs").
+/// Which of the three wave speeds to quote and when they agree (report.md; docs/commands/analyze.md).
 std::string wave_speed_guidance();
 
 /// The terminal lines of W/|y| (estimate, error, bias, convergence) that `analyze`, `green`,

@@ -85,7 +85,7 @@ enum class Parity { odd, even };
 
 /// Up–down symmetry of the response: ‖σ(x, −|y|) − p·σ(x, +|y|)‖₂ / ‖σ(x, −|y|)‖₂ with p = −1 for
 /// odd, +1 for even components, i.e. ‖σ(x,−|y|) + σ(x,|y|)‖ for σ_xx, σ_yy and ‖σ(x,−|y|) − σ(x,|y|)‖
-/// for σ_xy (the single definition; README and report.md quote it). 0 means the dilatation above the force mirrors the compression
+/// for σ_xy (the single definition; docs/formats.md and report.md quote it). 0 means the dilatation above the force mirrors the compression
 /// below it exactly — the paper's "σ_ii(x,y) ≈ σ_ii(x,−y)", which compares magnitudes: in a linear
 /// medium the response to a downward force is exactly odd in y for σ_xx, σ_yy. `below` and `above`
 /// are sampled on the same x at mirrored heights. NaN if `below` is identically zero.

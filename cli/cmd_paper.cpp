@@ -10,7 +10,7 @@
 //     frictional or frictionless in the run alone (the paper turns friction on only for the run).
 //  2. cases: each an ensemble `granwave green` (its own --jobs or the ranks of --launcher
 //     "mpirun -n K"), hybrid where the transient is needed (Fig. 3), static elsewhere (the same
-//     final field: README, run.method); a case whose summary.json exists for the same command is
+//     final field: docs/commands/run.md); a case whose summary.json exists for the same command is
 //     skipped, and green itself remakes only the missing realisations.
 //  3. the report: cell statistics and case summaries gathered, compared with the paper
 //     (analysis/paper_report.h), figures by `granwave figures` and scripts/paper_plots.py.

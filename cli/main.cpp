@@ -68,7 +68,7 @@ class WrappingFormatter : public CLI::Formatter {
 /// `madvise`), then frees it to the heap, which keeps it (M_TRIM_THRESHOLD): the blocks carved
 /// from it later fault 2 MB at a time instead of 4 kB (glibc's own glibc.malloc.hugetlb=1, which
 /// only the environment can set). The static solve at N = 10⁴, μ = 0.3 took 0.17 s of CPU in its
-/// parts without, 0.11 s with (bench/README.md §3). Nothing changes if the kernel declines.
+/// parts without, 0.11 s with (bench/results/2026-12-22.md). Nothing changes if the kernel declines.
 void advise_huge_heap(std::size_t bytes) {
   void* block = std::malloc(bytes);
   if (!block) return;
@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
   // Large blocks from the heap, and freed memory kept for the next use: by default glibc maps
   // every block over 128 kB afresh and returns it on free, so each use pays a page fault per
   // 4 kB, and on this kind of virtual machine a fault costs microseconds. The static solve of
-  // N = 10⁴ spent 30–45 ms of its 105 ms there (bench/README.md §3). The results do not change.
+  // N = 10⁴ spent 30–45 ms of its 105 ms there (bench/results/2026-12-16.md). The results do not change.
   mallopt(M_MMAP_THRESHOLD, 1 << 30);  // [B] blocks up to 1 GiB from the heap
   mallopt(M_TRIM_THRESHOLD, 1 << 30);  // [B] keep up to 1 GiB of freed memory
   advise_huge_heap(std::size_t{512} << 20);

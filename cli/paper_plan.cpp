@@ -66,8 +66,8 @@ std::vector<std::string> cell_sets(const Plan& plan, int k) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// The cost, before starting: CPU seconds of one thread from measurements on this machine (README
-// "Extremes", bench/README §8; N = 2 500 measured for this command), to say honestly what a
+// The cost, before starting: CPU seconds of one thread from measurements on this machine
+// (bench/results/2026-12-22.md; N = 2 500 measured for this command), to say honestly what a
 // scale costs. Preparation: 18 s at 2·10¹ N/m and 9.3 s at 2·10³ for N = 10⁴ (22 Dec, seeds
 // 1-2 and 1-4, one thread, quiet machine), log-linear in between and flat above, growing as
 // N^1.7 (2 500 → 10⁴ at 2·10³ N/m: 1.6 s → 17 s before the FIRE kernel was made cheaper). A hybrid

@@ -166,7 +166,7 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
                                       phi_compared[p],
                                       std::to_string(cells[p].n) + " seeds of N = " + std::to_string(plan.scale.n_cell) +
                                           ": s.e. " + fmt(cells[p].phi.error, 2) + " ⊕ protocol spread " +
-                                          fmt(analysis::kPhiProtocolSpread) + " (bench/README §8.2)"));
+                                          fmt(analysis::kPhiProtocolSpread) + " (bench/results/2026-12-22.md)"));
     rows.push_back(analysis::make_row("Fig. 2", "Z at " + fmt(kPressures[p]) + " N/m", pt(z_key), pv(z_key), cells[p].z_all,
                                       "all mobile grains, floaters counted (as the paper's); backbone " +
                                           fm(cells[p].z_backbone)));
@@ -382,7 +382,7 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
        "are the same; a claim without a number (\"no appreciable …\") agrees when granwave's effect is consistent "
        "with none at 2σ, and granwave's column gives its 2σ bound. σ_granwave is the standard error over "
        "realisations (or the fit's, whichever is larger), for φ combined with the preparation protocol's spread "
-       "±" << fmt(analysis::kPhiProtocolSpread) << " (bench/README §8.2).\n\n";
+       "±" << fmt(analysis::kPhiProtocolSpread) << " (bench/results/2026-12-22.md).\n\n";
   r << "## Paper against granwave\n\n" << agreeing << " agree, " << differing << " differ, " << unknown
     << " cannot be judged.\n\n" << analysis::rows_markdown(rows) << "\n";
 
@@ -504,8 +504,8 @@ void write_report(const Plan& plan, const Timing& timing, const std::string& fig
        "the stiffness C_n = 4G/(1−ν)); it points to a different pressure or stiffness scale (the paper quotes "
        "2·10³ N/m as \"10 MPa in 3D\") or size distribution (the paper's R = 0.1 ± 0.01 mm, ours 0.09 and 0.11 mm "
        "in equal numbers). The preparation moves φ by ±" << fmt(analysis::kPhiProtocolSpread) << " (granwave's own "
-       "shaking design, `packing.protocol = \"shake\"`, against the quench, bench/README §8.2): that spread is in the "
-       "error of every φ row, and it moves the jamming point, not φ's growth with p.\n";
+       "shaking design, `packing.protocol = \"shake\"`, against the quench, bench/results/2026-12-22.md): that "
+       "spread is in the error of every φ row, and it moves the jamming point, not φ's growth with p.\n";
   r << "- " << analysis::row_sentence(row("W/|y| (simulation) at 2·10³ N/m")) << ". "
     << analysis::row_sentence(row("W/|y| (elastic, half-plane, the paper's depths)"))
     << ": the paper's elastic width is the half-plane's, and a finite body changes it (the paper's geometry: layer "

@@ -181,7 +181,7 @@ double overlap_ratio(double force, double radius, const Material& material) {
 // doubles + a flag; pair list and its per-pair forces; ~3 pairs per grain within the skin), and
 // per degree of freedom of the sparse LDLT factor of the Newton step / static solve, whose fill-in
 // grows like n log n in 2D. Checked against the growth of prepare's peak RSS from N = 2500 to
-// 10^4: 2.9 kB per grain measured, 3.5 kB estimated (README "Errors and exit codes").
+// 10^4: 2.9 kB per grain measured, 3.5 kB estimated (docs/errors.md).
 namespace {
 constexpr double kGrainBytes = 11 * sizeof(double) + sizeof(std::uint8_t);
 constexpr double kPairBytes = 4 * sizeof(int) + 2 * sizeof(std::int8_t) + 10 * sizeof(double);
@@ -498,7 +498,7 @@ Packing prepare_packing(const PackingSpec& spec, const Material& material, const
     // the φ of the target, φ_J + (φ − φ_J)(p_t / p)^{2/3}. A FIRE relaxation costs thousands of
     // steps, the factorisation for B ~100: measured over seeds 1–4 at N = 2500, 19 % fewer servo
     // FIRE steps at 2e3 N/m and 20 % at 2e1 N/m than the secant through loosely relaxed states,
-    // half at N = 1e4 and 2e1 N/m (bench/README §8.1). Kept inside the tightest bracket so far
+    // half at N = 1e4 and 2e1 N/m (bench/results/2026-12-22.md). Kept inside the tightest bracket so far
     // (an unjammed or lower-pressure φ below, a higher-pressure one above), else bisected.
     jammed.emplace_back(phi, p);
     const double bulk = relaxed_bulk_modulus(e);  // [N/m]

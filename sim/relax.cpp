@@ -18,7 +18,7 @@ double fire_max_timestep(const Engine& e) { return 0.1 * 2.0 * M_PI / e.max_pair
 
 /// The grains' unknowns numbered in a fill-reducing order of their contact graph (grain_order,
 /// as the static solve numbers them), for a factorisation in that numbering: AMD on the grains
-/// instead of on the 2N unknowns: 159 against 192 ms per Newton iteration at N = 10^4 (bench/README §8.3).
+/// instead of on the 2N unknowns: 159 against 192 ms per Newton iteration at N = 10^4 (bench/results/2026-12-22.md).
 DofMap ordered_dof_map(const Engine& e) {
   const std::vector<int> order = grain_order(e, make_dof_map(e, false), GrainOrdering::amd);
   return make_dof_map(e, false, nullptr, &order);

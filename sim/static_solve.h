@@ -38,7 +38,7 @@ struct StaticSolution {
 /// fewer edges to order than K has entries, and each grain's unknowns stay together, the dense
 /// blocks a supernodal factorisation works on): approximate minimum degree (Eigen's AMD) or
 /// METIS's nested dissection (through CHOLMOD); `automatic` is the measured best
-/// (bench/README.md §3, `granwave run` at N = 10⁴): AMD; METIS's ordering costs more than it saves.
+/// (bench/results/2026-12-16.md, `granwave run` at N = 10⁴): AMD; METIS's ordering costs more than it saves.
 enum class GrainOrdering { index, amd, metis, automatic };
 
 /// All grains: the unknowns of `map` in the order `how`, then the grains out of the map (the
