@@ -78,7 +78,7 @@ void add_fig2_rows(const Findings& f, std::vector<PaperRow>& rows) {
                                       f.phi_compared[p],
                                       std::to_string(cells[p].n) + " seeds of N = " + std::to_string(f.plan->scale.n_cell) +
                                           ": s.e. " + fmt(cells[p].phi.error, 2) + " ⊕ protocol spread " +
-                                          fmt(analysis::kPhiProtocolSpread) + " (bench/README §8.2)"));
+                                          fmt(analysis::kPhiProtocolSpread) + " (bench/results/2026-12-22.md)"));
     rows.push_back(analysis::make_row("Fig. 2", "Z at " + fmt(kPressures[p]) + " N/m", pt(z_key), pv(z_key), cells[p].z_all,
                                       "all mobile grains, floaters counted (as the paper's); backbone " +
                                           fm(cells[p].z_backbone)));
@@ -351,7 +351,7 @@ void ReportMd::header(const Timing& timing) {
        "are the same; a claim without a number (\"no appreciable …\") agrees when granwave's effect is consistent "
        "with none at 2σ, and granwave's column gives its 2σ bound. σ_granwave is the standard error over "
        "realisations (or the fit's, whichever is larger), for φ combined with the preparation protocol's spread "
-       "±" << fmt(analysis::kPhiProtocolSpread) << " (bench/README §8.2).\n\n";
+       "±" << fmt(analysis::kPhiProtocolSpread) << " (bench/results/2026-12-22.md).\n\n";
   r << "## Paper against granwave\n\n" << agreeing << " agree, " << differing << " differ, " << unknown
     << " cannot be judged.\n\n" << analysis::rows_markdown(rows_) << "\n";
 }
@@ -484,7 +484,8 @@ void ReportMd::differences() {
        "the stiffness C_n = 4G/(1−ν)); it points to a different pressure or stiffness scale (the paper quotes "
        "2·10³ N/m as \"" << pt("pressure_3d") << "\") or size distribution (the paper's R = " << pt("radius_mm")
     << " mm, ours 0.09 and 0.11 mm in equal numbers). The preparation moves φ by ±" << fmt(analysis::kPhiProtocolSpread) << " (granwave's own "
-       "shaking design, `packing.protocol = \"shake\"`, against the quench, bench/README §8.2): that spread is in the "
+       "shaking design, `packing.protocol = \"shake\"`, against the quench, bench/results/2026-12-22.md): that "
+       "spread is in the "
        "error of every φ row, and it moves the jamming point, not φ's growth with p.\n";
   r << "- " << analysis::row_sentence(row("W/|y| (simulation) at 2·10³ N/m")) << ". "
     << analysis::row_sentence(row("W/|y| (elastic, half-plane, the paper's depths)"))
@@ -551,7 +552,7 @@ void ReportMd::beyond() {
       << plan_.find(static_cast<int>(p), 1, 0.3, "hybrid")->realizations << " | " << fmt(f_.cells[p].overlap, 3) << " | "
       << (f_.cells[p].hertz ? "yes" : "no: past Hertz") << " |\n";
   r << "\n- The frictional isostatic point (issue 11 §4): packings prepared with friction (`packing.friction`) and "
-       "their stress response against Z − Z_c are in the source tree's docs/paper/isostatic.md, made by "
+       "their stress response against Z − Z_c are in the source tree's examples/paper/isostatic.md, made by "
        "studies/isostatic.py.\n\n";
 }
 
