@@ -250,7 +250,10 @@ std::vector<h5::Table*> RunWriter::tables() const {
 
 std::size_t RunWriter::samples() const { return p_time_ ? p_time_->rows() : 0; }
 
-void RunWriter::copy_series(h5::File& to) const {
+void RunWriter::write_checkpoint(const std::string& path, const Provenance& provenance, const ResumeState& state) const {
+  h5::File to = h5::File::create(path);
+  write_provenance(to, provenance);
+  to.attr("/", "status", std::string("checkpoint"));
   to.attr("/", "layout", std::string("granwave run"));
   to.attr("/", "layout_version", run_file::layout_version);
   for (const h5::Table* t : tables()) {
@@ -264,9 +267,54 @@ void RunWriter::copy_series(h5::File& to) const {
       to.write_array(t->name(), file_->read_doubles(t->name()), shape, unit, desc);
     }
   }
+  write_resume(to, state);
+  to.commit();
 }
 
-void RunWriter::append_series(const h5::File& from) {
+// ---- /resume: the engine's state (ResponseEngine::State), the run loop's and the events so far.
+
+void RunWriter::write_resume(h5::File& f, const ResumeState& r) {
+  const ResponseEngine::State& s = r.engine;
+  f.ensure_group("/resume");
+  f.attr("/resume", "description",
+         std::string("state to continue this run bit for bit with 'granwave run --resume' (same scene, packing, "
+                     "threads)"));
+  f.attr("/resume", "reference_hash", r.reference_hash);
+  f.attr("/resume", "threads", r.threads);
+  f.attr("/resume", "step", s.steps);
+  f.attr("/resume", "time", s.time);
+  f.attr("/resume", "max_work", r.max_work);
+  f.attr("/resume", "max_ke", r.max_ke);
+  f.attr("/resume", "nonlinear_opened", s.nonlinear.opened);
+  f.attr("/resume", "nonlinear_slid", s.nonlinear.slid);
+  f.attr("/resume", "nonlinear_closed", s.nonlinear.closed);
+  f.attr("/resume", "nonlinear_max_excess", s.nonlinear.max_excess);
+  const std::string g = "/resume/engine/";
+  f.write(g + "ux", s.ux, "m", "displacement x");
+  f.write(g + "uy", s.uy, "m", "displacement y");
+  f.write(g + "theta", s.theta, "rad", "rotation");
+  f.write(g + "vx", s.vx, "m/s", "velocity x");
+  f.write(g + "vy", s.vy, "m/s", "velocity y");
+  f.write(g + "omega", s.omega, "rad/s", "angular velocity");
+  f.write(g + "fx", s.fx, "N", "response force x");
+  f.write(g + "fy", s.fy, "N", "response force y");
+  f.write(g + "torque", s.torque, "N m", "response torque");
+  f.write(g + "ux_built", s.ux_built, "m", "displacement x at the last pair-list build");
+  f.write(g + "uy_built", s.uy_built, "m", "displacement y at the last pair-list build");
+  f.write(g + "pair_i", s.pair_i, "1", "pair list: first grain");
+  f.write(g + "pair_j", s.pair_j, "1", "pair list: second grain");
+  f.write(g + "spring", s.spring, "N", "committed tangential spring per pair");
+  f.write(g + "dfx", s.dfx, "N", "last response force x per pair");
+  f.write(g + "dfy", s.dfy, "N", "last response force y per pair");
+  f.write(g + "tqa", s.tqa, "N m", "last torque on the first grain per pair");
+  f.write(g + "tqb", s.tqb, "N m", "last torque on the second grain per pair");
+  f.write(g + "dfn", s.dfn, "N", "last normal force change per pair");
+  f.write(g + "ft", s.ft, "N", "last tangential force per pair");
+  write_events(f, "/resume/events", r.events);
+}
+
+void RunWriter::append_series(const std::string& path) {
+  const h5::File from = h5::File::open(path);
   check_layout(from);
   for (h5::Table* t : tables()) {
     if (t->rows() != 0) throw std::logic_error("RunWriter::append_series after samples were recorded");
@@ -312,6 +360,44 @@ std::vector<RunEvent> read_events(const h5::File& f, const std::string& group) {
       throw InputError(f.path() + ": " + group + " row " + str(e) + " has a negative step or probe index");
     out.push_back({kind[e], static_cast<long>(step[e]), time[e], probe[e], value[e], rule[e], unit[e]});
   }
+  return out;
+}
+
+double resume_step(const std::string& path) {
+  const h5::File f = h5::File::open(path);
+  return f.has_attr("/resume", "step") ? f.read_attr_double("/resume", "step") : -1.0;
+}
+
+ResumeFile read_resume(const std::string& path) {
+  const h5::File src = h5::File::open(path);
+  check_layout(src);
+  if (!src.has_attr("/resume", "step")) throw InputError(path + ": holds no resume state");
+  ResumeFile out;
+  ResumeState& r = out.state;
+  r.reference_hash = src.read_attr_string("/resume", "reference_hash");
+  r.threads = static_cast<long>(src.read_attr_double("/resume", "threads"));
+  if (src.exists("/probes/time")) out.time = src.read_doubles("/probes/time");
+  if (src.exists("/probes/sigma_yy")) out.sigma_yy = src.read_doubles("/probes/sigma_yy");
+  r.events = read_events(src, "/resume/events");
+  ResponseEngine::State& s = r.engine;
+  s.steps = static_cast<long>(src.read_attr_double("/resume", "step"));
+  s.time = src.read_attr_double("/resume", "time");
+  s.nonlinear.opened = src.read_attr_integer("/resume", "nonlinear_opened", 0, std::numeric_limits<long>::max());
+  s.nonlinear.slid = src.read_attr_integer("/resume", "nonlinear_slid", 0, std::numeric_limits<long>::max());
+  s.nonlinear.closed = src.read_attr_integer("/resume", "nonlinear_closed", 0, std::numeric_limits<long>::max());
+  s.nonlinear.max_excess = src.read_attr_double("/resume", "nonlinear_max_excess");
+  const std::string g = "/resume/engine/";
+  s.ux = src.read_doubles(g + "ux"), s.uy = src.read_doubles(g + "uy"), s.theta = src.read_doubles(g + "theta");
+  s.vx = src.read_doubles(g + "vx"), s.vy = src.read_doubles(g + "vy"), s.omega = src.read_doubles(g + "omega");
+  s.fx = src.read_doubles(g + "fx"), s.fy = src.read_doubles(g + "fy"), s.torque = src.read_doubles(g + "torque");
+  s.ux_built = src.read_doubles(g + "ux_built"), s.uy_built = src.read_doubles(g + "uy_built");
+  s.pair_i = src.read_ints(g + "pair_i"), s.pair_j = src.read_ints(g + "pair_j");
+  s.spring = src.read_doubles(g + "spring");
+  s.dfx = src.read_doubles(g + "dfx"), s.dfy = src.read_doubles(g + "dfy");
+  s.tqa = src.read_doubles(g + "tqa"), s.tqb = src.read_doubles(g + "tqb");
+  s.dfn = src.read_doubles(g + "dfn"), s.ft = src.read_doubles(g + "ft");
+  r.max_work = src.read_attr_double("/resume", "max_work");
+  r.max_ke = src.read_attr_double("/resume", "max_ke");
   return out;
 }
 
@@ -364,6 +450,7 @@ RunAttributes RunFile::attributes() const {
   a.timestep = double_attr(f, "timestep_s");
   a.friction = finite_attr(f, "/", "friction");
   a.damping = double_attr(f, "damping_per_s");
+  a.static_solve = double_attr(f, "static_solve_s");
   if (f.has_attr("/", "force_grain")) {
     const double g = f.read_attr_double("/", "force_grain");
     if (g >= 0 && g < static_cast<double>(grains_) && g == std::floor(g)) a.force_grain = static_cast<std::size_t>(g);

@@ -28,7 +28,11 @@
 ///   /static/ux, uy (N) [m];  dfn, dft (C) [N] per reference contact
 ///   /events/kind, rule, unit (E) strings;  step (E) int64;  time (E) [s];  probe (E) int32 (−1: none);
 ///                          value (E) [its row's unit]
-///   /resume                (run.interrupted.h5, run.checkpoint.h5) what `run --resume` needs
+///   /resume                (run.interrupted.h5, run.checkpoint.h5) what `run --resume` needs:
+///                          attrs description, reference_hash, threads, step, time [s], max_work,
+///                          max_ke [J], nonlinear_opened, _slid, _closed, nonlinear_max_excess [N];
+///                          /resume/engine/* the engine's state (ResponseEngine::State, SI);
+///                          /resume/events the events so far (the table of /events)
 ///
 /// A file without layout_version (granwave before layout 2) is refused with InputError naming
 /// its layout and what to do: rerun `granwave run` (the scene is in its `scene` attribute).
@@ -40,6 +44,8 @@
 #include <vector>
 
 #include "io/h5.h"
+#include "io/packing_io.h"
+#include "sim/response.h"
 
 namespace granwave::run_file {
 inline const std::string status_complete = "complete";
@@ -98,6 +104,28 @@ void check_layout(const h5::File& f);
 /// The event table under `group` of `f` (/events, /resume/events).
 std::vector<RunEvent> read_events(const h5::File& f, const std::string& group);
 
+/// What `run --resume` continues from (/resume): everything the engine, the run loop and the
+/// recorder carry between steps; the samples are the file's own time series.
+struct ResumeState {
+  std::string reference_hash;     ///< of the reference packing the state belongs to
+  long threads = 0;               ///< OpenMP threads of the run that recorded it
+  ResponseEngine::State engine;
+  double max_work = 0.0;          ///< [J] the run loop's largest |f·u| so far
+  double max_ke = 0.0;            ///< [J] its largest kinetic energy at a sample so far
+  std::vector<RunEvent> events;   ///< recorded so far, before the online detectors were finished
+};
+
+/// A resume file (run.interrupted.h5 or run.checkpoint.h5) read for `run --resume`.
+struct ResumeFile {
+  ResumeState state;
+  std::vector<double> time;      ///< [s] /probes/time of the samples so far
+  std::vector<double> sigma_yy;  ///< [N/m] /probes/sigma_yy, T × P row-major (empty without probes)
+};
+/// Reads `path`: InputError naming it unless it is a run file of this layout with a resume state.
+ResumeFile read_resume(const std::string& path);
+/// /resume@step of `path`, or −1 if it holds no resume state; InputError if it is no HDF5 file.
+double resume_step(const std::string& path);
+
 /// Which time series a run file holds.
 struct RunSeries {
   std::size_t probes = 0;
@@ -120,17 +148,22 @@ class RunWriter {
               const std::vector<double>& yy, const std::vector<double>& xy);
   void snapshot(double time, long step, const GridStress& field);
   void grain_snapshot(double time, long step, const GrainState& state);
+  /// Flushes what was written so far to disk (an interrupted run keeps it).
+  void flush() { file_->flush(); }
   /// The final state (/static).
   void write_static(const GridStress& field, const std::vector<double>& ux, const std::vector<double>& uy,
                     const std::vector<double>& dfn, const std::vector<double>& dft);
   /// The event table under `group` (/events, /resume/events). std::logic_error for an event without a unit.
   static void write_events(h5::File& f, const std::string& group, const std::vector<RunEvent>& events);
 
-  /// Copies every time series so far into `to` (a checkpoint).
-  void copy_series(h5::File& to) const;
-  /// Appends the time series of `from` (a checkpoint or interrupted file) to this file's, which
-  /// must be empty; InputError naming `from` if they do not fit.
-  void append_series(const h5::File& from);
+  /// The resume state (/resume) of this file (an interrupted run).
+  void write_resume(const ResumeState& state) { write_resume(*file_, state); }
+  /// Writes the checkpoint `path` atomically: provenance, status "checkpoint", every time series
+  /// so far and the resume state.
+  void write_checkpoint(const std::string& path, const Provenance& provenance, const ResumeState& state) const;
+  /// Appends the time series of the file `from` (a checkpoint or interrupted file) to this
+  /// file's, which must be empty; InputError naming `from` if they do not fit.
+  void append_series(const std::string& from);
   std::size_t samples() const;
 
   /// Closes the series and renames the file to `final_path`.
@@ -138,6 +171,7 @@ class RunWriter {
 
  private:
   std::vector<h5::Table*> tables() const;
+  static void write_resume(h5::File& f, const ResumeState& state);
   std::unique_ptr<h5::File> file_;
   RunGrid grid_;
   std::size_t grains_ = 0;
@@ -155,6 +189,7 @@ struct RunAttributes {
   double timestep = 0.0;                ///< [s] (NaN if absent)
   double friction = 0.0;                ///< [-]
   double damping = 0.0;                 ///< [1/s] (NaN if absent)
+  double static_solve = 0.0;            ///< [s] wall time of the static solve (NaN if absent)
   std::optional<std::size_t> force_grain;
 };
 

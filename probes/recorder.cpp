@@ -8,7 +8,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <stdexcept>
 #include <omp.h>
 
@@ -188,7 +187,7 @@ void RunRecorder::flush_if_due(double seconds) {
 std::string RunRecorder::finish(const ResponseEngine& e, const std::string& status, const LoopState* loop) {
   h5::File& f = writer_->file();
   // Before the detectors are finished: a resume continues them.
-  if (loop) write_resume_state(f, e, *loop);
+  if (loop) writer_->write_resume(resume_state(e, *loop));
   for (std::size_t k = 0; k < detectors_.size(); ++k)
     for (const auto& ev : detectors_[k].finish())
       events_.push_back({ev.kind, static_cast<long>(e.steps()), ev.time, static_cast<int>(k), ev.value, ev.rule, "N/m"});
@@ -239,58 +238,17 @@ std::string RunRecorder::finish(const ResponseEngine& e, const std::string& stat
   return final_path;
 }
 
-// ---- Resume: a checkpoint or an interrupted file holds, under /resume, everything the run
-// loop, the engine and the recorder carry between steps; the samples are the file's own tables.
-// The online detectors are restored by feeding them the recorded samples again (they are
+// ---- Resume: a checkpoint or an interrupted file holds, under /resume (io/run_file.h), everything
+// the run loop, the engine and the recorder carry between steps; the samples are the file's own
+// tables. The online detectors are restored by feeding them the recorded samples again (they are
 // deterministic functions of the samples).
 
-void RunRecorder::write_resume_state(h5::File& f, const ResponseEngine& e, const LoopState& loop) const {
-  const ResponseEngine::State s = e.save_state();
-  f.ensure_group("/resume");
-  f.attr("/resume", "description",
-         std::string("state to continue this run bit for bit with 'granwave run --resume' (same scene, packing, "
-                     "threads)"));
-  f.attr("/resume", "reference_hash", reference_hash_);
-  f.attr("/resume", "threads", static_cast<long>(omp_get_max_threads()));
-  f.attr("/resume", "step", s.steps);
-  f.attr("/resume", "time", s.time);
-  f.attr("/resume", "max_work", loop.max_work);
-  f.attr("/resume", "max_ke", loop.max_ke);
-  f.attr("/resume", "nonlinear_opened", s.nonlinear.opened);
-  f.attr("/resume", "nonlinear_slid", s.nonlinear.slid);
-  f.attr("/resume", "nonlinear_closed", s.nonlinear.closed);
-  f.attr("/resume", "nonlinear_max_excess", s.nonlinear.max_excess);
-  const std::string g = "/resume/engine/";
-  f.write(g + "ux", s.ux, "m", "displacement x");
-  f.write(g + "uy", s.uy, "m", "displacement y");
-  f.write(g + "theta", s.theta, "rad", "rotation");
-  f.write(g + "vx", s.vx, "m/s", "velocity x");
-  f.write(g + "vy", s.vy, "m/s", "velocity y");
-  f.write(g + "omega", s.omega, "rad/s", "angular velocity");
-  f.write(g + "fx", s.fx, "N", "response force x");
-  f.write(g + "fy", s.fy, "N", "response force y");
-  f.write(g + "torque", s.torque, "N m", "response torque");
-  f.write(g + "ux_built", s.ux_built, "m", "displacement x at the last pair-list build");
-  f.write(g + "uy_built", s.uy_built, "m", "displacement y at the last pair-list build");
-  f.write(g + "pair_i", s.pair_i, "1", "pair list: first grain");
-  f.write(g + "pair_j", s.pair_j, "1", "pair list: second grain");
-  f.write(g + "spring", s.spring, "N", "committed tangential spring per pair");
-  f.write(g + "dfx", s.dfx, "N", "last response force x per pair");
-  f.write(g + "dfy", s.dfy, "N", "last response force y per pair");
-  f.write(g + "tqa", s.tqa, "N m", "last torque on the first grain per pair");
-  f.write(g + "tqb", s.tqb, "N m", "last torque on the second grain per pair");
-  f.write(g + "dfn", s.dfn, "N", "last normal force change per pair");
-  f.write(g + "ft", s.ft, "N", "last tangential force per pair");
-  io::RunWriter::write_events(f, "/resume/events", events_);  // so far, before the detectors were finished
+io::ResumeState RunRecorder::resume_state(const ResponseEngine& e, const LoopState& loop) const {
+  return {reference_hash_, static_cast<long>(omp_get_max_threads()), e.save_state(), loop.max_work, loop.max_ke, events_};
 }
 
 void RunRecorder::checkpoint(const ResponseEngine& e, const LoopState& loop) {
-  h5::File c = h5::File::create(dir_ + "/" + run_files::checkpoint);
-  write_provenance(c, provenance_);
-  c.attr("/", "status", std::string("checkpoint"));
-  writer_->copy_series(c);
-  write_resume_state(c, e, loop);
-  c.commit();
+  writer_->write_checkpoint(dir_ + "/" + run_files::checkpoint, provenance_, resume_state(e, loop));
 }
 
 std::string RunRecorder::resume_source(const std::string& dir) {
@@ -299,9 +257,7 @@ std::string RunRecorder::resume_source(const std::string& dir) {
   for (const char* name : {run_files::interrupted, run_files::checkpoint}) {
     const std::string p = dir + "/" + name;
     if (!std::filesystem::exists(p)) continue;
-    const h5::File f = h5::File::open(p);
-    if (!f.has_attr("/resume", "step")) continue;
-    const double step = f.read_attr_double("/resume", "step");
+    const double step = io::resume_step(p);  // -1: no resume state
     if (step > best_step) best = p, best_step = step;
   }
   if (best.empty())
@@ -311,51 +267,30 @@ std::string RunRecorder::resume_source(const std::string& dir) {
 }
 
 void RunRecorder::resume(const std::string& path, ResponseEngine& e, LoopState& loop) {
-  const h5::File src = h5::File::open(path);
-  io::check_layout(src);
-  if (!src.has_attr("/resume", "step")) throw InputError(path + ": holds no resume state");
+  io::ResumeFile src = io::read_resume(path);
   // The scene is compared key by key by the caller (cli/cmd_run.cpp), which knows the keys that
   // do not shape the run.
-  if (src.read_attr_string("/resume", "reference_hash") != reference_hash_)
+  if (src.state.reference_hash != reference_hash_)
     throw InputError(path + ": was recorded on another packing; resume needs the same packing");
-  const long threads = static_cast<long>(src.read_attr_double("/resume", "threads"));
+  const long threads = src.state.threads;
   if (threads != omp_get_max_threads())
     std::fprintf(stderr,
                  "granwave: note: %s was recorded with %ld threads, resumed with %d: the result is the "
                  "bits of an uninterrupted run only for the same thread count\n",
                  path.c_str(), threads, omp_get_max_threads());
-  writer_->append_series(src);
+  writer_->append_series(path);
   // The detectors are deterministic functions of the samples: fed them again, they are where they were.
-  if (const std::size_t np = setup_.probe_cells.size(); np > 0) {
-    const auto times = src.read_doubles("/probes/time"), syy = src.read_doubles("/probes/sigma_yy");
-    for (std::size_t r = 0; r < times.size(); ++r)
-      for (std::size_t k = 0; k < np; ++k) detectors_[k].push(times[r], syy[r * np + k]);
-  }
-  events_ = io::read_events(src, "/resume/events");
-  ResponseEngine::State s;
-  s.steps = static_cast<long>(src.read_attr_double("/resume", "step"));
-  s.time = src.read_attr_double("/resume", "time");
-  s.nonlinear.opened = src.read_attr_integer("/resume", "nonlinear_opened", 0, std::numeric_limits<long>::max());
-  s.nonlinear.slid = src.read_attr_integer("/resume", "nonlinear_slid", 0, std::numeric_limits<long>::max());
-  s.nonlinear.closed = src.read_attr_integer("/resume", "nonlinear_closed", 0, std::numeric_limits<long>::max());
-  s.nonlinear.max_excess = src.read_attr_double("/resume", "nonlinear_max_excess");
-  const std::string g = "/resume/engine/";
-  s.ux = src.read_doubles(g + "ux"), s.uy = src.read_doubles(g + "uy"), s.theta = src.read_doubles(g + "theta");
-  s.vx = src.read_doubles(g + "vx"), s.vy = src.read_doubles(g + "vy"), s.omega = src.read_doubles(g + "omega");
-  s.fx = src.read_doubles(g + "fx"), s.fy = src.read_doubles(g + "fy"), s.torque = src.read_doubles(g + "torque");
-  s.ux_built = src.read_doubles(g + "ux_built"), s.uy_built = src.read_doubles(g + "uy_built");
-  s.pair_i = src.read_ints(g + "pair_i"), s.pair_j = src.read_ints(g + "pair_j");
-  s.spring = src.read_doubles(g + "spring");
-  s.dfx = src.read_doubles(g + "dfx"), s.dfy = src.read_doubles(g + "dfy");
-  s.tqa = src.read_doubles(g + "tqa"), s.tqb = src.read_doubles(g + "tqb");
-  s.dfn = src.read_doubles(g + "dfn"), s.ft = src.read_doubles(g + "ft");
+  if (const std::size_t np = setup_.probe_cells.size(); np > 0)
+    for (std::size_t r = 0; r < src.time.size(); ++r)
+      for (std::size_t k = 0; k < np; ++k) detectors_[k].push(src.time[r], src.sigma_yy[r * np + k]);
+  events_ = std::move(src.state.events);
   try {
-    e.restore_state(s);
+    e.restore_state(src.state.engine);
   } catch (const InputError& err) {
     throw InputError(path + ": " + err.what());
   }
-  loop.max_work = src.read_attr_double("/resume", "max_work");
-  loop.max_ke = src.read_attr_double("/resume", "max_ke");
+  loop.max_work = src.state.max_work;
+  loop.max_ke = src.state.max_ke;
 }
 
 }  // namespace granwave

@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "io/folder_lock.h"
-#include "io/h5.h"
 #include "io/packing_io.h"
 #include "io/run_file.h"
 #include "probes/coarse_grain.h"
@@ -99,7 +98,8 @@ class RunRecorder {
   const std::vector<probes::Stress>& probe_stress(const ResponseEngine& e);
 
  private:
-  void write_resume_state(h5::File& f, const ResponseEngine& e, const LoopState& loop) const;
+  /// What a resume needs now (the events so far, before the detectors are finished).
+  io::ResumeState resume_state(const ResponseEngine& e, const LoopState& loop) const;
   /// The user's index of the engine's grain a.
   int user(int a) const { return setup_.user_index.empty() ? a : setup_.user_index[a]; }
   /// Per-grain values (`per` per grain, interleaved) in the user's order.
