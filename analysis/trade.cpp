@@ -74,14 +74,6 @@ double interpolate_below(const TradeMeasure& m, double x, double y) {
   return (1 - sy) * ((1 - sx) * at(iy, ix) + sx * at(iy, ix + 1)) + sy * ((1 - sx) * at(iy + 1, ix) + sx * at(iy + 1, ix + 1));
 }
 
-double TradeError::of(const std::string& quantity) const {
-  if (quantity == "W") return width_slope;
-  if (quantity == "profile") return profile;
-  if (quantity == "arrival") return std::isfinite(a_time) && std::isfinite(b_time) ? std::max(a_time, b_time) : nan;
-  if (quantity == "speed") return speed;
-  throw InputError("--quantity '" + quantity + "': one of W, profile, arrival, speed");
-}
-
 TradeError trade_error(const TradeMeasure& test, const TradeMeasure& reference) {
   TradeError e;
   e.width_slope = relative(test.width_slope, reference.width_slope);

@@ -7,8 +7,12 @@
 #include <vector>
 
 #include "analysis/analysis.h"
+#include "io/trade_file.h"
 
 namespace granwave::analysis {
+
+using io::TradeError;  // a trade table's errors and points: the file's model (io/trade_file.h)
+using io::TradePoint;
 
 /// The quantities of one run that a trade point is judged by.
 struct TradeMeasure {
@@ -24,21 +28,6 @@ struct TradeMeasure {
 
 /// The measure of an analysed run (one realisation).
 TradeMeasure trade_measure(const Analysis& a);
-
-/// The errors of a trade point, each relative to the reference's value [-]; NaN where the point or
-/// the reference has no such quantity (a static run has no transient; probes at other places).
-struct TradeError {
-  double width_slope = 0.0;  ///< |W/y − ref| / ref
-  double profile = 0.0;      ///< ‖σ_yy − ref‖₂ / ‖ref‖₂ below the force, the reference interpolated
-                             ///< (bilinear, in metres) at the point's cells inside its rows
-  double a_time = 0.0;       ///< max over probes |t_A − ref| / ref
-  double b_time = 0.0;       ///< max over probes |t_B − ref| / ref
-  double speed = 0.0;        ///< |c − ref| / ref
-  std::vector<double> a_time_s, b_time_s;  ///< [s] t − ref per probe (NaN if either has none)
-  /// The error in a quantity by its name: "W" (W/y), "profile", "arrival" (the larger of A and B),
-  /// "speed". InputError for another name.
-  double of(const std::string& quantity) const;
-};
 
 /// `test` against `reference` (the knob's most accurate setting). Arrival times are compared
 /// probe by probe only when both runs have their probes at the same places.
@@ -74,20 +63,6 @@ std::vector<int> realisation_counts(int largest);
 /// for k = 1).
 TradeError realisation_error(const std::vector<TradeMeasure>& runs, int k, const WidthEstimator& width = {},
                              TradeError* stated = nullptr);
-
-/// One measured point of a knob.
-struct TradePoint {
-  std::string knob;       ///< "dt_safety", "tolerances", "method", "every", "cell", "realizations", "N"
-  std::string value;      ///< the setting, as its --set text (or the count)
-  std::vector<std::string> sets;  ///< the scene overrides that make it ("key=value")
-  double cost_s = 0.0;    ///< wall time of the point [s] (run; with preparation where the knob changes the packing)
-  double cpu_s = 0.0;     ///< CPU time of the same, all threads [s]
-  double steps = 0.0;     ///< timesteps of the run(s) [-]
-  TradeError error;
-  TradeError stated;      ///< realizations only: the groups' own stated standard errors
-  bool failed = false;    ///< unstable or refused (error infinite)
-  std::string note;
-};
 
 /// What `--target-error` chose from a trade table.
 struct TradeChoice {

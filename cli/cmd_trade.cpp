@@ -25,7 +25,7 @@
 #include "analysis/ensemble.h"
 #include "analysis/estimators.h"
 #include "analysis/trade.h"
-#include "analysis/trade_file.h"
+#include "io/trade_file.h"
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "cli/progress.h"
@@ -247,7 +247,7 @@ void sweep_knob(Sweep& sw, const std::string& knob, const std::vector<Setting>& 
   }
 }
 
-void write_markdown(const std::string& path, const std::vector<TradePoint>& pts, const analysis::TradeProvenance& prov) {
+void write_markdown(const std::string& path, const std::vector<TradePoint>& pts, const io::TradeProvenance& prov) {
   io::TextFile f(path);
   f.printf("# The speed/accuracy trade of scene `%s` (seed %ld%s)\n\n", prov.scene_name.c_str(), prov.seed,
            prov.quick ? ", --quick" : "");
@@ -298,7 +298,7 @@ void run_trade(const TradeOptions& o) {
   const std::string dir = oc.out.empty() ? output_dir(oc, scene, "") + "/trade" : output_dir(oc, scene, "");
   fs::create_directories(dir);
   lock_folder_for_process(dir, "trade");
-  analysis::TradeProvenance prov{resolved_scene_toml(scene), scene.name, command_line(),
+  io::TradeProvenance prov{resolved_scene_toml(scene), scene.name, command_line(),
                                  static_cast<long>(scene.seed), o.quick, load_average(), 0.0,
                                  trade_dependencies(scene)};
   Sweep sw(scene, dir);
@@ -423,7 +423,7 @@ void run_trade(const TradeOptions& o) {
   bar.finish("measured " + std::to_string(pts.size()) + " points");
   prov.load_end = load_average();
   const std::string h5 = dir + "/trade.h5", md = dir + "/trade.md";
-  analysis::write_trade(h5, pts, prov);
+  io::write_trade(h5, pts, prov);
   write_markdown(md, pts, prov);
   if (!o.common.quiet) std::printf("wrote           %s, %s\n", h5.c_str(), md.c_str());
   if (!o.plot) return;

@@ -5,9 +5,9 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "analysis/trade_file.h"
 #include "cli/common.h"
 #include "core/errors.h"
+#include "io/trade_file.h"
 
 namespace granwave::cli {
 
@@ -84,7 +84,7 @@ std::vector<std::pair<std::string, std::string>> trade_dependencies(const Scene&
 }
 
 std::vector<std::string> trade_scene_differences(const std::string& table, const Scene& scene) {
-  const analysis::TradeProvenance prov = analysis::read_trade_provenance(table);
+  const io::TradeProvenance prov = io::read_trade(table).provenance;
   std::vector<std::pair<std::string, std::string>> recorded = prov.depends_on;
   if (recorded.empty()) {  // a table from before depends_on: its resolved scene, if it has one
     if (prov.scene_text.empty()) return {"scene: not recorded in the table"};
@@ -124,7 +124,7 @@ analysis::TradeChoice choose_for_target(const TargetOptions& o, const std::strin
     for (const auto& d : differ) joined += (joined.empty() ? "" : "; ") + d;
     attributes.push_back({"target_trade_scene_differs", joined});
   }
-  if (ensemble && !analysis::read_trade_provenance(table).measured_realisations) {
+  if (ensemble && !io::read_trade(table).provenance.measured_realisations) {
     const std::string what = "--target-error: the realisation sweep of " + table +
                              " is the standard error sigma/sqrt(k) of per-packing values, which misses the bias "
                              "of the ensemble's estimator";
@@ -135,7 +135,7 @@ analysis::TradeChoice choose_for_target(const TargetOptions& o, const std::strin
     warn(what + " (--trade-anyway: used regardless)");
     attributes.push_back({"target_trade_realisations", "standard errors, no bias"});
   }
-  const analysis::TradeChoice c = analysis::choose_settings(analysis::read_trade(table), o.error, o.quantity, ensemble);
+  const analysis::TradeChoice c = analysis::choose_settings(io::read_trade(table).points, o.error, o.quantity, ensemble);
   std::string chosen, why;
   for (const auto& s : c.sets) chosen += (chosen.empty() ? "" : "; ") + s;
   for (const auto& w : c.why) why += (why.empty() ? "" : "\n") + w;

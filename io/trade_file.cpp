@@ -1,5 +1,7 @@
-#include "analysis/trade_file.h"
+#include "io/trade_file.h"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <sstream>
 
@@ -7,7 +9,7 @@
 #include "io/h5.h"
 #include "core/errors.h"
 
-namespace granwave::analysis {
+namespace granwave::io {
 
 namespace {
 
@@ -28,7 +30,38 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
+TradeProvenance read_provenance(const h5::File& f) {
+  const std::string& path = f.path();
+  TradeProvenance p;
+  auto text = [&](const char* name) { return f.has_attr("/", name) ? f.read_attr_string("/", name) : std::string(); };
+  p.scene_text = text("scene");
+  p.scene_name = text("scene_name");
+  p.command = text("command");
+  if (f.has_attr("/", "seed")) p.seed = f.read_attr_integer("/", "seed", 0, std::numeric_limits<long>::max());
+  if (f.has_attr("/", "quick")) p.quick = f.read_attr_integer("/", "quick", 0, 1) != 0;
+  if (f.has_attr("/", "load_average_start")) p.load_start = f.read_attr_double("/", "load_average_start");
+  if (f.has_attr("/", "load_average_end")) p.load_end = f.read_attr_double("/", "load_average_end");
+  p.measured_realisations = f.exists("/realizations/stated_W");
+  std::stringstream lines(text("depends_on"));
+  std::string line;
+  while (std::getline(lines, line)) {
+    const auto eq = line.find(" = ");
+    if (eq == std::string::npos) throw InputError(path + ": root attribute depends_on: '" + line + "' is not 'key = value'");
+    p.depends_on.emplace_back(line.substr(0, eq), line.substr(eq + 3));
+  }
+  return p;
+}
+
 }  // namespace
+
+double TradeError::of(const std::string& quantity) const {
+  if (quantity == "W") return width_slope;
+  if (quantity == "profile") return profile;
+  if (quantity == "arrival")
+    return std::isfinite(a_time) && std::isfinite(b_time) ? std::max(a_time, b_time) : std::numeric_limits<double>::quiet_NaN();
+  if (quantity == "speed") return speed;
+  throw InputError("--quantity '" + quantity + "': one of W, profile, arrival, speed");
+}
 
 void write_trade(const std::string& path, const std::vector<TradePoint>& points, const TradeProvenance& prov) {
   h5::File f = h5::File::create(path);
@@ -99,35 +132,12 @@ void write_trade(const std::string& path, const std::vector<TradePoint>& points,
   f.commit();
 }
 
-TradeProvenance read_trade_provenance(const std::string& path) {
+TradeTable read_trade(const std::string& path) {
   const h5::File f = h5::File::open(path);
   if (!f.has_attr("/", "layout") || f.read_attr_string("/", "layout") != "granwave trade")
     throw InputError(path + ": not a trade.h5 of granwave trade (root attribute layout)");
-  TradeProvenance p;
-  auto text = [&](const char* name) { return f.has_attr("/", name) ? f.read_attr_string("/", name) : std::string(); };
-  p.scene_text = text("scene");
-  p.scene_name = text("scene_name");
-  p.command = text("command");
-  if (f.has_attr("/", "seed")) p.seed = f.read_attr_integer("/", "seed", 0, std::numeric_limits<long>::max());
-  if (f.has_attr("/", "quick")) p.quick = f.read_attr_integer("/", "quick", 0, 1) != 0;
-  if (f.has_attr("/", "load_average_start")) p.load_start = f.read_attr_double("/", "load_average_start");
-  if (f.has_attr("/", "load_average_end")) p.load_end = f.read_attr_double("/", "load_average_end");
-  p.measured_realisations = f.exists("/realizations/stated_W");
-  std::stringstream lines(text("depends_on"));
-  std::string line;
-  while (std::getline(lines, line)) {
-    const auto eq = line.find(" = ");
-    if (eq == std::string::npos) throw InputError(path + ": root attribute depends_on: '" + line + "' is not 'key = value'");
-    p.depends_on.emplace_back(line.substr(0, eq), line.substr(eq + 3));
-  }
-  return p;
-}
-
-std::vector<TradePoint> read_trade(const std::string& path) {
-  const h5::File f = h5::File::open(path);
-  if (!f.has_attr("/", "layout") || f.read_attr_string("/", "layout") != "granwave trade")
-    throw InputError(path + ": not a trade.h5 of granwave trade (root attribute layout)");
-  std::vector<TradePoint> out;
+  TradeTable table{read_provenance(f), {}};
+  std::vector<TradePoint>& out = table.points;
   for (const auto& knob : kKnobs) {
     const std::string g = "/" + knob;
     if (!f.exists(g)) continue;
@@ -168,7 +178,7 @@ std::vector<TradePoint> read_trade(const std::string& path) {
     }
   }
   if (out.empty()) throw InputError(path + ": no knob in the trade file");
-  return out;
+  return table;
 }
 
-}  // namespace granwave::analysis
+}  // namespace granwave::io

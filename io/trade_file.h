@@ -16,9 +16,37 @@
 #include <utility>
 #include <vector>
 
-#include "analysis/trade.h"
+namespace granwave::io {
 
-namespace granwave::analysis {
+/// The errors of a trade point, each relative to the reference's value [-]; NaN where the point or
+/// the reference has no such quantity (a static run has no transient; probes at other places).
+struct TradeError {
+  double width_slope = 0.0;  ///< |W/y − ref| / ref
+  double profile = 0.0;      ///< ‖σ_yy − ref‖₂ / ‖ref‖₂ below the force, the reference interpolated
+                             ///< (bilinear, in metres) at the point's cells inside its rows
+  double a_time = 0.0;       ///< max over probes |t_A − ref| / ref
+  double b_time = 0.0;       ///< max over probes |t_B − ref| / ref
+  double speed = 0.0;        ///< |c − ref| / ref
+  std::vector<double> a_time_s, b_time_s;  ///< [s] t − ref per probe (NaN if either has none)
+  /// The error in a quantity by its name: "W" (W/y), "profile", "arrival" (the larger of A and B),
+  /// "speed". InputError for another name.
+  double of(const std::string& quantity) const;
+};
+
+/// One measured point of a knob.
+struct TradePoint {
+  std::string knob;       ///< "dt_safety", "tolerances", "method", "every", "cell", "realizations", "N"
+  std::string value;      ///< the setting, as its --set text (or the count)
+  std::vector<std::string> sets;  ///< the scene overrides that make it ("key=value")
+  double cost_s = 0.0;    ///< wall time of the point [s] (run; with preparation where the knob changes the packing)
+  double cpu_s = 0.0;     ///< CPU time of the same, all threads [s]
+  double steps = 0.0;     ///< timesteps of the run(s) [-]
+  TradeError error;
+  TradeError stated;      ///< realizations only: the groups' own stated standard errors
+  bool failed = false;    ///< unstable or refused (error infinite)
+  std::string note;
+};
+
 
 /// What a trade.h5 says besides its points.
 struct TradeProvenance {
@@ -34,11 +62,15 @@ struct TradeProvenance {
   bool measured_realisations = false;
 };
 
+/// A trade.h5 read whole.
+struct TradeTable {
+  TradeProvenance provenance;  ///< how it was made (scene_text empty if it does not record it)
+  std::vector<TradePoint> points;
+};
+
 /// Writes `path` (under a temporary name, renamed when complete).
 void write_trade(const std::string& path, const std::vector<TradePoint>& points, const TradeProvenance& prov);
-/// Reads the points of a trade.h5; InputError naming the file if it is not one.
-std::vector<TradePoint> read_trade(const std::string& path);
-/// Reads what a trade.h5 says about how it was made (scene_text empty if it does not record it).
-TradeProvenance read_trade_provenance(const std::string& path);
+/// Reads a trade.h5; InputError naming the file if it is not one or holds no knob.
+TradeTable read_trade(const std::string& path);
 
-}  // namespace granwave::analysis
+}  // namespace granwave::io

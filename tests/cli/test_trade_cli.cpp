@@ -11,7 +11,7 @@
 #include <string>
 
 #include "analysis/analysis.h"
-#include "analysis/trade_file.h"
+#include "io/trade_file.h"
 #include "io/h5.h"
 #include "../scratch_dir.h"
 
@@ -47,13 +47,13 @@ TEST(TradeCli, TargetErrorReachesTheTargetWithLessWorkThanTheDefaults) {
   ASSERT_EQ(run_granwave(dir, "trade " + scene + " --quick --no-plot --quiet --out " + (dir / "trade").string(), one).code, 0);
   const std::string table = (dir / "trade" / "trade.h5").string();
   ASSERT_TRUE(fs::exists(dir / "trade" / "trade.md"));
-  const auto points = granwave::analysis::read_trade(table);
+  const auto points = granwave::io::read_trade(table).points;
   for (const char* knob : {"dt_safety", "tolerances", "method", "every", "cell", "realizations", "N"})
     EXPECT_TRUE(std::any_of(points.begin(), points.end(), [&](const auto& p) { return p.knob == knob; })) << knob;
   // A rerun finds every point measured and runs nothing again: the same costs to the bit (a new
   // run would have its own wall time).
   ASSERT_EQ(run_granwave(dir, "trade " + scene + " --quick --no-plot --quiet --out " + (dir / "trade").string(), one).code, 0);
-  const auto again = granwave::analysis::read_trade(table);
+  const auto again = granwave::io::read_trade(table).points;
   ASSERT_EQ(again.size(), points.size());
   for (std::size_t k = 0; k < points.size(); ++k) {
     EXPECT_EQ(again[k].cost_s, points[k].cost_s) << points[k].knob << " " << points[k].value;
