@@ -16,7 +16,7 @@
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "granwave_version.h"
-#include "io/h5.h"
+#include "io/elastic_file.h"
 #include "io/text_file.h"
 #include "core/errors.h"
 
@@ -129,35 +129,6 @@ void write_csv(const fs::path& path, const elastic::StressProfile& r, const std:
   f.commit();
 }
 
-void write_h5(const fs::path& path, const elastic::StressProfile& r, const ElasticProblem& p,
-              const std::string& problem, const std::string& walls, const std::string& params) {
-  h5::File f = h5::File::create(path.string());
-  const std::size_t nd = r.depth.size(), nx = r.x.size();
-  f.write("/x", r.x, "l", "horizontal position from the force (periodic, period = width)");
-  f.write("/d", r.depth, "l", "depth below the force, d = -y (negative above the force)");
-  const std::string per = "per unit applied force, compression positive; rows are depths d, columns x";
-  f.write_matrix("/sigma_xx", r.sigma_xx, nd, nx, "1/l", "elastic sigma_xx " + per);
-  f.write_matrix("/sigma_yy", r.sigma_yy, nd, nx, "1/l", "elastic sigma_yy " + per);
-  f.write_matrix("/sigma_xy", r.sigma_xy, nd, nx, "1/l", "elastic sigma_xy " + per);
-  f.attr("/", "description",
-         std::string("granwave elastic: linear isotropic plane-strain elasticity, periodic in x, exact per "
-                     "Fourier mode; response to a downward unit force spread as a Gaussian of standard "
-                     "deviation load_width"));
-  f.attr("/", "parameters", params + " modes=" + std::to_string(r.modes));
-  f.attr("/", "problem", problem);
-  f.attr("/", "walls", walls);
-  f.attr("/", "height", p.height);
-  f.attr("/", "width", p.width);
-  f.attr("/", "nu", p.nu);
-  f.attr("/", "load_width", p.load_width);
-  f.attr("/", "force_height", p.resolved_force_height());
-  f.attr("/", "modes", long(r.modes));
-  f.attr("/", "length_unit", std::string("l (coarse-graining cell side)"));
-  f.attr("/", "granwave_version", std::string(GRANWAVE_VERSION));
-  f.attr("/", "git_hash", std::string(GRANWAVE_GIT_HASH));
-  f.commit();
-}
-
 void run(const ElasticOptions& o, bool force_height_given) {
   const ElasticProblem p = resolve(o, force_height_given);
   check_out_folder(o.out, "--out " + o.out, false);  // before the solve
@@ -171,7 +142,9 @@ void run(const ElasticOptions& o, bool force_height_given) {
   check_out_folder(o.out, "--out " + o.out);
   // Each under a temporary name until complete.
   write_csv(dir / "elastic.csv", r, params);
-  write_h5(dir / "elastic.h5", r, p, o.problem, o.walls, params);
+  io::write_elastic((dir / "elastic.h5").string(),
+                    {r.x, r.depth, r.sigma_xx, r.sigma_yy, r.sigma_xy, params + " modes=" + std::to_string(r.modes),
+                     o.problem, o.walls, p.height, p.width, p.nu, p.load_width, p.resolved_force_height(), long(r.modes)});
 
   // Summary: FWHM/d at the deepest (up to three) depths below the force, and the least-squares
   // slope of W = a·d through them.

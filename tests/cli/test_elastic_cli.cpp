@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "../scratch_dir.h"
-#include "io/h5.h"
+#include "io/elastic_file.h"
 
 namespace granwave {
 namespace {
@@ -51,8 +51,9 @@ TEST(ElasticCli, EveryRowOfTheLayerCarriesTheUnitForce) {
       rows[v[1]].xy.push_back(v[4]);
     }
     ASSERT_EQ(rows.size(), 6u);  // depths 1 … H
-    const auto f = h5::File::open((out / "elastic.h5").string());
-    const auto h5_yy = f.read_doubles("/sigma_yy"), depth = f.read_doubles("/d");
+    const io::ElasticField f = io::read_elastic((out / "elastic.h5").string());
+    const auto& h5_yy = f.sigma_yy;
+    const auto& depth = f.depth;
     ASSERT_EQ(depth.size(), rows.size());
     std::size_t k = 0;
     for (const auto& [depth_l, row] : rows) {
