@@ -22,47 +22,20 @@
 /// Errors: the delete-one jackknife over realisations, θ_J = kθ − (k − 1)θ̄₍₋ᵢ₎ (bias-corrected),
 /// SE_J = √((k − 1)/k Σ(θ₍₋ᵢ₎ − θ̄₍₋ᵢ₎)²), so rows of one packing are resampled together (their
 /// noise is correlated). For one run (k = 1) the plain value with its fit error, no bias estimate.
-#include <limits>
 #include <string>
 #include <vector>
 
 #include "analysis/ensemble.h"
 #include "analysis/statics.h"
+#include "io/analysis_file.h"
 
 namespace granwave::analysis {
 
-/// One estimate of a property of the ensemble-mean response.
-struct Estimate {
-  static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-  double value = nan;  ///< jackknife bias-corrected (k ≥ 2), else the plain value
-  double error = nan;  ///< standard error: the jackknife's (k ≥ 2), else the fit's
-  double plain = nan;  ///< the statistic of the mean of all k realisations
-  double bias = nan;   ///< the jackknife's bias estimate of `plain` (plain − value); NaN for k = 1
-  long realizations = 0;
-};
-
-/// The estimate from the first k of the realisations, for k = ⌈K/4⌉, ⌈K/2⌉ and K.
-struct ConvergencePoint {
-  long realizations = 0;
-  Estimate estimate;
-};
-
-/// What the analysis reports of the static response, with their errors.
-struct StaticEstimates {
-  std::string method;                    ///< "jackknife over realisations" or "fit (one run)"
-  long realizations = 0;
-  Estimate width_slope_below, width_slope_above;  ///< W/|y| [-]
-  std::vector<ConvergencePoint> width_convergence;  ///< W/|y| below at K/4, K/2, K
-  bool settled = true;                   ///< every point of width_convergence agrees with the last within 2 errors
-  std::vector<double> row_y;             ///< [l] the analysed rows (ascending)
-  std::vector<Estimate> row_width;       ///< [l] W(y) of each row
-  std::vector<Estimate> row_peak;        ///< [1/l] fitted peak of ±σ_yy·l/f of each row
-  std::vector<std::string> references;   ///< names of the elastic references (statics.references)
-  std::vector<Estimate> misfit_xx, misfit_yy, misfit_xy;  ///< [-] noise-free relative RMS, per reference
-  Estimate symmetry_xx, symmetry_yy, symmetry_xy;  ///< [-] up–down symmetry pooled over the mirrored rows, noise removed
-  Estimate wall_shear;                   ///< [1/l] fitted peak |σ_xy|·l/f on the row nearest the bottom wall
-  double wall_row_y = Estimate::nan;     ///< [l] that row
-};
+// Estimate, ConvergencePoint and StaticEstimates are plain data, the model of analysis.h5's
+// /estimates (io/analysis_file.h).
+using io::ConvergencePoint;
+using io::Estimate;
+using io::StaticEstimates;
 
 /// The estimates from the realisations' fields (k ≥ 1, in seed order; one run's field alone for
 /// `analyze`), on the cells common to all, for the rows and references of `mean_statics` (the
