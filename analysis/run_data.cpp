@@ -7,7 +7,6 @@
 #include <utility>
 
 #include "analysis/number_text.h"
-#include "io/h5.h"
 #include "probes/coarse_grain.h"
 #include "core/errors.h"
 

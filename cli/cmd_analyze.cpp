@@ -12,7 +12,7 @@
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "run/scene.h"
-#include "io/h5.h"
+#include "io/granwave_file.h"
 #include "core/errors.h"
 
 namespace granwave::cli {
@@ -45,7 +45,7 @@ void run_analyze(const AnalyzeOptions& o) {
   if (ec) throw InputError("--out " + dir + ": cannot create the folder: " + ec.message());
   lock_folder_for_process(dir, "analyze");
   // Every dataset once, the ones the analysis does not use too: a damaged run is refused whole.
-  const std::size_t verified = h5::File::open(o.input).verify_all_datasets();
+  const std::size_t verified = io::verify_checksums(o.input);
   const analysis::RunData run = analysis::read_run(o.input);
   // ν and the event rules come from the scene the run was made with (its root @scene), so the
   // offline events are judged by the rules the online detector used.

@@ -8,8 +8,8 @@
 #include "run/scene.h"
 #include "io/export_source.h"
 #include "io/grain_tables.h"
-#include "io/h5.h"
 #include "io/lammps.h"
+#include "io/run_file.h"
 #include "io/text_file.h"
 #include "io/xdmf.h"
 #include "core/errors.h"
@@ -83,9 +83,7 @@ void run_export(const ExportOptions& o) {
     if (kind == "packing") {
       src = io::read_packing_source(o.input);
     } else {
-      const auto f = h5::File::open(o.input);
-      if (!f.has_attr("/", "scene")) throw InputError(o.input + ": has no root attribute 'scene' (the run's scene)");
-      const Scene scene = parse_scene(f.read_attr_string("/", "scene"), o.input + " (attribute scene)");
+      const Scene scene = parse_scene(io::RunFile(o.input).attributes().scene_text, o.input + " (attribute scene)");
       src = io::read_run_source(o.input, scene.material, scene.run);
     }
     if (o.format == "lammps-data") io::write_lammps_data(out, src);

@@ -14,7 +14,7 @@
 
 #include "cli/commands.h"
 #include "cli/common.h"
-#include "io/h5.h"
+#include "io/granwave_file.h"
 #include "io/packing_io.h"
 #include "io/run_file.h"
 #include "core/errors.h"
@@ -71,10 +71,10 @@ void run_figures(const FiguresOptions& o) {
   // run's or packing's chunk zeroed with its checksum. Each an InputError naming the file, where
   // h5py would end the script in a traceback.
   for (const auto& in : o.inputs) {
-    const h5::File f = h5::File::open(in);
-    f.verify_all_datasets();
-    if (f.exists("/reference/x")) io::RunFile(in).reference();
-    else if (f.exists("/grains/x")) read_packing_h5(in);
+    io::verify_checksums(in);
+    const io::FileKind kind = io::file_kind(in);
+    if (kind == io::FileKind::run) io::RunFile(in).reference();
+    else if (kind == io::FileKind::packing) read_packing_h5(in);
   }
   std::string python = o.python;
   if (python.empty()) {

@@ -46,7 +46,7 @@
 #include "cli/stages.h"
 #include "cli/target_error.h"
 #include "io/folder_lock.h"
-#include "io/h5.h"
+#include "io/granwave_file.h"
 #include "probes/recorder.h"
 #include "core/errors.h"
 #include "core/interrupt.h"
@@ -155,8 +155,7 @@ Outcome process(const Realisation& r, bool quiet, Progress& bar, double at, doub
   std::string done;
   if (!fs::exists(run_path)) {
     if (fs::exists(packing_path)) {
-      const h5::File pk = h5::File::open(packing_path);
-      check_same_scene(packing_path, pk.read_attr_string("/", "scene"), r.scene);
+      check_same_scene(packing_path, io::read_provenance(packing_path).scene_text.value_or(""), r.scene);
       done += "packing resumed";
     } else {
       bar.update(at, r.label + ": prepare");

@@ -3,11 +3,14 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <tuple>
 
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "run/scene.h"
-#include "io/h5.h"
+#include "io/analysis_file.h"
+#include "io/granwave_file.h"
+#include "io/packing_io.h"
 #include "io/run_file.h"
 #include "core/errors.h"
 
@@ -23,8 +26,7 @@ void print_run(const std::string& path) {
   std::printf("%-22s %.6g s\n", "timestep", a.timestep);
   const double f = std::hypot(a.force_x, a.force_y);
   std::printf("%-22s %.6g N (f/<f> = %.6g, <f> = %.6g N)\n", "force", f, f / a.mean_force, a.mean_force);
-  if (run.file().has_attr("/", "static_solve_s"))
-    std::printf("%-22s %.3g s\n", "static solve", run.file().read_attr_double("/", "static_solve_s"));
+  if (std::isfinite(a.static_solve)) std::printf("%-22s %.3g s\n", "static solve", a.static_solve);
   if (run.has_probes()) {
     const io::ProbeSeries p = run.probes();
     if (!p.time.empty()) std::printf("%-22s %zu samples up to t = %.6g s\n", "probe series", p.time.size(), p.time.back());
@@ -40,19 +42,27 @@ void print_run(const std::string& path) {
 }
 
 // The headline results of an analysis.h5: the wave speeds and the width slopes.
-void print_analysis(const h5::File& f) {
-  for (const char* m : {"envelope", "correlation", "front"}) {
-    const std::string g = std::string("/waves/speed/") + m;
-    if (!f.exists(g + "/speed")) continue;
-    std::printf("%-22s %.4g +- %.2g m/s\n", (std::string("wave speed ") + m).c_str(), f.read_scalar(g + "/speed"),
-                f.exists(g + "/speed_error") ? f.read_scalar(g + "/speed_error") : std::nan(""));
-  }
-  for (const char* side : {"below", "above"}) {
-    const std::string d = std::string("/statics/width_slope_") + side;
-    if (!f.exists(d)) continue;
-    std::printf("%-22s %.4g +- %.2g\n", (std::string("W/|y| ") + side).c_str(), f.read_scalar(d),
-                f.exists(d + "_error") ? f.read_scalar(d + "_error") : std::nan(""));
-  }
+void print_analysis(const std::string& path) {
+  const io::AnalysisContent a = io::read_analysis_h5(path);
+  if (a.waves)
+    for (auto [m, s] : {std::pair{"envelope", &a.waves->envelope}, {"correlation", &a.waves->correlation},
+                        {"front", &a.waves->front}})
+      std::printf("%-22s %.4g +- %.2g m/s\n", (std::string("wave speed ") + m).c_str(), s->speed, s->speed_error);
+  const io::StaticsContent& s = a.statics;
+  for (auto [side, k, e] : {std::tuple{"below", s.width_slope_below, s.width_slope_below_error},
+                            {"above", s.width_slope_above, s.width_slope_above_error}})
+    std::printf("%-22s %.4g +- %.2g\n", (std::string("W/|y| ") + side).c_str(), k, e);
+}
+
+// The statistics of a packing.h5, with their units.
+void print_packing(const std::string& path) {
+  const PackingStats s = read_packing_h5(path).stats;
+  for (auto [name, v, unit] : {std::tuple{"phi", s.phi, "1"}, {"z", s.z, "1"}, {"z_all", s.z_all, "1"},
+                               {"rattlers", double(s.rattlers), "1"}, {"contacts", double(s.contacts), "1"},
+                               {"pressure", s.pressure, "N/m"}, {"mean_force", s.mean_force, "N"},
+                               {"max_residual_force", s.max_residual, "N"},
+                               {"max_residual_relative", s.max_residual_rel, "1"}, {"wall_seconds", s.wall_seconds, "s"}})
+    std::printf("%-22s %.6g %s\n", name, v, unit);
 }
 
 }  // namespace
@@ -68,27 +78,20 @@ void register_info(CLI::App& app) {
     const auto ext = std::filesystem::path(opts->input).extension().string();
     if (ext == ".h5") {
       if (!opts->sets.empty()) throw InputError("--set applies to a scene input, not to " + opts->input);
-      auto f = h5::File::open(opts->input);
-      bool granwave_file = f.has_attr("/", "granwave_version");
-      for (const char* g : {"/grains", "/reference", "/probes", "/events", "/waves", "/statics"}) granwave_file |= f.exists(g);
-      if (!granwave_file)
+      const io::FileKind kind = io::file_kind(opts->input);
+      const io::StoredProvenance p = io::read_provenance(opts->input);
+      if (kind == io::FileKind::other && !p.granwave_version)
         throw InputError(opts->input + ": an HDF5 file, but not one of granwave's: no granwave_version attribute and "
-                         "none of /grains (packing.h5), /reference, /probes (run.h5), /statics (analysis.h5)");
-      for (const char* a : {"granwave_version", "git_hash", "scene_name", "seed", "command"}) {
-        if (!f.has_attr("/", a)) continue;
-        if (std::string(a) == "seed")
-          std::printf("%-16s %.0f\n", a, f.read_attr_double("/", a));
-        else
-          std::printf("%-16s %s\n", a, f.read_attr_string("/", a).c_str());
+                         "none of /grains (packing.h5), /reference (run.h5), /statics (analysis.h5)");
+      for (auto [name, v] : {std::pair{"granwave_version", &p.granwave_version}, {"git_hash", &p.git_hash},
+                             {"scene_name", &p.scene_name}}) {
+        if (*v) std::printf("%-16s %s\n", name, (*v)->c_str());
       }
-      for (const char* s : {"phi", "z", "z_all", "rattlers", "contacts", "pressure", "mean_force",
-                            "max_residual_force", "max_residual_relative", "wall_seconds"}) {
-        const std::string name = std::string("/stats/") + s;
-        if (!f.exists(name)) continue;
-        std::printf("%-22s %.6g %s\n", s, f.read_scalar(name), (f.has_attr(name, "unit") ? f.read_attr_string(name, "unit") : std::string()).c_str());
-      }
-      if (f.exists("/probes") || f.exists("/events")) print_run(opts->input);
-      if (f.exists("/waves") || f.exists("/statics")) print_analysis(f);
+      if (p.seed) std::printf("%-16s %.0f\n", "seed", *p.seed);
+      if (p.command) std::printf("%-16s %s\n", "command", p.command->c_str());
+      if (kind == io::FileKind::packing) print_packing(opts->input);
+      if (kind == io::FileKind::run) print_run(opts->input);
+      if (kind == io::FileKind::analysis) print_analysis(opts->input);
       return;
     }
     Scene s = load_scene(opts->input, opts->sets);

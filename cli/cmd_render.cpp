@@ -26,7 +26,7 @@
 #include "analysis/run_data.h"
 #include "analysis/statics.h"
 #include "io/folder_lock.h"
-#include "io/h5.h"
+#include "io/granwave_file.h"
 #include "io/result_set.h"
 #include "io/text_file.h"
 #include "render/colormap.h"
@@ -356,7 +356,7 @@ void run_render(const RenderOptions& o) {
   const FileKind kind = detect_file_kind(input);
   std::vector<std::string> notes;
   // Every dataset once, those not drawn too: a damaged file is refused, not half drawn.
-  notes.push_back("checksums of all " + std::to_string(h5::File::open(input).verify_all_datasets()) + " datasets of " +
+  notes.push_back("checksums of all " + std::to_string(io::verify_checksums(input)) + " datasets of " +
                   input + " verified");
 
   std::optional<RunReader> run;
@@ -373,8 +373,7 @@ void run_render(const RenderOptions& o) {
   } else {
     if (want_frames)
       throw InputError(input + ": --frames and --movie need a run.h5 with snapshots; this is a packing.h5");
-    auto f = h5::File::open(input);
-    if (f.has_attr("/", "scene")) scene_text = f.read_attr_string("/", "scene");
+    scene_text = io::read_provenance(input).scene_text.value_or("");
   }
   const RenderSpec settings = render_settings(scene_text, input, o.common.sets, notes);
   const Size size = size_flag ? *size_flag : Size{settings.width, settings.height};

@@ -4,9 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <stdexcept>
 
 #include "run/scene.h"
-#include "io/h5.h"
+#include "io/analysis_file.h"
 #include "io/packing_io.h"
 #include "sim/prepare.h"
 #include "core/errors.h"
@@ -41,22 +42,21 @@ CellStats cell_stats(const Plan& plan, int p) {
   out.overlap = 0.0;
   out.hertz = plan.cells[p] > 0;
   for (int k = 0; k < plan.cells[p]; ++k) {
-    const std::string path = plan.cell_path(p, k);
-    const h5::File f = h5::File::open(path);
-    const std::size_t n = f.shape("/grains/x").at(0);
-    phi.push_back(f.read_scalar("/stats/phi"));
-    z.push_back(f.read_scalar("/stats/z"));
-    za.push_back(f.read_scalar("/stats/z_all"));
-    rf.push_back(f.read_scalar("/stats/rattlers") / static_cast<double>(n));
-    pr.push_back(f.read_scalar("/stats/pressure"));
-    const PackingContacts c = read_packing_contacts(path, n);
+    PackingContacts c;
+    const Packing pk = read_packing_h5(plan.cell_path(p, k), &c);
+    const std::size_t n = pk.grains.size();
+    phi.push_back(pk.stats.phi);
+    z.push_back(pk.stats.z);
+    za.push_back(pk.stats.z_all);
+    rf.push_back(static_cast<double>(pk.stats.rattlers) / static_cast<double>(n));
+    pr.push_back(pk.stats.pressure);
     const analysis::Backbone b = analysis::backbone(n, c.i, c.j, kBackboneMinContacts);
     zb.push_back(b.z), rb.push_back(b.removed_fraction);
     // The overlap prepare warns about (cli/cmd_prepare.cpp): w/R of ⟨f⟩ at the mean radius.
-    const std::vector<double> radius = f.read_doubles("/grains/radius");
+    const std::vector<double>& radius = pk.grains.radius;
     double r_mean = 0.0;
     for (double r : radius) r_mean += r / static_cast<double>(radius.size());
-    const double w_r = overlap_ratio(f.read_scalar("/stats/mean_force"), r_mean, scene.material);
+    const double w_r = overlap_ratio(pk.stats.mean_force, r_mean, scene.material);
     out.overlap = std::max(out.overlap, w_r);
     out.hertz = out.hertz && w_r <= hertz_warn_overlap;
   }
@@ -124,9 +124,14 @@ CaseResult case_result(const Plan& plan, const Case& c) {
 }
 
 double profile_difference(const std::string& a_h5, const std::string& b_h5, const std::string& component, double half) {
-  const h5::File fa = h5::File::open(a_h5), fb = h5::File::open(b_h5);
-  const auto xa = fa.read_doubles("/statics/x"), ya = fa.read_doubles("/statics/y"), sa = fa.read_doubles("/statics/" + component);
-  const auto xb = fb.read_doubles("/statics/x"), yb = fb.read_doubles("/statics/y"), sb = fb.read_doubles("/statics/" + component);
+  const io::StaticsContent fa = io::read_analysis_h5(a_h5).statics, fb = io::read_analysis_h5(b_h5).statics;
+  auto field = [&](const io::StaticsContent& s) -> const std::vector<double>& {
+    if (component == "sigma_xx") return s.sigma_xx;
+    if (component == "sigma_yy") return s.sigma_yy;
+    if (component == "sigma_xy") return s.sigma_xy;
+    throw std::logic_error("profile_difference: no stress component " + component);
+  };
+  const auto &xa = fa.x, &ya = fa.y, &xb = fb.x, &yb = fb.y, &sa = field(fa), &sb = field(fb);
   double num = 0, den = 0;
   for (std::size_t i = 0; i < ya.size(); ++i) {
     if (ya[i] >= 0) continue;  // below the force

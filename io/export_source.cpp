@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "io/h5.h"
+#include "io/granwave_file.h"
 #include "io/packing_io.h"
 #include "io/run_file.h"
 #include "core/errors.h"
@@ -11,12 +11,12 @@
 namespace granwave::io {
 
 std::string granwave_file_kind(const std::string& path) {
-  const auto f = h5::File::open(path);
-  if (f.exists("/grains/x")) return "packing";
-  if (f.exists("/reference/x")) check_layout(f);  // a run of an earlier layout: say so first
-  if (f.exists("/reference/x") && f.exists("/static/ux")) return "run";
-  if (f.exists("/statics/sigma_yy")) return "analysis";
-  if (f.exists("/reference/x"))
+  const FileKind kind = file_kind(path);
+  if (kind == FileKind::packing) return "packing";
+  if (kind == FileKind::analysis) return "analysis";
+  // RunFile: a run of an earlier layout is refused by name first.
+  if (kind == FileKind::run && RunFile(path).has_static()) return "run";
+  if (kind == FileKind::run)
     throw InputError(path + ": a run file without its final state (/static): an interrupted or checkpoint file? "
                             "export the complete run.h5");
   throw InputError(path + ": neither a packing.h5 (/grains), a run.h5 (/reference, /static) nor an analysis.h5 (/statics)");
@@ -25,12 +25,12 @@ std::string granwave_file_kind(const std::string& path) {
 ExportSource read_packing_source(const std::string& path) {
   ExportSource s;
   s.path = path;
-  Packing pk = read_packing_h5(path);
+  PackingContacts c;
+  Packing pk = read_packing_h5(path, &c);
   s.grains = std::move(pk.grains);
   s.box = pk.box;
   if (!pk.material) throw InputError(path + ": stores no material (shear_modulus_Pa, poisson_ratio, density_kg_m3)");
   s.material = *pk.material;
-  PackingContacts c = read_packing_contacts(path, s.grains.size());
   s.ci = std::move(c.i);
   s.cj = std::move(c.j);
   s.fn = std::move(c.fn);

@@ -150,23 +150,7 @@ void check_overlaps(const Packing& pk, const std::function<std::string(std::size
 
 }  // namespace
 
-PackingContacts read_packing_contacts(const std::string& path, std::size_t grains) {
-  const auto f = h5::File::open(path);
-  PackingContacts c;
-  c.i = f.read_ints("/contacts/i");
-  c.j = f.read_ints("/contacts/j");
-  c.fn = f.read_doubles("/contacts/fn");
-  if (c.j.size() != c.i.size() || c.fn.size() != c.i.size())
-    throw InputError(path + ": /contacts/i, j, fn differ in length (" + std::to_string(c.i.size()) + ", " +
-                     std::to_string(c.j.size()) + ", " + std::to_string(c.fn.size()) + ")");
-  for (std::size_t k = 0; k < c.i.size(); ++k)
-    if (c.i[k] < 0 || c.j[k] < 0 || static_cast<std::size_t>(std::max(c.i[k], c.j[k])) >= grains)
-      throw InputError(path + ": /contacts row " + std::to_string(k) + " joins grains " + std::to_string(c.i[k]) + " and " +
-                       std::to_string(c.j[k]) + ", but there are " + std::to_string(grains));
-  return c;
-}
-
-Packing read_packing_h5(const std::string& path) {
+Packing read_packing_h5(const std::string& path, PackingContacts* contacts) {
   auto f = h5::File::open(path);
   if (!f.exists("/grains/x") && f.exists("/probes"))
     throw InputError(path + ": this is a run file (run.h5), not a packing; pass the packing.h5 it was run on");
@@ -213,6 +197,7 @@ Packing read_packing_h5(const std::string& path) {
   pk.stats.max_torque_residual_rel = scalar("/stats/max_torque_residual_relative");
   pk.stats.friction = scalar("/stats/preparation_friction");
   pk.stats.sliding_fraction = scalar("/stats/sliding_fraction");
+  pk.stats.wall_seconds = scalar("/stats/wall_seconds");
   if (f.exists("/contacts/ft")) {
     const std::vector<double> ft = f.read_doubles("/contacts/ft");
     if (std::any_of(ft.begin(), ft.end(), [](double v) { return v != 0.0; })) {
@@ -244,6 +229,19 @@ Packing read_packing_h5(const std::string& path) {
       throw InputError(path + ": grain " + std::to_string(a) +
                        " has a non-finite position or a radius [m] or mass [kg] that is not finite and > 0");
   check_overlaps(pk, [&](std::size_t a) { return path + ": grain " + std::to_string(a); });
+  if (contacts) {
+    PackingContacts& c = *contacts;
+    c.i = f.read_ints("/contacts/i");
+    c.j = f.read_ints("/contacts/j");
+    c.fn = f.read_doubles("/contacts/fn");
+    if (c.j.size() != c.i.size() || c.fn.size() != c.i.size())
+      throw InputError(path + ": /contacts/i, j, fn differ in length (" + std::to_string(c.i.size()) + ", " +
+                       std::to_string(c.j.size()) + ", " + std::to_string(c.fn.size()) + ")");
+    for (std::size_t k = 0; k < c.i.size(); ++k)
+      if (c.i[k] < 0 || c.j[k] < 0 || static_cast<std::size_t>(std::max(c.i[k], c.j[k])) >= n)
+        throw InputError(path + ": /contacts row " + std::to_string(k) + " joins grains " + std::to_string(c.i[k]) +
+                         " and " + std::to_string(c.j[k]) + ", but there are " + std::to_string(n));
+  }
   return pk;
 }
 

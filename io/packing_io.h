@@ -28,17 +28,15 @@ void write_provenance(h5::File& f, const Provenance& p);
 /// reference state), stats. The material's density sets nothing here: masses are stored.
 void write_packing_h5(const std::string& path, const Packing& packing, const Material& material,
                       const Provenance& provenance);
-/// Reads a packing written by write_packing_h5; throws InputError naming what is missing.
-Packing read_packing_h5(const std::string& path);
-
 /// The contacts of a packing.h5's reference state (/contacts): grain indices i < j, normal force.
 struct PackingContacts {
   std::vector<int> i, j;
   std::vector<double> fn;  ///< [N]
 };
-/// Reads /contacts/{i, j, fn} of a packing.h5 of `grains` grains; InputError naming the file if
-/// their lengths differ or a row names a grain that does not exist.
-PackingContacts read_packing_contacts(const std::string& path, std::size_t grains);
+/// Reads a packing written by write_packing_h5; throws InputError naming what is missing. With
+/// `contacts`, also /contacts/{i, j, fn}: InputError naming the file if their lengths differ or a
+/// row names a grain that does not exist.
+Packing read_packing_h5(const std::string& path, PackingContacts* contacts = nullptr);
 
 /// CSV: first line `# box Lx=<m> Ly=<m>` (free text may follow), header `x,y,radius[,is_wall]`,
 /// one grain per line in metres in [0,Lx)×[0,Ly). `is_wall=1` marks frozen wall grains (y then

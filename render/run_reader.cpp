@@ -5,15 +5,16 @@
 #include <filesystem>
 #include <limits>
 
+#include "io/granwave_file.h"
 #include "io/packing_io.h"
 #include "core/errors.h"
 
 namespace granwave::render {
 
 FileKind detect_file_kind(const std::string& path) {
-  auto f = h5::File::open(path);  // InputError: missing, or not HDF5
-  if (f.exists("/grains/x")) return FileKind::packing;
-  if (f.exists("/reference/x")) return FileKind::run;
+  const io::FileKind kind = io::file_kind(path);  // InputError: missing, or not HDF5
+  if (kind == io::FileKind::packing) return FileKind::packing;
+  if (kind == io::FileKind::run) return FileKind::run;
   throw InputError(path + ": not a granwave packing.h5 (no /grains) or run.h5 (no /reference)");
 }
 
@@ -45,8 +46,9 @@ StressComponent parse_component(const std::string& name) {
 }
 
 Packing2D read_packing_picture(const std::string& path) {
-  if (!h5::File::open(path).exists("/grains/x")) throw InputError(path + ": not a packing.h5 (no /grains/x)");
-  const Packing pk = read_packing_h5(path);  // io/packing_io: the one reader of packing.h5
+  if (io::file_kind(path) != io::FileKind::packing) throw InputError(path + ": not a packing.h5 (no /grains/x)");
+  PackingContacts c;
+  const Packing pk = read_packing_h5(path, &c);  // io/packing_io: the one reader of packing.h5
   const Grains& g = pk.grains;
   Packing2D p;
   p.x = g.x;
@@ -57,7 +59,6 @@ Packing2D read_packing_picture(const std::string& path) {
   p.ly = pk.box.ly;
   if (!(p.lx > 0) || !(p.ly > 0)) throw InputError(path + ": /box must hold two positive lengths [Lx, Ly]");
   p.periodic_x = true;
-  const PackingContacts c = read_packing_contacts(path, g.size());
   p.contacts.resize(c.i.size());
   for (std::size_t k = 0; k < c.i.size(); ++k)
     p.contacts[k] = {static_cast<std::size_t>(c.i[k]), static_cast<std::size_t>(c.j[k]), c.fn[k]};

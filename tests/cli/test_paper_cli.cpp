@@ -183,11 +183,11 @@ void z_is_compared_over_all_mobile_grains(const fs::path& out) {
   EXPECT_NE(report.find("fewer than 3 = d + 1 force-bearing contacts"), std::string::npos);
   for (int k = 0; k < 2; ++k) {
     const std::string cell = (out / ("cells/p2e3/seed_" + std::to_string(1 + k)) / "packing.h5").string();
-    const auto f = granwave::h5::File::open(cell);
-    const std::size_t n = f.shape("/grains/x").at(0);
-    const auto contacts = granwave::read_packing_contacts(cell, n);
-    EXPECT_NEAR(granwave::analysis::backbone(n, contacts.i, contacts.j, 2).z, f.read_scalar("/stats/z"), 1e-12);
-    EXPECT_NEAR(granwave::analysis::backbone(n, contacts.i, contacts.j, 0).z, f.read_scalar("/stats/z_all"), 1e-12);
+    granwave::PackingContacts contacts;
+    const granwave::Packing pk = granwave::read_packing_h5(cell, &contacts);
+    const std::size_t n = pk.grains.size();
+    EXPECT_NEAR(granwave::analysis::backbone(n, contacts.i, contacts.j, 2).z, pk.stats.z, 1e-12);
+    EXPECT_NEAR(granwave::analysis::backbone(n, contacts.i, contacts.j, 0).z, pk.stats.z_all, 1e-12);
   }
 }
 
