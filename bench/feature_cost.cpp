@@ -53,8 +53,8 @@
 #include "analysis/options.h"
 #include "run/scene.h"
 #include "cli/stages.h"
-#include "io/h5.h"
 #include "io/packing_io.h"
+#include "io/run_file.h"
 #include "probes/events.h"
 #include "probes/response_stress.h"
 #include "sim/prepare.h"
@@ -125,24 +125,15 @@ Result run_once(const Setup& s, const Config& c) {
   std::vector<probes::OnlineEventDetector> detectors;
   if (c.events)
     for (const auto& ctx : s.contexts) detectors.emplace_back(ctx, s.rules);
-  const std::string path = s.work + "/feature_cost.h5";
-  h5::File f = h5::File::create(path);
-  const std::size_t np = s.probes.size(), cells = s.grid.size();
-  std::unique_ptr<h5::Table> t_time, t_step, t_ke, t_xx, t_yy, t_xy, s_time, s_xx, s_yy, s_xy;
-  if (c.probes) {
-    t_time = std::make_unique<h5::Table>(f, "/probes/time", 1, "s", "sample time");
-    t_step = std::make_unique<h5::Table>(f, "/probes/step", 1, "1", "step");
-    t_ke = std::make_unique<h5::Table>(f, "/probes/kinetic_energy", 1, "J", "kinetic energy");
-    t_xx = std::make_unique<h5::Table>(f, "/probes/sigma_xx", np, "N/m", "response xx");
-    t_yy = std::make_unique<h5::Table>(f, "/probes/sigma_yy", np, "N/m", "response yy");
-    t_xy = std::make_unique<h5::Table>(f, "/probes/sigma_xy", np, "N/m", "response xy");
-  }
-  if (c.snapshots) {
-    s_time = std::make_unique<h5::Table>(f, "/snapshots/time", 1, "s", "snapshot time");
-    s_xx = std::make_unique<h5::Table>(f, "/snapshots/sigma_xx", cells, "N/m", "field xx", 4);
-    s_yy = std::make_unique<h5::Table>(f, "/snapshots/sigma_yy", cells, "N/m", "field yy", 4);
-    s_xy = std::make_unique<h5::Table>(f, "/snapshots/sigma_xy", cells, "N/m", "field xy", 4);
-  }
+  // The run file as the recorder writes it (io/run_file.h), with the series this configuration records.
+  const std::size_t np = s.probes.size();
+  const Grains& g = s.packing.grains;
+  const probes::CellGrid& cg = s.grid;
+  std::vector<double> position;
+  for (const auto& p : s.probes) position.push_back(p[0].ix), position.push_back(p[0].iy);
+  io::RunWriter f(s.work + "/feature_cost.h5", {g.x, g.y, g.radius, g.is_wall, {}, {}, {}},
+                  {cg.cell, cg.x0, cg.y0, cg.ix_min, cg.iy_min, cg.nx, cg.ny, s.packing.box.lx, s.packing.box.ly},
+                  c.probes ? position : std::vector<double>{}, nullptr, {c.probes ? np : 0, c.snapshots, false});
   e.set_point_force(s.force);
   e.compute_forces();
   const int every = s.scene.probes.every;
@@ -157,27 +148,18 @@ Result run_once(const Setup& s, const Config& c) {
     e.step();
     if (c.snapshots && k % snap == 0 && e.time() <= s.scene.probes.snapshot_until) {
       const auto fld = stress->field(e);
-      const double t = e.time();
-      s_time->append(&t);
-      s_xx->append(fld.xx);
-      s_yy->append(fld.yy);
-      s_xy->append(fld.xy);
+      f.snapshot(e.time(), k, {fld.xx, fld.yy, fld.xy});
       ++r.snapshots;
     }
     if (k % every != 0) continue;
     if (c.probes) {
-      const double t = e.time(), step = static_cast<double>(k), ke = e.kinetic_energy();
-      t_time->append(&t);
-      t_step->append(&step);
-      t_ke->append(&ke);
+      const double t = e.time(), ke = e.kinetic_energy();
       const auto& v = stress->probes(e);
       for (std::size_t p = 0; p < np; ++p) {
         xx[p] = v[p].xx, yy[p] = v[p].yy, xy[p] = v[p].xy;
         if (c.events) guard += static_cast<double>(detectors[p].push(t, v[p].yy).size());
       }
-      t_xx->append(xx);
-      t_yy->append(yy);
-      t_xy->append(xy);
+      f.sample(t, k, ke, xx, yy, xy);
       r.walked = static_cast<long>(stress->walked());
       ++r.samples;
     }
@@ -194,13 +176,7 @@ Result run_once(const Setup& s, const Config& c) {
   {
     probes::ResponseStress final_stress(s.grid, {}, e);
     const auto fld = final_stress.field(e);
-    f.write_matrix("/static/sigma_xx", fld.xx, s.grid.ny, s.grid.nx, "N/m", "final field xx");
-    f.write_matrix("/static/sigma_yy", fld.yy, s.grid.ny, s.grid.nx, "N/m", "final field yy");
-    f.write_matrix("/static/sigma_xy", fld.xy, s.grid.ny, s.grid.nx, "N/m", "final field xy");
-    f.write("/static/ux", e.ux, "m", "final displacement x");
-    f.write("/static/uy", e.uy, "m", "final displacement y");
-    f.write("/static/dfn", e.normal_force_change(), "N", "normal force change per pair");
-    f.write("/static/dft", e.tangential_force(), "N", "tangential force per pair");
+    f.write_static({fld.xx, fld.yy, fld.xy}, e.ux, e.uy, e.normal_force_change(), e.tangential_force());
     f.flush();
   }
   r.output_seconds = cpu_seconds() - c1;
