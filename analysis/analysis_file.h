@@ -1,6 +1,6 @@
 #pragma once
-/// analysis.h5 (the arrays, each dataset with `units` and `description`), and the three files of an
-/// analysis together.
+/// The files of an analysis together: analysis.h5 (its content filled here, written by
+/// io/analysis_file.h), summary.json and report.md.
 #include <string>
 #include <vector>
 
