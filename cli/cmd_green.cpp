@@ -43,7 +43,8 @@
 #include "cli/common.h"
 #include "cli/progress.h"
 #include "run/scene.h"
-#include "cli/stages.h"
+#include "cli/job_split.h"
+#include "run/stages.h"
 #include "cli/target_error.h"
 #include "io/folder_lock.h"
 #include "io/h5.h"
@@ -166,7 +167,7 @@ Outcome process(const Realisation& r, bool quiet, Progress& bar, double at, doub
     bar.update(at + 0.2 * share, r.label + ": run");  // a run usually takes a few times its preparation
     RunFlags flags;  // an interrupted run goes on from its resume file (the bits of an uninterrupted one)
     try {
-      const bool resumable = r.scene.run.method != "static" && r.scene.run.method != "linear";
+      const bool resumable = r.scene.run.method != RunMethod::static_solve && r.scene.run.method != RunMethod::linear;
       flags.resume = resumable && !RunRecorder::resume_source(r.dir).empty();
     } catch (const InputError&) {  // none, or unreadable: the run starts afresh and replaces it
     }

@@ -30,7 +30,7 @@
 #include "cli/common.h"
 #include "cli/progress.h"
 #include "run/scene.h"
-#include "cli/stages.h"
+#include "run/stages.h"
 #include "cli/target_error.h"
 #include "io/text_file.h"
 #include "core/errors.h"

@@ -26,7 +26,6 @@
 namespace granwave::cli {
 
 namespace {
-std::string g_command;
 
 /// Why n is not a thread count, or "" if it is one: more threads than 4 x the cores only wait on
 /// each other (spinning OpenMP barriers then take seconds each, which looks like a hang).
@@ -191,16 +190,6 @@ void run_processes(const std::vector<ProcessTask>& tasks, int jobs, const Proces
     }
   }
   if (stopping) throw Interrupted();
-}
-
-std::string command_line() { return g_command; }
-
-void remember_command_line(int argc, char** argv) {
-  g_command.clear();
-  for (int i = 0; i < argc; ++i) {
-    if (i) g_command += ' ';
-    g_command += argv[i];
-  }
 }
 
 }  // namespace granwave::cli

@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/command_line.h"
 #include "run/scene.h"
 
 namespace granwave::cli {
@@ -73,9 +74,5 @@ struct ProcessEvents {
 /// (core/interrupt.h) nothing more starts, the running ones get SIGTERM, and once they have all
 /// ended it throws Interrupted. std::runtime_error if a process cannot be started.
 void run_processes(const std::vector<ProcessTask>& tasks, int jobs, const ProcessEvents& on = {});
-
-/// The command line, for provenance.
-std::string command_line();
-void remember_command_line(int argc, char** argv);
 
 }  // namespace granwave::cli

@@ -79,7 +79,7 @@ std::vector<std::pair<std::string, std::string>> trade_dependencies(const Scene&
       {"packing.tile_x", toml(s.packing.tile_x)},
       {"packing.tile_y", toml(s.packing.tile_y)},
       {"run.friction", toml(s.run.friction)},
-      {"run.method", toml(s.run.method)},
+      {"run.method", toml(std::string(run_method_name(s.run.method)))},
   };
 }
 

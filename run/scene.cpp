@@ -6,9 +6,11 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <iterator>
 #include <set>
 #include <sstream>
 #include <toml++/toml.h>
+#include <utility>
 #include <variant>
 
 #include "core/errors.h"
@@ -20,7 +22,7 @@ namespace {
 /// One declaration holds a key's name, where it lives, its unit, range and help (STYLE).
 struct Key {
   std::string name;  // dotted path, e.g. "packing.pressure"
-  std::variant<double*, int*, bool*, std::string*, std::uint64_t*> target;
+  std::variant<double*, int*, bool*, std::string*, std::uint64_t*, RunMethod*> target;
   std::string unit;
   std::string help;
   double min = -std::numeric_limits<double>::infinity();
@@ -28,6 +30,11 @@ struct Key {
   bool min_exclusive = false;
   bool max_exclusive = false;
 };
+
+/// The words of key run.method, in the order of the message that lists them.
+constexpr std::pair<const char*, RunMethod> run_methods[] = {
+    {"dynamic", RunMethod::dynamic}, {"static", RunMethod::static_solve}, {"hybrid", RunMethod::hybrid},
+    {"linear", RunMethod::linear}};
 
 std::vector<Key> keys_of(Scene& s) {
   auto pos = [](Key k) {
@@ -180,6 +187,15 @@ void assign(const Key& k, const toml::node& node, const std::string& at) {
           auto b = node.value_exact<bool>();
           if (!b) fail("expected true or false");
           *p = *b;
+        } else if constexpr (std::is_same_v<T, RunMethod>) {
+          auto s = node.value_exact<std::string>();
+          if (!s) fail("expected a string");
+          const auto* m = std::find_if(std::begin(run_methods), std::end(run_methods),
+                                       [&](const auto& w) { return *s == w.first; });
+          if (m == std::end(run_methods))
+            throw InputError(at + ": key '" + k.name + "' must be \"dynamic\", \"static\", \"hybrid\" or \"linear\", got \"" +
+                             *s + "\"");
+          *p = m->second;
         } else {
           auto s = node.value_exact<std::string>();
           if (!s) fail("expected a string");
@@ -251,8 +267,6 @@ void validate(const Scene& s, const std::string& origin) {
     bad("key 'packing.protocol' must be \"quench\" or \"shake\", got \"" + s.packing.protocol + "\"");
   if (s.packing.protocol == "shake" && s.packing.friction > 0.0)
     bad("key 'packing.protocol': \"shake\" is a frictionless preparation; with 'packing.friction' > 0 use \"quench\"");
-  if (s.run.method != "dynamic" && s.run.method != "static" && s.run.method != "hybrid" && s.run.method != "linear")
-    bad("key 'run.method' must be \"dynamic\", \"static\", \"hybrid\" or \"linear\", got \"" + s.run.method + "\"");
   // The name is a folder under outputs/: a portable file name that stays there ("..", "/", a
   // leading "-" read as an option by other tools, a leading "." hidden).
   const bool name_ok = !s.name.empty() && s.name.size() <= 100 && s.name[0] != '.' && s.name[0] != '-' &&
@@ -288,7 +302,8 @@ Scene parse_scene(const std::string& text, const std::string& origin, const std:
       if (c.name == key) k = &c;
     if (!k) throw InputError("--set '" + o + "': unknown key '" + key + "'" + did_you_mean(key, keys));
     // Bare words are taken as strings for string keys, so --set name=foo works.
-    if (std::holds_alternative<std::string*>(k->target) && (value.empty() || value.front() != '"'))
+    if ((std::holds_alternative<std::string*>(k->target) || std::holds_alternative<RunMethod*>(k->target)) &&
+        (value.empty() || value.front() != '"'))
       value = "\"" + value + "\"";
     try {
       const std::string snippet = "v = " + value;
@@ -338,6 +353,8 @@ std::string resolved_scene_toml(const Scene& scene) {
             o << (*p ? "true" : "false");
           else if constexpr (std::is_same_v<T, std::string>)
             o << toml::value<std::string>(*p);
+          else if constexpr (std::is_same_v<T, RunMethod>)
+            o << toml::value<std::string>(run_method_name(*p));
           else if constexpr (std::is_same_v<T, double>) {
             // Shortest text that reads back to the same double.
             std::string str;
@@ -366,13 +383,18 @@ std::vector<std::string> scene_differences(const Scene& was, const Scene& now, c
     std::string out;
     std::visit(
         [&](auto* p) {
-          for (int prec = 6; prec <= 17; ++prec) {
-            std::ostringstream o;
-            o.precision(prec);
-            o << *p;
-            out = o.str();
-            if constexpr (!std::is_same_v<std::remove_pointer_t<decltype(p)>, double>) break;
-            else if (std::strtod(out.c_str(), nullptr) == *p) break;
+          using T = std::remove_pointer_t<decltype(p)>;
+          if constexpr (std::is_same_v<T, RunMethod>) {
+            out = run_method_name(*p);
+          } else {
+            for (int prec = 6; prec <= 17; ++prec) {
+              std::ostringstream o;
+              o.precision(prec);
+              o << *p;
+              out = o.str();
+              if constexpr (!std::is_same_v<T, double>) break;
+              else if (std::strtod(out.c_str(), nullptr) == *p) break;
+            }
           }
         },
         k.target);
@@ -408,6 +430,12 @@ void check_set_sections(const std::vector<std::string>& overrides, const std::ve
                      key + "' does not change what it does (it was fixed when the file was made: rerun the stage "
                      "that uses it)");
   }
+}
+
+const char* run_method_name(RunMethod m) {
+  for (const auto& [word, method] : run_methods)
+    if (method == m) return word;
+  return "?";  // not reached: every method has its word
 }
 
 std::string scene_key_reference() {

@@ -47,5 +47,7 @@ void check_set_sections(const std::vector<std::string>& overrides, const std::ve
                         const std::string& command);
 /// One line per key: `key = default  # [unit] help` (for `--help` and the README).
 std::string scene_key_reference();
+/// The word of key run.method for `m` ("dynamic", "static", "hybrid", "linear").
+const char* run_method_name(RunMethod m);
 
 }  // namespace granwave

@@ -1,16 +1,20 @@
 #pragma once
 /// What a scene's `run` keys set (run/scene.h parses them; SI, with defaults).
-#include <string>
 
 namespace granwave {
 
+/// How a run reaches its final state (key run.method, named by the words in the comments).
+enum class RunMethod {
+  dynamic,       ///< "dynamic": the transient (nonlinear, damped) to equilibrium
+  static_solve,  ///< "static": the direct solve K u = f (linear, no transient)
+  hybrid,        ///< "hybrid": the transient, then the final state by the solve
+  linear,        ///< "linear": the linearised transient (K fixed, sim/linear_dynamics.h), then the
+                 ///< final state by the solve
+};
+
 /// The transient run (DESIGN §3): walls, friction, damping, the point force, stopping rules.
 struct RunSpec {
-  std::string method = "dynamic";     ///< "dynamic": the transient (nonlinear, damped) to equilibrium;
-                                      ///< "static": the direct solve K u = f (linear, no transient);
-                                      ///< "hybrid": the transient, then the final state by the solve
-                                      ///< "linear": the linearised transient (K fixed,
-                                      ///< sim/linear_dynamics.h), then the final state by the solve
+  RunMethod method = RunMethod::dynamic;
   double record_time = 0.0;           ///< hybrid, linear: transient recorded up to this time; 0 = until
                                       ///< every probe has its B' event [s]
   double friction = 0.3;              ///< μ_f switched on for the run [-]

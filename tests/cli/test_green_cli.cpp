@@ -19,7 +19,7 @@
 
 #include "../h5_contents.h"
 #include "../scratch_dir.h"
-#include "cli/stages.h"
+#include "cli/job_split.h"
 
 extern char** environ;
 

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "run/scene.h"
-#include "cli/stages.h"
+#include "run/stages.h"
 #include "io/h5.h"
 #include "../scratch_dir.h"
 
@@ -19,7 +19,7 @@ const auto* const kScratch = test::remove_scratch_at_exit("prepare_stage");
 TEST(PrepareStage, RecordsEachPhaseTimeInStatsWithItsUnit) {
   const auto dir = test::fresh_dir("prepare_stage", "phases").string();
   const Scene scene = granwave::parse_scene("name = \"phases\"\nseed = 2\n[packing]\nn_grains = 200\n", "test");
-  cli::stage_prepare(scene, dir, true);
+  stage_prepare(scene, dir, true);
   const auto f = h5::File::open(dir + "/packing.h5");
   double sum = 0.0;
   for (const std::string phase : {"gas", "compress", "servo", "newton"}) {

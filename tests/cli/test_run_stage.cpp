@@ -15,7 +15,7 @@
 #include "analysis/spectrum.h"
 #include "analysis/waves.h"
 #include "run/scene.h"
-#include "cli/stages.h"
+#include "run/stages.h"
 #include "io/h5.h"
 #include "io/packing_io.h"
 #include "../scratch_dir.h"
@@ -31,8 +31,8 @@ double final_kinetic_fraction(double dashpot) {
   const Scene scene = granwave::parse_scene("name = \"dashpot\"\nseed = 3\n[packing]\nn_grains = 200\n"
                                   "[probes]\npositions = \"0,-1\"\n[run]\ndamping = 0.0\ndamping_rot = 0.0\nmax_time = 2e-5\nforce_amplitude = 1e-4\n",
                                   "test", {"run.normal_dashpot=" + std::to_string(dashpot)});
-  cli::stage_prepare(scene, dir, true);
-  cli::stage_run(scene, dir + "/packing.h5", dir, true);
+  stage_prepare(scene, dir, true);
+  stage_run(scene, dir + "/packing.h5", dir, true);
   const auto f = h5::File::open(dir + "/run.h5");
   const std::vector<double> ke = f.read_doubles("/probes/kinetic_energy");
   EXPECT_GT(ke.size(), 10u);
@@ -58,7 +58,7 @@ TEST(RunStage, StatsContactsAndRunForceShareOneMeanForce) {
   const auto dir = test::fresh_dir("run_stage", "mean_force").string();
   const Scene scene = granwave::parse_scene("name = \"meanf\"\nseed = 2\n[packing]\nn_grains = 200\n"
                                        "[probes]\npositions = \"0,-1\"\n[run]\nmethod = \"static\"\n", "test");
-  cli::stage_prepare(scene, dir, true);
+  stage_prepare(scene, dir, true);
   const auto pk = h5::File::open(dir + "/packing.h5");
   const std::vector<double> fn = pk.read_doubles("/contacts/fn");
   ASSERT_FALSE(fn.empty());
@@ -66,7 +66,7 @@ TEST(RunStage, StatsContactsAndRunForceShareOneMeanForce) {
   for (double f : fn) sum += f;
   EXPECT_EQ(pk.read_scalar("/stats/contacts"), static_cast<double>(fn.size()));
   EXPECT_NEAR(pk.read_scalar("/stats/mean_force"), sum / fn.size(), 1e-14 * sum / fn.size());
-  cli::stage_run(scene, dir + "/packing.h5", dir, true);
+  stage_run(scene, dir + "/packing.h5", dir, true);
   const auto run = h5::File::open(dir + "/run.h5");
   EXPECT_NEAR(run.read_attr_double("/", "mean_force_N"), sum / fn.size(), 1e-14 * sum / fn.size());
   // The solve's wall time is recorded with the result (issue 9: printed and recorded).
@@ -108,11 +108,11 @@ TEST(RunStage, HybridRecordsTheSameTransientAndReachesTheSameFinalState) {
   const auto dir = test::fresh_dir("run_stage", "hybrid").string();
   const Scene dyn = granwave::parse_scene(kHybridScene, "test");
   const Scene hyb = granwave::parse_scene(kHybridScene, "test", {"run.method=\"hybrid\""});
-  cli::stage_prepare(dyn, dir, true);
+  stage_prepare(dyn, dir, true);
   std::filesystem::create_directories(dir + "/dyn");
   std::filesystem::create_directories(dir + "/hyb");
-  cli::stage_run(dyn, dir + "/packing.h5", dir + "/dyn", true);
-  cli::stage_run(hyb, dir + "/packing.h5", dir + "/hyb", true);
+  stage_run(dyn, dir + "/packing.h5", dir + "/dyn", true);
+  stage_run(hyb, dir + "/packing.h5", dir + "/hyb", true);
   const RunResult d = read_run(dir + "/dyn"), h = read_run(dir + "/hyb");
   ASSERT_EQ(d.sigma_yy.size(), h.sigma_yy.size());
   double peak = 0.0, diff = 0.0;
@@ -158,8 +158,8 @@ TEST(RunStage, HybridGoesOnWithTheDynamicsWhenContactsOpen) {
   const auto dir = test::fresh_dir("run_stage", "hybrid_fallback").string();
   const Scene hyb = granwave::parse_scene(kHybridScene, "test",
                                      {"run.method=\"hybrid\"", "run.force_amplitude=1e-1", "run.max_time=1e-4"});
-  cli::stage_prepare(hyb, dir, true);
-  cli::stage_run(hyb, dir + "/packing.h5", dir, true);
+  stage_prepare(hyb, dir, true);
+  stage_run(hyb, dir + "/packing.h5", dir, true);
   const RunResult h = read_run(dir);
   double t_fallback = -1.0;
   for (std::size_t k = 0; k < h.kinds.size(); ++k) {
@@ -193,7 +193,7 @@ TEST(RunStage, ShuffledPackingGivesTheSortedPackingsResultsInTheUsersOrder) {
                                        "[probes]\npositions = \"0,-1;1,1\"\nsnapshot_every = 50\ngrain_snapshot_every = 1\n"
                                        "[run]\nmax_time = 4e-6\nforce_amplitude = 1e-3\n",
                                        "test");
-  cli::stage_prepare(scene, dir, true);
+  stage_prepare(scene, dir, true);
   Packing sorted = read_packing_h5(dir + "/packing.h5");
   write_packing_csv(dir + "/sorted.csv", sorted);
   std::vector<std::size_t> perm(sorted.grains.size());  // the user's grain k is sorted grain perm[k]
@@ -205,7 +205,7 @@ TEST(RunStage, ShuffledPackingGivesTheSortedPackingsResultsInTheUsersOrder) {
   write_packing_csv(dir + "/shuffled.csv", shuffled);
   for (const char* name : {"sorted", "shuffled"}) {
     std::filesystem::create_directories(dir + "/" + name);
-    cli::stage_run(scene, dir + "/" + name + ".csv", dir + "/" + name, true);
+    stage_run(scene, dir + "/" + name + ".csv", dir + "/" + name, true);
   }
   const auto a = h5::File::open(dir + "/sorted/run.h5"), b = h5::File::open(dir + "/shuffled/run.h5");
   // The reference is the user's file, row for row.

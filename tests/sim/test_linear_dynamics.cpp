@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "run/scene.h"
-#include "cli/stages.h"
+#include "run/stages.h"
 #include "io/h5.h"
 #include "sim/linear_dynamics.h"
 #include "sim/static_solve.h"
@@ -27,7 +27,7 @@ std::string run_method(const std::string& root, const std::string& method, std::
   const Scene scene = granwave::parse_scene(kScene, "test", sets);
   const std::string dir = root + "/" + method;
   std::filesystem::create_directories(dir);
-  cli::stage_run(scene, root + "/packing.h5", dir, true);
+  stage_run(scene, root + "/packing.h5", dir, true);
   return dir + "/run.h5";
 }
 
@@ -47,7 +47,7 @@ double peak(const std::vector<double>& v) {
 // direct solve's (the t -> infinity limit of linear dynamics), to round-off.
 TEST(LinearDynamics, FollowsTheNonlinearTransientAtASmallForceAndEndsAtTheStaticSolve) {
   const std::string root = test::fresh_dir("linear_dynamics", "against_dynamic").string();
-  cli::stage_prepare(granwave::parse_scene(kScene, "test"), root, true);
+  stage_prepare(granwave::parse_scene(kScene, "test"), root, true);
   const auto lin = h5::File::open(run_method(root, "linear"));
   const auto dyn = h5::File::open(run_method(root, "dynamic", {"run.max_time=3e-5"}));
   const auto sta = h5::File::open(run_method(root, "static"));
