@@ -36,5 +36,5 @@ target_link_libraries(granwave_bench_probes PRIVATE granwave_probes granwave_sim
 
 # The feature-cost table (issue 9 item 8): the same transient with each optional piece on or off.
 add_executable(granwave_feature_cost feature_cost.cpp)
-target_link_libraries(granwave_feature_cost PRIVATE granwave_cli)
+target_link_libraries(granwave_feature_cost PRIVATE granwave_run)
 set_target_properties(granwave_bench_probes granwave_feature_cost PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

@@ -1,9 +1,9 @@
 /// The cost of each optional piece of a run (issue 9 item 8): the same transient (same packing,
 /// point force, dt, damping and number of steps) with one piece changed at a time, against a
-/// baseline. It drives the library the way `granwave run` does (cli/cmd_run.cpp, probes/
-/// recorder.cpp), piece by piece, so event detection is told apart from probe sampling and the
-/// final whole-field output from the snapshots, which no scene key separates (and no user needs
-/// to: they are measured here, not switched off in runs).
+/// baseline. It drives the run's own loop (run/run_loop.h, which `granwave run` drives too), with
+/// observers that do the recorder's work (probes/recorder.cpp) piece by piece, so event detection
+/// is told apart from probe sampling and the final whole-field output from the snapshots, which
+/// no scene key separates (and no user needs to: they are measured here, not switched off in runs).
 ///
 ///   baseline     the scene's physics (μ_f = run.friction, so rotation too; no dashpot) and the
 ///                run loop's own checks every probes.every steps (kinetic energy, work, largest
@@ -51,8 +51,9 @@
 #include <vector>
 
 #include "analysis/options.h"
+#include "run/run_loop.h"
 #include "run/scene.h"
-#include "cli/stages.h"
+#include "run/stages.h"
 #include "io/h5.h"
 #include "io/packing_io.h"
 #include "probes/events.h"
@@ -153,9 +154,9 @@ Result run_once(const Setup& s, const Config& c) {
   CALLGRIND_ZERO_STATS;  // under callgrind, one profile per configuration (feature_cost_callgrind.sh)
   const auto t0 = clock_type::now();
   const double c0 = cpu_seconds();
-  for (long k = 1; k <= s.steps; ++k) {
-    e.step();
-    if (c.snapshots && k % snap == 0 && e.time() <= s.scene.probes.snapshot_until) {
+  RunLoop loop(e, s.steps);
+  if (c.snapshots)
+    loop.add(Periodic(snap, s.scene.probes.snapshot_until), [&](long) {
       const auto fld = stress->field(e);
       const double t = e.time();
       s_time->append(&t);
@@ -163,9 +164,10 @@ Result run_once(const Setup& s, const Config& c) {
       s_yy->append(fld.yy);
       s_xy->append(fld.xy);
       ++r.snapshots;
-    }
-    if (k % every != 0) continue;
-    if (c.probes) {
+      return Verdict::go_on;
+    });
+  if (c.probes)
+    loop.add(Periodic(every), [&](long k) {
       const double t = e.time(), step = static_cast<double>(k), ke = e.kinetic_energy();
       t_time->append(&t);
       t_step->append(&step);
@@ -180,11 +182,15 @@ Result run_once(const Setup& s, const Config& c) {
       t_xy->append(xy);
       r.walked = static_cast<long>(stress->walked());
       ++r.samples;
-    }
-    // The run loop's own checks (cli/cmd_run.cpp), in every configuration.
+      return Verdict::go_on;
+    });
+  // The run loop's own checks (run/run_observers.h), in every configuration.
+  loop.add(Periodic(every), [&](long) {
     max_work = std::max(max_work, std::abs(e.work_done()));
     guard += e.kinetic_energy() + e.max_overlap_ratio() + e.max_residual_force();
-  }
+    return Verdict::go_on;
+  });
+  loop.run();
   r.seconds = cpu_seconds() - c0;
   r.wall = std::chrono::duration<double>(clock_type::now() - t0).count();
   CALLGRIND_DUMP_STATS_AT(c.name);
@@ -266,7 +272,7 @@ int main(int argc, char** argv) {
   const double l = s.scene.probes.cell, x0 = s.packing.grains.x[grain], y0 = s.packing.grains.y[grain];
   s.grid = probes::make_periodic_grid(x0, y0, l, s.packing.box.lx, 0.0, s.packing.box.ly);
   s.rules = probes::event_rules(s.scene.events, fmag, l);
-  for (const auto& c : cli::parse_probes(s.scene.probes.positions)) {
+  for (const auto& c : parse_probes(s.scene.probes.positions)) {
     s.probes.push_back({c});
     probes::ResponseContext ctx;
     ctx.sigma_t0 = 0.0;

@@ -44,6 +44,7 @@
 #include "cli/progress.h"
 #include "run/scene.h"
 #include "cli/job_split.h"
+#include "cli/stage_output.h"
 #include "run/stages.h"
 #include "cli/target_error.h"
 #include "io/folder_lock.h"
@@ -64,6 +65,7 @@ struct GreenOptions {
   int jobs = 0;          // 0: split_cores chooses
   int only = -1;         // >= 0: make this realisation only (a process started by --jobs)
   TargetOptions target;  // --target-error
+  TestInterrupt test_interrupt;  // tests only: --test-interrupt-at-step, in each realisation's run
   std::vector<std::pair<std::string, std::string>> attributes;  // recorded in analysis.h5 (the choice)
 };
 
@@ -146,7 +148,7 @@ struct Outcome {
 
 /// Prepares and runs realisation k where its outputs are missing, analyses it and writes the
 /// analysis if missing. `at` and `share` place it on the bar.
-Outcome process(const Realisation& r, bool quiet, Progress& bar, double at, double share) {
+Outcome process(const Realisation& r, bool quiet, Progress& bar, double at, double share, const TestInterrupt& test) {
   std::error_code ec;
   fs::create_directories(r.dir, ec);
   if (ec) throw InputError(r.dir + ": cannot create the folder: " + ec.message());
@@ -161,17 +163,18 @@ Outcome process(const Realisation& r, bool quiet, Progress& bar, double at, doub
       done += "packing resumed";
     } else {
       bar.update(at, r.label + ": prepare");
-      stage_prepare(r.scene, r.dir, quiet);
+      stage_prepare(r.scene, r.dir, quiet, {}, stage_output("prepare", !quiet));
       done += "prepared";
     }
     bar.update(at + 0.2 * share, r.label + ": run");  // a run usually takes a few times its preparation
     RunFlags flags;  // an interrupted run goes on from its resume file (the bits of an uninterrupted one)
+    flags.test_interrupt = test;
     try {
       const bool resumable = r.scene.run.method != RunMethod::static_solve && r.scene.run.method != RunMethod::linear;
       flags.resume = resumable && !RunRecorder::resume_source(r.dir).empty();
     } catch (const InputError&) {  // none, or unreadable: the run starts afresh and replaces it
     }
-    stage_run(r.scene, packing_path, r.dir, quiet, flags);
+    stage_run(r.scene, packing_path, r.dir, quiet, flags, stage_output("run", !quiet));
     done += flags.resume ? ", run resumed from its interruption" : ", run";
   } else {
     done += "run resumed";
@@ -363,6 +366,9 @@ void make_concurrently(const GreenOptions& o, const Scene& base, const std::stri
                    std::to_string(n), "--threads", std::to_string(split.threads)},
                   r.dir + "/green.log", r.label};
     for (const auto& s : o.common.sets) t.argv.insert(t.argv.end(), {"--set", s});
+    if (o.test_interrupt.step >= 0)
+      t.argv.insert(t.argv.end(), {"--test-interrupt-at-step",
+                                   std::to_string(o.test_interrupt.step) + (o.test_interrupt.kill ? ",kill" : "")});
     tasks.push_back(std::move(t));
   }
   std::size_t finished = 0;
@@ -409,7 +415,8 @@ void make_concurrently(const GreenOptions& o, const Scene& base, const std::stri
 /// Under mpirun: this rank makes realisations k = rank, rank + size, ... in turn, going on after
 /// a failed one as make_concurrently does; then all ranks agree on the worst exit code, so none
 /// waits for one that failed.
-void make_on_ranks(const World& world, const Scene& base, const std::string& dir, int n, bool quiet) {
+void make_on_ranks(const World& world, const Scene& base, const std::string& dir, int n, bool quiet,
+                   const TestInterrupt& test) {
   Progress bar("green rank " + std::to_string(world.rank()), !quiet);
   Failures failed;
   int mine = 0, code = 0;
@@ -418,7 +425,7 @@ void make_on_ranks(const World& world, const Scene& base, const std::string& dir
       throw_if_interrupted();
       const Realisation r = realisation(base, dir, k, n);
       try {
-        process(r, true, bar, static_cast<double>(k) / n, 1.0 / n);
+        process(r, true, bar, static_cast<double>(k) / n, 1.0 / n, test);
       } catch (...) {
         failed.add_current(r);
       }
@@ -446,7 +453,7 @@ double run_green(const GreenOptions& o) {
     if (o.only >= n)
       throw InputError("--only " + std::to_string(o.only) + ": there are " + std::to_string(n) + " realisations");
     Progress bar("green", !quiet);
-    process(realisation(base, dir, o.only, n), quiet, bar, 0.0, 1.0);
+    process(realisation(base, dir, o.only, n), quiet, bar, 0.0, 1.0, o.test_interrupt);
     return NAN;
   }
   const int threads = o.common.threads > 0 ? o.common.threads : base.threads;
@@ -456,7 +463,7 @@ double run_green(const GreenOptions& o) {
                          "realisations in turn (use more ranks)");
     omp_set_num_threads(threads > 0 ? threads : std::max(1, omp_get_num_procs() / world.node_size()));
     if (world.rank() == 0) lock_folder_for_process(dir, "green");  // rank 0 writes the average
-    make_on_ranks(world, base, dir, n, quiet);
+    make_on_ranks(world, base, dir, n, quiet, o.test_interrupt);
     if (world.rank() != 0) return NAN;
   } else {
     lock_folder_for_process(dir, "green");  // <out>: the average; each realisation's folder has its own
@@ -485,7 +492,7 @@ double run_green(const GreenOptions& o) {
     const Realisation r = realisation(base, dir, k, n);
     std::optional<Outcome> made;
     try {
-      made = process(r, quiet, bar, static_cast<double>(k) / n, 1.0 / n);
+      made = process(r, quiet, bar, static_cast<double>(k) / n, 1.0 / n, o.test_interrupt);
     } catch (...) {
       failed.add_current(r);
       continue;
@@ -612,6 +619,7 @@ void register_green(CLI::App& app) {
       ->check(CLI::NonNegativeNumber)
       ->group("");  // internal
   add_target_options(cmd, o->target);
+  add_test_interrupt_option(cmd, o->test_interrupt);
   add_common_options(cmd, o->common);
   cmd->footer("Scene keys read: all (prepare, run), analysis.realizations, analysis.elastic_nu, events.*.\n"
               "Realisation k uses seed = seed + k and is the same bits however it is made (in turn, --jobs, "

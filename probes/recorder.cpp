@@ -314,7 +314,7 @@ void RunRecorder::resume(const std::string& path, ResponseEngine& e, LoopState& 
   const h5::File src = h5::File::open(path);
   io::check_layout(src);
   if (!src.has_attr("/resume", "step")) throw InputError(path + ": holds no resume state");
-  // The scene is compared key by key by the caller (cli/cmd_run.cpp), which knows the keys that
+  // The scene is compared key by key by the caller (run/stages.cpp), which knows the keys that
   // do not shape the run.
   if (src.read_attr_string("/resume", "reference_hash") != reference_hash_)
     throw InputError(path + ": was recorded on another packing; resume needs the same packing");

@@ -5,8 +5,8 @@
 #include <cstdlib>
 #include <fstream>
 #include <functional>
-#include <limits>
 #include <iterator>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <toml++/toml.h>

@@ -450,7 +450,9 @@ TEST(ConcurrencyCli, ACompleteRunRemovesStaleInterruptedAndUnstableFiles) {
   const fs::path d = run_folder("stale_partial");
   EXPECT_EQ(run(run_args(d, {"run.force_amplitude=1e3"}), (d / "err.txt").string()), 3) << slurp(d / "err.txt");
   ASSERT_TRUE(fs::exists(d / "run.unstable.h5"));
-  EXPECT_EQ(run(run_args(d), (d / "err.txt").string(), {"GRANWAVE_TEST_INTERRUPT_AT_STEP=5"}), 130)
+  std::vector<std::string> interrupted = run_args(d);
+  interrupted.insert(interrupted.end(), {"--test-interrupt-at-step", "5"});
+  EXPECT_EQ(run(interrupted, (d / "err.txt").string()), 130)
       << slurp(d / "err.txt");
   ASSERT_TRUE(fs::exists(d / "run.interrupted.h5"));
   ASSERT_EQ(run(run_args(d), (d / "err.txt").string()), 0) << slurp(d / "err.txt");

@@ -162,7 +162,7 @@ TEST(GreenCli, InterruptedRealisationsResumeToTheSerialBits) {
   const fs::path out = d / "out", scene = scene_file(d, "5e-6");
   const std::string args = "green " + scene.string() + " --out " + out.string() + " --threads 1 --jobs 2 --quiet";
   // Each realisation's run is interrupted at step 200 as SIGINT would (about half way).
-  const Result r = run_granwave(d, args, "GRANWAVE_TEST_INTERRUPT_AT_STEP=200");
+  const Result r = run_granwave(d, args + " --test-interrupt-at-step 200");
   EXPECT_EQ(r.code, 130) << r.err;
   EXPECT_FALSE(fs::exists(out / "analysis.h5"));
   EXPECT_FALSE(fs::exists(realisation(out, 2))) << "no realisation starts after an interruption";

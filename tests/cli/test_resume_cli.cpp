@@ -75,7 +75,7 @@ TEST(ResumeCli, InterruptedAtARandomStepAndResumedGivesTheSameBits) {
   ASSERT_GT(f.steps, 10);
   const long k = random_step(f.steps, 20261216);
   const std::string run_b = "run " + f.scene.string() + " --out " + f.b.string() + " --packing " + (f.a / "packing.h5").string();
-  Result r = run_granwave(f.b, run_b, "GRANWAVE_TEST_INTERRUPT_AT_STEP=" + std::to_string(k));
+  Result r = run_granwave(f.b, run_b + " --test-interrupt-at-step " + std::to_string(k));
   ASSERT_EQ(r.code, 130) << r.err;
   ASSERT_TRUE(fs::exists(f.b / "run.interrupted.h5"));
   r = run_granwave(f.b, run_b + " --resume");
@@ -92,7 +92,7 @@ TEST(ResumeCli, KilledAndResumedFromTheCheckpointGivesTheSameBits) {
   ASSERT_GT(f.steps, 10);
   const long k = random_step(f.steps, 8);
   const std::string run_b = "run " + f.scene.string() + " --out " + f.b.string() + " --packing " + (f.a / "packing.h5").string();
-  Result r = run_granwave(f.b, run_b, "GRANWAVE_TEST_INTERRUPT_AT_STEP=" + std::to_string(k) + ",kill");
+  Result r = run_granwave(f.b, run_b + " --test-interrupt-at-step " + std::to_string(k) + ",kill");
   ASSERT_TRUE(r.code == 128 + SIGKILL || r.code == 1000 + SIGKILL) << r.code << " " << r.err;  // via sh or not
   ASSERT_TRUE(fs::exists(f.b / "run.checkpoint.h5"));
   ASSERT_FALSE(fs::exists(f.b / "run.interrupted.h5"));
@@ -114,7 +114,7 @@ TEST(ResumeCli, NothingToResumeOrAnotherSceneOrPackingIsRefused) {
   // An interrupted run, then a resume with another scene, and one on another packing.
   const std::string pk = (f.a / "packing.h5").string();
   const std::string run_b = "run " + f.scene.string() + " --out " + f.b.string();
-  r = run_granwave(f.b, run_b + " --packing " + pk, "GRANWAVE_TEST_INTERRUPT_AT_STEP=50");
+  r = run_granwave(f.b, run_b + " --packing " + pk + " --test-interrupt-at-step 50");
   ASSERT_EQ(r.code, 130) << r.err;
   const std::string before = slurp(f.b / "run.interrupted.h5");
   r = run_granwave(f.b, run_b + " --packing " + pk + " --resume --set run.friction=0.2");

@@ -1,4 +1,4 @@
-// The prepare stage (cli/cmd_prepare.cpp) records the time of each phase of the preparation in
+// The prepare stage (run/stages.cpp) records the time of each phase of the preparation in
 // packing.h5 /stats, in seconds, with its unit.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The run stage (cli/cmd_run.cpp) wires every physics key of the scene into the engine.
+// The run stage (run/stages.cpp) wires every physics key of the scene into the engine.
 #include <gtest/gtest.h>
 
 #include <algorithm>
