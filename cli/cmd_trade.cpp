@@ -31,7 +31,7 @@
 #include "core/process.h"
 #include "core/progress.h"
 #include "run/scene.h"
-#include "cli/stages.h"
+#include "run/stages.h"
 #include "cli/target_error.h"
 #include "io/text_file.h"
 #include "core/errors.h"

@@ -268,7 +268,7 @@ std::string RunRecorder::resume_source(const std::string& dir) {
 
 void RunRecorder::resume(const std::string& path, ResponseEngine& e, LoopState& loop) {
   io::ResumeFile src = io::read_resume(path);
-  // The scene is compared key by key by the caller (cli/cmd_run.cpp), which knows the keys that
+  // The scene is compared key by key by the caller (run/stages.cpp), which knows the keys that
   // do not shape the run.
   if (src.state.reference_hash != reference_hash_)
     throw InputError(path + ": was recorded on another packing; resume needs the same packing");

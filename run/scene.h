@@ -50,5 +50,7 @@ std::string scene_key_reference();
 /// Every key as a Markdown table row: key, default, unit, range, meaning (docs/scene_keys.md,
 /// `granwave info --keys`).
 std::string scene_key_markdown();
+/// The word of key run.method for `m` ("dynamic", "static", "hybrid", "linear").
+const char* run_method_name(RunMethod m);
 
 }  // namespace granwave
