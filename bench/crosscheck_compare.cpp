@@ -44,7 +44,7 @@ void compare_case(const std::string& dir, const std::string& name, bool tangenti
   std::map<PairKey, PairRow> ours, theirs;
   std::vector<double> scale(n, 0.0);  // Σ |f_c| over the grain's contacts [N]
   const auto& nl = e.neighbors();
-  const auto& pf = e.pair_forces();
+  const auto& pf = e.network();
   long at_cap_ours = 0;
   for (std::size_t p = 0; p < nl.size(); ++p) {
     if (pf.fn[p] <= 0.0) continue;
@@ -176,7 +176,7 @@ void compare_step2(const std::string& dir) {
   };
   auto snapshot = [&](std::map<PairKey, Hist>& out) {
     const auto& nl = e.neighbors();
-    const auto& pf = e.pair_forces();
+    const auto& pf = e.network();
     const Grains& g = e.grains();
     out.clear();
     for (std::size_t p = 0; p < nl.size(); ++p) {

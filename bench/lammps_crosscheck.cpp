@@ -95,7 +95,7 @@ double vmax(const std::vector<double>& v) { return v.empty() ? std::nan("") : *s
 
 ContactTotals contact_totals(const Engine& e) {
   ContactTotals c;
-  const auto& pf = e.pair_forces();
+  const auto& pf = e.network();
   const auto& nl = e.neighbors();
   const Grains& g = e.grains();
   for (std::size_t p = 0; p < nl.size(); ++p) {

@@ -262,8 +262,8 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   for (const auto& [name, value] : flags.attributes) rec.attribute(name, value);
 
   // Energy scale f²/k for the stability check, k the Hertz stiffness at the mean contact force.
-  const double w_typ = std::pow(mean_f / ((2.0 / 3.0) * eng.law().cn() * std::sqrt(scene.packing.radius_large)), 2.0 / 3.0);
-  const double kmean = eng.law().normal_stiffness_r(w_typ, scene.packing.radius_large);
+  const double w_typ = eng.law().half_overlap_at(mean_f, r_mean, r_mean);
+  const double kmean = eng.law().normal_stiffness_r(w_typ, effective_radius(r_mean, r_mean));
   const double e_scale = fmag * fmag / kmean;  // [J]
   eng.set_point_force(pf);
   eng.compute_forces();
@@ -286,7 +286,8 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   auto solve_statically = [&](const std::string& how) {
     const auto t0 = std::chrono::steady_clock::now();
     StaticSolution sol = linear ? linear_limit
-                                : solve_static_response(pk.grains, pk.box, mat, rs.friction > 0.0, pf, pk.rattler);
+                                : solve_static_response(eng.reference_network(), pk.grains, eng.law(),
+                                                        rs.friction > 0.0, pf, pk.rattler);
     throw_if_interrupted();  // the factorisation cannot be stopped midway; its result is not written
     eng.set_linear_response(sol);
     if (!linear) solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -330,7 +331,8 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   }
   if (linear) {
     const auto t0 = std::chrono::steady_clock::now();
-    linear_limit = solve_static_response(pk.grains, pk.box, mat, rs.friction > 0.0, pf, pk.rattler);
+    linear_limit =
+        solve_static_response(eng.reference_network(), pk.grains, eng.law(), rs.friction > 0.0, pf, pk.rattler);
     solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     start_linear_dynamics(eng, linear_limit);
   }

@@ -13,6 +13,7 @@
 #include "io/packing_io.h"
 #include "io/text_file.h"
 #include "sim/engine.h"
+#include "sim/stiffness.h"
 #include "core/errors.h"
 
 namespace granwave::io {
@@ -331,12 +332,10 @@ void write_lammps_input(const std::string& path, const std::string& data_file, c
   if (s.run) {
     dt = s.run->timestep;
   } else {
-    Grains gc = g;
     Material m0 = m;
     m0.friction = 0.0;
-    EngineOptions opt;
-    opt.friction = false;
-    dt = Engine(gc, s.box, m0, opt).timestep();
+    const HertzMindlin law(m0);
+    dt = safe_timestep(contact_network(g, s.box, law, default_skin(g)), g, law, false, EngineOptions{}.dt_safety);
   }
   const std::string prefix = stem(path).rfind("in.", 0) == 0 ? stem(path).substr(3) : stem(path);
   TextFile f(path);

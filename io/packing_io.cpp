@@ -14,7 +14,7 @@
 #include "granwave_version.h"
 #include "io/h5.h"
 #include "io/text_file.h"
-#include "sim/engine.h"
+#include "sim/contact_network.h"
 #include "core/errors.h"
 
 namespace granwave {
@@ -47,21 +47,17 @@ void write_packing_h5(const std::string& path, const Packing& pk, const Material
 
   // Contacts of the reference state: the normal forces from the Hertz law, the tangential ones the
   // prepared springs (zero after a frictionless preparation).
-  Grains gc = g;
   Material m = material;
   m.friction = 0.0;
-  EngineOptions opt;
-  opt.friction = false;
-  opt.dt = 1.0;
-  Engine e(gc, pk.box, m, opt);
-  const std::vector<double> spring = springs_on(e.neighbors(), pk.springs);
+  const ContactNetwork net = contact_network(g, pk.box, HertzMindlin(m), default_skin(g));
+  const std::vector<double> spring = springs_on(net.pairs, pk.springs);
   std::vector<int> ci, cj;
   std::vector<double> fn, ft;
-  for (std::size_t p = 0; p < e.neighbors().size(); ++p) {
-    if (e.pair_forces().fn[p] <= 0.0) continue;
-    ci.push_back(e.neighbors().i[p]);
-    cj.push_back(e.neighbors().j[p]);
-    fn.push_back(e.pair_forces().fn[p]);
+  for (std::size_t p = 0; p < net.size(); ++p) {
+    if (!net.touching(p)) continue;
+    ci.push_back(net.pairs.i[p]);
+    cj.push_back(net.pairs.j[p]);
+    fn.push_back(net.fn[p]);
     ft.push_back(spring[p]);
   }
   f.write("/contacts/i", ci, "1", "index of the first grain of the contact");

@@ -70,19 +70,6 @@ RunRecorder::RunRecorder(const std::string& dir, const Provenance& prov, const R
                          const std::vector<std::pair<std::string, double>>& root_attrs)
     : dir_(dir), lock_(dir, "run"), provenance_(prov), reference_hash_(reference_hash(e)), setup_(std::move(setup)) {
   const Grains& g = e.reference();
-  io::RunReference ref{in_user_order(g.x), in_user_order(g.y), in_user_order(g.radius), in_user_order(g.is_wall), {}, {}, {}};
-  const auto& nl = e.neighbors();
-  for (std::size_t p = 0; p < nl.size(); ++p) {
-    const int a = nl.i[p], b = nl.j[p];
-    const double r = std::hypot(e.box().dx(g.x[a], g.x[b]), e.box().dy(g.y[a], g.y[b]));
-    const double w = 0.5 * (g.radius[a] + g.radius[b] - r);
-    if (w <= 0.0) continue;
-    ref.contact_i.push_back(user(a));
-    ref.contact_j.push_back(user(b));
-    ref.fn.push_back(e.law().normal_force(w, 2.0 * g.radius[a] * g.radius[b] / (g.radius[a] + g.radius[b])));
-    ref_pairs_.emplace_back(a, b);
-  }
-  ref_fn_ = ref.fn;
   const probes::CellGrid& cg = setup_.grid;
   const io::RunGrid grid{cg.cell, cg.x0, cg.y0, cg.ix_min, cg.iy_min, cg.nx, cg.ny, e.box().lx, e.box().ly};
   std::vector<double> pos;
@@ -94,6 +81,15 @@ RunRecorder::RunRecorder(const std::string& dir, const Provenance& prov, const R
   }
   const std::size_t np = setup_.probe_cells.size();
   stress_ = std::make_unique<probes::ResponseStress>(setup_.grid, probes, e);
+  // The reference contacts, as the response stress took them from the engine's reference network.
+  ref_pairs_ = stress_->reference_ends();
+  ref_fn_ = stress_->reference_forces();
+  io::RunReference ref{in_user_order(g.x), in_user_order(g.y), in_user_order(g.radius), in_user_order(g.is_wall),
+                       {}, {}, ref_fn_};
+  for (const auto& [a, b] : ref_pairs_) {
+    ref.contact_i.push_back(user(a));
+    ref.contact_j.push_back(user(b));
+  }
   const probes::StressField& rf = stress_->reference_field();
   const io::GridStress ref_stress{rf.xx, rf.yy, rf.xy};
   writer_ = std::make_unique<io::RunWriter>(dir + "/run.h5", ref, grid, pos, &ref_stress,

@@ -63,23 +63,27 @@ std::vector<ContactDyad> change_dyads(const ResponseEngine& e) {
 }
 
 namespace {
-/// f_ref⊗b_ref of every reference contact on its reference segment, and its grains (a, b).
-std::vector<ContactDyad> reference_contacts(const ResponseEngine& e, std::vector<std::pair<int, int>>& ends) {
+/// f_ref⊗b_ref of every contact of the engine's reference network on its reference segment, its
+/// grains (a, b) and its normal force f_ref [N].
+std::vector<ContactDyad> reference_contacts(const ResponseEngine& e, std::vector<std::pair<int, int>>& ends,
+                                            std::vector<double>& forces) {
   const Grains& g = e.reference();
   const Box& box = e.box();
-  const auto& nl = e.neighbors();
+  const NeighborList& nl = e.reference_network().pairs;
   std::vector<ContactDyad> out;
   ends.clear();
+  forces.clear();
   for (std::size_t p = 0; p < nl.size(); ++p) {
     const int a = nl.i[p], b = nl.j[p];
     const double bx = box.dx(g.x[a], g.x[b]), by = box.dy(g.y[a], g.y[b]);
     const double r = std::hypot(bx, by);
-    const double w = 0.5 * (g.radius[a] + g.radius[b] - r);
+    const double w = half_overlap(r, g.radius[a], g.radius[b]);
     if (w <= 0.0) continue;
-    const double fn = e.law().normal_force(w, 2.0 * g.radius[a] * g.radius[b] / (g.radius[a] + g.radius[b]));
+    const double fn = e.law().normal_force(w, effective_radius(g.radius[a], g.radius[b]));
     const double fx = fn * bx / r, fy = fn * by / r;
     out.push_back({g.x[a], g.y[a], bx, by, fx * bx, fy * by, 0.5 * (fx * by + fy * bx)});
     ends.emplace_back(a, b);
+    forces.push_back(fn);
   }
   return out;
 }
@@ -87,7 +91,8 @@ std::vector<ContactDyad> reference_contacts(const ResponseEngine& e, std::vector
 
 std::vector<ContactDyad> reference_dyads(const ResponseEngine& e, bool displaced) {
   std::vector<std::pair<int, int>> ends;
-  std::vector<ContactDyad> out = reference_contacts(e, ends);
+  std::vector<double> forces;
+  std::vector<ContactDyad> out = reference_contacts(e, ends, forces);
   if (displaced)
     for (std::size_t k = 0; k < out.size(); ++k) out[k] = displace(out[k], ends[k], e, 1.0);
   return out;
@@ -96,7 +101,7 @@ std::vector<ContactDyad> reference_dyads(const ResponseEngine& e, bool displaced
 ResponseStress::ResponseStress(const CellGrid& grid, const std::vector<Probe>& probes, const ResponseEngine& e)
     : grid_(grid) {
   // Computed once: the reference contacts, their dyads, and their coarse-grained field.
-  ref_ = reference_contacts(e, ends_);
+  ref_ = reference_contacts(e, ends_, ref_fn_);
   ref_field_ = StressField::zeros(grid_);
   // In chunks, polling the interrupt flag between them (a large packing or a fine grid makes this
   // long); each cell still sums its contacts in order: the same bits as in one call.

@@ -39,6 +39,10 @@ class ResponseStress {
   const CellGrid& grid() const { return grid_; }
   /// The reference stress σ^ref on the grid [N/m], compression positive.
   const StressField& reference_field() const { return ref_field_; }
+  /// The reference contacts it is made of (the engine's reference network's, in its order): their
+  /// grains (a, b) and normal forces f_ref [N].
+  const std::vector<std::pair<int, int>>& reference_ends() const { return ends_; }
+  const std::vector<double>& reference_forces() const { return ref_fn_; }
 
  private:
   /// The reference dyads on the segments displaced by factor·u: the dyads are fixed, only the
@@ -51,6 +55,7 @@ class ResponseStress {
   CellGrid grid_;
   std::vector<ContactDyad> ref_;           // reference dyads on the reference segments
   std::vector<std::pair<int, int>> ends_;  // their grains (a, b)
+  std::vector<double> ref_fn_;             // their normal forces [N]
   std::unique_ptr<ProbeSampler> sampler_;
   StressField ref_field_;
   std::vector<Stress> ref_probes_;

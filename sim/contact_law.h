@@ -57,6 +57,13 @@ class HertzMindlin {
   double normal_force(double w, double reff) const { return normal_prefactor(reff) * w * std::sqrt(w); }
   /// (2/3) C_n R^{1/2} [N/m^{3/2}]: f_n = prefactor · w^{3/2}, the same bits as normal_force.
   double normal_prefactor(double reff) const { return (2.0 / 3.0) * cn_ * std::sqrt(reff); }
+  /// The Hertz inverse: the half overlap w [m] at which a contact of effective radius R [m]
+  /// carries the normal force f_n [N], w = (f_n / ((2/3) C_n R^{1/2}))^{2/3}.
+  double half_overlap_at(double fn, double reff) const { return std::pow(fn / normal_prefactor(reff), 2.0 / 3.0); }
+  /// The same for grains of radii R_a, R_b [m] (R = effective_radius(R_a, R_b)).
+  double half_overlap_at(double fn, double ra, double rb) const {
+    return half_overlap_at(fn, effective_radius(ra, rb));
+  }
   /// df_n/dw = C_n (R w)^{1/2} [N/m]. The stiffness against the centre distance r is half of
   /// this, since w = ½(R_a + R_b − r).
   double normal_stiffness_w(double w, double reff) const { return cn_ * std::sqrt(reff * w); }

@@ -129,18 +129,6 @@ struct NetForceContact {
 
 // ---- Response engine: the change of the forces from the reference, nonlinear ----
 
-/// What the linear law would miss over the evaluations (ResponseEngine::NonlinearCount).
-struct NonlinearTally {
-  long opened = 0, slid = 0, closed = 0;
-  double max_excess = 0.0;  ///< [N]
-  void merge(const NonlinearTally& o) {
-    opened += o.opened;
-    slid += o.slid;
-    closed += o.closed;
-    max_excess = std::max(max_excess, o.max_excess);
-  }
-};
-
 /// The full nonlinear contact at x_ref + u, evaluated as its change from the reference with
 /// formulas that never subtract two large numbers (sim/response.h): the exact change of the
 /// branch length (r'² − r²)/(r' + r), the Hertz increment f_ref·((1+x)^{3/2} − 1) with

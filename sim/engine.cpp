@@ -13,11 +13,7 @@ namespace granwave {
 
 Engine::Engine(Grains& grains, Box box, const Material& material, EngineOptions options)
     : g_(grains), box_(box), material_(material), law_(material), opt_(options) {
-  if (opt_.skin <= 0.0) {
-    double rmin = std::numeric_limits<double>::max();
-    for (double r : g_.radius) rmin = std::min(rmin, r);
-    opt_.skin = 0.3 * (g_.size() ? rmin : 1e-4);
-  }
+  if (opt_.skin <= 0.0) opt_.skin = default_skin(g_);
   if (!opt_.friction) material_.friction = 0.0;
   law_ = HertzMindlin(material_);
   choose_kernels();
@@ -26,7 +22,7 @@ Engine::Engine(Grains& grains, Box box, const Material& material, EngineOptions 
   compute_forces();  // evaluates without advancing the springs: dt is not needed yet
   // The collective modes (and with friction the rotations) are stiffer than one pair: bound the
   // whole network's highest frequency, so dt_safety up to 1/π (ω·dt = 2) stays stable.
-  if (derive_dt) opt_.dt = safe_timestep(*this, opt_.dt_safety);
+  if (derive_dt) opt_.dt = safe_timestep(net_, g_, law_, opt_.friction, opt_.dt_safety);
 }
 
 void Engine::set_box(const Box& b) {
@@ -43,9 +39,7 @@ void Engine::set_friction(double mu) {
 
 void Engine::rebuild_neighbors() {
   // Engines prepare packings, which keep nothing of an interrupted preparation: stoppable anywhere.
-  build_neighbor_list(g_, box_, opt_.skin, nl_, true);
-  const std::size_t np = nl_.size();
-  for (auto* v : {&pf_.fn, &pf_.ft, &pf_.nx, &pf_.ny, &pf_.r, &pf_.w, &pfx_, &pfy_, &ptq_i_, &ptq_j_}) v->assign(np, 0.0);
+  rebuild_pairs(net_, g_, box_, opt_.skin, true);
   prefactor_.clear();  // compute_net_forces' per-pair Hertz prefactors, remade on first use
 }
 
@@ -54,32 +48,14 @@ void Engine::rebuild_neighbors() {
 // the same pass (an open contact drops its history).
 template <bool Friction, bool Dashpot>
 void Engine::evaluate_kernel(double slip_dt, bool commit, bool kick) {
-  const int np = static_cast<int>(nl_.size());
+  const NeighborList& nl = net_.pairs;
   const EngineContact<Friction, Dashpot> eval{
-      {nl_.i.data(), nl_.j.data(), g_.radius.data(), g_.mass.data()},
-      g_.x.data(), g_.y.data(), g_.vx.data(), g_.vy.data(), g_.omega.data(), nl_.ft.data(),
+      {nl.i.data(), nl.j.data(), g_.radius.data(), g_.mass.data()},
+      g_.x.data(), g_.y.data(), g_.vx.data(), g_.vy.data(), g_.omega.data(), nl.ft.data(),
       box_, law_, opt_.normal_dashpot, slip_dt};
-  double* spring = commit ? nl_.ft.data() : nullptr;
-  NoTally tally;
 #pragma omp parallel
   {
-    pair_loop(np, eval,
-              [&](int p, const EngineContactResult& c) {
-                pf_.fn[p] = c.f.fn;
-                pf_.ft[p] = c.f.ft;
-                pf_.nx[p] = c.nx;
-                pf_.ny[p] = c.ny;
-                pf_.r[p] = c.r;
-                pf_.w[p] = c.w;
-                pfx_[p] = c.f.fx;
-                pfy_[p] = c.f.fy;
-                if constexpr (Friction) {
-                  ptq_i_[p] = c.f.tqa;
-                  ptq_j_[p] = c.f.tqb;
-                  if (spring) spring[p] = c.f.ft;
-                }
-              },
-              tally);
+    evaluate_contacts(net_, eval, commit);
     if (kick)
       accumulate<Friction, true>();
     else
@@ -96,15 +72,16 @@ void Engine::accumulate() {
   const double dt = opt_.dt;
   const double damp = std::exp(-0.5 * opt_.damping * dt);
   const double damp_r = std::exp(-0.5 * opt_.damping_rot * dt);
-  const int* first = nl_.adj_first.data();
-  const int* pair = nl_.adj_pair.data();
-  const int* pfirst = nl_.first.data();
+  const int* first = net_.pairs.adj_first.data();
+  const int* pair = net_.pairs.adj_pair.data();
+  const int* pfirst = net_.pairs.first.data();
   const PointForce* ext = external_.data();
   const int next = static_cast<int>(external_.size());
 #pragma omp for schedule(static)
   for (int a = 0; a < n; ++a) {
     double fx, fy, tq;
-    grain_sum<Rotation>(first, pair, pfirst, a, pfx_.data(), pfy_.data(), ptq_i_.data(), ptq_j_.data(), fx, fy, tq);
+    grain_sum<Rotation>(first, pair, pfirst, a, net_.fx.data(), net_.fy.data(), net_.tqi.data(), net_.tqj.data(), fx,
+                        fy, tq);
     for (int e = 0; e < next; ++e)
       if (ext[e].grain == a) {
         fx += ext[e].fx;
@@ -140,21 +117,21 @@ void Engine::compute_forces() { (this->*evaluate_)(0.0, false, false); }
 
 void Engine::compute_net_forces() {
   if (opt_.friction) throw std::logic_error("Engine::compute_net_forces: frictionless engines only");
-  const int np = static_cast<int>(nl_.size());
-  if (prefactor_.size() != nl_.size()) {  // once per pair-list build
-    prefactor_.resize(nl_.size());
-    for (std::size_t p = 0; p < nl_.size(); ++p)
-      prefactor_[p] = law_.normal_prefactor(effective_radius(g_.radius[nl_.i[p]], g_.radius[nl_.j[p]]));
+  const NeighborList& nl = net_.pairs;
+  const int np = static_cast<int>(nl.size());
+  if (prefactor_.size() != nl.size()) {  // once per pair-list build
+    prefactor_.resize(nl.size());
+    for (std::size_t p = 0; p < nl.size(); ++p) prefactor_[p] = law_.normal_prefactor(net_.reff[p]);
   }
-  const NetForceContact eval{{nl_.i.data(), nl_.j.data(), g_.radius.data(), g_.mass.data()}, g_.x.data(), g_.y.data(),
+  const NetForceContact eval{{nl.i.data(), nl.j.data(), g_.radius.data(), g_.mass.data()}, g_.x.data(), g_.y.data(),
                              prefactor_.data(), box_};
   NoTally tally;
 #pragma omp parallel
   {
     pair_loop(np, eval,
               [&](int p, const NetForceContact::Result& c) {
-                pfx_[p] = c.fx;
-                pfy_[p] = c.fy;
+                net_.fx[p] = c.fx;
+                net_.fy[p] = c.fy;
               },
               tally);
     accumulate<false, false>();
@@ -171,9 +148,10 @@ void Engine::step_kernel() {
   const double damp_r = std::exp(-0.5 * opt_.damping_rot * dt);
   // Splitting: damp ½, kick ½, drift | forces, kick ½, damp ½ (symmetric; exact for the damping):
   // two parallel regions, the pair list's rebuild (when a grain moved by half the skin) between.
-  const bool have_list = nl_.x_built.size() == g_.size();
-  const double* xb = nl_.x_built.data();
-  const double* yb = nl_.y_built.data();
+  const NeighborList& nl = net_.pairs;
+  const bool have_list = nl.x_built.size() == g_.size();
+  const double* xb = nl.x_built.data();
+  const double* yb = nl.y_built.data();
   double moved2 = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : moved2)
   for (int a = 0; a < n; ++a) {
@@ -191,7 +169,7 @@ void Engine::step_kernel() {
     }
   }
   // needs_rebuild's rule, fused into the drift.
-  if (!have_list || moved2 > 0.25 * nl_.skin * nl_.skin) rebuild_neighbors();
+  if (!have_list || moved2 > 0.25 * nl.skin * nl.skin) rebuild_neighbors();
   // The half-step velocities times dt are the slip over the drift: the springs advance and are
   // committed.
   evaluate_kernel<Friction, Dashpot>(dt, Friction, true);
@@ -212,9 +190,9 @@ double Engine::kinetic_energy() const {
 
 double Engine::potential_energy() const {
   double u = 0.0;
-  for (std::size_t p = 0; p < nl_.size(); ++p) {
-    if (pf_.fn[p] <= 0.0) continue;
-    u += law_.normal_energy(pf_.w[p], effective_radius(g_.radius[nl_.i[p]], g_.radius[nl_.j[p]]));
+  for (std::size_t p = 0; p < net_.size(); ++p) {
+    if (!net_.touching(p)) continue;
+    u += law_.normal_energy(net_.w[p], net_.reff[p]);
   }
   return u;
 }
@@ -228,49 +206,24 @@ double Engine::max_residual_force() const {
   return m;
 }
 
-double Engine::mean_contact_force() const {
-  double s = 0.0;
-  long c = 0;
-  for (double f : pf_.fn)
-    if (f > 0.0) {
-      s += f;
-      ++c;
-    }
-  return c ? s / c : 0.0;
-}
+double Engine::mean_contact_force() const { return granwave::mean_contact_force(net_); }
 
 void Engine::box_stress(double& sxx, double& syy, double& sxy) const {
-  sxx = syy = sxy = 0.0;
-  for (std::size_t p = 0; p < nl_.size(); ++p) {
-    if (pf_.fn[p] <= 0.0) continue;
-    const double bx = pf_.nx[p] * pf_.r[p], by = pf_.ny[p] * pf_.r[p];
-    sxx += pfx_[p] * bx;
-    syy += pfy_[p] * by;
-    sxy += 0.5 * (pfx_[p] * by + pfy_[p] * bx);
-  }
-  const double a = box_.area();
-  sxx /= a;
-  syy /= a;
-  sxy /= a;
+  granwave::box_stress(net_, box_, sxx, syy, sxy);
 }
 
-double Engine::pressure() const {
-  double sxx, syy, sxy;
-  box_stress(sxx, syy, sxy);
-  return 0.5 * (sxx + syy);
-}
+double Engine::pressure() const { return granwave::pressure(net_, box_); }
 
 double Engine::max_pair_frequency(double typical_w) const {
   double kmax_over_m = 0.0;
   double mmin = std::numeric_limits<double>::max();
   for (double m : g_.mass) mmin = std::min(mmin, m);
-  for (std::size_t p = 0; p < nl_.size(); ++p) {
-    const int a = nl_.i[p], b = nl_.j[p];
-    const double w = pf_.w[p];
-    if (w <= 0.0 || pf_.r[p] == 0.0) continue;
-    const double reff = effective_radius(g_.radius[a], g_.radius[b]);
+  for (std::size_t p = 0; p < net_.size(); ++p) {
+    const int a = net_.pairs.i[p], b = net_.pairs.j[p];
+    const double w = net_.w[p];
+    if (w <= 0.0 || net_.r[p] == 0.0) continue;
     const double mred = g_.mass[a] * g_.mass[b] / (g_.mass[a] + g_.mass[b]);
-    kmax_over_m = std::max(kmax_over_m, law_.normal_stiffness_r(w, reff) / mred);
+    kmax_over_m = std::max(kmax_over_m, law_.normal_stiffness_r(w, net_.reff[p]) / mred);
   }
   if (kmax_over_m == 0.0) {
     double r = g_.size() ? g_.radius[0] : 1e-4;

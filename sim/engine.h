@@ -4,6 +4,7 @@
 
 #include "sim/box.h"
 #include "sim/contact_law.h"
+#include "sim/contact_network.h"
 #include "sim/grains.h"
 #include "sim/neighbor_list.h"
 
@@ -27,16 +28,8 @@ struct PointForce {
   double fx = 0.0, fy = 0.0;  ///< [N]
 };
 
-/// Per-pair results of the last force evaluation, aligned with the neighbour list.
-struct PairForces {
-  std::vector<double> fn;      ///< normal force [N], 0 if not touching
-  std::vector<double> ft;      ///< tangential force on j along t = ẑ × n [N]
-  std::vector<double> nx, ny;  ///< unit normal i → j [-]
-  std::vector<double> r;       ///< centre distance [m]
-  std::vector<double> w;       ///< half overlap ½(R_i + R_j − r) [m], ≤ 0 if not touching
-};
-
-/// The engine owns the neighbour list and the contact law; it is handed the grains.
+/// The engine owns the contact network (the pair list and each pair's geometry and forces) and
+/// the contact law, and keeps the network current; it is handed the grains.
 class Engine {
  public:
   Engine(Grains& grains, Box box, const Material& material, EngineOptions options);
@@ -45,7 +38,7 @@ class Engine {
   /// Idempotent: the tangential springs are evaluated, not advanced (only step() advances them).
   void compute_forces();
   /// The net force on each grain (contacts plus the external forces) at the current positions,
-  /// for a frictionless engine only, without the per-pair record: pair_forces() and what is read
+  /// for a frictionless engine only, without the per-pair record: network() and what is read
   /// from it (pressure, energies, ⟨f⟩, residual aside) keep the last compute_forces() until the
   /// next. The same grain forces to round-off (f_n / r formed once), at about two thirds of the
   /// cost: the minimisers' inner loop.
@@ -92,9 +85,10 @@ class Engine {
   const HertzMindlin& law() const { return law_; }
   const Material& material() const { return material_; }
   const EngineOptions& options() const { return opt_; }
-  const NeighborList& neighbors() const { return nl_; }
-  NeighborList& neighbors() { return nl_; }
-  const PairForces& pair_forces() const { return pf_; }
+  /// The contacts at the last force evaluation (compute_forces or step).
+  const ContactNetwork& network() const { return net_; }
+  const NeighborList& neighbors() const { return net_.pairs; }
+  NeighborList& neighbors() { return net_.pairs; }
   long steps() const { return steps_; }
   double time() const { return time_; }
 
@@ -114,9 +108,7 @@ class Engine {
   Material material_;
   HertzMindlin law_;
   EngineOptions opt_;
-  NeighborList nl_;
-  PairForces pf_;
-  std::vector<double> pfx_, pfy_, ptq_i_, ptq_j_;  // per-pair force on j [N], torques [N·m]
+  ContactNetwork net_;
   std::vector<double> prefactor_;  // per pair, (2/3) C_n R^{1/2} [N/m^{3/2}] (compute_net_forces)
   std::vector<PointForce> external_;
   long steps_ = 0;

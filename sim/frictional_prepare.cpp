@@ -58,14 +58,14 @@ double sum_sq_residual(const Grains& g) {
 /// (The coupling μ ∂f_n/∂w of the cap to the overlap is left out: it would make K unsymmetric.)
 void remove_sliding_springs(const Engine& e, const DofMap& map, Eigen::SparseMatrix<double>& K) {
   const Grains& g = e.grains();
-  const NeighborList& nl = e.neighbors();
-  const PairForces& pf = e.pair_forces();
+  const ContactNetwork& pf = e.network();
+  const NeighborList& nl = pf.pairs;
   const HertzMindlin& law = e.law();
   for (std::size_t p = 0; p < nl.size(); ++p) {
-    if (pf.fn[p] <= 0.0 || std::abs(pf.ft[p]) < (1.0 - 1e-9) * law.mu() * pf.fn[p]) continue;
+    if (!pf.touching(p) || std::abs(pf.ft[p]) < (1.0 - 1e-9) * law.mu() * pf.fn[p]) continue;
     const int a = nl.i[p], b = nl.j[p];
     const double tx = -pf.ny[p], ty = pf.nx[p];
-    const double kt = law.tangential_stiffness(pf.w[p], effective_radius(g.radius[a], g.radius[b]));
+    const double kt = law.tangential_stiffness(pf.w[p], pf.reff[p]);
     const int grain[2] = {a, b};
     const double row[2][3] = {{-tx, -ty, -(g.radius[a] - pf.w[p])}, {tx, ty, -(g.radius[b] - pf.w[p])}};
     for (int u = 0; u < 2; ++u) {
@@ -105,7 +105,8 @@ RelaxResult relax_frictional_fire(Engine& e, double force_tol, long max_steps, d
   std::fill(g.vy.begin(), g.vy.end(), 0.0);
   std::fill(g.omega.begin(), g.omega.end(), 0.0);
   e.compute_forces();
-  double dt_max = safe_timestep(e, safety);
+  auto bound = [&] { return safe_timestep(e.network(), g, e.law(), e.options().friction, safety); };
+  double dt_max = bound();
   double dt = 0.2 * dt_max;
   double alpha = alpha0;
   long since_negative = 0;
@@ -115,7 +116,7 @@ RelaxResult relax_frictional_fire(Engine& e, double force_tol, long max_steps, d
     if (max_frictional_residual(e) < force_tol) break;
     throw_if_interrupted();
     if ((s & 1023) == 1023) {
-      dt_max = safe_timestep(e, safety);  // stiffness grows with overlap
+      dt_max = bound();  // stiffness grows with overlap
       dt = std::min(dt, dt_max);
     }
     double power = 0.0, vnorm = 0.0, fnorm = 0.0;
@@ -191,11 +192,11 @@ RelaxResult relax_frictional_newton(Engine& e, double force_tol, int max_iterati
     }
     // Grains without a force-bearing contact are out (their rows of K are zero).
     std::vector<std::uint8_t> drop(ng, 1);
-    const NeighborList& nl0 = e.neighbors();
-    for (std::size_t p = 0; p < nl0.size(); ++p)
-      if (e.pair_forces().fn[p] > 0.0) drop[nl0.i[p]] = drop[nl0.j[p]] = 0;
-    const DofMap map = make_dof_map(e, true, &drop);
-    Eigen::SparseMatrix<double> K = assemble_stiffness(e, map, true);
+    const ContactNetwork& net0 = e.network();
+    for (std::size_t p = 0; p < net0.size(); ++p)
+      if (net0.touching(p)) drop[net0.pairs.i[p]] = drop[net0.pairs.j[p]] = 0;
+    const DofMap map = make_dof_map(g, true, &drop);
+    Eigen::SparseMatrix<double> K = assemble_stiffness(net0, g, law, map, true);
     const Eigen::VectorXd diag = K.diagonal();  // the shift's scale: of the sticking K, never 0
     remove_sliding_springs(e, map, K);
     const int nk = static_cast<int>(K.rows());
@@ -234,9 +235,9 @@ RelaxResult relax_frictional_newton(Engine& e, double force_tol, int max_iterati
       // The springs advanced by the slip of the step at the new geometry, capped (Engine::step's
       // rule with v dt = u); an open contact drops its spring.
       NeighborList& nl = e.neighbors();
-      const PairForces& pf = e.pair_forces();
+      const ContactNetwork& pf = e.network();
       for (std::size_t p = 0; p < nl.size(); ++p) {
-        if (pf.fn[p] <= 0.0) {
+        if (!pf.touching(p)) {
           nl.ft[p] = 0.0;
           continue;
         }
@@ -244,7 +245,7 @@ RelaxResult relax_frictional_newton(Engine& e, double force_tol, int max_iterati
         const double tx = -pf.ny[p], ty = pf.nx[p];
         const double la = g.radius[a] - pf.w[p], lb = g.radius[b] - pf.w[p];
         const double slip = (du(b, 0) - du(a, 0)) * tx + (du(b, 1) - du(a, 1)) * ty - (du(a, 2) * la + du(b, 2) * lb);
-        nl.ft[p] = law.tangential_force(nl.ft[p], slip, pf.w[p], effective_radius(g.radius[a], g.radius[b]), pf.fn[p]);
+        nl.ft[p] = law.tangential_force(nl.ft[p], slip, pf.w[p], pf.reff[p], pf.fn[p]);
       }
       e.compute_forces();
       if (sum_sq_residual(g) < m0) {
@@ -374,7 +375,7 @@ Packing prepare_frictional_packing(const PackingSpec& spec, const Material& mate
                          "packing.max_outer_iterations");
   out.box = e.box();
   const double cell_pressure = e.pressure();
-  std::vector<TangentialSpring> springs = springs_of(e);
+  std::vector<TangentialSpring> springs = springs_of(e.network());
   if (spec.walls) {
     const double t = spec.wall_thickness > 0.0 ? spec.wall_thickness : 2.0 * std::max(spec.radius_small, spec.radius_large);
     freeze_walls(out.grains, out.box, t);
@@ -398,23 +399,19 @@ Packing prepare_frictional_packing(const PackingSpec& spec, const Material& mate
   out.stats.outer_iterations = outer;
   out.stats.friction = spec.friction;
   // The residuals with the springs (measure_packing's are frictionless), and the sliding contacts.
-  Grains g = out.grains;
-  EngineOptions o;
-  o.friction = true;
-  o.dt = 1.0;
-  Engine check(g, out.box, mat, o);
-  check.neighbors().ft = springs_on(check.neighbors(), out.springs);
-  check.compute_forces();
+  const Grains& g = out.grains;
+  const ContactNetwork check = contact_network(g, out.box, HertzMindlin(mat), default_skin(g), &out.springs);
+  std::vector<double> gfx, gfy, gtq;
+  contact_forces_on_grains(check, g.size(), true, gfx, gfy, gtq);
   double fmax = 0.0, tmax = 0.0;
   for (std::size_t a = 0; a < g.size(); ++a) {
     if (g.is_wall[a]) continue;
-    fmax = std::max(fmax, std::hypot(g.fx[a], g.fy[a]));
-    tmax = std::max(tmax, std::abs(g.torque[a]) / g.radius[a]);
+    fmax = std::max(fmax, std::hypot(gfx[a], gfy[a]));
+    tmax = std::max(tmax, std::abs(gtq[a]) / g.radius[a]);
   }
   int at_cap = 0;
-  const PairForces& pf = check.pair_forces();
-  for (std::size_t p = 0; p < pf.fn.size(); ++p)
-    if (pf.fn[p] > 0.0 && std::abs(pf.ft[p]) >= (1.0 - 1e-9) * spec.friction * pf.fn[p]) ++at_cap;
+  for (std::size_t p = 0; p < check.size(); ++p)
+    if (check.touching(p) && std::abs(check.ft[p]) >= (1.0 - 1e-9) * spec.friction * check.fn[p]) ++at_cap;
   const double fbar = out.stats.mean_force;
   out.stats.max_residual = fmax;
   out.stats.max_residual_rel = fbar > 0.0 ? fmax / fbar : 0.0;

@@ -1,5 +1,5 @@
 #pragma once
-/// The one pair loop (issue 9), after HOOMD-blue's PotentialPair<evaluator>: the loop owns the
+/// The one pair loop, after HOOMD-blue's PotentialPair<evaluator>: the loop owns the
 /// iteration over a pair list, its share-out among the threads, the per-thread tallies and their
 /// reduction; an evaluator owns the physics of one contact; a sink writes the contact's result
 /// into the caller's per-pair storage (arrays, or the stiffness matrix's triplets).
@@ -16,12 +16,36 @@
 /// The scene's physics (friction, rotation, dashpot) is a template parameter of the evaluator,
 /// chosen once outside the loop: no branch on a scene flag per contact (STYLE practice 4).
 
+#include <algorithm>
+
 namespace granwave {
 
 /// A tally for evaluators that count nothing.
 struct NoTally {
   void merge(const NoTally&) {}
 };
+
+/// What the linear law would miss over the response's contact evaluations (ResponseContact's
+/// tally, ResponseEngine::nonlinear_count): counts above a floor and the largest excess.
+struct NonlinearTally {
+  long opened = 0, slid = 0, closed = 0;
+  double max_excess = 0.0;  ///< [N]
+  void merge(const NonlinearTally& o) {
+    opened += o.opened;
+    slid += o.slid;
+    closed += o.closed;
+    max_excess = std::max(max_excess, o.max_excess);
+  }
+  long total() const { return opened + slid + closed; }
+};
+
+/// Adds this thread's tally to the team's shared `total`, one thread at a time (the merge is
+/// order-free, so the total is the same for any thread count or order). No barrier.
+template <class Tally>
+void merge_tally(Tally& total, const Tally& local) {
+#pragma omp critical(granwave_pair_tally)
+  total.merge(local);
+}
 
 /// This thread's share of pair_loop, counted into its own `local` tally, without any barrier:
 /// for a caller that synchronises (and merges the tallies) itself, e.g. once over many steps.
@@ -39,8 +63,7 @@ template <class Eval, class Sink>
 void pair_loop(int np, const Eval& eval, Sink&& sink, typename Eval::Tally& total) {
   typename Eval::Tally local{};
   pair_share(np, eval, sink, local);
-#pragma omp critical(granwave_pair_tally)
-  total.merge(local);
+  merge_tally(total, local);
 #pragma omp barrier
 }
 

@@ -75,11 +75,11 @@ void make_gas(const PackingSpec& spec, const Material& mat, Grains& g, Box& box)
 /// returns how many moved.
 int release_single_contacts(Engine& e) {
   Grains& g = e.grains();
-  const NeighborList& nl = e.neighbors();
-  const PairForces& pf = e.pair_forces();
+  const ContactNetwork& pf = e.network();
+  const NeighborList& nl = pf.pairs;
   std::vector<int> deg(g.size(), 0), last(g.size(), -1);
   for (std::size_t q = 0; q < nl.size(); ++q) {
-    if (pf.fn[q] <= 0.0) continue;
+    if (!pf.touching(q)) continue;
     for (int a : {nl.i[q], nl.j[q]}) {
       ++deg[a];
       last[a] = static_cast<int>(q);
@@ -105,17 +105,17 @@ int release_single_contacts(Engine& e) {
 
 }  // namespace
 
-PackingStats measure_packing(const Grains& grains, const Box& box, const Material& material,
-                             int rattler_min_contacts, std::vector<std::uint8_t>* rattler_out) {
-  Grains g = grains;
+PackingStats measure_packing(const Grains& g, const Box& box, const Material& material, int rattler_min_contacts,
+                             std::vector<std::uint8_t>* rattler_out) {
   Material m = material;
   m.friction = 0.0;
-  EngineOptions opt;
-  opt.friction = false;
-  opt.dt = 1.0;  // no dynamics here
-  Engine e(g, box, m, opt);
-  const auto& nl = e.neighbors();
-  const auto& pf = e.pair_forces();
+  return measure_packing(g, box, contact_network(g, box, HertzMindlin(m), default_skin(g)), rattler_min_contacts,
+                         rattler_out);
+}
+
+PackingStats measure_packing(const Grains& g, const Box& box, const ContactNetwork& net, int rattler_min_contacts,
+                             std::vector<std::uint8_t>* rattler_out) {
+  const NeighborList& nl = net.pairs;
   const int n = static_cast<int>(g.size());
   std::vector<std::uint8_t> rattler(n, 0);
   // Iteratively remove grains with too few force-bearing contacts among the remaining ones.
@@ -123,7 +123,7 @@ PackingStats measure_packing(const Grains& grains, const Box& box, const Materia
     changed = false;
     std::vector<int> deg(n, 0);
     for (std::size_t p = 0; p < nl.size(); ++p) {
-      if (pf.fn[p] <= 0.0) continue;
+      if (!net.touching(p)) continue;
       const int a = nl.i[p], b = nl.j[p];
       if (rattler[a] || rattler[b]) continue;
       ++deg[a];
@@ -140,7 +140,7 @@ PackingStats measure_packing(const Grains& grains, const Box& box, const Materia
   int mobile = 0, kept = 0;
   std::vector<int> deg_all(n, 0), deg(n, 0);
   for (std::size_t p = 0; p < nl.size(); ++p) {
-    if (pf.fn[p] <= 0.0) continue;
+    if (!net.touching(p)) continue;
     ++s.contacts;
     const int a = nl.i[p], b = nl.j[p];
     ++deg_all[a];
@@ -164,17 +164,19 @@ PackingStats measure_packing(const Grains& grains, const Box& box, const Materia
   s.phi = packing_fraction(g, box);
   s.z = kept ? static_cast<double>(ends) / kept : 0.0;
   s.z_all = mobile ? static_cast<double>(ends_all) / mobile : 0.0;
-  s.pressure = e.pressure();
-  s.mean_force = e.mean_contact_force();
-  s.max_residual = e.max_residual_force();
+  s.pressure = pressure(net, box);
+  s.mean_force = mean_contact_force(net);
+  std::vector<double> fx, fy, torque;
+  contact_forces_on_grains(net, g.size(), false, fx, fy, torque);
+  for (int a = 0; a < n; ++a)
+    if (!g.is_wall[a]) s.max_residual = std::max(s.max_residual, std::hypot(fx[a], fy[a]));
   s.max_residual_rel = s.mean_force > 0.0 ? s.max_residual / s.mean_force : 0.0;
   if (rattler_out) *rattler_out = rattler;
   return s;
 }
 
 double overlap_ratio(double force, double radius, const Material& material) {
-  const HertzMindlin law(material);
-  return std::pow(force / ((2.0 / 3.0) * law.cn() * std::sqrt(radius)), 2.0 / 3.0) / radius;
+  return HertzMindlin(material).half_overlap_at(force, radius) / radius;
 }
 
 // Bytes per grain and per neighbour pair of what prepare and run hold at their peak (Grains: 11

@@ -8,6 +8,7 @@
 
 #include "sim/box.h"
 #include "sim/contact_law.h"
+#include "sim/contact_network.h"
 #include "sim/grains.h"
 #include "sim/packing.h"
 
@@ -85,7 +86,11 @@ Packing prepare_packing(const PackingSpec& spec, const Material& material, const
 /// gas, compress, servo and newton) from `from` into `to`, after `to` was measured anew.
 void keep_phase_record(PackingStats& to, const PackingStats& from);
 
-/// Statistics of a packing at its current state (forces evaluated frictionless).
+/// Statistics of a packing at its current state from its contact network `net` (the pressure,
+/// ⟨f⟩ and residual of the network's forces).
+PackingStats measure_packing(const Grains& g, const Box& box, const ContactNetwork& net, int rattler_min_contacts,
+                             std::vector<std::uint8_t>* rattler = nullptr);
+/// The same with the network evaluated frictionless under `material` (contact_network, default skin).
 PackingStats measure_packing(const Grains& g, const Box& box, const Material& material,
                              int rattler_min_contacts, std::vector<std::uint8_t>* rattler = nullptr);
 

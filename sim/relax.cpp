@@ -20,8 +20,8 @@ double fire_max_timestep(const Engine& e) { return 0.1 * 2.0 * M_PI / e.max_pair
 /// as the static solve numbers them), for a factorisation in that numbering: AMD on the grains
 /// instead of on the 2N unknowns: 159 against 192 ms per Newton iteration at N = 10^4 (bench/README §8.3).
 DofMap ordered_dof_map(const Engine& e) {
-  const std::vector<int> order = grain_order(e, make_dof_map(e, false), GrainOrdering::amd);
-  return make_dof_map(e, false, nullptr, &order);
+  const std::vector<int> order = grain_order(e.network(), make_dof_map(e.grains(), false), GrainOrdering::amd);
+  return make_dof_map(e.grains(), false, nullptr, &order);
 }
 using NewtonSolver = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>>;
 
@@ -150,12 +150,12 @@ double relaxed_bulk_modulus(const Engine& e) {
   // the grains, as in relax_enthalpy's border.
   Eigen::VectorXd xi = Eigen::VectorXd::Zero(n);
   double c = 0.0;  // [J]
-  const NeighborList& nl = e.neighbors();
-  const PairForces& pf = e.pair_forces();
+  const ContactNetwork& pf = e.network();
+  const NeighborList& nl = pf.pairs;
   for (std::size_t q = 0; q < nl.size(); ++q) {
-    if (pf.fn[q] <= 0.0) continue;
+    if (!pf.touching(q)) continue;
     const int a = nl.i[q], b = nl.j[q];
-    const double kn = law.normal_stiffness_r(pf.w[q], effective_radius(g.radius[a], g.radius[b]));
+    const double kn = law.normal_stiffness_r(pf.w[q], pf.reff[q]);
     const double r = pf.r[q];
     c += kn * r * r;
     for (int k = 0; k < 2; ++k) {
@@ -166,7 +166,7 @@ double relaxed_bulk_modulus(const Engine& e) {
   }
   double relaxed = c;
   if (n > 0) {
-    Eigen::SparseMatrix<double> K = assemble_stiffness(e, map, false);
+    Eigen::SparseMatrix<double> K = assemble_stiffness(e.network(), g, law, map, false);
     const double mean_diag = std::max(K.diagonal().sum() / n, 1e-300);
     Eigen::SparseMatrix<double> unit(n, n);
     unit.setIdentity();
@@ -206,7 +206,7 @@ RelaxResult relax_enthalpy(Engine& e, double pressure, double force_tol, double 
       return res;
     }
     const DofMap map = ordered_dof_map(e);
-    const Eigen::SparseMatrix<double> K = assemble_stiffness(e, map, false);
+    const Eigen::SparseMatrix<double> K = assemble_stiffness(e.network(), g, law, map, false);
     const int n = static_cast<int>(K.rows());
     // The border: Ξ = ∂(−F)/∂ε over the affine strain of each contact (its centre distance r
     // grows by r ε along n), and ∂²H/∂ε².
@@ -214,13 +214,13 @@ RelaxResult relax_enthalpy(Engine& e, double pressure, double force_tol, double 
     const double area0 = box0.area();
     Eigen::VectorXd xi = Eigen::VectorXd::Zero(n);
     double c = 2.0 * pressure * area0;  // [J]
-    const NeighborList& nl = e.neighbors();
-    const PairForces& pf = e.pair_forces();
+    const ContactNetwork& pf = e.network();
+    const NeighborList& nl = pf.pairs;
     for (std::size_t q = 0; q < nl.size(); ++q) {
-      if (pf.fn[q] <= 0.0) continue;
+      if (!pf.touching(q)) continue;
       const int a = nl.i[q], b = nl.j[q];
-      const double ra = g.radius[a], rb = g.radius[b], r = pf.r[q];
-      const double kn = law.normal_stiffness_r(0.5 * (ra + rb - r), 2.0 * ra * rb / (ra + rb));
+      const double r = pf.r[q];
+      const double kn = law.normal_stiffness_r(pf.w[q], pf.reff[q]);
       c += kn * r * r;
       const double s = kn * r;  // [N]
       if (map.dof[b] >= 0) {

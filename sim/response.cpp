@@ -34,19 +34,17 @@ ResponseEngine::ResponseEngine(const Grains& reference, const Box& box, const Ma
   law_ = HertzMindlin(material_);
   const std::size_t n = ref_.size();
   for (auto* v : {&ux, &uy, &theta, &vx, &vy, &omega, &fx, &fy, &torque}) v->assign(n, 0.0);
-  if (opt_.skin <= 0.0) {
-    double rmin = 1e300;
-    for (double r : ref_.radius) rmin = std::min(rmin, r);
-    opt_.skin = 0.3 * rmin;
-  }
+  if (opt_.skin <= 0.0) opt_.skin = default_skin(ref_);
   rebuild(true);
-  if (opt_.dt <= 0.0) opt_.dt = safe_timestep(ref_, reference_network(), opt_.friction, opt_.dt_safety);
+  // The pair list at u = 0 is the reference's: its contacts, evaluated once.
+  ref_net_ = contact_network(ref_, box_, law_, nl_);
+  if (opt_.dt <= 0.0) opt_.dt = safe_timestep(ref_net_, ref_, law_, opt_.friction, opt_.dt_safety);
   choose_kernels();
   compute_forces();
 }
 
 double ResponseEngine::stability_bound() const {
-  return safe_timestep(ref_, reference_network(), opt_.friction, 1.0 / M_PI);
+  return safe_timestep(ref_net_, ref_, law_, opt_.friction, 1.0 / M_PI);
 }
 
 void ResponseEngine::rebuild(bool stoppable) {
@@ -88,24 +86,6 @@ void ResponseEngine::rebuild(bool stoppable) {
   uy_built_ = uy;
 }
 
-LinearNetwork ResponseEngine::reference_network() const {
-  // The reference contacts linearised as an Engine at x_ref would (the same geometry, pair list
-  // and forces, so the same bits of the frequency bound), from the reference pairs.
-  LinearNetwork net;
-  net.pairs = &nl_;
-  net.contact.resize(nl_.size());
-  net.in.assign(nl_.size(), 0);
-  for (std::size_t p = 0; p < nl_.size(); ++p) {
-    if (fnref_[p] <= 0.0) continue;
-    const int a = nl_.i[p], b = nl_.j[p];
-    const double ra = ref_.radius[a], rb = ref_.radius[b];
-    net.contact[p] = linear_contact(contact_geometry(bx_[p], by_[p], ra, rb), fnref_[p], ra, rb, law_);
-    if (!opt_.friction) net.contact[p].kt = 0.0;
-    net.in[p] = 1;
-  }
-  return net;
-}
-
 PairSet ResponseEngine::pair_set() const { return {nl_.i.data(), nl_.j.data(), ref_.radius.data(), ref_.mass.data()}; }
 
 ReferencePairs ResponseEngine::reference_pairs() const {
@@ -117,6 +97,7 @@ void ResponseEngine::set_reference_springs(const std::vector<TangentialSpring>& 
   if (!opt_.friction) throw InputError("the packing's tangential springs need friction on in the run (run.friction > 0)");
   springs_ref_ = springs;
   ftref_ = springs_on(nl_, springs_ref_);
+  ref_net_ = contact_network(ref_, box_, law_, ref_net_.pairs, &springs_ref_);
   compute_forces();
 }
 
@@ -124,6 +105,27 @@ template <bool Friction, bool Dashpot, bool Count>
 ResponseContact<Friction, Dashpot, Count> ResponseEngine::nonlinear_contact(double slip_dt) const {
   return {pair_set(), reference_pairs(), ux.data(), uy.data(), vx.data(), vy.data(), omega.data(), nl_.ft.data(),
           law_, opt_.normal_dashpot, slip_dt, nonlinear_floor_};
+}
+
+// The scatter of the response's pair results to the per-pair arrays; with `commit` the
+// tangential forces are the committed springs.
+template <bool Friction>
+auto ResponseEngine::pair_sink(bool commit) {
+  double* spring = commit ? nl_.ft.data() : nullptr;
+  return [this, spring](int p, const ContactForce& c) {
+    dfx_[p] = c.fx;
+    dfy_[p] = c.fy;
+    dfn_[p] = c.fn;
+    if constexpr (Friction) {
+      tqa_[p] = c.tqa;
+      tqb_[p] = c.tqb;
+      // A committed force is the spring itself: stored once (tangential_force()).
+      if (spring)
+        spring[p] = c.ft;
+      else
+        ft_[p] = c.ft;
+    }
+  };
 }
 
 // The pair loop and the force sum per grain (with the closing half-kick when stepping) in one
@@ -135,11 +137,7 @@ void ResponseEngine::forces(const Eval& eval, bool commit, bool kick) {
   typename Eval::Tally tally;
 #pragma omp parallel
   {
-    typename Eval::Tally local{};
-    pair_pass<Friction>(eval, commit, local);
-#pragma omp critical(granwave_response_tally)
-    tally.merge(local);
-#pragma omp barrier
+    pair_loop(static_cast<int>(nl_.size()), eval, pair_sink<Friction>(commit), tally);
     if (kick)
       accumulate<Friction, true>();
     else
@@ -150,35 +148,14 @@ void ResponseEngine::forces(const Eval& eval, bool commit, bool kick) {
 
 template <class Tally>
 void ResponseEngine::count_nonlinear(const Tally& tally) {
-  if constexpr (std::is_same_v<Tally, NonlinearTally>) {
-    nonlinear_.opened += tally.opened;
-    nonlinear_.slid += tally.slid;
-    nonlinear_.closed += tally.closed;
-    nonlinear_.max_excess = std::max(nonlinear_.max_excess, tally.max_excess);
-  }
+  if constexpr (std::is_same_v<Tally, NonlinearTally>) nonlinear_.merge(tally);
 }
 
 // This thread's share of the pair loop with the scatter to the per-pair arrays, counted into its
 // own `local` tally: called by every thread of a region, no barrier.
 template <bool Friction, class Eval>
 void ResponseEngine::pair_pass(const Eval& eval, bool commit, typename Eval::Tally& local) {
-  double* spring = commit ? nl_.ft.data() : nullptr;
-  pair_share(static_cast<int>(nl_.size()), eval,
-            [&](int p, const ContactForce& c) {
-              dfx_[p] = c.fx;
-              dfy_[p] = c.fy;
-              dfn_[p] = c.fn;
-              if constexpr (Friction) {
-                tqa_[p] = c.tqa;
-                tqb_[p] = c.tqb;
-                // A committed force is the spring itself: stored once (tangential_force()).
-                if (spring)
-                  spring[p] = c.ft;
-                else
-                  ft_[p] = c.ft;
-              }
-            },
-            local);
+  pair_share(static_cast<int>(nl_.size()), eval, pair_sink<Friction>(commit), local);
 }
 
 // Response force per grain, summed over its pairs in a fixed order (deterministic for any thread
@@ -385,8 +362,7 @@ void ResponseEngine::step_kernel(long count) {
 #pragma omp barrier
         accumulate<Friction, true>();
       }
-#pragma omp critical(granwave_response_tally)
-      tally.merge(local);
+      merge_tally(tally, local);
       if (tid == 0) taken = k - done;
     }
     count_nonlinear(tally);

@@ -25,7 +25,6 @@ namespace granwave {
 // The evaluators (sim/contacts.h), named here only: the kernels live in response.cpp.
 struct PairSet;
 struct ReferencePairs;
-struct LinearNetwork;
 template <bool Friction, bool Dashpot, bool Count>
 struct ResponseContact;
 
@@ -42,7 +41,7 @@ class ResponseEngine {
 
   /// The reference's prepared tangential springs (a frictional preparation, Packing::springs),
   /// before the first step: the reference is in equilibrium with them, and the committed springs
-  /// are from then on their change. Needs friction on.
+  /// are from then on their change; the reference network's f_t become them. Needs friction on.
   void set_reference_springs(const std::vector<TangentialSpring>& springs);
   const std::vector<TangentialSpring>& reference_springs() const { return springs_ref_; }
 
@@ -68,11 +67,7 @@ class ResponseEngine {
   /// tension it would keep), at a contact the Coulomb cap limited (what the cap took off), at a
   /// gap that closed (the new force). Counted in contact-evaluations when above the floor [N]
   /// (set_nonlinear_floor), and the largest of them.
-  struct NonlinearCount {
-    long opened = 0, slid = 0, closed = 0;
-    double max_excess = 0.0;  ///< [N]
-    long total() const { return opened + slid + closed; }
-  };
+  using NonlinearCount = NonlinearTally;
   const NonlinearCount& nonlinear_count() const { return nonlinear_; }
   /// Counts from now on (until then nothing is counted: the tally costs ~5 % of a pair loop, and
   /// only the hybrid method reads it).
@@ -105,6 +100,10 @@ class ResponseEngine {
   const std::vector<double>& tangential_force() const { return ft_committed_ ? nl_.ft : ft_; }
 
   const Grains& reference() const { return ref_; }
+  /// The contacts of the reference (contact_network at x_ref with the engine's skin and law, the
+  /// prepared springs once set): fixed for the engine's life, whatever pair list the response
+  /// builds later.
+  const ContactNetwork& reference_network() const { return ref_net_; }
   const Box& box() const { return box_; }
   const NeighborList& neighbors() const { return nl_; }
   const HertzMindlin& law() const { return law_; }
@@ -157,6 +156,8 @@ class ResponseEngine {
   auto kernel_contact(double slip_dt) const;
   template <class Tally>
   void count_nonlinear(const Tally& tally);
+  template <bool Friction>
+  auto pair_sink(bool commit);
   template <bool Friction, class Eval>
   void forces(const Eval& eval, bool commit, bool kick);
   template <bool Friction, class Eval>
@@ -169,7 +170,6 @@ class ResponseEngine {
   ResponseContact<Friction, Dashpot, Count> nonlinear_contact(double slip_dt) const;
   PairSet pair_set() const;
   ReferencePairs reference_pairs() const;
-  LinearNetwork reference_network() const;
   void choose_kernels();
   bool in_network(std::size_t p) const { return in_network_[p] != 0; }
   void add_dyad_change(std::size_t p, std::vector<DyadChange>& out) const;
@@ -182,6 +182,7 @@ class ResponseEngine {
   Material material_;
   HertzMindlin law_;
   EngineOptions opt_;
+  ContactNetwork ref_net_;  // the reference contacts (reference_network)
   NeighborList nl_;
   PointForce force_;
   // Reference quantities per pair (ReferencePairs), computed once per build, and the response

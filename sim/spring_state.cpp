@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <utility>
 
-#include "sim/engine.h"
+#include "sim/contact_network.h"
 
 namespace granwave {
 
@@ -13,12 +13,11 @@ bool pair_less(const TangentialSpring& a, const TangentialSpring& b) {
 }
 }  // namespace
 
-std::vector<TangentialSpring> springs_of(const Engine& e) {
-  const NeighborList& nl = e.neighbors();
-  const PairForces& pf = e.pair_forces();
+std::vector<TangentialSpring> springs_of(const ContactNetwork& net) {
+  const NeighborList& nl = net.pairs;
   std::vector<TangentialSpring> out;
   for (std::size_t p = 0; p < nl.size(); ++p)
-    if (pf.fn[p] > 0.0 && nl.ft[p] != 0.0) out.push_back({nl.i[p], nl.j[p], nl.ft[p]});
+    if (net.touching(p) && nl.ft[p] != 0.0) out.push_back({nl.i[p], nl.j[p], nl.ft[p]});
   return out;  // the list is in CSR order by (i, j): already sorted
 }
 

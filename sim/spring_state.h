@@ -7,7 +7,7 @@
 
 namespace granwave {
 
-class Engine;
+struct ContactNetwork;
 
 /// The committed Mindlin spring of one contact: the tangential force on j along t = ẑ × n, n from
 /// i to j [N]. The same number whichever grain is called i (force and t both flip).
@@ -16,8 +16,9 @@ struct TangentialSpring {
   double ft = 0.0;    ///< [N]
 };
 
-/// The engine's committed springs of its touching pairs with a non-zero spring, sorted by (i, j).
-std::vector<TangentialSpring> springs_of(const Engine& e);
+/// The committed springs (the pairs' history) of the network's contacts with a non-zero spring,
+/// sorted by (i, j).
+std::vector<TangentialSpring> springs_of(const ContactNetwork& net);
 
 /// The spring of each pair of `list` from `springs` (sorted by (i, j)), 0 where there is none.
 std::vector<double> springs_on(const NeighborList& list, const std::vector<TangentialSpring>& springs);

@@ -118,9 +118,8 @@ bool solve_refined(const Eigen::SparseMatrix<double>& K, const Eigen::VectorXd& 
 
 }  // namespace
 
-std::vector<int> grain_order(const Engine& e, const DofMap& map, GrainOrdering how) {
-  const NeighborList& nl = e.neighbors();
-  const PairForces& pf = e.pair_forces();
+std::vector<int> grain_order(const ContactNetwork& net, const DofMap& map, GrainOrdering how) {
+  const NeighborList& nl = net.pairs;
   const int n = map.count;
   std::vector<int> grain_of(n);
   for (std::size_t a = 0; a < map.dof.size(); ++a)
@@ -136,7 +135,7 @@ std::vector<int> grain_order(const Engine& e, const DofMap& map, GrainOrdering h
     for (int d = 0; d < n; ++d) t.emplace_back(d, d, 1.0);
     for (std::size_t p = 0; p < nl.size(); ++p) {
       const int a = map.dof[nl.i[p]], b = map.dof[nl.j[p]];
-      if (pf.fn[p] <= 0.0 || a < 0 || b < 0) continue;
+      if (!net.touching(p) || a < 0 || b < 0) continue;
       t.emplace_back(a, b, 1.0);
       t.emplace_back(b, a, 1.0);
     }
@@ -171,20 +170,24 @@ StaticSolution solve_static_response(const Grains& reference, const Box& box, co
                                      bool friction, const PointForce& force,
                                      const std::vector<std::uint8_t>& rattlers, long supernodal_from,
                                      GrainOrdering ordering) {
-  Lap lap;
-  StaticSolution out;
-  Grains g = reference;
   Material m = material;
   if (!friction) m.friction = 0.0;
-  EngineOptions opt;
-  opt.friction = friction;
-  opt.dt = 1.0;
-  Engine e(g, box, m, opt);
+  const HertzMindlin law(m);
+  return solve_static_response(contact_network(reference, box, law, default_skin(reference)), reference, law, friction,
+                               force, rattlers, supernodal_from, ordering);
+}
+
+StaticSolution solve_static_response(const ContactNetwork& net, const Grains& g, const HertzMindlin& law,
+                                     bool friction, const PointForce& force,
+                                     const std::vector<std::uint8_t>& rattlers, long supernodal_from,
+                                     GrainOrdering ordering) {
+  Lap lap;
+  StaticSolution out;
   // Rattlers and grains with no force-bearing contact carry nothing: they leave the network with
   // their (near-zero) contacts, and stay at u = 0.
   std::vector<std::uint8_t> dropped(g.size(), 1);
-  for (std::size_t p = 0; p < e.neighbors().size(); ++p)
-    if (e.pair_forces().fn[p] > 0.0) dropped[e.neighbors().i[p]] = dropped[e.neighbors().j[p]] = 0;
+  for (std::size_t p = 0; p < net.size(); ++p)
+    if (net.touching(p)) dropped[net.pairs.i[p]] = dropped[net.pairs.j[p]] = 0;
   for (std::size_t a = 0; a < rattlers.size() && a < g.size(); ++a)
     if (rattlers[a]) dropped[a] = 1;
   for (std::size_t a = 0; a < g.size(); ++a)
@@ -193,10 +196,10 @@ StaticSolution solve_static_response(const Grains& reference, const Box& box, co
     throw InputError("key 'run.force_grain': grain " + std::to_string(force.grain) +
                      " is a wall grain, a rattler or has no force-bearing contact: it cannot transmit the force");
   out.seconds.network = lap();
-  const std::vector<int> order = grain_order(e, make_dof_map(e, friction, &dropped), ordering);
+  const std::vector<int> order = grain_order(net, make_dof_map(g, friction, &dropped), ordering);
   const double order_s = lap();
-  const DofMap map = make_dof_map(e, friction, &dropped, &order);
-  const Eigen::SparseMatrix<double> K = assemble_stiffness(e, map, friction);
+  const DofMap map = make_dof_map(g, friction, &dropped, &order);
+  const Eigen::SparseMatrix<double> K = assemble_stiffness(net, g, law, map, friction);
   Eigen::VectorXd f = Eigen::VectorXd::Zero(K.rows());
   const int k = map.per_grain;
   f[k * map.dof[force.grain]] = force.fx;

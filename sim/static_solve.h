@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "sim/contact_network.h"
 #include "sim/engine.h"
 
 namespace granwave {
@@ -16,7 +17,7 @@ struct DofMap;  // sim/stiffness.h
 /// CPU time of each part of a static solve on the calling thread [s] (OpenMP threads' work in the
 /// network part not counted; bench/bench_static_solve.cpp prints them).
 struct StaticTiming {
-  double network = 0.0;   ///< contact network of the reference: pair list, contact forces, rattlers
+  double network = 0.0;   ///< the grains that leave the network (rattlers, no contact) from its contacts
   double assemble = 0.0;  ///< numbering of the unknowns and assembly of K
   double order = 0.0;     ///< fill-reducing ordering and symbolic analysis
   double factor = 0.0;    ///< numerical factorisation
@@ -43,14 +44,20 @@ enum class GrainOrdering { index, amd, metis, automatic };
 
 /// All grains: the unknowns of `map` in the order `how`, then the grains out of the map (the
 /// `order` argument of make_dof_map). Deterministic (METIS runs with its fixed seed).
-std::vector<int> grain_order(const Engine& e, const DofMap& map, GrainOrdering how);
+std::vector<int> grain_order(const ContactNetwork& net, const DofMap& map, GrainOrdering how);
 
-/// Solves for the response of `reference` (at rest, in equilibrium) to the point force; the
-/// grains flagged in `rattlers` (may be empty) leave the network. Throws InputError if the forced
-/// grain is not in the network, NumericalError if K is singular. The unknowns are numbered in the
-/// grain `ordering`; the factorisation is chosen by their number: CHOLMOD's supernodal one from
-/// `supernodal_from` on (when granwave is built with it; −1 = the measured crossover,
-/// sim/static_solve.cpp), Eigen's simplicial below.
+/// Solves for the response of `reference` (at rest, in equilibrium, with the contact network
+/// `net` under `law`) to the point force; the grains flagged in `rattlers` (may be empty) leave
+/// the network. Throws InputError if the forced grain is not in the network, NumericalError if K
+/// is singular. The unknowns are numbered in the grain `ordering`; the factorisation is chosen by
+/// their number: CHOLMOD's supernodal one from `supernodal_from` on (when granwave is built with
+/// it; −1 = the measured crossover, sim/static_solve.cpp), Eigen's simplicial below.
+StaticSolution solve_static_response(const ContactNetwork& net, const Grains& reference, const HertzMindlin& law,
+                                     bool friction, const PointForce& force,
+                                     const std::vector<std::uint8_t>& rattlers, long supernodal_from = -1,
+                                     GrainOrdering ordering = GrainOrdering::automatic);
+/// The same for a reference of which no network is at hand: its contact_network in `box` under
+/// the law of `material`, with the default skin.
 StaticSolution solve_static_response(const Grains& reference, const Box& box, const Material& material,
                                      bool friction, const PointForce& force,
                                      const std::vector<std::uint8_t>& rattlers, long supernodal_from = -1,

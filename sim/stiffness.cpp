@@ -9,9 +9,8 @@
 
 namespace granwave {
 
-DofMap make_dof_map(const Engine& e, bool with_rotation, const std::vector<std::uint8_t>* drop,
+DofMap make_dof_map(const Grains& g, bool with_rotation, const std::vector<std::uint8_t>* drop,
                     const std::vector<int>* order) {
-  const Grains& g = e.grains();
   DofMap m;
   m.per_grain = with_rotation ? 3 : 2;
   m.dof.assign(g.size(), -1);
@@ -26,29 +25,35 @@ DofMap make_dof_map(const Engine& e, bool with_rotation, const std::vector<std::
 }
 
 namespace {
-/// The engine's touching pairs, first order about the engine's state (LinearContact): the
-/// evaluator of the stiffness assembly. A pair out of the map (dropped grains, or two fixed ones)
-/// has kn = fr = kt = 0 and `in` false.
+/// A network's contacts to first order, one slot per pair: what the assembly reads.
+struct LinearNetwork {
+  const NeighborList* pairs = nullptr;
+  std::vector<LinearContact> contact;  ///< per pair; kt = 0 without tangential springs
+  std::vector<std::uint8_t> in;        ///< 1 = a touching pair of the network, 0 = left out
+};
+
+/// The network's touching pairs, first order about its state (LinearContact): the evaluator of
+/// the stiffness assembly. A pair out of the map (dropped grains, or two fixed ones) has
+/// kn = fr = kt = 0 and `in` false.
 struct StiffnessContact {
   struct Result {
     LinearContact lc;
     bool in;
   };
   using Tally = NoTally;
-  const Engine* e;
+  const ContactNetwork* net;
+  const Grains* g;
+  const HertzMindlin* law;
   const DofMap* map;
   bool tangential;
 
   Result operator()(int p, Tally&) const {
-    const Grains& g = e->grains();
-    const NeighborList& nl = e->neighbors();
-    const PairForces& pf = e->pair_forces();
-    const int a = nl.i[p], b = nl.j[p];
-    if (pf.fn[p] <= 0.0 || (map->dof[a] < 0 && map->dof[b] < 0) || map->is_dropped(a) || map->is_dropped(b))
+    const ContactNetwork& c = *net;
+    const int a = c.pairs.i[p], b = c.pairs.j[p];
+    if (!c.touching(p) || (map->dof[a] < 0 && map->dof[b] < 0) || map->is_dropped(a) || map->is_dropped(b))
       return {LinearContact{}, false};
-    const double ra = g.radius[a], rb = g.radius[b];
-    const ContactGeometry geo{pf.nx[p], pf.ny[p], pf.r[p], pf.w[p], effective_radius(ra, rb)};
-    LinearContact lc = linear_contact(geo, pf.fn[p], ra, rb, e->law());
+    const ContactGeometry geo{c.nx[p], c.ny[p], c.r[p], c.w[p], c.reff[p]};
+    LinearContact lc = linear_contact(geo, c.fn[p], g->radius[a], g->radius[b], *law);
     if (!tangential) lc.kt = 0.0;
     return {lc, true};
   }
@@ -66,28 +71,33 @@ void contact_hessian(const LinearContact& lc, std::array<double, 36>& h) {
   for (int i = 0; i < 6; ++i)
     for (int j = 0; j < 6; ++j) h[6 * i + j] = lc.kn * jn[i] * jn[j] - lc.fr * jt[i] * jt[j] + lc.kt * js[i] * js[j];
 }
+
+Eigen::SparseMatrix<double> assemble_linear(const LinearNetwork& net, const DofMap& map);
 }  // namespace
 
-Eigen::SparseMatrix<double> assemble_stiffness(const Engine& e, const DofMap& map, bool tangential) {
-  const int np = static_cast<int>(e.neighbors().size());
+Eigen::SparseMatrix<double> assemble_stiffness(const ContactNetwork& net, const Grains& g, const HertzMindlin& law,
+                                               const DofMap& map, bool tangential) {
+  const int np = static_cast<int>(net.size());
   // Each pair's linearised contact in its own slot (the pair loop, serial: a team of its own, so
   // the caller may itself be inside a parallel region, e.g. realisations run side by side).
-  LinearNetwork net;
-  net.pairs = &e.neighbors();
-  net.contact.resize(np);
-  net.in.resize(np);
+  LinearNetwork lin;
+  lin.pairs = &net.pairs;
+  lin.contact.resize(np);
+  lin.in.resize(np);
   NoTally none;
 #pragma omp parallel num_threads(1)
-  pair_loop(np, StiffnessContact{&e, &map, tangential},
+  pair_loop(np, StiffnessContact{&net, &g, &law, &map, tangential},
             [&](int p, const StiffnessContact::Result& c) {
-              net.contact[p] = c.lc;
-              net.in[p] = c.in;
+              lin.contact[p] = c.lc;
+              lin.in[p] = c.in;
             },
             none);
-  return assemble_stiffness(net, map);
+  return assemble_linear(lin, map);
 }
 
-Eigen::SparseMatrix<double> assemble_stiffness(const LinearNetwork& net, const DofMap& map) {
+namespace {
+/// K from the linearised contacts (pairs neither of whose grains is in the map contribute nothing).
+Eigen::SparseMatrix<double> assemble_linear(const LinearNetwork& net, const DofMap& map) {
   const NeighborList& nl = *net.pairs;
   const int np = static_cast<int>(nl.size());
   const int k = map.per_grain;
@@ -171,7 +181,6 @@ Eigen::SparseMatrix<double> assemble_stiffness(const LinearNetwork& net, const D
   return K;
 }
 
-namespace {
 /// All grains, walls included as if mobile: the map of a bound for every grain's rows.
 DofMap every_grain(std::size_t n, bool friction) {
   DofMap map;
@@ -197,22 +206,14 @@ double gershgorin_bound(const Grains& g, const DofMap& map, const Eigen::SparseM
 }
 }  // namespace
 
-double max_frequency_bound(const Engine& e, bool friction) {
-  const DofMap map = every_grain(e.grains().size(), friction);
-  return gershgorin_bound(e.grains(), map, assemble_stiffness(e, map, friction));
-}
-
-double max_frequency_bound(const Grains& g, const LinearNetwork& net, bool friction) {
+double max_frequency_bound(const ContactNetwork& net, const Grains& g, const HertzMindlin& law, bool friction) {
   const DofMap map = every_grain(g.size(), friction);
-  return gershgorin_bound(g, map, assemble_stiffness(net, map));
+  return gershgorin_bound(g, map, assemble_stiffness(net, g, law, map, friction));
 }
 
-double safe_timestep(const Engine& e, double dt_safety) {
-  return dt_safety * 2.0 * M_PI / max_frequency_bound(e, e.options().friction);
-}
-
-double safe_timestep(const Grains& g, const LinearNetwork& net, bool friction, double dt_safety) {
-  return dt_safety * 2.0 * M_PI / max_frequency_bound(g, net, friction);
+double safe_timestep(const ContactNetwork& net, const Grains& g, const HertzMindlin& law, bool friction,
+                     double dt_safety) {
+  return dt_safety * 2.0 * M_PI / max_frequency_bound(net, g, law, friction);
 }
 
 }  // namespace granwave

@@ -5,8 +5,7 @@
 #include <Eigen/Sparse>
 #include <vector>
 
-#include "sim/contacts.h"
-#include "sim/engine.h"
+#include "sim/contact_network.h"
 
 namespace granwave {
 
@@ -25,42 +24,30 @@ struct DofMap {
 /// Every mobile (non-wall) grain is an unknown, except the grains in `drop`, which leave the
 /// network together with their contacts. The unknowns are numbered in the grains' `order` (a
 /// permutation of all grains, e.g. a fill-reducing one), else by grain index.
-DofMap make_dof_map(const Engine& e, bool with_rotation, const std::vector<std::uint8_t>* drop = nullptr,
+DofMap make_dof_map(const Grains& g, bool with_rotation, const std::vector<std::uint8_t>* drop = nullptr,
                     const std::vector<int>* order = nullptr);
 
-/// A state's contacts to first order, one slot per pair of a neighbour list: what the assembly
-/// reads. An Engine's comes from its pair forces (the overloads taking an Engine), the response
-/// engine's from its reference pairs, so neither needs the other to bound its frequencies.
-struct LinearNetwork {
-  const NeighborList* pairs = nullptr;
-  std::vector<LinearContact> contact;  ///< per pair; kt = 0 without tangential springs
-  std::vector<std::uint8_t> in;        ///< 1 = a touching pair of the network, 0 = left out
-};
-
-/// Hessian of the contact energy at the current pair geometry, for the unknowns of `map`, over
-/// the touching pairs of which neither grain is dropped; compressed columns, both triangles,
-/// each 2×2 (3×3) block of a grain pair stored whole (zeros included).
+/// Hessian of the contact energy of the network `net` of the grains `g` under `law`, at its pair
+/// geometry, for the unknowns of `map`, over the touching pairs of which neither grain is
+/// dropped; compressed columns, both triangles, each 2×2 (3×3) block of a grain pair stored whole
+/// (zeros included).
 /// Normal part per touching pair (n from a to b, k_n = −df_n/dr, f_n ≥ 0):
 ///   H_bb = k_n n nᵀ − (f_n / r)(I − n nᵀ),  H_ab = −H_bb
 /// With `tangential`, Mindlin springs k_t on the relative displacement of the contact points,
 /// including rotations when the map has 3 unknowns per grain (the sticking, linear regime).
-Eigen::SparseMatrix<double> assemble_stiffness(const Engine& e, const DofMap& map, bool tangential);
-/// The same from a network's linearised contacts (pairs neither of whose grains is in the map
-/// contribute nothing).
-Eigen::SparseMatrix<double> assemble_stiffness(const LinearNetwork& net, const DofMap& map);
+Eigen::SparseMatrix<double> assemble_stiffness(const ContactNetwork& net, const Grains& g, const HertzMindlin& law,
+                                               const DofMap& map, bool tangential);
 
 /// Upper bound on the highest angular frequency of the contact network [rad/s]: Gershgorin's
 /// bound on the mass-weighted stiffness M^{-1/2} K M^{-1/2}, with tangential springs and
 /// rotations when `friction`. Rotations are the stiffest modes of a frictional packing (the
 /// inertia 2/5 m R² is small), so a timestep from the normal pair frequency alone is unstable.
-double max_frequency_bound(const Engine& e, bool friction);
-/// The same over a network of the grains `g` (its contacts' kt = 0 when not `friction`).
-double max_frequency_bound(const Grains& g, const LinearNetwork& net, bool friction);
+double max_frequency_bound(const ContactNetwork& net, const Grains& g, const HertzMindlin& law, bool friction);
 
 /// The timestep run.dt_safety stands for, computed here and nowhere else [s]:
-/// dt = dt_safety · 2π / ω_max, ω_max the bound above for the engine's physics. Velocity Verlet is
-/// stable for ω dt < 2, so for every dt_safety < 1/π.
-double safe_timestep(const Engine& e, double dt_safety);
-double safe_timestep(const Grains& g, const LinearNetwork& net, bool friction, double dt_safety);
+/// dt = dt_safety · 2π / ω_max, ω_max the bound above for the physics (`friction`: tangential
+/// springs and rotations). Velocity Verlet is stable for ω dt < 2, so for every dt_safety < 1/π.
+double safe_timestep(const ContactNetwork& net, const Grains& g, const HertzMindlin& law, bool friction,
+                     double dt_safety);
 
 }  // namespace granwave

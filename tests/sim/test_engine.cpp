@@ -174,7 +174,7 @@ void scripted_slide(bool spin) {
     e.step();
     if (spin && first) {  // the engine's arm, from its torque; then the slip is ω_b ℓ_b dt
       first = false;
-      const double ft = e.pair_forces().ft[0];
+      const double ft = e.network().ft[0];
       ASSERT_NE(ft, 0.0);
       const double measured = -g.torque[1] / ft;
       EXPECT_GE(measured, (kR2 - w) * (1 - 1e-12));
@@ -184,7 +184,7 @@ void scripted_slide(bool spin) {
     }
   };
   auto check = [&](double expect_ft, const char* stage, int k) {
-    const PairForces& pf = e.pair_forces();
+    const ContactNetwork& pf = e.network();
     ASSERT_EQ(pf.fn.size(), 1u);
     EXPECT_NEAR(pf.fn[0], fn, 1e-9 * fn) << stage << " " << k;
     EXPECT_NEAR(pf.ft[0], expect_ft, 1e-9 * cap) << stage << " " << k;
@@ -210,13 +210,13 @@ void scripted_slide(bool spin) {
     check(s < s_slip ? -kt * s : -cap, "loading", k);
   }
   // Slid at the cap: f_t = −μ f_n exactly (of the engine's own f_n).
-  EXPECT_EQ(e.pair_forces().ft[0], -mat.friction * e.pair_forces().fn[0]);
+  EXPECT_EQ(e.network().ft[0], -mat.friction * e.network().fn[0]);
   const double s_max = s;
   for (int k = 0; k < 110; ++k) {
     advance(-ds);
     check(std::min(-cap + kt * (s_max - s), cap), "unloading", k);
   }
-  EXPECT_EQ(e.pair_forces().ft[0], mat.friction * e.pair_forces().fn[0]);
+  EXPECT_EQ(e.network().ft[0], mat.friction * e.network().fn[0]);
 }
 }  // namespace
 
@@ -239,13 +239,13 @@ TEST(Engine, SlidingContactExertsNoNetMoment) {
     Grains& g = e.grains();
     g.omega[1] = -1.0 / kR2;  // contact point of b slides at ~1 m/s
     for (int k = 0; k < 5; ++k) e.step();
-    ASSERT_NE(e.pair_forces().ft[0], 0.0);
+    ASSERT_NE(e.network().ft[0], 0.0);
     const double bx = e.box().dx(g.x[0], g.x[1]), by = e.box().dy(g.y[0], g.y[1]);
     const double moment = g.torque[0] + g.torque[1] + (bx * g.fy[1] - by * g.fx[1]);
     const double scale = std::hypot(bx, by) * std::hypot(g.fx[1], g.fy[1]);
     EXPECT_LE(std::abs(moment), 1e-12 * scale)
         << "theta " << theta << ": net moment " << moment << " N m = " << moment / scale
-        << " r|F|; f_t = " << e.pair_forces().ft[0] << " N, −2 w f_t = " << -2.0 * 5e-7 * e.pair_forces().ft[0]
+        << " r|F|; f_t = " << e.network().ft[0] << " N, −2 w f_t = " << -2.0 * 5e-7 * e.network().ft[0]
         << " N m";
   }
 }
@@ -269,13 +269,13 @@ TEST(Engine, OpeningAContactDropsTheHistory) {
   g.x[1] = kR1 + kR2 + 1e-9;  // apart, still within the skin
   e.step();
   EXPECT_EQ(e.neighbors().ft[0], 0.0);
-  EXPECT_EQ(e.pair_forces().ft[0], 0.0);
+  EXPECT_EQ(e.network().ft[0], 0.0);
   EXPECT_EQ(g.fx[1], 0.0);
   g.x[1] = tg.r;  // touching again, at rest (clearing the ~1e-38 leftovers of the kicks)
   g.vx[1] = g.vy[1] = g.omega[1] = 0.0;
   e.step();
-  EXPECT_EQ(e.pair_forces().ft[0], 0.0);
-  EXPECT_GT(e.pair_forces().fn[0], 0.0);
+  EXPECT_EQ(e.network().ft[0], 0.0);
+  EXPECT_GT(e.network().fn[0], 0.0);
 }
 
 // Constructing an engine evaluates the forces once; that evaluation must not count as a step
@@ -293,7 +293,7 @@ TEST(Engine, ConstructionDoesNotLoadTheTangentialSprings) {
     opt.dt = dt;
     Engine e(tg.g, tg.box, mat, opt);
     EXPECT_EQ(e.neighbors().ft[0], 0.0) << "dt = " << dt << ": f_t = " << e.neighbors().ft[0]
-                                         << " N, μ f_n = " << mat.friction * e.pair_forces().fn[0] << " N";
+                                         << " N, μ f_n = " << mat.friction * e.network().fn[0] << " N";
     EXPECT_EQ(e.grains().torque[1], 0.0) << "dt = " << dt;
   }
 }
@@ -344,14 +344,14 @@ TEST(Engine, NetForcesAreTheFullKernelsToRoundOff) {
   e.set_point_forces({{7, 1e-3, -2e-3}});
   e.compute_forces();
   long open = 0, touching = 0;
-  for (double w : e.pair_forces().w) (w > 0.0 ? touching : open)++;
+  for (double w : e.network().w) (w > 0.0 ? touching : open)++;
   ASSERT_GT(open, 0);
   ASSERT_GT(touching, 0);
   const std::vector<double> fx = g.fx, fy = g.fy;
   std::vector<double> scale(g.size(), 0.0);  // Σ |f_pair| per grain [N]
   for (std::size_t p = 0; p < e.neighbors().size(); ++p) {
-    scale[e.neighbors().i[p]] += e.pair_forces().fn[p];
-    scale[e.neighbors().j[p]] += e.pair_forces().fn[p];
+    scale[e.neighbors().i[p]] += e.network().fn[p];
+    scale[e.neighbors().j[p]] += e.network().fn[p];
   }
   std::fill(g.fx.begin(), g.fx.end(), 0.0);
   std::fill(g.fy.begin(), g.fy.end(), 0.0);
@@ -374,7 +374,7 @@ namespace {
 /// Σ over pairs of the magnitude of the pair force: the scale of the terms that must cancel.
 double pair_force_scale(const Engine& e) {
   double s = 0.0;
-  const PairForces& pf = e.pair_forces();
+  const ContactNetwork& pf = e.network();
   for (std::size_t p = 0; p < pf.fn.size(); ++p) s += std::hypot(pf.fn[p], pf.ft[p]);
   return s;
 }
@@ -406,7 +406,7 @@ TEST(Engine, NewtonsThirdLawOnADenseFrictionalPacking) {
     ASSERT_GT(scale, 0.0);
     EXPECT_LE(std::abs(fx), 1e-12 * scale) << "after " << e.steps() << " steps";
     EXPECT_LE(std::abs(fy), 1e-12 * scale) << "after " << e.steps() << " steps";
-    const PairForces& pf = e.pair_forces();
+    const ContactNetwork& pf = e.network();
     for (std::size_t p = 0; p < pf.fn.size(); ++p)
       sliding += pf.fn[p] > 0.0 && std::abs(pf.ft[p]) >= mat.friction * pf.fn[p] * (1 - 1e-12);
   }
@@ -580,7 +580,7 @@ Drift angular_momentum_drift(bool friction) {
   double lever = 0.0;  // what lever arms R_a, R_b (adding up to r + 2w) would create [kg m²/s]
   e.run(steps, 1, [&](long) {
     moments += e.timestep() * pair_force_scale(e) * arm;
-    const PairForces& pf = e.pair_forces();
+    const ContactNetwork& pf = e.network();
     const NeighborList& nl = e.neighbors();
     for (std::size_t p = 0; p < pf.fn.size(); ++p)
       if (pf.fn[p] > 0.0) lever += e.timestep() * (pf.r[p] - c.g.radius[nl.i[p]] - c.g.radius[nl.j[p]]) * pf.ft[p];
@@ -665,7 +665,7 @@ TEST(Engine, DerivedTimestepIsStableForEveryAllowedSafety) {
       long capped = 0;
       e.run(1500, 10, [&](long) {
         kmax = std::max(kmax, e.kinetic_energy());
-        const PairForces& pf = e.pair_forces();
+        const ContactNetwork& pf = e.network();
         for (std::size_t p = 0; p < pf.fn.size(); ++p)
           capped += friction && pf.fn[p] > 0.0 && std::abs(pf.ft[p]) >= mat.friction * pf.fn[p] * (1 - 1e-12);
       });

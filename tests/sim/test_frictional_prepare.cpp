@@ -68,7 +68,7 @@ TEST(FrictionalPrepare, SpringsHoldAStaticEquilibriumWithinCoulomb) {
     }
     EXPECT_LE(fmax, spec.force_tolerance * fbar);
     EXPECT_LE(tmax, spec.force_tolerance * fbar);
-    const PairForces& pf = e.pair_forces();
+    const ContactNetwork& pf = e.network();
     int sheared = 0;
     for (std::size_t p = 0; p < pf.fn.size(); ++p) {
       if (pf.fn[p] <= 0.0) continue;

@@ -31,7 +31,7 @@ double min_overlap(const Packing& pk) {
   Engine e(g, pk.box, test::glass(), o);
   double w = std::numeric_limits<double>::max();
   for (std::size_t p = 0; p < e.neighbors().size(); ++p)
-    if (e.pair_forces().fn[p] > 0.0) w = std::min(w, e.pair_forces().w[p]);
+    if (e.network().fn[p] > 0.0) w = std::min(w, e.network().w[p]);
   return w;
 }
 
@@ -82,7 +82,7 @@ TEST(PairLoop, ResponseForcesEqualTheEngineDifference) {
   // built with a skin far above the displacement).
   ASSERT_EQ(e0.neighbors().i, e1.neighbors().i);
   const auto& nl = e1.neighbors();
-  const auto& pf = e1.pair_forces();
+  const auto& pf = e1.network();
   std::vector<double> bound(moved.size(), 0.0);
   const double eps = std::numeric_limits<double>::epsilon();
   for (std::size_t p = 0; p < nl.size(); ++p) {
@@ -178,8 +178,8 @@ TEST(PairLoop, StiffnessTimesDisplacementIsTheLinearForce) {
   o.dt = 1e-9;
   Grains g = pk.grains;
   Engine e(g, pk.box, test::glass(), o);
-  const DofMap map = make_dof_map(e, true);
-  const Eigen::SparseMatrix<double> K = assemble_stiffness(e, map, true);
+  const DofMap map = make_dof_map(e.grains(), true);
+  const Eigen::SparseMatrix<double> K = assemble_stiffness(e.network(), e.grains(), e.law(), map, true);
   const double w = min_overlap(pk);
   StaticSolution s;
   random_displacement(pk.grains, 1e-3 * w, 3, s.ux, s.uy);
@@ -292,12 +292,12 @@ TEST(PairLoop, StiffnessInsideAParallelRegionIsTheWholeMatrix) {
   o.dt = 1e-9;
   Grains g = pk.grains;
   Engine e(g, pk.box, test::glass(), o);
-  const DofMap map = make_dof_map(e, true);
-  const Eigen::SparseMatrix<double> serial = assemble_stiffness(e, map, true);
+  const DofMap map = make_dof_map(e.grains(), true);
+  const Eigen::SparseMatrix<double> serial = assemble_stiffness(e.network(), e.grains(), e.law(), map, true);
   int mismatches = 0;
 #pragma omp parallel num_threads(2) reduction(+ : mismatches)
   {
-    const Eigen::SparseMatrix<double> K = assemble_stiffness(e, map, true);
+    const Eigen::SparseMatrix<double> K = assemble_stiffness(e.network(), e.grains(), e.law(), map, true);
     mismatches += K.nonZeros() != serial.nonZeros() || (Eigen::MatrixXd(K) - Eigen::MatrixXd(serial)).norm() != 0.0;
   }
   EXPECT_EQ(mismatches, 0);

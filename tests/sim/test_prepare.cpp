@@ -52,7 +52,7 @@ TEST(Prepare, ReachesPressureAndForceToleranceWithPaperLikePhiAndZ) {
   opt.friction = false;
   opt.dt = 1.0;
   Engine e(g, pk.box, mat, opt);
-  const PairForces& pf = e.pair_forces();
+  const ContactNetwork& pf = e.network();
   double virial = 0.0, fsum = 0.0;
   int contacts = 0;
   for (std::size_t p = 0; p < pf.fn.size(); ++p)

@@ -187,8 +187,8 @@ TEST(StaticSolve, SolvesTheUnshiftedSystemToRoundOff) {
     o.friction = friction;
     o.dt = 1.0;
     Engine e(g, rp.pk.box, m, o);
-    const DofMap map = make_dof_map(e, friction, &s.dropped);
-    const Eigen::SparseMatrix<double> K = assemble_stiffness(e, map, friction);
+    const DofMap map = make_dof_map(e.grains(), friction, &s.dropped);
+    const Eigen::SparseMatrix<double> K = assemble_stiffness(e.network(), e.grains(), e.law(), map, friction);
     const int k = map.per_grain;
     Eigen::VectorXd u = Eigen::VectorXd::Zero(map.size()), load = Eigen::VectorXd::Zero(map.size());
     for (std::size_t a = 0; a < g.size(); ++a) {
@@ -273,16 +273,16 @@ TEST(StaticSolve, OrderedAssemblyIsThePermutedMatrix) {
     o.friction = friction;
     o.dt = 1.0;
     Engine e(g, rp.pk.box, test::glass(), o);
-    const DofMap natural = make_dof_map(e, friction, &rp.pk.rattler);
-    const Eigen::SparseMatrix<double> K = assemble_stiffness(e, natural, friction);
+    const DofMap natural = make_dof_map(e.grains(), friction, &rp.pk.rattler);
+    const Eigen::SparseMatrix<double> K = assemble_stiffness(e.network(), e.grains(), e.law(), natural, friction);
     for (GrainOrdering how : {GrainOrdering::amd, GrainOrdering::metis}) {
-      const std::vector<int> order = grain_order(e, natural, how);
-      const DofMap map = make_dof_map(e, friction, &rp.pk.rattler, &order);
+      const std::vector<int> order = grain_order(e.network(), natural, how);
+      const DofMap map = make_dof_map(e.grains(), friction, &rp.pk.rattler, &order);
       ASSERT_EQ(map.count, natural.count);
       int moved = 0;
       for (std::size_t a = 0; a < g.size(); ++a) moved += map.dof[a] != natural.dof[a];
       EXPECT_GT(moved, natural.count / 2) << "the ordering must renumber, or this test shows nothing";
-      const Eigen::SparseMatrix<double> Kp = assemble_stiffness(e, map, friction);
+      const Eigen::SparseMatrix<double> Kp = assemble_stiffness(e.network(), e.grains(), e.law(), map, friction);
       const int k = map.per_grain;
       std::vector<int> back(map.count);  // new grain number -> old grain number
       for (std::size_t a = 0; a < g.size(); ++a)
@@ -319,10 +319,11 @@ TEST(StaticSolve, GrainOrderingsReduceTheFill) {
   o.friction = true;
   o.dt = 1.0;
   Engine e(g, pk.box, test::glass(), o);
-  const DofMap natural = make_dof_map(e, true, &pk.rattler);
+  const DofMap natural = make_dof_map(e.grains(), true, &pk.rattler);
   auto factor_nonzeros = [&](GrainOrdering how) {
-    const std::vector<int> order = grain_order(e, natural, how);
-    const Eigen::SparseMatrix<double> K = assemble_stiffness(e, make_dof_map(e, true, &pk.rattler, &order), true);
+    const std::vector<int> order = grain_order(e.network(), natural, how);
+    const DofMap map = make_dof_map(e.grains(), true, &pk.rattler, &order);
+    const Eigen::SparseMatrix<double> K = assemble_stiffness(e.network(), e.grains(), e.law(), map, true);
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>> ldlt;
     ldlt.analyzePattern(K);
     ldlt.factorize(K);

@@ -62,8 +62,8 @@ double first_order_error(const Packing& pk, bool tangential, const Eigen::Vector
   opt.friction = tangential;
   opt.dt = 1.0;  // [s] so that velocities are displacements per step
   Engine e(g, pk.box, mat, opt);
-  const DofMap map = make_dof_map(e, tangential);
-  const Eigen::SparseMatrix<double> K = assemble_stiffness(e, map, tangential);
+  const DofMap map = make_dof_map(e.grains(), tangential);
+  const Eigen::SparseMatrix<double> K = assemble_stiffness(e.network(), e.grains(), e.law(), map, tangential);
   const Eigen::VectorXd f0 = generalised_forces(g, map);
   const Eigen::VectorXd u = scale * shape;
   const int k = map.per_grain;
@@ -111,11 +111,11 @@ void expect_first_order(bool tangential) {
   Engine e(g, pk.box, mat, opt);
   double w_min = 1e300;
   for (std::size_t p = 0; p < e.neighbors().size(); ++p)
-    if (e.pair_forces().fn[p] > 0.0)
-      w_min = std::min(w_min, half_overlap(e.pair_forces().r[p], g.radius[e.neighbors().i[p]], g.radius[e.neighbors().j[p]]));
+    if (e.network().fn[p] > 0.0)
+      w_min = std::min(w_min, e.network().w[p]);
   ASSERT_LT(w_min, 1e300);
   const double top = std::min(1e-8, 0.1 * w_min);
-  const DofMap map = make_dof_map(e, tangential);
+  const DofMap map = make_dof_map(e.grains(), tangential);
   const Eigen::VectorXd shape = random_displacement(g, map, 1.0, 17);
   double previous = 0.0;
   for (double scale : {top, 0.1 * top, 0.01 * top}) {
@@ -145,8 +145,8 @@ TEST(Stiffness, SymmetricAndTranslationInvariant) {
     opt.friction = tangential;
     opt.dt = 1.0;
     Engine e(g, pk.box, mat, opt);
-    const DofMap map = make_dof_map(e, tangential);
-    const Eigen::SparseMatrix<double> K = assemble_stiffness(e, map, tangential);
+    const DofMap map = make_dof_map(e.grains(), tangential);
+    const Eigen::SparseMatrix<double> K = assemble_stiffness(e.network(), e.grains(), e.law(), map, tangential);
     const Eigen::MatrixXd dense = Eigen::MatrixXd(K);
     const double kmax = dense.cwiseAbs().maxCoeff();
     ASSERT_GT(kmax, 0.0);
@@ -177,8 +177,8 @@ TEST(Stiffness, FrequencyBoundIsAnUpperBound) {
     opt.friction = tangential;
     opt.dt = 1.0;
     Engine e(g, pk.box, mat, opt);
-    const DofMap map = make_dof_map(e, tangential);
-    const Eigen::MatrixXd K = Eigen::MatrixXd(assemble_stiffness(e, map, tangential));
+    const DofMap map = make_dof_map(e.grains(), tangential);
+    const Eigen::MatrixXd K = Eigen::MatrixXd(assemble_stiffness(e.network(), e.grains(), e.law(), map, tangential));
     Eigen::VectorXd inv_sqrt_m(map.size());
     for (std::size_t a = 0; a < g.size(); ++a) {
       const int d = map.dof[a];
@@ -189,7 +189,7 @@ TEST(Stiffness, FrequencyBoundIsAnUpperBound) {
     const Eigen::MatrixXd D = inv_sqrt_m.asDiagonal() * K * inv_sqrt_m.asDiagonal();
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (D + D.transpose()), Eigen::EigenvaluesOnly);
     const double omega_max = std::sqrt(es.eigenvalues().maxCoeff());
-    const double bound = max_frequency_bound(e, tangential);
+    const double bound = max_frequency_bound(e.network(), e.grains(), e.law(), tangential);
     EXPECT_GE(bound, omega_max * (1 - 1e-12)) << "tangential " << tangential;
     EXPECT_LE(bound, 3.0 * omega_max) << "tangential " << tangential;
     ::testing::Test::RecordProperty(tangential ? "bound_over_omega_t" : "bound_over_omega",
