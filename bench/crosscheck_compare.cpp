@@ -177,12 +177,11 @@ void compare_step2(const std::string& dir) {
   auto snapshot = [&](std::map<PairKey, Hist>& out) {
     const auto& nl = e.neighbors();
     const auto& pf = e.network();
-    const Grains& g = e.grains();
     out.clear();
     for (std::size_t p = 0; p < nl.size(); ++p) {
       if (pf.fn[p] <= 0.0) continue;
       const int a = nl.i[p], b = nl.j[p];
-      out[{a, b}] = Hist{pf.ft[p], 0.5 * (g.radius[a] + g.radius[b] - pf.r[p]), pf.nx[p], pf.ny[p], pf.fn[p]};
+      out[{a, b}] = Hist{pf.ft[p], pf.w[p], pf.nx[p], pf.ny[p], pf.fn[p]};
     }
   };
   std::map<PairKey, Hist> h1, h2;

@@ -97,14 +97,12 @@ ContactTotals contact_totals(const Engine& e) {
   ContactTotals c;
   const auto& pf = e.network();
   const auto& nl = e.neighbors();
-  const Grains& g = e.grains();
   for (std::size_t p = 0; p < nl.size(); ++p) {
     if (pf.fn[p] <= 0.0) continue;
-    const double ra = g.radius[nl.i[p]], rb = g.radius[nl.j[p]];
-    const double w = 0.5 * (ra + rb - pf.r[p]);
+    const double w = pf.w[p];
     c.mean_fn += pf.fn[p];
     c.mean_w += w;
-    c.mean_kt += e.law().tangential_stiffness(w, 2.0 * ra * rb / (ra + rb));
+    c.mean_kt += e.law().tangential_stiffness(w, pf.reff[p]);
     ++c.count;
   }
   if (c.count) {

@@ -81,6 +81,36 @@ std::string read_lammps_title(const std::string& path) {
   return line;
 }
 
+namespace {
+/// What granwave takes from the header of a LAMMPS data file.
+struct DataHeader {
+  long natoms = -1;
+  double xlo = 0, xhi = 0, ylo = 0, yhi = 0;  ///< [m]
+  bool have_x = false, have_y = false;
+};
+
+/// Reads the atom count or a box line `t` (stripped) into `h`; other header lines (atom types,
+/// zlo zhi, bonds, ...) say nothing granwave needs. `where` is "path:line" for the errors.
+void read_header_line(const std::string& t, const std::string& where, DataHeader& h) {
+  std::istringstream ls(t);
+  double a = 0, b = 0;
+  if (t.find("atoms") != std::string::npos && t.find("types") == std::string::npos) {
+    if (!(ls >> h.natoms) || h.natoms <= 0)
+      throw InputError(where + ": cannot read a positive atom count from '" + t + "'");
+  } else if (t.find("xlo xhi") != std::string::npos) {
+    if (!(ls >> a >> b) || !(b > a)) throw InputError(where + ": cannot read xlo < xhi [m] from '" + t + "'");
+    h.xlo = a, h.xhi = b, h.have_x = true;
+  } else if (t.find("ylo yhi") != std::string::npos) {
+    if (!(ls >> a >> b) || !(b > a)) throw InputError(where + ": cannot read ylo < yhi [m] from '" + t + "'");
+    h.ylo = a, h.yhi = b, h.have_y = true;
+  } else if (t.find("xy xz yz") != std::string::npos) {
+    double c = 0;
+    if (!(ls >> a >> b >> c) || a != 0 || b != 0 || c != 0)
+      throw InputError(where + ": a triclinic box (tilt factors '" + t + "'); granwave's box is rectangular");
+  }
+}
+}  // namespace
+
 Packing read_lammps_data(const std::string& path, const Material& m, bool velocities) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open");
@@ -95,9 +125,7 @@ Packing read_lammps_data(const std::string& path, const Material& m, bool veloci
     const auto b = t.find_first_not_of(" \t");
     return b == std::string::npos ? std::string() : t.substr(b);
   };
-  long natoms = -1;
-  double xlo = 0, xhi = 0, ylo = 0, yhi = 0;
-  bool have_x = false, have_y = false;
+  DataHeader head;
   struct Row {
     long id;
     int type;
@@ -129,27 +157,13 @@ Packing read_lammps_data(const std::string& path, const Material& m, bool veloci
         if (h != std::string::npos && strip(raw.substr(h + 1)) != "sphere")
           throw InputError(at(lineno) + ": Atoms section of style '" + strip(raw.substr(h + 1)) +
                            "'; granwave reads atom_style sphere (id type diameter density x y z)");
-        if (natoms < 0) throw InputError(at(lineno) + ": no 'N atoms' line before the Atoms section");
+        if (head.natoms < 0) throw InputError(at(lineno) + ": no 'N atoms' line before the Atoms section");
       }
       continue;
     }
     if (header) {
-      std::istringstream ls(t);
-      double a = 0, b = 0;
-      if (t.find("atoms") != std::string::npos && t.find("types") == std::string::npos) {
-        if (!(ls >> natoms) || natoms <= 0) throw InputError(at(lineno) + ": cannot read a positive atom count from '" + t + "'");
-      } else if (t.find("xlo xhi") != std::string::npos) {
-        if (!(ls >> a >> b) || !(b > a)) throw InputError(at(lineno) + ": cannot read xlo < xhi [m] from '" + t + "'");
-        xlo = a, xhi = b, have_x = true;
-      } else if (t.find("ylo yhi") != std::string::npos) {
-        if (!(ls >> a >> b) || !(b > a)) throw InputError(at(lineno) + ": cannot read ylo < yhi [m] from '" + t + "'");
-        ylo = a, yhi = b, have_y = true;
-      } else if (t.find("xy xz yz") != std::string::npos) {
-        double c = 0;
-        if (!(ls >> a >> b >> c) || a != 0 || b != 0 || c != 0)
-          throw InputError(at(lineno) + ": a triclinic box (tilt factors '" + t + "'); granwave's box is rectangular");
-      }
-      continue;  // other header lines (atom types, zlo zhi, bonds, ...) say nothing granwave needs
+      read_header_line(t, at(lineno), head);
+      continue;
     }
     if (in_velocities) {
       Motion v{};
@@ -179,9 +193,9 @@ Packing read_lammps_data(const std::string& path, const Material& m, bool veloci
     rows.push_back(r);
   }
   if (!seen_atoms) throw InputError(path + ": no Atoms section");
-  if (!have_x || !have_y) throw InputError(path + ": no 'xlo xhi' or 'ylo yhi' line");
-  if (static_cast<long>(rows.size()) != natoms)
-    throw InputError(path + ": the header says " + std::to_string(natoms) + " atoms, the Atoms section holds " +
+  if (!head.have_x || !head.have_y) throw InputError(path + ": no 'xlo xhi' or 'ylo yhi' line");
+  if (static_cast<long>(rows.size()) != head.natoms)
+    throw InputError(path + ": the header says " + std::to_string(head.natoms) + " atoms, the Atoms section holds " +
                      std::to_string(rows.size()));
   std::sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.id < b.id; });
   for (std::size_t k = 1; k < rows.size(); ++k)
@@ -189,6 +203,7 @@ Packing read_lammps_data(const std::string& path, const Material& m, bool veloci
       throw InputError(at(rows[k].line) + ": atom id " + std::to_string(rows[k].id) + " also on line " +
                        std::to_string(rows[k - 1].line));
   Packing pk;
+  const double xlo = head.xlo, xhi = head.xhi, ylo = head.ylo, yhi = head.yhi;
   pk.box.lx = xhi - xlo;
   pk.box.ly = yhi - ylo;
   bool any_wall = false;

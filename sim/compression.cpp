@@ -38,8 +38,7 @@ double round_off_floor(const Engine& e) {
   const double fbar = e.mean_contact_force();
   if (fbar <= 0.0) return 0.0;
   const double r = e.grains().radius[0];
-  // Invert f = (2/3) C_n √R w^{3/2} for the typical half overlap.
-  const double w = std::pow(fbar / ((2.0 / 3.0) * e.law().cn() * std::sqrt(r)), 2.0 / 3.0);
+  const double w = e.law().half_overlap_at(fbar, r);  // the typical half overlap [m]
   const double L = std::max(e.box().lx, e.box().ly);
   return 1.5 * 2.0 * std::numeric_limits<double>::epsilon() * L / w;
 }

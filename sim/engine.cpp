@@ -1,6 +1,7 @@
 #include "sim/engine.h"
 
 #include "sim/contacts.h"
+#include "sim/kernel_table.h"
 #include "sim/pair_loop.h"
 #include "sim/stiffness.h"
 
@@ -101,16 +102,9 @@ void Engine::accumulate() {
 }
 
 void Engine::choose_kernels() {
-  using Eval = void (Engine::*)(double, bool, bool);
-  using Step = void (Engine::*)();
-  static constexpr Eval evals[2][2] = {
-      {&Engine::evaluate_kernel<false, false>, &Engine::evaluate_kernel<false, true>},
-      {&Engine::evaluate_kernel<true, false>, &Engine::evaluate_kernel<true, true>}};
-  static constexpr Step steps[2][2] = {{&Engine::step_kernel<false, false>, &Engine::step_kernel<false, true>},
-                                       {&Engine::step_kernel<true, false>, &Engine::step_kernel<true, true>}};
-  const int f = opt_.friction, d = opt_.normal_dashpot > 0.0;
-  evaluate_ = evals[f][d];
-  step_ = steps[f][d];
+  const bool f = opt_.friction, d = opt_.normal_dashpot > 0.0;
+  evaluate_ = pick_kernel([](auto fr, auto dp) { return &Engine::evaluate_kernel<fr(), dp()>; }, f, d);
+  step_ = pick_kernel([](auto fr, auto dp) { return &Engine::step_kernel<fr(), dp()>; }, f, d);
 }
 
 void Engine::compute_forces() { (this->*evaluate_)(0.0, false, false); }

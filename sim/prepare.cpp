@@ -94,7 +94,7 @@ int release_single_contacts(Engine& e) {
     const int other = nl.i[q] == static_cast<int>(a) ? nl.j[q] : nl.i[q];
     if (deg[other] == 1 && other < static_cast<int>(a)) continue;  // an isolated pair: move one
     const double sign = nl.i[q] == static_cast<int>(a) ? -1.0 : 1.0;  // n points from i to j
-    const double step = g.radius[a] + g.radius[other] - pf.r[q] + ulps;
+    const double step = 2.0 * pf.w[q] + ulps;
     g.x[a] = box.wrap_x(g.x[a] + sign * step * pf.nx[q]);
     g.y[a] = box.wrap_y(g.y[a] + sign * step * pf.ny[q]);
     ++moved;
@@ -373,6 +373,55 @@ void keep_phase_record(PackingStats& to, const PackingStats& from) {
   to.newton_iterations = from.newton_iterations;
 }
 
+namespace {
+/// Far from the target: the next φ of the servo from the relaxed state at φ with pressure p [N/m]
+/// (the last of `jammed`, the (φ, p) relaxed so far), by one step from the relaxed bulk modulus
+/// B = −A dp/dA (dp/dφ = B / φ) and the Hertz scaling p ∝ (φ − φ_J)^{3/2}, which give
+/// φ_J = φ − 3 p φ / (2 B) and the φ of the target, φ_J + (φ − φ_J)(p_t / p)^{2/3}. A FIRE
+/// relaxation costs thousands of steps, the factorisation for B ~100: measured over seeds 1–4 at
+/// N = 2500, 19 % fewer servo FIRE steps at 2e3 N/m and 20 % at 2e1 N/m than the secant through
+/// loosely relaxed states, half at N = 1e4 and 2e1 N/m (bench/README §8.1). Kept inside the
+/// tightest bracket so far (an unjammed or lower-pressure φ below, a higher-pressure one above),
+/// else bisected.
+double servo_step(const Engine& e, double target, double phi, double p, double phi_unjammed,
+                  const std::vector<std::pair<double, double>>& jammed) {
+  const double bulk = relaxed_bulk_modulus(e);  // [N/m]
+  const double phi_j = bulk > 0.0 ? phi - 1.5 * p * phi / bulk : phi - 0.02;  // else: a guess
+  double next = phi_j + (phi - phi_j) * std::pow(target / p, 2.0 / 3.0);
+  double lo = phi_unjammed, hi = -1.0;
+  for (const auto& [f, q] : jammed) {
+    if (q < target && f > lo) lo = f;
+    if (q > target && (hi < 0.0 || f < hi)) hi = f;
+  }
+  if (lo > 0.0 && hi > 0.0 && !(next > lo && next < hi)) next = 0.5 * (lo + hi);
+  const double max_dphi = 0.02;
+  phi = std::clamp(next, phi - max_dphi, phi + max_dphi);
+  if (phi <= 0.0) phi = 0.5 * jammed.back().first;
+  return phi;
+}
+
+/// The packing as it is saved and run, from the relaxed periodic cell of `e`: tiled, its walls
+/// frozen, the grains in spatial order, measured anew (the same contacts, ⟨f⟩ and rattlers as
+/// /contacts in packing.h5 and as `run` measures), with the cell's pressure and the phases'
+/// record kept.
+void finish_packing(Packing& out, const Engine& e, const PackingSpec& spec, const Material& material) {
+  out.box = e.box();
+  // The pressure of the periodic cell (tiling keeps it): freezing the walls drops the wall–wall
+  // contacts from the pair list, which would bias the virial, while every interior force stays.
+  const double cell_pressure = e.pressure();
+  tile_packing(out.grains, out.box, spec.tile_x, spec.tile_y);
+  if (spec.walls) {
+    const double rmax = std::max(spec.radius_small, spec.radius_large);  // [m]
+    freeze_walls(out.grains, out.box, spec.wall_thickness > 0.0 ? spec.wall_thickness : 2.0 * rmax);
+  }
+  out.grains.permute(spatial_order(out.grains, out.box));
+  const PackingStats phases = out.stats;
+  out.stats = measure_packing(out.grains, out.box, material, spec.rattler_min_contacts, &out.rattler);
+  keep_phase_record(out.stats, phases);
+  out.stats.pressure = cell_pressure;
+}
+}  // namespace
+
 Packing prepare_packing(const PackingSpec& spec, const Material& material, const ProgressFn& progress) {
   if (spec.friction > 0.0) return prepare_frictional_packing(spec, material, progress);
   using clock = std::chrono::steady_clock;
@@ -495,45 +544,12 @@ Packing prepare_packing(const PackingSpec& spec, const Material& material, const
       phi = phi_unjammed + spec.fraction_step;
       continue;
     }
-    // Far from the target: one step in φ from the relaxed bulk modulus B = −A dp/dA (dp/dφ =
-    // B / φ) and the Hertz scaling p ∝ (φ − φ_J)^{3/2}, which give φ_J = φ − 3 p φ / (2 B) and
-    // the φ of the target, φ_J + (φ − φ_J)(p_t / p)^{2/3}. A FIRE relaxation costs thousands of
-    // steps, the factorisation for B ~100: measured over seeds 1–4 at N = 2500, 19 % fewer servo
-    // FIRE steps at 2e3 N/m and 20 % at 2e1 N/m than the secant through loosely relaxed states,
-    // half at N = 1e4 and 2e1 N/m (bench/README §8.1). Kept inside the tightest bracket so far
-    // (an unjammed or lower-pressure φ below, a higher-pressure one above), else bisected.
     jammed.emplace_back(phi, p);
-    const double bulk = relaxed_bulk_modulus(e);  // [N/m]
-    const double phi_j = bulk > 0.0 ? phi - 1.5 * p * phi / bulk : phi - 0.02;  // else: a guess
-    double next = phi_j + (phi - phi_j) * std::pow(spec.pressure / p, 2.0 / 3.0);
-    double lo = phi_unjammed, hi = -1.0;
-    for (const auto& [f, q] : jammed) {
-      if (q < spec.pressure && f > lo) lo = f;
-      if (q > spec.pressure && (hi < 0.0 || f < hi)) hi = f;
-    }
-    if (lo > 0.0 && hi > 0.0 && !(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    const double max_dphi = 0.02;
-    phi = std::clamp(next, phi - max_dphi, phi + max_dphi);
-    if (phi <= 0.0) phi = 0.5 * jammed.back().first;
+    phi = servo_step(e, spec.pressure, phi, p, phi_unjammed, jammed);
   }
   if (outer >= spec.max_outer_iterations)
     throw NumericalError("preparation did not reach the target pressure within packing.max_outer_iterations");
-  out.box = e.box();
-  // The pressure of the periodic cell (tiling keeps it): freezing the walls drops the wall–wall
-  // contacts from the pair list, which would bias the virial, while every interior force stays.
-  const double cell_pressure = e.pressure();
-  tile_packing(out.grains, out.box, spec.tile_x, spec.tile_y);
-  if (spec.walls) {
-    const double t = spec.wall_thickness > 0.0 ? spec.wall_thickness : 2.0 * std::max(spec.radius_small, spec.radius_large);
-    freeze_walls(out.grains, out.box, t);
-  }
-  out.grains.permute(spatial_order(out.grains, out.box));
-  // Everything else of the packing as it is saved and run: the same contacts, ⟨f⟩ and rattlers
-  // as /contacts in packing.h5 and as `run` measures.
-  const PackingStats phases = out.stats;
-  out.stats = measure_packing(out.grains, out.box, material, spec.rattler_min_contacts, &out.rattler);
-  keep_phase_record(out.stats, phases);
-  out.stats.pressure = cell_pressure;
+  finish_packing(out, e, spec, material);
   out.stats.outer_iterations = outer + 1;
   out.stats.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

@@ -1,6 +1,7 @@
 #include "sim/response.h"
 
 #include "sim/contacts.h"
+#include "sim/kernel_table.h"
 #include "sim/pair_loop.h"
 #include "core/errors.h"
 #include "sim/stiffness.h"
@@ -208,26 +209,18 @@ void ResponseEngine::evaluate_kernel(double slip_dt, bool commit, bool kick) {
 }
 
 void ResponseEngine::choose_kernels() {
-  using Eval = void (ResponseEngine::*)(double, bool, bool);
-  using Step = void (ResponseEngine::*)(long);
-  // [friction][dashpot][count] of the nonlinear kernels; the linear ones neither damp nor count.
-  static constexpr Eval evals[2][2][2] = {
-      {{&ResponseEngine::evaluate_kernel<false, false, false, false>, &ResponseEngine::evaluate_kernel<false, false, false, true>},
-       {&ResponseEngine::evaluate_kernel<false, false, true, false>, &ResponseEngine::evaluate_kernel<false, false, true, true>}},
-      {{&ResponseEngine::evaluate_kernel<false, true, false, false>, &ResponseEngine::evaluate_kernel<false, true, false, true>},
-       {&ResponseEngine::evaluate_kernel<false, true, true, false>, &ResponseEngine::evaluate_kernel<false, true, true, true>}}};
-  static constexpr Step steps[2][2][2] = {
-      {{&ResponseEngine::step_kernel<false, false, false, false>, &ResponseEngine::step_kernel<false, false, false, true>},
-       {&ResponseEngine::step_kernel<false, false, true, false>, &ResponseEngine::step_kernel<false, false, true, true>}},
-      {{&ResponseEngine::step_kernel<false, true, false, false>, &ResponseEngine::step_kernel<false, true, false, true>},
-       {&ResponseEngine::step_kernel<false, true, true, false>, &ResponseEngine::step_kernel<false, true, true, true>}}};
-  static constexpr Eval linear_evals[2] = {&ResponseEngine::evaluate_kernel<true, false, false, false>,
-                                           &ResponseEngine::evaluate_kernel<true, true, false, false>};
-  static constexpr Step linear_steps[2] = {&ResponseEngine::step_kernel<true, false, false, false>,
-                                           &ResponseEngine::step_kernel<true, true, false, false>};
-  const int f = opt_.friction, d = opt_.normal_dashpot > 0.0, c = count_nonlinear_;
-  evaluate_ = linear_ ? linear_evals[f] : evals[f][d][c];
-  step_ = linear_ ? linear_steps[f] : steps[f][d][c];
+  // Nonlinear: by friction, dashpot and count; linear (first order over the static network): by
+  // friction alone, since it neither damps nor counts.
+  const bool f = opt_.friction, d = opt_.normal_dashpot > 0.0, c = count_nonlinear_;
+  if (linear_) {
+    evaluate_ = pick_kernel([](auto fr) { return &ResponseEngine::evaluate_kernel<true, fr(), false, false>; }, f);
+    step_ = pick_kernel([](auto fr) { return &ResponseEngine::step_kernel<true, fr(), false, false>; }, f);
+  } else {
+    evaluate_ = pick_kernel(
+        [](auto fr, auto dp, auto ct) { return &ResponseEngine::evaluate_kernel<false, fr(), dp(), ct()>; }, f, d, c);
+    step_ = pick_kernel([](auto fr, auto dp, auto ct) { return &ResponseEngine::step_kernel<false, fr(), dp(), ct()>; },
+                        f, d, c);
+  }
 }
 
 void ResponseEngine::compute_forces() { (this->*evaluate_)(0.0, false, false); }
