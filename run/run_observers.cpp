@@ -50,13 +50,13 @@ std::string unstable_advice(const RunSpec& rs, double start_overlap, double time
 
 }  // namespace
 
-StaticResponse::StaticResponse(const Packing& pk, const Material& mat, const RunSpec& rs, const PointForce& pf,
+StaticResponse::StaticResponse(const Packing& pk, const RunSpec& rs, const PointForce& pf,
                                double fmag, ResponseEngine& eng, RunRecorder& rec)
-    : pk(pk), mat(mat), rs(rs), pf(pf), fmag(fmag), eng(eng), rec(rec), linear(rs.method == RunMethod::linear) {}
+    : pk(pk), rs(rs), pf(pf), fmag(fmag), eng(eng), rec(rec), linear(rs.method == RunMethod::linear) {}
 
 void StaticResponse::start_linear() {
   const auto t0 = std::chrono::steady_clock::now();
-  linear_limit = solve_static_response(pk.grains, pk.box, mat, rs.friction > 0.0, pf, pk.rattler);
+  linear_limit = solve_static_response(eng.reference_network(), pk.grains, eng.law(), rs.friction > 0.0, pf, pk.rattler);
   solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   start_linear_dynamics(eng, linear_limit);
 }
@@ -64,7 +64,8 @@ void StaticResponse::start_linear() {
 std::string StaticResponse::load(const std::string& how) {
   const auto t0 = std::chrono::steady_clock::now();
   StaticSolution sol = linear ? linear_limit
-                              : solve_static_response(pk.grains, pk.box, mat, rs.friction > 0.0, pf, pk.rattler);
+                              : solve_static_response(eng.reference_network(), pk.grains, eng.law(),
+                                                      rs.friction > 0.0, pf, pk.rattler);
   throw_if_interrupted();  // the factorisation cannot be stopped midway; its result is not written
   eng.set_linear_response(sol);
   if (!linear) solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -29,8 +29,8 @@ struct RunEnd {
 /// The linear static response by a sparse solve (method 3 of DESIGN §3), loaded into the engine.
 class StaticResponse {
  public:
-  StaticResponse(const Packing& pk, const Material& mat, const RunSpec& rs, const PointForce& pf, double fmag,
-                 ResponseEngine& eng, RunRecorder& rec);
+  StaticResponse(const Packing& pk, const RunSpec& rs, const PointForce& pf, double fmag, ResponseEngine& eng,
+                 RunRecorder& rec);
   /// run.method = "linear": the solve, made before the transient for its network, and the
   /// linearised dynamics started from it.
   void start_linear();
@@ -46,7 +46,6 @@ class StaticResponse {
 
  private:
   const Packing& pk;
-  const Material& mat;
   const RunSpec& rs;
   const PointForce& pf;
   double fmag;  // [N]

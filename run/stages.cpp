@@ -157,6 +157,7 @@ struct RunPacking {
   PackingStats stats;               // ⟨f⟩ for the force
   std::vector<std::uint8_t> loose;  // grains that cannot take the force
   double start_overlap = 0.0;       // half overlap w/R at ⟨f⟩ [-]
+  double mean_radius = 0.0;         // [m] of the packing's grains (a CSV's need not be the scene's)
   int user_grain(int g) const { return user.empty() || g < 0 ? g : user[g]; }
 };
 
@@ -200,9 +201,8 @@ RunPacking read_run_packing(const Scene& scene, const std::string& packing_path,
   // without any force-bearing contact, whose equilibrium under f does not exist.
   rp.loose = pk.rattler;
   if (scene.packing.rattler_min_contacts < 1) measure_packing(pk.grains, pk.box, scene.material, 1, &rp.loose);
-  double r_mean = 0.0;  // [m] of the packing's grains (a CSV's need not be the scene's)
-  for (double r : pk.grains.radius) r_mean += r / static_cast<double>(pk.grains.size());
-  rp.start_overlap = overlap_ratio(rp.stats.mean_force, r_mean, scene.material);
+  for (double r : pk.grains.radius) rp.mean_radius += r / static_cast<double>(pk.grains.size());
+  rp.start_overlap = overlap_ratio(rp.stats.mean_force, rp.mean_radius, scene.material);
   if (rp.start_overlap > hertz_warn_overlap) {
     std::ostringstream w;
     w << packing_path << ": <f> = " << rp.stats.mean_force << " N is a half overlap w/R = " << rp.start_overlap
@@ -584,8 +584,9 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   for (const auto& [name, value] : flags.attributes) rec.attribute(name, value);
 
   // Energy scale f²/k for the stability check, k the Hertz stiffness at the mean contact force.
-  const double w_typ = std::pow(mean_f / ((2.0 / 3.0) * eng.law().cn() * std::sqrt(scene.packing.radius_large)), 2.0 / 3.0);
-  const double kmean = eng.law().normal_stiffness_r(w_typ, scene.packing.radius_large);
+  const double r_mean = rp.mean_radius;  // the packing's own radii, not the scene's
+  const double w_typ = eng.law().half_overlap_at(mean_f, r_mean, r_mean);
+  const double kmean = eng.law().normal_stiffness_r(w_typ, effective_radius(r_mean, r_mean));
   const double e_scale = fmag * fmag / kmean;  // [J]
   eng.set_point_force(pf);
   eng.compute_forces();
@@ -597,7 +598,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
     throw InputError("--resume: run.method = \"static\" has no transient to resume; run it again");
   if (flags.resume && rs.method == RunMethod::linear)
     throw InputError("--resume: run.method = \"linear\" is not resumable (its transient is cheap); run it again");
-  StaticResponse statics(pk, mat, rs, pf, fmag, eng, rec);
+  StaticResponse statics(pk, rs, pf, fmag, eng, rec);
   const Shown show(output, quiet);
   const Run r{scene, rp, eng, rec, statics, pf, fmag, grain, setup_probe_count, e_scale, show};
   return rs.method == RunMethod::static_solve ? run_static(r) : run_transient(r, flags, dir);

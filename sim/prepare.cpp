@@ -75,11 +75,11 @@ void make_gas(const PackingSpec& spec, const Material& mat, Grains& g, Box& box)
 /// returns how many moved.
 int release_single_contacts(Engine& e) {
   Grains& g = e.grains();
-  const NeighborList& nl = e.neighbors();
-  const PairForces& pf = e.pair_forces();
+  const ContactNetwork& pf = e.network();
+  const NeighborList& nl = pf.pairs;
   std::vector<int> deg(g.size(), 0), last(g.size(), -1);
   for (std::size_t q = 0; q < nl.size(); ++q) {
-    if (pf.fn[q] <= 0.0) continue;
+    if (!pf.touching(q)) continue;
     for (int a : {nl.i[q], nl.j[q]}) {
       ++deg[a];
       last[a] = static_cast<int>(q);
@@ -94,7 +94,7 @@ int release_single_contacts(Engine& e) {
     const int other = nl.i[q] == static_cast<int>(a) ? nl.j[q] : nl.i[q];
     if (deg[other] == 1 && other < static_cast<int>(a)) continue;  // an isolated pair: move one
     const double sign = nl.i[q] == static_cast<int>(a) ? -1.0 : 1.0;  // n points from i to j
-    const double step = g.radius[a] + g.radius[other] - pf.r[q] + ulps;
+    const double step = 2.0 * pf.w[q] + ulps;
     g.x[a] = box.wrap_x(g.x[a] + sign * step * pf.nx[q]);
     g.y[a] = box.wrap_y(g.y[a] + sign * step * pf.ny[q]);
     ++moved;
@@ -105,17 +105,17 @@ int release_single_contacts(Engine& e) {
 
 }  // namespace
 
-PackingStats measure_packing(const Grains& grains, const Box& box, const Material& material,
-                             int rattler_min_contacts, std::vector<std::uint8_t>* rattler_out) {
-  Grains g = grains;
+PackingStats measure_packing(const Grains& g, const Box& box, const Material& material, int rattler_min_contacts,
+                             std::vector<std::uint8_t>* rattler_out) {
   Material m = material;
   m.friction = 0.0;
-  EngineOptions opt;
-  opt.friction = false;
-  opt.dt = 1.0;  // no dynamics here
-  Engine e(g, box, m, opt);
-  const auto& nl = e.neighbors();
-  const auto& pf = e.pair_forces();
+  return measure_packing(g, box, contact_network(g, box, HertzMindlin(m), default_skin(g)), rattler_min_contacts,
+                         rattler_out);
+}
+
+PackingStats measure_packing(const Grains& g, const Box& box, const ContactNetwork& net, int rattler_min_contacts,
+                             std::vector<std::uint8_t>* rattler_out) {
+  const NeighborList& nl = net.pairs;
   const int n = static_cast<int>(g.size());
   std::vector<std::uint8_t> rattler(n, 0);
   // Iteratively remove grains with too few force-bearing contacts among the remaining ones.
@@ -123,7 +123,7 @@ PackingStats measure_packing(const Grains& grains, const Box& box, const Materia
     changed = false;
     std::vector<int> deg(n, 0);
     for (std::size_t p = 0; p < nl.size(); ++p) {
-      if (pf.fn[p] <= 0.0) continue;
+      if (!net.touching(p)) continue;
       const int a = nl.i[p], b = nl.j[p];
       if (rattler[a] || rattler[b]) continue;
       ++deg[a];
@@ -140,7 +140,7 @@ PackingStats measure_packing(const Grains& grains, const Box& box, const Materia
   int mobile = 0, kept = 0;
   std::vector<int> deg_all(n, 0), deg(n, 0);
   for (std::size_t p = 0; p < nl.size(); ++p) {
-    if (pf.fn[p] <= 0.0) continue;
+    if (!net.touching(p)) continue;
     ++s.contacts;
     const int a = nl.i[p], b = nl.j[p];
     ++deg_all[a];
@@ -164,17 +164,19 @@ PackingStats measure_packing(const Grains& grains, const Box& box, const Materia
   s.phi = packing_fraction(g, box);
   s.z = kept ? static_cast<double>(ends) / kept : 0.0;
   s.z_all = mobile ? static_cast<double>(ends_all) / mobile : 0.0;
-  s.pressure = e.pressure();
-  s.mean_force = e.mean_contact_force();
-  s.max_residual = e.max_residual_force();
+  s.pressure = pressure(net, box);
+  s.mean_force = mean_contact_force(net);
+  std::vector<double> fx, fy, torque;
+  contact_forces_on_grains(net, g.size(), false, fx, fy, torque);
+  for (int a = 0; a < n; ++a)
+    if (!g.is_wall[a]) s.max_residual = std::max(s.max_residual, std::hypot(fx[a], fy[a]));
   s.max_residual_rel = s.mean_force > 0.0 ? s.max_residual / s.mean_force : 0.0;
   if (rattler_out) *rattler_out = rattler;
   return s;
 }
 
 double overlap_ratio(double force, double radius, const Material& material) {
-  const HertzMindlin law(material);
-  return std::pow(force / ((2.0 / 3.0) * law.cn() * std::sqrt(radius)), 2.0 / 3.0) / radius;
+  return HertzMindlin(material).half_overlap_at(force, radius) / radius;
 }
 
 // Bytes per grain and per neighbour pair of what prepare and run hold at their peak (Grains: 11
@@ -371,6 +373,55 @@ void keep_phase_record(PackingStats& to, const PackingStats& from) {
   to.newton_iterations = from.newton_iterations;
 }
 
+namespace {
+/// Far from the target: the next φ of the servo from the relaxed state at φ with pressure p [N/m]
+/// (the last of `jammed`, the (φ, p) relaxed so far), by one step from the relaxed bulk modulus
+/// B = −A dp/dA (dp/dφ = B / φ) and the Hertz scaling p ∝ (φ − φ_J)^{3/2}, which give
+/// φ_J = φ − 3 p φ / (2 B) and the φ of the target, φ_J + (φ − φ_J)(p_t / p)^{2/3}. A FIRE
+/// relaxation costs thousands of steps, the factorisation for B ~100: measured over seeds 1–4 at
+/// N = 2500, 19 % fewer servo FIRE steps at 2e3 N/m and 20 % at 2e1 N/m than the secant through
+/// loosely relaxed states, half at N = 1e4 and 2e1 N/m (bench/results/2026-12-22.md). Kept inside the
+/// tightest bracket so far (an unjammed or lower-pressure φ below, a higher-pressure one above),
+/// else bisected.
+double servo_step(const Engine& e, double target, double phi, double p, double phi_unjammed,
+                  const std::vector<std::pair<double, double>>& jammed) {
+  const double bulk = relaxed_bulk_modulus(e);  // [N/m]
+  const double phi_j = bulk > 0.0 ? phi - 1.5 * p * phi / bulk : phi - 0.02;  // else: a guess
+  double next = phi_j + (phi - phi_j) * std::pow(target / p, 2.0 / 3.0);
+  double lo = phi_unjammed, hi = -1.0;
+  for (const auto& [f, q] : jammed) {
+    if (q < target && f > lo) lo = f;
+    if (q > target && (hi < 0.0 || f < hi)) hi = f;
+  }
+  if (lo > 0.0 && hi > 0.0 && !(next > lo && next < hi)) next = 0.5 * (lo + hi);
+  const double max_dphi = 0.02;
+  phi = std::clamp(next, phi - max_dphi, phi + max_dphi);
+  if (phi <= 0.0) phi = 0.5 * jammed.back().first;
+  return phi;
+}
+
+/// The packing as it is saved and run, from the relaxed periodic cell of `e`: tiled, its walls
+/// frozen, the grains in spatial order, measured anew (the same contacts, ⟨f⟩ and rattlers as
+/// /contacts in packing.h5 and as `run` measures), with the cell's pressure and the phases'
+/// record kept.
+void finish_packing(Packing& out, const Engine& e, const PackingSpec& spec, const Material& material) {
+  out.box = e.box();
+  // The pressure of the periodic cell (tiling keeps it): freezing the walls drops the wall–wall
+  // contacts from the pair list, which would bias the virial, while every interior force stays.
+  const double cell_pressure = e.pressure();
+  tile_packing(out.grains, out.box, spec.tile_x, spec.tile_y);
+  if (spec.walls) {
+    const double rmax = std::max(spec.radius_small, spec.radius_large);  // [m]
+    freeze_walls(out.grains, out.box, spec.wall_thickness > 0.0 ? spec.wall_thickness : 2.0 * rmax);
+  }
+  out.grains.permute(spatial_order(out.grains, out.box));
+  const PackingStats phases = out.stats;
+  out.stats = measure_packing(out.grains, out.box, material, spec.rattler_min_contacts, &out.rattler);
+  keep_phase_record(out.stats, phases);
+  out.stats.pressure = cell_pressure;
+}
+}  // namespace
+
 Packing prepare_packing(const PackingSpec& spec, const Material& material, const ProgressFn& progress) {
   if (spec.friction > 0.0) return prepare_frictional_packing(spec, material, progress);
   using clock = std::chrono::steady_clock;
@@ -493,45 +544,12 @@ Packing prepare_packing(const PackingSpec& spec, const Material& material, const
       phi = phi_unjammed + spec.fraction_step;
       continue;
     }
-    // Far from the target: one step in φ from the relaxed bulk modulus B = −A dp/dA (dp/dφ =
-    // B / φ) and the Hertz scaling p ∝ (φ − φ_J)^{3/2}, which give φ_J = φ − 3 p φ / (2 B) and
-    // the φ of the target, φ_J + (φ − φ_J)(p_t / p)^{2/3}. A FIRE relaxation costs thousands of
-    // steps, the factorisation for B ~100: measured over seeds 1–4 at N = 2500, 19 % fewer servo
-    // FIRE steps at 2e3 N/m and 20 % at 2e1 N/m than the secant through loosely relaxed states,
-    // half at N = 1e4 and 2e1 N/m (bench/results/2026-12-22.md). Kept inside the tightest bracket so far
-    // (an unjammed or lower-pressure φ below, a higher-pressure one above), else bisected.
     jammed.emplace_back(phi, p);
-    const double bulk = relaxed_bulk_modulus(e);  // [N/m]
-    const double phi_j = bulk > 0.0 ? phi - 1.5 * p * phi / bulk : phi - 0.02;  // else: a guess
-    double next = phi_j + (phi - phi_j) * std::pow(spec.pressure / p, 2.0 / 3.0);
-    double lo = phi_unjammed, hi = -1.0;
-    for (const auto& [f, q] : jammed) {
-      if (q < spec.pressure && f > lo) lo = f;
-      if (q > spec.pressure && (hi < 0.0 || f < hi)) hi = f;
-    }
-    if (lo > 0.0 && hi > 0.0 && !(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    const double max_dphi = 0.02;
-    phi = std::clamp(next, phi - max_dphi, phi + max_dphi);
-    if (phi <= 0.0) phi = 0.5 * jammed.back().first;
+    phi = servo_step(e, spec.pressure, phi, p, phi_unjammed, jammed);
   }
   if (outer >= spec.max_outer_iterations)
     throw NumericalError("preparation did not reach the target pressure within packing.max_outer_iterations");
-  out.box = e.box();
-  // The pressure of the periodic cell (tiling keeps it): freezing the walls drops the wall–wall
-  // contacts from the pair list, which would bias the virial, while every interior force stays.
-  const double cell_pressure = e.pressure();
-  tile_packing(out.grains, out.box, spec.tile_x, spec.tile_y);
-  if (spec.walls) {
-    const double t = spec.wall_thickness > 0.0 ? spec.wall_thickness : 2.0 * std::max(spec.radius_small, spec.radius_large);
-    freeze_walls(out.grains, out.box, t);
-  }
-  out.grains.permute(spatial_order(out.grains, out.box));
-  // Everything else of the packing as it is saved and run: the same contacts, ⟨f⟩ and rattlers
-  // as /contacts in packing.h5 and as `run` measures.
-  const PackingStats phases = out.stats;
-  out.stats = measure_packing(out.grains, out.box, material, spec.rattler_min_contacts, &out.rattler);
-  keep_phase_record(out.stats, phases);
-  out.stats.pressure = cell_pressure;
+  finish_packing(out, e, spec, material);
   out.stats.outer_iterations = outer + 1;
   out.stats.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

@@ -1,6 +1,7 @@
 #include "sim/response.h"
 
 #include "sim/contacts.h"
+#include "sim/kernel_table.h"
 #include "sim/pair_loop.h"
 #include "core/errors.h"
 #include "sim/stiffness.h"
@@ -34,19 +35,17 @@ ResponseEngine::ResponseEngine(const Grains& reference, const Box& box, const Ma
   law_ = HertzMindlin(material_);
   const std::size_t n = ref_.size();
   for (auto* v : {&ux, &uy, &theta, &vx, &vy, &omega, &fx, &fy, &torque}) v->assign(n, 0.0);
-  if (opt_.skin <= 0.0) {
-    double rmin = 1e300;
-    for (double r : ref_.radius) rmin = std::min(rmin, r);
-    opt_.skin = 0.3 * rmin;
-  }
+  if (opt_.skin <= 0.0) opt_.skin = default_skin(ref_);
   rebuild(true);
-  if (opt_.dt <= 0.0) opt_.dt = safe_timestep(ref_, reference_network(), opt_.friction, opt_.dt_safety);
+  // The pair list at u = 0 is the reference's: its contacts, evaluated once.
+  ref_net_ = contact_network(ref_, box_, law_, nl_);
+  if (opt_.dt <= 0.0) opt_.dt = safe_timestep(ref_net_, ref_, law_, opt_.friction, opt_.dt_safety);
   choose_kernels();
   compute_forces();
 }
 
 double ResponseEngine::stability_bound() const {
-  return safe_timestep(ref_, reference_network(), opt_.friction, 1.0 / M_PI);
+  return safe_timestep(ref_net_, ref_, law_, opt_.friction, 1.0 / M_PI);
 }
 
 void ResponseEngine::rebuild(bool stoppable) {
@@ -88,24 +87,6 @@ void ResponseEngine::rebuild(bool stoppable) {
   uy_built_ = uy;
 }
 
-LinearNetwork ResponseEngine::reference_network() const {
-  // The reference contacts linearised as an Engine at x_ref would (the same geometry, pair list
-  // and forces, so the same bits of the frequency bound), from the reference pairs.
-  LinearNetwork net;
-  net.pairs = &nl_;
-  net.contact.resize(nl_.size());
-  net.in.assign(nl_.size(), 0);
-  for (std::size_t p = 0; p < nl_.size(); ++p) {
-    if (fnref_[p] <= 0.0) continue;
-    const int a = nl_.i[p], b = nl_.j[p];
-    const double ra = ref_.radius[a], rb = ref_.radius[b];
-    net.contact[p] = linear_contact(contact_geometry(bx_[p], by_[p], ra, rb), fnref_[p], ra, rb, law_);
-    if (!opt_.friction) net.contact[p].kt = 0.0;
-    net.in[p] = 1;
-  }
-  return net;
-}
-
 PairSet ResponseEngine::pair_set() const { return {nl_.i.data(), nl_.j.data(), ref_.radius.data(), ref_.mass.data()}; }
 
 ReferencePairs ResponseEngine::reference_pairs() const {
@@ -117,6 +98,7 @@ void ResponseEngine::set_reference_springs(const std::vector<TangentialSpring>& 
   if (!opt_.friction) throw InputError("the packing's tangential springs need friction on in the run (run.friction > 0)");
   springs_ref_ = springs;
   ftref_ = springs_on(nl_, springs_ref_);
+  ref_net_ = contact_network(ref_, box_, law_, ref_net_.pairs, &springs_ref_);
   compute_forces();
 }
 
@@ -124,6 +106,27 @@ template <bool Friction, bool Dashpot, bool Count>
 ResponseContact<Friction, Dashpot, Count> ResponseEngine::nonlinear_contact(double slip_dt) const {
   return {pair_set(), reference_pairs(), ux.data(), uy.data(), vx.data(), vy.data(), omega.data(), nl_.ft.data(),
           law_, opt_.normal_dashpot, slip_dt, nonlinear_floor_};
+}
+
+// The scatter of the response's pair results to the per-pair arrays; with `commit` the
+// tangential forces are the committed springs.
+template <bool Friction>
+auto ResponseEngine::pair_sink(bool commit) {
+  double* spring = commit ? nl_.ft.data() : nullptr;
+  return [this, spring](int p, const ContactForce& c) {
+    dfx_[p] = c.fx;
+    dfy_[p] = c.fy;
+    dfn_[p] = c.fn;
+    if constexpr (Friction) {
+      tqa_[p] = c.tqa;
+      tqb_[p] = c.tqb;
+      // A committed force is the spring itself: stored once (tangential_force()).
+      if (spring)
+        spring[p] = c.ft;
+      else
+        ft_[p] = c.ft;
+    }
+  };
 }
 
 // The pair loop and the force sum per grain (with the closing half-kick when stepping) in one
@@ -135,11 +138,7 @@ void ResponseEngine::forces(const Eval& eval, bool commit, bool kick) {
   typename Eval::Tally tally;
 #pragma omp parallel
   {
-    typename Eval::Tally local{};
-    pair_pass<Friction>(eval, commit, local);
-#pragma omp critical(granwave_response_tally)
-    tally.merge(local);
-#pragma omp barrier
+    pair_loop(static_cast<int>(nl_.size()), eval, pair_sink<Friction>(commit), tally);
     if (kick)
       accumulate<Friction, true>();
     else
@@ -150,35 +149,14 @@ void ResponseEngine::forces(const Eval& eval, bool commit, bool kick) {
 
 template <class Tally>
 void ResponseEngine::count_nonlinear(const Tally& tally) {
-  if constexpr (std::is_same_v<Tally, NonlinearTally>) {
-    nonlinear_.opened += tally.opened;
-    nonlinear_.slid += tally.slid;
-    nonlinear_.closed += tally.closed;
-    nonlinear_.max_excess = std::max(nonlinear_.max_excess, tally.max_excess);
-  }
+  if constexpr (std::is_same_v<Tally, NonlinearTally>) nonlinear_.merge(tally);
 }
 
 // This thread's share of the pair loop with the scatter to the per-pair arrays, counted into its
 // own `local` tally: called by every thread of a region, no barrier.
 template <bool Friction, class Eval>
 void ResponseEngine::pair_pass(const Eval& eval, bool commit, typename Eval::Tally& local) {
-  double* spring = commit ? nl_.ft.data() : nullptr;
-  pair_share(static_cast<int>(nl_.size()), eval,
-            [&](int p, const ContactForce& c) {
-              dfx_[p] = c.fx;
-              dfy_[p] = c.fy;
-              dfn_[p] = c.fn;
-              if constexpr (Friction) {
-                tqa_[p] = c.tqa;
-                tqb_[p] = c.tqb;
-                // A committed force is the spring itself: stored once (tangential_force()).
-                if (spring)
-                  spring[p] = c.ft;
-                else
-                  ft_[p] = c.ft;
-              }
-            },
-            local);
+  pair_share(static_cast<int>(nl_.size()), eval, pair_sink<Friction>(commit), local);
 }
 
 // Response force per grain, summed over its pairs in a fixed order (deterministic for any thread
@@ -231,26 +209,18 @@ void ResponseEngine::evaluate_kernel(double slip_dt, bool commit, bool kick) {
 }
 
 void ResponseEngine::choose_kernels() {
-  using Eval = void (ResponseEngine::*)(double, bool, bool);
-  using Step = void (ResponseEngine::*)(long);
-  // [friction][dashpot][count] of the nonlinear kernels; the linear ones neither damp nor count.
-  static constexpr Eval evals[2][2][2] = {
-      {{&ResponseEngine::evaluate_kernel<false, false, false, false>, &ResponseEngine::evaluate_kernel<false, false, false, true>},
-       {&ResponseEngine::evaluate_kernel<false, false, true, false>, &ResponseEngine::evaluate_kernel<false, false, true, true>}},
-      {{&ResponseEngine::evaluate_kernel<false, true, false, false>, &ResponseEngine::evaluate_kernel<false, true, false, true>},
-       {&ResponseEngine::evaluate_kernel<false, true, true, false>, &ResponseEngine::evaluate_kernel<false, true, true, true>}}};
-  static constexpr Step steps[2][2][2] = {
-      {{&ResponseEngine::step_kernel<false, false, false, false>, &ResponseEngine::step_kernel<false, false, false, true>},
-       {&ResponseEngine::step_kernel<false, false, true, false>, &ResponseEngine::step_kernel<false, false, true, true>}},
-      {{&ResponseEngine::step_kernel<false, true, false, false>, &ResponseEngine::step_kernel<false, true, false, true>},
-       {&ResponseEngine::step_kernel<false, true, true, false>, &ResponseEngine::step_kernel<false, true, true, true>}}};
-  static constexpr Eval linear_evals[2] = {&ResponseEngine::evaluate_kernel<true, false, false, false>,
-                                           &ResponseEngine::evaluate_kernel<true, true, false, false>};
-  static constexpr Step linear_steps[2] = {&ResponseEngine::step_kernel<true, false, false, false>,
-                                           &ResponseEngine::step_kernel<true, true, false, false>};
-  const int f = opt_.friction, d = opt_.normal_dashpot > 0.0, c = count_nonlinear_;
-  evaluate_ = linear_ ? linear_evals[f] : evals[f][d][c];
-  step_ = linear_ ? linear_steps[f] : steps[f][d][c];
+  // Nonlinear: by friction, dashpot and count; linear (first order over the static network): by
+  // friction alone, since it neither damps nor counts.
+  const bool f = opt_.friction, d = opt_.normal_dashpot > 0.0, c = count_nonlinear_;
+  if (linear_) {
+    evaluate_ = pick_kernel([](auto fr) { return &ResponseEngine::evaluate_kernel<true, fr(), false, false>; }, f);
+    step_ = pick_kernel([](auto fr) { return &ResponseEngine::step_kernel<true, fr(), false, false>; }, f);
+  } else {
+    evaluate_ = pick_kernel(
+        [](auto fr, auto dp, auto ct) { return &ResponseEngine::evaluate_kernel<false, fr(), dp(), ct()>; }, f, d, c);
+    step_ = pick_kernel([](auto fr, auto dp, auto ct) { return &ResponseEngine::step_kernel<false, fr(), dp(), ct()>; },
+                        f, d, c);
+  }
 }
 
 void ResponseEngine::compute_forces() { (this->*evaluate_)(0.0, false, false); }
@@ -385,8 +355,7 @@ void ResponseEngine::step_kernel(long count) {
 #pragma omp barrier
         accumulate<Friction, true>();
       }
-#pragma omp critical(granwave_response_tally)
-      tally.merge(local);
+      merge_tally(tally, local);
       if (tid == 0) taken = k - done;
     }
     count_nonlinear(tally);
