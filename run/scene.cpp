@@ -475,7 +475,8 @@ std::string scene_key_markdown() {
     for (std::size_t at = help.find('|'); at != std::string::npos; at = help.find('|', at + 2))
       help.replace(at, 1, "\\|");
     std::string value = value_text(k);
-    if (std::holds_alternative<std::string*>(k.target)) value = "\"" + value + "\"";
+    if (std::holds_alternative<std::string*>(k.target) || std::holds_alternative<RunMethod*>(k.target))
+      value = "\"" + value + "\"";
     if (std::holds_alternative<bool*>(k.target)) value = value == "1" ? "true" : "false";
     o << "| `" << k.name << "` | `" << value << "` | " << k.unit << " | " << range << " | " << help << " |\n";
   }
