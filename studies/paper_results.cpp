@@ -52,7 +52,7 @@ CellStats cell_stats(const Plan& plan, int p) {
     pr.push_back(pk.stats.pressure);
     const analysis::Backbone b = analysis::backbone(n, c.i, c.j, kBackboneMinContacts);
     zb.push_back(b.z), rb.push_back(b.removed_fraction);
-    // The overlap prepare warns about (cli/cmd_prepare.cpp): w/R of ⟨f⟩ at the mean radius.
+    // The overlap prepare warns about (run/stages.cpp): w/R of ⟨f⟩ at the mean radius.
     const std::vector<double>& radius = pk.grains.radius;
     double r_mean = 0.0;
     for (double r : radius) r_mean += r / static_cast<double>(radius.size());
