@@ -94,13 +94,9 @@ void estimates_section(std::ostringstream& md, const StaticEstimates& e) {
                      : " **not settled**: an earlier estimate is more than 2 errors from the last; add realisations.\n\n");
 }
 
-}  // namespace
-
-std::string report_markdown(const Analysis& a) {
-  std::ostringstream md;
+/// Title, source, versions and the analysis notes.
+void header_section(std::ostringstream& md, const Analysis& a) {
   const RunInfo& in = a.info;
-  const Geometry& g = a.geometry;
-  const StaticAnalysis& s = a.statics;
   md << "# granwave analysis: " << (in.scene_name.empty() ? "run" : in.scene_name);
   if (a.ensemble) md << " (ensemble of " << a.ensemble->seeds.size() << " realisations)";
   md << "\n\n";
@@ -108,7 +104,12 @@ std::string report_markdown(const Analysis& a) {
   md << "- seed " << in.seed << ", status " << in.status << ", run made by granwave " << in.granwave_version << " ("
      << in.git_hash << "); analysed by granwave " GRANWAVE_VERSION " (" GRANWAVE_GIT_HASH ")\n";
   for (const auto& n : a.notes) md << "- note: " << n << "\n";
+}
 
+/// The cell, the period, the heights, the force, the walls and ν.
+void geometry_section(std::ostringstream& md, const Analysis& a) {
+  const RunInfo& in = a.info;
+  const Geometry& g = a.geometry;
   md << "\n## Geometry\n\n| quantity | value |\n| --- | --- |\n";
   md << "| cell l | " << num(in.cell * 1e3) << " mm |\n";
   md << "| period L_x | " << num(g.lx) << " l = " << num(g.lx * in.cell * 1e3) << " mm (" << in.lx_source << ") |\n";
@@ -123,51 +124,59 @@ std::string report_markdown(const Analysis& a) {
     md << "| L_x, h₀, H over realisations | " << pm(e.lx.mean, e.lx.std_dev) << " l, " << pm(e.force_height.mean, e.force_height.std_dev)
        << " l, " << pm(e.strip_height.mean, e.strip_height.std_dev) << " l (mean ± standard deviation) |\n";
   }
+}
 
-  if (a.waves) {
-    const WaveAnalysis& w = *a.waves;
-    md << "\n## Waves (σ_yy at the probes)\n\n";
-    md << "Sampling interval " << num(w.dt * 1e9) << " ns over " << us(w.duration) << " µs after the force"
-       << (w.resampled ? " (resampled onto a uniform step)" : "")
-       << ". Arrivals: envelope of the analytic signal of dσ_yy/dt (first time at "
-       << num(100 * a.options.envelope_fraction) << " % of its maximum); cross-correlation of dσ_yy/dt with probe "
-       << w.reference_probe << " (nearest the force) over the direct passage, the first " << us(w.correlation_window)
-       << " µs; front of the event rules (probes/events.h rule 3).\n\n";
-    md << "| probe | x, y [l] | distance [mm] | arrival: envelope [µs] | correlation [µs] (coef.) | front [µs] | dominant frequencies [kHz] (amplitude [N/m]) |\n";
-    md << "| --- | --- | --- | --- | --- | --- | --- |\n";
-    for (std::size_t p = 0; p < w.probes.size(); ++p) {
-      const ProbeWaves& pw = w.probes[p];
-      std::string fr;
-      for (const SpectralPeak& pk : pw.dominant) fr += (fr.empty() ? "" : ", ") + num(pk.frequency * 1e-3) + " (" + num(pk.amplitude, 3) + ")";
-      md << "| " << p << " | " << num(pw.x) << ", " << num(pw.y) << " | " << num(pw.distance * 1e3) << " | "
-         << us(pw.arrival_envelope) << " | " << us(pw.arrival_correlation) << " (" << num(pw.correlation_coefficient, 3)
-         << ") | " << us(pw.arrival_front) << " | " << (fr.empty() ? "n/a" : fr) << " |\n";
-    }
-    md << "\nWave speed, c = 1/slope of arrival time against distance (standard errors from the fit residuals):\n\n";
-    md << "| arrivals | c [m/s] | delay t₀ [µs] | probes |\n| --- | --- | --- | --- |\n";
-    for (auto [name, sp] : {std::pair{"envelope", &w.envelope}, {"cross-correlation", &w.correlation}, {"event front", &w.front}})
-      md << "| " << name << " | " << pm(sp->speed, sp->speed_error) << " | " << pm(sp->delay * 1e6, sp->delay_error * 1e6)
-         << " | " << sp->fit.points << " |\n";
-    md << "\n" << wave_speed_guidance() << "\n";
-
-    md << "\n### Events A, B, A', B' (offline rules vs the run's /events)\n\n";
-    if (!w.has_stored_events) {
-      md << "The run stored no A/B/A'/B' events; offline times only.\n\n";
-    } else {
-      md << (w.events_match ? "**The offline events match the stored ones**" : "**The offline events do NOT match the stored ones**")
-         << " (tolerance " << num(a.options.event_tolerance) << " samples = " << us(a.options.event_tolerance * w.dt) << " µs).\n\n";
-    }
-    md << "| probe | event | offline t [µs] | stored t [µs] | Δt [µs] | offline σ [N/m] | stored σ [N/m] | match |\n";
-    md << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
-    for (std::size_t p = 0; p < w.probes.size(); ++p)
-      for (const EventCheck& c : w.probes[p].checks)
-        md << "| " << p << " | " << c.kind << " | " << us(c.offline_time) << " | " << us(c.stored_time) << " | " << us(c.delta)
-           << " | " << num(c.offline_value) << " | " << num(c.stored_value) << " | "
-           << (w.has_stored_events ? (c.match ? "yes" : "**no**") : "–") << " |\n";
-    for (const auto& n : w.notes) md << "\n- note: " << n;
-    md << "\n";
+/// The arrivals, dominant frequencies and speeds at the probes.
+void arrivals_section(std::ostringstream& md, const WaveAnalysis& w, const AnalysisOptions& options) {
+  md << "\n## Waves (σ_yy at the probes)\n\n";
+  md << "Sampling interval " << num(w.dt * 1e9) << " ns over " << us(w.duration) << " µs after the force"
+     << (w.resampled ? " (resampled onto a uniform step)" : "")
+     << ". Arrivals: envelope of the analytic signal of dσ_yy/dt (first time at "
+     << num(100 * options.envelope_fraction) << " % of its maximum); cross-correlation of dσ_yy/dt with probe "
+     << w.reference_probe << " (nearest the force) over the direct passage, the first " << us(w.correlation_window)
+     << " µs; front of the event rules (probes/events.h rule 3).\n\n";
+  md << "| probe | x, y [l] | distance [mm] | arrival: envelope [µs] | correlation [µs] (coef.) | front [µs] | dominant frequencies [kHz] (amplitude [N/m]) |\n";
+  md << "| --- | --- | --- | --- | --- | --- | --- |\n";
+  for (std::size_t p = 0; p < w.probes.size(); ++p) {
+    const ProbeWaves& pw = w.probes[p];
+    std::string fr;
+    for (const SpectralPeak& pk : pw.dominant) fr += (fr.empty() ? "" : ", ") + num(pk.frequency * 1e-3) + " (" + num(pk.amplitude, 3) + ")";
+    md << "| " << p << " | " << num(pw.x) << ", " << num(pw.y) << " | " << num(pw.distance * 1e3) << " | "
+       << us(pw.arrival_envelope) << " | " << us(pw.arrival_correlation) << " (" << num(pw.correlation_coefficient, 3)
+       << ") | " << us(pw.arrival_front) << " | " << (fr.empty() ? "n/a" : fr) << " |\n";
   }
+  md << "\nWave speed, c = 1/slope of arrival time against distance (standard errors from the fit residuals):\n\n";
+  md << "| arrivals | c [m/s] | delay t₀ [µs] | probes |\n| --- | --- | --- | --- |\n";
+  for (auto [name, sp] : {std::pair{"envelope", &w.envelope}, {"cross-correlation", &w.correlation}, {"event front", &w.front}})
+    md << "| " << name << " | " << pm(sp->speed, sp->speed_error) << " | " << pm(sp->delay * 1e6, sp->delay_error * 1e6)
+       << " | " << sp->fit.points << " |\n";
+  md << "\n" << wave_speed_guidance() << "\n";
+}
 
+/// The offline events A, B, A', B' against the run's /events, and the wave notes.
+void events_section(std::ostringstream& md, const WaveAnalysis& w, const AnalysisOptions& options) {
+  md << "\n### Events A, B, A', B' (offline rules vs the run's /events)\n\n";
+  if (!w.has_stored_events) {
+    md << "The run stored no A/B/A'/B' events; offline times only.\n\n";
+  } else {
+    md << (w.events_match ? "**The offline events match the stored ones**" : "**The offline events do NOT match the stored ones**")
+       << " (tolerance " << num(options.event_tolerance) << " samples = " << us(options.event_tolerance * w.dt) << " µs).\n\n";
+  }
+  md << "| probe | event | offline t [µs] | stored t [µs] | Δt [µs] | offline σ [N/m] | stored σ [N/m] | match |\n";
+  md << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (std::size_t p = 0; p < w.probes.size(); ++p)
+    for (const EventCheck& c : w.probes[p].checks)
+      md << "| " << p << " | " << c.kind << " | " << us(c.offline_time) << " | " << us(c.stored_time) << " | " << us(c.delta)
+         << " | " << num(c.offline_value) << " | " << num(c.stored_value) << " | "
+         << (w.has_stored_events ? (c.match ? "yes" : "**no**") : "–") << " |\n";
+  for (const auto& n : w.notes) md << "\n- note: " << n;
+  md << "\n";
+}
+
+/// The rows of the static response, the width slopes, the estimates, the peaks and the symmetry.
+void static_section(std::ostringstream& md, const Analysis& a) {
+  const RunInfo& in = a.info;
+  const StaticAnalysis& s = a.statics;
   md << "\n## Static response\n\n";
   md << "Stresses per unit force, σ·l/f in 1/l (multiply by f/l = " << num(in.force() / in.cell) << " N/m"
      << (a.ensemble ? " for the first realisation" : "") << " for N/m), compression positive";
@@ -205,7 +214,12 @@ std::string report_markdown(const Analysis& a) {
     for (const SymmetryAt& m : s.symmetry)
       md << "| " << num(m.distance) << " | " << num(m.xx, 3) << " | " << num(m.yy, 3) << " | " << num(m.xy, 3) << " |\n";
   }
+}
 
+/// The four elastic references against the simulation, and which one it follows.
+void references_section(std::ostringstream& md, const Analysis& a) {
+  const Geometry& g = a.geometry;
+  const StaticAnalysis& s = a.statics;
   md << "\n## Elastic references (ν = " << num(g.nu) << ", Gaussian load of s = " << num(a.options.load_width) << " l)\n\n";
   md << "(a) layer: from the force to the bottom wall, h₀ = " << num(g.force_height) << " l, the whole force below it; "
      << "(b) strip: wall to wall, H = " << num(g.strip_height) << " l, force at h₀. RMS = ‖σ_sim − σ_ref‖/‖σ_ref‖ over the rows below the force.\n\n";
@@ -227,7 +241,12 @@ std::string report_markdown(const Analysis& a) {
     md << "simulation W/|y| " << pm(s.slope_below.slope_origin, s.slope_below.slope_origin_error)
        << ". Closest of the four: " << s.closest << ".\n";
   }
+}
 
+/// The theory fits of σ_yy below and above the force.
+void theory_fits_section(std::ostringstream& md, const Analysis& a) {
+  const Geometry& g = a.geometry;
+  const StaticAnalysis& s = a.statics;
   const bool weighted = !s.rows.empty() && !s.rows.front().yy_error.empty();
   md << "\n## Theory fits of σ_yy (least squares; elastic = strip with " << walls_name(g.rough)
      << " walls, amplitude fitted; best = lowest reduced χ²)\n\n"
@@ -237,17 +256,20 @@ std::string report_markdown(const Analysis& a) {
   if (s.has_fits_below) fits_section(md, s.fits_below, "below");
   if (s.has_fits_above) fits_section(md, s.fits_above, "above");
   for (const auto& n : s.notes) md << "\n- note: " << n;
+}
 
-  if (a.ensemble) {
-    const EnsembleInfo& e = *a.ensemble;
-    md << "\n## Ensemble\n\n" << e.seeds.size() << " realisations (seeds";
-    for (long sd : e.seeds) md << " " << sd;
-    md << "). Per-realisation results (mean ± standard error):\n\n| quantity | mean ± s.e. | std. dev. | n |\n| --- | --- | --- | --- |\n";
-    for (auto [name, st] : {std::pair{"wave speed, envelope [m/s]", &e.speed_envelope}, {"wave speed, correlation [m/s]", &e.speed_correlation},
-                            {"wave speed, event front [m/s]", &e.speed_front}})
-      md << "| " << name << " | " << pm(st->mean, st->std_error) << " | " << num(st->std_dev) << " | " << st->n << " |\n";
-  }
+/// The seeds and the per-realisation wave speeds.
+void ensemble_section(std::ostringstream& md, const EnsembleInfo& e) {
+  md << "\n## Ensemble\n\n" << e.seeds.size() << " realisations (seeds";
+  for (long sd : e.seeds) md << " " << sd;
+  md << "). Per-realisation results (mean ± standard error):\n\n| quantity | mean ± s.e. | std. dev. | n |\n| --- | --- | --- | --- |\n";
+  for (auto [name, st] : {std::pair{"wave speed, envelope [m/s]", &e.speed_envelope}, {"wave speed, correlation [m/s]", &e.speed_correlation},
+                          {"wave speed, event front [m/s]", &e.speed_front}})
+    md << "| " << name << " | " << pm(st->mean, st->std_error) << " | " << num(st->std_dev) << " | " << st->n << " |\n";
+}
 
+/// The figures drawn beside the report, the files, and the summary.json keys.
+void figures_and_files_section(std::ostringstream& md) {
   // The figures `granwave figures <analysis.h5> --out <this folder>/figures` draws (the README's
   // first command does): a person reads one page. Missing ones show as broken links, no harm.
   md << "\n## Figures\n\n(drawn by `granwave figures` into `figures/` beside this report)\n\n"
@@ -262,6 +284,23 @@ std::string report_markdown(const Analysis& a) {
         "symmetry), /elastic/<reference> (profiles, widths), /fits/{below,above}; every dataset has `units` and `description`.\n"
         "- `summary.json`: the numbers a script wants, documented below.\n- `report.md`: this report.\n\n";
   md << summary_docs();
+}
+
+}  // namespace
+
+std::string report_markdown(const Analysis& a) {
+  std::ostringstream md;
+  header_section(md, a);
+  geometry_section(md, a);
+  if (a.waves) {
+    arrivals_section(md, *a.waves, a.options);
+    events_section(md, *a.waves, a.options);
+  }
+  static_section(md, a);
+  references_section(md, a);
+  theory_fits_section(md, a);
+  if (a.ensemble) ensemble_section(md, *a.ensemble);
+  figures_and_files_section(md);
   return md.str();
 }
 
