@@ -13,6 +13,7 @@
 #include <deque>
 #include <exception>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
@@ -336,6 +337,151 @@ struct Written {
   std::string movie;
 };
 
+/// Writes one picture into the result set and lists it.
+using SavePicture = std::function<void(const fs::path&, const Image&)>;
+
+// The final perturbation on the contacts (the δf detail of Fig. 3b).
+void draw_force_changes_picture(const RunReader& run, const Packing2D& packing, const std::optional<RunGeometry>& geometry,
+                                double percentile, const Size& size, const fs::path& pictures, const SavePicture& save) {
+  ChangeStyle style;
+  style.percentile = percentile;
+  style.forced_grain = run.force_grain();
+  if (style.forced_grain && *style.forced_grain >= packing.x.size()) style.forced_grain.reset();
+  style.header = "final contact force change after the point force";
+  style.marks = picture_marks(run.grid().origin_x, run.grid().origin_y, geometry, false);
+  auto changes = run.force_changes();
+  if (geometry) {
+    // Per unit force, as the fields are σ·l/f: δf_n/f is the fraction of the point force.
+    const double f = std::hypot(geometry->fx, geometry->fy);
+    for (ContactChange& c : changes) c.dfn /= f;
+    style.symbol = "\xCE\xB4" "f_{n}/f";
+    style.title = "force change " + style.symbol;
+    style.unit = "";
+  }
+  save(pictures / "force_changes.png",
+       draw_checked(size, [&] { return draw_force_changes(packing, changes, style, size.width, size.height); }));
+}
+
+// The static response field (Fig. 3b), each component on its own robust symmetric scale.
+void draw_static_pictures(const RunReader& run, const Packing2D& packing, const std::vector<StressComponent>& components,
+                          bool grains, const std::optional<RunGeometry>& geometry, double percentile, const Size& size,
+                          const fs::path& pictures, const SavePicture& save) {
+  for (auto c : components) {
+    FieldStyle style;
+    style.percentile = percentile;
+    style.title = field_title(c, geometry.has_value());
+    style.units = geometry ? "" : "N/m";
+    style.header = "static response " + component_symbol(c) + ", cells of l = " +
+                   format_compact(run.grid().cell * 1e3, 1e-6) + " mm" +
+                   (geometry ? ", grey rows: walls (not measured), squares: probes" : "");
+    style.marks = picture_marks(run.grid().origin_x, run.grid().origin_y, geometry, true);
+    if (grains) style.underlay = &packing;
+    const CellField field = run_field(run.grid(), run.static_field(c).values, geometry);
+    save(pictures / ("static_" + std::string(component_name(c)) + ".png"),
+         draw_checked(size, [&] { return draw_field(field, style, size.width, size.height); }));
+  }
+}
+
+// One picture per stored snapshot into <dir>/frames, on one fixed colour scale for the film.
+void draw_film(const RunReader& run, const Packing2D& packing, const RenderOptions& o, StressComponent film_component,
+               const std::optional<RunGeometry>& geometry, double percentile, const Size& size, const fs::path& dir,
+               io::ResultSet& set, Progress& log, Written& written) {
+  const fs::path frames_dir = dir / "frames";
+  make_dir(frames_dir);
+  const std::size_t frames = run.snapshot_count();
+  const int removed = supersede_stale_frames(frames_dir, frames, set);
+  if (removed) log.note("removing " + std::to_string(removed) + " frames left by a longer earlier film");
+  std::size_t sampled = 0;
+  double range = film_range(run, film_component, percentile, geometry, &sampled);
+  std::string scale_note;
+  if (!(range > 0)) {
+    range = 1.0;
+    scale_note = " (every value is zero)";
+  }
+  FieldStyle style;
+  style.range = range;
+  style.title = field_title(film_component, geometry.has_value());
+  const std::string unit = geometry ? "" : " N/m";
+  style.caption = "scale: fixed symmetric \xC2\xB1" + format_compact(range, range * 5e-3) + unit + ", " +
+                  format_compact(percentile, 1e-3) + "th percentile of |value| over all " + std::to_string(frames) +
+                  " frames" + scale_note + "; circle: front (|value| \xE2\x89\xA5 " +
+                  format_compact(front_fraction * range, range * 5e-4) + unit + ")";
+  style.marks = picture_marks(run.grid().origin_x, run.grid().origin_y, geometry, true);
+  if (o.grains) style.underlay = &packing;
+  const auto& times = run.snapshot_times();
+  const int decimals = time_decimals(times);
+  Progress bar("frames", !o.common.quiet);
+  const auto start = std::chrono::steady_clock::now();
+  // Encoders: the threads allowed but the drawing one (one thread: it encodes too), at least one
+  // when there are several cores.
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const int threads = o.common.threads > 0 ? o.common.threads : static_cast<int>(cores);
+  PngWriters writers(threads <= 1 ? 0 : threads - 1, 2 * static_cast<std::size_t>(threads));
+  std::vector<double> values;
+  for (std::size_t k = 0; k < frames; ++k) {
+    throw_if_interrupted();
+    run.read_snapshot_values(k, film_component, values);
+    char stamp[64];
+    std::snprintf(stamp, sizeof stamp, "t = %.*f \xC2\xB5s", decimals, times[k] * 1e6);
+    const CellField field = run_field(run.grid(), values, geometry);
+    style.marks.front_radius = front_radius(field, run.grid().origin_x, run.grid().origin_y, front_fraction * range);
+    const std::string front = style.marks.front_radius
+                                  ? "front " + format_compact(*style.marks.front_radius * 1e3, 5e-3) + " mm from the force"
+                                  : "no front yet";
+    style.header = std::string(stamp) + "   " + front + "   frame " + std::to_string(k + 1) + "/" + std::to_string(frames);
+    Image image = draw_checked(size, [&] { return draw_field(field, style, size.width, size.height); });
+    writers.push(set.stage((frames_dir / frame_name(k)).string()), std::move(image));
+    bar.update(static_cast<double>(k + 1) / static_cast<double>(frames),
+               "frame " + std::to_string(k + 1) + "/" + std::to_string(frames) + ", " + stamp);
+  }
+  writers.finish();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  char rate[160];
+  std::snprintf(rate, sizeof rate, "%zu frames of %dx%d in %.2f s: %.1f frames/s", frames, size.width, size.height,
+                seconds, seconds > 0 ? static_cast<double>(frames) / seconds : 0.0);
+  bar.finish();
+  std::printf("frames          %s (colour scale \xC2\xB1%s%s from %zu values)\n", rate,
+              format_compact(range, range * 5e-3).c_str(), geometry ? " (\xCF\x83\xC2\xB7l/f)" : " N/m", sampled);
+  written.frames = frames;
+  written.frames_first = (frames_dir / frame_name(0)).string();
+  written.frames_last = (frames_dir / frame_name(frames - 1)).string();
+}
+
+// pictures/movie.mp4 from the committed frames with ffmpeg, if it is installed.
+void make_movie(const fs::path& dir, const fs::path& pictures, double fps_value, Written& written) {
+  const fs::path frames_dir = dir / "frames";
+  const std::string ffmpeg = find_on_path("ffmpeg");
+  if (ffmpeg.empty()) {
+    std::printf("note            ffmpeg is not installed (not on PATH): movie.mp4 not made; the frames are in %s\n",
+                frames_dir.string().c_str());
+    return;
+  }
+  // From the committed frames, into a temporary name renamed when ffmpeg succeeded.
+  const std::string movie = (pictures / "movie.mp4").string(), tmp = io::temporary_name(movie);
+  char fps[32];
+  std::snprintf(fps, sizeof fps, "%g", fps_value);
+  const int rc = run_program({ffmpeg, "-y", "-loglevel", "error", "-framerate", fps, "-i",
+                              (frames_dir / "frame_%05d.png").string(), "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                              "-c:v", "libx264", "-pix_fmt", "yuv420p", "-f", "mp4", tmp});
+  if (rc != 0) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw std::runtime_error("ffmpeg failed (exit status " + std::to_string(rc) + ") making " + movie);
+  }
+  io::commit_file(tmp, movie);
+  written.movie = movie;
+}
+
+void print_written(const Size& size, double percentile, const Written& written) {
+  std::printf("size            %dx%d px, colour scales from the %sth percentile\n", size.width, size.height,
+              format_compact(percentile, 1e-3).c_str());
+  for (const auto& p : written.pictures) std::printf("wrote           %s\n", p.c_str());
+  if (written.frames)
+    std::printf("wrote           %s ... %s (%zu frames)\n", written.frames_first.c_str(),
+                fs::path(written.frames_last).filename().c_str(), written.frames);
+  if (!written.movie.empty()) std::printf("wrote           %s\n", written.movie.c_str());
+}
+
 void run_render(const RenderOptions& o) {
   // Flags first, so a bad flag is reported before any work.
   const bool all_components = o.field.empty();
@@ -414,147 +560,23 @@ void run_render(const RenderOptions& o) {
   }
 
   if (run) {
-    // The final perturbation on the contacts (the δf detail of Fig. 3b).
-    if (run->has_force_changes()) {
-      ChangeStyle style;
-      style.percentile = percentile;
-      style.forced_grain = run->force_grain();
-      if (style.forced_grain && *style.forced_grain >= packing.x.size()) style.forced_grain.reset();
-      style.header = "final contact force change after the point force";
-      style.marks = picture_marks(run->grid().origin_x, run->grid().origin_y, geometry, false);
-      auto changes = run->force_changes();
-      if (geometry) {
-        // Per unit force, as the fields are σ·l/f: δf_n/f is the fraction of the point force.
-        const double f = std::hypot(geometry->fx, geometry->fy);
-        for (ContactChange& c : changes) c.dfn /= f;
-        style.symbol = "\xCE\xB4" "f_{n}/f";
-        style.title = "force change " + style.symbol;
-        style.unit = "";
-      }
-      save(pictures / "force_changes.png",
-           draw_checked(size, [&] { return draw_force_changes(packing, changes, style, size.width, size.height); }));
-    } else {
+    if (run->has_force_changes())
+      draw_force_changes_picture(*run, packing, geometry, percentile, size, pictures, save);
+    else
       log.note("no /static/dfn in " + input + ": force_changes.png skipped");
-    }
-    // The static response field (Fig. 3b), each component on its own robust symmetric scale.
     if (run->has_static_field()) {
       std::vector<StressComponent> components{StressComponent::xx, StressComponent::yy, StressComponent::xy};
       if (!all_components) components = {film_component};
-      for (auto c : components) {
-        FieldStyle style;
-        style.percentile = percentile;
-        style.title = field_title(c, geometry.has_value());
-        style.units = geometry ? "" : "N/m";
-        style.header = "static response " + component_symbol(c) + ", cells of l = " +
-                       format_compact(run->grid().cell * 1e3, 1e-6) + " mm" +
-                       (geometry ? ", grey rows: walls (not measured), squares: probes" : "");
-        style.marks = picture_marks(run->grid().origin_x, run->grid().origin_y, geometry, true);
-        if (o.grains) style.underlay = &packing;
-        const CellField field = run_field(run->grid(), run->static_field(c).values, geometry);
-        save(pictures / ("static_" + std::string(component_name(c)) + ".png"),
-             draw_checked(size, [&] { return draw_field(field, style, size.width, size.height); }));
-      }
+      draw_static_pictures(*run, packing, components, o.grains, geometry, percentile, size, pictures, save);
     } else {
       log.note("no /static field in " + input + ": static_*.png skipped");
     }
   }
 
-  if (want_frames) {
-    const fs::path frames_dir = dir / "frames";
-    make_dir(frames_dir);
-    const std::size_t frames = run->snapshot_count();
-    const int removed = supersede_stale_frames(frames_dir, frames, set);
-    if (removed) log.note("removing " + std::to_string(removed) + " frames left by a longer earlier film");
-    std::size_t sampled = 0;
-    double range = film_range(*run, film_component, percentile, geometry, &sampled);
-    std::string scale_note;
-    if (!(range > 0)) {
-      range = 1.0;
-      scale_note = " (every value is zero)";
-    }
-    FieldStyle style;
-    style.range = range;
-    style.title = field_title(film_component, geometry.has_value());
-    const std::string unit = geometry ? "" : " N/m";
-    style.caption = "scale: fixed symmetric \xC2\xB1" + format_compact(range, range * 5e-3) + unit + ", " +
-                    format_compact(percentile, 1e-3) + "th percentile of |value| over all " + std::to_string(frames) +
-                    " frames" + scale_note + "; circle: front (|value| \xE2\x89\xA5 " +
-                    format_compact(front_fraction * range, range * 5e-4) + unit + ")";
-    style.marks = picture_marks(run->grid().origin_x, run->grid().origin_y, geometry, true);
-    if (o.grains) style.underlay = &packing;
-    const auto& times = run->snapshot_times();
-    const int decimals = time_decimals(times);
-    Progress bar("frames", !o.common.quiet);
-    const auto start = std::chrono::steady_clock::now();
-    // Encoders: the threads allowed but the drawing one (one thread: it encodes too), at least one
-    // when there are several cores.
-    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-    const int threads = o.common.threads > 0 ? o.common.threads : static_cast<int>(cores);
-    PngWriters writers(threads <= 1 ? 0 : threads - 1, 2 * static_cast<std::size_t>(threads));
-    std::vector<double> values;
-    for (std::size_t k = 0; k < frames; ++k) {
-      throw_if_interrupted();
-      run->read_snapshot_values(k, film_component, values);
-      char stamp[64];
-      std::snprintf(stamp, sizeof stamp, "t = %.*f \xC2\xB5s", decimals, times[k] * 1e6);
-      const CellField field = run_field(run->grid(), values, geometry);
-      style.marks.front_radius = front_radius(field, run->grid().origin_x, run->grid().origin_y, front_fraction * range);
-      const std::string front = style.marks.front_radius
-                                    ? "front " + format_compact(*style.marks.front_radius * 1e3, 5e-3) + " mm from the force"
-                                    : "no front yet";
-      style.header = std::string(stamp) + "   " + front + "   frame " + std::to_string(k + 1) + "/" + std::to_string(frames);
-      Image image = draw_checked(size, [&] { return draw_field(field, style, size.width, size.height); });
-      writers.push(set.stage((frames_dir / frame_name(k)).string()), std::move(image));
-      bar.update(static_cast<double>(k + 1) / static_cast<double>(frames),
-                 "frame " + std::to_string(k + 1) + "/" + std::to_string(frames) + ", " + stamp);
-    }
-    writers.finish();
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    char rate[160];
-    std::snprintf(rate, sizeof rate, "%zu frames of %dx%d in %.2f s: %.1f frames/s", frames, size.width, size.height,
-                  seconds, seconds > 0 ? static_cast<double>(frames) / seconds : 0.0);
-    bar.finish();
-    std::printf("frames          %s (colour scale \xC2\xB1%s%s from %zu values)\n", rate,
-                format_compact(range, range * 5e-3).c_str(), geometry ? " (\xCF\x83\xC2\xB7l/f)" : " N/m", sampled);
-    written.frames = frames;
-    written.frames_first = (frames_dir / frame_name(0)).string();
-    written.frames_last = (frames_dir / frame_name(frames - 1)).string();
-  }
+  if (want_frames) draw_film(*run, packing, o, film_component, geometry, percentile, size, dir, set, log, written);
   set.commit();
-
-  if (o.movie) {
-    const fs::path frames_dir = dir / "frames";
-    {
-      const std::string ffmpeg = find_on_path("ffmpeg");
-      if (ffmpeg.empty()) {
-        std::printf("note            ffmpeg is not installed (not on PATH): movie.mp4 not made; the frames are in %s\n",
-                    frames_dir.string().c_str());
-      } else {
-        // From the committed frames, into a temporary name renamed when ffmpeg succeeded.
-        const std::string movie = (pictures / "movie.mp4").string(), tmp = io::temporary_name(movie);
-        char fps[32];
-        std::snprintf(fps, sizeof fps, "%g", o.fps);
-        const int rc = run_program({ffmpeg, "-y", "-loglevel", "error", "-framerate", fps, "-i",
-                                    (frames_dir / "frame_%05d.png").string(), "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2",
-                                    "-c:v", "libx264", "-pix_fmt", "yuv420p", "-f", "mp4", tmp});
-        if (rc != 0) {
-          std::error_code ec;
-          fs::remove(tmp, ec);
-          throw std::runtime_error("ffmpeg failed (exit status " + std::to_string(rc) + ") making " + movie);
-        }
-        io::commit_file(tmp, movie);
-        written.movie = movie;
-      }
-    }
-  }
-
-  std::printf("size            %dx%d px, colour scales from the %sth percentile\n", size.width, size.height,
-              format_compact(percentile, 1e-3).c_str());
-  for (const auto& p : written.pictures) std::printf("wrote           %s\n", p.c_str());
-  if (written.frames)
-    std::printf("wrote           %s ... %s (%zu frames)\n", written.frames_first.c_str(),
-                fs::path(written.frames_last).filename().c_str(), written.frames);
-  if (!written.movie.empty()) std::printf("wrote           %s\n", written.movie.c_str());
+  if (o.movie) make_movie(dir, pictures, o.fps, written);
+  print_written(size, percentile, written);
 }
 
 }  // namespace
