@@ -4,7 +4,7 @@ include(GoogleTest)
 # The synthetic run.h5 of the analysis tests, shared with the CLI tests.
 add_library(granwave_test_synthetic_run STATIC analysis/synthetic_run.cpp)
 target_link_libraries(granwave_test_synthetic_run PUBLIC granwave_analysis)
-foreach(module sim probes io analysis render cli)
+foreach(module sim probes io run analysis render cli)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/test_*.cpp)
   if(sources)
     add_executable(test_${module} ${sources})

@@ -1,6 +1,5 @@
-// `granwave analyze` and `granwave green` as a user runs them: exit codes, the three files, valid
-// JSON, and green resuming from realisations that already exist (synthetic run.h5 files, so no
-// simulation runs here).
+// `granwave analyze` as a user runs it: exit codes, the three files, valid JSON (synthetic run.h5
+// files, so no simulation runs here).
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
@@ -15,7 +14,7 @@
 #include "tests/scratch_dir.h"
 #include "analysis/options.h"
 #include "run/scene.h"
-#include "tests/analysis/synthetic_run.h"
+#include "tests/cli/scene_synthetic_run.h"
 
 namespace fs = std::filesystem;
 namespace ga = granwave::analysis;
@@ -38,18 +37,7 @@ using granwave::test::slurp;
 /// The text parses as one JSON value (NaN or inf would not).
 bool is_json(const std::string& t) { return nlohmann::json::accept(t); }
 
-/// A synthetic run made as `granwave run` would make it for `scene` (its resolved text, seed and
-/// event rules), so the offline events can match the stored ones.
-void synthetic_run(const fs::path& path, const granwave::Scene& scene, double noise, std::uint64_t noise_seed) {
-  granwave::test::SyntheticRun spec;
-  spec.scene_text = granwave::resolved_scene_toml(scene);
-  spec.seed = static_cast<long>(scene.seed);
-  spec.noise = noise;
-  spec.noise_seed = noise_seed;
-  spec.samples = 2000;
-  spec.rules = granwave::probes::event_rules(scene.events, spec.force, spec.cell);
-  granwave::test::write_synthetic_run(path.string(), spec);
-}
+using granwave::test::synthetic_run;
 
 }  // namespace
 
@@ -82,35 +70,4 @@ TEST(AnalyzeCli, WritesThreeFilesWithValidSummary) {
   ASSERT_EQ(run_granwave("analyze " + (dir / "run.h5").string() + " --quiet --set analysis.elastic_nu=0.2"), 0);
   EXPECT_NE(slurp(dir / "summary.json").find("\"nu\": 0.2"), std::string::npos);
   EXPECT_EQ(run_granwave("analyze " + (dir / "run.h5").string() + " --set no.such_key=1"), 2);
-}
-
-TEST(GreenCli, ResumesExistingRealisationsAndAverages) {
-  const fs::path dir = temp_dir("green");
-  std::ofstream(dir / "scene.toml") << "name = \"gtest_green\"\nseed = 5\n[analysis]\nrealizations = 3\n";
-  const granwave::Scene base = granwave::load_scene((dir / "scene.toml").string());
-  for (int k = 0; k < 3; ++k) {
-    granwave::Scene s = base;
-    s.seed = base.seed + k;
-    fs::create_directories(dir / "out" / ("realization_" + std::to_string(k)));
-    synthetic_run(dir / "out" / ("realization_" + std::to_string(k)) / "run.h5", s, 1e-3, 100 + k);
-  }
-  ASSERT_EQ(run_granwave("green " + (dir / "scene.toml").string() + " --out " + (dir / "out").string() + " --quiet"), 0);
-  for (int k = 0; k < 3; ++k)
-    EXPECT_TRUE(fs::exists(dir / "out" / ("realization_" + std::to_string(k)) / "summary.json")) << k;
-  const std::string json = slurp(dir / "out" / "summary.json");
-  ASSERT_TRUE(is_json(json));
-  const nlohmann::json j = nlohmann::json::parse(json);
-  EXPECT_EQ(j.at("kind"), "ensemble");
-  EXPECT_EQ(j.at("ensemble").at("realizations"), 3);
-  EXPECT_EQ(j.at("ensemble").at("seeds"), nlohmann::json({5, 6, 7}));
-  EXPECT_EQ(j.at("fits").at("weighted"), true);
-  EXPECT_EQ(j.at("elastic").at("follows"), "strip");
-  EXPECT_NE(slurp(dir / "out" / "report.md").find("ensemble of 3 realisations"), std::string::npos);
-
-  // A realisation made with another scene is refused rather than mixed in.
-  granwave::Scene other = base;
-  other.seed = 99;
-  synthetic_run(dir / "out" / "realization_1" / "run.h5", other, 1e-3, 1);
-  EXPECT_EQ(run_granwave("green " + (dir / "scene.toml").string() + " --out " + (dir / "out").string() + " --quiet"), 2);
-  EXPECT_EQ(run_granwave("green " + (dir / "scene.toml").string() + " --realizations 0"), 2);
 }

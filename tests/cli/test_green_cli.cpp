@@ -1,9 +1,11 @@
 // `granwave green` making its realisations side by side (issue 9 §5): --jobs (one process per
 // realisation) and mpirun ranks give the realisations and the average of the serial run bit for
 // bit; a failed realisation is named with its folder while the others are kept; an interruption
-// stops every realisation (exit 130) and a rerun resumes to the same bits.
+// stops every realisation (exit 130) and a rerun resumes to the same bits; realisations that
+// already exist are resumed and averaged.
 #include <gtest/gtest.h>
 #include <fcntl.h>
+#include <nlohmann/json.hpp>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -19,6 +21,7 @@
 
 #include "../h5_contents.h"
 #include "../scratch_dir.h"
+#include "tests/cli/scene_synthetic_run.h"
 #include "cli/stages.h"
 
 extern char** environ;
@@ -218,4 +221,37 @@ TEST(GreenCli, SigtermStopsEveryRealisationAndKeepsItsState) {
     EXPECT_TRUE(fs::exists(realisation(out, k) + "/run.interrupted.h5")) << "resumable state of realisation " << k;
     EXPECT_FALSE(fs::exists(realisation(out, k) + "/run.h5"));
   }
+}
+
+// green resumes from realisations that already exist (synthetic run.h5 files, so no simulation
+// runs here) and averages them; a realisation made with another scene is refused.
+TEST(GreenCli, ResumesExistingRealisationsAndAverages) {
+  const fs::path dir = granwave::test::fresh_dir("green_cli", "existing");
+  std::ofstream(dir / "scene.toml") << "name = \"gtest_green\"\nseed = 5\n[analysis]\nrealizations = 3\n";
+  const granwave::Scene base = granwave::load_scene((dir / "scene.toml").string());
+  for (int k = 0; k < 3; ++k) {
+    granwave::Scene s = base;
+    s.seed = base.seed + k;
+    fs::create_directories(dir / "out" / ("realization_" + std::to_string(k)));
+    granwave::test::synthetic_run(dir / "out" / ("realization_" + std::to_string(k)) / "run.h5", s, 1e-3, 100 + k);
+  }
+  ASSERT_EQ(run_granwave(dir, "green " + (dir / "scene.toml").string() + " --out " + (dir / "out").string() + " --quiet").code, 0);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_TRUE(fs::exists(dir / "out" / ("realization_" + std::to_string(k)) / "summary.json")) << k;
+  const std::string json = slurp(dir / "out" / "summary.json");
+  ASSERT_TRUE(nlohmann::json::accept(json));  // one JSON value (NaN or inf would not be)
+  const nlohmann::json j = nlohmann::json::parse(json);
+  EXPECT_EQ(j.at("kind"), "ensemble");
+  EXPECT_EQ(j.at("ensemble").at("realizations"), 3);
+  EXPECT_EQ(j.at("ensemble").at("seeds"), nlohmann::json({5, 6, 7}));
+  EXPECT_EQ(j.at("fits").at("weighted"), true);
+  EXPECT_EQ(j.at("elastic").at("follows"), "strip");
+  EXPECT_NE(slurp(dir / "out" / "report.md").find("ensemble of 3 realisations"), std::string::npos);
+
+  // A realisation made with another scene is refused rather than mixed in.
+  granwave::Scene other = base;
+  other.seed = 99;
+  granwave::test::synthetic_run(dir / "out" / "realization_1" / "run.h5", other, 1e-3, 1);
+  EXPECT_EQ(run_granwave(dir, "green " + (dir / "scene.toml").string() + " --out " + (dir / "out").string() + " --quiet").code, 2);
+  EXPECT_EQ(run_granwave(dir, "green " + (dir / "scene.toml").string() + " --realizations 0").code, 2);
 }

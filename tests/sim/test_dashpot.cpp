@@ -1,12 +1,19 @@
 // The normal contact dashpot (run.normal_dashpot, EngineOptions::normal_dashpot) in both engines,
-// against the restitution of a head-on collision of two grains.
+// against the restitution of a head-on collision of two grains, and in a packing's response.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
+#include "cli/stages.h"
+#include "io/h5.h"
+#include "run/scene.h"
 #include "sim/engine.h"
 #include "sim/response.h"
 #include "sim_test_util.h"
+#include "../scratch_dir.h"
 
 namespace granwave {
 namespace {
@@ -108,6 +115,34 @@ TEST(NormalDashpot, RestitutionDoesNotDependOnTheImpactSpeed) {
 TEST(NormalDashpot, WithoutDashpotTheCollisionIsElastic) {
   EXPECT_NEAR(restitution_engine(0.0, 0.02), 1.0, 1e-6);
   EXPECT_NEAR(restitution_response(0.0, 0.02), 1.0, 1e-6);
+}
+
+// The key run.normal_dashpot through the run stage into a packing's response.
+const auto* const kScratch = test::remove_scratch_at_exit("dashpot");
+
+/// Kinetic energy at the end of a run over its maximum, with global damping off.
+double final_kinetic_fraction(double dashpot) {
+  const auto dir = test::fresh_dir("dashpot", "dashpot_" + std::to_string(dashpot)).string();
+  const Scene scene = granwave::parse_scene("name = \"dashpot\"\nseed = 3\n[packing]\nn_grains = 200\n"
+                                  "[probes]\npositions = \"0,-1\"\n[run]\ndamping = 0.0\ndamping_rot = 0.0\nmax_time = 2e-5\nforce_amplitude = 1e-4\n",
+                                  "test", {"run.normal_dashpot=" + std::to_string(dashpot)});
+  cli::stage_prepare(scene, dir, true);
+  cli::stage_run(scene, dir + "/packing.h5", dir, true);
+  const auto f = h5::File::open(dir + "/run.h5");
+  const std::vector<double> ke = f.read_doubles("/probes/kinetic_energy");
+  EXPECT_GT(ke.size(), 10u);
+  return ke.back() / *std::max_element(ke.begin(), ke.end());
+}
+
+// Reference: without global damping the response conserves energy, so its kinetic energy keeps
+// oscillating at a fair fraction of its maximum; a contact dashpot at 0.3 of critical damps a mode
+// of frequency ω at ~0.3 ω²/ω_c (ω_c ~ 1e7 rad/s the contact frequency), so even the box's slow
+// modes (ω ~ 1e6 rad/s) lose a factor well beyond 20 in energy over the 20 µs run. Before, the key
+// was validated but reached no engine, and both runs were the same.
+TEST(NormalDashpot, DissipatesTheResponseOfAPacking) {
+  const double without = final_kinetic_fraction(0.0), with = final_kinetic_fraction(0.3);
+  EXPECT_GT(without, 0.05);
+  EXPECT_LT(with, 0.05 * without);
 }
 
 }  // namespace

@@ -12,8 +12,8 @@
 
 #include "render/field_map.h"
 #include "render/png_io.h"
-#include "render_test_util.h"
-#include "synthetic_run.h"
+#include "tests/render/render_test_util.h"
+#include "tests/render/synthetic_run.h"
 
 namespace granwave::render {
 namespace {
