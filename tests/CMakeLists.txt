@@ -4,6 +4,13 @@ include(GoogleTest)
 # The synthetic run.h5 of the analysis tests, shared with the CLI tests.
 add_library(granwave_test_synthetic_run STATIC analysis/synthetic_run.cpp)
 target_link_libraries(granwave_test_synthetic_run PUBLIC granwave_analysis)
+# Inputs shared by the test processes (tests/shared_folder.h: prepared packings, runs, ensembles)
+# live in the build tree; this fixture test empties the folder at the start of every ctest run
+# (also of `ctest -R <one test>`), so each of them is made once per run, by the first test that
+# asks, with the binaries of that run.
+set(shared_test_data ${CMAKE_CURRENT_BINARY_DIR}/shared_test_data)
+add_test(NAME shared_test_data COMMAND ${CMAKE_COMMAND} -E rm -rf ${shared_test_data})
+set_tests_properties(shared_test_data PROPERTIES FIXTURES_SETUP shared_test_data)
 foreach(module sim probes io run analysis render cli)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/test_*.cpp)
   if(sources)
@@ -14,7 +21,8 @@ foreach(module sim probes io run analysis render cli)
     add_dependencies(test_${module} granwave)
     # ctest runs two test processes at once on 2 cores: one thread each, and no spinning waits.
     gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60
-      PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
+      PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED shared_test_data
+                 ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE;GRANWAVE_TEST_SHARED=${shared_test_data}")
   endif()
 endforeach()
 

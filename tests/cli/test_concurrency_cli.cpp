@@ -24,6 +24,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../scratch_dir.h"
+#include "tests/shared_folder.h"
 #include "io/h5.h"
 #include "io/run_file.h"
 
@@ -106,16 +107,17 @@ fs::path scratch(const std::string& name) {
   return d;
 }
 
-/// A packing prepared once for every test that runs.
+/// A packing prepared once per ctest run for every test that runs.
 fs::path shared_packing() {
-  static const fs::path p = [] {
-    const fs::path d = scratch("shared_packing");
-    EXPECT_EQ(run({"granwave", "prepare", (d / "scene.toml").string(), "--out", d.string(), "--quiet"},
-                  (d / "err.txt").string()),
-              0)
-        << slurp(d / "err.txt");
-    return d / "packing.h5";
-  }();
+  static const fs::path p =
+      granwave::test::shared_folder("concurrency_packing", binary() + "\n" + kScene, [](const fs::path& d) {
+        std::ofstream(d / "scene.toml") << kScene;
+        EXPECT_EQ(run({"granwave", "prepare", (d / "scene.toml").string(), "--out", d.string(), "--quiet"},
+                      (d / "err.txt").string()),
+                  0)
+            << slurp(d / "err.txt");
+      }) /
+      "packing.h5";
   return p;
 }
 

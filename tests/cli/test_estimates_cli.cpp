@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "../scratch_dir.h"
+#include "tests/shared_folder.h"
 #include "analysis/estimators.h"
 #include "analysis/run_data.h"
 #include "analysis/statics.h"
@@ -21,7 +21,6 @@ namespace {
 
 namespace fs = std::filesystem;
 namespace ga = granwave::analysis;
-const auto* kScratch = granwave::test::remove_scratch_at_exit("estimates_cli");
 constexpr int kAll = 24;
 
 struct Ensemble {
@@ -31,23 +30,25 @@ struct Ensemble {
   ga::Geometry geometry;
 };
 
-/// 24 static realisations of 1 000 grains at the paper's 2·10³ N/m, μ = 0.3, made once.
+/// 24 static realisations of 1 000 grains at the paper's 2·10³ N/m, μ = 0.3, made once per ctest run.
 const Ensemble& ensemble() {
   static const Ensemble e = [] {
     Ensemble out;
-    const fs::path d = granwave::test::fresh_dir("estimates_cli", "green");
-    std::ofstream(d / "scene.toml") << "name = \"estimates\"\nseed = 1\n[packing]\nn_grains = 1000\n[run]\n"
-                                       "method = \"static\"\nfriction = 0.3\n[probes]\npositions = \"1,-2;1,-4\"\n"
-                                       "snapshot_every = 0\n";
-    const fs::path printed = d / "stdout.txt";
-    // What green prints is read too: stdout to a file (run_granwave drops it).
-    const std::string cmd = "\"" GRANWAVE_BINARY "\" green " + (d / "scene.toml").string() + " --realizations " +
-                            std::to_string(kAll) + " --out " + (d / "out").string() + " --jobs 2 --threads 1 > " +
-                            printed.string() + " 2> " + (d / "stderr.txt").string();
-    const int status = std::system(cmd.c_str());
-    EXPECT_EQ(status, 0) << granwave::test::slurp(d / "stderr.txt");
+    const std::string scene = "name = \"estimates\"\nseed = 1\n[packing]\nn_grains = 1000\n[run]\n"
+                              "method = \"static\"\nfriction = 0.3\n[probes]\npositions = \"1,-2;1,-4\"\n"
+                              "snapshot_every = 0\n";
+    const std::string flags = " --realizations " + std::to_string(kAll) + " --jobs 2 --threads 1";
+    const fs::path d = granwave::test::shared_folder("estimates_green", scene + flags, [&](const fs::path& d) {
+      std::ofstream(d / "scene.toml") << scene;
+      // What green prints is read too: stdout to a file (run_granwave drops it).
+      const std::string cmd = "\"" GRANWAVE_BINARY "\" green " + (d / "scene.toml").string() + flags + " --out " +
+                              (d / "out").string() + " > " + (d / "stdout.txt").string() + " 2> " +
+                              (d / "stderr.txt").string();
+      const int status = std::system(cmd.c_str());
+      EXPECT_EQ(status, 0) << granwave::test::slurp(d / "stderr.txt");
+    });
     out.out = d / "out";
-    out.stdout_text = granwave::test::slurp(printed);
+    out.stdout_text = granwave::test::slurp(d / "stdout.txt");
     for (int k = 0; k < kAll; ++k) {
       const ga::RunData run = ga::read_run((out.out / ("realization_" + std::to_string(k)) / "run.h5").string());
       out.fields.push_back(run.field);

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "../scratch_dir.h"
+#include "tests/shared_folder.h"
 #include "io/h5.h"
 #include "io/lammps.h"
 
@@ -33,19 +34,18 @@ bool have(const std::string& program) { return run("command -v " + program) == 0
 
 std::string gw() { return GRANWAVE_BINARY; }
 
-/// A 300-grain packing with walls, prepared once (~1 s), and its scene.
+/// A 300-grain packing with walls, prepared once per ctest run (~1 s), and its scene.
 struct Fixture {
   fs::path dir, scene, packing;
 };
 const Fixture& fixture() {
   static const Fixture f = [] {
-    Fixture x;
-    x.dir = granwave::test::fresh_dir("io_export", "packing");
-    x.scene = x.dir / "scene.toml";
-    std::ofstream(x.scene) << "name = \"tiny\"\nseed = 3\n[packing]\nn_grains = 300\n[probes]\npositions = \"1,-2\"\n"
+    const std::string scene = "name = \"tiny\"\nseed = 3\n[packing]\nn_grains = 300\n[probes]\npositions = \"1,-2\"\n"
                               "cell = 0.25e-3\nsnapshot_every = 0\n";
+    Fixture x;
+    x.dir = granwave::test::shared_packing(scene);
+    x.scene = x.dir / "scene.toml";
     x.packing = x.dir / "packing.h5";
-    EXPECT_EQ(run("OMP_NUM_THREADS=1 " + gw() + " prepare " + x.scene.string() + " --quiet --out " + x.dir.string()), 0);
     return x;
   }();
   return f;

@@ -22,6 +22,7 @@
 #include "../h5_contents.h"
 #include "../scratch_dir.h"
 #include "tests/cli/scene_synthetic_run.h"
+#include "tests/shared_folder.h"
 #include "cli/stages.h"
 
 extern char** environ;
@@ -52,15 +53,14 @@ fs::path scene_file(const fs::path& dir, const char* max_time) {
 
 std::string realisation(const fs::path& out, int k) { return (out / ("realization_" + std::to_string(k))).string(); }
 
-/// The serial ensemble (one process, realisations in turn, one thread), made once.
+/// The serial ensemble (one process, realisations in turn, one thread), made once per ctest run.
 const fs::path& serial() {
-  static const fs::path out = [] {
-    const fs::path d = granwave::test::fresh_dir("green_cli", "serial");
+  const std::string key = std::string(kScene) + "with max_time = 5e-6, --jobs 1 --threads 1";
+  static const fs::path out = granwave::test::shared_folder("green_serial", key, [](const fs::path& d) {
     const Result r = run_granwave(d, "green " + scene_file(d, "5e-6").string() + " --out " + (d / "out").string() +
                                      " --jobs 1 --threads 1 --quiet");
     EXPECT_EQ(r.code, 0) << r.err;
-    return d / "out";
-  }();
+  }) / "out";
   return out;
 }
 

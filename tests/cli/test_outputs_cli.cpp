@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "../scratch_dir.h"
+#include "tests/shared_folder.h"
 #include "io/h5.h"
 
 namespace {
@@ -24,16 +25,17 @@ int run(const std::string& args) {
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
-/// A tiny packing and a short complete run in one folder, shared by the tests of this file.
+/// A tiny packing and a short complete run in one folder, shared by the tests of this file (read only).
 const fs::path& run_dir() {
   static const fs::path dir = [] {
-    const fs::path d = granwave::test::fresh_dir("outputs", "run");
-    std::ofstream(d / "scene.toml") << "name = \"tiny\"\nseed = 3\n[packing]\nn_grains = 300\n[probes]\n"
-                                       "positions = \"0,-1;0,-2\"\n[run]\nmax_time = 2e-5\n";
-    const std::string scene = (d / "scene.toml").string();
-    EXPECT_EQ(run("prepare " + scene + " --out " + d.string()), 0);
-    EXPECT_EQ(run("run " + scene + " --out " + d.string()), 0);
-    return d;
+    const std::string scene = "name = \"tiny\"\nseed = 3\n[packing]\nn_grains = 300\n[probes]\n"
+                              "positions = \"0,-1;0,-2\"\n[run]\nmax_time = 2e-5\n";
+    return granwave::test::shared_folder("outputs_run", scene, [&](const fs::path& d) {
+      std::ofstream(d / "scene.toml") << scene;
+      const std::string scene_file = (d / "scene.toml").string();
+      EXPECT_EQ(run("prepare " + scene_file + " --out " + d.string()), 0);
+      EXPECT_EQ(run("run " + scene_file + " --out " + d.string()), 0);
+    });
   }();
   return dir;
 }
@@ -129,11 +131,12 @@ TEST(OutputsCli, HelpLinesAreWrapped) {
 // analyze takes --threads like the other computing commands; figures takes --quiet.
 TEST(OutputsCli, AnalyzeThreadsAndQuietFigures) {
   const std::string run_h5 = (run_dir() / "run.h5").string();
-  EXPECT_EQ(run("analyze " + run_h5 + " --threads 1 --quiet --out " + (run_dir() / "analysis").string()), 0);
+  const fs::path out = granwave::test::fresh_dir("outputs", "analysis");
+  EXPECT_EQ(run("analyze " + run_h5 + " --threads 1 --quiet --out " + out.string()), 0);
   int code = -1;
-  const std::string said = output_of("figures " + run_h5 + " --quiet --out " + (run_dir() / "figures").string(), code);
+  const std::string said = output_of("figures " + run_h5 + " --quiet --out " + (out / "figures").string(), code);
   EXPECT_EQ(code, 0);
-  EXPECT_TRUE(fs::exists(run_dir() / "figures" / "fig3a_probes.png"));
+  EXPECT_TRUE(fs::exists(out / "figures" / "fig3a_probes.png"));
   EXPECT_EQ(said.find("wrote"), std::string::npos) << said;
 }
 
@@ -145,7 +148,7 @@ TEST(OutputsCli, InfoPrintsTheKeyNumbers) {
   for (const char* s : {"status                 complete", "timestep", " s\n", "force", " N (f/<f> = ", "events",
                         "steps", "probe series"})
     EXPECT_NE(run_info.find(s), std::string::npos) << "no '" << s << "' in:\n" << run_info;
-  const fs::path a = run_dir() / "info_analysis";
+  const fs::path a = granwave::test::fresh_dir("outputs", "info_analysis");
   ASSERT_EQ(run("analyze " + (run_dir() / "run.h5").string() + " --quiet --out " + a.string()), 0);
   const std::string an_info = output_of("info " + (a / "analysis.h5").string(), code);
   EXPECT_EQ(code, 0);

@@ -16,6 +16,7 @@
 
 #include "../h5_contents.h"
 #include "../scratch_dir.h"
+#include "tests/shared_folder.h"
 #include "io/h5.h"
 
 namespace {
@@ -50,12 +51,7 @@ Folders reference_run(const std::string& name, const std::string& checkpoint_eve
   char text[512];
   std::snprintf(text, sizeof text, kScene, checkpoint_every.c_str());
   std::ofstream(f.scene) << text;
-  static const fs::path packing = [&] {
-    const fs::path d = granwave::test::fresh_dir("resume_cli", "packing");
-    EXPECT_EQ(run_granwave(d, "prepare " + f.scene.string() + " --out " + d.string()).code, 0);
-    return d / "packing.h5";
-  }();
-  fs::copy_file(packing, f.a / "packing.h5");
+  fs::copy_file(granwave::test::shared_packing(text) / "packing.h5", f.a / "packing.h5");
   const Result r = run_granwave(f.a, "run " + f.scene.string() + " --out " + f.a.string());
   EXPECT_EQ(r.code, 0) << r.err;
   const auto steps = granwave::h5::File::open((f.a / "run.h5").string()).read_doubles("/events/step");

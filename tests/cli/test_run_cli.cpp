@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "../scratch_dir.h"
+#include "tests/shared_folder.h"
 #include "io/h5.h"
 
 namespace {
@@ -42,11 +43,20 @@ std::string tmp_dir(const std::string& name) {
   return p.string();
 }
 
+std::string scene_text(const std::string& extra) {
+  return "name = \"tiny\"\nseed = 3\n[packing]\nn_grains = 300\n[probes]\npositions = \"0,-1;0,-2\"\n" + extra;
+}
+
 std::string write_scene(const std::string& dir, const std::string& extra) {
   const std::string path = dir + "/scene.toml";
-  std::ofstream(path) << "name = \"tiny\"\nseed = 3\n[packing]\nn_grains = 300\n[probes]\npositions = \"0,-1;0,-2\"\n"
-                      << extra;
+  std::ofstream(path) << scene_text(extra);
   return path;
+}
+
+/// The packing of the scene without extras, prepared once per ctest run.
+std::string shared_packing() {
+  static const std::string packing = (granwave::test::shared_packing(scene_text("")) / "packing.h5").string();
+  return packing;
 }
 
 int run(const std::string& cmd) {
@@ -199,17 +209,11 @@ int wait_exit_within(const Child& c, std::chrono::seconds limit, double& took) {
 }
 
 /// A folder with a packing and a complete run (run.h5, events.jsonl) in it. The packing is
-/// prepared once per process and copied.
+/// shared and copied.
 std::string complete_run(const std::string& name) {
-  static const std::string packing = [] {
-    granwave::test::remove_scratch_at_exit("run_cli");
-    const std::string d = granwave::test::fresh_dir("run_cli", "shared_packing").string();
-    EXPECT_EQ(run(std::string(GRANWAVE_BINARY) + " prepare " + write_scene(d, "") + " --out " + d), 0);
-    return d + "/packing.h5";
-  }();
   const std::string dir = tmp_dir(name);
   const std::string scene = write_scene(dir, "[run]\nmax_time = 2e-5\n");
-  fs::copy_file(packing, dir + "/packing.h5");
+  fs::copy_file(shared_packing(), dir + "/packing.h5");
   EXPECT_EQ(run(std::string(GRANWAVE_BINARY) + " run " + scene + " --out " + dir), 0);
   return dir;
 }
@@ -255,16 +259,11 @@ TEST_P(RerunSignal, InterruptedRerunKeepsTheCompleteRun) {
 INSTANTIATE_TEST_SUITE_P(SigintAndSigterm, RerunSignal, ::testing::Values(SIGINT, SIGTERM),
                          [](const auto& info) { return info.param == SIGINT ? "SIGINT" : "SIGTERM"; });
 
-/// The shared packing's folder gets a scene and a copy of the packing (prepared once per process).
+/// A folder with a scene and a copy of the shared packing.
 std::string packed_folder(const std::string& name) {
-  static const std::string packing = [] {
-    const std::string d = granwave::test::fresh_dir("run_cli", "setup_packing").string();
-    EXPECT_EQ(run(std::string(GRANWAVE_BINARY) + " prepare " + write_scene(d, "") + " --out " + d), 0);
-    return d + "/packing.h5";
-  }();
   const std::string dir = tmp_dir(name);
   write_scene(dir, "[run]\nmax_time = 2e-5\n");
-  fs::copy_file(packing, dir + "/packing.h5");
+  fs::copy_file(shared_packing(), dir + "/packing.h5");
   return dir;
 }
 
