@@ -17,12 +17,13 @@ foreach(module sim probes io run analysis render cli)
     add_executable(test_${module} ${sources})
     target_link_libraries(test_${module} PRIVATE granwave_cli granwave_test_synthetic_run GTest::gtest_main)
     target_compile_definitions(test_${module} PRIVATE
-      GRANWAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GRANWAVE_BINARY="$<TARGET_FILE:granwave>")
+      GRANWAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GRANWAVE_BINARY="$<TARGET_FILE:granwave>"
+      GRANWAVE_TEST_SHARED_DIR="${shared_test_data}")
     add_dependencies(test_${module} granwave)
     # ctest runs two test processes at once on 2 cores: one thread each, and no spinning waits.
     gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60
       PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED shared_test_data
-                 ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE;GRANWAVE_TEST_SHARED=${shared_test_data}")
+                 ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
   endif()
 endforeach()
 

@@ -9,7 +9,6 @@
 
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -21,22 +20,26 @@ namespace granwave::test {
 
 /// The folder that `make(folder)` fills for `key` (the full spec of what it makes: scene text,
 /// command, options), made by the first test process that asks and read by every later one.
-/// Its root is $GRANWAVE_TEST_SHARED, the build tree's folder that the fixture test
-/// `shared_test_data` empties at the start of every ctest run (tests/CMakeLists.txt); without it
-/// (a test program run by hand) the process's scratch root. The making holds an exclusive lock,
-/// so a test that asks meanwhile waits for it instead of making it again; a making that failed
-/// a check is not marked complete and is made again by the next test. The folder is read only:
-/// a test copies what it writes into its own scratch folder.
+/// Its root is GRANWAVE_TEST_SHARED_DIR, the build tree's folder that the fixture test
+/// `shared_test_data` empties at the start of every ctest run (tests/CMakeLists.txt); the name
+/// also holds the size and time of the granwave binary and of the test program, so a test run
+/// by hand after a rebuild does not read what older binaries made. The making holds an exclusive
+/// lock, so a test that asks meanwhile waits for it instead of making it again; a making that
+/// failed a check is not marked complete and is made again by the next test. The folder is read
+/// only: a test copies what it writes into its own scratch folder.
 inline std::filesystem::path shared_folder(const std::string& name, const std::string& key,
                                            const std::function<void(const std::filesystem::path&)>& make) {
   namespace fs = std::filesystem;
-  static ::testing::Environment* const remove_unshared = remove_scratch_at_exit("shared");
-  (void)remove_unshared;
-  const char* env = std::getenv("GRANWAVE_TEST_SHARED");
-  const fs::path root = env && *env ? fs::path(env) : scratch_root("shared");
+  const fs::path root = GRANWAVE_TEST_SHARED_DIR;
   fs::create_directories(root);
+  std::string stamped = key;
+  std::error_code ec;
+  for (const fs::path& program : {fs::path(GRANWAVE_BINARY), fs::read_symlink("/proc/self/exe", ec)}) {
+    stamped += "\n" + program.string() + " " + std::to_string(fs::file_size(program, ec)) + " " +
+               std::to_string(fs::last_write_time(program, ec).time_since_epoch().count());
+  }
   std::uint64_t hash = 14695981039346656037ull;  // FNV-1a: the same name for the same key in every program
-  for (const unsigned char c : key) hash = (hash ^ c) * 1099511628211ull;
+  for (const unsigned char c : stamped) hash = (hash ^ c) * 1099511628211ull;
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
   const fs::path dir = root / (name + "_" + hex), complete = dir / ".complete";
@@ -46,13 +49,12 @@ inline std::filesystem::path shared_folder(const std::string& name, const std::s
     fs::remove_all(dir);
     fs::create_directories(dir);
     make(dir);
-    if (!::testing::Test::HasFailure()) std::ofstream(complete) << key;
+    if (!::testing::Test::HasFailure()) std::ofstream(complete) << stamped;
   }
   if (lock >= 0) ::close(lock);  // releases the lock
   return dir;
 }
 
-#ifdef GRANWAVE_BINARY
 /// The shared folder of `scene` (TOML text): scene.toml and the packing.h5 `granwave prepare`
 /// makes of it.
 inline std::filesystem::path shared_packing(const std::string& scene) {
@@ -62,6 +64,5 @@ inline std::filesystem::path shared_packing(const std::string& scene) {
     EXPECT_EQ(r.code, 0) << r.err;
   });
 }
-#endif
 
 }  // namespace granwave::test
