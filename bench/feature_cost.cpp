@@ -112,12 +112,8 @@ Result run_once(const Setup& s, const Config& c) {
   const RunSpec& rs = s.scene.run;
   Material mat = s.scene.material;
   mat.friction = c.friction ? rs.friction : 0.0;
-  EngineOptions opt;
+  EngineOptions opt = engine_options(rs);  // the run's, but for the configuration's friction and dashpot
   opt.friction = mat.friction > 0.0;
-  opt.dt = rs.timestep;
-  opt.dt_safety = rs.dt_safety;
-  opt.damping = rs.damping;
-  opt.damping_rot = rs.damping_rot;
   opt.normal_dashpot = c.dashpot ? (rs.normal_dashpot > 0.0 ? rs.normal_dashpot : 0.1) : 0.0;
   ResponseEngine e(s.packing.grains, s.packing.box, mat, opt);
   const bool observe = c.probes || c.snapshots;

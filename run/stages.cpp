@@ -25,6 +25,17 @@
 
 namespace granwave {
 
+EngineOptions engine_options(const RunSpec& rs) {
+  EngineOptions opt;
+  opt.friction = rs.friction > 0.0;
+  opt.dt = rs.timestep;
+  opt.dt_safety = rs.dt_safety;
+  opt.damping = rs.damping;
+  opt.damping_rot = rs.damping_rot;
+  opt.normal_dashpot = rs.normal_dashpot;
+  return opt;
+}
+
 namespace {
 
 /// A stage's output as its pieces use it: nothing at all when quiet.
@@ -210,17 +221,6 @@ RunPacking read_run_packing(const Scene& scene, const std::string& packing_path,
     warn(w.str());
   }
   return rp;
-}
-
-EngineOptions engine_options(const RunSpec& rs) {
-  EngineOptions opt;
-  opt.friction = rs.friction > 0.0;
-  opt.dt = rs.timestep;
-  opt.dt_safety = rs.dt_safety;
-  opt.damping = rs.damping;
-  opt.damping_rot = rs.damping_rot;
-  opt.normal_dashpot = rs.normal_dashpot;
-  return opt;
 }
 
 /// Past 2/omega_max velocity Verlet amplifies the stiffest mode every step: the run either blows

@@ -28,6 +28,10 @@ struct PrepareFlags {
   bool csv = false;                    ///< also write <dir>/packing.csv
   bool allow_material_change = false;  ///< `from` a packing.h5 of another material: the scene's
 };
+
+/// The engine options of a run's spec: friction, timestep or dt_safety, damping, dashpot.
+EngineOptions engine_options(const RunSpec& rs);
+
 /// prepare: writes <dir>/packing.h5 for the scene (its seed), or of the packing `flags.from`.
 /// Prints the statistics unless quiet.
 std::string stage_prepare(const Scene& scene, const std::string& dir, bool quiet, const PrepareFlags& flags = {},
