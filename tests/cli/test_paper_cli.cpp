@@ -321,8 +321,9 @@ void shake_is_called_granwaves_own(const std::string& text, const std::string& w
     std::size_t end = text.find("\n\n", start);
     if (end == std::string::npos) end = text.size();
     const std::string para = text.substr(start, end - start);
-    if (para.find("protocol = \"shake\"") != std::string::npos)
+    if (para.find("protocol = \"shake\"") != std::string::npos) {
       EXPECT_NE(para.find("granwave's own"), std::string::npos) << where << ": " << para.substr(0, 300);
+    }
     start = end + 2;
   }
 }
