@@ -20,10 +20,12 @@ foreach(module sim probes io analysis render run studies cli)
       GRANWAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GRANWAVE_BINARY="$<TARGET_FILE:granwave>"
       GRANWAVE_TEST_SHARED_DIR="${shared_test_data}")
     add_dependencies(test_${module} granwave)
-    # ctest runs two test processes at once on 2 cores: one thread each, and no spinning waits.
+    # ctest runs two test processes at once on 2 cores: one thread each. (The no-spinning waits,
+    # OMP_WAIT_POLICY=PASSIVE, come from scripts/test.sh's environment: gtest_discover_tests
+    # splits a second variable off ENVIRONMENT into a property of its own.)
     gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60
       PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED shared_test_data
-                 ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
+                 ENVIRONMENT OMP_NUM_THREADS=1)
   endif()
 endforeach()
 
