@@ -76,6 +76,10 @@ std::vector<double> series_times(const h5::File& f, const std::string& group, co
 
 void check_layout(const h5::File& f) {
   if (!f.has_attr("/", "layout_version")) {
+    if (f.exists("/grains/x") && !f.exists("/reference/x"))
+      throw InputError(f.path() + ": this is a packing (the packing.h5 of 'granwave prepare'), not a run.h5; "
+                       "'granwave run SCENE --packing " + f.path() + "' runs the point force on it and writes the "
+                       "run.h5 to pass here");
     if (!f.exists("/reference/x") && !f.has_attr("/", "scene"))
       throw InputError(f.path() + ": not a granwave run.h5 (no /reference, no layout_version)");
     const std::string by = f.has_attr("/", "granwave_version") ? f.read_attr_string("/", "granwave_version") : "unknown";

@@ -99,7 +99,7 @@ struct RunEvent {
 };
 
 /// InputError unless `f` is of this granwave's run layout (root layout_version): a file of an
-/// earlier layout is named with its version and what to do.
+/// earlier layout is named with its version and what to do, a packing.h5 as a packing.
 void check_layout(const h5::File& f);
 /// The event table under `group` of `f` (/events, /resume/events).
 std::vector<RunEvent> read_events(const h5::File& f, const std::string& group);

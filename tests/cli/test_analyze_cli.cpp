@@ -10,8 +10,10 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "tests/scratch_dir.h"
+#include "io/h5.h"
 #include "analysis/options.h"
 #include "run/scene.h"
 #include "tests/cli/scene_synthetic_run.h"
@@ -70,4 +72,23 @@ TEST(AnalyzeCli, WritesThreeFilesWithValidSummary) {
   ASSERT_EQ(run_granwave("analyze " + (dir / "run.h5").string() + " --quiet --set analysis.elastic_nu=0.2"), 0);
   EXPECT_NE(slurp(dir / "summary.json").find("\"nu\": 0.2"), std::string::npos);
   EXPECT_EQ(run_granwave("analyze " + (dir / "run.h5").string() + " --set no.such_key=1"), 2);
+}
+
+TEST(AnalyzeCli, PackingFileIsNamedAsAPackingWithTheRunToDo) {
+  // A packing.h5 carries the scene attribute but no layout_version: it must not read as an old run.h5.
+  const fs::path dir = temp_dir("packing");
+  const std::string packing = (dir / "packing.h5").string();
+  {
+    auto f = granwave::h5::File::create(packing);
+    f.attr("/", "scene", std::string("name = \"p\"\n"));
+    f.write("/grains/x", std::vector<double>{0.0, 1e-3}, "m", "x");
+    f.commit();
+  }
+  const std::string err = (dir / "err.txt").string();
+  const int status = std::system((std::string(GRANWAVE_BINARY) + " analyze " + packing + " --quiet > /dev/null 2> " + err).c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  const std::string text = slurp(err);
+  EXPECT_NE(text.find("this is a packing"), std::string::npos) << text;
+  EXPECT_NE(text.find("granwave run SCENE --packing " + packing), std::string::npos) << text;
+  EXPECT_EQ(text.find("layout version 1"), std::string::npos) << text;
 }
