@@ -1,6 +1,7 @@
 // granwave export: a packing.h5 or run.h5 in the formats of LAMMPS, OVITO and ParaView (io/).
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <map>
 
 #include "cli/commands.h"
@@ -53,32 +54,36 @@ void run_export(const ExportOptions& o) {
   };
   refuse_own_input(out);
   {
-    // A missing folder is not created: the write then fails as such (exit 4).
+    // The folder of --out is made when missing (as `prepare --out` makes its folder).
     const std::string folder = fs::path(out).parent_path().string();
-    std::error_code ec;
-    if (fs::is_directory(folder.empty() ? "." : folder, ec)) lock_folder_for_process(folder.empty() ? "." : folder, "export");
+    if (!folder.empty()) fs::create_directories(folder);
+    lock_folder_for_process(folder.empty() ? "." : folder, "export");
   }
-  std::vector<std::string> wrote{out};
-  if (o.format == "xdmf") {
-    auto write = [&](const std::string& path) {
-      kind == "run" ? io::write_run_xdmf(o.input, path) : io::write_analysis_xdmf(o.input, path);
-    };
+  std::vector<std::string> wrote, up_to_date;
+  // Writes `path`; an existing file is kept, no error, when it holds what this export would write
+  // (`granwave run` and `analyze` write NAME.xdmf beside their file, `--format lammps-data` the data
+  // file that `--format lammps-input` reads); a different one needs --force.
+  auto write_unless_same = [&](const std::string& path, const std::function<void(const std::string&)>& write) {
     std::error_code ec;
-    if (o.force || !fs::exists(out, ec)) {
-      write(out);
-    } else {
-      // `granwave run` and `analyze` write NAME.xdmf beside their file already: exporting it again
-      // is no error when the file is the one this export would write; a different one needs --force.
-      const std::string fresh = out + ".export";
-      write(fresh);
-      const bool same = io::same_bytes(fresh, out);
-      fs::remove(fresh, ec);
-      if (!same) io::refuse_existing(out, false);
-      if (!o.quiet) std::printf("up to date      %s\n", out.c_str());
+    if (o.force || !fs::exists(path, ec)) {
+      write(path);
+      wrote.push_back(path);
       return;
     }
+    const std::string fresh = path + ".export";
+    write(fresh);
+    const bool same = io::same_bytes(fresh, path);
+    fs::remove(fresh, ec);
+    if (!same) io::refuse_existing(path, false);
+    up_to_date.push_back(path);
+  };
+  if (o.format == "xdmf") {
+    write_unless_same(out, [&](const std::string& path) {
+      kind == "run" ? io::write_run_xdmf(o.input, path) : io::write_analysis_xdmf(o.input, path);
+    });
   } else {
     io::refuse_existing(out, o.force);
+    wrote.push_back(out);
     io::ExportSource src;
     if (kind == "packing") {
       src = io::read_packing_source(o.input);
@@ -97,14 +102,14 @@ void run_export(const ExportOptions& o) {
       if (prefix.rfind("in.", 0) == 0) prefix = prefix.substr(3);
       const std::string data = (fs::path(out).parent_path() / (prefix + ".data")).string();
       refuse_own_input(data);
-      io::refuse_existing(data, o.force);
-      io::write_lammps_data(data, src);
+      write_unless_same(data, [&](const std::string& path) { io::write_lammps_data(path, src); });
       io::write_lammps_input(out, fs::path(data).filename().string(), src);
-      wrote.push_back(data);
     }
   }
-  if (!o.quiet)
+  if (!o.quiet) {
     for (const auto& w : wrote) std::printf("wrote           %s\n", w.c_str());
+    for (const auto& w : up_to_date) std::printf("up to date      %s\n", w.c_str());
+  }
 }
 
 }  // namespace
@@ -128,11 +133,11 @@ void register_export(CLI::App& app) {
       ->required()
       ->check(CLI::IsMember({"lammps-data", "lammps-dump", "lammps-local", "xyz", "csv", "lammps-input", "xdmf"}));
   cmd->add_option("--out", o->out,
-                  "output file (default beside the input: NAME.data, .dump, .contacts.dump, .xyz, .csv, in.NAME.lmp, "
+                  "output file, its folder made when missing (default beside the input: NAME.data, .dump, .contacts.dump, .xyz, .csv, in.NAME.lmp, "
                   ".xdmf); an XDMF file refers to the run.h5 by its relative path");
   cmd->add_flag("--force", o->force,
-                "replace existing output files (refused otherwise; an existing XDMF file identical to the one "
-                "exported, as run and analyze write it, is left as it is)");
+                "replace existing output files (refused otherwise; an existing XDMF or lammps-input data file "
+                "identical to the one exported, as run, analyze and --format lammps-data write it, is left as it is)");
   cmd->add_flag("--quiet", o->quiet, "print nothing on success");
   cmd->callback([o] { run_export(*o); });
 }

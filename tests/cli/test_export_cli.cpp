@@ -134,9 +134,27 @@ TEST(ExportCli, RefusesBadRequestsAndKeepsExistingFiles) {
   EXPECT_EQ(granwave::test::slurp(out), "keep me\n");
   EXPECT_EQ(run(gw() + " export " + pk + " --format xyz --force --out " + out), 0);
   EXPECT_EQ(granwave::test::slurp(out).rfind("300\nLattice=", 0), 0u);
-  // An output folder that does not exist: an I/O error, and no temporary file anywhere.
-  EXPECT_EQ(run(gw() + " export " + pk + " --format csv --out " + (d / "no" / "p.csv").string()), 4);
-  for (const auto& e : fs::directory_iterator(d)) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+  // An output folder that does not exist is made, and no temporary file is left anywhere.
+  EXPECT_EQ(run(gw() + " export " + pk + " --format csv --out " + (d / "no" / "p.csv").string()), 0);
+  EXPECT_TRUE(fs::exists(d / "no" / "p.csv"));
+  for (const auto& e : fs::recursive_directory_iterator(d)) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+}
+
+TEST(ExportCli, LammpsInputBesideTheSameLammpsDataKeepsIt) {
+  // --format lammps-data writes NAME.data, the very data file --format lammps-input reads: exporting
+  // both into one folder is no error; a different NAME.data there is still refused.
+  const auto d = granwave::test::fresh_dir("io_export", "data_then_input");
+  const std::string pk = fixture().packing.string();
+  ASSERT_EQ(run(gw() + " export " + pk + " --format lammps-data --out " + (d / "p.data").string()), 0);
+  const std::string data = granwave::test::slurp(d / "p.data");
+  EXPECT_EQ(run(gw() + " export " + pk + " --format lammps-input --out " + (d / "in.p.lmp").string()), 0);
+  EXPECT_TRUE(fs::exists(d / "in.p.lmp"));
+  EXPECT_EQ(granwave::test::slurp(d / "p.data"), data);
+  std::ofstream(d / "q.data") << "keep me\n";
+  EXPECT_EQ(run(gw() + " export " + pk + " --format lammps-input --out " + (d / "in.q.lmp").string()), 2);
+  EXPECT_EQ(granwave::test::slurp(d / "q.data"), "keep me\n");
+  EXPECT_FALSE(fs::exists(d / "in.q.lmp"));
+  for (const auto& e : fs::directory_iterator(d)) EXPECT_NE(e.path().extension(), ".export") << e.path();
 }
 
 TEST(ExportCli, LammpsRunZeroGivesGranwavesContactForces) {
