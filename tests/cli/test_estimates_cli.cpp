@@ -95,6 +95,9 @@ TEST(EstimatesCli, GreenPrintsAndWritesTheConvergenceAtAQuarterHalfAndAll) {
   EXPECT_NE(e.stdout_text.find("convergence     W/|y| below from the first 6:"), std::string::npos) << e.stdout_text;
   EXPECT_NE(e.stdout_text.find(" 12: "), std::string::npos) << e.stdout_text;
   EXPECT_NE(e.stdout_text.find(" 24: "), std::string::npos) << e.stdout_text;
+  // Static realisations have no wave: no wave speed line, and no "nan" anywhere in what green prints.
+  EXPECT_EQ(e.stdout_text.find("wave speed"), std::string::npos) << e.stdout_text;
+  EXPECT_EQ(e.stdout_text.find("nan"), std::string::npos) << e.stdout_text;
   std::ifstream in(e.out / "summary.json");
   const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(json.find("\"width_slope_below_convergence\""), std::string::npos);
