@@ -381,6 +381,13 @@ void print_wall_forces(const Run& r) {
                r.fmag > 0 ? std::abs(bfy + tfy - r.pf.fy) / r.fmag : 0.0);
 }
 
+/// The files of a complete run as RunRecorder::finish writes them: `path` (run.h5), the run.xdmf
+/// that points into it and events.jsonl.
+void print_wrote(const Shown& show, const std::string& path) {
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  show.print("wrote           %s, %s/run.xdmf and %s/events.jsonl\n", path.c_str(), dir.c_str(), dir.c_str());
+}
+
 /// run.method = "static": the final state by the solve, no transient.
 std::string run_static(const Run& r) {
   RunRecorder& rec = r.rec;
@@ -392,7 +399,7 @@ std::string run_static(const Run& r) {
   if (!r.show.quiet()) {
     print_static(r);
     print_wall_forces(r);
-    r.show.print("wrote           %s\n", path.c_str());
+    print_wrote(r.show, path);
   }
   return path;
 }
@@ -420,7 +427,7 @@ void resume_run(const Run& r, const std::string& dir, LoopState& loop) {
   r.show.print("resuming       %s at step %ld (t = %.4g s)\n", from.c_str(), eng.steps(), eng.time());
 }
 
-void print_transient(const Run& r, const RunEnd& end, const std::string& path, const std::string& dir) {
+void print_transient(const Run& r, const RunEnd& end, const std::string& path) {
   const ResponseEngine& eng = r.eng;
   const bool linear = r.scene.run.method == RunMethod::linear;
   r.show.print("steps           %ld (dt = %.4g s, simulated %.4g s)\n", eng.steps(), eng.timestep(), eng.time());
@@ -435,7 +442,7 @@ void print_transient(const Run& r, const RunEnd& end, const std::string& path, c
   int nA = 0;
   for (const auto& e : r.rec.events()) nA += e.kind == "A";
   r.show.print("events          %zu (%d A peaks)\n", r.rec.events().size(), nA);
-  r.show.print("wrote           %s and %s/events.jsonl\n", path.c_str(), dir.c_str());
+  print_wrote(r.show, path);
 }
 
 /// The observers of the transient on `run_loop`, in the order they look at a step.
@@ -525,7 +532,7 @@ std::string run_transient(const Run& r, const RunFlags& flags, const std::string
                "run.max_time reached before equilibrium", "N"});
   const std::string path = rec.finish(eng, run_file::status_complete);
   r.show.finish();
-  if (!r.show.quiet()) print_transient(r, end, path, dir);
+  if (!r.show.quiet()) print_transient(r, end, path);
   return path;
 }
 

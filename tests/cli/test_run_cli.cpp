@@ -456,3 +456,34 @@ TEST(RunCli, SecondRunIntoTheSameFolderIsRefused) {
   EXPECT_TRUE(fs::exists(dir + "/.granwave.lock"));  // never removed: every run locks the same file
   fs::remove_all(dir);
 }
+
+namespace {
+
+/// Runs `cmd`; its stdout and stderr together.
+std::string output_of(const std::string& cmd, const std::string& dir) {
+  const std::string out = dir + "/output.txt";
+  std::system((cmd + " > " + out + " 2>&1").c_str());
+  std::ifstream in(out);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// The `wrote` line names every file a complete run writes, and each of them exists: run.h5, the
+// run.xdmf beside it and events.jsonl, for the transient and for the static solve alike.
+TEST(RunCli, WroteLineNamesEveryFileOfTheRun) {
+  for (const char* extra : {"[run]\nmax_time = 2e-5\n", "[run]\nmethod = \"static\"\n"}) {
+    const std::string dir = tmp_dir("wrote");
+    const std::string scene = write_scene(dir, extra);
+    const std::string text = output_of(std::string(GRANWAVE_BINARY) + " run " + scene + " --packing " +
+                                           shared_packing() + " --out " + dir + " --threads 1", dir);
+    const auto at = text.find("wrote ");
+    ASSERT_NE(at, std::string::npos) << text;
+    const std::string line = text.substr(at, text.find('\n', at) - at);
+    for (const char* f : {"/run.h5", "/run.xdmf", "/events.jsonl"}) {
+      EXPECT_NE(line.find(dir + f), std::string::npos) << extra << line;
+      EXPECT_TRUE(fs::exists(dir + f)) << extra << f;
+    }
+    fs::remove_all(dir);
+  }
+}
+
+}  // namespace
