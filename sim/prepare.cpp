@@ -504,10 +504,12 @@ Packing prepare_packing(const PackingSpec& spec, const Material& material, const
       // pressure (w small) that floor exceeds 1e-10 <f>. Accept the floor, and say so.
       newton_tried = true;
       RelaxResult n;
+      long iterations = 0;  // of every pass of this Newton stage (its line's count)
       for (int pass = 0; pass < 4; ++pass) {  // ⟨f⟩ moves with p: re-aim the tolerance
         const double floor = round_off_floor(e);
         const double tol = std::max(spec.force_tolerance, floor) * std::max(e.mean_contact_force(), 1e-300);
         n = relax_enthalpy(e, spec.pressure, tol, spec.pressure_tolerance, 40);
+        iterations += n.iterations;
         st.newton_iterations += static_cast<int>(n.iterations);
         if (n.converged && release_single_contacts(e) > 0) continue;  // and balance again
         if (!n.converged || e.max_residual_force() <= std::max(spec.force_tolerance, round_off_floor(e)) *
@@ -521,7 +523,7 @@ Packing prepare_packing(const PackingSpec& spec, const Material& material, const
       const double fbar = e.mean_contact_force();
       const bool force_ok = fbar > 0.0 && e.max_residual_force() <= std::max(spec.force_tolerance, floor) * fbar;
       std::snprintf(line, sizeof line, "p=%.6g N/m (|dp|/p=%.2e) residual=%.2e <f> after %ld Newton iterations, %.1f s",
-                    p, rel, fbar > 0.0 ? e.max_residual_force() / fbar : 0.0, n.iterations, elapsed());
+                    p, rel, fbar > 0.0 ? e.max_residual_force() / fbar : 0.0, iterations, elapsed());
       report("newton", std::clamp(std::log10(std::max(rel, 1e-300)) / std::log10(spec.pressure_tolerance), 0.0, 1.0),
              line);
       if (force_ok && rel < spec.pressure_tolerance) {

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <regex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -484,6 +485,26 @@ TEST(RunCli, WroteLineNamesEveryFileOfTheRun) {
     }
     fs::remove_all(dir);
   }
+}
+
+// Each Newton stage line counts the iterations of all its passes: over the stage lines they add up
+// to the summary's count. (Seed 1 of 600 grains releases single contacts after a first converged
+// pass, so the stage's last pass takes 0 iterations: the line said 0 where the summary said 11.)
+TEST(RunCli, NewtonStageLinesAddUpToTheSummary) {
+  const std::string dir = tmp_dir("newton_count");
+  const std::string scene = dir + "/scene.toml";
+  std::ofstream(scene) << "name = \"newton\"\nseed = 1\n[packing]\nn_grains = 600\n";
+  const std::string text = output_of(std::string(GRANWAVE_BINARY) + " prepare " + scene + " --out " + dir, dir);
+  long stages = 0, lines = 0;
+  const std::regex stage("after ([0-9]+) Newton iterations");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), stage); it != std::sregex_iterator(); ++it, ++lines)
+    stages += std::stol((*it)[1]);
+  std::smatch total;
+  ASSERT_TRUE(std::regex_search(text, total, std::regex("newton ([0-9]+) iterations"))) << text;
+  EXPECT_GT(lines, 0) << text;
+  EXPECT_GT(std::stol(total[1]), 0) << text;
+  EXPECT_EQ(stages, std::stol(total[1])) << text;
+  fs::remove_all(dir);
 }
 
 }  // namespace
