@@ -531,6 +531,14 @@ std::string run_transient(const Run& r, const RunFlags& flags, const std::string
     rec.event({"max_time", eng.steps(), eng.time(), -1, eng.max_residual_force(),
                "run.max_time reached before equilibrium", "N"});
   const std::string path = rec.finish(eng, run_file::status_complete);
+  {
+    // The bar counts steps against run.max_time, and equilibrium or the switch to the static
+    // solve usually ends the run well before: the run is done, so is the bar.
+    char st[160];
+    std::snprintf(st, sizeof st, "t=%.3g s: %s", eng.time(),
+                  end.switched ? "switched to the static solve" : end.equilibrium ? "equilibrium" : "run.max_time");
+    r.show.update(1.0, st);
+  }
   r.show.finish();
   if (!r.show.quiet()) print_transient(r, end, path);
   return path;

@@ -508,3 +508,23 @@ TEST(RunCli, NewtonStageLinesAddUpToTheSummary) {
 }
 
 }  // namespace
+
+namespace {
+
+// A run that reaches equilibrium before run.max_time ends its progress bar at 100 %, saying why
+// (the bar counts steps against run.max_time; it stopped where equilibrium came, about 56 %).
+TEST(RunCli, ProgressBarEndsAtTheFullRunWithItsReason) {
+  const std::string dir = tmp_dir("progress");
+  const std::string scene = write_scene(dir, "");
+  const std::string text = output_of(std::string(GRANWAVE_BINARY) + " run " + scene + " --packing " +
+                                         shared_packing() + " --out " + dir + " --threads 1", dir);
+  ASSERT_NE(text.find("equilibrium     reached"), std::string::npos) << text;
+  const auto done = text.find("run: done in");
+  ASSERT_NE(done, std::string::npos) << text;
+  const auto bar = text.rfind("100.0%", done);
+  ASSERT_NE(bar, std::string::npos) << text;
+  EXPECT_NE(text.substr(bar, done - bar).find(": equilibrium"), std::string::npos) << text;
+  fs::remove_all(dir);
+}
+
+}  // namespace
