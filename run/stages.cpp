@@ -81,7 +81,14 @@ void Shown::print(const char* format, ...) const {
 void print_stats(const Shown& show, const PackingStats& s, std::size_t n, int walls, const Box& box) {
   show.print("grains          %zu (%d frozen in walls)\n", n, walls);
   show.print("box             %.6g m x %.6g m (%s in y)\n", box.lx, box.ly, box.periodic_y ? "periodic" : "walls");
-  show.print("pressure        %.6g N/m\n", s.pressure);
+  // A prepared packing's pressure is that of its periodic cell before the walls froze (the target);
+  // an imported one (no preparation time) is measured on its grains, where the frozen walls' own
+  // pairs do not count, so it reads below the pressure it was prepared at.
+  if (s.wall_seconds > 0)
+    show.print("pressure        %.6g N/m\n", s.pressure);
+  else
+    show.print("pressure        %.6g N/m of the grains as read (virial without the wall-wall pairs; not the "
+               "pressure they were prepared at)\n", s.pressure);
   show.print("packing frac.   phi = %.4f\n", s.phi);
   show.print("coordination    Z = %.3f excluding %d rattlers (all mobile grains: %.3f)\n", s.z, s.rattlers, s.z_all);
   show.print("contacts        %d, mean normal force <f> = %.6g N\n", s.contacts, s.mean_force);

@@ -528,3 +528,25 @@ TEST(RunCli, ProgressBarEndsAtTheFullRunWithItsReason) {
 }
 
 }  // namespace
+
+namespace {
+
+// prepare --from measures the pressure on the grains it reads, with the walls frozen (the wall-wall
+// pairs dropped): below the 2000 N/m the packing was prepared at, and labelled as such, not as the
+// preparation's pressure.
+TEST(RunCli, PrepareFromLabelsTheMeasuredPressure) {
+  const std::string dir = tmp_dir("from_pressure");
+  const std::string scene = write_scene(dir, "");
+  const std::string gw = GRANWAVE_BINARY;
+  ASSERT_EQ(run(gw + " export " + shared_packing() + " --format lammps-data --out " + dir + "/packing.data"), 0);
+  const std::string text = output_of(gw + " prepare " + scene + " --from " + dir + "/packing.data --out " + dir + "/from", dir);
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(text, m, std::regex("pressure +([0-9.e+-]+) N/m([^\n]*)"))) << text;
+  const double p = std::stod(m[1]);  // [N/m]
+  EXPECT_LT(p, 2000.0) << text;
+  EXPECT_NE(m[2].str().find("of the grains as read"), std::string::npos) << text;
+  EXPECT_NE(m[2].str().find("not the pressure they were prepared at"), std::string::npos) << text;
+  fs::remove_all(dir);
+}
+
+}  // namespace
