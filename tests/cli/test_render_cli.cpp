@@ -34,13 +34,10 @@ std::string slurp(const fs::path& p) {
 
 std::string quote(const std::string& s) { return "'" + s + "'"; }
 
-// Runs granwave with `args` (already quoted where needed) without a display; `env` is put in front.
-Result granwave(const std::string& args, const fs::path& dir, const std::string& env = "") {
-  ::unsetenv("DISPLAY");
-  ::unsetenv("WAYLAND_DISPLAY");
+// Runs the shell command `command` with its stdout and stderr in dir/stdout.txt, dir/stderr.txt.
+Result shell(const std::string& command, const fs::path& dir) {
   const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = env + (env.empty() ? "" : " ") + quote(GRANWAVE_BINARY) + " " + args + " >" +
-                          quote(out.string()) + " 2>" + quote(err.string());
+  const std::string cmd = command + " >" + quote(out.string()) + " 2>" + quote(err.string());
   const int raw = std::system(cmd.c_str());
   Result r;
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
@@ -49,17 +46,16 @@ Result granwave(const std::string& args, const fs::path& dir, const std::string&
   return r;
 }
 
+// Runs granwave with `args` (already quoted where needed) without a display; `env` is put in front.
+Result granwave(const std::string& args, const fs::path& dir, const std::string& env = "") {
+  ::unsetenv("DISPLAY");
+  ::unsetenv("WAYLAND_DISPLAY");
+  return shell(env + (env.empty() ? "" : " ") + quote(GRANWAVE_BINARY) + " " + args, dir);
+}
+
 // Runs a Python script with Debian's python3 and the Agg backend.
 Result granwave_python(const std::string& script, const fs::path& dir) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = "MPLBACKEND=Agg TMPDIR=" + quote(dir.string()) + " /usr/bin/python3 " + quote(script) + " >" +
-                          quote(out.string()) + " 2>" + quote(err.string());
-  const int raw = std::system(cmd.c_str());
-  Result r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
+  return shell("MPLBACKEND=Agg TMPDIR=" + quote(dir.string()) + " /usr/bin/python3 " + quote(script), dir);
 }
 
 // A temporary folder holding the synthetic run.h5; removed after a test that passed.
