@@ -5,7 +5,7 @@
 /// Every realisation is a different packing, so its box, and therefore its grid of cells, differs
 /// a little. Cells are indexed relative to the perturbed grain (cell (0,0) is centred on it, y
 /// upward, probes/coarse_grain.h), so the natural average is cell by cell over the index range
-/// common to all realisations. Stresses are averaged per unit force, σ·l/f [1/l], because f =
+/// common to all realisations. Stresses are averaged per unit force, σ·l/f [1], because f =
 /// 10⁻⁶⟨f⟩ differs between packings.
 ///
 /// Statistics: mean x̄ = Σx/n, sample standard deviation s = √(Σ(x − x̄)²/(n − 1)) (Welford's
@@ -57,8 +57,8 @@ ScalarStats scalar_stats(const std::vector<double>& values);
 struct ResponseField {
   int ix_min = 0, iy_min = 0, nx = 0, ny = 0;
   std::vector<double> x;               ///< [l] column centroids, size nx
-  std::vector<double> xx, yy, xy;      ///< [1/l] σ_ij · l / f, compression positive
-  std::vector<double> xx_error, yy_error, xy_error;  ///< [1/l] standard errors; empty for one run
+  std::vector<double> xx, yy, xy;      ///< [1] σ_ij · l / f, compression positive
+  std::vector<double> xx_error, yy_error, xy_error;  ///< [1] standard errors; empty for one run
   long samples = 1;                    ///< realisations averaged
 
   std::size_t index(int ix, int iy) const {

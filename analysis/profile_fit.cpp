@@ -39,7 +39,7 @@ struct Points {
   std::vector<double> x;    // [l]
   std::vector<double> ay;   // [l] |y| of the point's row
   std::vector<int> row;     // index of the profile
-  VectorXd data;            // [f/l]
+  VectorXd data;            // [1]
   VectorXd weight;          // 1/error, or 1
   bool weighted = false;
 };

@@ -39,7 +39,7 @@ struct FitResult {
   std::vector<double> std_errors;   ///< standard errors; +inf if not determined by the data
   std::vector<double> covariance;   ///< of the fitted parameters, row-major n_params²; scaled as std_errors
   double amplitude = nan;           ///< [f] the amplitude used, fitted or fixed
-  double rms = nan;                 ///< [f/l] RMS of model − data (unweighted)
+  double rms = nan;                 ///< [1] RMS of model − data (unweighted)
   double chi2 = nan;                ///< Σ((model − data)/error)², error = 1 when none given
   double reduced_chi2 = nan;        ///< chi2/dof (without errors: the residual variance)
   int n_points = 0;
@@ -104,8 +104,8 @@ struct WidthFit {
   double width = nan;        ///< [l] FWHM of the fitted curve, its images included; NaN if it does
                              ///< not fall to half within ±L/2
   double width_error = nan;  ///< [l] from the fit covariance (scaled by the residual variance)
-  double peak = nan;         ///< [f/l] the fitted curve at x = 0
-  double peak_error = nan;   ///< [f/l] likewise
+  double peak = nan;         ///< [1] the fitted curve at x = 0
+  double peak_error = nan;   ///< [1] likewise
 };
 
 /// The value of the width model at x (parameters as in WidthFit; period 0: no images).

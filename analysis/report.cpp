@@ -36,7 +36,7 @@ std::string fit_params(const FitResult& r) {
 
 void fits_section(std::ostringstream& md, const TheoryComparison& c, const char* side) {
   md << "\n### σ_yy " << side << " the force\n\n";
-  md << "| model | joint parameters | reduced χ² | RMS [1/l] | dof | rows won |\n| --- | --- | --- | --- | --- | --- |\n";
+  md << "| model | joint parameters | reduced χ² | RMS of σ_yy·l/f [1] | dof | rows won |\n| --- | --- | --- | --- | --- | --- |\n";
   std::map<Model, int> won;
   for (const auto& h : c.heights) ++won[h.best];
   for (const FitResult* r : {&c.elastic, &c.parabolic, &c.hyperbolic})
@@ -79,7 +79,7 @@ void estimates_section(std::ostringstream& md, const StaticEstimates& e) {
   md << "| W/\\|y\\| below the force | **" << estimate_text(e.width_slope_below) << "** |\n";
   md << "| W/\\|y\\| above the force | " << estimate_text(e.width_slope_above) << " |\n";
   if (std::isfinite(e.wall_row_y))
-    md << "| wall shear, fitted peak \\|σ_xy\\|·l/f at y = " << num(e.wall_row_y) << " l [1/l] | " << estimate_text(e.wall_shear) << " |\n";
+    md << "| wall shear, fitted peak \\|σ_xy\\|·l/f at y = " << num(e.wall_row_y) << " l [1] | " << estimate_text(e.wall_shear) << " |\n";
   if (std::isfinite(e.symmetry_yy.plain))
     md << "| up–down symmetry of σ_xx, σ_yy, σ_xy (0 = mirror image" << (e.realizations > 1 ? ", noise removed" : "")
        << ") | " << estimate_text(e.symmetry_xx) << "; " << estimate_text(e.symmetry_yy) << "; "
@@ -178,12 +178,12 @@ void static_section(std::ostringstream& md, const Analysis& a) {
   const RunInfo& in = a.info;
   const StaticAnalysis& s = a.statics;
   md << "\n## Static response\n\n";
-  md << "Stresses per unit force, σ·l/f in 1/l (multiply by f/l = " << num(in.force() / in.cell) << " N/m"
+  md << "Stresses per unit force, σ·l/f [1] (a 2D stress times l over f: multiply by f/l = " << num(in.force() / in.cell) << " N/m"
      << (a.ensemble ? " for the first realisation" : "") << " for N/m), compression positive";
   if (!s.rows.empty() && !s.rows.front().yy_error.empty()) md << "; ensemble mean with standard errors used as fit weights";
   md << ". Rows whose cells lie fully inside the packing, y ≠ 0; W = FWHM of the width model fitted to σ_yy (to −σ_yy "
         "above the force; docs/estimators.md), FWHM = that of the sampled profile, which noise narrows.\n\n";
-  md << "| y [l] | σ_yy(0), fitted [1/l] | ∫σ_yy dx / f | σ_xx(0) [1/l] | max \\|σ_xy\\| [1/l] | W [l] | W/\\|y\\| | FWHM [l] | peaks |\n";
+  md << "| y [l] | σ_yy(0)·l/f, fitted [1] | ∫σ_yy dx / f [1] | σ_xx(0)·l/f [1] | max \\|σ_xy\\|·l/f [1] | W [l] | W/\\|y\\| | FWHM [l] | peaks |\n";
   md << "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   std::size_t i0 = 0;
   for (std::size_t j = 0; j < s.x.size(); ++j)
@@ -251,8 +251,8 @@ void theory_fits_section(std::ostringstream& md, const Analysis& a) {
   md << "\n## Theory fits of σ_yy (least squares; elastic = strip with " << walls_name(g.rough)
      << " walls, amplitude fitted; best = lowest reduced χ²)\n\n"
      << (weighted ? "Weighted by the ensemble's standard errors: reduced χ² is dimensionless (≈ 1 for a model within the errors)."
-                  : "Unweighted (one realisation, no per-point errors): reduced χ² is the residual variance per degree of freedom in (1/l)².")
-     << " Parameters: amplitude [f, fraction of the force], parabolic D [l] (s² = 2D|y|), hyperbolic c [–] and w [l] (peaks at x = ±c|y|).\n";
+                  : "Unweighted (one realisation, no per-point errors): reduced χ² is the residual variance of σ_yy·l/f per degree of freedom [1].")
+     << " Parameters: amplitude [1] (a fraction of the force), parabolic D [l] (s² = 2D|y|), hyperbolic c [1] and w [l] (peaks at x = ±c|y|).\n";
   if (s.has_fits_below) fits_section(md, s.fits_below, "below");
   if (s.has_fits_above) fits_section(md, s.fits_above, "above");
   for (const auto& n : s.notes) md << "\n- note: " << n;

@@ -43,7 +43,7 @@ struct RunData {
   std::vector<double> probe_x, probe_y;           ///< [l] probe cells relative to the force
   std::vector<double> time;                       ///< [s] T samples, t = 0 when the force switches on
   std::vector<std::vector<double>> sigma_xx, sigma_yy, sigma_xy;  ///< [N/m] [probe][sample]
-  ResponseField field;                    ///< /static per unit force σ·l/f [1/l]
+  ResponseField field;                    ///< /static per unit force σ·l/f [1]
   std::vector<StoredEvent> events;                ///< /events (empty if the run has none)
 };
 

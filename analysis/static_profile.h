@@ -6,7 +6,7 @@
 /// Conventions. x and y are in units of the cell size l, with the force at the origin and y
 /// upward; the models depend on the distance |y| from the force, so a row below it (y < 0,
 /// compression) and one above it (y > 0, dilatation) are fitted alike. Values are σ_yy per unit
-/// force in units of f/l, so that ∫σ_yy dx is the fraction of the force crossing the row (1 for
+/// force, σ_yy·l/f [1], so that ∫σ_yy dx is the fraction of the force crossing the row (1 for
 /// the paper's layer between the force and one wall; less when the force splits between the two
 /// halves of a strip, negative above the force).
 #include <cstddef>
@@ -20,8 +20,8 @@ namespace granwave::analysis {
 struct Profile {
   double y = 0.0;              ///< [l] height of the row relative to the force (depth = −y)
   std::vector<double> x;       ///< [l] strictly increasing
-  std::vector<double> value;   ///< [f/l] σ_yy per unit force
-  std::vector<double> error;   ///< [f/l] standard error of each value (e.g. ensemble); empty = none
+  std::vector<double> value;   ///< [1] σ_yy per unit force
+  std::vector<double> error;   ///< [1] standard error of each value (e.g. ensemble); empty = none
 };
 
 /// Throws InputError (prefixed by `what`) unless x is strictly increasing and x, v have the same

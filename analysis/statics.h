@@ -1,6 +1,6 @@
 #pragma once
 ///
-/// Statics (from /static, per unit force σ·l/f [1/l], x and y in l from the force, y upward): the
+/// Statics (from /static, per unit force σ·l/f [1], x and y in l from the force, y upward): the
 /// rows strictly inside the elastic body (cell centre at least `wall_margin` from a wall), above
 /// and below the force; per row the width W of σ_yy (of −σ_yy above the force, where it is
 /// dilatation: the FWHM of the width model fitted to the row, analysis/profile_fit.h fit_width) and
@@ -53,8 +53,8 @@ bool inside_body(double y, const Geometry& geometry, double wall_margin);
 struct RowProfile {
   double y = 0.0;                        ///< [l] height relative to the force (< 0 below)
   int iy = 0;                            ///< row index
-  std::vector<double> xx, yy, xy;        ///< [1/l] per unit force
-  std::vector<double> xx_error, yy_error, xy_error;  ///< [1/l] (ensemble only)
+  std::vector<double> xx, yy, xy;        ///< [1] per unit force
+  std::vector<double> xx_error, yy_error, xy_error;  ///< [1] (ensemble only)
   Fwhm fwhm;                             ///< of the sampled σ_yy (below) or −σ_yy (above) [l]: noise narrows it
   WidthFit width;                        ///< the width model fitted to ±σ_yy: W(y) is width.width [l]
   int peaks = 0;                         ///< significant peaks of ±σ_yy
@@ -65,7 +65,7 @@ struct ReferenceComparison {
   std::string name;                      ///< "layer_rough", "layer_smooth", "strip_rough", "strip_smooth"
   elastic::ElasticProblem problem;
   std::vector<double> y;                 ///< [l] rows where it was evaluated (heights relative to the force)
-  std::vector<std::vector<double>> xx, yy, xy;  ///< [1/l] per row, on the simulation's x
+  std::vector<std::vector<double>> xx, yy, xy;  ///< [1] per row, on the simulation's x
   std::vector<double> fwhm;              ///< [l] FWHM of the sampled ±σ_yy per row (NaN if unbounded)
   std::vector<double> width;             ///< [l] W of the width model fitted to each row, as the simulation's
   WidthSlope slope_below, slope_above;   ///< W/|y| of the fitted widths, as the simulation's (above: strip only)
@@ -85,7 +85,7 @@ struct StaticAnalysis {
   std::vector<double> x;                 ///< [l] column centroids
   std::vector<RowProfile> rows;          ///< analysed rows, ascending y, y = 0 excluded
   std::vector<double> map_y;             ///< [l] every row of the field, ascending (iy_min, iy_min + 1, ...)
-  std::vector<double> map_yy;            ///< [1/l] σ_yy·l/f on map_y × x, row-major; NaN outside the body (inside_body)
+  std::vector<double> map_yy;            ///< [1] σ_yy·l/f on map_y × x, row-major; NaN outside the body (inside_body)
   WidthSlope slope_below, slope_above;   ///< W/|y| of the simulation's fitted widths [-] (analysis/estimators.h)
   bool single_peak = false;              ///< every analysed row has exactly one peak
   std::vector<SymmetryAt> symmetry;

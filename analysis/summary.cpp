@@ -15,7 +15,7 @@ namespace {
 /// Suffix of a fit parameter's unit in summary.json.
 std::string param_key(const std::string& name) {
   if (name == "D" || name == "w") return name + "_l";
-  return name;  // c [-], amplitude [f]
+  return name;  // c [1], amplitude [1] (a fraction of f)
 }
 
 Json fit_json(const FitResult& r) {
@@ -27,7 +27,7 @@ Json fit_json(const FitResult& r) {
   j["amplitude_used"] = r.amplitude;
   j["reduced_chi2"] = r.reduced_chi2;
   j["chi2"] = r.chi2;
-  j["rms_per_l"] = r.rms;
+  j["rms"] = r.rms;
   j["dof"] = r.dof;
   j["converged"] = r.converged;
   return j;
@@ -104,8 +104,8 @@ Json estimates_json(const StaticEstimates& e) {
   rows["y_l"] = y;
   rows["width_l"] = w;
   rows["width_error_l"] = we;
-  rows["peak_per_l"] = pk;
-  rows["peak_error_per_l"] = pe;
+  rows["peak"] = pk;
+  rows["peak_error"] = pe;
   j["rows"] = rows;
   Json mis = Json::object();
   for (std::size_t r = 0; r < e.references.size(); ++r) {
@@ -121,7 +121,7 @@ Json estimates_json(const StaticEstimates& e) {
   sym["yy"] = estimate_json(e.symmetry_yy);
   sym["xy"] = estimate_json(e.symmetry_xy);
   j["symmetry"] = sym;
-  j["wall_shear_per_l"] = estimate_json(e.wall_shear);
+  j["wall_shear"] = estimate_json(e.wall_shear);
   j["wall_row_y_l"] = e.wall_row_y;
   return j;
 }
@@ -154,7 +154,7 @@ Json statics_json(const StaticAnalysis& s) {
   st["width_l"] = fw;
   st["fwhm_l"] = wd;
   st["peaks"] = pk;
-  st["peak_sigma_yy_per_l"] = yy0;
+  st["peak_sigma_yy"] = yy0;
   st["force_fraction"] = area;
   slope_json(s.slope_below, "width_slope_below", st);
   slope_json(s.slope_above, "width_slope_above", st);
@@ -180,7 +180,7 @@ Json statics_json(const StaticAnalysis& s) {
 
 Json summary_json(const Analysis& a) {
   Json root = Json::object();
-  root["format"] = "granwave-analysis-summary/1";
+  root["format"] = "granwave-analysis-summary/2";
   root["kind"] = a.kind;
   root["source"] = a.info.path;
   root["scene_name"] = a.info.scene_name;
@@ -325,14 +325,16 @@ std::string summary_docs() {
 
 `summary.json` holds the numbers a script wants; `analysis.h5` holds the arrays (profiles, spectra,
 references), each dataset with `units` and `description`. In summary.json every key ends with its
-unit: `_m` metres, `_l` units of the coarse-graining cell l, `_s` seconds, `_Hz` hertz, `_m_per_s`
-m/s, `_N` newtons, `_N_per_m` N/m (2D stress), `_per_l` stress per unit force σ·l/f in 1/l; keys
-without a suffix are dimensionless (ratios, counts, flags, names). Numbers that could not be
-computed are `null`. x, y are measured from the perturbed grain, y upward (y < 0: below the force).
+unit: `_m` metres, `_l` units of the coarse-graining cell l (`geometry.cell_m`), `_s` seconds, `_Hz`
+hertz, `_m_per_s` m/s, `_N` newtons, `_N_per_m` N/m (2D stress). A number without a suffix is
+dimensionless, unit 1 (ratios, counts, and the response per unit force σ·l/f: a 2D stress [N/m]
+times l [m] over the force [N]); a key with unit – in the table below holds a name or a flag.
+Numbers that could not be computed are `null`. x, y are measured from the perturbed grain, y
+upward (y < 0: below the force).
 
 | key | unit | meaning |
 | --- | --- | --- |
-| `format` | – | `granwave-analysis-summary/1` |
+| `format` | – | `granwave-analysis-summary/2` |
 | `kind` | – | `run` (one run.h5) or `ensemble` (the mean over realisations, `granwave green`) |
 | `source`, `scene_name`, `seed`, `status` | – | the run file analysed, its scene name, seed and status |
 | `granwave_version`, `git_hash` | – | of the analysis; `run_granwave_version`, `run_git_hash` of the run |
@@ -340,17 +342,17 @@ computed are `null`. x, y are measured from the perturbed grain, y upward (y < 0
 | `geometry.lx_l` | l | period in x (`lx_source`: where it came from) |
 | `geometry.force_height_l` | l | h₀, force above the bottom wall (height of the layer reference) |
 | `geometry.strip_height_l` | l | H, bottom wall to top wall (height of the strip reference); `wall_source` says how the walls were located |
-| `geometry.nu` | – | Poisson ratio of the references (`analysis.elastic_nu`) |
+| `geometry.nu` | 1 | Poisson ratio of the references (`analysis.elastic_nu`) |
 | `geometry.walls` | – | `rough` (friction > 0) or `smooth`: the walls used for `elastic.follows` and the fits |
-| `geometry.friction`, `geometry.force_N`, `geometry.mean_force_N` | –, N, N | μ_f of the run, \|f\|, ⟨f⟩ |
+| `geometry.friction`, `geometry.force_N`, `geometry.mean_force_N` | 1, N, N | μ_f of the run, \|f\|, ⟨f⟩ |
 | `waves.component` | – | the probe component analysed (`sigma_yy`) |
 | `waves.dt_s`, `waves.duration_s` | s | sampling interval, time covered after the force; `resampled`: times were not uniform |
-| `waves.reference_probe` | – | index of the probe nearest the force (cross-correlation reference) |
+| `waves.reference_probe` | 1 | index of the probe nearest the force (cross-correlation reference) |
 | `waves.correlation_window_s` | s | the correlation uses dσ/dt from the force to two event peak windows after the latest A |
 | `waves.probes[].x_l`, `y_l` | l | probe cell |
 | `waves.probes[].distance_m` | m | distance from the force |
 | `waves.probes[].arrival_envelope_s` | s | first time the envelope of dσ/dt reaches half its maximum |
-| `waves.probes[].arrival_correlation_s` | s | reference arrival + lag of the cross-correlation of dσ/dt; `correlation_coefficient` [–] |
+| `waves.probes[].arrival_correlation_s` | s | reference arrival + lag of the cross-correlation of dσ/dt; `correlation_coefficient` [1] |
 | `waves.probes[].arrival_front_s` | s | front arrival by the event rules (probes/events.h rule 3) |
 | `waves.probes[].dominant_frequencies_Hz` | Hz | largest spectral peaks of the rate dσ_yy/dt (amplitude × f; Hann window), largest first |
 | `waves.probes[].dominant_amplitudes_N_per_m` | N/m | amplitude of σ_yy there; `spectrum_resolution_Hz`: bin spacing |
@@ -363,42 +365,42 @@ computed are `null`. x, y are measured from the perturbed grain, y upward (y < 0
 | `statics.rows_y_l` | l | heights of the analysed rows (cells fully inside the packing, y ≠ 0) |
 | `statics.width_l` | l | W(y): FWHM of the width model fitted to σ_yy (to −σ_yy above the force), null if unbounded (docs/estimators.md) |
 | `statics.fwhm_l` | l | FWHM of the sampled σ_yy: noise narrows it, so it is not an estimate of the mean response's width |
-| `statics.peaks` | – | number of peaks of ±σ_yy per row (prominence ≥ 25 % of the maximum) |
-| `statics.peak_sigma_yy_per_l` | 1/l | σ_yy·l/f of each row at x = 0 from the width model fitted to it (the sampled maximum is biased up by noise) |
-| `statics.force_fraction` | – | ∫σ_yy dx / f per row: the fraction of the force crossing it (negative above) |
-| `statics.width_slope_below`, `_error` | – | W/\|y\| below the force of this field: least-squares slope of W = k\|y\| (the estimate with its resampling error: `estimates`) |
-| `statics.width_slope_below_affine`, `_affine_error`, `_intercept_l`, `_points` | –, –, l, – | fit W = a + k\|y\| |
-| `statics.width_slope_above*` | – | the same above the force |
+| `statics.peaks` | 1 | number of peaks of ±σ_yy per row (prominence ≥ 25 % of the maximum) |
+| `statics.peak_sigma_yy` | 1 | σ_yy·l/f of each row at x = 0 from the width model fitted to it (the sampled maximum is biased up by noise) |
+| `statics.force_fraction` | 1 | ∫σ_yy dx / f per row: the fraction of the force crossing it (negative above) |
+| `statics.width_slope_below`, `_error` | 1 | W/\|y\| below the force of this field: least-squares slope of W = k\|y\| (the estimate with its resampling error: `estimates`) |
+| `statics.width_slope_below_affine`, `_affine_error`, `_intercept_l`, `_points` | 1, 1, l, 1 | fit W = a + k\|y\| |
+| `statics.width_slope_above*` | 1 | the same above the force |
 | `statics.single_peak` | – | every analysed row has one peak |
 | `statics.symmetry.distance_l` | l | \|y\| of the compared row pairs |
-| `statics.symmetry.{xx,yy,xy}`, `mean_*` | – | ‖σ(x,−\|y\|) ± σ(x,\|y\|)‖/‖σ(x,−\|y\|)‖ (+ for xx, yy; − for xy): 0 = mirror image |
+| `statics.symmetry.{xx,yy,xy}`, `mean_*` | 1 | ‖σ(x,−\|y\|) ± σ(x,\|y\|)‖/‖σ(x,−\|y\|)‖ (+ for xx, yy; − for xy): 0 = mirror image |
 | `elastic.walls` | – | walls of the run |
 | `elastic.follows` | – | `layer` or `strip` (with the run's walls): the reference whose σ_yy is closer below the force |
 | `elastic.closest` | – | the closest of the four references by σ_yy |
 | `elastic.load_width_l` | l | standard deviation of the Gaussian load |
 | `elastic.references.<name>` | | `layer_rough`, `layer_smooth`, `strip_rough`, `strip_smooth` |
 | `….height_l`, `….force_height_l` | l | height of the body, height of the force above its bottom wall |
-| `….width_slope_below*`, `….width_slope_above*` | – | W/\|y\| of the reference's fitted widths, as the simulation's |
-| `….fwhm_slope_below*` | – | W/\|y\| of the reference's sampled FWHM (exact: the reference has no noise) |
-| `….rms_xx`, `rms_yy`, `rms_xy` | – | ‖σ_sim − σ_ref‖/‖σ_ref‖ over the rows below the force |
-| `….modes` | – | Fourier modes summed |
+| `….width_slope_below*`, `….width_slope_above*` | 1 | W/\|y\| of the reference's fitted widths, as the simulation's |
+| `….fwhm_slope_below*` | 1 | W/\|y\| of the reference's sampled FWHM (exact: the reference has no noise) |
+| `….rms_xx`, `rms_yy`, `rms_xy` | 1 | ‖σ_sim − σ_ref‖/‖σ_ref‖ over the rows below the force |
+| `….modes` | 1 | Fourier modes summed |
 | `fits.below`, `fits.above` | | σ_yy fitted per row and jointly (elastic = strip with the run's walls, parabolic, hyperbolic) |
 | `….best` | – | lowest reduced χ² of the joint fits |
-| `….joint.<model>` | | parameters and their `_error`s: `amplitude` [f, fraction of the force], `D_l` [l] (parabolic: s² = 2D\|y\|), `c` [–] and `w_l` [l] (hyperbolic: peaks at x = ±c\|y\|, width w); `amplitude_used` [f] (fitted or fixed); `reduced_chi2`, `chi2` (dimensionless when `fits.weighted`, else the residual variance in (1/l)² and the residual sum of squares), `rms_per_l` [1/l], `dof`, `converged` |
-| `….per_row.y_l`, `best`, `reduced_chi2_*` | l, –, – | the per-row fits |
-| `….best_counts` | – | rows won by each model |
+| `….joint.<model>` | | parameters and their `_error`s: `amplitude` [1] (a fraction of the force), `D_l` [l] (parabolic: s² = 2D\|y\|), `c` [1] and `w_l` [l] (hyperbolic: peaks at x = ±c\|y\|, width w); `amplitude_used` [1] (fitted or fixed); `reduced_chi2`, `chi2` (with `fits.weighted` the residuals are over their standard errors; without, these are the residual variance and sum of squares of σ_yy·l/f), `rms` [1] (of σ_yy·l/f), `dof`, `converged` |
+| `….per_row.y_l`, `best`, `reduced_chi2_*` | l, –, 1 | the per-row fits |
+| `….best_counts` | 1 | rows won by each model |
 | `fits.weighted` | – | the fits used per-point standard errors (ensemble) |
 | `ensemble.realizations`, `seeds`, `runs` | – | (kind `ensemble`) the realisations averaged |
 | `ensemble.speed_*_m_per_s` | m/s | `mean`, `std_dev`, `std_error`, `n` of the per-realisation wave speeds |
 | `ensemble.{lx,force_height,strip_height}_l` | l | the geometry over the realisations (the mean is used) |
 | `estimates.method`, `realizations` | – | `jackknife over realisations` (ensemble) or `fit (one run)`; k |
 | `estimates.<name>` | | each an estimate of the ensemble-mean response (docs/estimators.md): `value` (jackknife bias-corrected), `error` (jackknife standard error over realisations; one run: the fit's), `plain` (the statistic of the mean field), `bias` (plain − value), `realizations` |
-| `estimates.width_slope_below`, `width_slope_above` | – | W/\|y\| |
-| `estimates.width_slope_below_convergence` | – | the W/\|y\| estimate from the first ⌈k/4⌉, ⌈k/2⌉ and k realisations; `settled`: each within 2 errors of the last |
-| `estimates.rows.y_l`, `width_l`, `width_error_l`, `peak_per_l`, `peak_error_per_l` | l, l, l, 1/l, 1/l | W(y) and the fitted peak of ±σ_yy·l/f per row, with errors |
-| `estimates.misfit.<reference>.{xx,yy,xy}` | – | ‖μ − σ_ref‖/‖σ_ref‖ below the force with the noise removed (one run: not removed) |
-| `estimates.symmetry.{xx,yy,xy}` | – | up–down symmetry pooled over the mirrored rows (as `statics.symmetry`), noise removed (one run: not removed) |
-| `estimates.wall_shear_per_l`, `wall_row_y_l` | 1/l, l | fitted peak \|σ_xy\|·l/f on the analysed row nearest the bottom wall (the rough-wall strip's shape), and that row |
+| `estimates.width_slope_below`, `width_slope_above` | 1 | W/\|y\| |
+| `estimates.width_slope_below_convergence` | 1 | the W/\|y\| estimate from the first ⌈k/4⌉, ⌈k/2⌉ and k realisations; `settled`: each within 2 errors of the last |
+| `estimates.rows.y_l`, `width_l`, `width_error_l`, `peak`, `peak_error` | l, l, l, 1, 1 | W(y) and the fitted peak of ±σ_yy·l/f per row, with errors |
+| `estimates.misfit.<reference>.{xx,yy,xy}` | 1 | ‖μ − σ_ref‖/‖σ_ref‖ below the force with the noise removed (one run: not removed) |
+| `estimates.symmetry.{xx,yy,xy}` | 1 | up–down symmetry pooled over the mirrored rows (as `statics.symmetry`), noise removed (one run: not removed) |
+| `estimates.wall_shear`, `wall_row_y_l` | 1, l | fitted peak \|σ_xy\|·l/f on the analysed row nearest the bottom wall (the rough-wall strip's shape), and that row |
 | `notes`, `waves.notes`, `statics.notes` | – | what could not be computed, and why |
 )";
 }

@@ -58,7 +58,7 @@ TradeMeasure trade_measure(const Analysis& a) {
     for (std::size_t k = 0; k < r.yy.size() && k < m.col_x.size(); ++k) {
       m.x.push_back(m.col_x[k]);
       m.y.push_back(r.y * l);
-      m.yy.push_back(r.yy[k] / l);  // σ·l/f [1/l] → σ/f [1/m]
+      m.yy.push_back(r.yy[k] / l);  // σ·l/f [1] → σ/f [1/m]
     }
   }
   return m;

@@ -118,7 +118,7 @@ std::string describe(const ElasticProblem& p, const std::string& problem, const 
 void write_csv(const fs::path& path, const elastic::StressProfile& r, const std::string& params) {
   io::TextFile f(path.string());
   f.printf("# granwave " GRANWAVE_VERSION " (" GRANWAVE_GIT_HASH ") elastic reference, plane strain: %s modes=%d"
-           "; x and d (depth below the force, negative above) in l, stresses per unit applied force in 1/l,"
+           "; x and d (depth below the force, negative above) in l, stresses per unit applied force sigma*l/f [1],"
            " compression positive\nx,d,sigma_xx,sigma_yy,sigma_xy\n",
            params.c_str(), r.modes);
   for (std::size_t i = 0; i < r.depth.size(); ++i)
@@ -167,11 +167,11 @@ void run(const ElasticOptions& o, bool force_height_given) {
     ++shown;
   }
   s << "elastic " << o.problem << " (" << o.walls << " walls, H=" << p.height << " l, Lx=" << p.width
-    << " l, nu=" << p.nu << ", s=" << p.load_width << " l, " << r.modes << " modes): FWHM/d [-] " << list
+    << " l, nu=" << p.nu << ", s=" << p.load_width << " l, " << r.modes << " modes): FWHM/d " << list
     << ", slope W/d=" << (dd > 0 ? wd / dd : std::nan(""))
     << (list.find("nan") != std::string::npos ? " (nan: sigma_yy stays above half its peak across the period)" : "")
     << "; " << depths.size() << " depths x " << x.size()
-    << " points (step " << o.step << " l), stresses per unit force in 1/l -> " << (dir / "elastic.csv").string()
+    << " points (step " << o.step << " l), stresses per unit force sigma*l/f [1] -> " << (dir / "elastic.csv").string()
     << ", " << (dir / "elastic.h5").string();
   std::printf("%s\n", s.str().c_str());
 }
@@ -185,8 +185,8 @@ void register_elastic(CLI::App& app) {
       "Elastic reference for the Green function: stress under a downward unit point force in a periodic\n"
       "plane-strain layer or strip (exact per Fourier mode), written as DIR/elastic.csv and DIR/elastic.h5");
   cmd->footer(
-      "Lengths in units of the coarse-graining cell l; stresses per unit applied force in 1/l, compression\n"
-      "positive; d = depth below the force (negative above). The load is a normalised Gaussian of standard\n"
+      "Lengths in units of the coarse-graining cell l; stresses per unit applied force, σ·l/f [1] (dimensionless),\n"
+      "compression positive; d = depth below the force (negative above). The load is a normalised Gaussian of standard\n"
       "deviation --load-width (0: a point force, Flamant's load). Output grid: x = -width/2 ... width/2 in steps of --step at every integer\n"
       "depth (layer: d = 1..H; strip: top wall ... bottom wall, d = 0 excluded).\n"
       "Example (paper's L = 40 l box): granwave elastic --problem layer --height 20 --width 40 --out out/el");

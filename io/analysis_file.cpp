@@ -36,8 +36,8 @@ void write_estimates(h5::File& f, const StaticEstimates& e) {
   f.write("/estimates/rows/y", e.row_y, "l", "heights of the rows relative to the force");
   f.write("/estimates/rows/width", w, "l", "W(y), the width model's FWHM");
   f.write("/estimates/rows/width_error", we, "l", "its standard error");
-  f.write("/estimates/rows/peak", p, "1/l", "the width model's peak of +-sigma_yy * l / f");
-  f.write("/estimates/rows/peak_error", pe, "1/l", "its standard error");
+  f.write("/estimates/rows/peak", p, "1", "the width model's peak of +-sigma_yy * l / f");
+  f.write("/estimates/rows/peak_error", pe, "1", "its standard error");
   for (std::size_t r = 0; r < e.references.size(); ++r)
     for (auto [c, m] : {std::pair{"xx", &e.misfit_xx[r]}, {"yy", &e.misfit_yy[r]}, {"xy", &e.misfit_xy[r]}})
       write_estimate(f, "/estimates/misfit/" + e.references[r] + "/" + c, *m, "1",
@@ -45,7 +45,7 @@ void write_estimates(h5::File& f, const StaticEstimates& e) {
   for (auto [c, m] : {std::pair{"xx", &e.symmetry_xx}, {"yy", &e.symmetry_yy}, {"xy", &e.symmetry_xy}})
     write_estimate(f, std::string("/estimates/symmetry/") + c, *m, "1",
                    std::string("up-down symmetry of sigma_") + c + " pooled over the mirrored rows, noise removed");
-  write_estimate(f, "/estimates/wall_shear", e.wall_shear, "1/l",
+  write_estimate(f, "/estimates/wall_shear", e.wall_shear, "1",
                  "fitted peak |sigma_xy| * l / f on the analysed row nearest the bottom wall (rough-wall strip shape)");
   f.attr("/estimates/wall_shear", "row_y_l", e.wall_row_y);
 }
@@ -89,16 +89,16 @@ void write_statics(h5::File& f, const StaticsContent& s, const std::vector<Elast
   const std::size_t R = s.y.size(), N = s.x.size();
   f.write("/statics/x", s.x, "l", "column centroids relative to the force");
   f.write("/statics/y", s.y, "l", "heights of the analysed rows relative to the force (y < 0 below)");
-  f.write_matrix("/statics/sigma_xx", s.sigma_xx, R, N, "1/l", "sigma_xx * l / f per row, compression positive");
-  f.write_matrix("/statics/sigma_yy", s.sigma_yy, R, N, "1/l", "sigma_yy * l / f per row, compression positive");
-  f.write_matrix("/statics/sigma_xy", s.sigma_xy, R, N, "1/l", "sigma_xy * l / f per row");
+  f.write_matrix("/statics/sigma_xx", s.sigma_xx, R, N, "1", "sigma_xx * l / f per row, compression positive");
+  f.write_matrix("/statics/sigma_yy", s.sigma_yy, R, N, "1", "sigma_yy * l / f per row, compression positive");
+  f.write_matrix("/statics/sigma_xy", s.sigma_xy, R, N, "1", "sigma_xy * l / f per row");
   if (!s.sigma_yy_error.empty()) {
-    f.write_matrix("/statics/sigma_xx_error", s.sigma_xx_error, R, N, "1/l", "standard error of the ensemble mean");
-    f.write_matrix("/statics/sigma_yy_error", s.sigma_yy_error, R, N, "1/l", "standard error of the ensemble mean");
-    f.write_matrix("/statics/sigma_xy_error", s.sigma_xy_error, R, N, "1/l", "standard error of the ensemble mean");
+    f.write_matrix("/statics/sigma_xx_error", s.sigma_xx_error, R, N, "1", "standard error of the ensemble mean");
+    f.write_matrix("/statics/sigma_yy_error", s.sigma_yy_error, R, N, "1", "standard error of the ensemble mean");
+    f.write_matrix("/statics/sigma_xy_error", s.sigma_xy_error, R, N, "1", "standard error of the ensemble mean");
   }
   f.write("/statics/map/y", s.map_y, "l", "every row of the static field, heights relative to the force");
-  f.write_matrix("/statics/map/sigma_yy", s.map_sigma_yy, s.map_y.size(), N, "1/l",
+  f.write_matrix("/statics/map/sigma_yy", s.map_sigma_yy, s.map_y.size(), N, "1",
                  "sigma_yy * l / f on /statics/map/y x /statics/x, compression positive; NaN in the rows outside the "
                  "elastic body (centre closer than wall_margin to a wall: wall grains, not a measurement)");
   f.attr("/statics/map/sigma_yy", "wall_margin_l", s.wall_margin);
@@ -117,9 +117,9 @@ void write_statics(h5::File& f, const StaticsContent& s, const std::vector<Elast
   for (const ElasticReferenceContent& r : elastic) {
     const std::string g = "/elastic/" + r.name;
     f.write(g + "/y", r.y, "l", "rows where the reference was evaluated (heights relative to the force)");
-    f.write_matrix(g + "/sigma_xx", r.sigma_xx, r.y.size(), N, "1/l", "elastic sigma_xx per unit force on /statics/x");
-    f.write_matrix(g + "/sigma_yy", r.sigma_yy, r.y.size(), N, "1/l", "elastic sigma_yy per unit force on /statics/x");
-    f.write_matrix(g + "/sigma_xy", r.sigma_xy, r.y.size(), N, "1/l", "elastic sigma_xy per unit force on /statics/x");
+    f.write_matrix(g + "/sigma_xx", r.sigma_xx, r.y.size(), N, "1", "elastic sigma_xx per unit force on /statics/x");
+    f.write_matrix(g + "/sigma_yy", r.sigma_yy, r.y.size(), N, "1", "elastic sigma_yy per unit force on /statics/x");
+    f.write_matrix(g + "/sigma_xy", r.sigma_xy, r.y.size(), N, "1", "elastic sigma_xy per unit force on /statics/x");
     f.write(g + "/fwhm", r.fwhm, "l", "FWHM of the sampled +-sigma_yy per row (exact: no noise)");
     f.write(g + "/width", r.width, "l", "FWHM of the width model fitted to +-sigma_yy per row, as the simulation's");
     f.write_scalar(g + "/width_slope_below", r.width_slope_below, "1", "W/|y| below the force of the fitted widths");
@@ -164,7 +164,7 @@ void write_analysis_h5(const std::string& path, const AnalysisContent& c) {
   f.attr("/", "seed", c.seed);
   for (const auto& [name, value] : c.attributes) f.attr("/", name, value);
   f.attr("/", "description", std::string("granwave analyze/green: waves, static response, elastic references, theory fits; "
-                                         "x, y in units of the cell l from the force, y upward; stresses per unit force in 1/l"));
+                                         "x, y in units of the cell l from the force, y upward; stresses per unit force sigma * l / f, dimensionless (unit 1); l = /geometry@cell"));
   f.ensure_group("/geometry");
   f.attr("/geometry", "cell", c.cell);
   f.attr("/geometry", "lx_l", c.lx);

@@ -2,7 +2,7 @@
 /// analysis.h5 (`granwave analyze`, `granwave green`; DESIGN §5): its layout, its one writer and its
 /// one reader. The file's model is the content below, plain arrays and numbers, which the analysis
 /// fills from its results (analysis/analysis_file.cpp) and the readers take back. x, y in units of
-/// the cell l from the force, y upward; stresses per unit force in 1/l; every dataset carries
+/// the cell l from the force, y upward; stresses per unit force σ·l/f [1]; every dataset carries
 /// `unit` and `description`.
 ///
 ///   /                 attrs: granwave_version, git_hash, kind (run | ensemble), source, scene_name,
@@ -14,10 +14,10 @@
 ///                     speed/{envelope, correlation, front}/{speed, speed_error [m/s], delay [s]},
 ///                     events/{offline_time, stored_time [s], offline_value, stored_value [N/m],
 ///                     match} (P, 4), events/kinds (a run with probes only)
-///   /statics/...      x, y [l]; sigma_xx, sigma_yy, sigma_xy (R, N) [1/l] (and *_error of an
+///   /statics/...      x, y [l]; sigma_xx, sigma_yy, sigma_xy (R, N) [1] (and *_error of an
 ///                     ensemble); map/{y, sigma_yy}; width, fwhm [l], peaks; width_slope_below,
 ///                     width_slope_above (and *_error); symmetry/{distance, xx, yy, xy}
-///   /elastic/<ref>/   y [l]; sigma_xx, sigma_yy, sigma_xy (Y, N) [1/l]; fwhm, width [l];
+///   /elastic/<ref>/   y [l]; sigma_xx, sigma_yy, sigma_xy (Y, N) [1]; fwhm, width [l];
 ///                     width_slope_below, fwhm_slope_below, rms_yy; attrs height_l, force_height_l,
 ///                     nu, load_width_l
 ///   /estimates/...    width_slope_below, width_slope_above, misfit/<ref>/{xx, yy, xy},
@@ -61,11 +61,11 @@ struct StaticEstimates {
   bool settled = true;                   ///< every point of width_convergence agrees with the last within 2 errors
   std::vector<double> row_y;             ///< [l] the analysed rows (ascending)
   std::vector<Estimate> row_width;       ///< [l] W(y) of each row
-  std::vector<Estimate> row_peak;        ///< [1/l] fitted peak of ±σ_yy·l/f of each row
+  std::vector<Estimate> row_peak;        ///< [1] fitted peak of ±σ_yy·l/f of each row
   std::vector<std::string> references;   ///< names of the elastic references (statics.references)
   std::vector<Estimate> misfit_xx, misfit_yy, misfit_xy;  ///< [-] noise-free relative RMS, per reference
   Estimate symmetry_xx, symmetry_yy, symmetry_xy;  ///< [-] up–down symmetry pooled over the mirrored rows, noise removed
-  Estimate wall_shear;                   ///< [1/l] fitted peak |σ_xy|·l/f on the row nearest the bottom wall
+  Estimate wall_shear;                   ///< [1] fitted peak |σ_xy|·l/f on the row nearest the bottom wall
   double wall_row_y = Estimate::nan;     ///< [l] that row
 };
 
@@ -102,13 +102,13 @@ struct WavesContent {
   double event_tolerance = 0.0;                     ///< [s]
 };
 
-/// /statics: R analysed rows × N columns, stresses per unit force [1/l].
+/// /statics: R analysed rows × N columns, stresses per unit force [1].
 struct StaticsContent {
   std::vector<double> x, y;                          ///< [l] N columns, R rows
-  std::vector<double> sigma_xx, sigma_yy, sigma_xy;  ///< [1/l] R × N
-  std::vector<double> sigma_xx_error, sigma_yy_error, sigma_xy_error;  ///< [1/l] R × N, or empty (one run)
+  std::vector<double> sigma_xx, sigma_yy, sigma_xy;  ///< [1] R × N
+  std::vector<double> sigma_xx_error, sigma_yy_error, sigma_xy_error;  ///< [1] R × N, or empty (one run)
   std::vector<double> map_y;                         ///< [l] every row of the field
-  std::vector<double> map_sigma_yy;                  ///< [1/l] map_y × N
+  std::vector<double> map_sigma_yy;                  ///< [1] map_y × N
   double wall_margin = 0.0;                          ///< [l]
   std::vector<double> width, fwhm;                   ///< [l] per row
   std::vector<double> peaks;                         ///< [1] per row
@@ -122,7 +122,7 @@ struct StaticsContent {
 struct ElasticReferenceContent {
   std::string name;
   std::vector<double> y;                             ///< [l]
-  std::vector<double> sigma_xx, sigma_yy, sigma_xy;  ///< [1/l] Y × N
+  std::vector<double> sigma_xx, sigma_yy, sigma_xy;  ///< [1] Y × N
   std::vector<double> fwhm, width;                   ///< [l] per row
   double width_slope_below = 0.0, fwhm_slope_below = 0.0, rms_yy = 0.0;  ///< [1]
   double height = 0.0, force_height = 0.0, load_width = 0.0;  ///< [l]

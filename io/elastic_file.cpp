@@ -11,10 +11,10 @@ void write_elastic(const std::string& path, const ElasticField& e) {
   const std::size_t nd = e.depth.size(), nx = e.x.size();
   f.write("/x", e.x, "l", "horizontal position from the force (periodic, period = width)");
   f.write("/d", e.depth, "l", "depth below the force, d = -y (negative above the force)");
-  const std::string per = "per unit applied force, compression positive; rows are depths d, columns x";
-  f.write_matrix("/sigma_xx", e.sigma_xx, nd, nx, "1/l", "elastic sigma_xx " + per);
-  f.write_matrix("/sigma_yy", e.sigma_yy, nd, nx, "1/l", "elastic sigma_yy " + per);
-  f.write_matrix("/sigma_xy", e.sigma_xy, nd, nx, "1/l", "elastic sigma_xy " + per);
+  const std::string per = "sigma * l / f (per unit applied force), compression positive; rows are depths d, columns x";
+  f.write_matrix("/sigma_xx", e.sigma_xx, nd, nx, "1", "elastic sigma_xx " + per);
+  f.write_matrix("/sigma_yy", e.sigma_yy, nd, nx, "1", "elastic sigma_yy " + per);
+  f.write_matrix("/sigma_xy", e.sigma_xy, nd, nx, "1", "elastic sigma_xy " + per);
   f.attr("/", "description",
          std::string("granwave elastic: linear isotropic plane-strain elasticity, periodic in x, exact per "
                      "Fourier mode; response to a downward unit force spread as a Gaussian of standard "

@@ -1,13 +1,13 @@
 #pragma once
 /// elastic.h5 (`granwave elastic`): the elastic reference field of a unit point force on a grid of
-/// depths × x, lengths in units of the coarse-graining cell l, stresses per unit force [1/l].
+/// depths × x, lengths in units of the coarse-graining cell l, stresses per unit force σ·l/f [1].
 ///   /                 attrs: description, parameters (the problem in words, with its modes),
 ///                            problem (layer | strip), walls (rough | smooth), height, width,
 ///                            load_width, force_height [l], nu [1], modes [1], length_unit,
 ///                            granwave_version, git_hash
 ///   /x (X) [l]        horizontal position from the force (periodic, period = width)
 ///   /d (D) [l]        depth below the force, d = −y (negative above it)
-///   /sigma_xx, sigma_yy, sigma_xy (D, X) [1/l]  per unit force, compression positive
+///   /sigma_xx, sigma_yy, sigma_xy (D, X) [1]  σ·l/f, compression positive
 #include <string>
 #include <vector>
 
@@ -17,7 +17,7 @@ namespace granwave::io {
 struct ElasticField {
   std::vector<double> x;                       ///< [l]
   std::vector<double> depth;                   ///< [l] d = −y
-  std::vector<double> sigma_xx, sigma_yy, sigma_xy;  ///< [1/l] per unit force, row-major depth × x
+  std::vector<double> sigma_xx, sigma_yy, sigma_xy;  ///< [1] per unit force, row-major depth × x
   std::string parameters;                      ///< the problem in words, e.g. "problem=layer … modes=40"
   std::string problem, walls;                  ///< layer | strip; rough | smooth
   double height = 0.0, width = 0.0;            ///< [l] H and the period L_x

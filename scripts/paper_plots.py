@@ -210,7 +210,7 @@ def fig5_width(d, out):
 def fig5b_shear(d, out):
     p = np.array(d["pressures_N_per_m"])
     fig, ax = plt.subplots(figsize=(5, 3.6))
-    for key, lab, m in (("wall_shear_smooth_per_l", "μ = 0", "s"), ("wall_shear_rough_per_l", "μ = 0.3", "o")):
+    for key, lab, m in (("wall_shear_smooth", "μ = 0", "s"), ("wall_shear_rough", "μ = 0.3", "o")):
         ax.errorbar(p, [val(w) for w in d[key]], [err(w) for w in d[key]], fmt=m, mfc="none", label=lab)
     ax.set(xscale="log", yscale="log", xlabel="p [N/m]", ylabel="fitted peak |σ_xy| l / f at the bottom wall",
            title="shear stress at the wall")

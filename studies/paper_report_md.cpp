@@ -125,7 +125,7 @@ void add_fig5_rows(const Findings& f, std::vector<PaperRow>& rows) {
   if (std::isfinite(f.shear_fit.slope)) shear_grows = f.shear_fit.slope > 2.0 * f.shear_fit.slope_error;
   rows.push_back(analysis::make_yes_no_row(
       "Fig. 5b", "wall shear stress grows with p (μ = 0)", true, shear_grows,
-      "fitted peak |σ_xy| l/f on the row nearest the bottom wall ∝ p^" + fm({f.shear_fit.slope, f.shear_fit.slope_error})));
+      "fitted peak |σ_xy|·l/f [1] on the row nearest the bottom wall ∝ p^" + fm({f.shear_fit.slope, f.shear_fit.slope_error})));
   std::optional<bool> low_better;
   if (std::isfinite(f.smooth_misfit(0)) && std::isfinite(f.smooth_misfit(4))) low_better = f.smooth_misfit(0) < f.smooth_misfit(4);
   rows.push_back(analysis::make_yes_no_row("Fig. 5b", "smooth-wall elastic fits best at the lowest p", true, low_better,
@@ -168,7 +168,7 @@ std::vector<PaperRow> paper_rows(const Findings& f) {
 void write_paper_json(const Findings& f) {
   const Plan& plan = *f.plan;
   Json pj;
-  pj["format"] = "granwave-paper/2";
+  pj["format"] = "granwave-paper/3";
   pj["scale"] = plan.scale.name;
   pj["granwave_version"] = GRANWAVE_VERSION;
   pj["git_hash"] = GRANWAVE_GIT_HASH;
@@ -189,8 +189,8 @@ void write_paper_json(const Findings& f) {
     pj["speed_front_m_per_s"].push_back(jm(f.speed[p]));
     pj["width_rough"].push_back(jm(f.width_rough[p]));
     pj["width_smooth"].push_back(jm(f.width_smooth[p]));
-    pj["wall_shear_smooth_per_l"].push_back(jm(f.wall_shear[p]));
-    pj["wall_shear_rough_per_l"].push_back(jm(f.of(static_cast<int>(p), 2, 0.3, "static").wall_shear));
+    pj["wall_shear_smooth"].push_back(jm(f.wall_shear[p]));
+    pj["wall_shear_rough"].push_back(jm(f.of(static_cast<int>(p), 2, 0.3, "static").wall_shear));
     pj["case_transient"].push_back(plan.case_dir(*plan.find(static_cast<int>(p), 1, 0.3, "hybrid")));
     pj["case_rough"].push_back(plan.case_dir(*plan.find(static_cast<int>(p), 2, 0.3, "static")));
     pj["case_smooth"].push_back(plan.case_dir(*plan.find(static_cast<int>(p), 2, 0.0, "static")));
@@ -386,7 +386,7 @@ void ReportMd::fig3() {
        "front, a fast oscillation, a slow relaxation B, the reflected peak A′ and the relaxation B′; A smaller at "
        "larger depth.\n\n";
   fig("fig3_probes_mean.png", "σ_yy l/f at the probes, mean over realisations (band: standard error), with the mean A, B, A′, B′");
-  r << "| depth [l] | A [µs] | B [µs] | A′ [µs] | B′ [µs] | σ_yy l/f at A |\n| --- | --- | --- | --- | --- | --- |\n";
+  r << "| depth [l] | A [µs] | B [µs] | A′ [µs] | B′ [µs] | σ_yy·l/f at A [1] |\n| --- | --- | --- | --- | --- | --- |\n";
   for (std::size_t p = 0; p < main.events.size(); ++p) {
     r << "| " << fmt(main.probe_depth[p]);
     for (int e = 0; e < 4; ++e) r << " | " << fm({main.events[p][e].value * 1e6, main.events[p][e].error * 1e6});
@@ -432,7 +432,7 @@ void ReportMd::fig5() {
     << said({"width_pressure_dependence", "width_pressures"});
   fig("fig5a_profiles.png", "σ_yy l/f at three depths for the five pressures (symbols) and the rough-wall strip solution (lines)");
   fig("fig5_width.png", "W/|y| against p: Fig. 5a (μ = 0.3, rough) and 5b (μ = 0, smooth reference)");
-  r << "| p [N/m] | W/\\|y\\| μ = 0.3 | RMS vs strip_rough | W/\\|y\\| μ = 0 | RMS vs strip_smooth | wall \\|σ_xy\\| l/f, μ = 0 | μ = 0.3 |\n"
+  r << "| p [N/m] | W/\\|y\\| μ = 0.3 | RMS vs strip_rough | W/\\|y\\| μ = 0 | RMS vs strip_smooth | wall \\|σ_xy\\|·l/f [1], μ = 0 | μ = 0.3 |\n"
        "| --- | --- | --- | --- | --- | --- | --- |\n";
   for (std::size_t p = 0; p < kPressures.size(); ++p) {
     const auto& a = f_.of(static_cast<int>(p), 2, 0.3, "static");

@@ -90,7 +90,7 @@ CaseResult case_result(const Plan& plan, const Case& c) {
       r.elastic_width[name] = number(at(ref, {"width_slope_below"}));
       r.elastic_rms[name] = number(at(s, {"estimates", "misfit", name, "yy", "value"}));  // noise removed
     }
-  const Json& ws = at(s, {"estimates", "wall_shear_per_l"});
+  const Json& ws = at(s, {"estimates", "wall_shear"});
   r.wall_shear = {number(at(ws, {"value"})), number(at(ws, {"error"}))};
   // Events per probe over the realisations (their own summary.json).
   if (c.method == "hybrid") {

@@ -53,9 +53,9 @@ struct CaseResult {
   std::map<std::string, double> elastic_width;  // W/|y| of each elastic reference
   std::map<std::string, double> elastic_rms;    // misfit of sigma_yy against each, noise removed (estimates.misfit)
   bool single_peak = false;
-  Measured wall_shear;           // estimates.wall_shear_per_l: fitted peak |sigma_xy| l/f on the row nearest the bottom wall
+  Measured wall_shear;           // estimates.wall_shear: fitted peak |sigma_xy|·l/f [1] on the row nearest the bottom wall
   std::vector<std::vector<Measured>> events;  // [probe][A, B, A', B'] time [s]
-  std::vector<std::vector<Measured>> event_values;  // the same, value per unit force [1/l]
+  std::vector<std::vector<Measured>> event_values;  // the same, value per unit force [1]
   std::vector<double> probe_depth;               // [l]
 };
 CaseResult case_result(const Plan& plan, const Case& c);

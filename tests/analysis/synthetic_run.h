@@ -30,7 +30,7 @@ struct SyntheticRun {
   bool rough = true;                ///< walls of the stored field; friction is 0.3 if rough, else 0
   double load_width = 0.5;          ///< [l]
   double force = 1e-6;              ///< [N] downward
-  double noise = 0.0;               ///< [1/l] standard deviation of the noise on σ·l/f
+  double noise = 0.0;               ///< [1] standard deviation of the noise on σ·l/f
   std::uint64_t noise_seed = 7;
   std::vector<std::pair<double, double>> probes = {{1, -2}, {1, -4}, {1, -6}, {1, -8}};  ///< [l]
   double wave_speed = 300.0;        ///< [m/s]

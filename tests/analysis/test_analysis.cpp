@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <set>
 #include <sstream>
@@ -23,7 +24,9 @@
 #include "analysis/summary.h"
 #include "io/h5.h"
 #include "core/errors.h"
+#include "io/elastic_file.h"
 #include "tests/analysis/synthetic_run.h"
+#include "tests/h5_contents.h"
 
 namespace ga = granwave::analysis;
 namespace gt = granwave::test;
@@ -181,7 +184,7 @@ TEST(AnalyzeStatic, NoisyElasticStripFitsElasticWithOnePeak) {
   const fs::path dir = temp_dir("noisy");
   gt::SyntheticRun spec;
   spec.samples = 64;
-  spec.noise = 5e-4;  // [1/l]; σ_yy·l/f is 0.3 at |y| = 1 and ≈ 0.02 near the walls
+  spec.noise = 5e-4;  // [1]; σ_yy·l/f is 0.3 at |y| = 1 and ≈ 0.02 near the walls
   const ga::ResponseField clean = gt::write_synthetic_run((dir / "run.h5").string(), spec);
   const ga::RunData run = ga::read_run((dir / "run.h5").string());
   const ga::Geometry g = ga::geometry_of(run.info, spec.nu);
@@ -393,7 +396,7 @@ TEST(WriteAnalysis, ThreeFilesWithValidJsonAndDocumentedKeys) {
         "fits.below.best", "fits.below.joint.elastic.reduced_chi2", "fits.below.joint.parabolic.D_l",
         "fits.below.joint.hyperbolic.c", "fits.above.best", "fits.below.per_row.best", "statics.width_l",
         "estimates.width_slope_below.value", "estimates.width_slope_below.error", "estimates.misfit.strip_rough.yy.value",
-        "estimates.wall_shear_per_l.value", "estimates.rows.width_l"})
+        "estimates.wall_shear.value", "estimates.rows.width_l"})
     EXPECT_TRUE(keys.count(key)) << key;
   // Every documented key prefix exists (the docs table names them in backticks).
   const std::string docs = ga::summary_docs();
@@ -421,4 +424,80 @@ TEST(WriteAnalysis, ThreeFilesWithValidJsonAndDocumentedKeys) {
   EXPECT_EQ(h5.read_attr_string("/waves/spectrum/frequency", "unit"), "Hz");
   EXPECT_NEAR(h5.read_scalar("/waves/speed/envelope/speed"), spec.wave_speed, 0.01 * spec.wave_speed);
   EXPECT_EQ(h5.read_strings("/fits/below/best").size(), 19u);
+}
+
+// --- one unit for the response per unit force ---------------------------------------------------
+
+namespace {
+
+/// The `unit` attributes of every dataset of an HDF5 file, by dataset path (trailing NULs of a
+/// fixed-length string dropped).
+std::map<std::string, std::string> unit_attributes(const std::string& path) {
+  std::map<std::string, std::string> out;
+  for (const auto& [key, value] : gt::h5_contents(path, {})) {
+    const std::size_t at = key.rfind("@unit");
+    if (at == std::string::npos || at + 5 != key.size()) continue;
+    out[key.substr(0, at)] = value.substr(0, value.find('\0'));
+  }
+  return out;
+}
+
+/// A dataset that holds σ·l/f (a stress per unit force): sigma_* fields and their errors, the
+/// rows' fitted peaks, the wall shear estimate.
+bool holds_response_per_unit_force(const std::string& name) {
+  const std::string leaf = name.substr(name.rfind('/') + 1);
+  return leaf.rfind("sigma_", 0) == 0 || name.find("/estimates/rows/peak") == 0 ||
+         name.find("/estimates/wall_shear/") == 0;
+}
+
+}  // namespace
+
+// σ·l/f is a 2D stress [N/m] times a length [m] over a force [N]: dimensionless, unit "1" in
+// analysis.h5 and elastic.h5, no "_per_l" (or any other unit suffix) in summary.json, and "[1]"
+// after it in report.md.
+TEST(UnitLanguage, ResponsePerUnitForceIsDimensionlessInEveryFile) {
+  const fs::path dir = temp_dir("units");
+  gt::SyntheticRun spec;
+  spec.noise = 5e-4;
+  gt::write_synthetic_run((dir / "run.h5").string(), spec);
+  const ga::Analysis a = ga::analyze_run(ga::read_run((dir / "run.h5").string()), 0.28, options());
+  ga::write_analysis(a, (dir / "out").string());
+
+  granwave::io::ElasticField e;
+  e.x = {-1.0, 0.0, 1.0};
+  e.depth = {1.0, 2.0};
+  e.sigma_xx = e.sigma_yy = e.sigma_xy = std::vector<double>(6, 0.1);
+  e.problem = "layer";
+  e.walls = "rough";
+  granwave::io::write_elastic((dir / "elastic.h5").string(), e);
+
+  for (const fs::path& file : {dir / "out" / "analysis.h5", dir / "elastic.h5"}) {
+    const auto units = unit_attributes(file.string());
+    int stresses = 0;
+    for (const auto& [name, unit] : units) {
+      EXPECT_NE(unit, "1/l") << file << " " << name;
+      if (!holds_response_per_unit_force(name)) continue;
+      EXPECT_EQ(unit, "1") << file << " " << name << " holds sigma * l / f";
+      ++stresses;
+    }
+    EXPECT_GE(stresses, 3) << file << ": sigma_xx, sigma_yy, sigma_xy at least";
+  }
+  EXPECT_EQ(unit_attributes((dir / "out" / "analysis.h5").string()).at("/estimates/wall_shear/value"), "1");
+
+  std::ifstream in(dir / "out" / "summary.json");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::set<std::string> keys;
+  key_paths(nlohmann::json::parse(text.str()), "", keys);
+  for (const std::string& k : keys) EXPECT_EQ(k.find("per_l"), std::string::npos) << k;
+  for (const char* k : {"statics.peak_sigma_yy", "estimates.rows.peak", "estimates.rows.peak_error",
+                        "estimates.wall_shear.value", "fits.below.joint.parabolic.rms"})
+    EXPECT_TRUE(keys.count(k)) << k;
+  EXPECT_EQ(ga::summary_docs().find("1/l"), std::string::npos);
+
+  std::ifstream rin(dir / "out" / "report.md");
+  std::stringstream report;
+  report << rin.rdbuf();
+  EXPECT_EQ(report.str().find("1/l"), std::string::npos) << "report.md still says 1/l";
+  EXPECT_NE(report.str().find("σ·l/f [1]"), std::string::npos);
 }

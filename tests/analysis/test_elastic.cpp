@@ -564,7 +564,7 @@ TEST(ElasticAnalytic, SymmetryMeasureOfTheKelvinFieldAndItsDocs) {
   EXPECT_NEAR(analysis::symmetry(bxy, axy, Parity::odd), 2.0, 1e-12);
 
   const std::string row =
-      "| `statics.symmetry.{xx,yy,xy}`, `mean_*` | – | ‖σ(x,−\\|y\\|) ± σ(x,\\|y\\|)‖/‖σ(x,−\\|y\\|)‖ (+ for xx, yy; − for xy): 0 = "
+      "| `statics.symmetry.{xx,yy,xy}`, `mean_*` | 1 | ‖σ(x,−\\|y\\|) ± σ(x,\\|y\\|)‖/‖σ(x,−\\|y\\|)‖ (+ for xx, yy; − for xy): 0 = "
       "mirror image |";
   EXPECT_NE(analysis::summary_docs().find(row), std::string::npos) << "report.md: " << row;
   std::ifstream in(std::string(GRANWAVE_SOURCE_DIR) + "/docs/formats.md");

@@ -10,7 +10,7 @@
 namespace granwave::test {
 
 /// Writes `path` with `scene`'s resolved text, seed and event rules, so the offline events can
-/// match the stored ones; noise of `noise` [1/l] on σ·l/f from `noise_seed`.
+/// match the stored ones; noise of `noise` [1] on σ·l/f from `noise_seed`.
 inline void synthetic_run(const std::filesystem::path& path, const Scene& scene, double noise,
                           std::uint64_t noise_seed) {
   SyntheticRun spec;

@@ -23,7 +23,7 @@ struct Row {
 };
 
 // Force balance of the layer (force at depth 0, the one wall at depth H): every row between them
-// carries the whole unit downward force, ∫σ_yy dx = 1 (per unit force, 1/l times l), and no net
+// carries the whole unit downward force, ∫σ_yy dx = 1 (σ·l/f [1] integrated over x in l), and no net
 // shear, ∫σ_xy dx = 0. The grid spans one period (x = −W/2 … W/2, both ends), so the periodic
 // trapezoid rule (the last column dropped) converges exponentially in samples per profile width;
 // with the step 0.5 l a profile at depth d ≥ 2 has ≥ 4 samples across its width ~d: 1e-6 holds
