@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <map>
+#include <utility>
 #include <sstream>
 
 #include "analysis/number_text.h"
@@ -272,12 +273,10 @@ void ensemble_section(std::ostringstream& md, const EnsembleInfo& e) {
 void figures_and_files_section(std::ostringstream& md) {
   // The figures `granwave figures <analysis.h5> --out <this folder>/figures` draws (the README's
   // first command does): a person reads one page. Missing ones show as broken links, no harm.
-  md << "\n## Figures\n\n(drawn by `granwave figures` into `figures/` beside this report)\n\n"
-        "![Fig. 3a: sigma_yy(t) at the probes with A, B, A', B'](figures/fig3a_probes.png)\n\n"
-        "![Fig. 4a: static profiles with the elastic references](figures/fig4a_profiles.png)\n\n"
-        "![Fig. 4b: width W against depth](figures/fig4b_width.png)\n\n"
-        "![Spectra and arrival times](figures/spectra.png)\n\n"
-        "![Force chains of the reference packing](pictures/force_chains.png)\n\n"
+  md << "\n## Figures\n\n(drawn by `granwave figures` into `figures/` beside this report)\n\n";
+  for (const char* stem : {"fig3a_probes", "fig4a_profiles", "fig4b_width", "spectra"})
+    md << "![" << stem << "](figures/" << stem << ".png)\n\n*" << figure_caption(stem) << "*\n\n";
+  md << "![Force chains of the reference packing](pictures/force_chains.png)\n\n"
         "![Contact force changes](pictures/force_changes.png)\n\n"
         "![Static sigma_yy response](pictures/static_sigma_yy.png)\n";
   md << "\n## Files\n\n- `analysis.h5`: /waves (per-probe spectra, arrivals, events), /statics (profiles, widths, peaks, "
@@ -302,6 +301,29 @@ std::string report_markdown(const Analysis& a) {
   if (a.ensemble) ensemble_section(md, *a.ensemble);
   figures_and_files_section(md);
   return md.str();
+}
+
+std::string figure_caption(const std::string& stem) {
+  static const std::pair<const char*, const char*> captions[] = {
+      {"fig3a", "Fig. 3a: σ_yy(t) at the probes after the point force. Upper left, the propagation: the events A "
+                "(first peak), B (relaxed level), A′ (reflected peak) and B′ (relaxed again) marked, the subscript "
+                "naming the probe; lower left, the whole run on a log time axis, relaxing to equilibrium (dotted "
+                "line); right, the static response σ_yy·l/f [1] of the run's analysis (colour range: the 99th "
+                "percentile of its magnitude; grey: the wall rows, not measured), the probe cells as squares and "
+                "the loaded grain as a white dot."},
+      {"fig4a", "Fig. 4a: the static response σ_yy·l/f (left), σ_xx·l/f and σ_xy·l/f (right) [1] at several depths "
+                "below the force (symbols; error bars for an ensemble: the standard error of the mean) and the "
+                "elastic references with the run's walls (lines: layer solid, strip dashed)."},
+      {"fig4b", "Fig. 4b: the width W (FWHM of the width model fitted to σ_yy, to −σ_yy above the force) against "
+                "the distance |y| from the force, with the fitted slopes W = k|y| (dashed; error bars: the estimates' "
+                "standard errors, docs/estimators.md), the elastic references' widths (grey; those with the other "
+                "walls faint) and the paper's slopes (pale bands)."},
+      {"spectra", "Waves at the probes. Top: the amplitude spectra of the probe response (Hann window; dotted: "
+                  "the dominant peaks). Bottom: the arrival times against the distance from the force and the "
+                  "fitted lines, of slope 1/c; the event front's speed is the one to quote."}};
+  for (const auto& [prefix, caption] : captions)
+    if (stem.rfind(prefix, 0) == 0) return caption;
+  return stem;
 }
 
 std::string width_estimate_lines(const StaticEstimates& e) {

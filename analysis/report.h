@@ -12,6 +12,9 @@ namespace granwave::analysis {
 std::string report_markdown(const Analysis& analysis);
 /// Which of the three wave speeds to quote and when they agree (report.md; docs/commands/analyze.md).
 std::string wave_speed_guidance();
+/// The caption of a figure of scripts/figures.py, from the start of its file name (fig3a, fig4a,
+/// fig4b, spectra; the stem itself for another): what the figure draws, which its titles leave out.
+std::string figure_caption(const std::string& stem);
 
 /// The terminal lines of W/|y| (estimate, error, bias, convergence) that `analyze`, `green`,
 /// `paper` and `trade` print, each starting with a 16-column label and ending with a newline.

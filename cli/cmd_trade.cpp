@@ -248,7 +248,8 @@ void sweep_knob(Sweep& sw, const std::string& knob, const std::vector<Setting>& 
   }
 }
 
-void write_markdown(const std::string& path, const std::vector<TradePoint>& pts, const io::TradeProvenance& prov) {
+void write_markdown(const std::string& path, const std::vector<TradePoint>& pts, const io::TradeProvenance& prov,
+                    bool plot) {
   io::TextFile f(path);
   f.printf("# The speed/accuracy trade of scene `%s` (seed %ld%s)\n\n", prov.scene_name.c_str(), prov.seed,
            prov.quick ? ", --quick" : "");
@@ -260,6 +261,10 @@ void write_markdown(const std::string& path, const std::vector<TradePoint>& pts,
            "last row), the RMS over disjoint groups of n, so bias and noise, with the groups' own stated standard "
            "error in brackets. `-`: the quantity does not exist (a static run has no transient; probes elsewhere).\n\n",
            prov.quick ? " (--quick: the transient knobs on hybrid runs)" : "", prov.load_start, prov.load_end);
+  if (plot)
+    f.printf("![trade](trade.png)\n\n*Relative error [1] against the CPU time of a point (all threads), one colour "
+             "per knob, and the Pareto front over all knobs (grey steps), one panel per quantity: W/|y|, the sigma_yy "
+             "profile (relative L2), the A and B times (the larger), the wave speed.*\n\n");
   std::string knob;
   auto e = [](double v) { return std::isfinite(v) ? fmt(v) : std::isinf(v) ? std::string("unstable") : std::string("-"); };
   for (const auto& p : pts) {
@@ -425,7 +430,7 @@ void run_trade(const TradeOptions& o) {
   prov.load_end = load_average();
   const std::string h5 = dir + "/trade.h5", md = dir + "/trade.md";
   io::write_trade(h5, pts, prov);
-  write_markdown(md, pts, prov);
+  write_markdown(md, pts, prov, o.plot);
   if (!o.common.quiet) std::printf("wrote           %s, %s\n", h5.c_str(), md.c_str());
   if (!o.plot) return;
   const std::string script = find_plot_script();

@@ -83,6 +83,7 @@ def draw(inputs, out, skipped):
     for inp in analyses:
         prof = statics_profiles(inp, skipped) or generic_profiles(inp)
         if prof:
+            say(f"Fig. 4a from {prof['source']}")
             save(fig4a(prof), out, f"fig4a_profiles{inp.tag}.png", written)
             profiled = True
             elastic = elastic or bool(prof["elastic"])
@@ -92,6 +93,7 @@ def draw(inputs, out, skipped):
         for inp in runs:
             prof = run_profiles(inp)
             if prof:
+                say(f"Fig. 4a from {prof['source']}")
                 save(fig4a(prof), out, f"fig4a_profiles{inp.tag}.png", written)
                 profiled = True
             else:

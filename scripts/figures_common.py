@@ -19,17 +19,42 @@ except ImportError as e:  # pragma: no cover - depends on the interpreter
     )
     sys.exit(2)  # bad input: the interpreter given cannot draw
 
-DPI = 130
+# Figures are drawn at the size they are printed in a journal, so that the text sizes below are
+# the printed sizes (7 pt the smallest a journal accepts): one column (3.4 in) or the page's two
+# columns (7 in) wide [in].
+ONE_COLUMN = 3.4
+TWO_COLUMN = 7.0
+DPI = 300       # [1/in] of the PNG: print resolution at the printed size
 # Every figure is written in each of these: PNG to look at, PDF and SVG (vector) for a paper.
 FORMATS = ["png", "pdf", "svg"]
-# SVG text stays text (editable in a paper's figure), and PDF embeds TrueType fonts.
-matplotlib.rcParams["svg.fonttype"] = "none"
-matplotlib.rcParams["pdf.fonttype"] = 42
+matplotlib.rcParams.update({
+    # SVG text stays text (editable in a paper's figure), and PDF embeds TrueType fonts.
+    "svg.fonttype": "none", "pdf.fonttype": 42,
+    "font.size": 8, "axes.titlesize": 8, "axes.labelsize": 8, "figure.titlesize": 8,
+    "xtick.labelsize": 7, "ytick.labelsize": 7, "legend.fontsize": 7, "legend.title_fontsize": 7,
+    "legend.frameon": False, "legend.handlelength": 1.6, "legend.borderaxespad": 0.3,
+    "lines.linewidth": 1.0, "lines.markersize": 3.5, "axes.linewidth": 0.6, "grid.linewidth": 0.5,
+    "xtick.major.width": 0.6, "ytick.major.width": 0.6, "xtick.minor.width": 0.4, "ytick.minor.width": 0.4,
+    "axes.titlepad": 3.0, "axes.labelpad": 2.0, "savefig.dpi": DPI,
+})
+
 # Line styles of the elastic references, in the order they are listed (Figs. 4a and 4b).
 LINESTYLES = ["-", "--", "-.", ":"]
 RUN_LAYOUT = 2  # the run.h5 layout version these figures read (io/run_file.h run_file::layout_version)
 
 QUIET = False  # --quiet: say() prints nothing
+
+
+def per_unit_force(component):
+    """The one axis label of the response per unit force σ_<component>·l/f, dimensionless (a 2D
+    stress [N/m] times l [m] over f [N]): per_unit_force("yy") is "σ_yy l/f [1]"."""
+    return rf"$\sigma_{{{component}}}\,l/f$ [1]"
+
+
+def figure(width, height, **kwargs):
+    """A figure of `width` (ONE_COLUMN or TWO_COLUMN) × `height` [in], laid out by matplotlib's
+    constrained layout so that labels, ticks and legends do not overlap."""
+    return plt.figure(figsize=(width, height), layout="constrained", **kwargs)
 
 
 class BadInput(Exception):

@@ -1,8 +1,7 @@
 """Fig. 2: the coordination number Z and the packing fraction phi against the pressure p, from two
 or more packing.h5 files, beside the paper's values."""
 import numpy as np
-import matplotlib.pyplot as plt
-
+from figures_common import TWO_COLUMN, figure
 from paper_values import entry, paper
 
 # The paper's values (scenes/paper/paper_values.json): p [N/m] -> Z, phi; and Z - Z_c ~ p^a.
@@ -30,9 +29,9 @@ def fig2(packings, skipped):
         return None
     rows.sort()
     p, z, phi = (np.array(c) for c in zip(*rows))
-    fig, (az, ap) = plt.subplots(1, 2, figsize=(11, 4.8))
-    az.semilogx(p, z, "o-", label="granwave (all mobile grains, floaters counted)" if counted
-                else "granwave (some files: rattlers excluded)")
+    fig = figure(TWO_COLUMN, 2.6)
+    az, ap = fig.subplots(1, 2)
+    az.semilogx(p, z, "o-", label="granwave" if counted else "granwave (rattlers excluded)")
     az.semilogx(PAPER_P, PAPER_Z, "s", mfc="none", color="0.3", label="paper")
     pp = np.geomspace(min(p.min(), PAPER_P.min()) / 2, max(p.max(), PAPER_P.max()) * 2, 100)
     zc, ex = paper("z_c"), paper("z_exponent")
@@ -40,15 +39,13 @@ def fig2(packings, skipped):
     az.semilogx(pp, zc + a * pp ** ex, ":", color="0.5", label=rf"paper: $Z - {zc:g} \propto p^{{{ex:g}}}$")
     az.axhline(4.0, color="0.8", lw=0.8)
     az.set_xlabel("pressure p [N/m]")
-    az.set_ylabel("coordination number Z [-]")
-    az.legend(fontsize=8)
+    az.set_ylabel("coordination number Z [1]")
+    az.legend()
     az.grid(alpha=0.25, which="both")
     ap.semilogx(p, phi, "o-", label="granwave")
     ap.semilogx(PAPER_P, PAPER_PHI, "s", mfc="none", color="0.3", label="paper")
     ap.set_xlabel("pressure p [N/m]")
-    ap.set_ylabel(r"packing fraction $\phi$ [-]")
-    ap.legend(fontsize=8)
+    ap.set_ylabel(r"packing fraction $\phi$ [1]")
+    ap.legend()
     ap.grid(alpha=0.25, which="both")
-    fig.suptitle(f"coordination and packing fraction against pressure (Fig. 2), {len(rows)} packings")
-    fig.tight_layout()
     return fig

@@ -7,13 +7,13 @@ from matplotlib.patches import Rectangle
 from matplotlib.text import Text
 from matplotlib.transforms import Bbox
 
-from figures_common import column, probe_label, strings, units
+from figures_common import TWO_COLUMN, column, figure, per_unit_force, probe_label, strings, units
 
 EVENT_MARKERS = {"A": "^", "B": "o", "A'": "v", "B'": "s"}
 EVENT_NAMES = {"A": "A: first peak", "B": "B: relaxed level", "A'": "A': reflected peak", "B'": "B': relaxed again"}
 
 
-def place_labels(ax, items, fontsize=9):
+def place_labels(ax, items, fontsize=7):
     """Annotates each (text, x, y) near its point so that no two labels overlap: each label takes the
     first of a ring of offsets around its point (growing outwards) whose box, in display space, meets
     no label placed before and stays inside the axes."""
@@ -31,6 +31,7 @@ def place_labels(ax, items, fontsize=9):
     for label, x, y in sorted(items, key=lambda it: it[1]):
         t = ax.annotate(label, (x, y), xytext=candidates[0], textcoords="offset points", fontsize=fontsize,
                         arrowprops=dict(arrowstyle="-", color="0.55", lw=0.5, shrinkA=1, shrinkB=4))
+        t.set_in_layout(False)  # placed inside the axes once the layout is final
 
         def box_at(offset):
             t.set_position(offset)
@@ -67,12 +68,12 @@ def static_map(ax, analysis, pos, colours):
                    extent=(x[0] - dx / 2, x[-1] + dx / 2, y[0] - 0.5, y[-1] + 0.5))
     for p, (px, py) in enumerate(pos if pos is not None else []):
         ax.add_patch(Rectangle((px - 0.5, py - 0.5), 1, 1, fill=False, ec=colours[p], lw=2))
-    ax.plot([0], [0], marker="o", mfc="white", mec="black", ms=6)
+    ax.plot([0], [0], marker="o", mfc="white", mec="black", ms=4)
     ax.set_xlabel("x [l]")
     ax.set_ylabel("y [l]")
-    ax.set_title(r"static $\sigma_{yy}\,l/f$ (analysis); probes; grey: wall rows", fontsize=9)
-    cb = plt.colorbar(im, ax=ax, fraction=0.046, pad=0.04)
-    cb.set_label(r"$\sigma_{yy}\,l/f$ [-]  (99th percentile of $|\sigma_{yy}|$)", fontsize=8)
+    ax.set_title("static response")
+    cb = ax.figure.colorbar(im, ax=ax, fraction=0.05, pad=0.03)
+    cb.set_label(per_unit_force("yy"))
 
 
 def events_of(f, inp, skipped):
@@ -112,18 +113,18 @@ def fig3a(inp, analysis, skipped):
     t_events = max([e[1] for e in marked], default=0.0)
     t_zoom = min(t[-1], 1.6 * t_events) if t_events > 0 else min(t[-1], t[0] + 0.1 * (t[-1] - t[0]))
 
-    fig = plt.figure(figsize=(13, 7.5))
-    grid = fig.add_gridspec(2, 2, width_ratios=[2.6, 1], height_ratios=[1.6, 1], hspace=0.32, wspace=0.3)
+    fig = figure(TWO_COLUMN, 4.4)
+    grid = fig.add_gridspec(2, 2, width_ratios=[2.2, 1], height_ratios=[1.5, 1])
     ax = fig.add_subplot(grid[0, 0])
     ax_all = fig.add_subplot(grid[1, 0])
     for p in range(nprobe):
         for a in (ax, ax_all):
-            a.plot(t, s[:, p], color=colours[p], lw=1.2, label=probe_label(pos, p))
+            a.plot(t, s[:, p], color=colours[p], lw=0.9, label=probe_label(pos, p))
     labels_at = []
     for kind, te, p, v in marked:
         if not np.isfinite(v):
             v = np.interp(te, t, s[:, p])
-        ax.plot([te], [v], marker=EVENT_MARKERS[kind], ms=8, mfc=colours[p], mec="black", zorder=5, ls="none")
+        ax.plot([te], [v], marker=EVENT_MARKERS[kind], ms=5, mfc=colours[p], mec="black", mew=0.6, zorder=5, ls="none")
         labels_at.append((f"{kind}$_{{{p}}}$" if nprobe > 1 else kind, te, v))
     # The relaxation spans decades after the front: a log time axis shows both (t > 0 only).
     positive = t > 0
@@ -133,8 +134,8 @@ def fig3a(inp, analysis, skipped):
     for kind, te, p, v in events:
         if kind == "equilibrium" and te > 0:
             ax_all.axvline(te, color="0.4", ls=":", lw=1)
-            ax_all.annotate("equilibrium", (te, 1.0), xycoords=("data", "axes fraction"), xytext=(-4, -12),
-                            textcoords="offset points", ha="right", fontsize=8, color="0.3")
+            ax_all.annotate("equilibrium", (te, 1.0), xycoords=("data", "axes fraction"), xytext=(-3, -9),
+                            textcoords="offset points", ha="right", fontsize=7, color="0.3")
     for a in (ax, ax_all):
         a.axhline(0.0, color="0.6", lw=0.6)
         a.set_xlabel("time t [µs]")
@@ -142,27 +143,20 @@ def fig3a(inp, analysis, skipped):
         a.grid(alpha=0.25)
         a.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4))
     ax.set_xlim(t[0], t_zoom)
-    ax.set_title("propagative regime" + (": events A, B, A', B' (subscript: probe)" if marked else ""),
-                 fontsize=10)
-    ax_all.set_title("whole run on a log time axis: relaxation to the static state", fontsize=10)
+    ax.set_title("propagation")
+    ax_all.set_title("relaxation")
     handles, labels = ax.get_legend_handles_labels()
     for kind, m in EVENT_MARKERS.items():
         if any(e[0] == kind for e in marked):
-            handles.append(Line2D([], [], marker=m, ls="none", mfc="white", mec="black", ms=8))
+            handles.append(Line2D([], [], marker=m, ls="none", mfc="white", mec="black", ms=5))
             labels.append(EVENT_NAMES[kind])
     legend_ax = fig.add_subplot(grid[1, 1])
     legend_ax.axis("off")
-    legend_ax.legend(handles, labels, fontsize=8, loc="center")
+    legend_ax.legend(handles, labels, loc="center")
     if has_static_map(analysis) and pos is not None:
         static_map(fig.add_subplot(grid[0, 1]), analysis, pos, colours)
     else:
         skipped.append(f"static inset of Fig. 3a for {inp.path}: no analysis.h5 of this run (with /statics/map) "
                        "among the inputs")
-    fy = f.attrs.get("force_y_N")
-    force = f", f = {abs(float(fy)):.3g} N" if fy is not None else ""
-    where = f"{nprobe} probes"
-    if pos is not None and len(pos) == nprobe and np.all(pos[:, 0] == pos[0, 0]):
-        where = f"x = {pos[0, 0]:g} l and {nprobe} depths"
-    fig.suptitle(r"$\sigma_{yy}(t)$ at " + where + " (Fig. 3a)" + force)
     place_labels(ax, labels_at)  # last: the layout is final
     return fig

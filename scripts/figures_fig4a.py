@@ -8,7 +8,7 @@ import numpy as np
 import matplotlib.pyplot as plt
 from matplotlib.lines import Line2D
 
-from figures_common import LINESTYLES, attr, column, depth_of, units, walk
+from figures_common import LINESTYLES, TWO_COLUMN, attr, column, depth_of, figure, per_unit_force, units, walk
 
 
 def choose_depths(available, preferred):
@@ -31,11 +31,6 @@ def probe_depths(f):
             pos = np.asarray(f[name][...], dtype=float).reshape(-1, 2)
             return [-y for y in pos[:, 1] if y < 0]
     return []
-
-
-def stress_unit(unit):
-    """Axis unit: analysis.h5 stores σ·l/f as '1/l', i.e. σ in units of f/l."""
-    return "f/l" if unit in ("1/l", "f/l") else unit
 
 
 def run_profiles(inp):
@@ -74,7 +69,7 @@ def statics_profiles(inp, skipped):
     rows = [below[i] for i in choose_depths(-y[below], probe_depths(f))]
     rows.sort(key=lambda r: -y[r])
     prof = {"x": x, "depths": -y[rows], "sim": {}, "elastic": {}, "error": {},
-            "unit": units(f, "statics/sigma_yy", "1/l"), "source": f"{inp.path} /statics, /elastic"}
+            "unit": "1", "source": f"{inp.path} /statics, /elastic"}  # /statics holds σ·l/f
     for c in ("xx", "yy", "xy"):
         name = f"statics/sigma_{c}"
         if name in f:
@@ -161,10 +156,10 @@ def generic_profiles(inp):
 def fig4a(prof):
     """The figure of the profiles `prof` (run_profiles, statics_profiles or generic_profiles)."""
     x, depths, sim = prof["x"], prof["depths"], prof["sim"]
-    unit = stress_unit(prof["unit"])
+    unit = prof["unit"]
     colours = plt.cm.plasma(np.linspace(0.0, 0.8, max(len(depths), 2)))
-    fig = plt.figure(figsize=(12, 6.5))
-    grid = fig.add_gridspec(2, 2, width_ratios=[1.6, 1], hspace=0.35, wspace=0.25)
+    fig = figure(TWO_COLUMN, 3.8)
+    grid = fig.add_gridspec(2, 2, width_ratios=[1.5, 1])
     axes = {"yy": fig.add_subplot(grid[:, 0]), "xx": fig.add_subplot(grid[0, 1]), "xy": fig.add_subplot(grid[1, 1])}
     refs = list(prof["elastic"])
     for comp, ax in axes.items():
@@ -172,35 +167,28 @@ def fig4a(prof):
         ax.grid(alpha=0.25)
         ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4))
         ax.set_xlabel("x [l]")
-        ax.set_ylabel(rf"$\sigma_{{{comp}}}$ [{unit}]")
+        ax.set_ylabel(per_unit_force(comp) if unit == "1" else rf"$\sigma_{{{comp}}}$ [{unit}]")
         if comp not in sim:
             ax.text(0.5, 0.5, f"no sigma_{comp}", transform=ax.transAxes, ha="center")
             continue
         for k, d in enumerate(depths):
             err = prof["error"].get(comp)
             if err is not None:
-                ax.errorbar(x, sim[comp][k], yerr=err[k], fmt="o", ms=4, color=colours[k], lw=0.8, capsize=2,
+                ax.errorbar(x, sim[comp][k], yerr=err[k], fmt="o", ms=2.5, color=colours[k], lw=0.6, capsize=1.5,
                             label=f"depth {d:g} l")
             else:
-                ax.plot(x, sim[comp][k], "o-" if not refs else "o", ms=4, lw=0.6, color=colours[k],
+                ax.plot(x, sim[comp][k], "o-" if not refs else "o", ms=2.5, lw=0.6, color=colours[k],
                         label=f"depth {d:g} l")
             for r, ref in enumerate(refs):
                 if comp in prof["elastic"][ref]:
                     xe, ve = prof["elastic"][ref][comp]
-                    ax.plot(xe, ve[k], LINESTYLES[r % len(LINESTYLES)], lw=1.5, color=colours[k])
-    axes["yy"].set_title(r"vertical stress $\sigma_{yy}$ (main plot of Fig. 4a)", fontsize=10)
-    axes["xx"].set_title(r"$\sigma_{xx}$", fontsize=10)
-    axes["xy"].set_title(r"$\sigma_{xy}$", fontsize=10)
+                    ax.plot(xe, ve[k], LINESTYLES[r % len(LINESTYLES)], lw=1.0, color=colours[k])
     handles, labels = axes["yy"].get_legend_handles_labels()
     if refs:
         handles.append(Line2D([], [], marker="o", ls="none", color="0.3"))
-        labels.append("simulation (symbols)")
+        labels.append("simulation")
         for r, ref in enumerate(refs):
             handles.append(Line2D([], [], ls=LINESTYLES[r % len(LINESTYLES)], color="0.3"))
-            labels.append(f"elasticity: {ref.replace('_', ', ')} walls")
-    axes["yy"].legend(handles, labels, fontsize=8)
-    fig.suptitle("static stress response at several depths below the force (Fig. 4a)" +
-                 ("" if refs else ", no elastic curves in the inputs") +
-                 ("; error bars: standard error of the ensemble mean" if prof["error"] else ""))
-    fig.text(0.01, 0.005, f"from {prof['source']}", fontsize=7, color="0.4")
+            labels.append(f"elastic, {ref.replace('_', ' ')}")
+    axes["yy"].legend(handles, labels, loc="upper right")
     return fig

@@ -6,7 +6,7 @@ import h5py
 import numpy as np
 import matplotlib.pyplot as plt
 
-from figures_common import LINESTYLES, attr, column, depth_of, scalar, walk
+from figures_common import LINESTYLES, ONE_COLUMN, attr, column, depth_of, figure, scalar, walk
 from paper_values import entry
 
 # The paper's reference lines sit under the data and fits, drawn light, so they never hide them.
@@ -23,10 +23,10 @@ def statics_widths(inp):
     y, w, e = column(f, "estimates/rows/y"), column(f, "estimates/rows/width"), column(f, "estimates/rows/width_error")
     if len(y) != len(w):
         return None
-    series = [{"label": "simulation, below the force", "depth": -y[y < 0], "w": w[y < 0], "kind": "sim",
+    series = [{"label": "below the force", "depth": -y[y < 0], "w": w[y < 0], "kind": "sim",
                "slope": scalar(f, "estimates/width_slope_below/value"),
                "slope_error": scalar(f, "estimates/width_slope_below/error"), "w_error": e[y < 0]},
-              {"label": r"simulation, above the force ($-\sigma_{yy}$)", "depth": y[y > 0], "w": w[y > 0],
+              {"label": "above", "depth": y[y > 0], "w": w[y > 0],
                "kind": "above", "slope": scalar(f, "estimates/width_slope_above/value"),
                "slope_error": scalar(f, "estimates/width_slope_above/error"), "w_error": e[y > 0]}]
     walls = attr(f["geometry"], "walls") if "geometry" in f else ""
@@ -37,7 +37,7 @@ def statics_widths(inp):
             ey, ew = column(g, "y"), column(g, "width")
             if len(ey) != len(ew):
                 continue
-            series.append({"label": f"elasticity: {ref.replace('_', ', ')} walls", "depth": -ey[ey < 0],
+            series.append({"label": f"elastic, {ref.replace('_', ' ')}", "depth": -ey[ey < 0],
                            "w": ew[ey < 0], "kind": "elastic", "slope": scalar(g, "width_slope_below"),
                            "slope_error": None, "faint": bool(walls) and not ref.endswith(walls)})
     return series
@@ -64,8 +64,8 @@ def generic_widths(inp):
 
 def fig4b(series):
     """The figure of the width series (statics_widths or generic_widths), else None (no positive depth)."""
-    fig, ax = plt.subplots(figsize=(7.5, 5.8))
-    errors_shown = False
+    fig = figure(ONE_COLUMN, 3.0)
+    ax = fig.add_subplot()
     dmax = 0.0
     r = 0
     for s in series:
@@ -79,22 +79,21 @@ def fig4b(series):
             slope = float(np.sum(d * w) / np.sum(d * d))
         fit = ""
         if slope is not None:
-            fit = f": W = {slope:.2f}" + (f" ± {s['slope_error']:.2f}" if s.get("slope_error") else "") + " y"
+            fit = f": {slope:.2f}" + (f" ± {s['slope_error']:.2f}" if s.get("slope_error") else "") + " |y|"
         if s["kind"] == "elastic":
             # As in Fig. 4a: layer solid, strip dashed; references with the other walls faint.
             style = "--" if "strip" in s["label"] else LINESTYLES[r % len(LINESTYLES)] if "layer" not in s["label"] else "-"
-            ax.plot(d, w, style, lw=1.6 if not s.get("faint") else 0.9, alpha=1.0 if not s.get("faint") else 0.45,
+            ax.plot(d, w, style, lw=1.1 if not s.get("faint") else 0.7, alpha=1.0 if not s.get("faint") else 0.45,
                     color="0.25" if not s.get("faint") else "0.6", label=s["label"] + fit)
             r += 1
         else:
-            line, = ax.plot(d, w, "o" if s["kind"] == "sim" else "s", ms=7 if s["kind"] == "sim" else 5,
+            line, = ax.plot(d, w, "o" if s["kind"] == "sim" else "s", ms=4 if s["kind"] == "sim" else 3,
                             mfc=None if s["kind"] == "sim" else "none", label=s["label"] + fit, zorder=3)
             if s.get("w_error") is not None:
-                ax.errorbar(d, w, yerr=np.asarray(s["w_error"])[good], fmt="none", ecolor=line.get_color(), lw=0.9,
-                            capsize=2.5, zorder=3)
-                errors_shown = True
+                ax.errorbar(d, w, yerr=np.asarray(s["w_error"])[good], fmt="none", ecolor=line.get_color(), lw=0.7,
+                            capsize=1.5, zorder=3)
             if slope is not None:
-                ax.plot([0, d.max()], [0, slope * d.max()], "--", lw=1.4, color=line.get_color(), zorder=4)
+                ax.plot([0, d.max()], [0, slope * d.max()], "--", lw=1.0, color=line.get_color(), zorder=4)
     if dmax <= 0:
         plt.close(fig)
         return None
@@ -102,18 +101,14 @@ def fig4b(series):
     # even where they coincide with them.
     yy = np.array([0, dmax])
     w_sim, w_el = entry("width_simulation")["text"], entry("width_elastic")["text"]
-    ax.plot(yy, float(w_sim) * yy, "-", color="tab:orange", lw=5, alpha=0.25, solid_capstyle="butt", zorder=PAPER_ZORDER,
-            label=f"paper: W = {w_sim} y (simulation)")
-    ax.plot(yy, float(w_el) * yy, "-", color="0.5", lw=5, alpha=0.25, solid_capstyle="butt", zorder=PAPER_ZORDER,
-            label=f"paper: W = {w_el} y (elastic, half-plane)")
-    ax.set_xlabel("depth y [l] (distance from the force)")
-    ax.set_ylabel(r"width W (FWHM of the peak fitted to $\sigma_{yy}$) [l]")
+    ax.plot(yy, float(w_sim) * yy, "-", color="tab:orange", lw=4, alpha=0.25, solid_capstyle="butt", zorder=PAPER_ZORDER,
+            label=f"paper: W = {w_sim} |y|")
+    ax.plot(yy, float(w_el) * yy, "-", color="0.5", lw=4, alpha=0.25, solid_capstyle="butt", zorder=PAPER_ZORDER,
+            label=f"paper, elastic: {w_el} |y|")
+    ax.set_xlabel("distance from the force |y| [l]")
+    ax.set_ylabel("width W [l]")
     ax.set_xlim(0, None)
     ax.set_ylim(0, None)
     ax.grid(alpha=0.25)
-    ax.legend(fontsize=7.5)
-    ax.set_title("width of the stress profile against depth (Fig. 4b)" +
-                 ("\nerror bars: the estimates' standard errors (docs/estimators.md)" if errors_shown else ""),
-                 fontsize=11)
-    fig.tight_layout()
+    ax.legend(loc="upper left")
     return fig

@@ -3,7 +3,7 @@ arrival times against distance with the fitted speeds (the headline: the event f
 import numpy as np
 import matplotlib.pyplot as plt
 
-from figures_common import attr, column, probe_label, scalar, walk
+from figures_common import ONE_COLUMN, attr, column, figure, probe_label, scalar, walk
 
 ARRIVALS = (("arrival_envelope", "envelope", "envelope"), ("arrival_correlation", "cross-correlation", "correlation"),
             ("arrival_front", "event front", "front"))  # dataset, label, /waves/speed/<name>
@@ -33,6 +33,13 @@ def analysis_spectra(inp):
     return found
 
 
+def short_label(pos, p):
+    """The probe's depth, with its x where the probes do not share one."""
+    if pos is None or p >= len(pos):
+        return probe_label(pos, p)
+    return f"depth {-pos[p][1]:g} l" if np.all(pos[:, 0] == pos[0, 0]) else probe_label(pos, p)
+
+
 def has_waves(inp):
     return "waves/distance" in inp.f
 
@@ -43,26 +50,25 @@ def fig_waves(spectra, inp):
     arrivals = [a for a in ARRIVALS if f"waves/{a[0]}" in f]
     has_arrivals = has_waves(inp) and arrivals
     panels = len(spectra) + (1 if has_arrivals else 0)
-    fig, axes = plt.subplots(panels, 1, figsize=(8.5, 3.9 * panels), squeeze=False)
+    fig = figure(ONE_COLUMN, 2.4 * panels)
+    axes = fig.subplots(panels, 1, squeeze=False)
     pos = np.asarray(f["waves/probe_position"][...], dtype=float).reshape(-1, 2) if "waves/probe_position" in f else None
     dominant = np.asarray(f["waves/dominant_frequency"][...], dtype=float) if "waves/dominant_frequency" in f else None
     for ax, sp in zip(axes[: len(spectra), 0], spectra):
         colours = plt.cm.viridis(np.linspace(0, 0.85, max(sp["amplitude"].shape[0], 2)))
         positive = sp["frequency"] > 0
         for p, row in enumerate(sp["amplitude"]):
-            ax.loglog(sp["frequency"][positive] * 1e-3, np.abs(row[positive]), color=colours[p], lw=1,
-                      label=probe_label(pos, p))
+            ax.loglog(sp["frequency"][positive] * 1e-3, np.abs(row[positive]), color=colours[p], lw=0.8,
+                      label=short_label(pos, p))
             if dominant is not None and p < len(dominant):
                 for fd in np.atleast_1d(dominant[p]):
                     if np.isfinite(fd) and fd > 0:
                         ax.axvline(fd * 1e-3, color=colours[p], lw=0.6, ls=":")
         ax.set_xlabel("frequency [kHz]")
         ax.set_ylabel(f"{sp['name']} [{sp['unit']}]")
-        note = f", {sp['window']} window" if sp["window"] else ""
-        ax.set_title(f"amplitude spectra of the probe response (/{sp['group'].lstrip('/')}{note}; dotted: dominant peaks)",
-                     fontsize=9)
+        ax.set_title("spectra")
         ax.grid(alpha=0.25, which="both")
-        ax.legend(fontsize=8)
+        ax.legend(loc="upper left")  # low frequencies: below the spectra's peaks
     if has_arrivals:
         ax = axes[-1, 0]
         dist = column(f, "waves/distance") * 1e3
@@ -72,8 +78,8 @@ def fig_waves(spectra, inp):
             speed = scalar(f, f"waves/speed/{speed_name}/speed")
             err = scalar(f, f"waves/speed/{speed_name}/speed_error")
             delay = scalar(f, f"waves/speed/{speed_name}/delay")
-            text_speed = f": c = {speed:.0f}" + (f" ± {err:.0f}" if err else "") + " m/s" if speed else ""
-            line, = ax.plot(dist[: len(t)][good], t[good], "o", label=label + text_speed)
+            text_speed = f": {speed:.0f}" + (f" ± {err:.0f}" if err else "") + " m/s" if speed else ""
+            line, = ax.plot(dist[: len(t)][good], t[good], "o", ms=3, label=label + text_speed)
             if speed and delay is not None:
                 dd = np.array([0, dist.max()])
                 ax.plot(dd, (delay + dd * 1e-3 / speed) * 1e6, "--", lw=0.9, color=line.get_color())
@@ -81,14 +87,6 @@ def fig_waves(spectra, inp):
         ax.set_ylabel("arrival time [µs]")
         ax.set_xlim(0, None)
         ax.grid(alpha=0.25)
-        ax.legend(fontsize=8)
-        ax.set_title("arrival of the front at the probes; slope = 1/c", fontsize=9)
-    headline = ""
-    c = scalar(f, "waves/speed/front/speed")
-    if c:
-        e = scalar(f, "waves/speed/front/speed_error")
-        headline = f"wave speed c = {c:.0f}" + (f" ± {e:.0f}" if e else "") + " m/s (event front, the one to quote)"
-    fig.suptitle("waves at the probes: spectra and arrival times" + ("\n" + headline if headline else ""),
-                 fontweight="normal")
-    fig.tight_layout()
+        ax.legend()
+        ax.set_title("arrivals")
     return fig

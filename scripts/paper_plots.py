@@ -26,9 +26,9 @@ except ImportError as e:  # pragma: no cover - depends on the interpreter
                      "use Debian's /usr/bin/python3 with python3-numpy, python3-h5py, python3-matplotlib\n")
     sys.exit(2)
 
+from figures_common import ONE_COLUMN, TWO_COLUMN, figure, per_unit_force  # noqa: E402  (sizes, fonts)
 from paper_values import entry, paper  # noqa: E402  (scenes/paper/paper_values.json)
 
-DPI = 130
 QUIET = False
 PAPER_STYLE = dict(color="0.55", ls="--", lw=1, zorder=1)  # the paper's values, light, under the data
 
@@ -48,8 +48,7 @@ def err(m):
 
 def save(fig, out, name):
     path = os.path.join(out, name)
-    fig.tight_layout()
-    fig.savefig(path, dpi=DPI)
+    fig.savefig(path)  # at figures_common's DPI
     plt.close(fig)
     say(f"wrote {path}")
 
@@ -57,22 +56,22 @@ def save(fig, out, name):
 def fig2(d, out):
     p = np.array(d["pressures_N_per_m"])
     cells = d["cells"]
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.6))
+    fig = figure(TWO_COLUMN, 2.6)
+    a1, a2 = fig.subplots(1, 2)
     # φ with its error as compared: the seeds' standard error and the preparation protocol's spread.
     a1.errorbar(p, [val(c["phi"]) for c in cells], [err(c.get("phi_compared", c["phi"])) for c in cells], fmt="o",
-                label="granwave (± s.e. ⊕ protocol)")
+                label="granwave")
     keys = ("2e1", "2e2", "2e3")
     pp_paper = [entry("phi_" + k)["pressure_N_per_m"] for k in keys]
-    a1.plot(pp_paper, [paper("phi_" + k) for k in keys], "s", mfc="none", color="0.4", label="paper (text)")
-    a1.set(xscale="log", xlabel="p [N/m]", ylabel="φ", title="packing fraction")
-    a1.legend(fontsize=8)
+    a1.plot(pp_paper, [paper("phi_" + k) for k in keys], "s", mfc="none", color="0.4", label="paper")
+    a1.set(xscale="log", xlabel="p [N/m]", ylabel="packing fraction φ [1]")
+    a1.legend()
     # The paper's Z counts its floaters: Z over all mobile grains is the one compared.
     a2.errorbar(p, [val(c["z_all"]) for c in cells], [err(c["z_all"]) for c in cells], fmt="o",
-                label="Z, all mobile grains (as the paper's)")
-    nmin = d.get("backbone_min_contacts", 3)
+                label="Z, all mobile grains")
     a2.errorbar(p, [val(c["z_backbone"]) for c in cells], [err(c["z_backbone"]) for c in cells], fmt="^", mfc="none",
-                label=f"Z, backbone (< {nmin} contacts removed)")
-    a2.plot(pp_paper, [paper("z_" + k) for k in keys], "s", mfc="none", color="0.4", label="paper (text)")
+                label="Z, backbone")
+    a2.plot(pp_paper, [paper("z_" + k) for k in keys], "s", mfc="none", color="0.4", label="paper")
     zc, ex = paper("z_c"), paper("z_exponent")
     pp = np.logspace(np.log10(p[0]), np.log10(p[-1]), 100)
     fz = d.get("fit_z_all", {})
@@ -88,8 +87,8 @@ def fig2(d, out):
         # The paper's exponent through our point at its main pressure, for the shape.
         a2.plot(pp, zc + (z3 - zc) * (pp / p[2]) ** ex, **PAPER_STYLE, label=f"paper: a = {ex:g}, Z_c = {zc:g}")
     a2.axhline(4.0, color="0.8", lw=0.8, zorder=0)
-    a2.set(xscale="log", xlabel="p [N/m]", ylabel="Z", title="coordination (Fig. 2)")
-    a2.legend(fontsize=7)
+    a2.set(xscale="log", xlabel="p [N/m]", ylabel="coordination Z [1]")
+    a2.legend()
     save(fig, out, "fig2_phi_z.png")
 
 
@@ -115,7 +114,8 @@ def fig3_mean(d, out):
     tmax = min(t[-1] for t, _ in series)
     grid = np.linspace(0.0, tmax, 1500)
     P = series[0][1].shape[1]
-    fig, ax = plt.subplots(figsize=(7, 4))
+    fig = figure(ONE_COLUMN, 2.8)
+    ax = fig.add_subplot()
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     markers = {0: "^", 1: "o", 2: "v", 3: "s"}
     for p in range(P):
@@ -135,8 +135,8 @@ def fig3_mean(d, out):
                         mfc="none", capsize=2)
     ax.plot([], [], "k^", mfc="none", label="A"), ax.plot([], [], "ko", mfc="none", label="B")
     ax.plot([], [], "kv", mfc="none", label="A′"), ax.plot([], [], "ks", mfc="none", label="B′")
-    ax.set(xlabel="t [µs]", ylabel="σ_yy l / f", title=f"Fig. 3a: 2·10³ N/m, mean of {len(series)} realisations, x = 1 l")
-    ax.legend(fontsize=7, ncol=2)
+    ax.set(xlabel="t [µs]", ylabel=per_unit_force("yy"))
+    ax.legend(ncol=2)
     save(fig, out, "fig3_probes_mean.png")
 
 
@@ -144,21 +144,22 @@ def fig3_speed(d, out):
     p = np.array(d["pressures_N_per_m"])
     c = np.array([val(m) for m in d["speed_front_m_per_s"]])
     e = np.array([err(m) for m in d["speed_front_m_per_s"]])
-    fig, ax = plt.subplots(figsize=(5, 3.6))
+    fig = figure(ONE_COLUMN, 2.6)
+    ax = fig.add_subplot()
     fs = d.get("fit_speed", {})
     used = np.isin(p, fs.get("pressures_N_per_m", p))
-    ax.errorbar(p[used], c[used], e[used], fmt="o", label="front speed (Hertz holds: fitted)")
+    ax.errorbar(p[used], c[used], e[used], fmt="o", label="front speed")
     if (~used).any():
-        ax.errorbar(p[~used], c[~used], e[~used], fmt="x", color="0.5", label="past Hertz (w/R > 0.05): not fitted")
+        ax.errorbar(p[~used], c[~used], e[~used], fmt="x", color="0.5", label="not fitted")
     pp = np.logspace(np.log10(p[0]), np.log10(p[-1]), 50)
     b_ref = fs.get("reference_b")
     if np.isfinite(c[2]) and b_ref is not None:
         ax.plot(pp, c[2] * (pp / p[2]) ** b_ref, **PAPER_STYLE,
-                label=f"effective medium (3D, beyond the paper): p^{b_ref:.3f}")
+                label=f"effective medium: p^{b_ref:.3f}")
     if fs.get("b") is not None:
         ax.plot(pp, np.exp(fs["ln_A"]) * pp ** fs["b"], "-", lw=1, label=f"fit: p^{fs['b']:.3f}")
-    ax.set(xscale="log", yscale="log", xlabel="p [N/m]", ylabel="c [m/s]", title="wave speed (beyond the paper)")
-    ax.legend(fontsize=8)
+    ax.set(xscale="log", yscale="log", xlabel="p [N/m]", ylabel="wave speed c [m/s]")
+    ax.legend()
     save(fig, out, "fig3_speed.png")
 
 
@@ -166,11 +167,12 @@ def rows_near(y, depths):
     return [int(np.argmin(np.abs(y - t))) for t in depths]
 
 
-def fig5_profiles(d, out, key, ref, name, title):
+def fig5_profiles(d, out, key, ref, name):
     p = d["pressures_N_per_m"]
     L = 2 * d["cell_l"]
     depths = [-L / 8, -L / 4, -3 * L / 8]
-    fig, axes = plt.subplots(1, 3, figsize=(11, 3.5), sharey=False)
+    fig = figure(TWO_COLUMN, 2.4)
+    axes = fig.subplots(1, 3)
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for i, case in enumerate(d[key]):
         h5 = os.path.join(case, "analysis.h5")
@@ -182,45 +184,47 @@ def fig5_profiles(d, out, key, ref, name, title):
             rx = h[f"elastic/{ref}/sigma_yy"][...] if f"elastic/{ref}" in h else None
             ry = h[f"elastic/{ref}/y"][...] if f"elastic/{ref}" in h else None
         for ax, r in zip(axes, rows_near(y, depths)):
-            ax.errorbar(x, yy[r], ye[r], fmt="o", ms=2.5, color=colours[i], lw=0.6, label=f"{p[i]:g} N/m")
+            ax.errorbar(x, yy[r], ye[r], fmt="o", ms=2, color=colours[i], lw=0.5, label=f"{p[i]:g} N/m")
             if rx is not None:
                 j = int(np.argmin(np.abs(ry - y[r])))
                 ax.plot(x, rx[j], "-", color=colours[i], lw=0.8)
             ax.set_title(f"y = {y[r]:.1f} l")
     for ax in axes:
-        ax.set(xlabel="x [l]", ylabel="σ_yy l / f", xlim=(-L / 2, L / 2))
-    axes[0].legend(fontsize=7)
-    fig.suptitle(f"{title} (lines: {ref} elastic)", fontsize=10)
+        ax.set(xlabel="x [l]", xlim=(-L / 2, L / 2))
+    axes[0].set_ylabel(per_unit_force("yy"))
+    axes[0].legend()
     save(fig, out, name)
 
 
 def fig5_width(d, out):
     p = np.array(d["pressures_N_per_m"])
-    fig, ax = plt.subplots(figsize=(5, 3.6))
-    for key, lab, m in (("width_rough", "μ = 0.3, rough (5a)", "o"), ("width_smooth", "μ = 0 (5b)", "s")):
+    fig = figure(ONE_COLUMN, 2.6)
+    ax = fig.add_subplot()
+    for key, lab, m in (("width_rough", "μ = 0.3, rough", "o"), ("width_smooth", "μ = 0", "s")):
         ax.errorbar(p, [val(w) for w in d[key]], [err(w) for w in d[key]], fmt=m, mfc="none", label=lab)
     w5, w4 = entry("width_pressures")["text"], entry("width_simulation")["text"]
-    ax.axhline(float(w5), **PAPER_STYLE, label=f"paper 5a: W = {w5} y")
-    ax.axhline(float(w4), color="0.75", ls=":", lw=1, zorder=1, label=f"paper 4b: W = {w4} y")
-    ax.set(xscale="log", xlabel="p [N/m]", ylabel="W / |y|", title=f"width slope, L = {2 * d['cell_l']:.0f} l")
-    ax.legend(fontsize=7)
+    ax.axhline(float(w5), **PAPER_STYLE, label=f"paper 5a: W = {w5} |y|")
+    ax.axhline(float(w4), color="0.75", ls=":", lw=1, zorder=1, label=f"paper 4b: W = {w4} |y|")
+    ax.set(xscale="log", xlabel="p [N/m]", ylabel="width slope W/|y| [1]")
+    ax.legend()
     save(fig, out, "fig5_width.png")
 
 
 def fig5b_shear(d, out):
     p = np.array(d["pressures_N_per_m"])
-    fig, ax = plt.subplots(figsize=(5, 3.6))
+    fig = figure(ONE_COLUMN, 2.6)
+    ax = fig.add_subplot()
     for key, lab, m in (("wall_shear_smooth", "μ = 0", "s"), ("wall_shear_rough", "μ = 0.3", "o")):
         ax.errorbar(p, [val(w) for w in d[key]], [err(w) for w in d[key]], fmt=m, mfc="none", label=lab)
-    ax.set(xscale="log", yscale="log", xlabel="p [N/m]", ylabel="fitted peak |σ_xy| l / f at the bottom wall",
-           title="shear stress at the wall")
-    ax.legend(fontsize=8)
+    ax.set(xscale="log", yscale="log", xlabel="p [N/m]", ylabel=r"wall shear $|\sigma_{xy}|\,l/f$ [1]")
+    ax.legend()
     save(fig, out, "fig5b_wall_shear.png")
 
 
 def size_profiles(d, out):
     depth = -d["cell_l"] / 4
-    fig, axes = plt.subplots(1, 3, figsize=(11, 3.5))
+    fig = figure(TWO_COLUMN, 2.4)
+    axes = fig.subplots(1, 3)
     for case, L in zip(d["case_size"], d["size_l"]):
         h5 = os.path.join(case, "analysis.h5")
         if not os.path.exists(h5):
@@ -231,11 +235,11 @@ def size_profiles(d, out):
             for ax, comp in zip(axes, ("sigma_xx", "sigma_yy", "sigma_xy")):
                 s = h[f"statics/{comp}"][r]
                 e = h[f"statics/{comp}_error"][r] if f"statics/{comp}_error" in h else np.zeros_like(s)
-                ax.errorbar(x, s, e, fmt="o-", ms=2, lw=0.6, label=f"L = {L:.0f} l")
-                ax.set(title=f"{comp}, y = {y[r]:.1f} l", xlabel="x [l]", ylabel=f"{comp} l / f")
+                ax.errorbar(x, s, e, fmt="o-", ms=2, lw=0.5, label=f"L = {L:.0f} l")
+                ax.set(title=f"y = {y[r]:.1f} l", xlabel="x [l]", ylabel=per_unit_force(comp[-2:]))
     for ax in axes:
         ax.set_xlim(-d["cell_l"] / 2, d["cell_l"] / 2)
-    axes[0].legend(fontsize=8)
+    axes[0].legend()
     save(fig, out, "size_profiles.png")
 
 
@@ -257,8 +261,8 @@ def main(argv):
     os.makedirs(out, exist_ok=True)
     for draw in (fig2, fig3_mean, fig3_speed, fig5_width, fig5b_shear, size_profiles):
         draw(d, out)
-    fig5_profiles(d, out, "case_rough", "strip_rough", "fig5a_profiles.png", "Fig. 5a: μ = 0.3, rough walls")
-    fig5_profiles(d, out, "case_smooth", "strip_smooth", "fig5b_profiles.png", "Fig. 5b: μ = 0, smooth-wall reference")
+    fig5_profiles(d, out, "case_rough", "strip_rough", "fig5a_profiles.png")
+    fig5_profiles(d, out, "case_smooth", "strip_smooth", "fig5b_profiles.png")
     return 0
 
 

@@ -18,6 +18,7 @@
 #include "analysis/number_text.h"
 #include "analysis/paper_report.h"
 #include "analysis/paper_values.h"
+#include "analysis/report.h"
 #include "granwave_version.h"
 #include "io/text_file.h"
 #include "sim/prepare.h"
@@ -231,17 +232,6 @@ std::vector<std::string> pngs(const std::string& folder, const std::string& base
   return out;
 }
 
-/// What a figure of figures.py shows, from the start of its file name.
-std::string figure_caption(const std::string& stem) {
-  for (const auto& [prefix, caption] : std::vector<std::pair<std::string, std::string>>{
-           {"fig3a", "Fig. 3a: σ_yy at the probes with A, B, A′, B′"},
-           {"fig4a", "Fig. 4a: static σ_xx, σ_yy, σ_xy profiles and the elastic references"},
-           {"fig4b", "Fig. 4b: the width W against depth with the fitted slopes"},
-           {"spectra", "spectra of the probes and arrival time against distance"}})
-    if (stem.rfind(prefix, 0) == 0) return caption;
-  return stem;
-}
-
 std::string image(const std::string& rel, const std::string& caption) {
   return "![" + caption + "](" + rel + ")\n\n*" + caption + "*\n\n";
 }
@@ -361,7 +351,7 @@ void ReportMd::fig2() {
   const auto& cells = f_.cells;
   r << "## Fig. 2: packing fraction and coordination against pressure\n\n"
     << said({"z_exponent", "z_c", "z_2e3", "phi_2e3", "z_2e1"});
-  fig("fig2_phi_z.png", "φ and Z (over all mobile grains, and the backbone) against p, mean ± standard error over seeds, with the fits");
+  fig("fig2_phi_z.png", "φ and Z against p, mean over seeds with error bars: φ's standard error ⊕ the preparation protocol's spread; Z over all mobile grains (as the paper's, floaters counted) and over the backbone (grains with fewer than " + std::to_string(kBackboneMinContacts) + " contacts removed), with the fits of Z − Z_c ∝ p^a and the paper's values (squares, dotted)");
   r << "Z is counted three ways: over **all mobile grains** (floaters counted: the paper's Z, whose Z_c lies below "
        "4 because of its floaters; the rows above), over the **backbone** (rattlers, grains with fewer than "
     << kBackboneMinContacts << " = d + 1 force-bearing contacts, removed repeatedly: a frictionless disc needs three "
@@ -385,7 +375,7 @@ void ReportMd::fig3() {
   r << "\n## Fig. 3: the transient at 2·10³ N/m\n\n*Paper:* σ_yy(x = 1, y, t) below the force: a first maximum A at the "
        "front, a fast oscillation, a slow relaxation B, the reflected peak A′ and the relaxation B′; A smaller at "
        "larger depth.\n\n";
-  fig("fig3_probes_mean.png", "σ_yy l/f at the probes, mean over realisations (band: standard error), with the mean A, B, A′, B′");
+  fig("fig3_probes_mean.png", "σ_yy·l/f [1] at the probes (x = 1 l), 2·10³ N/m, mean over realisations (band: standard error), with the mean times of A, B, A′, B′ (error bar: their standard error)");
   r << "| depth [l] | A [µs] | B [µs] | A′ [µs] | B′ [µs] | σ_yy·l/f at A [1] |\n| --- | --- | --- | --- | --- | --- |\n";
   for (std::size_t p = 0; p < main.events.size(); ++p) {
     r << "| " << fmt(main.probe_depth[p]);
@@ -395,7 +385,7 @@ void ReportMd::fig3() {
   r << "\n*One realisation* (`granwave figures` on realisation 0: its probes with the events, its spectra, its "
        "static profiles and widths):\n\n";
   for (const auto& png : pngs(figs_ + "/realisation_0", plan_.dir))
-    r << image(png, figure_caption(fs::path(png).stem().string()) + ", realisation 0 (seed " + std::to_string(plan_.seed) + ")");
+    r << image(png, analysis::figure_caption(fs::path(png).stem().string()) + " Realisation 0 (seed " + std::to_string(plan_.seed) + ").");
 }
 
 void ReportMd::fig4() {
@@ -422,16 +412,16 @@ void ReportMd::fig4() {
   r << "\nFollows: the " << at(main.summary, {"elastic", "follows"}).dump() << " reference; best joint fit below the "
     << "force: " << at(main.summary, {"fits", "below", "best"}).dump() << ".\n\n";
   for (const auto& png : pngs(figs_ + "/fig4_mean", plan_.dir))
-    r << image(png, figure_caption(fs::path(png).stem().string()) + ", mean of " +
-                        std::to_string(main_case().realizations) + " realisations");
+    r << image(png, analysis::figure_caption(fs::path(png).stem().string()) + " Mean of " +
+                        std::to_string(main_case().realizations) + " realisations.");
 }
 
 void ReportMd::fig5() {
   auto& r = r_;
   r << "## Fig. 5a: frictional grains, rough walls, L = " << L(2) << "\n\n"
     << said({"width_pressure_dependence", "width_pressures"});
-  fig("fig5a_profiles.png", "σ_yy l/f at three depths for the five pressures (symbols) and the rough-wall strip solution (lines)");
-  fig("fig5_width.png", "W/|y| against p: Fig. 5a (μ = 0.3, rough) and 5b (μ = 0, smooth reference)");
+  fig("fig5a_profiles.png", "σ_yy·l/f [1] at three depths (panels) for the five pressures (symbols, error bars: standard error of the ensemble mean) and the rough-wall strip solution (lines)");
+  fig("fig5_width.png", "W/|y| against p: Fig. 5a (μ = 0.3, rough walls) and 5b (μ = 0, smooth reference), with the paper's slopes of Figs. 5a (dashed) and 4b (dotted)");
   r << "| p [N/m] | W/\\|y\\| μ = 0.3 | RMS vs strip_rough | W/\\|y\\| μ = 0 | RMS vs strip_smooth | wall \\|σ_xy\\|·l/f [1], μ = 0 | μ = 0.3 |\n"
        "| --- | --- | --- | --- | --- | --- | --- |\n";
   for (std::size_t p = 0; p < kPressures.size(); ++p) {
@@ -449,8 +439,8 @@ void ReportMd::fig5() {
   r << "## Fig. 5b: frictionless grains, smooth-wall reference, L = " << L(2) << "\n\n*Paper:* "
     << pt("realizations_smooth") << " realisations; a small pressure dependence, better agreement with the smooth-wall "
        "solution at the lowest pressure; a shear stress at the walls of frozen grains that grows with pressure.\n\n";
-  fig("fig5b_profiles.png", "σ_yy l/f at three depths for the five pressures, μ = 0, and the smooth-wall strip solution");
-  fig("fig5b_wall_shear.png", "fitted peak |σ_xy| l/f on the row nearest the bottom wall against p");
+  fig("fig5b_profiles.png", "σ_yy·l/f [1] at three depths (panels) for the five pressures, μ = 0, and the smooth-wall strip solution (lines)");
+  fig("fig5b_wall_shear.png", "fitted peak |σ_xy|·l/f [1] on the row nearest the bottom wall against p");
 }
 
 void ReportMd::size() {
@@ -466,7 +456,7 @@ void ReportMd::size() {
   for (const auto& [comp, d] : f_.size_difference)
     r << "| " << comp << " | " << fmt(d.first, 3) << " | " << fmt(d.second, 3) << " |\n";
   r << "\n";
-  fig("size_profiles.png", "σ_xx, σ_yy, σ_xy l/f at one depth for L₁, L₂, L₃");
+  fig("size_profiles.png", "σ_xx·l/f, σ_yy·l/f, σ_xy·l/f [1] at one depth for L₁, L₂, L₃");
 }
 
 void ReportMd::differences() {
@@ -545,7 +535,7 @@ void ReportMd::beyond() {
     << "): b = " << fm({fit_c.slope, fit_c.slope_error}) << " over " << f_.hertz_pressures.size() << " pressures, "
     << analysis::gap_words({fit_c.slope, fit_c.slope_error}, f_.speed_reference) << " from " << fmt(f_.speed_reference.value, 3)
     << ".\n\n";
-  fig("fig3_speed.png", "front wave speed against p, mean ± standard error, the fit over the pressures where Hertz holds, and p^{1/6} through 2·10³ N/m");
+  fig("fig3_speed.png", "front wave speed against p, mean ± standard error, the fit over the pressures where Hertz holds (crosses: past Hertz, w/R > 0.05, not fitted), and the 3D effective-medium p^{1/6} through 2·10³ N/m (dashed)");
   r << "| p [N/m] | c [m/s] | realisations | w/R of ⟨f⟩ | in the fit |\n| --- | --- | --- | --- | --- |\n";
   for (std::size_t p = 0; p < kPressures.size(); ++p)
     r << "| " << fmt(kPressures[p]) << " | " << fm(f_.speed[p]) << " | "

@@ -418,6 +418,13 @@ TEST(WriteAnalysis, ThreeFilesWithValidJsonAndDocumentedKeys) {
   EXPECT_NE(report.str().find("## summary.json"), std::string::npos);
   EXPECT_NE(report.str().find(ga::wave_speed_guidance()), std::string::npos);  // which speed to quote
   EXPECT_NE(report.str().find("m/s"), std::string::npos);
+  // Each figure's link carries its caption below it: what the figure shows is said here, not in
+  // its titles (scripts/figures*.py draw a few words per panel).
+  for (const std::string stem : {"fig3a_probes", "fig4a_profiles", "fig4b_width", "spectra"}) {
+    const std::string caption = ga::figure_caption(stem);
+    EXPECT_GT(caption.size(), 80u) << stem << ": no caption";
+    EXPECT_NE(report.str().find("](figures/" + stem + ".png)\n\n*" + caption + "*"), std::string::npos) << stem;
+  }
 
   const auto h5 = granwave::h5::File::open((dir / "out" / "analysis.h5").string());
   EXPECT_EQ(h5.read_attr_string("/statics/fwhm", "unit"), "l");

@@ -3,6 +3,7 @@
 
 Each check builds a small figure with the figure modules' own functions (scripts/figures_*.py) and
 asserts a property of what matplotlib laid out; exits 1 naming the first failed check."""
+import json
 import os
 import shutil
 import sys
@@ -11,10 +12,14 @@ import tempfile
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
+import figures  # noqa: E402
+import figures_common  # noqa: E402
 import figures_fig3a  # noqa: E402
 import figures_fig4b  # noqa: E402
 import h5py  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
+import paper_plots  # noqa: E402
+import trade_plot  # noqa: E402
 from matplotlib.text import Text  # noqa: E402
 
 
@@ -87,8 +92,229 @@ def inset_is_per_unit_force_with_the_wall_rows_masked():
     shutil.rmtree(folder)
 
 
+# --- every figure at a journal's size (figures.py, paper_plots.py, trade_plot.py) -----------------
+
+# A journal's page: one column 3.4 in or two 7 in wide [in], no text under 7 pt at print size.
+COLUMN_WIDTHS = (3.4, 7.0)
+MIN_FONT = 7.0  # [pt]
+MAX_TITLE_WORDS = 4  # a panel's name; what it shows is the caption's (report.md), not the title's
+
+
+def journal_rules(fig, name):
+    """The figure is one column (3.4 in) or two (7 in) wide, its text is >= 7 pt at that size, its
+    titles are a few words, its axis labels end with their unit in brackets (σ·l/f as "[1]"), and
+    no two of its texts (labels, tick labels, titles, legends, annotations) overlap or leave the
+    figure."""
+    width, height = fig.get_size_inches()
+    assert min(abs(width - w) for w in COLUMN_WIDTHS) < 0.01, \
+        f"{name}: {width:.2f} in wide, not one column or two {COLUMN_WIDTHS} in"
+    assert height <= 9.0, f"{name}: {height:.2f} in high: more than a page"
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    for t in fig.findobj(Text):
+        if t.get_visible() and t.get_text().strip():
+            assert t.get_fontsize() >= MIN_FONT - 1e-9, f"{name}: {t.get_text()!r} is {t.get_fontsize():.1f} pt, under {MIN_FONT} pt"
+    titles = [fig._suptitle.get_text()] if fig._suptitle is not None else []
+    titles += [ax.get_title(loc) for ax in fig.axes for loc in ("left", "center", "right")]
+    for title in titles:
+        assert len(title.split()) <= MAX_TITLE_WORDS, f"{name}: title {title!r} is a caption, not a title"
+    boxes = []  # (what, box) of every text drawn
+    for ax in fig.axes:
+        for label in (ax.xaxis.label, ax.yaxis.label):
+            text = label.get_text().strip()
+            if not text:
+                continue
+            assert text.endswith("]"), f"{name}: axis label {text!r} has no [unit]"
+            for wrong in ("[-]", "1/l", "f/l]", "[f]"):
+                assert wrong not in text, f"{name}: axis label {text!r} spells a unit {wrong!r}"
+            if "l/f" in text:
+                assert text.endswith(r"\,l/f$ [1]"), f"{name}: {text!r} is not spelled as σ·l/f [1]"
+            boxes.append((text, label.get_window_extent(renderer)))
+        texts = [ax.title, ax._left_title, ax._right_title, ax.xaxis.get_offset_text(), ax.yaxis.get_offset_text()]
+        # The tick labels drawn: those of the ticks inside the view (matplotlib keeps the others).
+        texts += [label for axis in (ax.xaxis, ax.yaxis) for tick in axis._update_ticks()
+                  for label in (tick.label1, tick.label2)] + ax.texts
+        for t in texts:
+            if t.get_visible() and t.get_text().strip():
+                boxes.append((t.get_text(), Text.get_window_extent(t, renderer)))
+        legend = ax.get_legend()
+        if legend is not None:
+            boxes.append(("legend", legend.get_window_extent(renderer)))
+    frame = fig.bbox
+    for what, box in boxes:
+        assert box.x0 >= frame.x0 - 1 and box.x1 <= frame.x1 + 1 and box.y0 >= frame.y0 - 1 and box.y1 <= frame.y1 + 1, \
+            f"{name}: {what!r} leaves the figure"
+    shrunk = [(what, box.expanded(1.0, 1.0).padded(-1.0)) for what, box in boxes]  # touching is not overlapping
+    for i in range(len(shrunk)):
+        for j in range(i + 1, len(shrunk)):
+            assert not shrunk[i][1].overlaps(shrunk[j][1]), f"{name}: {shrunk[i][0]!r} and {shrunk[j][0]!r} overlap"
+
+
+def write_run(path):
+    """A run.h5 as figures.py reads it: four probes below the force, their σ_yy(t) and events."""
+    t = np.linspace(0.0, 2e-4, 2000)
+    depth = np.array([2.0, 4.0, 6.0, 8.0])
+    arrive = depth * 0.7e-6
+    s = np.array([4e-5 * (1 - np.exp(-np.clip(t - a, 0, None) / 3e-6)) * (1 + 0.3 * np.cos(t / 2e-6))
+                  for a in arrive]).T
+    with h5py.File(path, "w") as f:
+        f.attrs["layout_version"] = figures_common.RUN_LAYOUT
+        f.attrs["scene_name"] = "checks"
+        f["probes/time"] = t
+        f["probes/sigma_yy"] = s
+        f["probes/position"] = np.stack([np.ones(4), -depth], axis=1)
+        kinds, times, probes = [], [], []
+        for p, a in enumerate(arrive):
+            for k, (kind, dt) in enumerate((("A", 2e-6), ("B", 6e-6), ("A'", 12e-6), ("B'", 18e-6))):
+                kinds.append(kind), times.append(a + dt + 0.2e-6 * k), probes.append(p)
+        kinds.append("equilibrium"), times.append(1.5e-4), probes.append(-1)
+        f["events/kind"] = np.array(kinds, dtype="S")
+        f["events/time"] = np.array(times)
+        f["events/probe"] = np.array(probes, dtype=float)
+        f["events/value"] = np.full(len(kinds), np.nan)
+
+
+def write_analysis(path, run_path):
+    """An analysis.h5 with every group the figures draw: statics (with errors and the map), elastic
+    references, the estimates of W, spectra and arrivals."""
+    x = np.arange(-10.0, 11.0)
+    y = np.array([-9.0, -8, -6, -4, -2, -1, 1, 2, 4, 6, 8])
+    def peak(yy, amplitude=1.0):
+        w = 0.7 * np.abs(yy)[:, None] + 0.5
+        return amplitude * np.exp(-x[None, :] ** 2 / (2 * w ** 2)) / (np.sqrt(2 * np.pi) * w)
+    yy = peak(y) * np.where(y > 0, -1, 1)[:, None]
+    with h5py.File(path, "w") as f:
+        f.attrs["granwave_version"] = "checks"
+        f.attrs["scene_name"] = "checks"
+        f.attrs["kind"] = "ensemble"
+        f.attrs["source"] = run_path
+        f.create_group("geometry").attrs["walls"] = "rough"
+        f["statics/x"], f["statics/y"] = x, y
+        for c, v in (("xx", 0.3 * yy), ("yy", yy), ("xy", 0.2 * yy * np.sign(x)[None, :])):
+            f[f"statics/sigma_{c}"] = v
+            f[f"statics/sigma_{c}_error"] = 0.005 + 0 * v
+        my = np.arange(-10.0, 11.0)
+        m = peak(my) * np.where(my > 0, -1, 1)[:, None]
+        m[0] = m[-1] = np.nan
+        f["statics/map/y"], f["statics/map/sigma_yy"] = my, m
+        for ref in ("layer_rough", "strip_rough", "strip_smooth"):
+            f[f"elastic/{ref}/y"] = y
+            for c in ("xx", "yy", "xy"):
+                f[f"elastic/{ref}/sigma_{c}"] = 1.1 * yy
+            f[f"elastic/{ref}/width"] = 1.3 * np.abs(y)
+            f[f"elastic/{ref}/width_slope_below"] = 1.3
+        f["estimates/rows/y"] = y
+        f["estimates/rows/width"] = 1.2 * np.abs(y)
+        f["estimates/rows/width_error"] = 0.05 * np.abs(y)
+        for side in ("below", "above"):
+            f[f"estimates/width_slope_{side}/value"] = np.array([1.2])
+            f[f"estimates/width_slope_{side}/error"] = np.array([0.03])
+        freq = np.linspace(0, 4e6, 400)
+        f["waves/spectrum/frequency"] = freq
+        f["waves/spectrum/amplitude"] = np.array([1e-7 / (1 + (freq / 1e5) ** 2) * (1 + k) for k in range(4)])
+        f["waves/spectrum/amplitude"].attrs["unit"] = "N/m"
+        f["waves/dominant_frequency"] = np.array([[7e4, 2e5]] * 4)
+        f["waves/probe_position"] = np.stack([np.ones(4), -np.array([2.0, 4, 6, 8])], axis=1)
+        f["waves/distance"] = np.array([1.1, 2.1, 3.0, 4.0]) * 1e-3
+        for k, name in (("arrival_envelope", "envelope"), ("arrival_correlation", "correlation"), ("arrival_front", "front")):
+            f[f"waves/{k}"] = np.array([1.1, 2.1, 3.0, 4.0]) * 1e-3 / 1450.0
+            f[f"waves/speed/{name}/speed"] = np.array([1450.0])
+            f[f"waves/speed/{name}/speed_error"] = np.array([40.0])
+            f[f"waves/speed/{name}/delay"] = np.array([0.0])
+
+
+def write_packing(path, p, z, phi):
+    with h5py.File(path, "w") as f:
+        f["grains/x"] = np.zeros(3)
+        f["stats/pressure"], f["stats/z"], f["stats/z_all"], f["stats/phi"] = p, z, z - 0.1, phi
+
+
+def every_figure_at_journal_size():
+    folder = tempfile.mkdtemp(prefix="granwave_figures_journal_")
+    run, analysis = os.path.join(folder, "run.h5"), os.path.join(folder, "analysis.h5")
+    write_run(run)
+    write_analysis(analysis, run)
+    packings = []
+    for k, (p, z, phi) in enumerate(((20.0, 4.05, 0.842), (200.0, 4.3, 0.85), (2000.0, 4.8, 0.87))):
+        packings.append(os.path.join(folder, f"packing_{k}.h5"))
+        write_packing(packings[-1], p, z, phi)
+    drawn = []
+    figures_common.QUIET = True
+    saved = figures.save
+    figures.save = lambda fig, out, name, written: drawn.append((name, fig)) or written.append(name)
+    try:
+        inputs = [figures.Input(p) for p in [analysis, run] + packings]
+        figures.assign_tags(inputs)
+        figures.draw(inputs, folder, [])
+    finally:
+        figures.save = saved
+    names = sorted(n for n, _ in drawn)
+    assert names == ["fig2_coordination.png", "fig3a_probes.png", "fig4a_profiles.png", "fig4b_width.png",
+                     "spectra.png"], f"figures.py drew {names}"
+    for name, fig in drawn:
+        journal_rules(fig, name)
+        plt.close(fig)
+
+    # paper_plots.py: a paper.json of five pressures whose cases are the analysis above.
+    case = os.path.join(folder, "case")
+    os.makedirs(os.path.join(case, "realization_0"))
+    shutil.copy(analysis, os.path.join(case, "analysis.h5"))
+    shutil.copy(run, os.path.join(case, "realization_0", "run.h5"))
+    with open(os.path.join(case, "realization_0", "summary.json"), "w") as f:
+        json.dump({"geometry": {"cell_m": 5e-4, "force_N": 3e-7},
+                   "waves": {"probes": [{"events": [{"offline_time_s": 2e-6 * (k + 1)} for k in range(4)]}
+                                        for _ in range(4)]}}, f)
+    m = lambda v: {"value": v, "error": 0.05 * abs(v)}  # noqa: E731
+    pressures = [20.0, 200.0, 2000.0, 20000.0, 200000.0]
+    d = {"pressures_N_per_m": pressures, "cell_l": 20.0, "size_l": [20.0, 40.0],
+         "cells": [{"phi": m(0.84 + 0.01 * k), "z_all": m(4.1 + 0.3 * k), "z_backbone": m(4.2 + 0.3 * k)} for k in range(5)],
+         "fit_z_all": {"zc": 4.0, "ln_A": -2.0, "a": 0.5, "a_error": 0.05},
+         "fit_z_all_free": {"zc": 3.9, "ln_A": -2.0, "a": 0.45},
+         "case_transient": [case] * 5, "case_rough": [case] * 5, "case_smooth": [case] * 5, "case_size": [case] * 2,
+         "speed_front_m_per_s": [m(400.0 * (p / 20) ** 0.2) for p in pressures],
+         "fit_speed": {"pressures_N_per_m": pressures[:3], "reference_b": 1 / 6, "b": 0.2, "ln_A": 5.4},
+         "width_rough": [m(1.2)] * 5, "width_smooth": [m(1.1)] * 5,
+         "wall_shear_smooth": [m(0.01 * (k + 1)) for k in range(5)], "wall_shear_rough": [m(0.02 * (k + 1)) for k in range(5)]}
+    paper_drawn = []
+    saved = paper_plots.save
+    paper_plots.save = lambda fig, out, name: paper_drawn.append((name, fig))
+    try:
+        paper_plots.QUIET = True
+        for draw in (paper_plots.fig2, paper_plots.fig3_mean, paper_plots.fig3_speed, paper_plots.fig5_width,
+                     paper_plots.fig5b_shear, paper_plots.size_profiles):
+            draw(d, folder)
+        paper_plots.fig5_profiles(d, folder, "case_rough", "strip_rough", "fig5a_profiles.png")
+    finally:
+        paper_plots.save = saved
+    assert len(paper_drawn) == 7, f"paper_plots.py drew {[n for n, _ in paper_drawn]}"
+    for name, fig in paper_drawn:
+        journal_rules(fig, name)
+        plt.close(fig)
+
+    # trade_plot.py: a trade.h5 of two knobs.
+    trade = os.path.join(folder, "trade.h5")
+    with h5py.File(trade, "w") as f:
+        for knob in ("dt_safety", "cell"):
+            g = f.create_group(knob)
+            g["cpu_s"] = np.array([1.0, 3.0, 10.0])
+            for key in ("error_W", "error_profile", "error_a_time", "error_b_time", "error_speed"):
+                g[key] = np.array([0.1, 0.03, 1e-3])
+            g["value"] = np.array([b"a", b"b", b"c"])
+    saved = plt.Figure.savefig
+    trade_drawn = []
+    plt.Figure.savefig = lambda fig, *args, **kwargs: trade_drawn.append(fig)
+    try:
+        trade_plot.main(trade, os.path.join(folder, "trade.png"))
+    finally:
+        plt.Figure.savefig = saved
+    assert len(trade_drawn) == 1
+    journal_rules(trade_drawn[0], "trade.png")
+    plt.close(trade_drawn[0])
+    shutil.rmtree(folder)
+
+
 CHECKS = [labels_do_not_overlap, paper_line_under_the_fit,
-          inset_is_per_unit_force_with_the_wall_rows_masked]
+          inset_is_per_unit_force_with_the_wall_rows_masked, every_figure_at_journal_size]
 
 if __name__ == "__main__":
     for check in CHECKS:
