@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "io/granwave_file.h"
 #include "io/packing_io.h"
@@ -38,7 +39,9 @@ ExportSource read_packing_source(const std::string& path) {
 }
 
 ExportSource read_run_source(const std::string& path, const Material& material, const RunSpec& run) {
-  const RunFile f(path);  // InputError: not a run of this layout
+  // Shared with the frame reader, which reads the grain snapshots while the export writes them.
+  const auto file = std::make_shared<const RunFile>(path);  // InputError: not a run of this layout
+  const RunFile& f = *file;
   ExportSource s;
   s.path = path;
   s.material = material;
@@ -68,6 +71,9 @@ ExportSource read_run_source(const std::string& path, const Material& material, 
   rs.spec = run;
   if (f.has_events())
     for (const RunEvent& e : f.events()) rs.steps = std::max(rs.steps, e.step);
+  rs.frames.time = f.grain_snapshot_times();
+  rs.frames.step = f.grain_snapshot_steps();
+  rs.frames.read = [file](std::size_t k) { return file->grain_snapshot(k); };
   s.run = std::move(rs);
   return s;
 }

@@ -1,10 +1,14 @@
 #pragma once
 /// What `granwave export` reads from a packing.h5 or a run.h5: the grains, the box, the contacts
-/// of the reference state and, for a run, the final response and what a LAMMPS rerun needs.
+/// of the reference state and, for a run, the final response, the grain snapshots and what a
+/// LAMMPS rerun needs.
+#include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "io/run_file.h"
 #include "sim/box.h"
 #include "sim/contact_law.h"
 #include "sim/grains.h"
@@ -12,7 +16,20 @@
 
 namespace granwave::io {
 
-/// The final state of a run (run.h5 /static) and its run parameters (root attributes, scene).
+/// The grain snapshots of a run (run.h5 /grain_snapshots), read one frame at a time so that an
+/// export holds one frame (O(N)) however many the run recorded.
+struct GrainFrames {
+  std::vector<double> time;        ///< [s] of each frame
+  std::vector<std::int64_t> step;  ///< the run's step of each frame
+  std::function<GrainState(std::size_t)> read;  ///< frame k: position, u, velocity, force change
+  std::size_t size() const { return time.size(); }
+};
+
+/// Called by a writer of frames after each frame: (frames written, frames in all).
+using FrameProgress = std::function<void(std::size_t done, std::size_t total)>;
+
+/// The final state of a run (run.h5 /static), its grain snapshots and its run parameters (root
+/// attributes, scene).
 struct RunState {
   std::vector<double> ux, uy;    ///< final displacement per grain [m]
   std::vector<double> dfn, dft;  ///< final change of normal / tangential force per contact [N]
@@ -21,6 +38,7 @@ struct RunState {
   double timestep = 0.0;         ///< [s]
   long steps = 0;                ///< steps the run took (its last event) [-]
   RunSpec spec;                  ///< friction, damping γ and γ_r [1/s], ... (the run's scene)
+  GrainFrames frames;            ///< empty unless the run recorded grain snapshots
 };
 
 struct ExportSource {

@@ -544,6 +544,13 @@ void RunFile::read_snapshot(std::size_t k, const std::string& component, std::ve
   file_.read_row("/snapshots/" + component, k, out);
 }
 
+std::vector<std::int64_t> RunFile::grain_snapshot_steps() const {
+  if (grain_times_.empty()) return {};
+  std::vector<std::int64_t> steps = file_.read_int64s("/grain_snapshots/step");
+  steps.resize(grain_times_.size());
+  return steps;
+}
+
 GrainState RunFile::grain_snapshot(std::size_t k) const {
   if (k >= grain_times_.size())
     throw InputError(path() + ": grain snapshot " + str(k) + " requested but there are " + str(grain_times_.size()));

@@ -228,6 +228,8 @@ class RunFile {
   void read_snapshot(std::size_t k, const std::string& component, std::vector<double>& out) const;
 
   const std::vector<double>& grain_snapshot_times() const { return grain_times_; }
+  /// The run's step of each grain snapshot (/grain_snapshots/step), as many as the times.
+  std::vector<std::int64_t> grain_snapshot_steps() const;
   GrainState grain_snapshot(std::size_t k) const;
 
   bool has_static() const;
