@@ -1,4 +1,5 @@
 // granwave export: a packing.h5 or run.h5 in the formats of LAMMPS, OVITO and ParaView (io/).
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -14,6 +15,7 @@
 #include "io/text_file.h"
 #include "io/xdmf.h"
 #include "core/errors.h"
+#include "core/progress.h"
 
 namespace granwave::cli {
 
@@ -91,10 +93,21 @@ void run_export(const ExportOptions& o) {
       const Scene scene = parse_scene(io::RunFile(o.input).attributes().scene_text, o.input + " (attribute scene)");
       src = io::read_run_source(o.input, scene.material, scene.run);
     }
+    // Frames of many grain snapshots can take a while: a bar once the export has taken 1 s.
+    Progress bar("export", !o.quiet);
+    const auto start = std::chrono::steady_clock::now();
+    bool shown = false;
+    const io::FrameProgress progress = [&](std::size_t done, std::size_t total) {
+      if (!shown && std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < 1.0) return;
+      shown = true;
+      bar.update(static_cast<double>(done) / static_cast<double>(total),
+                 std::to_string(done) + "/" + std::to_string(total) + " frames");
+    };
     if (o.format == "lammps-data") io::write_lammps_data(out, src);
-    if (o.format == "lammps-dump") io::write_lammps_dump(out, src);
-    if (o.format == "lammps-local") io::write_lammps_local(out, src);
-    if (o.format == "xyz") io::write_xyz(out, src);
+    if (o.format == "lammps-dump") io::write_lammps_dump(out, src, progress);
+    if (o.format == "lammps-local") io::write_lammps_local(out, src, progress);
+    if (o.format == "xyz") io::write_xyz(out, src, progress);
+    if (shown) bar.finish();
     if (o.format == "csv") io::write_csv(out, src);
     if (o.format == "lammps-input") {
       // The input reads a data file of the same grains beside it: in.NAME.lmp reads NAME.data.

@@ -256,20 +256,32 @@ std::size_t LammpsDump::column(const std::string& name) const {
   throw InputError(path + ": the dump has no column " + name);
 }
 
-LammpsDump read_lammps_dump(const std::string& path) {
+LammpsDump read_lammps_dump(const std::string& path, long frame) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open");
   LammpsDump d;
   std::string line;
-  bool rows_follow = false;  // after ITEM: ATOMS / ENTRIES, until the next ITEM
+  std::size_t frames = 0;
+  double time = std::nan("");  // ITEM: TIME comes before the TIMESTEP of its frame
+  bool rows_follow = false;    // after ITEM: ATOMS / ENTRIES of the frame kept, until the next ITEM
+  bool keep = false;           // the frame being read is the one asked for (or, for the last, the newest)
   while (std::getline(in, line)) {
     if (line.rfind("ITEM:", 0) == 0) {
       rows_follow = false;
       if (line.rfind("ITEM: TIMESTEP", 0) == 0) {
-        d = LammpsDump{};
+        keep = frame < 0 || static_cast<long>(frames) == frame;
+        ++frames;
         if (!std::getline(in, line)) break;
-        d.timestep = std::stol(line);
-      } else if (line.rfind("ITEM: ATOMS", 0) == 0 || line.rfind("ITEM: ENTRIES", 0) == 0) {
+        if (keep) {
+          d = LammpsDump{};
+          d.timestep = std::stol(line);
+          d.time = time;
+        }
+        time = std::nan("");
+      } else if (line.rfind("ITEM: TIME", 0) == 0) {
+        if (!std::getline(in, line)) break;
+        time = std::stod(line);
+      } else if (keep && (line.rfind("ITEM: ATOMS", 0) == 0 || line.rfind("ITEM: ENTRIES", 0) == 0)) {
         std::istringstream hs(line.substr(line.find(' ', 6) + 1));
         for (std::string c; hs >> c;) d.columns.push_back(c);
         rows_follow = true;
@@ -285,35 +297,83 @@ LammpsDump read_lammps_dump(const std::string& path) {
                        std::to_string(d.columns.size()) + " columns: '" + line + "'");
     d.rows.push_back(std::move(row));
   }
-  if (d.timestep < 0) throw InputError(path + ": no snapshot (ITEM: TIMESTEP)");
+  if (frames == 0) throw InputError(path + ": no snapshot (ITEM: TIMESTEP)");
+  if (frame >= static_cast<long>(frames))
+    throw InputError(path + ": snapshot " + std::to_string(frame) + " asked for, the dump holds " + std::to_string(frames));
+  d.frames = frames;
   d.path = path;
   return d;
 }
 
-void write_lammps_dump(const std::string& path, const ExportSource& s) {
+namespace {
+
+/// The run's grain snapshots, or null for a packing or a run without them (then one frame).
+const GrainFrames* frames_of(const ExportSource& s) {
+  return s.run && s.run->frames.size() > 0 ? &s.run->frames : nullptr;
+}
+
+/// The head of frame k: its time [s] as `dump_modify time yes` writes it (before the step, OVITO's
+/// Time attribute), the run's step, the count of `rows` ("ATOMS" or "ENTRIES") and the box.
+void frame_head(TextFile& f, const ExportSource& s, const GrainFrames& fr, std::size_t k, const char* rows,
+                std::size_t n) {
+  f.printf("ITEM: TIME\n%.17g\nITEM: TIMESTEP\n%lld\nITEM: NUMBER OF %s\n%zu\n", fr.time[k],
+           static_cast<long long>(fr.step[k]), rows, n);
+  box_bounds(f, s);
+}
+
+}  // namespace
+
+void write_lammps_dump(const std::string& path, const ExportSource& s, const FrameProgress& progress) {
   const Grains& g = s.grains;
   const double split = lammps_radius_split(g);
   TextFile f(path);
-  f.printf("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n%zu\n", g.size());
-  box_bounds(f, s);
-  f.printf("ITEM: ATOMS id type x y z radius mass%s\n", s.run ? " ux uy" : "");
-  for (std::size_t a = 0; a < g.size(); ++a) {
-    f.printf("%zu %d %.17g %.17g 0 %.17g %.17g", a + 1, lammps_type(g, a, split), g.x[a], g.y[a], g.radius[a], g.mass[a]);
-    if (s.run) f.printf(" %.17g %.17g", s.run->ux[a], s.run->uy[a]);
-    f.printf("\n");
+  const GrainFrames* fr = frames_of(s);
+  if (!fr) {
+    f.printf("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n%zu\n", g.size());
+    box_bounds(f, s);
+    f.printf("ITEM: ATOMS id type x y z radius mass%s\n", s.run ? " ux uy" : "");
+    for (std::size_t a = 0; a < g.size(); ++a) {
+      f.printf("%zu %d %.17g %.17g 0 %.17g %.17g", a + 1, lammps_type(g, a, split), g.x[a], g.y[a], g.radius[a], g.mass[a]);
+      if (s.run) f.printf(" %.17g %.17g", s.run->ux[a], s.run->uy[a]);
+      f.printf("\n");
+    }
+    f.commit();
+    return;
+  }
+  for (std::size_t k = 0; k < fr->size(); ++k) {
+    const GrainState st = fr->read(k);
+    frame_head(f, s, *fr, k, "ATOMS", g.size());
+    f.printf("ITEM: ATOMS id type x y z radius mass ux uy vx vy vz dfx dfy\n");
+    for (std::size_t a = 0; a < g.size(); ++a)
+      f.printf("%zu %d %.17g %.17g 0 %.17g %.17g %.17g %.17g %.17g %.17g 0 %.17g %.17g\n", a + 1,
+               lammps_type(g, a, split), st.position[2 * a], st.position[2 * a + 1], g.radius[a], g.mass[a],
+               st.displacement[2 * a], st.displacement[2 * a + 1], st.velocity[2 * a], st.velocity[2 * a + 1],
+               st.force_change[2 * a], st.force_change[2 * a + 1]);
+    if (progress) progress(k + 1, fr->size());
   }
   f.commit();
 }
 
-void write_lammps_local(const std::string& path, const ExportSource& s) {
+void write_lammps_local(const std::string& path, const ExportSource& s, const FrameProgress& progress) {
   TextFile f(path);
-  f.printf("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ENTRIES\n%zu\n", s.ci.size());
-  box_bounds(f, s);
-  f.printf("ITEM: ENTRIES index atom1 atom2 fn%s\n", s.run ? " dfn dft" : "");
-  for (std::size_t c = 0; c < s.ci.size(); ++c) {
-    f.printf("%zu %d %d %.17g", c + 1, s.ci[c] + 1, s.cj[c] + 1, s.fn[c]);
-    if (s.run) f.printf(" %.17g %.17g", s.run->dfn[c], s.run->dft[c]);
-    f.printf("\n");
+  const GrainFrames* fr = frames_of(s);
+  // run.h5 holds the contact forces of the reference and their final change only: every frame
+  // lists the reference contacts, so that the bonds follow the grains, with those values.
+  const std::size_t frames = fr ? fr->size() : 1;
+  for (std::size_t k = 0; k < frames; ++k) {
+    if (fr) {
+      frame_head(f, s, *fr, k, "ENTRIES", s.ci.size());
+    } else {
+      f.printf("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ENTRIES\n%zu\n", s.ci.size());
+      box_bounds(f, s);
+    }
+    f.printf("ITEM: ENTRIES index atom1 atom2 fn%s\n", !s.run ? "" : fr ? " dfn_final dft_final" : " dfn dft");
+    for (std::size_t c = 0; c < s.ci.size(); ++c) {
+      f.printf("%zu %d %d %.17g", c + 1, s.ci[c] + 1, s.cj[c] + 1, s.fn[c]);
+      if (s.run) f.printf(" %.17g %.17g", s.run->dfn[c], s.run->dft[c]);
+      f.printf("\n");
+    }
+    if (progress && fr) progress(k + 1, frames);
   }
   f.commit();
 }

@@ -7,6 +7,7 @@
 /// 4 large wall grain; small and large split at the mean of the smallest and largest radius.
 /// Atom ids are the grain index + 1. Numbers are printed with 17 significant digits, so a
 /// double read back is the same double.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -38,25 +39,34 @@ Packing read_lammps_data(const std::string& path, const Material& m, bool veloci
 /// The first line of a data file (its title), for a writer that keeps its own notes there.
 std::string read_lammps_title(const std::string& path);
 
-/// The last snapshot of a LAMMPS dump (`dump custom` ITEM: ATOMS or `dump local` ITEM: ENTRIES):
-/// its columns by name and its rows of numbers.
+/// One snapshot of a LAMMPS dump (`dump custom` ITEM: ATOMS or `dump local` ITEM: ENTRIES): its
+/// step, its time, its columns by name and its rows of numbers.
 struct LammpsDump {
   long timestep = -1;
+  double time = std::numeric_limits<double>::quiet_NaN();  ///< [s, units si] ITEM: TIME; NaN without
+  std::size_t frames = 0; ///< snapshots in the whole file
   std::vector<std::string> columns;
   std::vector<std::vector<double>> rows;  ///< one per atom or entry, values in the order of columns
   /// Index of the column `name`; InputError naming the dump if it has none.
   std::size_t column(const std::string& name) const;
   std::string path;
 };
-/// Reads the last snapshot of `path`; InputError naming it if it cannot be opened or holds none.
-LammpsDump read_lammps_dump(const std::string& path);
+/// Reads snapshot `frame` (0 the first, −1 the last) of `path`, holding only its rows; InputError
+/// naming the file if it cannot be opened, holds none or fewer than frame + 1.
+LammpsDump read_lammps_dump(const std::string& path, long frame = -1);
 
-/// A `dump custom` snapshot: id type x y z radius mass (reference positions), with ux uy [m]
-/// (the final displacement) for a run.
-void write_lammps_dump(const std::string& path, const ExportSource& s);
-/// A `dump local` of the reference contacts: atom1 atom2 (ids) fn [N], with dfn dft [N] (the
-/// final change of the contact force) for a run.
-void write_lammps_local(const std::string& path, const ExportSource& s);
+/// A `dump custom` of the grains. A packing, or a run without grain snapshots: one snapshot (step
+/// 0) of id type x y z radius mass at the reference positions [m, kg], a run adding ux uy [m] (the
+/// final displacement). A run with grain snapshots: one snapshot per grain snapshot (ITEM: TIME
+/// [s], the run's step) of id type x y z radius mass ux uy vx vy vz dfx dfy: the position then,
+/// reference + u [m], the displacement u [m], the velocity [m/s] and the force change [N] on the
+/// grain. Reads and writes one frame at a time; `progress` after each.
+void write_lammps_dump(const std::string& path, const ExportSource& s, const FrameProgress& progress = {});
+/// A `dump local` of the reference contacts: index atom1 atom2 (ids) fn [N], a run adding the final
+/// change of the contact force (dfn dft [N]). With grain snapshots one snapshot per grain snapshot,
+/// at its time and step, each with the same entries (run.h5 records no contact force per
+/// snapshot), the final change named dfn_final dft_final.
+void write_lammps_local(const std::string& path, const ExportSource& s, const FrameProgress& progress = {});
 
 /// The setup every LAMMPS input of granwave begins with (write_lammps_input's and
 /// bench/lammps_crosscheck's): SI units in 2D, atom_style sphere, read_data, the groups mobile

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -101,6 +102,7 @@ TEST(ExportCli, GrainAndContactTablesHoldThePackingsDoubles) {
     EXPECT_EQ(dump["radius"][a], r[a]);
     EXPECT_EQ(dump["type"][a] >= 3, wall[a] != 0) << a;
   }
+  EXPECT_EQ(granwave::io::read_lammps_dump((d / "lammps-dump").string()).frames, 1u);  // a packing: one frame
   auto local = read_dump(d / "lammps-local");
   EXPECT_EQ(local["fn"], h.read_doubles("/contacts/fn"));
   const auto ci = h.read_ints("/contacts/i");
@@ -119,6 +121,129 @@ TEST(ExportCli, GrainAndContactTablesHoldThePackingsDoubles) {
     ls >> id >> type >> px >> py;
     EXPECT_EQ(px, x[a]);
     EXPECT_EQ(py, y[a]);
+  }
+}
+
+/// A run of the fixture's packing with 8 grain snapshots (every 2nd of the field snapshots every 20
+/// steps), made once per ctest run (tests/shared_folder.h, read only): its run.h5.
+fs::path frames_run() {
+  const std::string sets = "--set run.max_time=4e-6 --set probes.snapshot_every=20 --set probes.grain_snapshot_every=2";
+  return granwave::test::shared_folder("export_frames", fixture().dir.string() + "\n" + sets, [&](const fs::path& d) {
+    fs::copy_file(fixture().packing, d / "packing.h5");
+    EXPECT_EQ(run("OMP_NUM_THREADS=1 " + gw() + " run " + fixture().scene.string() + " --quiet --out " + d.string() + " " + sets),
+              0);
+  }) / "run.h5";
+}
+
+/// The frames of an extended XYZ file: per frame its comment line and its rows split in words.
+struct XyzFrame {
+  std::string comment;
+  std::vector<std::vector<std::string>> rows;
+};
+std::vector<XyzFrame> read_xyz(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<XyzFrame> frames;
+  for (std::string line; std::getline(in, line);) {
+    const std::size_t n = std::stoul(line);
+    XyzFrame f;
+    std::getline(in, f.comment);
+    for (std::size_t a = 0; a < n && std::getline(in, line); ++a) {
+      std::istringstream ls(line);
+      f.rows.emplace_back();
+      for (std::string w; ls >> w;) f.rows.back().push_back(w);
+    }
+    frames.push_back(std::move(f));
+  }
+  return frames;
+}
+
+// Every grain snapshot of run.h5 is a frame of the dump, the dump local and the extended XYZ, at
+// its step and time, holding the positions then and their displacement, velocity and force change,
+// read back through granwave's own dump reader: the same doubles (17 significant digits).
+TEST(ExportCli, DumpsAndXyzHoldOneFramePerGrainSnapshot) {
+  const fs::path h5 = frames_run();
+  const fs::path d = granwave::test::fresh_dir("io_export", "frames");
+  for (const char* f : {"lammps-dump", "lammps-local", "xyz"})
+    ASSERT_EQ(run(gw() + " export " + h5.string() + " --format " + f + " --out " + (d / f).string()), 0) << f;
+  const File f = File::open(h5.string());
+  const auto time = f.read_doubles("/grain_snapshots/time");
+  const auto step = f.read_int64s("/grain_snapshots/step");
+  const auto pos = f.read_doubles("/grain_snapshots/position"), u = f.read_doubles("/grain_snapshots/displacement");
+  const auto v = f.read_doubles("/grain_snapshots/velocity"), df = f.read_doubles("/grain_snapshots/force_change");
+  const auto ci = f.read_ints("/reference/contact_i");
+  const auto fn = f.read_doubles("/reference/fn");
+  const auto dfn = f.read_doubles("/static/dfn");
+  const std::size_t frames = time.size(), n = f.read_doubles("/reference/x").size();
+  ASSERT_EQ(frames, 8u);
+  for (const std::size_t k : {std::size_t{0}, frames / 2, frames - 1}) {
+    const granwave::io::LammpsDump dump = granwave::io::read_lammps_dump((d / "lammps-dump").string(), static_cast<long>(k));
+    EXPECT_EQ(dump.frames, frames);
+    EXPECT_EQ(dump.timestep, step[k]);
+    EXPECT_EQ(dump.time, time[k]);
+    ASSERT_EQ(dump.rows.size(), n);
+    const std::size_t x = dump.column("x"), y = dump.column("y"), ux = dump.column("ux"), vy = dump.column("vy");
+    const std::size_t dfx = dump.column("dfx");
+    for (std::size_t a = 0; a < n; ++a) {
+      const std::size_t at = 2 * (k * n + a);
+      EXPECT_EQ(dump.rows[a][dump.column("id")], a + 1.0);
+      EXPECT_EQ(dump.rows[a][x], pos[at]) << k << " " << a;
+      EXPECT_EQ(dump.rows[a][y], pos[at + 1]) << k << " " << a;
+      EXPECT_EQ(dump.rows[a][ux], u[at]) << k << " " << a;
+      EXPECT_EQ(dump.rows[a][vy], v[at + 1]) << k << " " << a;
+      EXPECT_EQ(dump.rows[a][dfx], df[at]) << k << " " << a;
+    }
+    const granwave::io::LammpsDump local = granwave::io::read_lammps_dump((d / "lammps-local").string(), static_cast<long>(k));
+    EXPECT_EQ(local.frames, frames);
+    EXPECT_EQ(local.timestep, step[k]);
+    EXPECT_EQ(local.time, time[k]);
+    ASSERT_EQ(local.rows.size(), ci.size());
+    for (std::size_t c = 0; c < ci.size(); ++c) {
+      EXPECT_EQ(local.rows[c][local.column("atom1")], ci[c] + 1.0);
+      EXPECT_EQ(local.rows[c][local.column("fn")], fn[c]);
+      EXPECT_EQ(local.rows[c][local.column("dfn_final")], dfn[c]);
+    }
+  }
+  const auto xyz = read_xyz(d / "xyz");
+  ASSERT_EQ(xyz.size(), frames);
+  const std::size_t k = frames / 2;
+  char stamp[96];
+  std::snprintf(stamp, sizeof stamp, " Time=%.17g step=%lld ", time[k], static_cast<long long>(step[k]));
+  EXPECT_NE(xyz[k].comment.find(stamp), std::string::npos) << xyz[k].comment;
+  ASSERT_EQ(xyz[k].rows.size(), n);
+  for (std::size_t a = 0; a < n; ++a) {
+    EXPECT_EQ(std::stod(xyz[k].rows[a].at(2)), pos[2 * (k * n + a)]) << a;
+    EXPECT_EQ(std::stod(xyz[k].rows[a].at(3)), pos[2 * (k * n + a) + 1]) << a;
+  }
+}
+
+// ASE, which reads both formats as OVITO does, sees the same frames (tests/io/read_frames_ase.py).
+TEST(ExportCli, AseReadsEveryGrainSnapshotAsAFrame) {
+  if (run("/usr/bin/python3 -c 'import ase.io, h5py'") != 0)
+    GTEST_SKIP() << "/usr/bin/python3 lacks ase or h5py (Debian packages python3-ase, python3-h5py)";
+  const fs::path h5 = frames_run();
+  const fs::path d = granwave::test::fresh_dir("io_export", "frames_ase"), dump = d / "run.dump", xyz = d / "run.xyz";
+  ASSERT_EQ(run(gw() + " export " + h5.string() + " --format lammps-dump --out " + dump.string()), 0);
+  ASSERT_EQ(run(gw() + " export " + h5.string() + " --format xyz --out " + xyz.string()), 0);
+  const std::string script = std::string(GRANWAVE_SOURCE_DIR) + "/tests/io/read_frames_ase.py ";
+  const std::string cmd = "/usr/bin/python3 " + script + h5.string() + " " + dump.string() + " " + xyz.string();
+  EXPECT_EQ(run(cmd), 0) << "see: " << cmd;
+}
+
+// A run without grain snapshots exports one frame, as a packing does: the reference positions and
+// the final displacement.
+TEST(ExportCli, RunWithoutGrainSnapshotsExportsOneFrame) {
+  const fs::path h5 = run_of("one_frame", "--set run.max_time=2e-6");
+  const fs::path dump = h5.parent_path() / "run.dump";
+  ASSERT_EQ(run(gw() + " export " + h5.string() + " --format lammps-dump"), 0);
+  const granwave::io::LammpsDump d = granwave::io::read_lammps_dump(dump.string());
+  EXPECT_EQ(d.frames, 1u);
+  EXPECT_EQ(d.timestep, 0);
+  const File f = File::open(h5.string());
+  const auto x = f.read_doubles("/reference/x"), ux = f.read_doubles("/static/ux");
+  ASSERT_EQ(d.rows.size(), x.size());
+  for (std::size_t a = 0; a < x.size(); ++a) {
+    EXPECT_EQ(d.rows[a][d.column("x")], x[a]);
+    EXPECT_EQ(d.rows[a][d.column("ux")], ux[a]);
   }
 }
 

@@ -90,12 +90,22 @@ TEST(LammpsData, VelocitiesRoundTripAndAreIgnoredUnlessAsked) {
 }
 
 TEST(LammpsData, DumpReaderTakesTheLastSnapshot) {
-  const auto p = write_text("dump", "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\n"
-                                    "ITEM: ATOMS id fx\n1 5\n2 6\n"
-                                    "ITEM: TIMESTEP\n7\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\n"
-                                    "ITEM: ATOMS id fx\n2 0.125\n1 -3e-7\n");
+  // Frames as LAMMPS writes them with `dump_modify time yes`: ITEM: TIME before ITEM: TIMESTEP.
+  const auto p = write_text("dump", "ITEM: TIME\n0.5\nITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\n"
+                                    "ITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\nITEM: ATOMS id fx\n1 5\n2 6\n"
+                                    "ITEM: TIME\n2.25e-6\nITEM: TIMESTEP\n7\nITEM: NUMBER OF ATOMS\n2\n"
+                                    "ITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\nITEM: ATOMS id fx\n2 0.125\n1 -3e-7\n");
   const io::LammpsDump d = io::read_lammps_dump(p);
   EXPECT_EQ(d.timestep, 7);
+  EXPECT_EQ(d.time, 2.25e-6);
+  EXPECT_EQ(d.frames, 2u);
+  const io::LammpsDump first = io::read_lammps_dump(p, 0);
+  EXPECT_EQ(first.timestep, 0);
+  EXPECT_EQ(first.time, 0.5);
+  EXPECT_EQ(first.frames, 2u);
+  ASSERT_EQ(first.rows.size(), 2u);  // the rows of that frame only
+  EXPECT_EQ(first.rows[1][first.column("fx")], 6.0);
+  EXPECT_THROW(io::read_lammps_dump(p, 2), InputError);
   ASSERT_EQ(d.rows.size(), 2u);
   EXPECT_EQ(d.rows[0][d.column("id")], 2.0);
   EXPECT_EQ(d.rows[1][d.column("fx")], -3e-7);
