@@ -132,17 +132,22 @@ void register_export(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "export",
       "Write a packing.h5 or run.h5 in the formats of other tools: a LAMMPS data file (atom_style sphere), a "
-      "LAMMPS dump of the grains or a dump local of the contacts (OVITO), extended XYZ (OVITO), CSV, a LAMMPS "
+      "LAMMPS dump of the grains or a dump local of the contacts (OVITO), extended XYZ (OVITO, ASE), CSV, a LAMMPS "
       "input that reruns it with pair_style gran/hertz/history, or an XDMF file of a run (ParaView, time series) "
       "or analysis. "
-      "Grains at their reference positions [m] with 17 significant digits; a run adds its final displacement "
-      "[m] and contact force changes [N].");
+      "Numbers with 17 significant digits. A packing, or a run without grain snapshots: one frame, the grains at "
+      "their reference positions [m], a run adding its final displacement [m] and contact force changes [N]. A run "
+      "with grain snapshots (probes.grain_snapshot_every > 0): lammps-dump and xyz hold one frame per snapshot "
+      "(its time [s] and step; the positions then [m] and the displacement, velocity and force change), "
+      "lammps-local the reference contacts in every frame (run.h5 records no contact force per snapshot) with "
+      "their final force change.");
   cmd->add_option("input", o->input, "packing.h5, run.h5 (every format) or analysis.h5 (xdmf)")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--format", o->format,
-                  "lammps-data | lammps-dump | lammps-local (contacts) | xyz | csv | lammps-input (writes the input "
-                  "and the data file NAME.data it reads) | xdmf (run.h5, analysis.h5)")
+                  "lammps-data | lammps-dump (frames: OVITO, ASE) | lammps-local (contacts, as bonds) | xyz (frames, "
+                  "extended XYZ) | csv | lammps-input (writes the input and the data file NAME.data it reads) | xdmf "
+                  "(run.h5, analysis.h5)")
       ->required()
       ->check(CLI::IsMember({"lammps-data", "lammps-dump", "lammps-local", "xyz", "csv", "lammps-input", "xdmf"}));
   cmd->add_option("--out", o->out,

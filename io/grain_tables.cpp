@@ -26,7 +26,7 @@ void write_xyz(const std::string& path, const ExportSource& s, const FrameProgre
              units, GRANWAVE_VERSION);
   };
   if (!fr) {
-    head(s.run ? ":displacement:R:3" : "", "", "m, kg");
+    head(s.run ? ":disp:R:3" : "", "", "m, kg");
     for (std::size_t a = 0; a < g.size(); ++a) {
       f.printf("%zu %d %.17g %.17g 0 %.17g %.17g", a + 1, lammps_type(g, a, split), g.x[a], g.y[a], g.radius[a], g.mass[a]);
       if (s.run) f.printf(" %.17g %.17g 0", s.run->ux[a], s.run->uy[a]);
@@ -39,7 +39,7 @@ void write_xyz(const std::string& path, const ExportSource& s, const FrameProgre
     const GrainState st = fr->read(k);
     char time[96];
     std::snprintf(time, sizeof time, " Time=%.17g step=%lld", fr->time[k], static_cast<long long>(fr->step[k]));
-    head(":displacement:R:3:velo:R:3:force_change:R:3", time, "m, kg, s, N");
+    head(":disp:R:3:velo:R:3:force_change:R:3", time, "m, kg, s, N");
     for (std::size_t a = 0; a < g.size(); ++a)
       f.printf("%zu %d %.17g %.17g 0 %.17g %.17g %.17g %.17g 0 %.17g %.17g 0 %.17g %.17g 0\n", a + 1,
                lammps_type(g, a, split), st.position[2 * a], st.position[2 * a + 1], g.radius[a], g.mass[a],

@@ -56,7 +56,7 @@ def main(h5_path, dump_path, xyz_path):
         need(atoms.cell[0, 0] == box[0] and atoms.cell[1, 1] == box[1], f"xyz frame {k}: cell is not /box")
         if len(atoms) == n:
             need(np.array_equal(atoms.positions[:, :2], position[k]), f"xyz frame {k}: positions differ from run.h5")
-            for name, want in (("displacement", displacement), ("velo", velocity), ("force_change", force_change)):
+            for name, want in (("disp", displacement), ("velo", velocity), ("force_change", force_change)):
                 got = atoms.arrays.get(name)
                 need(got is not None and np.array_equal(got[:, :2], want[k]), f"xyz frame {k}: {name} differs from run.h5")
     if problems:
