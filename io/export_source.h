@@ -51,6 +51,11 @@ struct ExportSource {
   std::optional<RunState> run;   ///< set for a run.h5
 };
 
+/// The run's grain snapshots, or null for a packing or a run without them (exported as one frame).
+inline const GrainFrames* grain_frames(const ExportSource& s) {
+  return s.run && s.run->frames.size() > 0 ? &s.run->frames : nullptr;
+}
+
 /// Reads a packing.h5. InputError naming the file if it is not one.
 ExportSource read_packing_source(const std::string& path);
 /// Reads a run.h5 recorded with the scene's `material` and `run` keys (parsed from its root

@@ -14,7 +14,7 @@ void write_xyz(const std::string& path, const ExportSource& s, const FrameProgre
   const Grains& g = s.grains;
   const double split = lammps_radius_split(g);
   const double lz = std::max(s.box.lx, s.box.ly);  // a slab: OVITO wants a 3D cell
-  const GrainFrames* fr = s.run && s.run->frames.size() > 0 ? &s.run->frames : nullptr;
+  const GrainFrames* fr = grain_frames(s);
   TextFile f(path);
   // The count and the comment line of a frame: the cell, the columns, and for a frame its time.
   auto head = [&](const char* columns, const std::string& time, const char* units) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -256,6 +257,18 @@ std::size_t LammpsDump::column(const std::string& name) const {
   throw InputError(path + ": the dump has no column " + name);
 }
 
+namespace {
+/// The number on the line after `item`; InputError naming the dump otherwise.
+double number_after(std::istream& in, const std::string& path, const char* item) {
+  std::string line;
+  char* end = nullptr;
+  const double v = std::getline(in, line) ? std::strtod(line.c_str(), &end) : 0.0;
+  if (end == nullptr || end == line.c_str() || line.find_first_not_of(" \t\r", end - line.c_str()) != std::string::npos)
+    throw InputError(path + ": " + item + " is not followed by a number: '" + line + "'");
+  return v;
+}
+}  // namespace
+
 LammpsDump read_lammps_dump(const std::string& path, long frame) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open");
@@ -271,16 +284,15 @@ LammpsDump read_lammps_dump(const std::string& path, long frame) {
       if (line.rfind("ITEM: TIMESTEP", 0) == 0) {
         keep = frame < 0 || static_cast<long>(frames) == frame;
         ++frames;
-        if (!std::getline(in, line)) break;
+        const double step = number_after(in, path, "ITEM: TIMESTEP");
         if (keep) {
           d = LammpsDump{};
-          d.timestep = std::stol(line);
+          d.timestep = static_cast<long>(step);
           d.time = time;
         }
         time = std::nan("");
       } else if (line.rfind("ITEM: TIME", 0) == 0) {
-        if (!std::getline(in, line)) break;
-        time = std::stod(line);
+        time = number_after(in, path, "ITEM: TIME");
       } else if (keep && (line.rfind("ITEM: ATOMS", 0) == 0 || line.rfind("ITEM: ENTRIES", 0) == 0)) {
         std::istringstream hs(line.substr(line.find(' ', 6) + 1));
         for (std::string c; hs >> c;) d.columns.push_back(c);
@@ -307,11 +319,6 @@ LammpsDump read_lammps_dump(const std::string& path, long frame) {
 
 namespace {
 
-/// The run's grain snapshots, or null for a packing or a run without them (then one frame).
-const GrainFrames* frames_of(const ExportSource& s) {
-  return s.run && s.run->frames.size() > 0 ? &s.run->frames : nullptr;
-}
-
 /// The head of frame k: its time [s] as `dump_modify time yes` writes it (before the step, OVITO's
 /// Time attribute), the run's step, the count of `rows` ("ATOMS" or "ENTRIES") and the box.
 void frame_head(TextFile& f, const ExportSource& s, const GrainFrames& fr, std::size_t k, const char* rows,
@@ -327,7 +334,7 @@ void write_lammps_dump(const std::string& path, const ExportSource& s, const Fra
   const Grains& g = s.grains;
   const double split = lammps_radius_split(g);
   TextFile f(path);
-  const GrainFrames* fr = frames_of(s);
+  const GrainFrames* fr = grain_frames(s);
   if (!fr) {
     f.printf("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n%zu\n", g.size());
     box_bounds(f, s);
@@ -356,7 +363,7 @@ void write_lammps_dump(const std::string& path, const ExportSource& s, const Fra
 
 void write_lammps_local(const std::string& path, const ExportSource& s, const FrameProgress& progress) {
   TextFile f(path);
-  const GrainFrames* fr = frames_of(s);
+  const GrainFrames* fr = grain_frames(s);
   // run.h5 holds the contact forces of the reference and their final change only: every frame
   // lists the reference contacts, so that the bonds follow the grains, with those values.
   const std::size_t frames = fr ? fr->size() : 1;

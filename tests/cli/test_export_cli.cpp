@@ -238,6 +238,7 @@ TEST(ExportCli, RunWithoutGrainSnapshotsExportsOneFrame) {
   const granwave::io::LammpsDump d = granwave::io::read_lammps_dump(dump.string());
   EXPECT_EQ(d.frames, 1u);
   EXPECT_EQ(d.timestep, 0);
+  EXPECT_TRUE(std::isnan(d.time)) << d.time;  // no ITEM: TIME
   const File f = File::open(h5.string());
   const auto x = f.read_doubles("/reference/x"), ux = f.read_doubles("/static/ux");
   ASSERT_EQ(d.rows.size(), x.size());

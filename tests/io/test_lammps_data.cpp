@@ -106,6 +106,7 @@ TEST(LammpsData, DumpReaderTakesTheLastSnapshot) {
   ASSERT_EQ(first.rows.size(), 2u);  // the rows of that frame only
   EXPECT_EQ(first.rows[1][first.column("fx")], 6.0);
   EXPECT_THROW(io::read_lammps_dump(p, 2), InputError);
+  EXPECT_THROW(io::read_lammps_dump(write_text("dump_time", "ITEM: TIME\nsoon\nITEM: TIMESTEP\n1\n")), InputError);
   ASSERT_EQ(d.rows.size(), 2u);
   EXPECT_EQ(d.rows[0][d.column("id")], 2.0);
   EXPECT_EQ(d.rows[1][d.column("fx")], -3e-7);
