@@ -1,4 +1,5 @@
 // granwave export: a packing.h5 or run.h5 in the formats of LAMMPS, OVITO and ParaView (io/).
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -14,6 +15,7 @@
 #include "io/text_file.h"
 #include "io/xdmf.h"
 #include "core/errors.h"
+#include "core/progress.h"
 
 namespace granwave::cli {
 
@@ -91,10 +93,21 @@ void run_export(const ExportOptions& o) {
       const Scene scene = parse_scene(io::RunFile(o.input).attributes().scene_text, o.input + " (attribute scene)");
       src = io::read_run_source(o.input, scene.material, scene.run);
     }
+    // Frames of many grain snapshots can take a while: a bar once the export has taken 1 s.
+    Progress bar("export", !o.quiet);
+    const auto start = std::chrono::steady_clock::now();
+    bool shown = false;
+    const io::FrameProgress progress = [&](std::size_t done, std::size_t total) {
+      if (!shown && std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < 1.0) return;
+      shown = true;
+      bar.update(static_cast<double>(done) / static_cast<double>(total),
+                 std::to_string(done) + "/" + std::to_string(total) + " frames");
+    };
     if (o.format == "lammps-data") io::write_lammps_data(out, src);
-    if (o.format == "lammps-dump") io::write_lammps_dump(out, src);
-    if (o.format == "lammps-local") io::write_lammps_local(out, src);
-    if (o.format == "xyz") io::write_xyz(out, src);
+    if (o.format == "lammps-dump") io::write_lammps_dump(out, src, progress);
+    if (o.format == "lammps-local") io::write_lammps_local(out, src, progress);
+    if (o.format == "xyz") io::write_xyz(out, src, progress);
+    if (shown) bar.finish();
     if (o.format == "csv") io::write_csv(out, src);
     if (o.format == "lammps-input") {
       // The input reads a data file of the same grains beside it: in.NAME.lmp reads NAME.data.
@@ -119,17 +132,22 @@ void register_export(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "export",
       "Write a packing.h5 or run.h5 in the formats of other tools: a LAMMPS data file (atom_style sphere), a "
-      "LAMMPS dump of the grains or a dump local of the contacts (OVITO), extended XYZ (OVITO), CSV, a LAMMPS "
+      "LAMMPS dump of the grains or a dump local of the contacts (OVITO), extended XYZ (OVITO, ASE), CSV, a LAMMPS "
       "input that reruns it with pair_style gran/hertz/history, or an XDMF file of a run (ParaView, time series) "
       "or analysis. "
-      "Grains at their reference positions [m] with 17 significant digits; a run adds its final displacement "
-      "[m] and contact force changes [N].");
+      "Numbers with 17 significant digits. A packing, or a run without grain snapshots: one frame, the grains at "
+      "their reference positions [m], a run adding its final displacement [m] and contact force changes [N]. A run "
+      "with grain snapshots (probes.grain_snapshot_every > 0): lammps-dump and xyz hold one frame per snapshot "
+      "(its time [s] and step; the positions then [m] and the displacement, velocity and force change), "
+      "lammps-local the reference contacts in every frame (run.h5 records no contact force per snapshot) with "
+      "their final force change.");
   cmd->add_option("input", o->input, "packing.h5, run.h5 (every format) or analysis.h5 (xdmf)")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--format", o->format,
-                  "lammps-data | lammps-dump | lammps-local (contacts) | xyz | csv | lammps-input (writes the input "
-                  "and the data file NAME.data it reads) | xdmf (run.h5, analysis.h5)")
+                  "lammps-data | lammps-dump (frames: OVITO, ASE) | lammps-local (contacts, as bonds) | xyz (frames, "
+                  "extended XYZ) | csv | lammps-input (writes the input and the data file NAME.data it reads) | xdmf "
+                  "(run.h5, analysis.h5)")
       ->required()
       ->check(CLI::IsMember({"lammps-data", "lammps-dump", "lammps-local", "xyz", "csv", "lammps-input", "xdmf"}));
   cmd->add_option("--out", o->out,
