@@ -1,6 +1,6 @@
 // `granwave export` and `granwave prepare --from NAME.data` through the real executable, and the
 // files they write read back by the tools they are for: LAMMPS (`lmp`) and ParaView's XDMF
-// reader (`pvbatch`). Those tests are skipped, saying why, where the program is missing.
+// readers (`pvpython`). Those tests are skipped, saying why, where the program is missing.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -220,8 +220,21 @@ TEST(ExportCli, LammpsRerunsAFrictionlessTransient) {
   std::printf("LAMMPS transient: max |du| = %.3g max |u| over non-rattlers\n", dmax / umax);
 }
 
+/// ParaView's three readers of an .xdmf file, as its GUI offers them: the legacy one and Xdmf3's two.
+const char* const paraview_readers[] = {"XDMFReader", "Xdmf3ReaderS", "Xdmf3ReaderT"};
+
+/// tests/io/read_xdmf.py with each reader: every array what `h5` holds, bit for bit.
+void expect_every_reader_reads(const fs::path& xdmf, const fs::path& h5) {
+  const std::string script = std::string(GRANWAVE_SOURCE_DIR) + "/tests/io/read_xdmf.py ";
+  for (const char* reader : paraview_readers)
+    EXPECT_EQ(run("pvpython " + script + reader + " " + xdmf.string() + " " + h5.string()), 0)
+        << reader << " on " << xdmf << "; see: pvpython " << script << reader << " " << xdmf.string() << " " << h5.string();
+}
+
+// One time series: each snapshot time a step holding the stress as cell data on the cells, the
+// grains of the last grain snapshot and the final state, read alike by the three readers.
 TEST(ExportCli, ParaViewReadsTheRunAsATimeSeries) {
-  if (!have("pvbatch")) GTEST_SKIP() << "ParaView's pvbatch (Debian packages paraview, python3-paraview) is not installed";
+  if (!have("pvpython")) GTEST_SKIP() << "ParaView's pvpython (Debian packages paraview, python3-paraview) is not installed";
   const fs::path h5 =
       run_of("xdmf", "--set run.max_time=4e-6 --set probes.snapshot_every=20 --set probes.grain_snapshot_every=2");
   const fs::path xdmf = h5.parent_path() / "run.xdmf";
@@ -232,16 +245,22 @@ TEST(ExportCli, ParaViewReadsTheRunAsATimeSeries) {
   EXPECT_EQ(granwave::test::slurp(again), granwave::test::slurp(xdmf));
   // The XML refers to the run file beside it by its relative name.
   EXPECT_NE(granwave::test::slurp(xdmf).find(">run.h5:/snapshots/sigma_yy<"), std::string::npos);
-  const std::string script = std::string(GRANWAVE_SOURCE_DIR) + "/tests/io/read_xdmf.py ";
-  EXPECT_EQ(run("pvbatch " + script + xdmf.string() + " " + h5.string()), 0);
+  expect_every_reader_reads(xdmf, h5);
   // The analysis of the same run: its rows and the elastic references.
   const fs::path an = h5.parent_path() / "analysis.h5";
   ASSERT_EQ(run("OMP_NUM_THREADS=1 " + gw() + " analyze " + h5.string() + " --quiet"), 0);
   // analyze writes analysis.xdmf beside analysis.h5; export writes the same.
   ASSERT_EQ(run(gw() + " export " + an.string() + " --format xdmf --out " + (h5.parent_path() / "an.xdmf").string()), 0);
   EXPECT_EQ(granwave::test::slurp(h5.parent_path() / "an.xdmf"), granwave::test::slurp(h5.parent_path() / "analysis.xdmf"));
-  EXPECT_EQ(run("pvbatch " + script + (h5.parent_path() / "analysis.xdmf").string() + " " + an.string()), 0);
+  expect_every_reader_reads(h5.parent_path() / "analysis.xdmf", an);
   EXPECT_EQ(run(gw() + " export " + an.string() + " --format xyz"), 2);  // fields, no grains
+}
+
+// A run without snapshots (the default): the final state alone, no time steps.
+TEST(ExportCli, ParaViewReadsARunWithoutSnapshots) {
+  if (!have("pvpython")) GTEST_SKIP() << "ParaView's pvpython (Debian packages paraview, python3-paraview) is not installed";
+  const fs::path h5 = run_of("xdmf_static", "--set run.max_time=2e-6");
+  expect_every_reader_reads(h5.parent_path() / "run.xdmf", h5);
 }
 
 // `granwave run` writes run.xdmf; exporting it again is no error while it is the same file, and
