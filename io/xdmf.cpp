@@ -82,10 +82,10 @@ std::string relative_name(const std::string& h5, const std::string& xdmf_path, c
   return !h5_name.empty() ? h5_name : fs::absolute(h5).lexically_proximate(fs::absolute(xdmf_path).parent_path()).string();
 }
 
-// The first step, which holds the grains' vertices and reference positions that every later
-// step includes (a shared Topology or Geometry: an included DataItem Xdmf3 would move into its
-// first user).
-const char* const first_step = "/Xdmf/Domain/Grid[@Name='snapshots']/Grid[1]/Grid[@Name='static_grains']";
+// The static_grains of the first step, whose vertices and reference positions the other grains
+// grids include (a shared Topology or Geometry: an included DataItem Xdmf3 would move
+// into its first user).
+const char* const first_static_grains = "/Xdmf/Domain/Grid[@Name='snapshots']/Grid[1]/Grid[@Name='static_grains']";
 
 void include(TextFile& f, const std::string& xpath) {
   f.printf("      <xi:include xpointer=\"xpointer(%s)\"/>\n", xpath.c_str());
@@ -159,7 +159,7 @@ void write_step(Writer& w, const RunFile& run, std::size_t k, long j) {
     const std::size_t n = run.grains(), gs = run.grain_snapshot_times().size();
     const std::string row = std::to_string(n) + " 2";
     f.printf("    <Grid Name=\"grains\" GridType=\"Uniform\">\n");
-    include(f, std::string(first_step) + "/Topology");
+    include(f, std::string(first_static_grains) + "/Topology");
     f.printf("      <Geometry GeometryType=\"XY\">\n");
     w.slab(j, gs, row, row, "/grain_snapshots/position");
     f.printf("      </Geometry>\n");
@@ -175,7 +175,7 @@ void write_step(Writer& w, const RunFile& run, std::size_t k, long j) {
     w.end_attribute();
     f.printf("    </Grid>\n");
   }
-  write_static(w, run, k == 0 ? "" : first_step);
+  write_static(w, run, k == 0 ? "" : first_static_grains);
   f.printf("    </Grid>\n");
 }
 
