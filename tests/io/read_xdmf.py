@@ -10,6 +10,7 @@ written with 17 digits), non-zero otherwise (a reader that crashes ends the proc
 """
 import re
 import sys
+import xml.etree.ElementTree as ET
 
 import h5py
 import numpy as np
@@ -110,6 +111,9 @@ def check_run(kind, xdmf, h5):
     times = np.atleast_1d(np.asarray(reader.TimestepValues, dtype=float)) if reader.TimestepValues else np.zeros(0)
     want_times = h5["/snapshots/time"][:] if "/snapshots" in h5 else np.zeros(0)
     same(times, want_times, "time steps [s]")
+    # One time series, not one per quantity: a single temporal collection (none without snapshots).
+    temporal = [g for g in ET.parse(xdmf).iter("Grid") if g.get("CollectionType") == "Temporal"]
+    assert len(temporal) == (1 if len(want_times) else 0), len(temporal)
     grain_times = h5["/grain_snapshots/time"][:] if "/grain_snapshots" in h5 else np.zeros(0)
     grid = h5["/grid"].attrs
     steps = sorted({0, len(times) // 2, len(times) - 1}) if len(times) else [None]
