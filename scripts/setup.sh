@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 packages=(cmake g++ make pkg-config git libeigen3-dev libfftw3-dev libhdf5-dev hdf5-tools
   libosmesa6-dev libegl-dev libopengl-dev libegl-mesa0 libpng-dev libfreetype-dev fonts-dejavu-core libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev python3 python3-matplotlib python3-h5py python3-numpy
-  libsuitesparse-dev libopenblas0-serial libopenmpi-dev openmpi-bin ffmpeg)
+  libsuitesparse-dev libspectra-dev libopenblas0-serial libopenmpi-dev openmpi-bin ffmpeg)
 # --readers: the programs tests/io checks granwave's exports with (LAMMPS, ParaView's XDMF
 # reader; ~600 MB, so not by default: those tests are skipped without them), and strace, which
 # tests/cli/test_concurrency_cli.cpp injects delays, write errors and kills with.

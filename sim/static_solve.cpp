@@ -177,6 +177,18 @@ StaticSolution solve_static_response(const Grains& reference, const Box& box, co
                                force, rattlers, supernodal_from, ordering);
 }
 
+std::vector<std::uint8_t> out_of_network(const ContactNetwork& net, const Grains& g,
+                                         const std::vector<std::uint8_t>& rattlers) {
+  std::vector<std::uint8_t> dropped(g.size(), 1);
+  for (std::size_t p = 0; p < net.size(); ++p)
+    if (net.touching(p)) dropped[net.pairs.i[p]] = dropped[net.pairs.j[p]] = 0;
+  for (std::size_t a = 0; a < rattlers.size() && a < g.size(); ++a)
+    if (rattlers[a]) dropped[a] = 1;
+  for (std::size_t a = 0; a < g.size(); ++a)
+    if (g.is_wall[a]) dropped[a] = 0;
+  return dropped;
+}
+
 StaticSolution solve_static_response(const ContactNetwork& net, const Grains& g, const HertzMindlin& law,
                                      bool friction, const PointForce& force,
                                      const std::vector<std::uint8_t>& rattlers, long supernodal_from,
@@ -185,13 +197,7 @@ StaticSolution solve_static_response(const ContactNetwork& net, const Grains& g,
   StaticSolution out;
   // Rattlers and grains with no force-bearing contact carry nothing: they leave the network with
   // their (near-zero) contacts, and stay at u = 0.
-  std::vector<std::uint8_t> dropped(g.size(), 1);
-  for (std::size_t p = 0; p < net.size(); ++p)
-    if (net.touching(p)) dropped[net.pairs.i[p]] = dropped[net.pairs.j[p]] = 0;
-  for (std::size_t a = 0; a < rattlers.size() && a < g.size(); ++a)
-    if (rattlers[a]) dropped[a] = 1;
-  for (std::size_t a = 0; a < g.size(); ++a)
-    if (g.is_wall[a]) dropped[a] = 0;
+  std::vector<std::uint8_t> dropped = out_of_network(net, g, rattlers);
   if (force.grain < 0 || force.grain >= static_cast<int>(g.size()) || g.is_wall[force.grain] || dropped[force.grain])
     throw InputError("key 'run.force_grain': grain " + std::to_string(force.grain) +
                      " is a wall grain, a rattler or has no force-bearing contact: it cannot transmit the force");

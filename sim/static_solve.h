@@ -34,6 +34,11 @@ struct StaticSolution {
   StaticTiming seconds;               ///< where the time went
 };
 
+/// The grains that leave the network of a static solve: those with no force-bearing contact and
+/// the rattlers flagged in `rattlers` (may be empty), never a wall grain (1 = out).
+std::vector<std::uint8_t> out_of_network(const ContactNetwork& net, const Grains& g,
+                                         const std::vector<std::uint8_t>& rattlers);
+
 /// How the unknowns are numbered for the factorisation: by grain index, or in a fill-reducing
 /// order of the contact graph of the grains (one vertex per grain, not per unknown: 4 (9) times
 /// fewer edges to order than K has entries, and each grain's unknowns stay together, the dense

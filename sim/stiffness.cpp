@@ -95,6 +95,36 @@ Eigen::SparseMatrix<double> assemble_stiffness(const ContactNetwork& net, const 
   return assemble_linear(lin, map);
 }
 
+AffineLoad affine_strain_load(const ContactNetwork& net, const Grains& g, const HertzMindlin& law, const DofMap& map,
+                              bool tangential, double exx, double eyy, double exy) {
+  AffineLoad out;
+  out.gradient = Eigen::VectorXd::Zero(map.size());
+  const int k = map.per_grain;
+  for (std::size_t p = 0; p < net.size(); ++p) {
+    const int a = net.pairs.i[p], b = net.pairs.j[p];
+    if (!net.touching(p) || map.is_dropped(a) || map.is_dropped(b)) continue;
+    const ContactGeometry geo{net.nx[p], net.ny[p], net.r[p], net.w[p], net.reff[p]};
+    LinearContact lc = linear_contact(geo, net.fn[p], g.radius[a], g.radius[b], law);
+    if (!tangential) lc.kt = 0.0;
+    std::array<double, 36> h;
+    contact_hessian(lc, h);
+    const double bx = net.r[p] * net.nx[p], by = net.r[p] * net.ny[p];  // branch vector [m]
+    const double v[6] = {0.0, 0.0, 0.0, exx * bx + exy * by, exy * bx + eyy * by, 0.0};
+    double hv[6] = {};
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 6; ++j) hv[i] += h[6 * i + j] * v[j];
+    double e = 0.0;
+    for (int i = 0; i < 6; ++i) e += 0.5 * v[i] * hv[i];
+    out.energy += e;
+    for (int s = 0; s < 2; ++s) {
+      const int d = map.dof[s == 0 ? a : b];
+      if (d < 0) continue;
+      for (int i = 0; i < k; ++i) out.gradient[d * k + i] += hv[3 * s + i];
+    }
+  }
+  return out;
+}
+
 namespace {
 /// K from the linearised contacts (pairs neither of whose grains is in the map contribute nothing).
 Eigen::SparseMatrix<double> assemble_linear(const LinearNetwork& net, const DofMap& map) {

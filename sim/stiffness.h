@@ -38,6 +38,20 @@ DofMap make_dof_map(const Grains& g, bool with_rotation, const std::vector<std::
 Eigen::SparseMatrix<double> assemble_stiffness(const ContactNetwork& net, const Grains& g, const HertzMindlin& law,
                                                const DofMap& map, bool tangential);
 
+/// The network under a uniform strain ε = [[exx, exy], [exy, eyy]] [1] applied to every grain,
+/// walls included, with no rotation: a pair's relative displacement is ε b, b = r n its branch
+/// vector a → b (periodic images included, so the strain also stretches the period). Its elastic
+/// energy to second order, ½ Σ vᵀ H v over the pairs of assemble_stiffness's Hessian H, and that
+/// energy's gradient on the unknowns of `map` (the force the affine field leaves on the mobile
+/// grains; relaxing them by K u = −gradient gives the non-affine part). The network has no pair of
+/// two wall grains.
+struct AffineLoad {
+  Eigen::VectorXd gradient;  ///< ∂E/∂u on the unknowns of the map [N; N·m for rotations]
+  double energy = 0.0;       ///< [J]
+};
+AffineLoad affine_strain_load(const ContactNetwork& net, const Grains& g, const HertzMindlin& law, const DofMap& map,
+                              bool tangential, double exx, double eyy, double exy);
+
 /// Upper bound on the highest angular frequency of the contact network [rad/s]: Gershgorin's
 /// bound on the mass-weighted stiffness M^{-1/2} K M^{-1/2}, with tangential springs and
 /// rotations when `friction`. Rotations are the stiffest modes of a frictional packing (the
