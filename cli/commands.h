@@ -15,5 +15,6 @@ void register_info(CLI::App& app);
 void register_export(CLI::App& app);
 void register_trade(CLI::App& app);
 void register_paper(CLI::App& app);
+void register_modes(CLI::App& app);
 
 }  // namespace granwave::cli

@@ -104,6 +104,7 @@ int main(int argc, char** argv) {
   granwave::cli::register_export(app);
   granwave::cli::register_trade(app);
   granwave::cli::register_paper(app);
+  granwave::cli::register_modes(app);
   granwave::remember_command_line(argc, argv);
   granwave::install_interrupt_handler();
   try {

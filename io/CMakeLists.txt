@@ -1,6 +1,6 @@
 # io/: the file formats, one owner per format: the HDF5 layer (the only code that includes
 # <hdf5.h>); the one writer and the one reader of each of granwave's files (packing.h5 and CSV
-# packings, run.h5 with its /resume state, analysis.h5, trade.h5, elastic.h5); and what other
+# packings, run.h5 with its /resume state, analysis.h5, trade.h5, elastic.h5, modes.h5); and what other
 # tools open (LAMMPS data, dump and input; extended XYZ; CSV; XDMF).
 file(GLOB GRANWAVE_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(granwave_io STATIC ${GRANWAVE_IO_SOURCES})

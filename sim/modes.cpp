@@ -58,9 +58,9 @@ NetworkStiffness network_stiffness(const ContactNetwork& net, const Grains& g, c
   return s;
 }
 
-StiffnessModuli stiffness_moduli(const ContactNetwork& net, const Grains& g, const Box& box, const HertzMindlin& law,
-                                 bool friction, const std::vector<std::uint8_t>& rattlers) {
-  const NetworkStiffness s = network_stiffness(net, g, law, friction, rattlers);
+StiffnessModuli stiffness_moduli(const NetworkStiffness& s, const ContactNetwork& net, const Grains& g, const Box& box,
+                                 const HertzMindlin& law) {
+  const bool friction = s.map.per_grain == 3;
   StiffnessModuli m;
   // The area the walls enclose, between the mean heights of their grains.
   double top = 0.0, bottom = 0.0;

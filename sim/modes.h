@@ -44,8 +44,9 @@ struct StiffnessModuli {
   double c_l = 0.0;      ///< √((B + G) / ρ) [m/s], the longitudinal speed of the isotropic average
   double c_t = 0.0;      ///< √(G / ρ) [m/s], the transverse one
 };
-StiffnessModuli stiffness_moduli(const ContactNetwork& net, const Grains& g, const Box& box, const HertzMindlin& law,
-                                 bool friction, const std::vector<std::uint8_t>& rattlers);
+/// `s` is network_stiffness of the same network, grains and law (friction: 3 unknowns per grain).
+StiffnessModuli stiffness_moduli(const NetworkStiffness& s, const ContactNetwork& net, const Grains& g, const Box& box,
+                                 const HertzMindlin& law);
 
 /// The `count` lowest eigenmodes of D by shift-invert Lanczos about 0 (Spectra, on K's Cholesky
 /// factor): ω² ascending, and the mass-weighted eigenvectors ψ (unit norm over the unknowns; the

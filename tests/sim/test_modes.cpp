@@ -65,7 +65,7 @@ TEST(Moduli, TriangularCrystalHasTheClosedFormOfItsBonds) {
     const Crystal c = crystal(nx, ny, r, a);
     const HertzMindlin law(material(friction));
     const ContactNetwork net = contact_network(c.g, c.box, law, default_skin(c.g));
-    const StiffnessModuli m = stiffness_moduli(net, c.g, c.box, law, friction, {});
+    const StiffnessModuli m = stiffness_moduli(network_stiffness(net, c.g, law, friction, {}), net, c.g, c.box, law);
     const double w = 0.5 * (2 * r - a);  // half overlap [m]
     const double k = law.normal_stiffness_r(w, r), kt = friction ? law.tangential_stiffness(w, r) : 0.0;
     double f = 0.0;  // the bond force [N]
@@ -109,7 +109,8 @@ TEST(Moduli, DisorderedPackingRelaxesBelowTheAffineModuli) {
   const HertzMindlin law(material(true));
   const ContactNetwork net = contact_network(pk.grains, pk.box, law, default_skin(pk.grains));
   for (bool friction : {false, true}) {
-    const StiffnessModuli m = stiffness_moduli(net, pk.grains, pk.box, law, friction, pk.rattler);
+    const StiffnessModuli m =
+        stiffness_moduli(network_stiffness(net, pk.grains, law, friction, pk.rattler), net, pk.grains, pk.box, law);
     EXPECT_GT(m.bulk, 0.0);
     EXPECT_GT(m.shear, 0.0);
     EXPECT_LT(m.c11, m.affine_c11);

@@ -1,0 +1,27 @@
+#pragma once
+/// The modes stage: the elastic moduli, lowest eigenmodes and density of states of a prepared
+/// packing's stiffness (sim/modes.h) into <dir>/modes.h5 (io/modes_file.h).
+#include <string>
+
+#include "run/scene.h"
+#include "run/stages.h"
+
+namespace granwave {
+
+/// What `modes` computes beyond the moduli.
+struct ModesFlags {
+  int count = 20;            ///< lowest eigenmodes [-]
+  int moments = 400;         ///< Chebyshev moments of the density of states [-]
+  int vectors = 10;          ///< random vectors of its trace estimate [-]
+  int points = 400;          ///< frequencies it is evaluated at, 0 … ω_max [-]
+  bool stiffness = false;    ///< also write K and M
+  bool allow_material_change = false;  ///< a packing.h5 of another material: the scene's
+};
+
+/// modes: reads the packing (packing.h5 or .csv) and writes <dir>/modes.h5 for the scene's
+/// material and run.friction (tangential springs and rotations when > 0). Prints what it found
+/// unless quiet.
+std::string stage_modes(const Scene& scene, const std::string& packing_path, const std::string& dir, bool quiet,
+                        const ModesFlags& flags = {}, const StageOutput& output = {});
+
+}  // namespace granwave
