@@ -226,7 +226,7 @@ void write_analysis_xdmf(const std::string& analysis_h5, const std::string& xdmf
   TextFile f(xdmf_path);
   Writer w{f, relative_name(analysis_h5, xdmf_path, h5_name)};
   const std::string comment = "granwave analysis " + w.h5 +
-                              ": static response per unit force sigma l / f [1/l] on the analysed rows, x and y in units "
+                              ": static response per unit force sigma l / f [1] on the analysed rows, x and y in units "
                               "of l from the force (y upward), and the elastic references";
   header(f, comment);
   for (const auto& name : names) {

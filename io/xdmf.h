@@ -27,7 +27,7 @@ namespace granwave::io {
 void write_run_xdmf(const std::string& run_h5, const std::string& xdmf_path, const std::string& h5_name = "");
 
 /// Writes `xdmf_path` describing an analysis.h5: "statics", the analysed rows /statics/sigma_*
-/// (σ·l/f [1/l]) as point data on the rectilinear mesh /statics/x, /statics/y (in l from the
+/// (σ·l/f [1]) as point data on the rectilinear mesh /statics/x, /statics/y (in l from the
 /// force, y upward, z = 0: the profiles are samples at the column centroids of the analysed rows,
 /// which skip the loaded row, not a field on cells), and one grid per elastic reference
 /// /elastic/<name>/sigma_* on /statics/x and its own rows /elastic/<name>/y.
