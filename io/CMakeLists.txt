@@ -6,5 +6,5 @@ file(GLOB GRANWAVE_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cp
 add_library(granwave_io STATIC ${GRANWAVE_IO_SOURCES})
 target_include_directories(granwave_io PUBLIC ${CMAKE_SOURCE_DIR} ${HDF5_INCLUDE_DIRS}
   ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(granwave_io PUBLIC granwave_sim ${HDF5_C_LIBRARIES})
+target_link_libraries(granwave_io PUBLIC granwave_sim ${HDF5_C_HL_LIBRARIES} ${HDF5_C_LIBRARIES})
 add_dependencies(granwave_io granwave_version)

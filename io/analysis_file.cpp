@@ -2,6 +2,7 @@
 
 #include "core/errors.h"
 #include "granwave_version.h"
+#include "io/granwave_file.h"
 #include "io/h5.h"
 
 namespace granwave::io {
@@ -80,7 +81,7 @@ void write_waves(h5::File& f, const WavesContent& w) {
   f.write_matrix("/waves/events/offline_value", w.offline_value, P, 4, "N/m", "offline event values (B, B': smoothed level)");
   f.write_matrix("/waves/events/stored_value", w.stored_value, P, 4, "N/m", "the run's event values");
   f.write("/waves/events/match", w.match, "1", "1 where offline and stored agree (both absent, or within the tolerance), per probe x {A, B, A', B'}");
-  f.write_variable_strings("/waves/events/kinds", w.event_kinds, "1", "column order of the event tables");
+  f.write_strings("/waves/events/kinds", w.event_kinds, "column order of the event tables");
   f.attr("/waves/events/match", "tolerance", w.event_tolerance);
 }
 
@@ -144,11 +145,41 @@ void write_fits(h5::File& f, const std::string& side, const FitsContent& c) {
   f.write(g + "/hyperbolic_c", c.hyperbolic_c, "1", "hyperbolic slope c of the characteristics per row");
   f.write(g + "/hyperbolic_w", c.hyperbolic_w, "l", "hyperbolic peak width per row");
   f.write(g + "/elastic_amplitude", c.elastic_amplitude, "1", "elastic amplitude (fraction of f) per row");
-  f.write_variable_strings(g + "/best", c.best, "1", "model with the lowest reduced chi^2 per row");
+  f.write_strings(g + "/best", c.best, "model with the lowest reduced chi^2 per row");
   f.attr(g, "best_joint", c.best_joint);
   f.attr(g, "joint_reduced_chi2_elastic", c.joint_reduced_chi2_elastic);
   f.attr(g, "joint_reduced_chi2_parabolic", c.joint_reduced_chi2_parabolic);
   f.attr(g, "joint_reduced_chi2_hyperbolic", c.joint_reduced_chi2_hyperbolic);
+}
+
+// Dimension scales (xarray and h5netcdf label the axes with them), only where every axis of a
+// dataset gets one (h5netcdf refuses a dataset with some axes labelled and some not): the rows
+// of /statics along its y and across its x, the map along its own y, and the per-row tables of
+// /estimates/rows, /fits/* and /elastic/* along their y.
+void attach_axes(h5::File& f, const AnalysisContent& c) {
+  std::vector<std::string> fields;
+  for (const char* k : {"sigma_xx", "sigma_yy", "sigma_xy"}) {
+    fields.push_back(std::string("/statics/") + k);
+    if (!c.statics.sigma_yy_error.empty()) fields.push_back(std::string("/statics/") + k + "_error");
+  }
+  std::vector<std::string> rows = fields;
+  for (const char* k : {"/statics/width", "/statics/fwhm", "/statics/peaks"}) rows.push_back(k);
+  f.attach_scale("/statics/y", rows, 0);
+  fields.push_back("/statics/map/sigma_yy");
+  f.attach_scale("/statics/x", fields, 1);
+  f.attach_scale("/statics/map/y", {"/statics/map/sigma_yy"}, 0);
+  const std::vector<std::string> names = f.dataset_names();
+  std::vector<std::string> groups{"/estimates/rows/", "/fits/below/", "/fits/above/"};
+  for (const ElasticReferenceContent& r : c.elastic) groups.push_back("/elastic/" + r.name + "/");
+  for (const std::string& g : groups) {
+    if (!f.exists(g + "y")) continue;
+    std::vector<std::string> along;  // the 1D datasets of the group: one value per row
+    for (const std::string& name : names)
+      if (name.rfind(g, 0) == 0 && name != g + "y" && name.find('/', g.size()) == std::string::npos &&
+          f.shape(name).size() == 1)
+        along.push_back(name);
+    f.attach_scale(g + "y", along, 0);
+  }
 }
 
 }  // namespace
@@ -167,6 +198,7 @@ void write_analysis_h5(const std::string& path, const AnalysisContent& c) {
                                          "x, y in units of the cell l from the force, y upward; stresses per unit force in 1/l"));
   f.ensure_group("/geometry");
   f.attr("/geometry", "cell", c.cell);
+  f.attr("/", "position_frame", force_frame("/geometry@cell"));
   f.attr("/geometry", "lx_l", c.lx);
   f.attr("/geometry", "force_height_l", c.force_height);
   f.attr("/geometry", "strip_height_l", c.strip_height);
@@ -178,6 +210,7 @@ void write_analysis_h5(const std::string& path, const AnalysisContent& c) {
   write_estimates(f, c.estimates);
   if (c.fits_below) write_fits(f, "below", *c.fits_below);
   if (c.fits_above) write_fits(f, "above", *c.fits_above);
+  attach_axes(f, c);
   f.commit();
 }
 

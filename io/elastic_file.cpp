@@ -15,6 +15,8 @@ void write_elastic(const std::string& path, const ElasticField& e) {
   f.write_matrix("/sigma_xx", e.sigma_xx, nd, nx, "1/l", "elastic sigma_xx " + per);
   f.write_matrix("/sigma_yy", e.sigma_yy, nd, nx, "1/l", "elastic sigma_yy " + per);
   f.write_matrix("/sigma_xy", e.sigma_xy, nd, nx, "1/l", "elastic sigma_xy " + per);
+  f.attach_scale("/d", {"/sigma_xx", "/sigma_yy", "/sigma_xy"}, 0);
+  f.attach_scale("/x", {"/sigma_xx", "/sigma_yy", "/sigma_xy"}, 1);
   f.attr("/", "description",
          std::string("granwave elastic: linear isotropic plane-strain elasticity, periodic in x, exact per "
                      "Fourier mode; response to a downward unit force spread as a Gaussian of standard "
@@ -29,6 +31,8 @@ void write_elastic(const std::string& path, const ElasticField& e) {
   f.attr("/", "force_height", e.force_height);
   f.attr("/", "modes", e.modes);
   f.attr("/", "length_unit", std::string("l (coarse-graining cell side)"));
+  f.attr("/", "position_frame", std::string("x [l] from the point of application of the force, periodic with period width; "
+                                            "d = -y [l] the depth below the force, y upward"));
   f.attr("/", "granwave_version", std::string(GRANWAVE_VERSION));
   f.attr("/", "git_hash", std::string(GRANWAVE_GIT_HASH));
   f.commit();

@@ -22,6 +22,18 @@ StoredProvenance read_provenance(const std::string& path) {
   return p;
 }
 
+std::vector<DatasetEntry> list_datasets(const std::string& path) {
+  const h5::File f = h5::File::open(path);
+  std::vector<DatasetEntry> out;
+  for (const std::string& name : f.dataset_names()) {
+    DatasetEntry e{name, f.shape(name), f.type_class(name), "", "", f.dimension_scales(name)};
+    if (f.has_attr(name, "unit")) e.unit = f.read_attr_string(name, "unit");
+    if (f.has_attr(name, "description")) e.description = f.read_attr_string(name, "description");
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
 std::size_t verify_checksums(const std::string& path) { return h5::File::open(path).verify_all_datasets(); }
 
 }  // namespace granwave::io

@@ -1,5 +1,7 @@
 #include "io/h5.h"
 
+#include <hdf5_hl.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -53,14 +55,29 @@ void check(long long status, const std::string& path, const std::string& what) {
   if (status < 0) throw IoError(path + ": cannot " + what + ": " + hdf5_cause());
 }
 
+// The type of every string granwave writes: variable-length UTF-8, which h5py reads as str (a
+// fixed-length ASCII string is bytes to it). Readers take either (read_attr_string, read_strings).
+hid_t utf8_string_type(const std::string& path, const std::string& what) {
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  check(type, path, "create string type of " + what);
+  if (H5Tset_size(type, H5T_VARIABLE) < 0 || H5Tset_cset(type, H5T_CSET_UTF8) < 0) {
+    H5Tclose(type);
+    check(-1, path, "make the string type of " + what + " variable-length UTF-8");
+  }
+  return type;
+}
+
 // Fletcher32 checksums on every dataset with data (a damaged file is refused on read, not
 // analysed); they need chunked layout. Chunks of at most 1 MiB (2^17 doubles),
-// whole rows where possible.
-hid_t checksummed_layout(const std::vector<hsize_t>& dims, std::size_t elem, const std::string& path,
+// whole rows where possible. HDF5 filters no variable-length data: strings are contiguous,
+// without a checksum.
+hid_t checksummed_layout(const std::vector<hsize_t>& dims, hid_t type, const std::string& path,
                          const std::string& name) {
   const hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
   check(plist, path, "create properties of " + name);
   if (dims.empty() || std::find(dims.begin(), dims.end(), hsize_t{0}) != dims.end()) return plist;  // no data to protect
+  if (H5Tis_variable_str(type) > 0) return plist;
+  const std::size_t elem = H5Tget_size(type);
   // Whole trailing dimensions (rows, fields) first, within the budget.
   hsize_t budget = std::max<hsize_t>(1, (hsize_t{1} << 20) / std::max<std::size_t>(elem, 1));
   std::vector<hsize_t> chunk(dims.size());
@@ -214,7 +231,7 @@ void File::write_raw(const std::string& name, hid_t type, const void* data, cons
   ensure_group(parent_of(name));
   Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
   check(space, where(), "create dataspace of " + name);
-  Handle plist(checksummed_layout(dims, H5Tget_size(type), where(), name), H5Pclose);
+  Handle plist(checksummed_layout(dims, type, where(), name), H5Pclose);
   Handle d(H5Dcreate2(id_, name.c_str(), type, space, H5P_DEFAULT, plist, H5P_DEFAULT), H5Dclose);
   check(d, where(), "create dataset " + name);
   if (std::find(dims.begin(), dims.end(), hsize_t{0}) == dims.end())
@@ -252,36 +269,13 @@ void File::write_array(const std::string& name, const std::vector<double>& v, co
     throw std::logic_error("h5::File::write_array " + name + ": " + std::to_string(v.size()) + " values for its shape");
   write_raw(name, H5T_NATIVE_DOUBLE, v.data(), dims, unit, description);
 }
+// Variable-length UTF-8 strings, as h5py writes a list of str (contiguous: HDF5 filters no
+// variable-length data, so they carry no checksum).
 void File::write_strings(const std::string& name, const std::vector<std::string>& v, const std::string& description) {
-  std::size_t len = 1;
-  for (const auto& x : v) len = std::max(len, x.size() + 1);
-  std::vector<char> buf(len * v.size(), '\0');
-  for (std::size_t i = 0; i < v.size(); ++i) std::copy(v[i].begin(), v[i].end(), buf.begin() + i * len);
-  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-  check(type, where(), "create string type of " + name);
-  check(H5Tset_size(type, len), where(), "size string type of " + name);
-  check(H5Tset_strpad(type, H5T_STR_NULLTERM), where(), "pad string type of " + name);
-  write_raw(name, type, buf.data(), {v.size()}, "1", description);
-}
-
-void File::write_variable_strings(const std::string& name, const std::vector<std::string>& v,
-                                  const std::string& units, const std::string& description) {
-  ensure_group(parent_of(name));
-  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-  check(type, where(), "create string type of " + name);
-  check(H5Tset_size(type, H5T_VARIABLE), where(), "size string type of " + name);
-  const hsize_t dims[1] = {v.size()};
-  Handle space(H5Screate_simple(1, dims, nullptr), H5Sclose);
-  check(space, where(), "create dataspace of " + name);
-  Handle d(H5Dcreate2(id_, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
-  check(d, where(), "create dataset " + name);
-  if (!v.empty()) {
-    std::vector<const char*> ptr;
-    for (const std::string& x : v) ptr.push_back(x.c_str());
-    check(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptr.data()), where(), "write dataset " + name);
-  }
-  attr(name, "unit", units);
-  attr(name, "description", description);
+  Handle type(utf8_string_type(where(), name), H5Tclose);
+  std::vector<const char*> ptr;
+  for (const std::string& x : v) ptr.push_back(x.c_str());
+  write_raw(name, type, ptr.data(), {v.size()}, "1", description);
 }
 
 // Fixed- or variable-length strings (files from other tools may use either).
@@ -300,6 +294,7 @@ std::vector<std::string> File::read_strings(const std::string& name) const {
   } else if (n > 0 && H5Tis_variable_str(type) > 0) {
     const hid_t mem = H5Tcopy(H5T_C_S1);
     H5Tset_size(mem, H5T_VARIABLE);
+    H5Tset_cset(mem, H5Tget_cset(type));  // HDF5 converts no character set into another
     std::vector<char*> buf(static_cast<std::size_t>(n), nullptr);
     st = H5Dread(d, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data());
     if (st >= 0) {
@@ -312,6 +307,7 @@ std::vector<std::string> File::read_strings(const std::string& name) const {
     const hid_t mem = H5Tcopy(H5T_C_S1);
     H5Tset_size(mem, size);
     H5Tset_strpad(mem, H5T_STR_NULLPAD);
+    H5Tset_cset(mem, H5Tget_cset(type));
     std::vector<char> buf(static_cast<std::size_t>(n) * size + 1, '\0');
     st = H5Dread(d, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data());
     if (st >= 0)
@@ -355,11 +351,9 @@ void File::write_attr(const std::string& object, const std::string& name, hid_t 
 }
 
 void File::attr(const std::string& object, const std::string& name, const std::string& value) {
-  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-  check(type, where(), "create string type of attribute " + name);
-  check(H5Tset_size(type, value.size() ? value.size() : 1), where(), "size string type of attribute " + name);
-  check(H5Tset_strpad(type, H5T_STR_NULLTERM), where(), "pad string type of attribute " + name);
-  write_attr(object, name, type, value.empty() ? "" : value.c_str());
+  Handle type(utf8_string_type(where(), "attribute " + object + "@" + name), H5Tclose);
+  const char* text = value.c_str();
+  write_attr(object, name, type, &text);
 }
 
 void File::attr(const std::string& object, const std::string& name, double value) {
@@ -402,10 +396,10 @@ void File::require_no_zero_chunk(const std::string& name, const std::vector<doub
   }
 }
 
-std::size_t File::verify_all_datasets() const {
+std::vector<std::string> File::dataset_names() const {
   std::vector<std::string> names;
   H5Lvisit(
-      id_, H5_INDEX_NAME, H5_ITER_NATIVE,
+      id_, H5_INDEX_NAME, H5_ITER_INC,
       [](hid_t group, const char* name, const H5L_info_t* link, void* out) -> herr_t {
         if (link->type != H5L_TYPE_HARD) return 0;
         H5O_info_t info;
@@ -415,6 +409,51 @@ std::size_t File::verify_all_datasets() const {
       },
       &names);
   H5Eclear2(H5E_DEFAULT);
+  return names;
+}
+
+void File::attach_scale(const std::string& scale, const std::vector<std::string>& datasets, unsigned dim) {
+  Handle sc(H5Dopen2(id_, scale.c_str(), H5P_DEFAULT), H5Dclose);
+  check(sc, where(), "open dimension scale " + scale);
+  const std::string label = scale.substr(scale.find_last_of('/') + 1);
+  check(H5DSset_scale(sc, label.c_str()), where(), "make " + scale + " a dimension scale");
+  const std::vector<std::size_t> along = shape(scale);
+  if (along.size() != 1) throw std::logic_error("h5::File::attach_scale: " + scale + " is not 1D");
+  for (const std::string& name : datasets) {
+    const std::vector<std::size_t> s = shape(name);
+    if (dim >= s.size() || s[dim] != along[0])
+      throw std::logic_error("h5::File::attach_scale: dimension " + std::to_string(dim) + " of " + name +
+                             " does not run along " + scale);
+    Handle d(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose);
+    check(d, where(), "open dataset " + name);
+    check(H5DSattach_scale(d, sc, dim), where(), "attach " + scale + " to dimension " + std::to_string(dim) + " of " + name);
+  }
+}
+
+std::vector<std::string> File::dimension_scales(const std::string& name) const {
+  const std::size_t rank = shape(name).size();
+  Handle d(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose);
+  std::vector<std::string> out(rank);
+  if (d >= 0 && rank == 1 && H5DSis_scale(d) > 0) out[0] = name.substr(name.find_last_of('/') + 1);  // itself
+  for (unsigned k = 0; k < rank; ++k) {
+    if (d < 0 || H5DSget_num_scales(d, k) <= 0) continue;
+    H5DSiterate_scales(
+        d, k, nullptr,
+        [](hid_t, unsigned, hid_t scale, void* o) -> herr_t {
+          char path[1024] = {};
+          H5Iget_name(scale, path, sizeof path);
+          const std::string p = path;
+          *static_cast<std::string*>(o) = p.substr(p.find_last_of('/') + 1);
+          return 1;  // the first scale
+        },
+        &out[k]);
+  }
+  H5Eclear2(H5E_DEFAULT);
+  return out;
+}
+
+std::size_t File::verify_all_datasets() const {
+  const std::vector<std::string> names = dataset_names();
   for (const std::string& name : names) {
     Handle d(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose);
     if (d < 0) throw InputError(path_ + ": cannot open dataset " + name + " (damaged?): " + hdf5_cause());

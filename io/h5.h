@@ -12,7 +12,8 @@ namespace granwave::h5 {
 /// An HDF5 file. Writers create a temporary file (io::temporary_name) and `commit()` renames it to its final name; a
 /// writer destroyed without commit removes the temporary file, so no half-written file looks
 /// complete and an earlier file of the final name survives any failure. Every dataset with data
-/// is chunked with a Fletcher32 checksum (a damaged file fails to read, InputError naming it).
+/// is chunked with a Fletcher32 checksum (a damaged file fails to read, InputError naming it),
+/// except strings: HDF5 filters no variable-length data.
 /// Write failures throw IoError naming the file and the cause (e.g. "No space left on device").
 class File {
  public:
@@ -54,15 +55,13 @@ class File {
   /// A row-major dataset of doubles of any rank (`shape`, slowest first).
   void write_array(const std::string& name, const std::vector<double>& v, const std::vector<std::size_t>& shape,
                    const std::string& unit, const std::string& description);
-  /// A 1D dataset of fixed-length strings (padded to the longest).
+  /// A 1D dataset of variable-length UTF-8 strings (unit "1"), as h5py writes a list of str.
   void write_strings(const std::string& name, const std::vector<std::string>& v, const std::string& description);
-  /// A 1D dataset of variable-length strings, as h5py writes a list of str.
-  void write_variable_strings(const std::string& name, const std::vector<std::string>& v, const std::string& units,
-                              const std::string& description);
+  /// A 1D dataset of strings, variable- or fixed-length (granwave's earlier files, other tools' files).
   std::vector<std::string> read_strings(const std::string& name) const;
   void write_scalar(const std::string& name, double v, const std::string& units, const std::string& description);
 
-  /// Attributes on an object ("/" for the root).
+  /// Attributes on an object ("/" for the root); a string is variable-length UTF-8 (h5py: str).
   void attr(const std::string& object, const std::string& name, const std::string& value);
   void attr(const std::string& object, const std::string& name, double value);
   void attr(const std::string& object, const std::string& name, long value);
@@ -83,6 +82,16 @@ class File {
   /// An integer stored as any number; InputError unless it is one in [lo, hi].
   long read_attr_integer(const std::string& object, const std::string& name, long lo, long hi) const;
   bool has_attr(const std::string& object, const std::string& name) const;
+
+  /// Makes the 1D dataset `scale` an HDF5 dimension scale named after it (as netCDF-4, h5netcdf and
+  /// xarray read a coordinate) and attaches it to dimension `dim` of each of `datasets`, which must
+  /// have the scale's length there (std::logic_error otherwise).
+  void attach_scale(const std::string& scale, const std::vector<std::string>& datasets, unsigned dim = 0);
+  /// Every dataset of the file, by full name in name order ("/box", "/events/kind", ...).
+  std::vector<std::string> dataset_names() const;
+  /// Per dimension of dataset `name`, the name of its (first) dimension scale; empty where none.
+  /// A scale is its own: "time" for /probes/time.
+  std::vector<std::string> dimension_scales(const std::string& name) const;
 
   /// InputError naming the file and dataset `name` if a whole chunk of `v` (its values, read
   /// already) with at least two values is zero. For data that cannot be zero there (positions,

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "granwave_version.h"
+#include "io/granwave_file.h"
 #include "io/h5.h"
 #include "io/text_file.h"
 #include "sim/contact_network.h"
@@ -44,6 +45,7 @@ void write_packing_h5(const std::string& path, const Packing& pk, const Material
   f.write("/grains/is_rattler", ratt, "1", "1 = rattler (fewer force-bearing contacts than the threshold)");
   f.write("/box", std::vector<double>{pk.box.lx, pk.box.ly}, "m", "box size [Lx, Ly]; x periodic");
   f.attr("/box", "periodic_y", static_cast<long>(pk.box.periodic_y ? 1 : 0));
+  f.attr("/", "position_frame", io::box_frame);
 
   // Contacts of the reference state: the normal forces from the Hertz law, the tangential ones the
   // prepared springs (zero after a frictionless preparation).

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "core/errors.h"
+#include "io/granwave_file.h"
 
 namespace granwave::io {
 
@@ -72,6 +73,56 @@ std::vector<double> series_times(const h5::File& f, const std::string& group, co
   return t;
 }
 
+// Every axis of the series groups is a dimension scale of the group, as netCDF-4 writes
+// coordinates: xarray and h5netcdf open /probes, /snapshots, /grain_snapshots with every dimension
+// named and labelled (h5netcdf refuses a dataset with some axes labelled and some not).
+std::vector<std::int64_t> indices(std::size_t n) {
+  std::vector<std::int64_t> v(n);
+  for (std::size_t k = 0; k < n; ++k) v[k] = static_cast<std::int64_t>(k);
+  return v;
+}
+
+void write_axes(h5::File& f, const RunGrid& grid, std::size_t grains, const RunSeries& series) {
+  const std::vector<std::string> xy{"x", "y"}, c{"sigma_xx", "sigma_yy", "sigma_xy"};
+  f.write("/probes/probe", indices(series.probes), "1",
+          "probe index: the column of the /probes/sigma_* series, the row of position");
+  f.write_strings("/probes/axis", xy, "component of each row of /probes/position");
+  std::vector<std::string> of_time{"/probes/step", "/probes/kinetic_energy"}, per_probe;
+  if (series.probes)
+    for (const std::string& k : c) per_probe.push_back("/probes/" + k);
+  of_time.insert(of_time.end(), per_probe.begin(), per_probe.end());
+  f.attach_scale("/probes/time", of_time);
+  f.attach_scale("/probes/probe", {"/probes/position"}, 0);
+  f.attach_scale("/probes/probe", per_probe, 1);
+  f.attach_scale("/probes/axis", {"/probes/position"}, 1);
+  if (series.snapshots) {
+    std::vector<double> x(static_cast<std::size_t>(grid.nx)), y(static_cast<std::size_t>(grid.ny));
+    for (std::size_t k = 0; k < x.size(); ++k) x[k] = grid.ix_min + static_cast<double>(k);
+    for (std::size_t k = 0; k < y.size(); ++k) y[k] = grid.iy_min + static_cast<double>(k);
+    f.write("/snapshots/x", x, "l", "centre x of each column of cells, in l from the force");
+    f.write("/snapshots/y", y, "l", "centre y of each row of cells, in l from the force, y upward");
+    std::vector<std::string> fields;
+    for (const std::string& k : c) fields.push_back("/snapshots/" + k);
+    std::vector<std::string> of_time = fields;
+    of_time.push_back("/snapshots/step");
+    f.attach_scale("/snapshots/time", of_time);
+    f.attach_scale("/snapshots/y", fields, 1);
+    f.attach_scale("/snapshots/x", fields, 2);
+  }
+  if (series.grain_snapshots) {
+    const std::string g = "/grain_snapshots/";
+    f.write(g + "grain", indices(grains), "1", "grain index: the row of /reference");
+    f.write_strings(g + "axis", xy, "component of each grain's vector");
+    std::vector<std::string> fields;
+    for (const char* k : {"position", "displacement", "velocity", "force_change"}) fields.push_back(g + k);
+    std::vector<std::string> of_time = fields;
+    of_time.push_back(g + "step");
+    f.attach_scale(g + "time", of_time);
+    f.attach_scale(g + "grain", fields, 1);
+    f.attach_scale(g + "axis", fields, 2);
+  }
+}
+
 }  // namespace
 
 void check_layout(const h5::File& f) {
@@ -111,6 +162,7 @@ RunWriter::RunWriter(const std::string& path, const RunReference& ref, const Run
   f.write("/reference/contact_i", ref.contact_i, "1", "first grain of each reference contact");
   f.write("/reference/contact_j", ref.contact_j, "1", "second grain of each reference contact");
   f.write("/reference/fn", ref.fn, "N", "normal force of each reference contact");
+  f.attr("/reference", "position_frame", box_frame);
   const std::vector<std::size_t> cells{static_cast<std::size_t>(grid.ny), static_cast<std::size_t>(grid.nx)};
   if (reference_stress) {
     const std::string d = "coarse-grained stress of the reference packing sigma^ref on the cell grid, compression positive";
@@ -129,11 +181,13 @@ RunWriter::RunWriter(const std::string& path, const RunReference& ref, const Run
   f.attr("/grid", "lx", grid.lx);
   f.attr("/grid", "ly", grid.ly);
   f.attr("/grid", "unit", std::string("cell, origin_x, origin_y, lx, ly in m; indices in cells of side l"));
+  f.attr("/grid", "position_frame", box_frame + "; cell (ix, iy) lies (ix, iy) cells [l] from the force");
   f.write("/box", std::vector<double>{grid.lx, grid.ly}, "m", "box size [Lx, Ly]; x periodic, y between walls");
   if (probe_position.size() != 2 * series.probes)
     throw std::logic_error("RunWriter: probe_position must hold (x, y) of every probe");
   f.write_matrix("/probes/position", probe_position, series.probes, 2, "l",
                  "probe cell (x, y) in units of l from the force, y upward");
+  f.attr("/probes", "position_frame", force_frame("/grid@cell"));
   using T = Table::Type;
   p_time_ = std::make_unique<Table>(f, "/probes/time", std::vector<std::size_t>{}, T::f64, "s",
                                     "sample time, t = 0 when the force is applied");
@@ -165,7 +219,9 @@ RunWriter::RunWriter(const std::string& path, const RunReference& ref, const Run
     g_v_ = std::make_unique<Table>(f, g + "velocity", row, T::f64, "m/s", "grain velocity (x, y)", 1);
     g_f_ = std::make_unique<Table>(f, g + "force_change", row, T::f64, "N",
                                    "response force on each grain (x, y): total force now minus in the reference", 1);
+    f.attr("/grain_snapshots", "position_frame", box_frame);
   }
+  write_axes(f, grid, grains_, series);
 }
 
 RunWriter::~RunWriter() = default;

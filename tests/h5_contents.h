@@ -3,6 +3,7 @@
 // raw value, keyed by path ("/probes/time", "/probes/time@units").
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <hdf5_hl.h>
 
 #include <algorithm>
 #include <map>
@@ -30,9 +31,37 @@ inline std::string vl_strings(hid_t t, hid_t space, bool attribute, hid_t id) {
   return out;
 }
 
+/// The dimension scales of each dimension of a dataset, by name (its DIMENSION_LIST attribute
+/// holds file addresses, and raw, pointers to them).
+inline std::string dimension_scales(hid_t dataset) {
+  const hid_t space = H5Dget_space(dataset);
+  const int rank = H5Sget_simple_extent_ndims(space);
+  H5Sclose(space);
+  std::string out;
+  for (int k = 0; k < rank; ++k) {
+    H5DSiterate_scales(
+        dataset, static_cast<unsigned>(k), nullptr,
+        [](hid_t, unsigned, hid_t scale, void* o) -> herr_t {
+          char name[1024] = {};
+          H5Iget_name(scale, name, sizeof name);
+          *static_cast<std::string*>(o) += std::string(name) + ' ';
+          return 0;
+        },
+        &out);
+    out += ';';
+  }
+  return out;
+}
+
 inline herr_t add_attribute(hid_t loc, const char* name, const H5A_info_t*, void* data) {
   auto* c = static_cast<Contents*>(data);
   if (c->object == "/" && c->skip.count(name)) return 0;
+  // A scale's REFERENCE_LIST is the inverse of its datasets' DIMENSION_LIST, compared by name there.
+  if (std::string(name) == "REFERENCE_LIST") return 0;
+  if (std::string(name) == "DIMENSION_LIST") {
+    c->items[c->object + "@" + name] = dimension_scales(loc);
+    return 0;
+  }
   const hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
   const hid_t t = H5Aget_type(a), s = H5Aget_space(a);
   std::string buf(H5Aget_storage_size(a), '\0');

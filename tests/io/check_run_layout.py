@@ -6,7 +6,10 @@ Exits 0 and prints OK when: the root says layout_version 2; every dataset has a 
 every group with a `time` dataset holds it as (T,) floats in seconds, strictly increasing, beside
 an integer `step` of the same length with time = step * timestep_s, and every other dataset of the
 group starts with T; snapshots are (S, ny, nx), grain snapshots (G, N, 2); counts and indices are
-integers. Prints what failed and exits 1 otherwise.
+integers; every string attribute reads as str (variable-length UTF-8, not bytes); each series'
+`time` is the dimension scale of dimension 0 of the group's other datasets (its further axes,
+probe, grain, axis, x, y, scales too); the groups of
+positions say their frame (position_frame). Prints what failed and exits 1 otherwise.
 """
 import sys
 
@@ -15,8 +18,14 @@ import numpy as np
 
 
 def unit(obj):
-    u = obj.attrs.get("unit")
-    return u.decode() if isinstance(u, bytes) else u
+    return obj.attrs.get("unit")
+
+
+# The attributes HDF5's dimension-scale API writes itself, by its specification (CLASS and NAME
+# fixed-length, the lists of references).
+SCALE_ATTRIBUTES = {"CLASS", "NAME", "DIMENSION_LIST", "REFERENCE_LIST"}
+# The coordinates of the series' further axes, beside their time.
+AXES = {"probes": ("probe", "axis"), "snapshots": ("x", "y"), "grain_snapshots": ("grain", "axis")}
 
 
 def main(path):
@@ -32,6 +41,17 @@ def main(path):
     f.visititems(lambda name, obj: datasets.append(name) if isinstance(obj, h5py.Dataset) else None)
     for name in datasets:
         need("unit" in f[name].attrs, f"/{name} has no unit attribute")
+    objects = [("/", f)]
+    f.visititems(lambda name, obj: objects.append(("/" + name, obj)))
+    for name, obj in objects:
+        for key, value in obj.attrs.items():
+            if key not in SCALE_ATTRIBUTES and not isinstance(value, (int, float, np.number)):
+                need(isinstance(value, str), f"{name}@{key} reads as {type(value).__name__}, not str")
+    for group, frame in (("reference", "[m] from the box's lower-left corner"), ("grid", "[m] from the box's lower-left corner"),
+                         ("grain_snapshots", "[m] from the box's lower-left corner"),
+                         ("probes", "[l] from the point of application of the force")):
+        if group in f:
+            need(frame in str(f[group].attrs.get("position_frame", "")), f"/{group}@position_frame does not say '{frame}'")
     g = f["grid"].attrs
     ny, nx = int(g["ny"]), int(g["nx"])
     n = f["reference/x"].shape[0]
@@ -46,9 +66,15 @@ def main(path):
         need(np.all(np.diff(tv) > 0), f"/{group}/time is not strictly increasing")
         # The recorder's clock: t = step * dt (to the round-off of summing dt step by step).
         need(np.allclose(tv, sv * dt, rtol=1e-9, atol=1e-9 * dt), f"/{group}/time is not step * timestep_s")
+        need(h5py.h5ds.is_scale(t.id), f"/{group}/time is not a dimension scale")
         for name, obj in f[group].items():
-            if name != "position" or group != "probes":
+            if name in AXES.get(group, ()):
+                need(h5py.h5ds.is_scale(obj.id), f"/{group}/{name} is not a dimension scale")
+            elif name != "position" or group != "probes":
                 need(obj.shape[0] == t.shape[0], f"/{group}/{name} has {obj.shape[0]} rows beside {t.shape[0]} times")
+                if name != "time":
+                    scales = [s.name for s in obj.dims[0].values()]
+                    need(scales == [t.name], f"/{group}/{name} dimension 0 has scales {scales}, not [{t.name}]")
     if "snapshots" in f:
         s = f["snapshots/time"].shape[0]
         for c in ("sigma_xx", "sigma_yy", "sigma_xy"):
@@ -67,7 +93,7 @@ def main(path):
     for c in ("events/step", "events/probe", "reference/contact_i", "reference/contact_j", "reference/is_wall"):
         need(f[c].dtype.kind in "iu", f"/{c} is {f[c].dtype}, not integers")
     if problems:
-        print("\n".join(problems))
+        print("\n".join(problems[:40] + ([f"... and {len(problems) - 40} more"] if len(problems) > 40 else [])))
         return 1
     print(f"OK: {len(datasets)} datasets, series {', '.join(series)}")
     return 0
