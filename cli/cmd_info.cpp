@@ -1,5 +1,6 @@
 // granwave info: what a scene resolves to, or what an output file holds.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -65,13 +66,40 @@ void print_packing(const std::string& path) {
     std::printf("%-22s %.6g %s\n", name, v, unit);
 }
 
+// Every dataset with its shape (as h5py's .shape), type, unit, the dimension scales of its axes
+// (the dimensions xarray shows) and its description where short: `h5ls -r` with units.
+void print_datasets(const std::string& path) {
+  std::vector<std::array<std::string, 6>> rows{{"dataset", "shape", "type", "unit", "axes", "description"}};
+  for (const io::DatasetEntry& e : io::list_datasets(path)) {
+    std::string shape = "(", axes;
+    for (std::size_t k = 0; k < e.shape.size(); ++k) {
+      shape += (k ? ", " : "") + std::to_string(e.shape[k]);
+      axes += (k ? "," : "") + (e.scales[k].empty() ? std::string("-") : e.scales[k]);
+    }
+    shape += e.shape.size() == 1 ? ",)" : ")";
+    if (axes.find_first_not_of("-,") == std::string::npos) axes.clear();  // no dimension scale
+    std::size_t cut = 57;  // a long description is cut, not inside a UTF-8 character
+    while (cut > 0 && cut < e.description.size() && (static_cast<unsigned char>(e.description[cut]) & 0xC0) == 0x80) --cut;
+    rows.push_back({e.name, shape, e.type, e.unit, axes,
+                    e.description.size() <= 60 ? e.description : e.description.substr(0, cut) + "..."});
+  }
+  std::array<int, 5> width{};
+  for (const auto& r : rows)
+    for (std::size_t c = 0; c < width.size(); ++c) width[c] = std::max(width[c], static_cast<int>(r[c].size()));
+  std::printf("\n");
+  for (const auto& r : rows)
+    std::printf("%-*s  %-*s  %-*s  %-*s  %-*s  %s\n", width[0], r[0].c_str(), width[1], r[1].c_str(), width[2],
+                r[2].c_str(), width[3], r[3].c_str(), width[4], r[4].c_str(), r[5].c_str());
+}
+
 }  // namespace
 
 void register_info(CLI::App& app) {
   auto opts = std::make_shared<CommonOptions>();
   auto* cmd = app.add_subcommand("info",
                                  "Print the fully resolved scene (every key with its unit), or the provenance and "
-                                 "statistics stored in a granwave HDF5 file.");
+                                 "statistics stored in a granwave HDF5 file, then every dataset with its shape, type, "
+                                 "unit and axes.");
   cmd->add_option("input", opts->input, "scene.toml or a granwave .h5 file")->check(CLI::ExistingFile);
   cmd->add_option("--set", opts->sets, "override a scene key (scene input only)");
   auto keys = std::make_shared<bool>(false);
@@ -101,6 +129,7 @@ void register_info(CLI::App& app) {
       if (kind == io::FileKind::packing) print_packing(opts->input);
       if (kind == io::FileKind::run) print_run(opts->input);
       if (kind == io::FileKind::analysis) print_analysis(opts->input);
+      print_datasets(opts->input);
       return;
     }
     Scene s = load_scene(opts->input, opts->sets);

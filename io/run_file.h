@@ -4,7 +4,11 @@
 ///
 /// Layout version 2 follows H5MD where it fits: every time series sits in a group with its own
 /// `time` [s] and `step` (int64) datasets of the same length T, every dataset carries `unit` and
-/// `description` attributes, counts and indices are integers, fields keep their shape.
+/// `description` attributes, counts and indices are integers, fields keep their shape. Strings are
+/// variable-length UTF-8. Every axis of a series dataset is an HDF5 dimension scale of its group
+/// (time; probe, axis; y, x; grain, axis), so xarray opens each series group with named axes.
+/// `position_frame` on /reference, /grid, /grain_snapshots (m from the box's lower-left corner)
+/// and /probes (l from the force) says what the positions are measured from.
 ///
 ///   /                      attrs: layout = "granwave run", layout_version = 2, granwave_version,
 ///                                 git_hash, scene_name, scene (resolved TOML), seed, command,
@@ -20,8 +24,11 @@
 ///   /probes/position       (P, 2)     [l]   probe cells (x, y) from the force, y upward
 ///   /probes/time (T) [s], step (T) int64;  sigma_xx, sigma_yy, sigma_xy (T, P) [N/m]
 ///                          (σ^per − σ^ref, compression > 0);  kinetic_energy (T) [J]
-///   /snapshots/time (S) [s], step (S) int64;  sigma_xx, sigma_yy, sigma_xy (S, ny, nx) [N/m]
-///   /grain_snapshots/time (G) [s], step (G) int64;  position (G, N, 2) [m] (reference + u),
+///                          probe (P) int64 0..P−1;  axis (2) strings "x", "y"
+///   /snapshots/time (S) [s], step (S) int64;  sigma_xx, sigma_yy, sigma_xy (S, ny, nx) [N/m];
+///                          y (ny), x (nx) [l] the cell centres from the force
+///   /grain_snapshots/time (G) [s], step (G) int64;  grain (N) int64;  axis (2) "x", "y";
+///                          position (G, N, 2) [m] (reference + u),
 ///                          displacement (G, N, 2) [m], velocity (G, N, 2) [m/s],
 ///                          force_change (G, N, 2) [N] (response force on each grain)
 ///   /static/sigma_xx, sigma_yy, sigma_xy  (ny, nx) [N/m] final response field
