@@ -1,5 +1,6 @@
 // `granwave info FILE.h5` lists every dataset as h5py sees it, with its unit; xarray (engine
-// h5netcdf) opens the series and the rows with named, labelled axes. The readers (/usr/bin/python3
+// h5netcdf) opens the series and the rows with named, labelled axes; every file says the frame of
+// its positions. The readers (/usr/bin/python3
 // with h5py, xarray, h5netcdf) are skipped, saying why, where missing.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -10,8 +11,11 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <tuple>
+#include <vector>
 
 #include "../scratch_dir.h"
+#include "io/h5.h"
 #include "tests/shared_folder.h"
 
 namespace {
@@ -123,6 +127,35 @@ TEST(InfoCli, XarrayLabelsTheAxes) {
   EXPECT_EQ(run, 0) << out;
   EXPECT_EQ(shell(script + (run_dir() / "analysis.h5").string() + " statics:y:x statics/map:y estimates/rows:y", out), 0)
       << out;
+}
+
+// Each file says what its positions are measured from (position_frame): the grains in m from the
+// box's corner, the probes and the rows in l from the force, the elastic solution in l from it.
+TEST(InfoCli, EveryFileSaysItsFrameOfPositions) {
+  const fs::path d = granwave::test::fresh_dir("info", "elastic");
+  ASSERT_EQ(granwave::test::run_granwave(d, "elastic --problem layer --height 6 --width 12 --out \"" + d.string() + "\"").code, 0);
+  const std::string box = "[m] from the box's lower-left corner", force = "[l] from the point of application of the force";
+  for (const auto& [file, object, frame] : std::vector<std::tuple<fs::path, std::string, std::string>>{
+           {run_dir() / "packing.h5", "/", box},
+           {run_dir() / "run.h5", "/reference", box},
+           {run_dir() / "run.h5", "/grain_snapshots", box},
+           {run_dir() / "run.h5", "/grid", box},
+           {run_dir() / "run.h5", "/probes", force + " (the centre of the perturbed grain), y upward; l = " +
+                                                "the coarse-graining cell side, /grid@cell [m]"},
+           {run_dir() / "analysis.h5", "/", force + " (the centre of the perturbed grain), y upward; l = " +
+                                             "the coarse-graining cell side, /geometry@cell [m]"},
+           {d / "elastic.h5", "/", "x " + force}}) {
+    const auto f = granwave::h5::File::open(file.string());
+    ASSERT_TRUE(f.has_attr(object, "position_frame")) << file << " " << object;
+    EXPECT_NE(f.read_attr_string(object, "position_frame").find(frame), std::string::npos)
+        << file << " " << object << "@position_frame: " << f.read_attr_string(object, "position_frame");
+  }
+  std::string out;
+  const int xr = shell("/usr/bin/python3 " + std::string(GRANWAVE_SOURCE_DIR) + "/tests/io/check_xarray.py " +
+                           (d / "elastic.h5").string() + " /:d:x",
+                       out);
+  if (xr == 77) GTEST_SKIP() << "/usr/bin/python3 lacks xarray or h5netcdf: " << out;
+  EXPECT_EQ(xr, 0) << out;
 }
 
 }  // namespace

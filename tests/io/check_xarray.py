@@ -2,7 +2,7 @@
 
     /usr/bin/python3 tests/io/check_xarray.py FILE GROUP:AXIS[:AXIS...] ...
 
-For each GROUP, e.g. probes:time or statics:y:x: xarray opens it; AXIS is a dimension whose
+For each GROUP ("/" for the root), e.g. probes:time or statics:y:x: xarray opens it; AXIS is a dimension whose
 coordinate holds the values of the dataset GROUP/AXIS; every variable of the group whose HDF5
 dataset is attached to GROUP/AXIS has that dimension there; every unit attribute is a str.
 Exits 0 and prints OK, 1 with what failed, 77 when xarray or h5netcdf is missing.
@@ -26,12 +26,12 @@ def main(path, specs):
         group, *axes = spec.split(":")
         ds = xr.open_dataset(path, engine="h5netcdf", group=group)
         for axis in axes:
-            h5axis = f[f"{group}/{axis}"]
+            h5axis = f[group][axis]
             want = h5axis.asstr()[...] if h5py.check_string_dtype(h5axis.dtype) else h5axis[...]
             if axis not in ds.coords or not np.array_equal(ds[axis].values, want):
                 problems.append(f"{group}: no coordinate {axis} equal to /{group}/{axis}")
             for name, var in ds.variables.items():
-                dims = f[f"{group}/{name}"].dims
+                dims = f[group][name].dims
                 for k, d in enumerate(dims):
                     if [s.name for s in d.values()] == [h5axis.name] and var.dims[k] != axis:
                         problems.append(f"{group}/{name}: dimension {k} is {var.dims[k]}, not {axis}")
