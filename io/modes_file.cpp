@@ -63,6 +63,8 @@ void write_modes(const std::string& path, const ModesContent& m, const Provenanc
   f.write("/dos/omega", m.dos.omega, "rad/s", "angular frequency");
   f.write("/dos/density", m.dos.dos, "s/rad", "vibrational density of states per unknown, integral 1 (kernel polynomial method)");
   f.write("/dos/error", m.dos.error, "s/rad", "its standard error over the random vectors");
+  f.attach_scale("/dos/omega", {"/dos/density", "/dos/error"});
+  f.attach_scale("/modes/omega", {"/modes/omega2", "/modes/participation"});
   f.attr("/dos", "moments", static_cast<long>(m.dos.moments));
   f.attr("/dos", "vectors", static_cast<long>(m.dos.vectors));
   f.attr("/dos", "seed", static_cast<long>(m.dos_seed));

@@ -5,10 +5,11 @@
 ///                           springs and rotations), packing (the file read), position_frame
 ///   /moduli/c11 … c26 [N/m] the Voigt constants (ε_xx, ε_yy, γ_xy), relaxed; affine_c11 … [N/m]
 ///   /moduli/bulk, shear [N/m], area [m²], density [kg/m²], c_l, c_t [m/s]   (one value each)
-///   /modes/omega2 (K) [rad²/s²], omega (K) [rad/s], participation (K) [1]
+///   /modes/omega2 (K) [rad²/s²], omega (K) [rad/s] (the dimension scale of omega2 and participation),
+///                           participation (K) [1]
 ///   /modes/psi (K, U) [1]   mass-weighted eigenvectors over the U unknowns (unit norm)
 ///   /modes/grain (U) [1]    the grain of each unknown; /modes/component (U) [1]: 0 x, 1 y, 2 θ
-///   /dos/omega (P) [rad/s], density (P) [s/rad], error (P) [s/rad]; attrs moments, vectors, seed,
+///   /dos/omega (P) [rad/s] (dimension scale), density (P) [s/rad], error (P) [s/rad]; attrs moments, vectors, seed,
 ///                           omega_max [rad/s]
 ///   /stiffness (with --stiffness): K in compressed sparse columns, both triangles:
 ///                           data [N/m; N and N·m in the rotation rows], indices, indptr, mass (U)

@@ -199,7 +199,9 @@ void write_run_xdmf(const std::string& run_h5, const std::string& xdmf_path, con
                 "sigma^ref, compression > 0) as cell data on the coarse-graining cells [m], the grains of the last grain "
                 "snapshot (its snapshot_time [s]) as points [m] with radius [m], displacement [m], velocity [m/s] and "
                 "force change [N], and the final state: static (the response field and sigma^ref), static_grains "
-                "(reference positions [m], final displacement ux, uy [m])");
+                "(reference positions [m], final displacement ux, uy [m]). Positions (grains and cells) are x, y [m] from the "
+                "box's lower-left corner, y upward, as in run.h5's /reference and /grain_snapshots; the force acts at "
+                "/grid@origin_x, origin_y");
   if (times.empty()) {
     write_static(w, run, "");
   } else {

@@ -1,6 +1,7 @@
 """Independent check of modes.h5 (granwave modes --stiffness): the lowest eigenvalues of
 D = M^-1/2 K M^-1/2 by LAPACK's dense symmetric solver (scipy.linalg.eigh) from the K and M the
-file holds, against /modes/omega2; the density of states' normalisation; K symmetric.
+file holds, against /modes/omega2; the density of states' normalisation and its axis as xarray
+labels it; K symmetric.
 Usage: python3 check_modes.py modes.h5   (exit 0: all hold; 1: prints what failed)"""
 import sys
 
@@ -33,6 +34,14 @@ if abs(total - 1) > 0.05:
     bad.append(f"the density of states integrates to {total:.4f}, not 1")
 if np.max(np.linalg.eigvalsh(D)) > f["dos"].attrs["omega_max"] ** 2:
     bad.append("an eigenvalue lies above the bound omega_max^2")
+try:  # xarray labels the density's axis by its dimension scale /dos/omega
+    import xarray
+
+    ds = xarray.open_dataset(sys.argv[1], engine="h5netcdf", group="dos")
+    if ds["density"].dims != ("omega",) or not np.array_equal(ds["omega"].values, om):
+        bad.append(f"xarray sees /dos/density on {ds['density'].dims}, not on omega")
+except ImportError:
+    print("(xarray or h5netcdf missing: the axis labels are not checked)")
 print(f"{count} modes, max relative difference {rel.max():.3g}; K {n} x {n}; density integral {total:.4f}")
 for b in bad:
     print("FAILED:", b)
