@@ -10,11 +10,13 @@ packages=(cmake g++ make pkg-config git libeigen3-dev libfftw3-dev libhdf5-dev h
   libosmesa6-dev libegl-dev libopengl-dev libegl-mesa0 libpng-dev libfreetype-dev fonts-dejavu-core libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev python3 python3-matplotlib python3-h5py python3-numpy
   libsuitesparse-dev libspectra-dev libopenblas0-serial libopenmpi-dev openmpi-bin ffmpeg)
-# --readers: the programs tests/io checks granwave's exports with (LAMMPS, ParaView's XDMF
-# reader, ASE's dump and extended XYZ readers; ~600 MB, so not by default: those tests are
-# skipped without them), and strace, which
-# tests/cli/test_concurrency_cli.cpp injects delays, write errors and kills with.
-for a in "$@"; do [ "$a" = "--readers" ] && packages+=(lammps python3-paraview python3-ase strace); done
+# --readers: the programs the tests check granwave's files with (LAMMPS, ParaView's XDMF
+# readers, ASE's dump and extended XYZ readers, xarray through h5netcdf, scipy's dense
+# eigensolver; ~700 MB, so not by default: those tests are skipped without them), and strace,
+# which tests/cli/test_concurrency_cli.cpp injects delays, write errors and kills with.
+for a in "$@"; do
+  [ "$a" = "--readers" ] && packages+=(lammps python3-paraview python3-ase python3-xarray python3-h5netcdf python3-scipy strace)
+done
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
