@@ -32,7 +32,7 @@ struct ElasticProblem {
   Walls walls = Walls::Rough;
   double height = 20.0;        ///< H [length]: layer: load plane to wall; strip: wall to wall
   double width = 40.0;         ///< L_x [length]: period in x
-  double nu = 0.28;            ///< Poisson ratio ν [-], −1 < ν < 1/2 (paper: ν_e ≈ 0.28)
+  double nu = 0.28;            ///< Poisson ratio ν [1], −1 < ν < 1/2 (paper: ν_e ≈ 0.28)
   double load_width = 0.5;     ///< s [length]: standard deviation of the Gaussian load Q(x); 0: point force
   double force_height = -1.0;  ///< strip: height of the force above the bottom wall [length]; < 0 → H/2
   int modes = 0;               ///< M: modes n = 1..M kept; 0 → automatic (dropped terms < 1e-16 relative)
@@ -55,8 +55,8 @@ struct StressProfile {
   std::vector<double> sigma_xx;  ///< [force/length] per unit force, compression positive
   std::vector<double> sigma_yy;  ///< [force/length] per unit force, compression positive
   std::vector<double> sigma_xy;  ///< [force/length] per unit force, compression positive
-  std::vector<double> mu_ux;     ///< μ u_x per unit force [-]
-  std::vector<double> mu_uy;     ///< μ u_y per unit force [-], y upward
+  std::vector<double> mu_ux;     ///< μ u_x per unit force [1]
+  std::vector<double> mu_uy;     ///< μ u_y per unit force [1], y upward
   int modes = 0;                 ///< modes summed
 
   std::size_t index(std::size_t i, std::size_t j) const { return i * x.size() + j; }

@@ -64,8 +64,8 @@ constexpr double kPhiProtocolSpread = 0.003;
 /// mean contact count of the rest among themselves. Contacts are the pairs (i[k], j[k]) of grains
 /// 0 … n−1, all mobile (a periodic cell). min_contacts 0 removes nothing: the mean over all grains.
 struct Backbone {
-  double z = 0.0;                ///< mean coordination of the grains kept [-]
-  double removed_fraction = 0.0; ///< rattlers removed, over n [-]
+  double z = 0.0;                ///< mean coordination of the grains kept [1]
+  double removed_fraction = 0.0; ///< rattlers removed, over n [1]
 };
 Backbone backbone(std::size_t n, const std::vector<int>& i, const std::vector<int>& j, int min_contacts);
 

@@ -100,7 +100,7 @@ FitResult fit_elastic_joint(const std::vector<Profile>& profiles,
 /// realisations averaged: the least-squares peak of this family closest to the mean profile.
 struct WidthFit {
   static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-  FitResult fit;             ///< parameters "amplitude" A [f], "b" [l], "m" [-]
+  FitResult fit;             ///< parameters "amplitude" A [f], "b" [l], "m" [1]
   double width = nan;        ///< [l] FWHM of the fitted curve, its images included; NaN if it does
                              ///< not fall to half within ±L/2
   double width_error = nan;  ///< [l] from the fit covariance (scaled by the residual variance)

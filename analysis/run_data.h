@@ -24,7 +24,7 @@ struct RunInfo {
   double force_x = 0.0, force_y = 0.0;  ///< [N] the point force
   double mean_force = 0.0;       ///< [N] ⟨f⟩ of the reference packing
   double timestep = 0.0;         ///< [s]
-  double friction = 0.0;         ///< [-] μ_f during the run
+  double friction = 0.0;         ///< [1] μ_f during the run
   double damping = 0.0;          ///< [1/s]
   double cell = 0.0;             ///< [m] coarse-graining cell l
   double lx = 0.0;               ///< [m] period in x

@@ -38,7 +38,7 @@ struct SpectrumOptions {
   SpectralWindow window = SpectralWindow::hann;
   SpectralBaseline baseline = SpectralBaseline::mean;
   double static_value = std::numeric_limits<double>::quiet_NaN();  ///< [unit of x]; NaN: from tail
-  double tail_fraction = 0.1;  ///< [-] final_value from the mean of this last fraction (0, 1]
+  double tail_fraction = 0.1;  ///< [1] final_value from the mean of this last fraction (0, 1]
   std::size_t fft_size = 0;    ///< zero-padded transform length ≥ N; 0: N
 };
 
@@ -48,7 +48,7 @@ struct Spectrum {
   std::vector<double>
       amplitude;               ///< [unit of x] |X_k| · c_k / Σw, c_k = 1 at 0 and Nyquist, else 2
   double resolution = 0.0;     ///< [Hz] bin spacing 1 / (fft_size · dt)
-  double coherent_gain = 1.0;  ///< [-] mean of the window, Σw / N
+  double coherent_gain = 1.0;  ///< [1] mean of the window, Σw / N
   double noise_bandwidth = 1.0;  ///< [bins] equivalent noise bandwidth N Σw² / (Σw)²
   double baseline = 0.0;         ///< [unit of x] what was subtracted (SpectrumOptions::baseline)
 };
@@ -104,7 +104,7 @@ std::vector<double> cross_correlation(const std::vector<double>& x, const std::v
 struct CorrelationLag {
   double lag = 0.0;          ///< [s] positive when y lags x (y(t) = x(t − lag)); sub-sample
   long lag_samples = 0;      ///< lag of the maximum bin [samples]
-  double coefficient = 0.0;  ///< [-] c at the maximum bin / sqrt(Σx² Σy²), in [−1, 1]
+  double coefficient = 0.0;  ///< [1] c at the maximum bin / sqrt(Σx² Σy²), in [−1, 1]
 };
 
 /// The lag of the largest value of cross_correlation(x, y) with |lag| ≤ max_lag [s], refined by

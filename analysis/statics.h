@@ -34,7 +34,7 @@ struct Geometry {
   double lx = 0.0;            ///< [l] period in x
   double force_height = 0.0;  ///< [l] h₀: force above the bottom wall (the layer's height)
   double strip_height = 0.0;  ///< [l] H: bottom wall to top wall
-  double nu = 0.28;           ///< [-] Poisson ratio of the references (scene analysis.elastic_nu)
+  double nu = 0.28;           ///< [1] Poisson ratio of the references (scene analysis.elastic_nu)
   bool rough = true;          ///< walls of the run: rough (friction > 0) or smooth
 };
 
@@ -70,14 +70,14 @@ struct ReferenceComparison {
   std::vector<double> width;             ///< [l] W of the width model fitted to each row, as the simulation's
   WidthSlope slope_below, slope_above;   ///< W/|y| of the fitted widths, as the simulation's (above: strip only)
   WidthSlope fwhm_slope_below;           ///< W/|y| of the sampled FWHM (exact for this noiseless field)
-  double rms_xx = 0, rms_yy = 0, rms_xy = 0;  ///< [-] ‖sim − ref‖/‖ref‖ over the rows below the force
+  double rms_xx = 0, rms_yy = 0, rms_xy = 0;  ///< [1] ‖sim − ref‖/‖ref‖ over the rows below the force
   int modes = 0;                         ///< Fourier modes summed
 };
 
 /// Up–down symmetry at one distance from the force.
 struct SymmetryAt {
   double distance = 0.0;                 ///< [l] |y|
-  double xx = 0.0, yy = 0.0, xy = 0.0;   ///< [-] relative differences (0: mirror image)
+  double xx = 0.0, yy = 0.0, xy = 0.0;   ///< [1] relative differences (0: mirror image)
 };
 
 /// The static response.
@@ -86,7 +86,7 @@ struct StaticAnalysis {
   std::vector<RowProfile> rows;          ///< analysed rows, ascending y, y = 0 excluded
   std::vector<double> map_y;             ///< [l] every row of the field, ascending (iy_min, iy_min + 1, ...)
   std::vector<double> map_yy;            ///< [1] σ_yy·l/f on map_y × x, row-major; NaN outside the body (inside_body)
-  WidthSlope slope_below, slope_above;   ///< W/|y| of the simulation's fitted widths [-] (analysis/estimators.h)
+  WidthSlope slope_below, slope_above;   ///< W/|y| of the simulation's fitted widths [1] (analysis/estimators.h)
   bool single_peak = false;              ///< every analysed row has exactly one peak
   std::vector<SymmetryAt> symmetry;
   ScalarStats symmetry_xx, symmetry_yy, symmetry_xy;  ///< over the distances

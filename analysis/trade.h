@@ -16,7 +16,7 @@ using io::TradePoint;
 
 /// The quantities of one run that a trade point is judged by.
 struct TradeMeasure {
-  double width_slope = 0.0;              ///< W/|y| below the force (slope through the origin) [-]
+  double width_slope = 0.0;              ///< W/|y| below the force (slope through the origin) [1]
   double speed = 0.0;                    ///< event-front wave speed [m/s] (NaN without a transient)
   std::vector<double> a_time, b_time;    ///< [s] the run's A and B per probe (NaN if none)
   std::vector<double> probe_x, probe_y;  ///< [m] probe cells from the force
@@ -68,9 +68,9 @@ TradeError realisation_error(const std::vector<TradeMeasure>& runs, int k, const
 struct TradeChoice {
   std::vector<std::string> sets;  ///< the scene overrides chosen
   std::vector<std::string> why;   ///< per knob: the value, its error and cost, the budget
-  double predicted_error = 0.0;   ///< sum of the chosen points' errors [-]
+  double predicted_error = 0.0;   ///< sum of the chosen points' errors [1]
   int realizations = 1;           ///< green: the fewest realisations whose measured error is below the target
-  double realization_error = 0.0; ///< the error measured (or, beyond the table, extrapolated) for them [-]
+  double realization_error = 0.0; ///< the error measured (or, beyond the table, extrapolated) for them [1]
 };
 
 /// The fastest settings of the run knobs (dt_safety, tolerances, method, every) whose errors in

@@ -52,7 +52,7 @@ struct ProbeWaves {
   std::vector<SpectralPeak> dominant;  ///< largest first in f·|X(f)|; amplitude = |X| [N/m]
   double arrival_envelope = 0.0;     ///< [s] (NaN if the series is flat)
   double arrival_correlation = 0.0;  ///< [s] arrival_envelope(reference) + lag(reference → this)
-  double correlation_coefficient = 0.0;  ///< [-] of that lag
+  double correlation_coefficient = 0.0;  ///< [1] of that lag
   double arrival_front = 0.0;        ///< [s] front arrival of the event rules (NaN if none)
   probes::ResponseEvents offline;    ///< events re-derived from the stored series
   std::vector<EventCheck> checks;    ///< A, B, A', B'

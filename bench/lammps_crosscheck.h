@@ -67,12 +67,12 @@ ContactTotals contact_totals(const Engine& e);
 struct ExportOptions {
   std::string packing, out;
   double density = 2500.0;      // [kg/m³], CSV packings only (h5 stores masses)
-  double mu = 0.3;              // [-]
-  double jitter = 0.2;          // displacement σ / ⟨w⟩ [-]
-  double slip = 0.05;           // σ_v such that C_t√(Rw)·σ_v·dt ≈ slip·⟨f_n⟩ [-]
-  double ke_ratio = 1e-2;       // kinetic / elastic energy of the run case [-]
+  double mu = 0.3;              // [1]
+  double jitter = 0.2;          // displacement σ / ⟨w⟩ [1]
+  double slip = 0.05;           // σ_v such that C_t√(Rw)·σ_v·dt ≈ slip·⟨f_n⟩ [1]
+  double ke_ratio = 1e-2;       // kinetic / elastic energy of the run case [1]
   double shear_modulus = Material{}.shear_modulus;  // [Pa]
-  double poisson = Material{}.poisson_ratio;        // [-]
+  double poisson = Material{}.poisson_ratio;        // [1]
   std::uint64_t seed = 12345;
 };
 

@@ -33,7 +33,7 @@ struct ElasticOptions {
   std::string walls = "rough";
   double height = 0;             // [l]
   double width = 0;              // [l]
-  double nu = 0.28;              // [-]
+  double nu = 0.28;              // [1]
   double load_width = 0.5;       // [l]
   double force_height = -1;      // [l], strip only; < 0 → H/2
   double step = 0.5;             // [l]

@@ -14,7 +14,7 @@
 namespace granwave::cli {
 
 struct TargetOptions {
-  double error = 0.0;            ///< --target-error, relative [-]; 0 = not asked
+  double error = 0.0;            ///< --target-error, relative [1]; 0 = not asked
   std::string quantity = "W";    ///< --quantity: W, profile, arrival or speed
   std::string trade;             ///< --trade trade.h5; default: the scene's <scene>.trade.h5 beside it
   bool trade_anyway = false;     ///< --trade-anyway: use a table measured on another scene (warns)

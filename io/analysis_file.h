@@ -56,15 +56,15 @@ struct ConvergencePoint {
 struct StaticEstimates {
   std::string method;                    ///< "jackknife over realisations" or "fit (one run)"
   long realizations = 0;
-  Estimate width_slope_below, width_slope_above;  ///< W/|y| [-]
+  Estimate width_slope_below, width_slope_above;  ///< W/|y| [1]
   std::vector<ConvergencePoint> width_convergence;  ///< W/|y| below at K/4, K/2, K
   bool settled = true;                   ///< every point of width_convergence agrees with the last within 2 errors
   std::vector<double> row_y;             ///< [l] the analysed rows (ascending)
   std::vector<Estimate> row_width;       ///< [l] W(y) of each row
   std::vector<Estimate> row_peak;        ///< [1] fitted peak of ±σ_yy·l/f of each row
   std::vector<std::string> references;   ///< names of the elastic references (statics.references)
-  std::vector<Estimate> misfit_xx, misfit_yy, misfit_xy;  ///< [-] noise-free relative RMS, per reference
-  Estimate symmetry_xx, symmetry_yy, symmetry_xy;  ///< [-] up–down symmetry pooled over the mirrored rows, noise removed
+  std::vector<Estimate> misfit_xx, misfit_yy, misfit_xy;  ///< [1] noise-free relative RMS, per reference
+  Estimate symmetry_xx, symmetry_yy, symmetry_xy;  ///< [1] up–down symmetry pooled over the mirrored rows, noise removed
   Estimate wall_shear;                   ///< [1] fitted peak |σ_xy|·l/f on the row nearest the bottom wall
   double wall_row_y = Estimate::nan;     ///< [l] that row
 };

@@ -36,7 +36,7 @@ struct RunState {
   int force_grain = -1;          ///< index of the loaded grain
   double force_x = 0.0, force_y = 0.0;  ///< point force [N]
   double timestep = 0.0;         ///< [s]
-  long steps = 0;                ///< steps the run took (its last event) [-]
+  long steps = 0;                ///< steps the run took (its last event) [1]
   RunSpec spec;                  ///< friction, damping γ and γ_r [1/s], ... (the run's scene)
   GrainFrames frames;            ///< empty unless the run recorded grain snapshots
 };

@@ -434,7 +434,7 @@ void write_lammps_input(const std::string& path, const std::string& data_file, c
            m.poisson_ratio, m.density);
   f.printf("variable        data index %s\nvariable        out index %s\n", data_file.c_str(), prefix.c_str());
   const double mu = s.run ? s.run->spec.friction : 0.0;
-  f.printf("variable        mu index %.17g        # Coulomb coefficient [-]%s\n", mu,
+  f.printf("variable        mu index %.17g        # Coulomb coefficient [1]%s\n", mu,
            s.run ? " (run.friction)" : " (the packing was prepared frictionless)");
   f.printf("# timestep: %s; skin 0.3 R_min as granwave's\n",
            s.run ? "the run's (run.timestep / run.dt_safety)" : "granwave's derived dt (dt_safety 0.1)");

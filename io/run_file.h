@@ -194,7 +194,7 @@ struct RunAttributes {
   double force_x = 0.0, force_y = 0.0;  ///< [N] the point force
   double mean_force = 0.0;              ///< [N] ⟨f⟩ of the reference (NaN if absent)
   double timestep = 0.0;                ///< [s] (NaN if absent)
-  double friction = 0.0;                ///< [-]
+  double friction = 0.0;                ///< [1]
   double damping = 0.0;                 ///< [1/s] (NaN if absent)
   double static_solve = 0.0;            ///< [s] wall time of the static solve (NaN if absent)
   std::optional<std::size_t> force_grain;

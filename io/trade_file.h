@@ -18,7 +18,7 @@
 
 namespace granwave::io {
 
-/// The errors of a trade point, each relative to the reference's value [-]; NaN where the point or
+/// The errors of a trade point, each relative to the reference's value [1]; NaN where the point or
 /// the reference has no such quantity (a static run has no transient; probes at other places).
 struct TradeError {
   double width_slope = 0.0;  ///< |W/y − ref| / ref
@@ -40,7 +40,7 @@ struct TradePoint {
   std::vector<std::string> sets;  ///< the scene overrides that make it ("key=value")
   double cost_s = 0.0;    ///< wall time of the point [s] (run; with preparation where the knob changes the packing)
   double cpu_s = 0.0;     ///< CPU time of the same, all threads [s]
-  double steps = 0.0;     ///< timesteps of the run(s) [-]
+  double steps = 0.0;     ///< timesteps of the run(s) [1]
   TradeError error;
   TradeError stated;      ///< realizations only: the groups' own stated standard errors
   bool failed = false;    ///< unstable or refused (error infinite)

@@ -61,16 +61,16 @@ namespace granwave::probes {
 /// The default windows suit the paper's scale (grains of R = 0.1 mm, waves of a few hundred m/s:
 /// a grain is crossed in ≈ 1 µs); set them to a few periods of the rapid oscillation.
 struct EventRules {
-  double arrival_fraction = 0.1;   ///< [-] front arrival: fraction of the peak deviation (0, 1)
-  double noise_factor = 5.0;       ///< [-] threshold θ in units of the noise standard deviation
+  double arrival_fraction = 0.1;   ///< [1] front arrival: fraction of the peak deviation (0, 1)
+  double noise_factor = 5.0;       ///< [1] threshold θ in units of the noise standard deviation
   double min_amplitude = 0.0;      ///< [N/m] lower bound of θ (a deviation smaller is no front)
-  double relative_floor = 1e-9;    ///< [-] lower bound of θ as a fraction of |σ(t0)| (round-off)
+  double relative_floor = 1e-9;    ///< [1] lower bound of θ as a fraction of |σ(t0)| (round-off)
   double peak_window = 2e-6;       ///< [s] a maximum must stand this long (≈ a few oscillations)
   double settle_window = 4e-6;     ///< [s] skipped after a maximum before following the relaxation
   double smooth_window = 2e-6;     ///< [s] width of the moving mean m used for B, B' and the rise
-  double rise_fraction = 0.2;      ///< [-] reflected front: rise of m above its minimum, in units
+  double rise_fraction = 0.2;      ///< [1] reflected front: rise of m above its minimum, in units
                                    ///<     of (peak − minimum) (0, 1]
-  double arrival_tolerance = 0.3;  ///< [-] with a known speed, fronts are not looked for before
+  double arrival_tolerance = 0.3;  ///< [1] with a known speed, fronts are not looked for before
                                    ///<     (1 − tolerance) × the predicted travel time [0, 1]
 
   /// Throws InputError naming the field if a value is out of range.

@@ -37,7 +37,7 @@ struct FieldStyle {
   /// Grains and contacts drawn under the field, which is then laid over them with `opacity`;
   /// null: none. The caller keeps it alive while drawing.
   const Packing2D* underlay = nullptr;
-  double opacity = 0.55;      ///< [-] of the field over the underlay
+  double opacity = 0.55;      ///< [1] of the field over the underlay
   Rgb background{255, 255, 255};
   int supersample = 1;  ///< cells are pixel-aligned enough; 2 smooths the marker
 };

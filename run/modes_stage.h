@@ -10,10 +10,10 @@ namespace granwave {
 
 /// What `modes` computes beyond the moduli.
 struct ModesFlags {
-  int count = 20;            ///< lowest eigenmodes [-]
-  int moments = 400;         ///< Chebyshev moments of the density of states [-]
-  int vectors = 10;          ///< random vectors of its trace estimate [-]
-  int points = 400;          ///< frequencies it is evaluated at, 0 … ω_max [-]
+  int count = 20;            ///< lowest eigenmodes [1]
+  int moments = 400;         ///< Chebyshev moments of the density of states [1]
+  int vectors = 10;          ///< random vectors of its trace estimate [1]
+  int points = 400;          ///< frequencies it is evaluated at, 0 … ω_max [1]
   bool stiffness = false;    ///< also write K and M
   bool allow_material_change = false;  ///< a packing.h5 of another material: the scene's
 };

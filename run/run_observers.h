@@ -82,7 +82,7 @@ class StabilityCheck {
   struct Scales {
     double fmag;           ///< the point force [N]
     double e_scale;        ///< f²/k, k the Hertz stiffness at the mean contact force [J]
-    double start_overlap;  ///< half overlap w/R at the mean contact force of the packing [-]
+    double start_overlap;  ///< half overlap w/R at the mean contact force of the packing [1]
   };
   StabilityCheck(const RunSpec& rs, Scales scales, RunRecorder& rec, const ResponseEngine& eng, const LoopState& loop,
                  const Sample& sample, std::function<void()> ending)

@@ -23,7 +23,7 @@ namespace {
 struct Key {
   std::string name;  // dotted path, e.g. "packing.pressure"
   std::variant<double*, int*, bool*, std::string*, std::uint64_t*, RunMethod*> target;
-  std::string unit;
+  std::string unit;  // SI; "1" for a dimensionless number, "–" for a name, choice or flag
   std::string help;
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
@@ -57,85 +57,85 @@ std::vector<Key> keys_of(Scene& s) {
     return k;
   };
   return {
-      {"name", &s.name, "-", "scene name; outputs go to outputs/<name>/"},
-      {"seed", &s.seed, "-", "random seed of the packing"},
-      nonneg({"threads", &s.threads, "-", "OpenMP threads, 0 = all cores; at most 4 x the cores"}),
+      {"name", &s.name, "–", "scene name; outputs go to outputs/<name>/"},
+      {"seed", &s.seed, "1", "random seed of the packing"},
+      nonneg({"threads", &s.threads, "1", "OpenMP threads, 0 = all cores; at most 4 x the cores"}),
       range({"material.shear_modulus", &s.material.shear_modulus, "Pa",
              "shear modulus G of the grains (1e3: soft gels, to 1e13: beyond diamond)"},
             1e3, 1e13),
-      range({"material.poisson_ratio", &s.material.poisson_ratio, "-", "Poisson ratio of the grains"}, -1.0, 0.5),
+      range({"material.poisson_ratio", &s.material.poisson_ratio, "1", "Poisson ratio of the grains"}, -1.0, 0.5),
       range({"material.density", &s.material.density, "kg/m^3", "grain density (1: aerogels, to 1e5: beyond osmium)"},
             1.0, 1e5),
-      range({"packing.n_grains", &s.packing.n_grains, "-",
+      range({"packing.n_grains", &s.packing.n_grains, "1",
              "number of grains N of the periodic cell; >= 8 so the cell exceeds 4 R (a grain must not reach two "
              "images of one neighbour)"},
             8, 1e8),
       range({"packing.radius_small", &s.packing.radius_small, "m", "radius of the small grains (1 nm to 1 m)"}, 1e-9, 1.0),
       range({"packing.radius_large", &s.packing.radius_large, "m", "radius of the large grains (1 nm to 1 m)"}, 1e-9, 1.0),
-      pos({"packing.aspect", &s.packing.aspect, "-", "height / width of the periodic cell"}),
+      pos({"packing.aspect", &s.packing.aspect, "1", "height / width of the periodic cell"}),
       pos({"packing.pressure", &s.packing.pressure, "N/m", "target 2D pressure"}),
-      range({"packing.pressure_tolerance", &s.packing.pressure_tolerance, "-", "relative pressure tolerance"}, 1e-12, 0.5),
-      range({"packing.force_tolerance", &s.packing.force_tolerance, "-", "max residual force / <f> to reach"}, 1e-16, 1.0),
-      range({"packing.gas_fraction", &s.packing.gas_fraction, "-", "packing fraction of the initial gas"}, 0.01, 0.5),
-      range({"packing.start_fraction", &s.packing.start_fraction, "-", "packing fraction of the first compression"}, 0.1, 0.95),
-      range({"packing.fraction_step", &s.packing.fraction_step, "-", "compression step while unjammed"}, 1e-5, 0.1),
-      range({"packing.tile_x", &s.packing.tile_x, "-", "copies of the periodic cell along x"}, 1, 100),
-      range({"packing.tile_y", &s.packing.tile_y, "-", "copies of the periodic cell along y"}, 1, 100),
+      range({"packing.pressure_tolerance", &s.packing.pressure_tolerance, "1", "relative pressure tolerance"}, 1e-12, 0.5),
+      range({"packing.force_tolerance", &s.packing.force_tolerance, "1", "max residual force / <f> to reach"}, 1e-16, 1.0),
+      range({"packing.gas_fraction", &s.packing.gas_fraction, "1", "packing fraction of the initial gas"}, 0.01, 0.5),
+      range({"packing.start_fraction", &s.packing.start_fraction, "1", "packing fraction of the first compression"}, 0.1, 0.95),
+      range({"packing.fraction_step", &s.packing.fraction_step, "1", "compression step while unjammed"}, 1e-5, 0.1),
+      range({"packing.tile_x", &s.packing.tile_x, "1", "copies of the periodic cell along x"}, 1, 100),
+      range({"packing.tile_y", &s.packing.tile_y, "1", "copies of the periodic cell along y"}, 1, 100),
       nonneg({"packing.wall_thickness", &s.packing.wall_thickness, "m", "frozen wall layer thickness, 0 = 2 R_large"}),
-      {"packing.walls", &s.packing.walls, "-", "freeze top and bottom layers into rough walls"},
-      range({"packing.rattler_min_contacts", &s.packing.rattler_min_contacts, "-", "fewer contacts make a rattler"}, 0, 6),
-      range({"packing.max_outer_iterations", &s.packing.max_outer_iterations, "-", "pressure-servo iterations"}, 1, 10000),
-      range({"packing.friction", &s.packing.friction, "-",
+      {"packing.walls", &s.packing.walls, "–", "freeze top and bottom layers into rough walls"},
+      range({"packing.rattler_min_contacts", &s.packing.rattler_min_contacts, "1", "fewer contacts make a rattler"}, 0, 6),
+      range({"packing.max_outer_iterations", &s.packing.max_outer_iterations, "1", "pressure-servo iterations"}, 1, 10000),
+      range({"packing.friction", &s.packing.friction, "1",
              "mu_prep: friction during the compression, 0 = frictionless (paper); 1e6 = no sliding (mu -> inf)"},
             0.0, 1e6),
-      {"packing.protocol", &s.packing.protocol, "-",
+      {"packing.protocol", &s.packing.protocol, "–",
        "quench (the gas compressed at once to packing.start_fraction and relaxed) or shake (then each grain kicked "
        "at random packing.shake_cycles times, each kick relaxed and kept if the pressure fell: granwave's own "
        "design, not the paper's, whose shaking is its frictionless compression); then both the servo and Newton to "
        "packing.pressure"},
-      range({"packing.shake_amplitude", &s.packing.shake_amplitude, "-",
+      range({"packing.shake_amplitude", &s.packing.shake_amplitude, "1",
              "shake: largest random kick of a grain, over packing.radius_small"}, 1e-6, 2.0),
-      range({"packing.shake_cycles", &s.packing.shake_cycles, "-", "shake: random kicks, each relaxed with FIRE"}, 1, 100000),
-      {"run.method", &s.run.method, "-",
+      range({"packing.shake_cycles", &s.packing.shake_cycles, "1", "shake: random kicks, each relaxed with FIRE"}, 1, 100000),
+      {"run.method", &s.run.method, "–",
        "dynamic (transient to equilibrium), static (direct solve K u = f), hybrid (the transient until "
        "run.record_time or the reflected events, then the final state by the solve if the transient stayed "
        "linear) or linear (the linearised dynamics M u'' = f - K u - damping, K fixed, recorded the same way "
        "until run.record_time, the reflected events or rest, then the final state by the solve)"},
       nonneg({"run.record_time", &s.run.record_time, "s",
               "hybrid, linear: transient recorded up to this time, 0 = until every probe has its B' event"}),
-      range({"run.friction", &s.run.friction, "-", "friction coefficient mu_f during the run; 1e6 = no sliding"}, 0.0, 1e6),
+      range({"run.friction", &s.run.friction, "1", "friction coefficient mu_f during the run; 1e6 = no sliding"}, 0.0, 1e6),
       nonneg({"run.timestep", &s.run.timestep, "s", "timestep, 0 = derived from run.dt_safety"}),
-      range({"run.dt_safety", &s.run.dt_safety, "-", "dt x (network frequency bound) / 2pi; Verlet stable below 1/pi"}, 1e-4, 0.3),
+      range({"run.dt_safety", &s.run.dt_safety, "1", "dt x (network frequency bound) / 2pi; Verlet stable below 1/pi"}, 1e-4, 0.3),
       nonneg({"run.damping", &s.run.damping, "1/s", "global viscous damping on translation"}),
       nonneg({"run.damping_rot", &s.run.damping_rot, "1/s", "global viscous damping on rotation"}),
-      range({"run.normal_dashpot", &s.run.normal_dashpot, "-", "contact dashpot, fraction of critical"}, 0.0, 1.0),
+      range({"run.normal_dashpot", &s.run.normal_dashpot, "1", "contact dashpot, fraction of critical"}, 0.0, 1.0),
       // Beyond 1e3 <f> the grain is shot through the packing in a few steps, and the run crawls
       // through ever larger pair lists and stress cells before any check can see it.
-      range({"run.force_amplitude", &s.run.force_amplitude, "-", "point force f / <f>"}, 0.0, 1e3),
+      range({"run.force_amplitude", &s.run.force_amplitude, "1", "point force f / <f>"}, 0.0, 1e3),
       range({"run.force_angle", &s.run.force_angle, "deg", "direction of the force from +x (-90 = down)"}, -360, 360),
-      range({"run.force_grain", &s.run.force_grain, "-", "grain index, -1 = nearest the centre"}, -1, 1e9),
+      range({"run.force_grain", &s.run.force_grain, "1", "grain index, -1 = nearest the centre"}, -1, 1e9),
       pos({"run.max_time", &s.run.max_time, "s", "simulated time limit"}),
-      pos({"run.kinetic_tolerance", &s.run.kinetic_tolerance, "-", "equilibrium: kinetic energy / its maximum in the run"}),
-      pos({"run.residual_tolerance", &s.run.residual_tolerance, "-", "equilibrium: max residual response force / f"}),
+      pos({"run.kinetic_tolerance", &s.run.kinetic_tolerance, "1", "equilibrium: kinetic energy / its maximum in the run"}),
+      pos({"run.residual_tolerance", &s.run.residual_tolerance, "1", "equilibrium: max residual response force / f"}),
       nonneg({"run.checkpoint_every", &s.run.checkpoint_every, "s", "wall time between checkpoints for --resume, 0 = none"}),
       pos({"probes.cell", &s.probes.cell, "m", "coarse-graining cell side l"}),
       {"probes.positions", &s.probes.positions, "l", "probe cells 'x,y;x,y' in units of l from the force"},
-      range({"probes.every", &s.probes.every, "-", "sample probes every k steps"}, 1, 1e9),
-      range({"probes.snapshot_every", &s.probes.snapshot_every, "-", "field snapshot every m steps, 0 = none"}, 0, 1e9),
-      range({"probes.grain_snapshot_every", &s.probes.grain_snapshot_every, "-",
+      range({"probes.every", &s.probes.every, "1", "sample probes every k steps"}, 1, 1e9),
+      range({"probes.snapshot_every", &s.probes.snapshot_every, "1", "field snapshot every m steps, 0 = none"}, 0, 1e9),
+      range({"probes.grain_snapshot_every", &s.probes.grain_snapshot_every, "1",
              "every grain's position, u, velocity and force change with every k-th field snapshot, 0 = none"}, 0, 1e9),
       pos({"probes.snapshot_until", &s.probes.snapshot_until, "s", "no snapshots after this time"}),
-      range({"events.arrival_fraction", &s.events.arrival_fraction, "-", "front arrival: fraction of the peak"}, 1e-6, 0.999),
-      pos({"events.noise_factor", &s.events.noise_factor, "-", "threshold in noise standard deviations"}),
-      pos({"events.threshold", &s.events.threshold, "-", "smallest front deviation, fraction of f/l"}),
+      range({"events.arrival_fraction", &s.events.arrival_fraction, "1", "front arrival: fraction of the peak"}, 1e-6, 0.999),
+      pos({"events.noise_factor", &s.events.noise_factor, "1", "threshold in noise standard deviations"}),
+      pos({"events.threshold", &s.events.threshold, "1", "smallest front deviation, fraction of f/l"}),
       pos({"events.peak_window", &s.events.peak_window, "s", "a maximum must stand this long"}),
       nonneg({"events.settle_window", &s.events.settle_window, "s", "skipped after a maximum"}),
       nonneg({"events.smooth_window", &s.events.smooth_window, "s", "moving mean for B, B' and the rise"}),
-      range({"events.rise_fraction", &s.events.rise_fraction, "-", "reflected rise / (peak - minimum)"}, 1e-6, 1.0),
-      range({"events.arrival_tolerance", &s.events.arrival_tolerance, "-", "early margin on expected arrivals"}, 0.0, 0.999),
-      open_range({"analysis.elastic_nu", &s.analysis.elastic_nu, "-", "Poisson ratio of the elastic reference"}, -1.0,
+      range({"events.rise_fraction", &s.events.rise_fraction, "1", "reflected rise / (peak - minimum)"}, 1e-6, 1.0),
+      range({"events.arrival_tolerance", &s.events.arrival_tolerance, "1", "early margin on expected arrivals"}, 0.0, 0.999),
+      open_range({"analysis.elastic_nu", &s.analysis.elastic_nu, "1", "Poisson ratio of the elastic reference"}, -1.0,
                  0.5),
-      range({"analysis.realizations", &s.analysis.realizations, "-", "realisations for granwave green"}, 1, 100000),
+      range({"analysis.realizations", &s.analysis.realizations, "1", "realisations for granwave green"}, 1, 100000),
       range({"render.width", &s.render.width, "px", "image width"}, 16, 16384),
       range({"render.height", &s.render.height, "px", "image height"}, 16, 16384),
       range({"render.percentile", &s.render.percentile, "%", "robust colour-scale percentile"}, 1.0, 100.0),
@@ -157,7 +157,7 @@ void assign(const Key& k, const toml::node& node, const std::string& at) {
       std::ostringstream o;
       o << v << " is out of range: must be " << (k.min_exclusive ? "> " : ">= ") << k.min;
       if (std::isfinite(k.max)) o << (k.max_exclusive ? " and < " : " and <= ") << k.max;
-      if (k.unit != "-") o << " [" << k.unit << "]";
+      if (k.unit != "–") o << " [" << k.unit << "]";
       fail(o.str());
     }
   };
@@ -371,7 +371,7 @@ std::string resolved_scene_toml(const Scene& scene) {
             o << *p;
         },
         k.target);
-    o << "  # [" << k.unit << "] " << k.help << "\n";
+    o << "  # " << (k.unit == "–" ? "" : "[" + k.unit + "] ") << k.help << "\n";
   }
   return o.str();
 }

@@ -18,8 +18,8 @@ namespace granwave {
 /// A whole scene.
 struct Scene {
   std::string name = "scene";         ///< names the output folder outputs/<name>/
-  std::uint64_t seed = 1;             ///< random seed of the packing [-]
-  int threads = 0;                    ///< OpenMP threads; 0 = all cores [-]
+  std::uint64_t seed = 1;             ///< random seed of the packing [1]
+  int threads = 0;                    ///< OpenMP threads; 0 = all cores [1]
   Material material;
   PackingSpec packing;
   RunSpec run;

@@ -174,7 +174,7 @@ struct RunPacking {
   std::vector<int> user;
   PackingStats stats;               // ⟨f⟩ for the force
   std::vector<std::uint8_t> loose;  // grains that cannot take the force
-  double start_overlap = 0.0;       // half overlap w/R at ⟨f⟩ [-]
+  double start_overlap = 0.0;       // half overlap w/R at ⟨f⟩ [1]
   double mean_radius = 0.0;         // [m] of the packing's grains (a CSV's need not be the scene's)
   int user_grain(int g) const { return user.empty() || g < 0 ? g : user[g]; }
 };

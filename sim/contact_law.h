@@ -7,14 +7,14 @@ namespace granwave {
 /// Material of the grains.
 struct Material {
   double shear_modulus = 29e9;   ///< G [Pa] (glass, paper)
-  double poisson_ratio = 0.2;    ///< ν [-] (paper)
+  double poisson_ratio = 0.2;    ///< ν [1] (paper)
   double density = 2500.0;       ///< ρ [kg/m³] (glass; the paper gives none)
-  double friction = 0.3;         ///< μ_f [-] (paper); 0 = frictionless
+  double friction = 0.3;         ///< μ_f [1] (paper); 0 = frictionless
 };
 
 /// Geometry of one contact between grains a and b, computed once (STYLE practice 3).
 struct ContactGeometry {
-  double nx, ny;   ///< unit normal from a to b [-]
+  double nx, ny;   ///< unit normal from a to b [1]
   double r;        ///< centre distance [m]
   double w;        ///< half overlap ½(R_a + R_b − r) [m], > 0 in contact
   double reff;     ///< R = 2 R_a R_b / (R_a + R_b) [m] (paper's definition)
@@ -51,7 +51,7 @@ class HertzMindlin {
 
   double cn() const { return cn_; }  ///< C_n [Pa]
   double ct() const { return ct_; }  ///< C_t [Pa]
-  double mu() const { return mu_; }  ///< μ_f [-]
+  double mu() const { return mu_; }  ///< μ_f [1]
 
   /// Normal force magnitude f_n [N], repulsive, for half overlap w [m] > 0.
   double normal_force(double w, double reff) const { return normal_prefactor(reff) * w * std::sqrt(w); }
@@ -95,7 +95,7 @@ class HertzMindlin {
  private:
   double cn_;  // [Pa]
   double ct_;  // [Pa]
-  double mu_;  // [-]
+  double mu_;  // [1]
 };
 
 }  // namespace granwave

@@ -22,7 +22,7 @@ namespace granwave {
 /// force 0). A contact is a pair with fn > 0.
 struct ContactNetwork {
   NeighborList pairs;          ///< candidate pairs (i < j, CSR by i) and their tangential history
-  std::vector<double> nx, ny;  ///< unit normal i → j [-]
+  std::vector<double> nx, ny;  ///< unit normal i → j [1]
   std::vector<double> r;       ///< centre distance [m]
   std::vector<double> w;       ///< half overlap ½(R_i + R_j − r) [m], ≤ 0 if not touching
   std::vector<double> reff;    ///< R = 2 R_i R_j / (R_i + R_j) [m] (effective_radius)

@@ -44,7 +44,7 @@ struct PairSet {
 /// Result of the engine's evaluator: the force and the contact's geometry (kept by the engine).
 struct EngineContactResult {
   ContactForce f;
-  double nx, ny, r;  ///< unit normal a → b [-], centre distance [m]
+  double nx, ny, r;  ///< unit normal a → b [1], centre distance [m]
   double w;          ///< half overlap [m]
 };
 
@@ -60,7 +60,7 @@ struct EngineContact {
   const double* spring;  ///< committed tangential force per pair [N]
   Box box;
   HertzMindlin law;
-  double dashpot;  ///< fraction of critical [-]
+  double dashpot;  ///< fraction of critical [1]
   double slip_dt;  ///< [s]
 
   Result operator()(int p, Tally&) const {
@@ -145,7 +145,7 @@ struct ResponseContact {
   const double *ux, *uy, *vx, *vy, *omega;
   const double* spring;  ///< committed tangential force per pair [N]
   HertzMindlin law;
-  double dashpot;  ///< fraction of critical [-]
+  double dashpot;  ///< fraction of critical [1]
   double slip_dt;  ///< [s]
   double floor;    ///< [N]
 
@@ -268,7 +268,7 @@ struct ResponseContact {
 /// δb = u_b − u_a, ℓ the lever arms at mid-overlap. Its Jacobian rows are what the stiffness
 /// matrix is assembled from (sim/stiffness.cpp), so K u and these forces are the same sums.
 struct LinearContact {
-  double nx, ny;  ///< unit normal a → b [-]
+  double nx, ny;  ///< unit normal a → b [1]
   double kn;      ///< −df_n/dr [N/m]
   double fr;      ///< f_n / r [N/m], the turning normal's geometric stiffness
   double kt;      ///< Mindlin stiffness [N/m] (0: no tangential spring)

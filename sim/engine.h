@@ -14,10 +14,10 @@ namespace granwave {
 struct EngineOptions {
   double dt = 0.0;               ///< timestep [s]; 0 = derive from the stiffest contact
   double dt_safety = 0.1;        ///< dt = safety · 2π/ω_max when derived, ω_max the network's
-                                 ///< frequency bound (sim/stiffness.h); Verlet is stable below 1/π [-]
+                                 ///< frequency bound (sim/stiffness.h); Verlet is stable below 1/π [1]
   double damping = 0.0;          ///< γ, global viscous damping on translation [1/s]
   double damping_rot = 0.0;      ///< γ_r, on rotation [1/s]
-  double normal_dashpot = 0.0;   ///< optional contact dashpot coefficient, as a fraction of critical [-]
+  double normal_dashpot = 0.0;   ///< optional contact dashpot coefficient, as a fraction of critical [1]
   double skin = 0.0;             ///< neighbour-list skin [m]; 0 = 0.3 · R_min
   bool friction = true;          ///< tangential springs, Coulomb, rotations (else none of them)
 };

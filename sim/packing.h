@@ -16,19 +16,19 @@ namespace granwave {
 /// pairs of `/contacts` in packing.h5; ⟨f⟩ is their mean, and the point force of `run` is scaled
 /// by it.
 struct PackingStats {
-  double phi = 0.0;                ///< packing fraction (disc area / box area) [-]
-  double z = 0.0;                  ///< mean coordination of non-rattler mobile grains [-]
-  double z_all = 0.0;              ///< mean coordination over all mobile grains [-]
+  double phi = 0.0;                ///< packing fraction (disc area / box area) [1]
+  double z = 0.0;                  ///< mean coordination of non-rattler mobile grains [1]
+  double z_all = 0.0;              ///< mean coordination over all mobile grains [1]
   int rattlers = 0;                ///< grains excluded from z (iteratively, < min contacts)
   int contacts = 0;                ///< force-bearing contacts
   double pressure = 0.0;           ///< virial pressure of the pairs [N/m] (prepare: of the periodic
                                    ///< cell, before the walls drop the wall–wall pairs)
   double mean_force = 0.0;         ///< ⟨f⟩ over the force-bearing contacts [N]
   double max_residual = 0.0;       ///< largest |net force| on a mobile grain [N]
-  double max_residual_rel = 0.0;   ///< max_residual / ⟨f⟩ [-]
-  double max_torque_residual_rel = 0.0;  ///< largest |net torque| / R on a mobile grain, over ⟨f⟩ [-]
-  double friction = 0.0;           ///< μ_prep the packing was compressed with [-] (0: frictionless)
-  double sliding_fraction = 0.0;   ///< contacts at the Coulomb cap |f_t| = μ_prep f_n, of all [-]
+  double max_residual_rel = 0.0;   ///< max_residual / ⟨f⟩ [1]
+  double max_torque_residual_rel = 0.0;  ///< largest |net torque| / R on a mobile grain, over ⟨f⟩ [1]
+  double friction = 0.0;           ///< μ_prep the packing was compressed with [1] (0: frictionless)
+  double sliding_fraction = 0.0;   ///< contacts at the Coulomb cap |f_t| = μ_prep f_n, of all [1]
   double wall_seconds = 0.0;       ///< time the preparation took [s]
   double gas_seconds = 0.0;        ///< of which placing the gas and building the engine [s]
   double compress_seconds = 0.0;   ///< FIRE at fixed boxes until the first jammed state [s]

@@ -19,27 +19,27 @@ struct PackingSpec {
   int n_grains = 2000;               ///< N, half small and half large (before tiling)
   double radius_small = 0.09e-3;     ///< [m]
   double radius_large = 0.11e-3;     ///< [m]
-  double aspect = 1.0;               ///< L_y / L_x of the periodic cell [-]
+  double aspect = 1.0;               ///< L_y / L_x of the periodic cell [1]
   double pressure = 2e3;             ///< target 2D pressure p [N/m]
-  double pressure_tolerance = 1e-3;  ///< |p − p_target| / p_target to reach [-]
-  double force_tolerance = 1e-10;    ///< largest residual force / ⟨f⟩ to reach [-]
-  double gas_fraction = 0.35;        ///< packing fraction φ of the initial random gas [-]
+  double pressure_tolerance = 1e-3;  ///< |p − p_target| / p_target to reach [1]
+  double force_tolerance = 1e-10;    ///< largest residual force / ⟨f⟩ to reach [1]
+  double gas_fraction = 0.35;        ///< packing fraction φ of the initial random gas [1]
   double start_fraction = 0.86;      ///< φ the gas is first compressed to, above jamming: relaxing a
-                                     ///< well-jammed state is fast, near jamming FIRE crawls [-]
-  double fraction_step = 0.01;       ///< compression step while unjammed [-]
+                                     ///< well-jammed state is fast, near jamming FIRE crawls [1]
+  double fraction_step = 0.01;       ///< compression step while unjammed [1]
   int tile_x = 1, tile_y = 1;        ///< copies of the equilibrated periodic cell
   double wall_thickness = 0.0;       ///< frozen layer at top and bottom [m]; 0 = 2 R_large
   bool walls = true;                 ///< freeze the top and bottom layers into rough walls
   int rattler_min_contacts = 2;      ///< grains with fewer force-bearing contacts are rattlers
   std::uint64_t seed = 1;            ///< random seed
   int max_outer_iterations = 60;     ///< servo iterations before giving up
-  double friction = 0.0;             ///< μ_prep during the compression [-]; 0 = frictionless (the
+  double friction = 0.0;             ///< μ_prep during the compression [1]; 0 = frictionless (the
                                      ///< paper), > 0: sim/frictional_prepare.h
   std::string protocol = "quench";   ///< "quench": compressed at once to start_fraction and relaxed;
                                      ///< "shake": then kicked at random, sim/shake_prepare.h
                                      ///< (granwave's own design, not the paper's)
-  double shake_amplitude = 1.0;      ///< largest kick of a grain over radius_small [-] ("shake")
-  int shake_cycles = 20;             ///< random kicks, each relaxed [-] ("shake")
+  double shake_amplitude = 1.0;      ///< largest kick of a grain over radius_small [1] ("shake")
+  int shake_cycles = 20;             ///< random kicks, each relaxed [1] ("shake")
 };
 
 /// The order of the grains in rows of height 2 R_max from the bottom, each row from left to right:

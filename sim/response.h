@@ -86,7 +86,7 @@ class ResponseEngine {
   double kinetic_energy() const;          ///< of the response [J]
   double max_residual_force() const;      ///< largest |response force| on a mobile grain [N]
   double work_done() const;               ///< f · u of the forced grain [J]
-  double max_overlap_ratio() const;       ///< largest w / R over contacts (stability check) [-]
+  double max_overlap_ratio() const;       ///< largest w / R over contacts (stability check) [1]
   /// Sum over wall grains of the response force they receive from the mobile grains [N].
   void wall_forces(double& bottom_fx, double& bottom_fy, double& top_fx, double& top_fy) const;
   /// Changes of f⊗b of every pair that carries force in the reference or now.

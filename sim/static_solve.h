@@ -28,8 +28,8 @@ struct StaticTiming {
 struct StaticSolution {
   std::vector<double> ux, uy, theta;  ///< displacement [m] and rotation [rad] per grain
   std::vector<std::uint8_t> dropped;  ///< 1 = grain out of the network (rattler, or no contact)
-  double residual = 0.0;              ///< ‖K u − f‖ / ‖f‖ of the linear system [-]
-  int refinements = 0;                ///< iterative-refinement steps taken [-]
+  double residual = 0.0;              ///< ‖K u − f‖ / ‖f‖ of the linear system [1]
+  int refinements = 0;                ///< iterative-refinement steps taken [1]
   const char* solver = "";            ///< the factorisation used (by size, sim/static_solve.cpp)
   StaticTiming seconds;               ///< where the time went
 };

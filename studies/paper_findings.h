@@ -20,9 +20,9 @@ namespace granwave::studies::paper {
 /// at the centre, rough walls L/2 below and above, ν = the run's (the paper's ν_e if not finite),
 /// the references' Gaussian load, depths 2 l … L/2 − 2 l (the FWHM measure of the analysis).
 struct PaperGeometry {
-  double size = 0, nu = 0, load_width = 0;  // [l], [-], [l]
+  double size = 0, nu = 0, load_width = 0;  // [l], [1], [l]
   std::vector<double> depths;               // [l]
-  double half_plane = kNaN, layer = kNaN, strip = kNaN;  // W/|y| [-]
+  double half_plane = kNaN, layer = kNaN, strip = kNaN;  // W/|y| [1]
 };
 
 /// Elastic W/|y| of the run's geometry (its L_x, force height h₀ and wall distance H, all [l])

@@ -26,7 +26,7 @@ struct SyntheticRun {
   double cell = 0.5e-3;             ///< [m]
   double strip_height = 40.0;       ///< [l] wall to wall
   double force_height = 20.0;       ///< [l] force above the bottom wall
-  double nu = 0.28;                 ///< [-] of the stored elastic field
+  double nu = 0.28;                 ///< [1] of the stored elastic field
   bool rough = true;                ///< walls of the stored field; friction is 0.3 if rough, else 0
   double load_width = 0.5;          ///< [l]
   double force = 1e-6;              ///< [N] downward
@@ -40,7 +40,7 @@ struct SyntheticRun {
   double rise_time = 3e-7;          ///< [s] width of the front
   double relax_time = 5e-6;         ///< [s] relaxation after A and A'
   double oscillation_frequency = 5e5;  ///< [Hz]
-  double oscillation_amplitude = 0.15;  ///< [-] relative to the static value
+  double oscillation_amplitude = 0.15;  ///< [1] relative to the static value
   double oscillation_decay = 3e-5;  ///< [s]
   probes::EventRules rules;         ///< of the online detector that makes the stored events
   bool store_events = true;

@@ -493,9 +493,9 @@ TEST(PaperCli, ShakeProtocolIsCalledGranwavesOwn) {
   const fs::path help_file = d / "help.txt";
   ASSERT_EQ(std::system(("\"" GRANWAVE_BINARY "\" prepare --help > \"" + help_file.string() + "\"").c_str()), 0);
   const std::string help = slurp(help_file);
-  const std::size_t key = help.find("packing.protocol [-]");
+  const std::size_t key = help.find("packing.protocol [–]");
   ASSERT_NE(key, std::string::npos) << help;
-  const std::size_t next = help.find("packing.shake_amplitude [-]", key);  // the next key
+  const std::size_t next = help.find("packing.shake_amplitude [1]", key);  // the next key
   std::string entry = help.substr(key, next - key);
   for (char& ch : entry) if (ch == '\n') ch = ' ';
   EXPECT_NE(entry.find("granwave's own design, not the paper's"), std::string::npos) << entry;

@@ -24,8 +24,8 @@ using granwave::test::run_granwave;
 const char* kScene = "name = \"trade\"\nseed = 4\n[packing]\nn_grains = 1000\n[probes]\npositions = \"1,-2;0,-3\"\n";
 
 struct Outcome {
-  double width_slope = 0.0;  // [-]
-  double steps = 0.0;        // [-] the last step of the run
+  double width_slope = 0.0;  // [1]
+  double steps = 0.0;        // [1] the last step of the run
 };
 
 Outcome outcome(const std::string& run_h5) {

@@ -15,6 +15,7 @@ using granwave::InputError;
 using granwave::Scene;
 using granwave::parse_scene;
 using granwave::resolved_scene_toml;
+using granwave::scene_key_markdown;
 
 /// The message of the InputError that parsing throws, or "" (and a test failure) if none.
 std::string error_of(const std::string& text, const std::vector<std::string>& sets = {}) {
@@ -181,4 +182,34 @@ TEST(Scene, ResolvedSceneRoundTrips) {
   // The defaults round-trip as well.
   const Scene d;
   EXPECT_EQ(resolved_scene_toml(parse_scene(resolved_scene_toml(d), "d")), resolved_scene_toml(d));
+}
+
+// The one language of units: in the key table every number has an SI unit, "1" when it is
+// dimensionless (never "-"), and names, choices and flags have none ("–"; the probe cells are a
+// list in l); the resolved scene
+// writes the same units beside the values.
+TEST(Scene, EveryKeysUnitIsSiOrOneOrNone) {
+  const std::string table = scene_key_markdown();
+  std::size_t rows = 0;
+  for (std::size_t at = table.find("\n| `"); at != std::string::npos; at = table.find("\n| `", at + 1)) {
+    const std::size_t end = table.find('\n', at + 1);
+    const std::string row = table.substr(at + 1, end - at - 1);
+    // | `key` | `default` | unit | range | meaning |
+    std::vector<std::string> cells;
+    for (std::size_t p = 1, q; (q = row.find(" | ", p)) != std::string::npos && cells.size() < 3; p = q + 3)
+      cells.push_back(row.substr(p, q - p));
+    ASSERT_EQ(cells.size(), 3u) << row;
+    const std::string& value = cells[1];
+    const std::string& unit = cells[2];
+    const bool text = value.find('"') != std::string::npos || value == "`true`" || value == "`false`";
+    EXPECT_NE(unit, "-") << row;
+    EXPECT_NE(unit, "") << row;
+    if (!text) EXPECT_NE(unit, "–") << "a number without a unit: " << row;
+    if (text && unit != "l") EXPECT_EQ(unit, "–") << "a name or flag with a unit: " << row;  // l: probe cells
+    ++rows;
+  }
+  EXPECT_GT(rows, 40u);
+  const std::string toml = resolved_scene_toml(Scene{});
+  EXPECT_EQ(toml.find("[-]"), std::string::npos);
+  EXPECT_NE(toml.find("poisson_ratio = 0.2  # [1]"), std::string::npos) << toml.substr(0, 400);
 }

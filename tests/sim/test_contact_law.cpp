@@ -13,7 +13,7 @@ using granwave::HertzMindlin;
 using granwave::Material;
 
 constexpr double kG = 29e9;   // [Pa] paper
-constexpr double kNu = 0.2;   // [-] paper
+constexpr double kNu = 0.2;   // [1] paper
 constexpr double kR1 = 0.09e-3, kR2 = 0.11e-3;  // [m] the two grain sizes (DESIGN §3)
 
 double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
