@@ -152,6 +152,9 @@ Packing read_packing_h5(const std::string& path, PackingContacts* contacts) {
   auto f = h5::File::open(path);
   if (!f.exists("/grains/x") && f.exists("/probes"))
     throw InputError(path + ": this is a run file (run.h5), not a packing; pass the packing.h5 it was run on");
+  if (!f.exists("/grains/x") && (f.exists("/moduli") || f.exists("/statics")))
+    throw InputError(path + ": this is " + (f.exists("/moduli") ? "a modes.h5" : "an analysis.h5") +
+                     ", not a packing; pass the packing.h5 (of 'granwave prepare') it was made from");
   Packing pk;
   Grains& g = pk.grains;
   g.x = f.read_doubles("/grains/x");

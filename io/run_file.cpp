@@ -131,8 +131,14 @@ void check_layout(const h5::File& f) {
       throw InputError(f.path() + ": this is a packing (the packing.h5 of 'granwave prepare'), not a run.h5; "
                        "'granwave run SCENE --packing " + f.path() + "' runs the point force on it and writes the "
                        "run.h5 to pass here");
-    if (!f.exists("/reference/x") && !f.has_attr("/", "scene"))
-      throw InputError(f.path() + ": not a granwave run.h5 (no /reference, no layout_version)");
+    if (!f.exists("/reference/x")) {
+      // Another of granwave's files: say which, and what reads it.
+      const std::string what = f.exists("/statics") ? "an analysis.h5 (of 'granwave analyze'; 'granwave figures' "
+                                                      "and 'granwave render' read it)"
+                               : f.exists("/moduli") ? "a modes.h5 (of 'granwave modes'; 'granwave info' lists it)"
+                                                     : "not a granwave run.h5 (no /reference, no layout_version)";
+      throw InputError(f.path() + ": " + (what[0] == 'n' ? what : "this is " + what + ", not a run.h5"));
+    }
     const std::string by = f.has_attr("/", "granwave_version") ? f.read_attr_string("/", "granwave_version") : "unknown";
     throw InputError(f.path() + ": run.h5 layout version 1 (written by granwave " + by +
                      "); this granwave reads layout version " + std::to_string(run_file::layout_version) +

@@ -134,6 +134,7 @@ TEST(ReadRun, MissingOrGarbledFilesAreInputErrors) {
       auto f = granwave::h5::File::create((dir / name).string());
       f.attr("/", "scene", std::string("name = \"x\"\n"));
       if (version) f.attr("/", "layout_version", version);
+      else f.write("/reference/x", std::vector<double>{0.0, 1e-3}, "m", "x");  // a run's, of layout 1
       f.commit();
     }
     try {

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "tests/scratch_dir.h"
@@ -91,4 +92,33 @@ TEST(AnalyzeCli, PackingFileIsNamedAsAPackingWithTheRunToDo) {
   EXPECT_NE(text.find("this is a packing"), std::string::npos) << text;
   EXPECT_NE(text.find("granwave run SCENE --packing " + packing), std::string::npos) << text;
   EXPECT_EQ(text.find("layout version 1"), std::string::npos) << text;
+}
+
+// An analysis.h5 or a modes.h5 given where a run.h5 belongs is named for what it is, not taken for a
+// run.h5 of an earlier layout (both carry the scene attribute and no layout_version); the same where
+// a packing belongs.
+TEST(AnalyzeCli, AnalysisOrModesFileIsNamedForWhatItIs) {
+  const fs::path dir = temp_dir("not_a_run");
+  for (const auto& [name, group, says] : {std::tuple{"analysis.h5", "/statics/x", "this is an analysis.h5"},
+                                          std::tuple{"modes.h5", "/moduli/c11", "this is a modes.h5"}}) {
+    const std::string path = (dir / name).string();
+    {
+      auto f = granwave::h5::File::create(path);
+      f.attr("/", "scene", std::string("name = \"p\"\n"));
+      f.write(group, std::vector<double>{1.0}, "1", "x");
+      f.commit();
+    }
+    const std::string err = (dir / "err.txt").string();
+    const int status =
+        std::system((std::string(GRANWAVE_BINARY) + " analyze " + path + " --quiet > /dev/null 2> " + err).c_str());
+    EXPECT_EQ(WEXITSTATUS(status), 2);
+    const std::string text = slurp(err);
+    EXPECT_NE(text.find(says), std::string::npos) << text;
+    EXPECT_EQ(text.find("layout version 1"), std::string::npos) << text;
+    // And where a packing belongs.
+    const int again = std::system((std::string(GRANWAVE_BINARY) + " modes /dev/null --packing " + path +
+                                   " --out " + (dir / "m").string() + " --quiet > /dev/null 2> " + err).c_str());
+    EXPECT_EQ(WEXITSTATUS(again), 2);
+    EXPECT_NE(slurp(err).find(std::string(says) + ", not a packing"), std::string::npos) << slurp(err);
+  }
 }
