@@ -1,5 +1,7 @@
 #include "analysis/analysis.h"
 
+#include "core/errors.h"
+
 namespace granwave::analysis {
 
 AnalysisOptions analysis_options(const EventSpec& events, const RunInfo& info) {
@@ -9,6 +11,12 @@ AnalysisOptions analysis_options(const EventSpec& events, const RunInfo& info) {
 }
 
 Analysis analyze_run(const RunData& run, double nu, const AnalysisOptions& options) {
+  // The statics read the final field as the response to a point force (its Green function): a
+  // row source or a pulse has none, and its widths and fits would be reported as one.
+  if (run.info.source != "point" || run.info.source_pulse != "step")
+    throw InputError(run.info.path + ": made with run.source = \"" + run.info.source + "\", run.source_pulse = \"" +
+                     run.info.source_pulse + "\": analyze reads a run's static response as the Green function of a "
+                     "point force (a step), which this run has not; nothing analysed");
   Analysis a;
   a.kind = "run";
   a.info = run.info;

@@ -83,6 +83,8 @@ RunData read_run(const std::string& path) {
   in.seed = at.seed;
   in.force_x = at.force_x;
   in.force_y = at.force_y;
+  in.source = at.source;
+  in.source_pulse = at.source_pulse;
   in.mean_force = at.mean_force;
   in.timestep = at.timestep;
   in.friction = at.friction;

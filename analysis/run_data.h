@@ -22,6 +22,7 @@ struct RunInfo {
   std::string git_hash;          ///< of the run
   long seed = 0;                 ///< [1]
   double force_x = 0.0, force_y = 0.0;  ///< [N] the point force
+  std::string source = "point", source_pulse = "step";  ///< root @source, @source_pulse
   double mean_force = 0.0;       ///< [N] ⟨f⟩ of the reference packing
   double timestep = 0.0;         ///< [s]
   double friction = 0.0;         ///< [1] μ_f during the run

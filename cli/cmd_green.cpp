@@ -445,6 +445,10 @@ void make_on_ranks(const World& world, const Scene& base, const std::string& dir
 /// asked (ensemble_error), else NaN.
 double run_green(const GreenOptions& o) {
   const Scene base = load_scene(o.common.input, o.common.sets);
+  if (base.run.source != "point" || base.run.source_pulse != "step")
+    throw InputError("key 'run.source' / 'run.source_pulse': green averages the Green function of a point force (a "
+                     "step); this scene asks for run.source = \"" + base.run.source + "\", run.source_pulse = \"" +
+                     base.run.source_pulse + "\"");
   apply_threads(o.common, base);
   const int n = o.realizations > 0 ? o.realizations : base.analysis.realizations;
   const std::string dir = output_dir(o.common, base, "");  // locked below where the average is written

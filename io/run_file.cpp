@@ -517,6 +517,8 @@ RunAttributes RunFile::attributes() const {
   a.friction = finite_attr(f, "/", "friction");
   a.damping = double_attr(f, "damping_per_s");
   a.static_solve = double_attr(f, "static_solve_s");
+  a.source = string_attr(f, "source", "point");
+  a.source_pulse = string_attr(f, "source_pulse", "step");
   if (f.has_attr("/", "force_grain")) {
     const double g = f.read_attr_double("/", "force_grain");
     if (g >= 0 && g < static_cast<double>(grains_) && g == std::floor(g)) a.force_grain = static_cast<std::size_t>(g);

@@ -198,6 +198,7 @@ struct RunAttributes {
   double damping = 0.0;                 ///< [1/s] (NaN if absent)
   double static_solve = 0.0;            ///< [s] wall time of the static solve (NaN if absent)
   std::optional<std::size_t> force_grain;
+  std::string source = "point", source_pulse = "step";  ///< run.source, run.source_pulse (absent: these)
 };
 
 /// The probe time series (/probes): sigma_* are T × P row-major [N/m].

@@ -114,6 +114,18 @@ std::vector<Key> keys_of(Scene& s) {
       range({"run.force_amplitude", &s.run.force_amplitude, "1", "point force f / <f>"}, 0.0, 1e3),
       range({"run.force_angle", &s.run.force_angle, "deg", "direction of the force from +x (-90 = down)"}, -360, 360),
       range({"run.force_grain", &s.run.force_grain, "1", "grain index, -1 = nearest the centre"}, -1, 1e9),
+      {"run.source", &s.run.source, "–",
+       "point (the force on the force grain) or row (on every mobile non-rattler grain with |y - y_row| < l/2, "
+       "each force_amplitude x <f> times the profile of run.source_mode)"},
+      {"run.source_row", &s.run.source_row, "l",
+       "row source: the row's height above the force grain (run.force_grain), 0 = through it"},
+      range({"run.source_mode", &s.run.source_mode, "1",
+             "row source: m of the profile cos(2 pi m (x - x_force) / L_x) along x, 0 = uniform"},
+            0, 1e6),
+      {"run.source_pulse", &s.run.source_pulse, "–",
+       "step (the force on from t = 0) or ricker (a Ricker wavelet of centre frequency run.source_frequency, "
+       "peak at t = 1.5 / f_c; dynamic method only)"},
+      nonneg({"run.source_frequency", &s.run.source_frequency, "Hz", "ricker pulse: centre frequency f_c"}),
       pos({"run.max_time", &s.run.max_time, "s", "simulated time limit"}),
       pos({"run.kinetic_tolerance", &s.run.kinetic_tolerance, "1", "equilibrium: kinetic energy / its maximum in the run"}),
       pos({"run.residual_tolerance", &s.run.residual_tolerance, "1", "equilibrium: max residual response force / f"}),
@@ -267,6 +279,22 @@ void validate(const Scene& s, const std::string& origin) {
     bad("key 'packing.protocol' must be \"quench\" or \"shake\", got \"" + s.packing.protocol + "\"");
   if (s.packing.protocol == "shake" && s.packing.friction > 0.0)
     bad("key 'packing.protocol': \"shake\" is a frictionless preparation; with 'packing.friction' > 0 use \"quench\"");
+  if (s.run.source != "point" && s.run.source != "row")
+    bad("key 'run.source' must be \"point\" or \"row\", got \"" + s.run.source + "\"");
+  if (s.run.source == "point" && s.run.source_row != 0.0)
+    bad("key 'run.source_row': only the row source has a row; set run.source = \"row\" or drop the key");
+  if (s.run.source == "point" && s.run.source_mode != 0)
+    bad("key 'run.source_mode': only the row source has a profile; set run.source = \"row\" or drop the key");
+  if (s.run.source_pulse != "step" && s.run.source_pulse != "ricker")
+    bad("key 'run.source_pulse' must be \"step\" or \"ricker\", got \"" + s.run.source_pulse + "\"");
+  if (s.run.source_pulse == "step" && s.run.source_frequency != 0.0)
+    bad("key 'run.source_frequency': the step has no frequency; set run.source_pulse = \"ricker\" or drop the key");
+  if (s.run.source_pulse == "ricker" && !(s.run.source_frequency > 0.0))
+    bad("key 'run.source_frequency': the ricker pulse needs its centre frequency f_c > 0 [Hz]");
+  // A pulse leaves no static response: only the transient to rest (run.method = "dynamic") has one.
+  if (s.run.source_pulse == "ricker" && s.run.method != RunMethod::dynamic)
+    bad("key 'run.method': the static, hybrid and linear methods need a final static response, and "
+        "run.source_pulse = \"ricker\" leaves none; use run.method = \"dynamic\" or run.source_pulse = \"step\"");
   // The name is a folder under outputs/: a portable file name that stays there ("..", "/", a
   // leading "-" read as an option by other tools, a leading "." hidden).
   const bool name_ok = !s.name.empty() && s.name.size() <= 100 && s.name[0] != '.' && s.name[0] != '-' &&

@@ -350,6 +350,53 @@ RecorderSetup recorder_setup(const Scene& scene, const RunPacking& rp, int grain
   return setup;
 }
 
+// ---- the source: the point force, or a row of grains, as a step or a pulse ----
+
+/// The scene asks for the point force as a step: the engine's point force, whose bits the runs of
+/// every earlier scene have.
+bool default_source(const RunSpec& rs) { return rs.source == "point" && rs.source_pulse == "step"; }
+
+/// The external load of run.source: the point force `pf` alone, or on every mobile grain that can
+/// take a force (no wall grain, no rattler) with |y − y_row| < l/2, y_row = y of the force grain +
+/// run.source_row · l, the force pf times cos(2π m (x − x_force)/L_x) (m = run.source_mode, 1 for
+/// m = 0). Throws InputError naming run.source_row when the row holds no such grain.
+ExternalLoad source_load(const Scene& scene, const RunPacking& rp, const PointForce& pf) {
+  const RunSpec& rs = scene.run;
+  ExternalLoad load;
+  if (rs.source == "point") {
+    load.grain = {pf.grain};
+    load.fx = {pf.fx};
+    load.fy = {pf.fy};
+    return load;
+  }
+  const Grains& g = rp.pk.grains;
+  const double l = scene.probes.cell;                                 // [m]
+  const double y_row = g.y[pf.grain] + rs.source_row * l, x_c = g.x[pf.grain];  // [m]
+  const double k = 2.0 * M_PI * rs.source_mode / rp.pk.box.lx;       // [1/m]
+  for (std::size_t a = 0; a < g.size(); ++a) {
+    if (g.is_wall[a] || (a < rp.loose.size() && rp.loose[a]) || !(std::abs(g.y[a] - y_row) < 0.5 * l)) continue;
+    const double profile = rs.source_mode == 0 ? 1.0 : std::cos(k * (g.x[a] - x_c));  // [1]
+    load.grain.push_back(static_cast<int>(a));
+    load.fx.push_back(pf.fx * profile);
+    load.fy.push_back(pf.fy * profile);
+  }
+  if (load.grain.empty()) {
+    std::ostringstream o;
+    o << "key 'run.source_row': the row at y = " << y_row << " m (the force grain's y + " << rs.source_row
+      << " l, l = " << l << " m, band +- l/2) holds no mobile grain that can take a force (box height "
+      << rp.pk.box.ly << " m); choose another row";
+    throw InputError(o.str());
+  }
+  return load;
+}
+
+/// The applied force's y component summed over the load at time t [N].
+double applied_fy(const ExternalLoad& load, const Pulse& pulse, double t) {
+  double fy = 0.0;
+  for (double f : load.fy) fy += f;
+  return fy * pulse.at(t);
+}
+
 // ---- run: the static solve or the transient, and the summary ----
 
 /// A run once its engine and recorder are built: what the static and the transient paths share.
@@ -360,6 +407,8 @@ struct Run {
   RunRecorder& rec;
   StaticResponse& statics;
   const PointForce& pf;
+  const ExternalLoad& load;    // of run.source (the point force alone by default)
+  const Pulse& pulse;          // of run.source_pulse
   double fmag;                 // the point force [N]
   int grain;                   // of the force, in the run's order
   std::size_t probe_count;     // probes.positions
@@ -384,8 +433,9 @@ void print_static(const Run& r) {
 void print_wall_forces(const Run& r) {
   double bfx, bfy, tfx, tfy;
   r.eng.wall_forces(bfx, bfy, tfx, tfy);
+  const double fy = default_source(r.scene.run) ? r.pf.fy : applied_fy(r.load, r.pulse, r.eng.time());  // [N]
   r.show.print("wall forces     bottom %.6g N, top %.6g N (y, received by the walls); |sum - f_y| = %.3g f\n", bfy, tfy,
-               r.fmag > 0 ? std::abs(bfy + tfy - r.pf.fy) / r.fmag : 0.0);
+               r.fmag > 0 ? std::abs(bfy + tfy - fy) / r.fmag : 0.0);
 }
 
 /// The files of a complete run as RunRecorder::finish writes them: `path` (run.h5), the run.xdmf
@@ -443,8 +493,15 @@ void print_transient(const Run& r, const RunEnd& end, const std::string& path) {
                                        : end.equilibrium ? "reached"
                                                          : "NOT reached (run.max_time)");
   if (end.switched) print_static(r);
-  r.show.print("point force     %.4g N on grain %d (f/<f> = %.3g)\n", r.fmag, r.rp.user_grain(r.grain),
-               r.scene.run.force_amplitude);
+  if (r.scene.run.source == "row")
+    r.show.print("row source      %.4g N x cos(2 pi %d (x - x_force) / L_x) on each of %zu grains (f/<f> = %.3g)\n",
+                 r.fmag, r.scene.run.source_mode, r.load.grain.size(), r.scene.run.force_amplitude);
+  else
+    r.show.print("point force     %.4g N on grain %d (f/<f> = %.3g)\n", r.fmag, r.rp.user_grain(r.grain),
+                 r.scene.run.force_amplitude);
+  if (!r.pulse.step())
+    r.show.print("pulse           Ricker, centre frequency %.4g Hz (peak at t = %.4g s)\n", r.pulse.ricker_frequency,
+                 1.5 / r.pulse.ricker_frequency);
   print_wall_forces(r);
   int nA = 0;
   for (const auto& e : r.rec.events()) nA += e.kind == "A";
@@ -595,6 +652,14 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   const double fmag = rs.force_amplitude * mean_f;
   const double ang = rs.force_angle * M_PI / 180.0;
   PointForce pf{grain, fmag * std::cos(ang), fmag * std::sin(ang)};
+  const ExternalLoad load = source_load(scene, rp, pf);
+  const Pulse pulse{rs.source_pulse == "ricker" ? rs.source_frequency : 0.0};
+  if (rs.source == "row" && rs.method != RunMethod::dynamic)
+    throw InputError("key 'run.method': the static solve of a row source is not implemented; use run.method = "
+                     "\"dynamic\"");
+  if (flags.resume && !pulse.step())
+    throw InputError("--resume: run.source_pulse = \"ricker\" is not resumable (the pulse's work integral for the "
+                     "stability check is not in the resume file); run it again");
 
   RecorderSetup setup = recorder_setup(scene, rp, grain, pf, fmag);
   const std::size_t setup_probe_count = setup.probe_cells.size();
@@ -604,17 +669,32 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
                    {"timestep_s", eng.timestep()}, {"friction", rs.friction}, {"damping_per_s", rs.damping},
                    {"force_amplitude", rs.force_amplitude}});
   for (const auto& [name, value] : flags.attributes) rec.attribute(name, value);
+  rec.attribute("source", rs.source);
+  rec.attribute("source_row_l", rs.source_row);
+  rec.attribute("source_mode", static_cast<double>(rs.source_mode));
+  rec.attribute("source_pulse", rs.source_pulse);
+  rec.attribute("source_frequency_Hz", rs.source_frequency);
+  rec.attribute("source_grains", static_cast<double>(load.grain.size()));
 
   // Energy scale f²/k for the stability check, k the Hertz stiffness at the mean contact force.
   const double r_mean = rp.mean_radius;  // the packing's own radii, not the scene's
   const double w_typ = eng.law().half_overlap_at(mean_f, r_mean, r_mean);
   const double kmean = eng.law().normal_stiffness_r(w_typ, effective_radius(r_mean, r_mean));
   const double e_scale = fmag * fmag / kmean;  // [J]
-  eng.set_point_force(pf);
+  if (default_source(rs))
+    eng.set_point_force(pf);
+  else
+    eng.set_external_load(load, pulse);
   eng.compute_forces();
   std::ostringstream what;  // 6 significant digits: std::to_string would print 1e-7 N as 0.000000
-  what << "point force of " << fmag << " N (f/<f> = " << rs.force_amplitude << ") at angle " << rs.force_angle
-       << " deg on grain " << rp.user_grain(grain);
+  if (rs.source == "row")
+    what << "row source: " << fmag << " N (f/<f> = " << rs.force_amplitude << ") x cos(2 pi " << rs.source_mode
+         << " (x - x_force) / L_x) at angle " << rs.force_angle << " deg on each of " << load.grain.size()
+         << " grains of the row " << rs.source_row << " l above grain " << rp.user_grain(grain);
+  else
+    what << "point force of " << fmag << " N (f/<f> = " << rs.force_amplitude << ") at angle " << rs.force_angle
+         << " deg on grain " << rp.user_grain(grain);
+  if (!pulse.step()) what << ", times a Ricker pulse of centre frequency " << rs.source_frequency << " Hz";
   rec.event({"perturb", 0, 0.0, -1, fmag, what.str(), "N"});
   if (flags.resume && rs.method == RunMethod::static_solve)
     throw InputError("--resume: run.method = \"static\" has no transient to resume; run it again");
@@ -622,7 +702,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
     throw InputError("--resume: run.method = \"linear\" is not resumable (its transient is cheap); run it again");
   StaticResponse statics(pk, rs, pf, fmag, eng, rec);
   const Shown show(output, quiet);
-  const Run r{scene, rp, eng, rec, statics, pf, fmag, grain, setup_probe_count, e_scale, show};
+  const Run r{scene, rp, eng, rec, statics, pf, load, pulse, fmag, grain, setup_probe_count, e_scale, show};
   return rs.method == RunMethod::static_solve ? run_static(r) : run_transient(r, flags, dir);
 }
 

@@ -227,4 +227,11 @@ double Engine::max_pair_frequency(double typical_w) const {
   return std::sqrt(kmax_over_m);
 }
 
+double Pulse::at(double t) const {
+  if (step()) return 1.0;
+  const double tau = t - 1.5 / ricker_frequency;          // [s]
+  const double a = M_PI * M_PI * ricker_frequency * ricker_frequency * tau * tau;  // π² f_c² τ² [1]
+  return (1.0 - 2.0 * a) * std::exp(-a);
+}
+
 }  // namespace granwave

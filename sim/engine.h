@@ -28,6 +28,21 @@ struct PointForce {
   double fx = 0.0, fy = 0.0;  ///< [N]
 };
 
+/// An external force on several grains (a line source): grain[i] gets (fx[i], fy[i]) [N].
+struct ExternalLoad {
+  std::vector<int> grain;
+  std::vector<double> fx, fy;  ///< [N]
+};
+
+/// The time profile p(t) an external load is multiplied by [1]: a step (1 from t = 0 on), or, for
+/// ricker_frequency f_c > 0, the Ricker wavelet p(t) = (1 − 2π² f_c² τ²) exp(−π² f_c² τ²) with
+/// τ = t − 1.5/f_c (p(0) ≈ 1e-8 of its peak, 0 at t → ∞: the load leaves no static response).
+struct Pulse {
+  double ricker_frequency = 0.0;  ///< f_c [Hz]; 0 = the step
+  bool step() const { return ricker_frequency <= 0.0; }
+  double at(double t) const;  ///< p at time t [s]
+};
+
 /// The engine owns the contact network (the pair list and each pair's geometry and forces) and
 /// the contact law, and keeps the network current; it is handed the grains.
 class Engine {

@@ -133,16 +133,16 @@ auto ResponseEngine::pair_sink(bool commit) {
 // parallel region. With `commit` the tangential springs advanced over this drift are committed
 // in the same pass (an open contact drops its history).
 template <bool Friction, class Eval>
-void ResponseEngine::forces(const Eval& eval, bool commit, bool kick) {
+void ResponseEngine::forces(const Eval& eval, bool commit, bool kick, double pulse) {
   ft_committed_ = Friction && commit;
   typename Eval::Tally tally;
 #pragma omp parallel
   {
     pair_loop(static_cast<int>(nl_.size()), eval, pair_sink<Friction>(commit), tally);
     if (kick)
-      accumulate<Friction, true>();
+      accumulate<Friction, true>(pulse);
     else
-      accumulate<Friction, false>();
+      accumulate<Friction, false>(pulse);
   }
   count_nonlinear(tally);
 }
@@ -160,11 +160,11 @@ void ResponseEngine::pair_pass(const Eval& eval, bool commit, typename Eval::Tal
 }
 
 // Response force per grain, summed over its pairs in a fixed order (deterministic for any thread
-// count), plus the point force; with Kick the closing half-kick and damping of the step follow
+// count), plus the point force and the external load times `pulse` [1]; with Kick the closing half-kick and damping of the step follow
 // for the same grain. A share of the grains (grain_share) in a parallel region, without a
 // barrier: the next opening kick_drift of a grain is the same thread's (the same share).
 template <bool Rotation, bool Kick>
-void ResponseEngine::accumulate() {
+void ResponseEngine::accumulate(double pulse) {
   const int n = static_cast<int>(ref_.size());
   const double dt = opt_.dt;
   const double damp = std::exp(-0.5 * opt_.damping * dt);
@@ -179,6 +179,17 @@ void ResponseEngine::accumulate() {
     if (a == force_.grain) {
       sx += force_.fx;
       sy += force_.fy;
+    }
+    if (!load_fx_.empty() && (load_fx_[a] != 0.0 || load_fy_[a] != 0.0)) {
+      const double lx = pulse * load_fx_[a], ly = pulse * load_fy_[a];  // [N]
+      sx += lx;
+      sy += ly;
+      if (Kick && !pulse_.step()) {
+        // This grain's share of the work over the step just taken, ∫ f · du by the trapezoid.
+        load_work_[a] += 0.5 * ((load_last_fx_[a] + lx) * (ux[a] - load_last_ux_[a]) +
+                                (load_last_fy_[a] + ly) * (uy[a] - load_last_uy_[a]));
+        load_last_fx_[a] = lx, load_last_fy_[a] = ly, load_last_ux_[a] = ux[a], load_last_uy_[a] = uy[a];
+      }
     }
     fx[a] = sx;
     fy[a] = sy;
@@ -204,8 +215,9 @@ auto ResponseEngine::kernel_contact(double slip_dt) const {
 
 template <bool Linear, bool Friction, bool Dashpot, bool Count>
 void ResponseEngine::evaluate_kernel(double slip_dt, bool commit, bool kick) {
-  // The linear forces have no springs to commit.
-  forces<Friction>(kernel_contact<Linear, Friction, Dashpot, Count>(slip_dt), commit && !Linear, kick);
+  // The linear forces have no springs to commit. Kicking, the forces are for the end of the step.
+  forces<Friction>(kernel_contact<Linear, Friction, Dashpot, Count>(slip_dt), commit && !Linear, kick,
+                   pulse_.at(kick ? time_ + opt_.dt : time_));
 }
 
 void ResponseEngine::choose_kernels() {
@@ -272,9 +284,9 @@ void ResponseEngine::part_accumulate() {
 #pragma omp parallel
   {
     if (opt_.friction)
-      accumulate<true, false>();
+      accumulate<true, false>(pulse_.at(time_));
     else
-      accumulate<false, false>();
+      accumulate<false, false>(pulse_.at(time_));
   }
 }
 
@@ -353,7 +365,7 @@ void ResponseEngine::step_kernel(long count) {
         if (m2 > limit) break;  // every thread, at the same k
         pair_pass<Friction>(eval, commit, local);
 #pragma omp barrier
-        accumulate<Friction, true>();
+        accumulate<Friction, true>(pulse_.at(time_ + static_cast<double>(k - done + 1) * opt_.dt));
       }
       merge_tally(tally, local);
       if (tid == 0) taken = k - done;
@@ -443,9 +455,32 @@ double ResponseEngine::max_residual_force() const {
   return std::sqrt(m2);
 }
 
+void ResponseEngine::set_external_load(const ExternalLoad& load, const Pulse& pulse) {
+  const std::size_t n = ref_.size();
+  load_fx_.assign(n, 0.0);
+  load_fy_.assign(n, 0.0);
+  for (std::size_t i = 0; i < load.grain.size(); ++i) {
+    load_fx_.at(static_cast<std::size_t>(load.grain[i])) += load.fx[i];
+    load_fy_.at(static_cast<std::size_t>(load.grain[i])) += load.fy[i];
+  }
+  pulse_ = pulse;
+  load_work_.assign(n, 0.0);
+  load_last_ux_ = ux;
+  load_last_uy_ = uy;
+  load_last_fx_.resize(n);
+  load_last_fy_.resize(n);
+  const double p = pulse_.at(time_);
+  for (std::size_t a = 0; a < n; ++a) load_last_fx_[a] = p * load_fx_[a], load_last_fy_[a] = p * load_fy_[a];
+  compute_forces();
+}
+
 double ResponseEngine::work_done() const {
-  if (force_.grain < 0) return 0.0;
-  return force_.fx * ux[force_.grain] + force_.fy * uy[force_.grain];
+  double w = force_.grain < 0 ? 0.0 : force_.fx * ux[force_.grain] + force_.fy * uy[force_.grain];
+  if (pulse_.step())
+    for (std::size_t a = 0; a < load_fx_.size(); ++a) w += load_fx_[a] * ux[a] + load_fy_[a] * uy[a];
+  else
+    for (double e : load_work_) w += e;
+  return w;
 }
 
 double ResponseEngine::max_overlap_ratio() const {

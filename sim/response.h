@@ -47,8 +47,13 @@ class ResponseEngine {
 
   void set_point_force(const PointForce& f) { force_ = f; }
   const PointForce& point_force() const { return force_; }
+  /// A load on several grains times the time profile `pulse`, evaluated at the time the forces
+  /// are for (instead of, or besides, the point force). Before the first step.
+  void set_external_load(const ExternalLoad& load, const Pulse& pulse);
+  const Pulse& pulse() const { return pulse_; }
 
-  /// Response forces on every grain: contact force changes plus the point force. Idempotent:
+  /// Response forces on every grain: contact force changes plus the point force and the external
+  /// load at time(). Idempotent:
   /// tangential springs are evaluated, not advanced (only step() advances them).
   void compute_forces();
   /// `count` damped velocity-Verlet steps of the response (wall grains stay at u = 0), in one
@@ -85,7 +90,10 @@ class ResponseEngine {
 
   double kinetic_energy() const;          ///< of the response [J]
   double max_residual_force() const;      ///< largest |response force| on a mobile grain [N]
-  double work_done() const;               ///< f · u of the forced grain [J]
+  /// The work done by the external forces [J]: f · u of the forced grain and of every loaded grain
+  /// for a constant force; for a pulse the force's work integrated over the steps (trapezoid rule
+  /// over each step's displacement, ∫ f(t) · du).
+  double work_done() const;
   double max_overlap_ratio() const;       ///< largest w / R over contacts (stability check) [1]
   /// Sum over wall grains of the response force they receive from the mobile grains [N].
   void wall_forces(double& bottom_fx, double& bottom_fy, double& top_fx, double& top_fy) const;
@@ -159,13 +167,13 @@ class ResponseEngine {
   template <bool Friction>
   auto pair_sink(bool commit);
   template <bool Friction, class Eval>
-  void forces(const Eval& eval, bool commit, bool kick);
+  void forces(const Eval& eval, bool commit, bool kick, double pulse);
   template <bool Friction, class Eval>
   void pair_pass(const Eval& eval, bool commit, typename Eval::Tally& tally);
   template <bool Rotation>
   double kick_drift();
   template <bool Rotation, bool Kick>
-  void accumulate();
+  void accumulate(double pulse);
   template <bool Friction, bool Dashpot, bool Count>
   ResponseContact<Friction, Dashpot, Count> nonlinear_contact(double slip_dt) const;
   PairSet pair_set() const;
@@ -185,6 +193,11 @@ class ResponseEngine {
   ContactNetwork ref_net_;  // the reference contacts (reference_network)
   NeighborList nl_;
   PointForce force_;
+  // The external load per grain (empty: none) [N], its profile, and for a pulse the work it did
+  // per grain [J] with the force [N] and displacement [m] at the last step, for the trapezoid.
+  std::vector<double> load_fx_, load_fy_;
+  Pulse pulse_;
+  std::vector<double> load_work_, load_last_fx_, load_last_fy_, load_last_ux_, load_last_uy_;
   // Reference quantities per pair (ReferencePairs), computed once per build, and the response
   // per pair.
   std::vector<double> bx_, by_, r_, inv_r_, wref_, inv_w_, fnref_, ktref_, inv_reff_, ftref_;

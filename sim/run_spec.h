@@ -1,5 +1,6 @@
 #pragma once
 /// What a scene's `run` keys set (run/scene.h parses them; SI, with defaults).
+#include <string>
 
 namespace granwave {
 
@@ -27,6 +28,11 @@ struct RunSpec {
   double force_amplitude = 1e-6;      ///< f / ⟨f⟩ of the point force [1]
   double force_angle = -90.0;         ///< direction of the point force from +x, −90 = downward [deg]
   int force_grain = -1;               ///< grain index; −1 = the mobile grain nearest the centre
+  std::string source = "point";       ///< "point" (the force grain) or "row" (the grains of one row)
+  double source_row = 0.0;            ///< row: its height above the force grain [l = probes.cell]
+  int source_mode = 0;                ///< row: m of the profile cos(2π m (x − x_force)/L_x), 0 = uniform [1]
+  std::string source_pulse = "step";  ///< "step" (on from t = 0) or "ricker" (a Ricker wavelet)
+  double source_frequency = 0.0;      ///< ricker: the centre frequency f_c [Hz]
   double max_time = 2e-3;             ///< stop after this simulated time [s]
   double kinetic_tolerance = 1e-8;    ///< equilibrium: kinetic energy / its maximum in the run [1]
                                       ///< (grains sliding on contacts too weak to hold f creep at a

@@ -298,6 +298,20 @@ std::vector<Case> table(const Inputs& in) {
       // a force past 1e3 <f> ran on for ever (1e5: slower and slower; 1e7: deaf to SIGTERM)
       {"force_1e5_mean", R + "--set run.force_amplitude=1e5", 2, {"run.force_amplitude", "<= 1000"}},
       {"force_1e7_mean", R + "--set run.force_amplitude=1e7", 2, {"run.force_amplitude", "<= 1000"}},
+      // The source keys: one only another choice reads, set anyway; a pulse with a static method; a row
+      // that holds no grain (a kilometre above the force grain); green of a source with no Green function.
+      {"source_row_with_point", R + "--set run.source_row=2", 2, {"key 'run.source_row'", "row source"}},
+      {"source_mode_with_point", R + "--set run.source_mode=1", 2, {"key 'run.source_mode'", "row source"}},
+      {"source_frequency_with_step", R + "--set run.source_frequency=1e5", 2, {"key 'run.source_frequency'", "step"}},
+      {"source_ricker_no_frequency", R + "--set 'run.source_pulse=\"ricker\"'", 2, {"key 'run.source_frequency'"}},
+      {"source_unknown", R + "--set 'run.source=\"plane\"'", 2, {"key 'run.source'", "\"plane\""}},
+      {"source_ricker_static", R + "--set 'run.source_pulse=\"ricker\"' --set run.source_frequency=1e5 --set 'run.method=\"static\"'",
+       2, {"key 'run.method'", "run.source_pulse"}},
+      {"source_ricker_linear", R + "--set 'run.source_pulse=\"ricker\"' --set run.source_frequency=1e5 --set 'run.method=\"linear\"'",
+       2, {"key 'run.method'", "run.source_pulse"}},
+      {"source_empty_row", R + "--set 'run.source=\"row\"' --set run.source_row=1e6", 2,
+       {"key 'run.source_row'", "no mobile grain"}},
+      {"green_row_source", "green {s} --set 'run.source=\"row\"' --out {d}/out --quiet", 2, {"run.source", "Green function"}},
       {"force_1e300_mean", R + "--set run.force_amplitude=1e300", 2, {"run.force_amplitude", "<= 1000"}},
       {"target_error_nan", R + "--target-error nan", 2, {"--target-error", "finite"}},
       // preparations that would freeze every grain, blame the wrong key, or run long to fail
