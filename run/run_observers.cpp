@@ -50,13 +50,13 @@ std::string unstable_advice(const RunSpec& rs, double start_overlap, double time
 
 }  // namespace
 
-StaticResponse::StaticResponse(const Packing& pk, const RunSpec& rs, const PointForce& pf,
+StaticResponse::StaticResponse(const Packing& pk, const RunSpec& rs, const ExternalLoad& load,
                                double fmag, ResponseEngine& eng, RunRecorder& rec)
-    : pk(pk), rs(rs), pf(pf), fmag(fmag), eng(eng), rec(rec), linear(rs.method == RunMethod::linear) {}
+    : pk(pk), rs(rs), applied(load), fmag(fmag), eng(eng), rec(rec), linear(rs.method == RunMethod::linear) {}
 
 void StaticResponse::start_linear() {
   const auto t0 = std::chrono::steady_clock::now();
-  linear_limit = solve_static_response(eng.reference_network(), pk.grains, eng.law(), rs.friction > 0.0, pf, pk.rattler);
+  linear_limit = solve_static_response(eng.reference_network(), pk.grains, eng.law(), rs.friction > 0.0, applied, pk.rattler);
   solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   start_linear_dynamics(eng, linear_limit);
 }
@@ -65,7 +65,7 @@ std::string StaticResponse::load(const std::string& how) {
   const auto t0 = std::chrono::steady_clock::now();
   StaticSolution sol = linear ? linear_limit
                               : solve_static_response(eng.reference_network(), pk.grains, eng.law(),
-                                                      rs.friction > 0.0, pf, pk.rattler);
+                                                      rs.friction > 0.0, applied, pk.rattler);
   throw_if_interrupted();  // the factorisation cannot be stopped midway; its result is not written
   eng.set_linear_response(sol);
   if (!linear) solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

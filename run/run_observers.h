@@ -29,7 +29,7 @@ struct RunEnd {
 /// The linear static response by a sparse solve (method 3 of DESIGN §3), loaded into the engine.
 class StaticResponse {
  public:
-  StaticResponse(const Packing& pk, const RunSpec& rs, const PointForce& pf, double fmag, ResponseEngine& eng,
+  StaticResponse(const Packing& pk, const RunSpec& rs, const ExternalLoad& load, double fmag, ResponseEngine& eng,
                  RunRecorder& rec);
   /// run.method = "linear": the solve, made before the transient for its network, and the
   /// linearised dynamics started from it.
@@ -47,7 +47,7 @@ class StaticResponse {
  private:
   const Packing& pk;
   const RunSpec& rs;
-  const PointForce& pf;
+  const ExternalLoad& applied;  // the point force alone, or the row source's load
   double fmag;  // [N]
   ResponseEngine& eng;
   RunRecorder& rec;

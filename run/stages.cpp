@@ -654,9 +654,6 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
   PointForce pf{grain, fmag * std::cos(ang), fmag * std::sin(ang)};
   const ExternalLoad load = source_load(scene, rp, pf);
   const Pulse pulse{rs.source_pulse == "ricker" ? rs.source_frequency : 0.0};
-  if (rs.source == "row" && rs.method != RunMethod::dynamic)
-    throw InputError("key 'run.method': the static solve of a row source is not implemented; use run.method = "
-                     "\"dynamic\"");
   if (flags.resume && !pulse.step())
     throw InputError("--resume: run.source_pulse = \"ricker\" is not resumable (the pulse's work integral for the "
                      "stability check is not in the resume file); run it again");
@@ -700,7 +697,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
     throw InputError("--resume: run.method = \"static\" has no transient to resume; run it again");
   if (flags.resume && rs.method == RunMethod::linear)
     throw InputError("--resume: run.method = \"linear\" is not resumable (its transient is cheap); run it again");
-  StaticResponse statics(pk, rs, pf, fmag, eng, rec);
+  StaticResponse statics(pk, rs, load, fmag, eng, rec);
   const Shown show(output, quiet);
   const Run r{scene, rp, eng, rec, statics, pf, load, pulse, fmag, grain, setup_probe_count, e_scale, show};
   return rs.method == RunMethod::static_solve ? run_static(r) : run_transient(r, flags, dir);

@@ -193,14 +193,24 @@ StaticSolution solve_static_response(const ContactNetwork& net, const Grains& g,
                                      bool friction, const PointForce& force,
                                      const std::vector<std::uint8_t>& rattlers, long supernodal_from,
                                      GrainOrdering ordering) {
+  return solve_static_response(net, g, law, friction, ExternalLoad{{force.grain}, {force.fx}, {force.fy}}, rattlers,
+                               supernodal_from, ordering);
+}
+
+StaticSolution solve_static_response(const ContactNetwork& net, const Grains& g, const HertzMindlin& law,
+                                     bool friction, const ExternalLoad& load,
+                                     const std::vector<std::uint8_t>& rattlers, long supernodal_from,
+                                     GrainOrdering ordering) {
   Lap lap;
   StaticSolution out;
   // Rattlers and grains with no force-bearing contact carry nothing: they leave the network with
   // their (near-zero) contacts, and stay at u = 0.
   std::vector<std::uint8_t> dropped = out_of_network(net, g, rattlers);
-  if (force.grain < 0 || force.grain >= static_cast<int>(g.size()) || g.is_wall[force.grain] || dropped[force.grain])
-    throw InputError("key 'run.force_grain': grain " + std::to_string(force.grain) +
-                     " is a wall grain, a rattler or has no force-bearing contact: it cannot transmit the force");
+  for (const int a : load.grain)
+    if (a < 0 || a >= static_cast<int>(g.size()) || g.is_wall[a] || dropped[a])
+      throw InputError(std::string(load.grain.size() == 1 ? "key 'run.force_grain'" : "key 'run.source_row'") +
+                       ": grain " + std::to_string(a) +
+                       " is a wall grain, a rattler or has no force-bearing contact: it cannot transmit the force");
   out.seconds.network = lap();
   const std::vector<int> order = grain_order(net, make_dof_map(g, friction, &dropped), ordering);
   const double order_s = lap();
@@ -208,8 +218,10 @@ StaticSolution solve_static_response(const ContactNetwork& net, const Grains& g,
   const Eigen::SparseMatrix<double> K = assemble_stiffness(net, g, law, map, friction);
   Eigen::VectorXd f = Eigen::VectorXd::Zero(K.rows());
   const int k = map.per_grain;
-  f[k * map.dof[force.grain]] = force.fx;
-  f[k * map.dof[force.grain] + 1] = force.fy;
+  for (std::size_t i = 0; i < load.grain.size(); ++i) {
+    f[k * map.dof[load.grain[i]]] += load.fx[i];
+    f[k * map.dof[load.grain[i]] + 1] += load.fy[i];
+  }
   out.seconds.assemble = lap();
   // No shift and no scaling, so nothing changes the answer: LDLᵀ needs only non-zero pivots (with
   // rattlers and their contacts out, K of the packings measured is even positive definite), and

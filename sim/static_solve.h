@@ -61,6 +61,12 @@ StaticSolution solve_static_response(const ContactNetwork& net, const Grains& re
                                      bool friction, const PointForce& force,
                                      const std::vector<std::uint8_t>& rattlers, long supernodal_from = -1,
                                      GrainOrdering ordering = GrainOrdering::automatic);
+/// The same for an external load on several grains (a line source): the right-hand side holds
+/// each loaded grain's force; InputError if one of them is not in the network.
+StaticSolution solve_static_response(const ContactNetwork& net, const Grains& reference, const HertzMindlin& law,
+                                     bool friction, const ExternalLoad& load,
+                                     const std::vector<std::uint8_t>& rattlers, long supernodal_from = -1,
+                                     GrainOrdering ordering = GrainOrdering::automatic);
 /// The same for a reference of which no network is at hand: its contact_network in `box` under
 /// the law of `material`, with the default skin.
 StaticSolution solve_static_response(const Grains& reference, const Box& box, const Material& material,

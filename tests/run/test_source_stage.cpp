@@ -60,5 +60,28 @@ TEST(SourceStage, RickerPulseEndsAtRestWithNoStaticResponse) {
   EXPECT_TRUE(equilibrium);
 }
 
+// The static, linear and hybrid methods solve K u = f with the row's whole load: the same final
+// field (the linear and hybrid methods load the same solve after their transient; a refined
+// direct solve repeats its bits, asserted to 1e-12 of the peak). run.h5 names the row and
+// counts its grains.
+TEST(SourceStage, StepRowGivesTheSameStaticResponseByEveryMethod) {
+  const std::string row = "source = \"row\"\nsource_row = 1.0\nsource_mode = 1\nrecord_time = 2e-5\n";
+  const std::string s = run_scene("row_static", row + "method = \"static\"\n");
+  const auto fs = h5::File::open(s + "/run.h5");
+  EXPECT_EQ(fs.read_attr_string("/", "source"), "row");
+  EXPECT_EQ(fs.read_attr_double("/", "source_row_l"), 1.0);
+  EXPECT_EQ(fs.read_attr_double("/", "source_mode"), 1.0);
+  EXPECT_GE(fs.read_attr_double("/", "source_grains"), 5.0);
+  const std::vector<double> ref = fs.read_doubles("/static/sigma_yy");
+  const double peak = max_abs(ref);
+  ASSERT_GT(peak, 0.0);
+  for (const char* method : {"linear", "hybrid"}) {
+    const std::string d = run_scene(std::string("row_") + method, row + "method = \"" + method + "\"\n");
+    const std::vector<double> fin = h5::File::open(d + "/run.h5").read_doubles("/static/sigma_yy");
+    ASSERT_EQ(fin.size(), ref.size());
+    for (std::size_t i = 0; i < ref.size(); ++i) ASSERT_NEAR(fin[i], ref[i], 1e-12 * peak) << method << " cell " << i;
+  }
+}
+
 }  // namespace
 }  // namespace granwave
