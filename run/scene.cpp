@@ -111,7 +111,8 @@ std::vector<Key> keys_of(Scene& s) {
       range({"run.normal_dashpot", &s.run.normal_dashpot, "1", "contact dashpot, fraction of critical"}, 0.0, 1.0),
       // Beyond 1e3 <f> the grain is shot through the packing in a few steps, and the run crawls
       // through ever larger pair lists and stress cells before any check can see it.
-      range({"run.force_amplitude", &s.run.force_amplitude, "1", "point force f / <f>"}, 0.0, 1e3),
+      range({"run.force_amplitude", &s.run.force_amplitude, "1",
+              "point force f / <f> (row source: each grain's, before its profile)"}, 0.0, 1e3),
       range({"run.force_angle", &s.run.force_angle, "deg", "direction of the force from +x (-90 = down)"}, -360, 360),
       range({"run.force_grain", &s.run.force_grain, "1", "grain index, -1 = nearest the centre"}, -1, 1e9),
       {"run.source", &s.run.source, "–",
