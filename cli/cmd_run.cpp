@@ -22,7 +22,9 @@ void register_run(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "run",
       "Apply the point force (run.force_amplitude x <f>, default 1e-6, downward on the grain nearest the centre) "
-      "to a prepared packing with friction run.friction, and record the transient until equilibrium: probe "
+      "to a prepared packing with friction run.friction (or, with run.source = \"row\", a force on every grain of "
+      "one row, uniform or cos(2 pi m x / L_x), as a step or a Ricker pulse run.source_pulse), and record the "
+      "transient until equilibrium: probe "
       "series of the response stress [N/m], snapshots, events (A, B, A', B', equilibrium) and the final static "
       "response into <out>/run.h5 and events.jsonl.");
   cmd->add_option("scene", opts->input, "scene file (TOML)")->required()->check(CLI::ExistingFile);
