@@ -1,81 +1,52 @@
 #include "run/modes_stage.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <cstdarg>
-#include <cstdio>
 
 #include "core/errors.h"
+#include "core/lap.h"
 #include "core/process.h"
 #include "io/folder_lock.h"
 #include "io/modes_file.h"
 #include "io/packing_io.h"
+#include "run/shown.h"
 #include "sim/modes.h"
 #include "sim/prepare.h"
 
 namespace granwave {
 
-namespace {
-
-/// Seconds of wall time since the last call.
-class Lap {
- public:
-  double operator()() {
-    const auto now = std::chrono::steady_clock::now();
-    const double s = std::chrono::duration<double>(now - last_).count();
-    last_ = now;
-    return s;
-  }
-
- private:
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
-};
-
-void say(const StageOutput& out, bool quiet, const std::string& text) {
-  if (quiet) return;
-  if (out.print)
-    out.print(text);
-  else
-    std::fputs(text.c_str(), stdout);
-}
-
-std::string line(const char* format, ...) __attribute__((format(printf, 1, 2)));
-std::string line(const char* format, ...) {
-  char s[400];
-  std::va_list args;
-  va_start(args, format);
-  std::vsnprintf(s, sizeof s, format, args);
-  va_end(args);
-  return s;
-}
-
-}  // namespace
-
-std::string stage_modes(const Scene& scene, const std::string& packing_path, const std::string& dir, bool quiet,
-                        const ModesFlags& flags, const StageOutput& output) {
+std::string stage_modes(const Scene &scene, const std::string &packing_path,
+                        const std::string &dir, bool quiet,
+                        const ModesFlags &flags, const StageOutput &output) {
   const io::FolderLock lock(dir, "modes");
   Packing pk = read_packing(packing_path, scene.material.density);
-  check_packing_material(pk, scene.material, packing_path, flags.allow_material_change);
+  check_packing_material(pk, scene.material, packing_path,
+                         flags.allow_material_change);
   check_memory(run_memory_bytes(static_cast<double>(pk.grains.size())),
-               "the modes of " + std::to_string(pk.grains.size()) + " grains of " + packing_path);
+               "the modes of " + std::to_string(pk.grains.size()) +
+                   " grains of " + packing_path);
   Material mat = scene.material;
   mat.friction = scene.run.friction;
   const bool friction = scene.run.friction > 0.0;
   const HertzMindlin law(mat);
+  const Shown show(output, quiet);
   Lap lap;
-  const ContactNetwork net = contact_network(pk.grains, pk.box, law, default_skin(pk.grains));
+  const ContactNetwork net =
+      contact_network(pk.grains, pk.box, law, default_skin(pk.grains));
   if (pk.rattler.size() != pk.grains.size())
-    measure_packing(pk.grains, pk.box, net, scene.packing.rattler_min_contacts, &pk.rattler);
+    measure_packing(pk.grains, pk.box, net, scene.packing.rattler_min_contacts,
+                    &pk.rattler);
 
   io::ModesContent m;
   m.friction = friction;
   m.packing = packing_path;
-  const NetworkStiffness s = network_stiffness(net, pk.grains, law, friction, pk.rattler);
+  const NetworkStiffness s =
+      network_stiffness(net, pk.grains, law, friction, pk.rattler);
   if (flags.count >= s.map.size())
-    throw InputError("--count " + std::to_string(flags.count) + ": the network of " + packing_path + " has " +
-                     std::to_string(s.map.size()) + " unknowns, so at most " + std::to_string(s.map.size() - 1) +
-                     " modes");
+    throw InputError("--count " + std::to_string(flags.count) +
+                     ": the network of " + packing_path + " has " +
+                     std::to_string(s.map.size()) + " unknowns, so at most " +
+                     std::to_string(s.map.size() - 1) + " modes");
   m.moduli = stiffness_moduli(s, net, pk.grains, pk.box, law);
   const double moduli_s = lap();
   const int k = s.map.per_grain;
@@ -90,7 +61,8 @@ std::string stage_modes(const Scene& scene, const std::string& packing_path, con
   m.modes = lowest_modes(s, flags.count);
   const double modes_s = lap();
   m.dos_seed = scene.seed;
-  m.dos = kpm_density_of_states(s, flags.moments, flags.vectors, flags.points, m.dos_seed);
+  m.dos = kpm_density_of_states(s, flags.moments, flags.vectors, flags.points,
+                                m.dos_seed);
   const double dos_s = lap();
   if (flags.stiffness) {
     m.with_stiffness = true;
@@ -98,23 +70,40 @@ std::string stage_modes(const Scene& scene, const std::string& packing_path, con
     m.mass = s.mass;
   }
   const std::string path = dir + "/modes.h5";
-  write_modes(path, m, Provenance{scene.name, resolved_scene_toml(scene), scene.seed, command_line()});
+  write_modes(path, m,
+              Provenance{scene.name, resolved_scene_toml(scene), scene.seed,
+                         command_line()});
 
-  const StiffnessModuli& q = m.moduli;
-  say(output, quiet, line("network         %d unknowns (%s per grain)\n", s.map.size(), friction ? "x, y, rotation" : "x, y"));
-  say(output, quiet, line("moduli          B = %.6g N/m, G = %.6g N/m (c11 %.6g, c22 %.6g N/m)\n", q.bulk, q.shear, q.c11, q.c22));
-  say(output, quiet, line("                c12 %.6g, c66 %.6g, c16 %.3g, c26 %.3g N/m\n", q.c12, q.c66, q.c16, q.c26));
-  say(output, quiet, line("                relaxed/affine: c11 %.3f, c66 %.3f; density %.6g kg/m^2\n",
-                          q.c11 / q.affine_c11, q.c66 / q.affine_c66, q.density));
-  say(output, quiet, line("speeds          c_l = sqrt((B+G)/rho) = %.6g m/s, c_t = sqrt(G/rho) = %.6g m/s\n", q.c_l, q.c_t));
-  const double w0 = m.modes.omega2.empty() ? 0.0 : std::sqrt(std::max(0.0, m.modes.omega2.front()));
-  const double w1 = m.modes.omega2.empty() ? 0.0 : std::sqrt(std::max(0.0, m.modes.omega2.back()));
-  say(output, quiet, line("modes           %zu lowest: omega = %.6g ... %.6g rad/s\n", m.modes.omega2.size(), w0, w1));
-  say(output, quiet, line("density         D(omega) on %zu points to omega_max = %.6g rad/s (%d moments, %d vectors)\n",
-                          m.dos.omega.size(), m.dos.omega_max, m.dos.moments, m.dos.vectors));
-  say(output, quiet, line("time            moduli %.2f s, modes %.2f s, density of states %.2f s\n", moduli_s, modes_s, dos_s));
-  say(output, quiet, "wrote           " + path + "\n");
+  const StiffnessModuli &q = m.moduli;
+  show.print("network         %d unknowns (%s per grain)\n", s.map.size(),
+             friction ? "x, y, rotation" : "x, y");
+  show.print(
+      "moduli          B = %.6g N/m, G = %.6g N/m (c11 %.6g, c22 %.6g N/m)\n",
+      q.bulk, q.shear, q.c11, q.c22);
+  show.print("                c12 %.6g, c66 %.6g, c16 %.3g, c26 %.3g N/m\n",
+             q.c12, q.c66, q.c16, q.c26);
+  show.print("                relaxed/affine: c11 %.3f, c66 %.3f; density %.6g "
+             "kg/m^2\n",
+             q.c11 / q.affine_c11, q.c66 / q.affine_c66, q.density);
+  show.print("speeds          c_l = sqrt((B+G)/rho) = %.6g m/s, c_t = "
+             "sqrt(G/rho) = %.6g m/s\n",
+             q.c_l, q.c_t);
+  const double w0 = m.modes.omega2.empty()
+                        ? 0.0
+                        : std::sqrt(std::max(0.0, m.modes.omega2.front()));
+  const double w1 = m.modes.omega2.empty()
+                        ? 0.0
+                        : std::sqrt(std::max(0.0, m.modes.omega2.back()));
+  show.print("modes           %zu lowest: omega = %.6g ... %.6g rad/s\n",
+             m.modes.omega2.size(), w0, w1);
+  show.print("density         D(omega) on %zu points to omega_max = %.6g rad/s "
+             "(%d moments, %d vectors)\n",
+             m.dos.omega.size(), m.dos.omega_max, m.dos.moments, m.dos.vectors);
+  show.print("cpu time        moduli %.2f s, modes %.2f s, density of states "
+             "%.2f s (this thread)\n",
+             moduli_s, modes_s, dos_s);
+  show.print("wrote           %s\n", path.c_str());
   return path;
 }
 
-}  // namespace granwave
+} // namespace granwave

@@ -20,6 +20,7 @@
 #include "io/run_file.h"
 #include "probes/recorder.h"
 #include "run/run_observers.h"
+#include "run/shown.h"
 #include "sim/prepare.h"
 #include "sim/response.h"
 
@@ -37,44 +38,6 @@ EngineOptions engine_options(const RunSpec& rs) {
 }
 
 namespace {
-
-/// A stage's output as its pieces use it: nothing at all when quiet.
-class Shown {
- public:
-  Shown(const StageOutput& out, bool quiet) : out_(out), quiet_(quiet) {}
-  bool quiet() const { return quiet_; }
-  /// Summary text, formatted as by printf.
-  void print(const char* format, ...) const __attribute__((format(printf, 2, 3)));
-  void note(const std::string& line) const {
-    if (!quiet_ && out_.note) out_.note(line);
-  }
-  void update(double fraction, const std::string& status) const {
-    if (!quiet_ && out_.update) out_.update(fraction, status);
-  }
-  void finish(const std::string& status = "") const {
-    if (!quiet_ && out_.finish) out_.finish(status);
-  }
-
- private:
-  const StageOutput& out_;
-  bool quiet_;
-};
-
-void Shown::print(const char* format, ...) const {
-  if (quiet_) return;
-  std::va_list args, again;
-  va_start(args, format);
-  va_copy(again, args);
-  const int n = std::vsnprintf(nullptr, 0, format, args);
-  va_end(args);
-  std::string text(static_cast<std::size_t>(std::max(n, 0)), '\0');
-  std::vsnprintf(text.data(), text.size() + 1, format, again);
-  va_end(again);
-  if (out_.print)
-    out_.print(text);
-  else
-    std::fputs(text.c_str(), stdout);
-}
 
 // ---- prepare ----
 

@@ -7,10 +7,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <limits>
 #include <string>
 
+#include "core/lap.h"
 #include "core/errors.h"
 #include "sim/stiffness.h"
 
@@ -18,25 +18,6 @@ namespace granwave {
 
 namespace {
 
-/// CPU seconds of the calling thread since the last call (the first: since construction): on a
-/// loaded machine they still say where the time goes, where wall time does not.
-class Lap {
- public:
-  double operator()() {
-    const double now = seconds();
-    const double s = now - last_;
-    last_ = now;
-    return s;
-  }
-
- private:
-  static double seconds() {
-    timespec t{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-  }
-  double last_ = seconds();
-};
 
 /// Above this many unknowns CHOLMOD's supernodal LLᵀ (BLAS-3 on dense blocks of the factor) beats
 /// Eigen's simplicial LDLᵀ; below, the simplicial one is faster. CPU time of factorisation + one
