@@ -1,0 +1,140 @@
+#pragma once
+/// The wave analysis past arrival times (DESIGN §4 "Dispersion"): from a run's wave field
+/// (probes/wave_field.h, run.h5 /wavefield) the space-time Fourier transform (FFTW) along the
+/// periodic x and t at each depth band, the peaks of its power at each wavenumber k = 2π m / L_x
+/// for the longitudinal (u_x: k along x) and the transverse (u_y) branch, giving ω(k), the phase
+/// and group velocities, the line width Γ, Q = ω / Γ, the attenuation length, the long-wavelength
+/// speeds and the frequency where the coherent wave stops propagating; and over an ensemble the
+/// coherent fraction of the field.
+///
+/// Units: k [rad/m], ω [rad/s], Γ [rad/s] (full width at half maximum of the power spectrum),
+/// speeds [m/s], lengths [m]. Everything is deterministic (FFTW_ESTIMATE plans).
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace granwave::analysis {
+
+/// A wave field as the analysis reads it: uniformly sampled in time, cells of `nx` bins along x
+/// (bin ix centred at x − x_source = ix·L_x/nx modulo L_x) and `ny` bands centred at y[j].
+struct WaveField {
+  std::vector<double> time;  ///< [s] sample times, uniform spacing (the first may be > 0)
+  std::vector<double> y;     ///< [m] band centres relative to the source, y upward (depth −y)
+  double lx = 0.0;           ///< [m] period along x
+  int nx = 0;                ///< bins along x
+  /// The four components (ux, uy [m], vx, vy [m/s]) per cell:
+  /// values[((t·ny + j)·nx + i)·4 + c], the order of probes::WaveComponent.
+  std::vector<double> values;
+  std::vector<int> count;    ///< grains per cell (j·nx + i); cells without grains are skipped
+  double damping = 0.0;      ///< [1/s] the run's global viscous damping γ (its line width)
+  std::size_t ny() const { return y.size(); }
+  double dt() const { return time.size() > 1 ? time[1] - time[0] : 0.0; }
+};
+
+/// One measured point of a branch at wavenumber k_m = 2π m / L_x.
+struct BranchPoint {
+  int mode = 0;                  ///< m [1]
+  double k = 0.0;                ///< [rad/m]
+  double omega = 0.0;            ///< peak frequency [rad/s], refined below the bin
+  double omega_error = 0.0;      ///< [rad/s] standard error over the depth bands (or the
+                                 ///< realisations) combined with the peak fit's resolution
+  double width = 0.0;            ///< Γ [rad/s], FWHM of the peak with the window's own width removed
+  double width_error = 0.0;      ///< [rad/s]
+  double q = 0.0;                ///< ω / Γ [1]
+  double phase_velocity = 0.0;   ///< ω / k [m/s]
+  double group_velocity = 0.0;   ///< dω/dk by centred differences over the resolved modes [m/s]
+  double attenuation_length = 0.0;  ///< 2 v_g / Γ: the amplitude falls by e over it [m]
+  double prominence = 0.0;       ///< peak power over the median power of its spectrum [1]
+  bool resolved = false;         ///< a peak above DispersionOptions::min_prominence
+};
+
+/// A branch's long-wavelength fit ω² = c² k² + ω₀² over its first resolved modes with
+/// k ≤ DispersionOptions::fit_k_max: c is the speed, ω₀ the cut-off a slab between walls adds
+/// (≈ c π / H for clamped walls; 0 in a box periodic in y).
+struct LongWavelength {
+  double speed = 0.0, speed_error = 0.0;    ///< c [m/s]
+  double cutoff = 0.0, cutoff_error = 0.0;  ///< ω₀ [rad/s]
+  int points = 0;                           ///< modes in the fit
+};
+
+struct Branch {
+  std::string name;                ///< "longitudinal" or "transverse"
+  std::vector<BranchPoint> points;  ///< m = 1 … max_mode
+  LongWavelength long_wavelength;
+  /// The lowest peak frequency at which Q falls to π (the Ioffe–Regel limit ω = π Γ as Shintani
+  /// and Tanaka define it, Γ the FWHM), interpolated between modes; NaN if Q stays above π over
+  /// the resolved modes [rad/s].
+  double ioffe_regel = 0.0;
+  int last_resolved_mode = 0;      ///< the highest m of an unbroken run of resolved peaks from m = 1
+};
+
+struct DispersionOptions {
+  int max_mode = 0;              ///< highest m analysed; 0 = nx / 2
+  int zero_pad = 4;              ///< time transform length = zero_pad × samples (rounded up to 2ⁿ)
+  double min_prominence = 10.0;  ///< [1] a peak counts when its power exceeds this × the median
+  double fit_k_max = 0.0;        ///< [rad/m] long-wavelength fit up to this k; 0 = a quarter of π / bin
+  /// Bands used: those with |y| ≥ this below or above the source (the source band's near field
+  /// is left out) [m]; every band with grains when 0.
+  double min_distance = 0.0;
+};
+
+/// The power |FFT_{x,t}|² of one component averaged over the bands used, for the figure.
+struct PowerMap {
+  std::vector<double> k;      ///< [rad/m] m = 0 … max_mode
+  std::vector<double> omega;  ///< [rad/s] 0 … Nyquist of the zero-padded transform
+  std::vector<double> power;  ///< [m²/s²] of the velocity component, k-major: power[m·nω + n]
+};
+
+struct Dispersion {
+  Branch longitudinal, transverse;
+  PowerMap power_l, power_t;  ///< of vx and vy
+  double resolution = 0.0;    ///< 2π / T of the record [rad/s]; the fit refines the peak below it
+  double record = 0.0;        ///< T [s]
+  int bands = 0;              ///< depth bands used
+  int realizations = 1;
+};
+
+/// ω(k) of the wave field (the velocity components; Hann window in time, none along the periodic
+/// x). Each band's spectrum at each k gives its own peak; the point is the peak of the
+/// band-averaged power, its error the scatter of the bands' peaks over √bands (they are not
+/// independent: a lower bound on the noise) combined with the interpolation's resolution. Throws
+/// InputError for a field with fewer than 16 samples or 4 bins.
+Dispersion measure_dispersion(const WaveField& field, const DispersionOptions& options = {});
+
+/// The same over an ensemble: each realisation's ω(k) measured alone, the point the mean over the
+/// realisations of their resolved peaks, its error the standard error over them (with the
+/// resolution); the power maps averaged. Realisations may have different L_x (the k of a mode is
+/// the mean over them) and different sampling (each is measured on its own grid).
+Dispersion measure_dispersion(const std::vector<WaveField>& runs, const DispersionOptions& options = {});
+
+/// The coherent fraction of the velocity field over realisations: at each band j and time t,
+///   F(j, t) = Σ_cells |⟨v⟩|²_unbiased / Σ_cells ⟨|v|²⟩,
+/// ⟨·⟩ the mean over the R realisations (resampled linearly onto the first one's times, up to the
+/// shortest record), |⟨v⟩|²_unbiased = |mean|² − var/R (so that F of independent noise is 0 in
+/// expectation, not 1/R), summed over the cells with grains in every realisation. The error is
+/// the jackknife over realisations. F = 1 for identical fields. With one realisation, F is the
+/// coherence of the band along x instead: |mean over the band's cells of v|² / mean of |v|²
+/// (the plane-wave part of a row source's field), and the error is 0.
+struct Coherence {
+  std::vector<double> time;      ///< [s]
+  std::vector<double> y;         ///< [m] band centres relative to the source
+  std::vector<double> fraction;  ///< [1] fraction[j·nt + t]
+  std::vector<double> error;     ///< [1]
+  int realizations = 0;
+  std::string kind;              ///< "ensemble" or "along x"
+};
+Coherence coherent_fraction(const std::vector<WaveField>& runs);
+
+/// The decay of the coherent amplitude with depth: the peak over time of |⟨v_y⟩| of each band
+/// below the source (the ensemble's coherent field, or the band's x-average for one run), fitted
+/// by A(d) = A₀ exp(−d / ℓ) (a row source's plane wave) or A₀ exp(−d / ℓ) / √d (a point source's
+/// cylindrical one), d the depth [m].
+struct DepthDecay {
+  std::vector<double> depth;      ///< [m]
+  std::vector<double> amplitude;  ///< [m/s]
+  double length = 0.0, length_error = 0.0;  ///< ℓ [m]; +inf when the amplitude does not fall
+  std::string geometry;           ///< "plane" or "cylindrical"
+};
+DepthDecay depth_decay(const std::vector<WaveField>& runs, bool point_source);
+
+}  // namespace granwave::analysis
