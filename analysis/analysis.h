@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "analysis/dispersion.h"
 #include "analysis/ensemble.h"
 #include "analysis/estimators.h"
 #include "analysis/options.h"
@@ -31,6 +32,28 @@ struct EnsembleInfo {
   ScalarStats lx, force_height, strip_height;  ///< [l] geometry over realisations
 };
 
+/// The wave-field analysis of a run or an ensemble (analysis/dispersion.h) beside the packing's
+/// long-wavelength speeds from its stiffness matrix (run.h5 /wavefield attributes).
+struct DispersionAnalysis {
+  Dispersion dispersion;
+  Coherence coherence;
+  DepthDecay decay;
+  WaveModuli moduli;     ///< of the (first) run's packing
+  std::string source;    ///< point | row
+  double bin = 0.0;      ///< [m] bin width along x
+  double lx = 0.0;       ///< [m]
+  double damping = 0.0;  ///< [1/s] the run's global damping γ: the line width it alone gives
+  /// (measured long-wavelength speed − the moduli's) / its error, per branch [1]; NaN without
+  /// a fit or moduli.
+  double pull_l = 0.0, pull_t = 0.0;
+};
+
+/// Dispersion, coherence and the depth decay of the wave fields of one or more runs of a scene
+/// (`moduli` of the first run's packing, `source` point | row). InputError if a field is too
+/// short for the transforms.
+DispersionAnalysis analyze_dispersion(const std::vector<WaveField>& fields, const WaveModuli& moduli,
+                                      const std::string& source);
+
 /// The analysis of a run (kind "run") or of an ensemble mean (kind "ensemble").
 struct Analysis {
   std::string kind = "run";
@@ -38,6 +61,10 @@ struct Analysis {
   Geometry geometry;
   AnalysisOptions options;
   std::optional<WaveAnalysis> waves;     ///< run only
+  std::optional<DispersionAnalysis> dispersion;  ///< runs with a wave field
+  /// false for a row-source or pulsed run: no Green function, so `statics` and `estimates` are
+  /// empty and only its waves are analysed
+  bool has_statics = true;
   StaticAnalysis statics;
   StaticEstimates estimates;             ///< of the ensemble's mean response (one run: k = 1)
   std::optional<EnsembleInfo> ensemble;  ///< ensemble only
@@ -45,7 +72,9 @@ struct Analysis {
   std::vector<std::pair<std::string, std::string>> attributes;  ///< extra text root attributes of analysis.h5
 };
 
-/// analyze_waves + analyze_static of one run.
+/// analyze_waves + analyze_static (+ analyze_dispersion with a wave field) of one run; a
+/// row-source or pulsed run (no Green function) gets its wave field analysed only, and is an
+/// InputError without one.
 Analysis analyze_run(const RunData& run, double nu, const AnalysisOptions& options = {});
 
 }  // namespace granwave::analysis

@@ -137,6 +137,64 @@ io::FitsContent fits_content(const TheoryComparison& f) {
   return c;
 }
 
+io::BranchContent branch_content(const Branch& b) {
+  io::BranchContent c;
+  c.name = b.name;
+  for (const BranchPoint& p : b.points) {
+    c.mode.push_back(p.mode);
+    c.k.push_back(p.k);
+    c.omega.push_back(p.resolved ? p.omega : kNan);
+    c.omega_error.push_back(p.resolved ? p.omega_error : kNan);
+    c.width.push_back(p.resolved ? p.width : kNan);
+    c.width_error.push_back(p.resolved ? p.width_error : kNan);
+    c.q.push_back(p.resolved ? p.q : kNan);
+    c.phase_velocity.push_back(p.resolved ? p.phase_velocity : kNan);
+    c.group_velocity.push_back(p.resolved ? p.group_velocity : kNan);
+    c.attenuation_length.push_back(p.resolved ? p.attenuation_length : kNan);
+    c.resolved.push_back(p.resolved ? 1 : 0);
+  }
+  c.long_wavelength_speed = b.long_wavelength.speed;
+  c.long_wavelength_speed_error = b.long_wavelength.speed_error;
+  c.cutoff = b.long_wavelength.cutoff;
+  c.cutoff_error = b.long_wavelength.cutoff_error;
+  c.ioffe_regel = b.ioffe_regel;
+  c.last_resolved_mode = b.last_resolved_mode;
+  return c;
+}
+
+/// /dispersion, /coherence, /depth_decay.
+io::DispersionContent dispersion_content(const DispersionAnalysis& a) {
+  io::DispersionContent c;
+  const Dispersion& d = a.dispersion;
+  c.longitudinal = branch_content(d.longitudinal);
+  c.transverse = branch_content(d.transverse);
+  c.k = d.power_l.k;
+  c.omega = d.power_l.omega;
+  c.power_l = d.power_l.power;
+  c.power_t = d.power_t.power;
+  c.resolution = d.resolution;
+  c.record = d.record;
+  c.bands = d.bands;
+  c.realizations = d.realizations;
+  c.moduli_c_l = a.moduli.c_l;
+  c.moduli_c_t = a.moduli.c_t;
+  c.source = a.source;
+  c.bin = a.bin;
+  c.lx = a.lx;
+  c.coherence_time = a.coherence.time;
+  c.coherence_y = a.coherence.y;
+  c.coherence_fraction = a.coherence.fraction;
+  c.coherence_error = a.coherence.error;
+  c.coherence_kind = a.coherence.kind;
+  c.coherence_realizations = a.coherence.realizations;
+  c.decay_depth = a.decay.depth;
+  c.decay_amplitude = a.decay.amplitude;
+  c.decay_length = a.decay.length;
+  c.decay_length_error = a.decay.length_error;
+  c.decay_geometry = a.decay.geometry;
+  return c;
+}
+
 /// The content of analysis.h5 (io/analysis_file.h) from the analysis.
 io::AnalysisContent content(const Analysis& a) {
   io::AnalysisContent c;
@@ -154,6 +212,9 @@ io::AnalysisContent content(const Analysis& a) {
   c.walls = walls_name(a.geometry.rough);
   c.force = a.info.force();
   if (a.waves && !a.waves->probes.empty()) c.waves = waves_content(*a.waves, a.options);
+  if (a.dispersion) c.dispersion = dispersion_content(*a.dispersion);
+  c.has_statics = a.has_statics;
+  if (!a.has_statics) return c;
   c.statics = statics_content(a.statics, a.options);
   for (const ReferenceComparison& r : a.statics.references) c.elastic.push_back(elastic_content(r));
   c.estimates = a.estimates;
@@ -181,7 +242,11 @@ std::vector<std::string> write_analysis(const Analysis& a, const std::string& di
   const std::string staged = set.stage(h5);
   io::write_analysis_h5(staged, content(a));
   // ParaView opens the profiles and the elastic references through analysis.xdmf (it points into analysis.h5).
-  io::write_analysis_xdmf(staged, set.stage(dir + "/analysis.xdmf"), "analysis.h5");
+  // A wave-only analysis has no profiles: an earlier analysis.xdmf would point at what is gone.
+  if (a.has_statics)
+    io::write_analysis_xdmf(staged, set.stage(dir + "/analysis.xdmf"), "analysis.h5");
+  else
+    set.supersede(dir + "/analysis.xdmf");
   write_text(set.stage(js), summary_text(a));
   write_text(set.stage(md), report_markdown(a));
   set.commit();

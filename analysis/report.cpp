@@ -4,6 +4,7 @@
 #include <map>
 #include <utility>
 #include <sstream>
+#include <vector>
 
 #include "analysis/number_text.h"
 #include "analysis/paper_values.h"
@@ -270,17 +271,21 @@ void ensemble_section(std::ostringstream& md, const EnsembleInfo& e) {
 }
 
 /// The figures drawn beside the report, the files, and the summary.json keys.
-void figures_and_files_section(std::ostringstream& md) {
+void figures_and_files_section(std::ostringstream& md, const Analysis& a) {
   // The figures `granwave figures <analysis.h5> --out <this folder>/figures` draws (the README's
   // first command does): a person reads one page. Missing ones show as broken links, no harm.
   md << "\n## Figures\n\n(drawn by `granwave figures` into `figures/` beside this report)\n\n";
-  for (const char* stem : {"fig3a_probes", "fig4a_profiles", "fig4b_width", "spectra"})
+  std::vector<const char*> stems;
+  if (a.has_statics) stems = {"fig3a_probes", "fig4a_profiles", "fig4b_width", "spectra"};
+  if (a.dispersion) stems.insert(stems.end(), {"dispersion", "coherence"});
+  for (const char* stem : stems)
     md << "![" << stem << "](figures/" << stem << ".png)\n\n*" << figure_caption(stem) << "*\n\n";
   md << "![Force chains of the reference packing](pictures/force_chains.png)\n\n"
         "![Contact force changes](pictures/force_changes.png)\n\n"
         "![Static sigma_yy response](pictures/static_sigma_yy.png)\n";
   md << "\n## Files\n\n- `analysis.h5`: /waves (per-probe spectra, arrivals, events), /statics (profiles, widths, peaks, "
-        "symmetry), /elastic/<reference> (profiles, widths), /fits/{below,above}; every dataset has `units` and `description`.\n"
+        "symmetry), /elastic/<reference> (profiles, widths), /fits/{below,above}, /dispersion, /coherence, /depth_decay "
+        "(with a wave field); every dataset has `units` and `description`.\n"
         "- `summary.json`: the numbers a script wants, documented below.\n- `report.md`: this report.\n\n";
   md << summary_docs();
 }
@@ -295,11 +300,14 @@ std::string report_markdown(const Analysis& a) {
     arrivals_section(md, *a.waves, a.options);
     events_section(md, *a.waves, a.options);
   }
-  static_section(md, a);
-  references_section(md, a);
-  theory_fits_section(md, a);
+  if (a.dispersion) dispersion_section(md, *a.dispersion);
+  if (a.has_statics) {
+    static_section(md, a);
+    references_section(md, a);
+    theory_fits_section(md, a);
+  }
   if (a.ensemble) ensemble_section(md, *a.ensemble);
-  figures_and_files_section(md);
+  figures_and_files_section(md, a);
   return md.str();
 }
 

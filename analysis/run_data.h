@@ -4,6 +4,9 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
+#include "analysis/dispersion.h"
 #include "analysis/ensemble.h"
 #include "io/run_file.h"
 
@@ -38,6 +41,14 @@ struct RunInfo {
   double force() const;
 };
 
+/// The packing's elastic moduli from its stiffness matrix, as the run recorded them beside its
+/// wave field (sim/modes.h stiffness_moduli).
+struct WaveModuli {
+  double bulk = 0.0, shear = 0.0;  ///< B, G [N/m]
+  double density = 0.0;            ///< [kg/m²]
+  double c_l = 0.0, c_t = 0.0;     ///< √((B + G)/ρ), √(G/ρ) [m/s]
+};
+
 /// Everything the analysis reads from one run.h5.
 struct RunData {
   RunInfo info;
@@ -46,6 +57,8 @@ struct RunData {
   std::vector<std::vector<double>> sigma_xx, sigma_yy, sigma_xy;  ///< [N/m] [probe][sample]
   ResponseField field;                    ///< /static per unit force σ·l/f [1]
   std::vector<StoredEvent> events;                ///< /events (empty if the run has none)
+  std::optional<WaveField> wavefield;             ///< /wavefield (probes.wave_every), y in m from the source
+  WaveModuli moduli;                              ///< its attributes
 };
 
 /// Reads a run file (io::RunFile: InputError for a file of an earlier layout). The period L_x is

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <map>
 
 #include "granwave_version.h"
@@ -178,6 +179,67 @@ Json statics_json(const StaticAnalysis& s) {
 
 }  // namespace
 
+Json branch_json(const Branch& b) {
+  Json j = Json::object();
+  Json pts = Json::array();
+  for (const BranchPoint& p : b.points) {
+    if (!p.resolved) continue;
+    Json pj = Json::object();
+    pj["mode"] = p.mode;
+    pj["k_rad_per_m"] = p.k;
+    pj["omega_rad_per_s"] = p.omega;
+    pj["omega_error_rad_per_s"] = p.omega_error;
+    pj["width_rad_per_s"] = p.width;
+    pj["q"] = p.q;
+    pj["phase_velocity_m_per_s"] = p.phase_velocity;
+    pj["group_velocity_m_per_s"] = p.group_velocity;
+    pj["attenuation_length_m"] = p.attenuation_length;
+    pts.push_back(pj);
+  }
+  j["resolved_points"] = pts;
+  j["last_resolved_mode"] = b.last_resolved_mode;
+  j["long_wavelength_speed_m_per_s"] = b.long_wavelength.speed;
+  j["long_wavelength_speed_error_m_per_s"] = b.long_wavelength.speed_error;
+  j["cutoff_rad_per_s"] = b.long_wavelength.cutoff;
+  j["cutoff_error_rad_per_s"] = b.long_wavelength.cutoff_error;
+  j["fit_points"] = b.long_wavelength.points;
+  j["ioffe_regel_rad_per_s"] = std::isfinite(b.ioffe_regel) ? Json(b.ioffe_regel) : Json();
+  return j;
+}
+
+Json dispersion_json(const DispersionAnalysis& a) {
+  Json j = Json::object();
+  const Dispersion& d = a.dispersion;
+  j["source"] = a.source;
+  j["realizations"] = d.realizations;
+  j["bands"] = d.bands;
+  j["record_s"] = d.record;
+  j["resolution_rad_per_s"] = d.resolution;
+  j["bin_m"] = a.bin;
+  j["lx_m"] = a.lx;
+  j["longitudinal"] = branch_json(d.longitudinal);
+  j["transverse"] = branch_json(d.transverse);
+  Json m = Json::object();
+  m["bulk_N_per_m"] = a.moduli.bulk;
+  m["shear_N_per_m"] = a.moduli.shear;
+  m["density_kg_per_m2"] = a.moduli.density;
+  m["c_l_m_per_s"] = a.moduli.c_l;
+  m["c_t_m_per_s"] = a.moduli.c_t;
+  m["pull_l"] = std::isfinite(a.pull_l) ? Json(a.pull_l) : Json();
+  m["pull_t"] = std::isfinite(a.pull_t) ? Json(a.pull_t) : Json();
+  j["moduli"] = m;
+  Json c = Json::object();
+  c["kind"] = a.coherence.kind;
+  c["realizations"] = a.coherence.realizations;
+  j["coherence"] = c;
+  Json dd = Json::object();
+  dd["geometry"] = a.decay.geometry;
+  dd["length_m"] = std::isfinite(a.decay.length) ? Json(a.decay.length) : Json();
+  dd["length_error_m"] = std::isfinite(a.decay.length_error) ? Json(a.decay.length_error) : Json();
+  j["depth_decay"] = dd;
+  return j;
+}
+
 Json summary_json(const Analysis& a) {
   Json root = Json::object();
   root["format"] = "granwave-analysis-summary/2";
@@ -260,6 +322,15 @@ Json summary_json(const Analysis& a) {
     root["waves"] = wj;
   }
 
+  if (a.dispersion) root["dispersion"] = dispersion_json(*a.dispersion);
+  root["has_statics"] = a.has_statics;
+  if (!a.has_statics) {
+    Json notes = Json::array();
+    for (const auto& n : a.notes) notes.push_back(n);
+    root["notes"] = notes;
+    return root;
+  }
+
   const StaticAnalysis& s = a.statics;
   root["statics"] = statics_json(s);
 
@@ -326,7 +397,8 @@ std::string summary_docs() {
 `summary.json` holds the numbers a script wants; `analysis.h5` holds the arrays (profiles, spectra,
 references), each dataset with `units` and `description`. In summary.json every key ends with its
 unit: `_m` metres, `_l` units of the coarse-graining cell l (`geometry.cell_m`), `_s` seconds, `_Hz`
-hertz, `_m_per_s` m/s, `_N` newtons, `_N_per_m` N/m (2D stress). A number without a suffix is
+hertz, `_m_per_s` m/s, `_rad_per_m` rad/m, `_rad_per_s` rad/s, `_kg_per_m2` kg/m², `_N` newtons,
+`_N_per_m` N/m (2D stress). A number without a suffix is
 dimensionless, unit 1 (ratios, counts, and the response per unit force σ·l/f: a 2D stress [N/m]
 times l [m] over the force [N]); a key with unit – in the table below holds a name or a flag.
 Numbers that could not be computed are `null`. x, y are measured from the perturbed grain, y
@@ -362,6 +434,19 @@ upward (y < 0: below the force).
 | `waves.speed_*_error_m_per_s` | m/s | its standard error (null with two probes) |
 | `waves.delay_*_s` | s | intercept of that fit |
 | `waves.events_stored`, `waves.events_match` | – | the run stored A/B/A'/B' events; all offline events match them within `event_tolerance_s` (null if none stored) |
+| `has_statics` | – | false for a row-source or pulsed run: no Green function, so no `statics`, `elastic`, `estimates`, `fits` |
+| `dispersion.source` | – | `point` or `row`: the run's source (a run recorded with `probes.wave_every`) |
+| `dispersion.realizations`, `bands` | 1 | runs and depth bands the spectra average |
+| `dispersion.record_s`, `resolution_rad_per_s` | s, rad/s | record length T and 2π/T (the peak fit refines ω below it) |
+| `dispersion.bin_m`, `lx_m` | m | bin width along x and the period L_x (k = 2π m / L_x) |
+| `dispersion.{longitudinal,transverse}.resolved_points[]` | | per resolved mode: `mode` [1], `k_rad_per_m`, `omega_rad_per_s`, `omega_error_rad_per_s`, `width_rad_per_s` (Γ, FWHM), `q` [1] (ω/Γ), `phase_velocity_m_per_s`, `group_velocity_m_per_s`, `attenuation_length_m` (2 v_g/Γ) |
+| `dispersion.*.last_resolved_mode` | 1 | the highest m of an unbroken run of resolved peaks from m = 1 |
+| `dispersion.*.long_wavelength_speed_m_per_s`, `_error_m_per_s`, `cutoff_rad_per_s`, `cutoff_error_rad_per_s`, `fit_points` | m/s, rad/s, 1 | the fit ω² = c² k² + ω₀² over the long wavelengths (ω₀: the slab's cut-off between walls) |
+| `dispersion.*.ioffe_regel_rad_per_s` | rad/s | where Q = ω/Γ falls to π (null: not over the resolved modes) |
+| `dispersion.moduli.{bulk_N_per_m, shear_N_per_m, density_kg_per_m2, c_l_m_per_s, c_t_m_per_s}` | N/m, kg/m², m/s | the packing's moduli from its stiffness matrix, √((B+G)/ρ), √(G/ρ) |
+| `dispersion.moduli.pull_l`, `pull_t` | 1 | (long-wavelength speed − c from the moduli) / its error |
+| `dispersion.coherence.kind`, `realizations` | –, 1 | `ensemble` (over realisations, bias-corrected) or `along x` (one run); the fraction is in analysis.h5 /coherence |
+| `dispersion.depth_decay.geometry`, `length_m`, `length_error_m` | –, m | the coherent amplitude's decay length with depth (`plane` or `cylindrical` spreading removed) |
 | `statics.rows_y_l` | l | heights of the analysed rows (cells fully inside the packing, y ≠ 0) |
 | `statics.width_l` | l | W(y): FWHM of the width model fitted to σ_yy (to −σ_yy above the force), null if unbounded (docs/estimators.md) |
 | `statics.fwhm_l` | l | FWHM of the sampled σ_yy: noise narrows it, so it is not an estimate of the mean response's width |

@@ -68,6 +68,12 @@ void run_analyze(const AnalyzeOptions& o) {
                                                              : "offline A, B, A', B' do NOT match the run's (see report.md)");
   }
   std::printf("checksums       all %zu datasets of %s read and verified\n", verified, o.input.c_str());
+  if (a.dispersion) std::fputs(analysis::dispersion_lines(*a.dispersion).c_str(), stdout);
+  if (!a.has_statics) {
+    for (const auto& n : a.notes) std::printf("note            %s\n", n.c_str());
+    std::printf("wrote           %s, %s, %s\n", paths[0].c_str(), paths[1].c_str(), paths[2].c_str());
+    return;
+  }
   std::fputs(analysis::width_estimate_lines(a.estimates).c_str(), stdout);
   std::fputs(analysis::reference_lines(s, a.estimates).c_str(), stdout);
   std::printf("follows         the %s (%s walls); single peak at every depth: %s\n", s.follows.c_str(),

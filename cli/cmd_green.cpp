@@ -145,6 +145,8 @@ struct Outcome {
   analysis::Analysis analysis;
   analysis::ResponseField field;
   std::string run_path;
+  std::optional<analysis::WaveField> wavefield;  // with probes.wave_every
+  analysis::WaveModuli moduli;
 };
 
 /// Prepares and runs realisation k where its outputs are missing, analyses it and writes the
@@ -183,7 +185,8 @@ Outcome process(const Realisation& r, bool quiet, Progress& bar, double at, doub
   const analysis::RunData run = analysis::read_run(run_path);
   check_same_scene(run_path, run.info.scene_text, r.scene);
   const analysis::AnalysisOptions options = analysis::analysis_options(r.scene.events, run.info);
-  Outcome out{analysis::analyze_run(run, r.scene.analysis.elastic_nu, options), run.field, run_path};
+  Outcome out{analysis::analyze_run(run, r.scene.analysis.elastic_nu, options), run.field, run_path, run.wavefield,
+              run.moduli};
   if (!analysis_complete(r.dir)) {
     analysis::write_analysis(out.analysis, r.dir);
     done += ", analysed";
@@ -191,8 +194,10 @@ Outcome process(const Realisation& r, bool quiet, Progress& bar, double at, doub
     done += ", analysis resumed";
   }
   const analysis::Analysis& a = out.analysis;
-  bar.note(r.label + ": " + done + "; W/|y| = " + num(a.statics.slope_below.slope_origin) + ", c = " +
-           num(a.waves ? a.waves->envelope.speed : NAN) + " m/s");
+  bar.note(r.label + ": " + done +
+           (a.has_statics ? "; W/|y| = " + num(a.statics.slope_below.slope_origin) + ", c = " +
+                                num(a.waves ? a.waves->envelope.speed : NAN) + " m/s"
+                          : "; waves only (no Green function)"));
   bar.update(at + share, r.label + ": done");
   return out;
 }
@@ -490,6 +495,9 @@ double run_green(const GreenOptions& o) {
   std::vector<double> c_env, c_cc, c_front, lx, h0, height;
   analysis::EnsembleInfo ens;
   std::optional<analysis::Analysis> first;
+  // The wave fields, all in memory for the coherent fraction (samples × cells × 4 doubles each).
+  std::vector<analysis::WaveField> wavefields;
+  analysis::WaveModuli moduli;
   Failures failed;
   for (int k = 0; k < n; ++k) {
     throw_if_interrupted();
@@ -504,6 +512,10 @@ double run_green(const GreenOptions& o) {
     Outcome& out = *made;
     const analysis::Analysis& a = out.analysis;
     fields.push_back(std::move(out.field));
+    if (out.wavefield) {
+      if (wavefields.empty()) moduli = out.moduli;
+      wavefields.push_back(std::move(*out.wavefield));
+    }
     if (a.waves) {
       c_env.push_back(a.waves->envelope.speed);
       c_cc.push_back(a.waves->correlation.speed);
@@ -534,9 +546,13 @@ double run_green(const GreenOptions& o) {
   e.geometry.lx = ens.lx.mean;
   e.geometry.force_height = ens.force_height.mean;
   e.geometry.strip_height = ens.strip_height.mean;
-  e.statics = analysis::analyze_static(analysis::average_fields(fields), e.geometry, e.options);
-  e.estimates = analysis::static_estimates(fields, e.statics, e.geometry);
+  e.has_statics = first->has_statics;  // a row source or a pulse: its waves only
+  if (e.has_statics) {
+    e.statics = analysis::analyze_static(analysis::average_fields(fields), e.geometry, e.options);
+    e.estimates = analysis::static_estimates(fields, e.statics, e.geometry);
+  }
   e.ensemble = ens;
+  if (!wavefields.empty()) e.dispersion = analysis::analyze_dispersion(wavefields, moduli, e.info.source);
   e.attributes = o.attributes;
   const double achieved = o.target.error > 0.0 ? ensemble_error(e, o.target.quantity) : NAN;
   if (o.target.error > 0.0) {
@@ -554,6 +570,11 @@ double run_green(const GreenOptions& o) {
   if (ens.speed_envelope.n > 0)
     std::printf("wave speed      %s +- %s m/s (envelope, mean +- standard error over realisations)\n",
                 num(ens.speed_envelope.mean).c_str(), num(ens.speed_envelope.std_error).c_str());
+  if (e.dispersion) std::fputs(analysis::dispersion_lines(*e.dispersion).c_str(), stdout);
+  if (!e.has_statics) {
+    std::printf("wrote           %s, %s, %s\n", paths[0].c_str(), paths[1].c_str(), paths[2].c_str());
+    return achieved;
+  }
   std::fputs(analysis::width_estimate_lines(e.estimates).c_str(), stdout);
   std::fputs(analysis::reference_lines(s, e.estimates).c_str(), stdout);
   std::printf("follows         the %s; single peak at every depth: %s; best fit below: %s\n", s.follows.c_str(),

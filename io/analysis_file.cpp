@@ -152,6 +152,75 @@ void write_fits(h5::File& f, const std::string& side, const FitsContent& c) {
   f.attr(g, "joint_reduced_chi2_hyperbolic", c.joint_reduced_chi2_hyperbolic);
 }
 
+void write_branch(h5::File& f, const std::string& g, const BranchContent& b, std::size_t nk) {
+  f.write(g + "/mode", b.mode, "1", "m: k = 2 pi m / L_x along the periodic x");
+  f.write(g + "/k", b.k, "rad/m", "wavenumber 2 pi m / L_x");
+  f.write(g + "/omega", b.omega, "rad/s", "peak of the band-averaged power of the branch's velocity component at k, refined below the bin (NaN: not resolved)");
+  f.write(g + "/omega_error", b.omega_error, "rad/s", "standard error: scatter of the bands' (one run) or the realisations' peaks, with the refinement's resolution");
+  f.write(g + "/width", b.width, "rad/s", "Gamma: full width at half maximum of the power peak, the window's own width removed in quadrature");
+  f.write(g + "/width_error", b.width_error, "rad/s", "its standard error");
+  f.write(g + "/q", b.q, "1", "quality factor omega / Gamma");
+  f.write(g + "/phase_velocity", b.phase_velocity, "m/s", "omega / k");
+  f.write(g + "/group_velocity", b.group_velocity, "m/s", "d omega / dk, centred differences over the resolved modes");
+  f.write(g + "/attenuation_length", b.attenuation_length, "m", "2 v_g / Gamma: the coherent amplitude falls by e over it");
+  f.write(g + "/resolved", b.resolved, "1", "1 where a peak stands above the prominence threshold");
+  f.attr(g, "long_wavelength_speed", b.long_wavelength_speed);
+  f.attr(g, "long_wavelength_speed_error", b.long_wavelength_speed_error);
+  f.attr(g, "cutoff", b.cutoff);
+  f.attr(g, "cutoff_error", b.cutoff_error);
+  f.attr(g, "ioffe_regel", b.ioffe_regel);
+  f.attr(g, "last_resolved_mode", b.last_resolved_mode);
+  f.attr(g, "units", std::string("long_wavelength_speed(_error) m/s (fit omega^2 = c^2 k^2 + cutoff^2), cutoff(_error) rad/s, "
+                                  "ioffe_regel rad/s (Q = pi; NaN: none), last_resolved_mode 1"));
+  std::vector<std::string> along;
+  for (const char* n : {"/mode", "/omega", "/omega_error", "/width", "/width_error", "/q", "/phase_velocity",
+                        "/group_velocity", "/attenuation_length", "/resolved"})
+    along.push_back(g + n);
+  if (b.k.size() == nk || nk == 0) f.attach_scale(g + "/k", along, 0);
+}
+
+/// /dispersion, /coherence, /depth_decay (docs/formats.md).
+void write_dispersion(h5::File& f, const DispersionContent& d) {
+  write_branch(f, "/dispersion/longitudinal", d.longitudinal, 0);
+  write_branch(f, "/dispersion/transverse", d.transverse, 0);
+  f.write("/dispersion/k", d.k, "rad/m", "wavenumbers of the power maps, m = 0 ... M");
+  f.write("/dispersion/omega", d.omega, "rad/s", "angular frequencies of the power maps, 0 ... Nyquist of the zero-padded transform");
+  f.write_matrix("/dispersion/power_l", d.power_l, d.k.size(), d.omega.size(), "m^2/s^2",
+                 "|FFT over x and t|^2 of v_x (Hann window in t), averaged over the bands used: the longitudinal branch");
+  f.write_matrix("/dispersion/power_t", d.power_t, d.k.size(), d.omega.size(), "m^2/s^2",
+                 "the same of v_y: the transverse branch");
+  f.attach_scale("/dispersion/k", {"/dispersion/power_l", "/dispersion/power_t"}, 0);
+  f.attach_scale("/dispersion/omega", {"/dispersion/power_l", "/dispersion/power_t"}, 1);
+  f.attr("/dispersion", "resolution", d.resolution);
+  f.attr("/dispersion", "record", d.record);
+  f.attr("/dispersion", "bands", d.bands);
+  f.attr("/dispersion", "realizations", d.realizations);
+  f.attr("/dispersion", "moduli_c_l", d.moduli_c_l);
+  f.attr("/dispersion", "moduli_c_t", d.moduli_c_t);
+  f.attr("/dispersion", "source", d.source);
+  f.attr("/dispersion", "bin_m", d.bin);
+  f.attr("/dispersion", "lx_m", d.lx);
+  f.attr("/dispersion", "units", std::string("resolution rad/s (2 pi / record), record s, bands 1, realizations 1, "
+                                             "moduli_c_l and moduli_c_t m/s (sqrt((B+G)/rho), sqrt(G/rho) of the stiffness matrix), bin_m m, lx_m m"));
+  const std::size_t ny = d.coherence_y.size(), nt = d.coherence_time.size();
+  f.write("/coherence/time", d.coherence_time, "s", "sample times");
+  f.write("/coherence/y", d.coherence_y, "m", "band centres relative to the source, y upward");
+  f.write_matrix("/coherence/fraction", d.coherence_fraction, ny, nt, "1",
+                 "coherent fraction of the velocity field: sum over cells of |<v>|^2 (bias-corrected) / sum of <|v|^2>");
+  f.write_matrix("/coherence/error", d.coherence_error, ny, nt, "1", "its jackknife error over realisations (0 for one run)");
+  f.attach_scale("/coherence/y", {"/coherence/fraction", "/coherence/error"}, 0);
+  f.attach_scale("/coherence/time", {"/coherence/fraction", "/coherence/error"}, 1);
+  f.attr("/coherence", "kind", d.coherence_kind);
+  f.attr("/coherence", "realizations", d.coherence_realizations);
+  f.write("/depth_decay/depth", d.decay_depth, "m", "depth below the source of each band");
+  f.write("/depth_decay/amplitude", d.decay_amplitude, "m/s", "peak over time of the coherent |v_y| of the band");
+  f.attach_scale("/depth_decay/depth", {"/depth_decay/amplitude"}, 0);
+  f.attr("/depth_decay", "length", d.decay_length);
+  f.attr("/depth_decay", "length_error", d.decay_length_error);
+  f.attr("/depth_decay", "geometry", d.decay_geometry);
+  f.attr("/depth_decay", "units", std::string("length and length_error m: the fit A0 exp(-d / length) (plane) or A0 exp(-d / length) / sqrt(d) (cylindrical)"));
+}
+
 // Dimension scales (xarray and h5netcdf label the axes with them), only where every axis of a
 // dataset gets one (h5netcdf refuses a dataset with some axes labelled and some not): the rows
 // of /statics along its y and across its x, the map along its own y, and the per-row tables of
@@ -206,17 +275,23 @@ void write_analysis_h5(const std::string& path, const AnalysisContent& c) {
   f.attr("/geometry", "walls", c.walls);
   f.attr("/geometry", "force", c.force);
   if (c.waves) write_waves(f, *c.waves);
-  write_statics(f, c.statics, c.elastic);
-  write_estimates(f, c.estimates);
-  if (c.fits_below) write_fits(f, "below", *c.fits_below);
-  if (c.fits_above) write_fits(f, "above", *c.fits_above);
-  attach_axes(f, c);
+  if (c.dispersion) write_dispersion(f, *c.dispersion);
+  if (c.has_statics) {
+    write_statics(f, c.statics, c.elastic);
+    write_estimates(f, c.estimates);
+    if (c.fits_below) write_fits(f, "below", *c.fits_below);
+    if (c.fits_above) write_fits(f, "above", *c.fits_above);
+    attach_axes(f, c);
+  }
   f.commit();
 }
 
 AnalysisContent read_analysis_h5(const std::string& path) {
   const h5::File f = h5::File::open(path);
-  if (!f.exists("/statics/x")) throw InputError(path + ": not an analysis.h5 (no /statics/x)");
+  if (!f.exists("/statics/x"))
+    throw InputError(path + (f.exists("/dispersion") ? ": a wave-only analysis (of a row-source or pulsed run): it has no "
+                                                       "static response (/statics) to read"
+                                                     : ": not an analysis.h5 (no /statics/x)"));
   AnalysisContent c;
   StaticsContent& s = c.statics;
   s.x = f.read_doubles("/statics/x");

@@ -27,6 +27,16 @@
 ///   /fits/{below,above}/  per row y [l], reduced_chi2_*, parabolic_D [l], parabolic_amplitude,
 ///                     hyperbolic_c, hyperbolic_w [l], elastic_amplitude, best; attrs best_joint,
 ///                     joint_reduced_chi2_*
+///   /dispersion/      (a run with /wavefield) {longitudinal, transverse}/{mode, k [rad/m], omega,
+///                     omega_error, width, width_error [rad/s], q, phase_velocity, group_velocity
+///                     [m/s], attenuation_length [m], resolved} with attrs long_wavelength_speed(_error)
+///                     [m/s], cutoff(_error), ioffe_regel [rad/s], last_resolved_mode; k, omega,
+///                     power_l, power_t (k, omega) [m²/s²]; attrs resolution [rad/s], record [s],
+///                     bands, realizations, moduli_c_l, moduli_c_t [m/s], source, bin_m, lx_m
+///   /coherence/       time [s], y [m], fraction, error (y, time) [1]; attrs kind, realizations
+///   /depth_decay/     depth [m], amplitude [m/s]; attrs length, length_error [m], geometry
+/// A row-source or pulsed run has no Green function: its analysis.h5 holds /geometry and the
+/// three wave groups only (`has_statics` false).
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -143,6 +153,43 @@ struct FitsContent {
   double joint_reduced_chi2_elastic = 0.0, joint_reduced_chi2_parabolic = 0.0, joint_reduced_chi2_hyperbolic = 0.0;
 };
 
+/// One branch of /dispersion, per mode m = 1 … M.
+struct BranchContent {
+  std::string name;  ///< longitudinal | transverse
+  std::vector<double> mode;                         ///< [1]
+  std::vector<double> k;                            ///< [rad/m]
+  std::vector<double> omega, omega_error;           ///< [rad/s]
+  std::vector<double> width, width_error;           ///< Γ [rad/s]
+  std::vector<double> q;                            ///< [1]
+  std::vector<double> phase_velocity, group_velocity;  ///< [m/s]
+  std::vector<double> attenuation_length;           ///< [m]
+  std::vector<std::uint8_t> resolved;               ///< 0/1
+  double long_wavelength_speed = 0.0, long_wavelength_speed_error = 0.0;  ///< [m/s]
+  double cutoff = 0.0, cutoff_error = 0.0;          ///< [rad/s]
+  double ioffe_regel = 0.0;                         ///< [rad/s] NaN: none
+  long last_resolved_mode = 0;
+};
+
+/// /dispersion, /coherence and /depth_decay.
+struct DispersionContent {
+  BranchContent longitudinal, transverse;
+  std::vector<double> k, omega;         ///< [rad/m], [rad/s] axes of the power maps
+  std::vector<double> power_l, power_t;  ///< [m²/s²] k × omega
+  double resolution = 0.0;              ///< [rad/s]
+  double record = 0.0;                  ///< [s]
+  long bands = 0, realizations = 0;
+  double moduli_c_l = 0.0, moduli_c_t = 0.0;  ///< [m/s] from the stiffness matrix
+  std::string source;                   ///< point | row
+  double bin = 0.0, lx = 0.0;           ///< [m]
+  std::vector<double> coherence_time, coherence_y;  ///< [s], [m]
+  std::vector<double> coherence_fraction, coherence_error;  ///< [1] y × time
+  std::string coherence_kind;
+  long coherence_realizations = 0;
+  std::vector<double> decay_depth, decay_amplitude;  ///< [m], [m/s]
+  double decay_length = 0.0, decay_length_error = 0.0;  ///< [m]
+  std::string decay_geometry;
+};
+
 /// Everything analysis.h5 holds.
 struct AnalysisContent {
   std::string kind;                      ///< run | ensemble
@@ -159,6 +206,8 @@ struct AnalysisContent {
   std::vector<ElasticReferenceContent> elastic;
   StaticEstimates estimates;
   std::optional<FitsContent> fits_below, fits_above;
+  bool has_statics = true;  ///< false: a wave-only analysis (no /statics, /elastic, /estimates, /fits)
+  std::optional<DispersionContent> dispersion;
 };
 
 /// Writes `path` (under a temporary name, renamed when complete).
@@ -166,7 +215,7 @@ void write_analysis_h5(const std::string& path, const AnalysisContent& c);
 
 /// What the readers of analysis.h5 take back: /statics's rows (x, y, sigma_*, the width slopes
 /// with their errors) and, with /waves, its three wave speeds; the rest of the content is left
-/// empty. InputError naming the file if it is not an analysis.h5.
+/// empty. InputError naming the file if it is not an analysis.h5 or a wave-only one.
 AnalysisContent read_analysis_h5(const std::string& path);
 
 }  // namespace granwave::io
