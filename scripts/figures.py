@@ -13,6 +13,10 @@ its own module beside this driver:
                (or run.h5 /static)       force with the elastic references of the run's walls (figures_fig4a.py)
                /statics/fwhm          -> Fig. 4b: W against depth, fitted slopes, elastic W (figures_fig4b.py)
                /waves                 -> spectra of the probes, arrival time against distance (figures_waves.py)
+               /dispersion            -> omega(k) of both branches over their power, the moduli lines c k
+                                         (figures_dispersion.py)
+               /coherence             -> the coherent fraction against time, the amplitude against depth
+               (+ /depth_decay)          (figures_dispersion.py)
                (other layouts are searched for x + sigma_* + depth|y, width|fwhm + depth|y,
                frequency + amplitude)
 Whatever a figure needs and the inputs lack is skipped, and the script says so.
@@ -28,6 +32,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import figures_common as common  # noqa: E402 (first: it exits 2 when numpy, h5py or matplotlib is missing)
 from figures_common import BadInput, Input, attr, save, say, slug  # noqa: E402
+from figures_dispersion import fig_coherence, fig_dispersion, missing_coherence, missing_dispersion  # noqa: E402
 from figures_fig2 import fig2  # noqa: E402
 from figures_fig3a import fig3a  # noqa: E402
 from figures_fig4a import fig4a, generic_profiles, run_profiles, statics_profiles  # noqa: E402
@@ -121,6 +126,15 @@ def draw(inputs, out, skipped):
             drew_spectra = True
     if not drew_spectra:
         skipped.append("spectra: no analysis.h5 with /waves/spectrum/{frequency, amplitude}")
+
+    for name, missing, draw_one in (("dispersion", missing_dispersion, fig_dispersion),
+                                    ("coherence", missing_coherence, fig_coherence)):
+        for inp in analyses:
+            why = missing(inp)
+            if why:
+                skipped.append(f"{name} from {inp.path}: {why}")
+            else:
+                save(draw_one(inp), out, f"{name}{inp.tag}.png", written)
 
     if packings or not written:
         fig = fig2(packings, skipped)

@@ -14,9 +14,11 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
 import figures  # noqa: E402
 import figures_common  # noqa: E402
+import figures_dispersion  # noqa: E402
 import figures_fig3a  # noqa: E402
 import figures_fig4b  # noqa: E402
 import h5py  # noqa: E402
+import matplotlib  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import paper_plots  # noqa: E402
 import trade_plot  # noqa: E402
@@ -223,6 +225,62 @@ def write_analysis(path, run_path):
             f[f"waves/speed/{name}/delay"] = np.array([0.0])
 
 
+# The synthetic wave field's packing: a chain of bins w wide with the branches of a lattice,
+# ω = (2c/w) sin(kw/2), of these long-wavelength speeds [m/s].
+C_L, C_T, BIN = 400.0, 230.0, 1e-3  # [m/s], [m/s], [m]
+
+
+def write_dispersion(path):
+    """Adds to the analysis.h5 at `path` the groups the dispersion figures read (docs/formats.md):
+    /dispersion with both branches (the transverse's last modes unresolved, its Ioffe–Regel
+    frequency finite, the longitudinal's NaN) over Lorentzian power maps, /coherence of an
+    ensemble in bands below and above the source, and /depth_decay of a cylindrical wave."""
+    lx, modes = 40 * BIN, 20
+    k = 2 * np.pi * np.arange(modes + 1) / lx
+    omega = np.arange(4000) * 785.0
+    record = 2e-3
+    with h5py.File(path, "a") as f:
+        d = f.create_group("dispersion")
+        for name, c, power_name, resolved_modes, ioffe_regel, cutoff in (
+                ("longitudinal", C_L * 1.05, "power_l", modes, np.nan, 0.0),
+                ("transverse", C_T * 1.05, "power_t", 14, 6.0e5, 2.0e4)):
+            w = 2 * c / BIN * np.sin(k * BIN / 2)
+            width = 0.02 * w + 3e4 * (k * BIN) ** 2
+            power = 1e-12 / (1 + ((omega[None, :] - w[:, None]) / (width[:, None] / 2 + 785.0)) ** 2) + 1e-18
+            f[f"dispersion/{power_name}"] = power
+            f[f"dispersion/{power_name}"].attrs["unit"] = "m²/s²"
+            g = d.create_group(name)
+            m = np.arange(1, modes + 1)
+            columns = {"mode": m, "k": k[1:], "omega": w[1:], "omega_error": 0.01 * w[1:] + 500.0, "width": width[1:],
+                       "width_error": 0.1 * width[1:], "q": w[1:] / width[1:], "phase_velocity": w[1:] / k[1:],
+                       "group_velocity": c * np.cos(k[1:] * BIN / 2), "attenuation_length": 2 * c / width[1:]}
+            for n, v in columns.items():
+                g[n] = np.asarray(v, dtype=float)
+            g["resolved"] = (m <= resolved_modes).astype(np.uint8)
+            for n, v in (("long_wavelength_speed", c), ("long_wavelength_speed_error", 3.0), ("cutoff", cutoff),
+                         ("cutoff_error", 500.0), ("ioffe_regel", ioffe_regel), ("last_resolved_mode", resolved_modes)):
+                g.attrs[n] = float(v)
+        d["k"], d["omega"] = k, omega
+        for n, v in (("resolution", 2 * np.pi / record), ("record", record), ("bands", 12.0), ("realizations", 4.0),
+                     ("moduli_c_l", C_L), ("moduli_c_t", C_T), ("bin_m", BIN), ("lx_m", lx)):
+            d.attrs[n] = v
+        d.attrs["source"] = "point"
+        t = np.linspace(0, record, 500)
+        y = -BIN * np.arange(-4, 21.0)
+        arrival = np.abs(y)[:, None] / C_L
+        fraction = np.exp(-np.abs(y)[:, None] / 8e-3) * (t[None, :] > arrival) * np.exp(-(t[None, :] - arrival) / 5e-4)
+        f["coherence/time"], f["coherence/y"] = t, y
+        f["coherence/fraction"], f["coherence/error"] = fraction, 0.03 + 0 * fraction
+        f["coherence"].attrs["kind"], f["coherence"].attrs["realizations"] = "ensemble", 4.0
+        depth = BIN * np.arange(1, 21.0)
+        f["depth_decay/depth"] = depth
+        f["depth_decay/amplitude"] = 1e-3 * np.exp(-depth / 8e-3) / np.sqrt(depth / BIN)
+        f["depth_decay/amplitude"].attrs["unit"] = "m/s"
+        for n, v in (("length", 8e-3), ("length_error", 4e-4)):
+            f["depth_decay"].attrs[n] = v
+        f["depth_decay"].attrs["geometry"] = "cylindrical"
+
+
 def write_packing(path, p, z, phi):
     with h5py.File(path, "w") as f:
         f["grains/x"] = np.zeros(3)
@@ -234,6 +292,7 @@ def every_figure_at_journal_size():
     run, analysis = os.path.join(folder, "run.h5"), os.path.join(folder, "analysis.h5")
     write_run(run)
     write_analysis(analysis, run)
+    write_dispersion(analysis)
     packings = []
     for k, (p, z, phi) in enumerate(((20.0, 4.05, 0.842), (200.0, 4.3, 0.85), (2000.0, 4.8, 0.87))):
         packings.append(os.path.join(folder, f"packing_{k}.h5"))
@@ -249,8 +308,8 @@ def every_figure_at_journal_size():
     finally:
         figures.save = saved
     names = sorted(n for n, _ in drawn)
-    assert names == ["fig2_coordination.png", "fig3a_probes.png", "fig4a_profiles.png", "fig4b_width.png",
-                     "spectra.png"], f"figures.py drew {names}"
+    assert names == ["coherence.png", "dispersion.png", "fig2_coordination.png", "fig3a_probes.png",
+                     "fig4a_profiles.png", "fig4b_width.png", "spectra.png"], f"figures.py drew {names}"
     for name, fig in drawn:
         journal_rules(fig, name)
         plt.close(fig)
@@ -313,8 +372,104 @@ def every_figure_at_journal_size():
     shutil.rmtree(folder)
 
 
+def dispersion_figures_show_the_file():
+    # The synthetic analysis.h5 of write_dispersion: each panel shows its branch's resolved points
+    # only, with their errors; the moduli lines of slope c/2π; the fit through ω₀ at k = 0; the
+    # Ioffe–Regel line only where the file has one; the power on a log scale.
+    folder = tempfile.mkdtemp(prefix="granwave_figures_dispersion_")
+    path = os.path.join(folder, "analysis.h5")
+    write_analysis(path, os.path.join(folder, "run.h5"))
+    write_dispersion(path)
+    inp = figures.Input(path)
+    assert figures_dispersion.missing_dispersion(inp) == "" and figures_dispersion.missing_coherence(inp) == ""
+    fig = figures_dispersion.fig_dispersion(inp)
+    khz = 2e3 * np.pi  # [rad/s] per kHz: the axis is f = ω/2π [kHz]
+    panels = [ax for ax in fig.axes if ax.get_title()]
+    assert [ax.get_title() for ax in panels] == ["longitudinal", "transverse"], [ax.get_title() for ax in fig.axes]
+    for ax, name in zip(panels, ("longitudinal", "transverse")):
+        g = inp.f[f"dispersion/{name}"]
+        resolved = g["resolved"][...] > 0
+        points = [ln for ln in ax.lines if ln.get_marker() == "o"]
+        assert len(points) == 1, f"{name}: {len(points)} point series"
+        kx, wy = points[0].get_data()
+        assert np.allclose(kx, g["k"][...][resolved]) and np.allclose(wy, g["omega"][...][resolved] / khz), \
+            f"{name}: the points drawn are not the resolved ones ({len(kx)} of {resolved.sum()})"
+        for c, letter in ((C_L, "L"), (C_T, "T")):
+            line = [ln for ln in ax.lines if ln.get_label().startswith(f"$c_{letter} k$")]
+            assert line, f"{name}: no c_{letter} k line"
+            xx, yy = line[0].get_data()
+            assert np.allclose(yy[1:] / xx[1:], c / khz), f"{name}: c_{letter} k line of slope {yy[-1] / xx[-1]}"
+        fit = [ln for ln in ax.lines if ln.get_linestyle() == "--"]
+        assert len(fit) == 1 and np.isclose(fit[0].get_data()[1][0], g.attrs["cutoff"] / khz), f"{name}: fit at k = 0"
+        dotted = [ln for ln in ax.lines if ln.get_linestyle() == ":"]
+        ioffe_regel = g.attrs["ioffe_regel"]
+        if np.isfinite(ioffe_regel):
+            assert len(dotted) == 1 and np.allclose(dotted[0].get_data()[1], ioffe_regel / khz), f"{name}: Ioffe–Regel"
+        else:
+            assert not dotted, f"{name}: an Ioffe–Regel line without a frequency"
+        assert isinstance(ax.images[0].norm, matplotlib.colors.LogNorm), f"{name}: the power is not log-scaled"
+    plt.close(fig)
+
+    # The coherence: DEPTHS bands below the source, each with an error band; ℓ in the decay's legend.
+    fig = figures_dispersion.fig_coherence(inp)
+    fraction_ax, decay_ax = fig.axes
+    assert len(fraction_ax.lines) == figures_dispersion.DEPTHS == len(fraction_ax.collections)
+    assert all(ln.get_label().startswith("depth ") for ln in fraction_ax.lines)
+    assert any("ℓ = 8 ± 0.4 mm" in t.get_text() for t in decay_ax.get_legend().get_texts()), \
+        [t.get_text() for t in decay_ax.get_legend().get_texts()]
+    fit = [ln for ln in decay_ax.lines if ln.get_linestyle() == "--"][0]
+    depth = inp.f["depth_decay/depth"][...]
+    assert np.allclose(fit.get_data()[1], 1e-3 * np.exp(-fit.get_data()[0] / 8) / np.sqrt(fit.get_data()[0])), \
+        "the decay fit is not the file's A(d)"
+    assert np.isclose(fit.get_data()[0][-1], depth.max() * 1e3)
+    plt.close(fig)
+    inp.f.close()
+    shutil.rmtree(folder)
+
+
+def missing_dispersion_is_skipped():
+    # An analysis.h5 without /dispersion and /coherence (a run that recorded no wave field): the
+    # other figures are drawn, these two skipped with a message; one whose /dispersion lacks a
+    # dataset, or holds a map of the wrong shape, is skipped naming it, not a traceback.
+    folder = tempfile.mkdtemp(prefix="granwave_figures_skip_")
+    path = os.path.join(folder, "analysis.h5")
+    write_analysis(path, os.path.join(folder, "run.h5"))
+    drawn, skipped = [], []
+    saved = figures.save
+    figures.save = lambda fig, out, name, written: drawn.append(name) or written.append(name) or plt.close(fig)
+    try:
+        figures.draw([figures.Input(path)], folder, skipped)
+        assert "spectra.png" in drawn and not any(n.startswith(("dispersion", "coherence")) for n in drawn), drawn
+        for name in ("dispersion", "coherence"):
+            assert any(s.startswith(f"{name} from {path}: no /{name}") for s in skipped), skipped
+        write_dispersion(path)
+        with h5py.File(path, "a") as f:
+            del f["dispersion/transverse/omega_error"]
+        drawn.clear(), skipped.clear()
+        figures.draw([figures.Input(path)], folder, skipped)
+        assert "coherence.png" in drawn and "dispersion.png" not in drawn, drawn
+        assert f"dispersion from {path}: no /dispersion/transverse/omega_error" in skipped, skipped
+        with h5py.File(path, "a") as f:  # a power map written ω-major, and the coherence too
+            f["dispersion/transverse/omega_error"] = np.zeros(20)
+            power = f["dispersion/power_t"][...].T
+            del f["dispersion/power_t"]
+            f["dispersion/power_t"] = power
+            fraction = f["coherence/fraction"][...].T
+            del f["coherence/fraction"]
+            f["coherence/fraction"] = fraction
+        drawn.clear(), skipped.clear()
+        figures.draw([figures.Input(path)], folder, skipped)
+        assert not any(n.startswith(("dispersion", "coherence")) for n in drawn), drawn
+        assert f"dispersion from {path}: /dispersion/power_t is 4000 × 21, not k × omega (21 × 4000)" in skipped, skipped
+        assert f"coherence from {path}: /coherence/fraction is 500 × 25, not y × time (25 × 500)" in skipped, skipped
+    finally:
+        figures.save = saved
+    shutil.rmtree(folder)
+
+
 CHECKS = [labels_do_not_overlap, paper_line_under_the_fit,
-          inset_is_per_unit_force_with_the_wall_rows_masked, every_figure_at_journal_size]
+          inset_is_per_unit_force_with_the_wall_rows_masked, every_figure_at_journal_size,
+          dispersion_figures_show_the_file, missing_dispersion_is_skipped]
 
 if __name__ == "__main__":
     for check in CHECKS:
