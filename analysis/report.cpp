@@ -320,7 +320,18 @@ std::string figure_caption(const std::string& stem) {
                 "walls faint) and the paper's slopes (pale bands)."},
       {"spectra", "Waves at the probes. Top: the amplitude spectra of the probe response (Hann window; dotted: "
                   "the dominant peaks). Bottom: the arrival times against the distance from the force and the "
-                  "fitted lines, of slope 1/c; the event front's speed is the one to quote."}};
+                  "fitted lines, of slope 1/c; the event front's speed is the one to quote."},
+      {"dispersion", "Dispersion: the frequency ω/2π of the longitudinal (left, power of v_x) and the transverse (right, "
+                     "v_y) branch against the wavenumber k along x over their band-averaged space-time power (grey, log "
+                     "scale, three decades); points: the peaks of the resolved modes (error bars: the standard error over "
+                     "the depth bands, or the realisations); lines: c_L k and c_T k of the packing's effective moduli (the "
+                     "panel's own branch solid); dashed: the long-wavelength fit √(c²k² + ω₀²); dotted: the Ioffe–Regel "
+                     "frequency (Q = π), where there is one. Top axis: k w/π, w the bin width (1: the shortest wave the "
+                     "bins resolve)."},
+      {"coherence", "Coherence: top, the coherent fraction F = Σ|⟨v⟩|² / Σ⟨|v|²⟩ over the realisations (with one run: "
+                    "the part of a band's field that is its mean along x) against time at a few depths below the source "
+                    "(bands: jackknife errors); bottom, the peak of the coherent v_y against depth and the fit "
+                    "A₀ exp(−d/ℓ) (over √d for a point source), ℓ in the legend."}};
   for (const auto& [prefix, caption] : captions)
     if (stem.rfind(prefix, 0) == 0) return caption;
   return stem;
