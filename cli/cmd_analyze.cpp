@@ -95,8 +95,11 @@ void register_analyze(CLI::App& app) {
       "the wave speed [m/s] with its error; A/B/A'/B' re-derived offline and checked against the run's events; "
       "the static sigma_xx, sigma_yy, sigma_xy profiles above and below the force, FWHM W(y) and the slope W/|y|, "
       "peaks, up-down symmetry; the elastic layer and strip references (rough and smooth walls) with the run's "
-      "geometry and which one the run follows; elastic, parabolic and hyperbolic fits. Writes analysis.h5, "
-      "summary.json and report.md.");
+      "geometry and which one the run follows; elastic, parabolic and hyperbolic fits; with a wave field "
+      "(probes.wave_every) the dispersion omega(k) [rad/s] of both branches along x, line widths, Q [1], "
+      "attenuation lengths [m], the long-wavelength speeds [m/s] against the packing's moduli, the Ioffe-Regel "
+      "frequency, the coherent fraction [1] and the depth decay (a row-source or pulsed run: these only). Writes "
+      "analysis.h5, summary.json and report.md.");
   cmd->add_option("run", o->input, "run file (run.h5)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--out", o->out, "output folder (default: the run file's folder)");
   cmd->add_option("--set", o->sets,

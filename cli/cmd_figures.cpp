@@ -1,4 +1,5 @@
-// granwave figures: the paper's plots (Figs. 2, 3a, 4a, 4b, spectra) drawn with matplotlib by
+// granwave figures: the paper's plots (Figs. 2, 3a, 4a, 4b, spectra) and the wave field's
+// (dispersion, coherence) drawn with matplotlib by
 // scripts/figures.py (a driver; one module per figure beside it, scripts/figures_*.py) from
 // whatever the given analysis.h5 / run.h5 / packing.h5 files contain.
 #include <sys/wait.h>
@@ -131,7 +132,9 @@ void register_figures(CLI::App& app) {
       "the static sigma_yy l/f with the wall rows masked, from the run's analysis.h5); "
       "static profiles sigma_xx, sigma_yy, sigma_xy at several depths (Fig. 4a, with the elastic curves of an "
       "analysis.h5); the width W against depth (Fig. 4b); Z and phi against p (Fig. 2, several packing.h5); "
-      "probe spectra. What is missing is skipped and said.");
+      "probe spectra; with a wave field, omega(k) of both branches over their power map with the moduli's c_L k and "
+      "c_T k (dispersion.png) and the coherent fraction with the depth decay (coherence.png). What is missing is "
+      "skipped and said.");
   cmd->add_option("inputs", opts->inputs, "analysis.h5, run.h5 and/or packing.h5 files")->required();
   cmd->add_option("--out", opts->out, "output folder (default: <folder of the first input>/figures)");
   cmd->add_option("--python", opts->python, "Python interpreter (default $GRANWAVE_PYTHON, else /usr/bin/python3)");
