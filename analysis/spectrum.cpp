@@ -270,22 +270,32 @@ Spectrum amplitude_spectrum(const std::vector<double>& x, double dt,
   return s;
 }
 
+RefinedMaximum refine_maximum(const std::vector<double>& a, std::size_t k) {
+  require(k > 0 && k + 1 < a.size(),
+          "peak refinement: bin " + std::to_string(k) + " has no two neighbours");
+  RefinedMaximum r;
+  if (a[k - 1] > 0.0 && a[k] > 0.0 && a[k + 1] > 0.0) {
+    const double l0 = std::log(a[k - 1]), l1 = std::log(a[k]), l2 = std::log(a[k + 1]);
+    const double d = parabola_offset(l0, l1, l2);
+    r.bin = static_cast<double>(k) + d;
+    r.value = std::exp(l1 - 0.25 * (l0 - l2) * d);
+  } else {
+    const double d = parabola_offset(a[k - 1], a[k], a[k + 1]);
+    r.bin = static_cast<double>(k) + d;
+    r.value = a[k] - 0.25 * (a[k - 1] - a[k + 1]) * d;
+  }
+  return r;
+}
+
 std::vector<SpectralPeak> dominant_frequencies(const Spectrum& spectrum, std::size_t count) {
   const std::vector<double>& a = spectrum.amplitude;
   std::vector<SpectralPeak> peaks;
   for (std::size_t k = 1; k + 1 < a.size(); ++k) {
     if (!(a[k] > a[k - 1] && a[k] >= a[k + 1])) continue;
+    const RefinedMaximum r = refine_maximum(a, k);
     SpectralPeak p;
-    if (a[k - 1] > 0.0 && a[k + 1] > 0.0) {
-      const double l0 = std::log(a[k - 1]), l1 = std::log(a[k]), l2 = std::log(a[k + 1]);
-      const double d = parabola_offset(l0, l1, l2);
-      p.bin = static_cast<double>(k) + d;
-      p.amplitude = std::exp(l1 - 0.25 * (l0 - l2) * d);
-    } else {
-      const double d = parabola_offset(a[k - 1], a[k], a[k + 1]);
-      p.bin = static_cast<double>(k) + d;
-      p.amplitude = a[k] - 0.25 * (a[k - 1] - a[k + 1]) * d;
-    }
+    p.bin = r.bin;
+    p.amplitude = r.value;
     p.frequency = p.bin * spectrum.resolution;
     peaks.push_back(p);
   }
@@ -294,6 +304,53 @@ std::vector<SpectralPeak> dominant_frequencies(const Spectrum& spectrum, std::si
   });
   if (peaks.size() > count) peaks.resize(count);
   return peaks;
+}
+
+// ---- Batched transforms -----------------------------------------------------------------------
+
+std::vector<std::complex<double>> forward_real_rows(const std::vector<double>& x, std::size_t n) {
+  require(n > 0 && x.size() % n == 0, "batched transform: rows of " + std::to_string(n) +
+                                          " do not divide " + std::to_string(x.size()) + " values");
+  const std::size_t rows = x.size() / n, half = n / 2 + 1;
+  if (rows == 0) return {};
+  const int len = fft_length(n), count = fft_length(rows);
+  auto in = allocate<double>(x.size());
+  auto out = allocate<fftw_complex>(rows * half);
+  const Plan plan([&] {
+    return fftw_plan_many_dft_r2c(1, &len, count, in.get(), nullptr, 1, len, out.get(), nullptr, 1,
+                                  static_cast<int>(half), FFTW_ESTIMATE);
+  });
+  std::copy(x.begin(), x.end(), in.get());
+  plan.execute();
+  std::vector<std::complex<double>> result(rows * half);
+  for (std::size_t k = 0; k < result.size(); ++k) result[k] = {out[k][0], out[k][1]};
+  return result;
+}
+
+std::vector<std::complex<double>> forward_complex_rows(const std::vector<std::complex<double>>& z,
+                                                       std::size_t n, std::size_t n_fft) {
+  require(n > 0 && z.size() % n == 0, "batched transform: rows of " + std::to_string(n) +
+                                          " do not divide " + std::to_string(z.size()) + " values");
+  require(n_fft >= n, "batched transform: the padded length is shorter than a row");
+  const std::size_t rows = z.size() / n;
+  if (rows == 0) return {};
+  const int len = fft_length(n_fft), count = fft_length(rows);
+  auto in = allocate<fftw_complex>(rows * n_fft);
+  auto out = allocate<fftw_complex>(rows * n_fft);
+  const Plan plan([&] {
+    return fftw_plan_many_dft(1, &len, count, in.get(), nullptr, 1, len, out.get(), nullptr, 1, len,
+                              FFTW_FORWARD, FFTW_ESTIMATE);
+  });
+  for (std::size_t r = 0; r < rows; ++r)
+    for (std::size_t j = 0; j < n_fft; ++j) {
+      const std::complex<double> v = j < n ? z[r * n + j] : 0.0;
+      in[r * n_fft + j][0] = v.real();
+      in[r * n_fft + j][1] = v.imag();
+    }
+  plan.execute();
+  std::vector<std::complex<double>> result(rows * n_fft);
+  for (std::size_t k = 0; k < result.size(); ++k) result[k] = {out[k][0], out[k][1]};
+  return result;
 }
 
 // ---- Analytic signal and envelope -----------------------------------------------------------

@@ -68,12 +68,36 @@ struct SpectralPeak {
   double bin = 0.0;        ///< fractional bin index of the interpolated maximum
 };
 
+/// A local maximum of a sampled positive curve, refined below the sample spacing.
+struct RefinedMaximum {
+  double bin = 0.0;    ///< fractional index of the vertex
+  double value = 0.0;  ///< [unit of the curve] the value there
+};
+
+/// The vertex of the parabola through the logarithms of a[k − 1], a[k], a[k + 1] (0 < k < size − 1,
+/// a[k] a local maximum), exact for a Gaussian lobe and the same for an amplitude and its power;
+/// through the values themselves if one of them is zero.
+RefinedMaximum refine_maximum(const std::vector<double>& a, std::size_t k);
+
 /// The `count` largest local maxima of the spectrum (bins 1 … K−2, so DC and Nyquist are never
 /// peaks), largest first. Each is refined by a parabola through the logarithms of the three
 /// amplitudes around the maximum bin (exact for a Gaussian main lobe; for a Hann-windowed tone
 /// the bias is at most 0.016 bin in frequency and 3.8 % in amplitude, against 0.5 bin and 15 %
 /// for the bare maximum bin), falling back to the amplitudes themselves if one is zero.
 std::vector<SpectralPeak> dominant_frequencies(const Spectrum& spectrum, std::size_t count);
+
+// ---------------------------------------------------------------------------------------------
+// Batched transforms (one FFTW plan for many rows, for the space-time transforms)
+
+/// X_k = Σ_n x_n e^{−2πikn/n}, k = 0 … n/2, of each of the x.size() / n real rows of length n
+/// stored one after the other: (n/2 + 1) values per row. Throws InputError if n does not divide
+/// x.size().
+std::vector<std::complex<double>> forward_real_rows(const std::vector<double>& x, std::size_t n);
+
+/// Z_k = Σ_j z_j e^{−2πikj/n_fft}, k = 0 … n_fft − 1, of each of the z.size() / n complex rows of
+/// length n stored one after the other, each zero-padded to n_fft ≥ n: n_fft values per row.
+std::vector<std::complex<double>> forward_complex_rows(const std::vector<std::complex<double>>& z,
+                                                       std::size_t n, std::size_t n_fft);
 
 // ---------------------------------------------------------------------------------------------
 // Analytic signal and envelope
