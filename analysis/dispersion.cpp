@@ -263,7 +263,7 @@ LongWavelength fit_long_wavelength(const std::vector<BranchPoint>& points, int l
   for (const BranchPoint& p : points) {
     if (p.mode > last || p.k > k_max) continue;
     used.push_back(&p);
-    const double sigma = std::max(2.0 * p.omega * p.omega_error, 1e-300);
+    const double sigma = std::max(2.0 * p.omega * p.omega_error, 1e-12 * p.omega * p.omega);
     const double w = 1.0 / (sigma * sigma), x = p.k * p.k, y = p.omega * p.omega;
     sw += w, swx += w * x, swy += w * y, swxx += w * x * x, swxy += w * x * y;
   }
@@ -273,7 +273,7 @@ LongWavelength fit_long_wavelength(const std::vector<BranchPoint>& points, int l
   const double slope = (sw * swxy - swx * swy) / det, intercept = (swxx * swy - swx * swxy) / det;
   double chi2 = 0.0;
   for (const BranchPoint* p : used) {
-    const double sigma = std::max(2.0 * p->omega * p->omega_error, 1e-300);
+    const double sigma = std::max(2.0 * p->omega * p->omega_error, 1e-12 * p->omega * p->omega);
     const double r = (p->omega * p->omega - intercept - slope * p->k * p->k) / sigma;
     chi2 += r * r;
   }
@@ -358,7 +358,8 @@ Branch measure_branch(const WaveField& f, const std::vector<std::size_t>& bands,
     const BandSpectra s = band_spectra(f, j, component, g);
     for (std::size_t m = 1; m < modes; ++m) {
       if (!peaks[m].found) continue;
-      const double reach = std::max(0.5 * peaks[m].width, g.resolution) / g.d_omega;
+      const double half = std::isfinite(peaks[m].width) ? 0.5 * peaks[m].width : 0.0;
+      const double reach = std::max(half, g.resolution) / g.d_omega;
       const double centre = peaks[m].omega / g.d_omega;
       const std::size_t lo = static_cast<std::size_t>(std::max(centre - reach, double(g.lowest)));
       const std::size_t hi = static_cast<std::size_t>(std::min(centre + reach, double(g.bins - 2)));
@@ -524,7 +525,7 @@ namespace {
 struct Common {
   std::vector<double> time;
   std::vector<std::vector<std::pair<std::size_t, double>>> at;  // [r][t]
-  std::vector<std::size_t> cells;                               // with grains in every one
+  std::vector<std::vector<std::size_t>> cells;  // [band]: the cells with grains in every one
 };
 Common common_grid(const std::vector<WaveField>& runs, const char* what) {
   require(!runs.empty(), std::string(what) + ": no realisation");
@@ -551,10 +552,12 @@ Common common_grid(const std::vector<WaveField>& runs, const char* what) {
       const std::size_t i = std::min(static_cast<std::size_t>(x), f.time.size() - 2);
       c.at[r].push_back({i, std::min(x - static_cast<double>(i), 1.0)});
     }
+  const std::size_t nx = static_cast<std::size_t>(runs[0].nx);
+  c.cells.resize(runs[0].ny());
   for (std::size_t cell = 0; cell < runs[0].count.size(); ++cell) {
     bool all = true;
     for (const WaveField& f : runs) all = all && f.count[cell] > 0;
-    if (all) c.cells.push_back(cell);
+    if (all) c.cells[cell / nx].push_back(cell);
   }
   return c;
 }
@@ -579,7 +582,7 @@ double coherent_part(double s2, double q, double n) {
 
 Coherence coherent_fraction(const std::vector<WaveField>& runs) {
   const Common c = common_grid(runs, "coherent fraction");
-  const std::size_t R = runs.size(), nt = c.time.size(), nx = static_cast<std::size_t>(runs[0].nx);
+  const std::size_t R = runs.size(), nt = c.time.size();
   Coherence out;
   out.time = c.time;
   out.y = runs[0].y;
@@ -593,8 +596,7 @@ Coherence coherent_fraction(const std::vector<WaveField>& runs) {
       double numerator = 0.0, denominator = 0.0, sx_band = 0.0, sy_band = 0.0, cells = 0.0;
       std::fill(num.begin(), num.end(), 0.0);
       std::fill(den.begin(), den.end(), 0.0);
-      for (std::size_t cell : c.cells) {
-        if (cell / nx != j) continue;
+      for (std::size_t cell : c.cells[j]) {
         double sx = 0.0, sy = 0.0, q = 0.0;
         for (std::size_t r = 0; r < R; ++r) {
           vx[r] = sample(runs, c, r, t, cell, probes::wave_vx);
@@ -637,8 +639,8 @@ DepthDecay depth_decay(const std::vector<WaveField>& runs, bool point_source) {
   for (std::size_t j = 0; j < runs[0].ny(); ++j) {
     if (!(runs[0].y[j] < 0.0)) continue;
     std::vector<std::size_t> cells;
-    for (std::size_t cell : c.cells)
-      if (cell / nx == j && (!point_source || cell % nx == 0)) cells.push_back(cell);
+    for (std::size_t cell : c.cells[j])
+      if (!point_source || cell % nx == 0) cells.push_back(cell);
     if (cells.empty()) continue;
     double peak = 0.0;
     for (std::size_t t = 0; t < c.time.size(); ++t) {
