@@ -260,14 +260,25 @@ void File::write_matrix(const std::string& name, const std::vector<double>& v, s
                         const std::string& units, const std::string& description) {
   write_raw(name, H5T_NATIVE_DOUBLE, v.data(), {rows, cols}, units, description);
 }
-void File::write_array(const std::string& name, const std::vector<double>& v, const std::vector<std::size_t>& shape,
-                       const std::string& unit, const std::string& description) {
-  const std::vector<hsize_t> dims(shape.begin(), shape.end());
+namespace {
+// The dimensions of `shape`, which must hold `values` values.
+std::vector<hsize_t> array_dims(const std::string& name, std::size_t values, const std::vector<std::size_t>& shape) {
   std::size_t n = 1;
   for (auto d : shape) n *= d;
-  if (n != v.size())
-    throw std::logic_error("h5::File::write_array " + name + ": " + std::to_string(v.size()) + " values for its shape");
-  write_raw(name, H5T_NATIVE_DOUBLE, v.data(), dims, unit, description);
+  if (n != values)
+    throw std::logic_error("h5::File::write_array " + name + ": " + std::to_string(values) + " values for its shape");
+  return {shape.begin(), shape.end()};
+}
+}  // namespace
+
+void File::write_array(const std::string& name, const std::vector<double>& v, const std::vector<std::size_t>& shape,
+                       const std::string& unit, const std::string& description) {
+  write_raw(name, H5T_NATIVE_DOUBLE, v.data(), array_dims(name, v.size(), shape), unit, description);
+}
+
+void File::write_array(const std::string& name, const std::vector<int>& v, const std::vector<std::size_t>& shape,
+                       const std::string& unit, const std::string& description) {
+  write_raw(name, H5T_NATIVE_INT, v.data(), array_dims(name, v.size(), shape), unit, description);
 }
 // Variable-length UTF-8 strings, as h5py writes a list of str (contiguous: HDF5 filters no
 // variable-length data, so they carry no checksum).

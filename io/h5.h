@@ -55,6 +55,8 @@ class File {
   /// A row-major dataset of doubles of any rank (`shape`, slowest first).
   void write_array(const std::string& name, const std::vector<double>& v, const std::vector<std::size_t>& shape,
                    const std::string& unit, const std::string& description);
+  void write_array(const std::string& name, const std::vector<int>& v, const std::vector<std::size_t>& shape,
+                   const std::string& unit, const std::string& description);
   /// A 1D dataset of variable-length UTF-8 strings (unit "1"), as h5py writes a list of str.
   void write_strings(const std::string& name, const std::vector<std::string>& v, const std::string& description);
   /// A 1D dataset of strings, variable- or fixed-length (granwave's earlier files, other tools' files).

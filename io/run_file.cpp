@@ -123,6 +123,43 @@ void write_axes(h5::File& f, const RunGrid& grid, std::size_t grains, const RunS
   }
 }
 
+// /wavefield's grid, medium and axes; the samples are its tables.
+void write_wave_layout(h5::File& f, const WaveFieldLayout& w) {
+  const std::string g = "/wavefield/";
+  f.write(g + "y", w.y, "l", "centre y of each band, in l from the force, y upward");
+  f.write(g + "x", w.x, "l", "centre x of each bin, x - x_force in l, in (-Lx/2, Lx/2]; bin i at i Lx/nx modulo Lx");
+  f.write_strings(g + "component", {wave_components, wave_components + 4},
+                  "component of each value: displacement ux, uy [m], velocity vx, vy [m/s]");
+  f.write_array(g + "count", w.count, {static_cast<std::size_t>(w.ny), static_cast<std::size_t>(w.nx)}, "1",
+                "grains averaged in each cell (" + w.left_out + " left out); an empty cell holds 0");
+  const std::string d = "/wavefield";
+  f.attr(d, "bin_m", w.bin);
+  f.attr(d, "band_m", w.band);
+  f.attr(d, "lx_m", w.lx);
+  f.attr(d, "damping", w.damping);
+  f.attr(d, "bulk", w.bulk);
+  f.attr(d, "shear", w.shear);
+  f.attr(d, "density", w.density);
+  f.attr(d, "c_l", w.c_l);
+  f.attr(d, "c_t", w.c_t);
+  f.attr(d, "unit", std::string("bin_m, band_m, lx_m in m; damping in 1/s; bulk, shear in N/m; density in kg/m^2; "
+                                "c_l, c_t in m/s"));
+  f.attr(d, "moduli", std::string("relaxed moduli of the reference packing's stiffness matrix (granwave modes): "
+                                  "c_l = sqrt((bulk + shear)/density), c_t = sqrt(shear/density)"));
+  f.attr(d, "left_out", w.left_out);
+  f.attr(d, "position_frame", force_frame("/wavefield@band_m") + "; cell (j, i) is band y[j], bin x[i]");
+}
+
+void attach_wave_axes(h5::File& f) {
+  const std::string g = "/wavefield/";
+  f.attach_scale(g + "time", {g + "values", g + "step"});
+  f.attach_scale(g + "y", {g + "values"}, 1);
+  f.attach_scale(g + "y", {g + "count"}, 0);
+  f.attach_scale(g + "x", {g + "values"}, 2);
+  f.attach_scale(g + "x", {g + "count"}, 1);
+  f.attach_scale(g + "component", {g + "values"}, 3);
+}
+
 }  // namespace
 
 void check_layout(const h5::File& f) {
@@ -227,6 +264,20 @@ RunWriter::RunWriter(const std::string& path, const RunReference& ref, const Run
                                    "response force on each grain (x, y): total force now minus in the reference", 1);
     f.attr("/grain_snapshots", "position_frame", box_frame);
   }
+  if (const WaveFieldLayout* w = series.wavefield) {
+    if (w->y.size() != static_cast<std::size_t>(w->ny) || w->x.size() != static_cast<std::size_t>(w->nx) ||
+        w->count.size() != w->cells())
+      throw std::logic_error("RunWriter: the wave field's y, x and count must fit its ny x nx cells");
+    const std::string g = "/wavefield/";
+    w_time_ = std::make_unique<Table>(f, g + "time", std::vector<std::size_t>{}, T::f64, "s", "wave field sample time");
+    w_step_ = std::make_unique<Table>(f, g + "step", std::vector<std::size_t>{}, T::i64, "1", "step of each sample");
+    w_values_ = std::make_unique<Table>(
+        f, g + "values", std::vector<std::size_t>{static_cast<std::size_t>(w->ny), static_cast<std::size_t>(w->nx), 4},
+        T::f64, "m, m, m/s, m/s: see component",
+        "mean displacement and velocity of the grains of each cell (sample, band, bin, component)", 1);
+    write_wave_layout(f, *w);
+    attach_wave_axes(f);
+  }
   write_axes(f, grid, grains_, series);
 }
 
@@ -265,6 +316,15 @@ void RunWriter::grain_snapshot(double time, long step, const GrainState& g) {
   g_u_->append(g.displacement);
   g_v_->append(g.velocity);
   g_f_->append(g.force_change);
+}
+
+void RunWriter::wave_sample(double time, long step, const std::vector<double>& values) {
+  if (!w_time_) throw std::logic_error("RunWriter::wave_sample: the file was opened without a wave field");
+  if (values.size() != w_values_->cols()) throw std::logic_error("RunWriter::wave_sample: cells x 4 values");
+  const std::int64_t s = step;
+  w_time_->append(&time);
+  w_step_->append(&s);
+  w_values_->append(values);
 }
 
 void RunWriter::write_static(const GridStress& fld, const std::vector<double>& ux, const std::vector<double>& uy,
@@ -309,7 +369,7 @@ void RunWriter::write_events(h5::File& f, const std::string& group, const std::v
 std::vector<h5::Table*> RunWriter::tables() const {
   std::vector<h5::Table*> out;
   for (const auto* t : {&p_time_, &p_step_, &p_ke_, &p_xx_, &p_yy_, &p_xy_, &s_time_, &s_step_, &s_xx_, &s_yy_, &s_xy_,
-                        &g_time_, &g_step_, &g_pos_, &g_u_, &g_v_, &g_f_})
+                        &g_time_, &g_step_, &g_pos_, &g_u_, &g_v_, &g_f_, &w_time_, &w_step_, &w_values_})
     if (*t) out.push_back(t->get());
   return out;
 }
@@ -402,7 +462,7 @@ void RunWriter::append_series(const std::string& path) {
 
 void RunWriter::commit(const std::string& final_path) {
   for (auto* t : {&p_time_, &p_step_, &p_ke_, &p_xx_, &p_yy_, &p_xy_, &s_time_, &s_step_, &s_xx_, &s_yy_, &s_xy_,
-                  &g_time_, &g_step_, &g_pos_, &g_u_, &g_v_, &g_f_})
+                  &g_time_, &g_step_, &g_pos_, &g_u_, &g_v_, &g_f_, &w_time_, &w_step_, &w_values_})
     t->reset();
   file_->commit(final_path);
 }
@@ -625,6 +685,41 @@ GrainState RunFile::grain_snapshot(std::size_t k) const {
   file_.read_row(d + "velocity", k, g.velocity);
   file_.read_row(d + "force_change", k, g.force_change);
   return g;
+}
+
+WaveFieldSeries RunFile::read_wavefield() const {
+  const h5::File& f = file_;
+  const std::string d = "/wavefield", g = d + "/";
+  if (!f.exists(g + "values")) throw InputError(path() + ": holds no wave field (/wavefield: run with probes.wave_every > 0)");
+  WaveFieldSeries out;
+  WaveFieldLayout& w = out.layout;
+  w.y = f.read_doubles(g + "y");
+  w.x = f.read_doubles(g + "x");
+  w.ny = static_cast<int>(w.y.size());
+  w.nx = static_cast<int>(w.x.size());
+  const std::size_t ny = w.y.size(), nx = w.x.size();
+  require_shape(f, g + "count", {ny, nx});
+  w.count = f.read_ints(g + "count");
+  require_shape(f, g + "component", {4});
+  if (f.read_strings(g + "component") != std::vector<std::string>(wave_components, wave_components + 4))
+    throw InputError(path() + ": " + g + "component must name \"ux\", \"uy\", \"vx\", \"vy\" in this order");
+  for (auto [name, dst] : {std::pair{"bin_m", &w.bin}, {"band_m", &w.band}, {"lx_m", &w.lx}, {"damping", &w.damping},
+                           {"bulk", &w.bulk}, {"shear", &w.shear}, {"density", &w.density}, {"c_l", &w.c_l},
+                           {"c_t", &w.c_t}})
+    *dst = finite_attr(f, d, name);
+  if (!(w.bin > 0.0) || !(w.band > 0.0) || !(w.lx > 0.0) || nx < 1 || ny < 1)
+    throw InputError(path() + ": /wavefield has an empty grid or a bin, band or period that is not positive");
+  w.left_out = f.has_attr(d, "left_out") ? f.read_attr_string(d, "left_out") : "";
+  out.time = series_times(f, d, {"values"}, {ny, nx, 4});
+  const std::size_t T = out.time.size();
+  out.step = f.read_int64s(g + "step");
+  out.step.resize(T);
+  out.values = f.read_doubles(g + "values");
+  out.values.resize(T * w.cells() * 4);
+  for (std::size_t t = 1; t < T; ++t)
+    if (!(out.time[t] > out.time[t - 1]))
+      throw InputError(path() + ": " + g + "time is not strictly increasing at sample " + str(t));
+  return out;
 }
 
 bool RunFile::has_static() const {

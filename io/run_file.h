@@ -31,6 +31,13 @@
 ///                          position (G, N, 2) [m] (reference + u),
 ///                          displacement (G, N, 2) [m], velocity (G, N, 2) [m/s],
 ///                          force_change (G, N, 2) [N] (response force on each grain)
+///   /wavefield/time (W) [s], step (W) int64;  values (W, wy, wx, 4) [m, m, m/s, m/s] the mobile
+///                          grains' mean (ux, uy, vx, vy) per cell;  y (wy) [l] band centres from
+///                          the force, y upward;  x (wx) [l] bin centres x − x_force in (−Lx/2, Lx/2]
+///                          (bin order: 0, w, 2w, …, −w);  component (4) "ux", "uy", "vx", "vy";
+///                          count (wy, wx) int32 grains per cell;  attrs bin_m, band_m, lx_m,
+///                          damping [1/s], bulk, shear [N/m], density [kg/m²], c_l, c_t [m/s] (the
+///                          packing's moduli, sim/modes.h), left_out, position_frame
 ///   /static/sigma_xx, sigma_yy, sigma_xy  (ny, nx) [N/m] final response field
 ///   /static/ux, uy (N) [m];  dfn, dft (C) [N] per reference contact
 ///   /events/kind, rule, unit (E) strings;  step (E) int64;  time (E) [s];  probe (E) int32 (−1: none);
@@ -133,11 +140,42 @@ ResumeFile read_resume(const std::string& path);
 /// /resume@step of `path`, or −1 if it holds no resume state; InputError if it is no HDF5 file.
 double resume_step(const std::string& path);
 
+/// The wave field's grid and medium (/wavefield without its samples): nx bins along x by ny
+/// bands, cell (j, i) row-major j·nx + i (probes/wave_field.h's grid).
+struct WaveFieldLayout {
+  int nx = 0, ny = 0;
+  std::vector<double> y;    ///< [l] band centres from the force, y upward (ny)
+  std::vector<double> x;    ///< [l] bin centres x − x_force in (−Lx/2, Lx/2], bin order (nx)
+  std::vector<int> count;   ///< grains per cell (ny × nx)
+  double bin = 0.0;         ///< [m] bin width Lx / nx
+  double band = 0.0;        ///< [m] band height l
+  double lx = 0.0;          ///< [m] period along x
+  double damping = 0.0;     ///< [1/s] the run's global viscous damping
+  double bulk = 0.0, shear = 0.0;  ///< [N/m] the packing's relaxed moduli B, G (sim/modes.h)
+  double density = 0.0;     ///< [kg/m²] its areal mass density
+  double c_l = 0.0, c_t = 0.0;     ///< [m/s] sqrt((B + G)/rho), sqrt(G/rho)
+  std::string left_out;     ///< the grains no cell holds: "wall grains and rattlers" or "wall grains"
+  std::size_t cells() const { return static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny); }
+};
+
+/// The wave field of a run file (/wavefield).
+struct WaveFieldSeries {
+  WaveFieldLayout layout;
+  std::vector<double> time;         ///< [s] W samples
+  std::vector<std::int64_t> step;   ///< W
+  /// (ux, uy [m], vx, vy [m/s]) per cell: values[((t·ny + j)·nx + i)·4 + c].
+  std::vector<double> values;
+};
+
+/// "ux", "uy", "vx", "vy": the wave field's components, in the order of its last axis.
+inline const char* const wave_components[4] = {"ux", "uy", "vx", "vy"};
+
 /// Which time series a run file holds.
 struct RunSeries {
   std::size_t probes = 0;
   bool snapshots = false;
   bool grain_snapshots = false;
+  const WaveFieldLayout* wavefield = nullptr;  ///< the wave field's layout; none when null
 };
 
 /// Writes a run file: `<path>.tmp` until commit (h5::File). The constructor writes the layout
@@ -155,6 +193,8 @@ class RunWriter {
               const std::vector<double>& yy, const std::vector<double>& xy);
   void snapshot(double time, long step, const GridStress& field);
   void grain_snapshot(double time, long step, const GrainState& state);
+  /// One wave field sample: cells × 4 values (WaveFieldSeries::values' row).
+  void wave_sample(double time, long step, const std::vector<double>& values);
   /// Flushes what was written so far to disk (an interrupted run keeps it).
   void flush() { file_->flush(); }
   /// The final state (/static).
@@ -185,6 +225,7 @@ class RunWriter {
   std::unique_ptr<h5::Table> p_time_, p_step_, p_ke_, p_xx_, p_yy_, p_xy_;
   std::unique_ptr<h5::Table> s_time_, s_step_, s_xx_, s_yy_, s_xy_;
   std::unique_ptr<h5::Table> g_time_, g_step_, g_pos_, g_u_, g_v_, g_f_;
+  std::unique_ptr<h5::Table> w_time_, w_step_, w_values_;
 };
 
 /// The root attributes of a run file.
@@ -239,6 +280,11 @@ class RunFile {
   /// The run's step of each grain snapshot (/grain_snapshots/step), as many as the times.
   std::vector<std::int64_t> grain_snapshot_steps() const;
   GrainState grain_snapshot(std::size_t k) const;
+
+  bool has_wavefield() const { return file_.exists("/wavefield/values"); }
+  /// /wavefield whole; InputError naming the file and the dataset or attribute that is missing or
+  /// of the wrong shape.
+  WaveFieldSeries read_wavefield() const;
 
   bool has_static() const;
   bool has_force_changes() const;

@@ -13,6 +13,9 @@ struct ProbeSpec {
   int snapshot_every = 0;             ///< whole-field snapshot every m steps; 0 = none [1]
   int grain_snapshot_every = 0;       ///< every grain's state with every k-th field snapshot; 0 = none [1]
   double snapshot_until = 50e-6;      ///< no snapshots after this time: the wave is gone by then [s]
+  int wave_every = 0;                 ///< wave field (probes/wave_field.h) every k steps; 0 = none [1]
+  double wave_until = 50e-6;          ///< no wave field samples after this time [s]
+  int wave_bins = 0;                  ///< wave field bins along x; 0 = default_wave_bins [1]
 };
 
 /// Rules of the online event detector (probes/events.h documents each rule).

@@ -44,6 +44,28 @@ std::string reference_hash(const ResponseEngine& e) {
   return buf;
 }
 
+// The wave field's grid: the bands are the rows of the response grid, the bins start at its origin.
+probes::WaveGrid wave_grid(const probes::CellGrid& cg, double lx, int bins) {
+  return {cg.x0, cg.y0, lx, cg.cell, bins, cg.iy_min, cg.ny};
+}
+
+// /wavefield's layout: the grid of `binner` with the medium of the setup.
+io::WaveFieldLayout wave_layout(const probes::WaveFieldBinner& binner, const RecorderSetup& s) {
+  const probes::WaveGrid& w = binner.grid();
+  io::WaveFieldLayout out = s.wave_medium;
+  out.nx = w.nx;
+  out.ny = w.ny;
+  for (int j = 0; j < w.ny; ++j) out.y.push_back(w.iy_min + j);
+  // Bin i is centred at i·bin modulo Lx: in (−Lx/2, Lx/2] that is (i − nx)·bin past the middle.
+  for (int i = 0; i < w.nx; ++i) out.x.push_back((2 * i <= w.nx ? i : i - w.nx) * w.bin() / w.band);
+  out.count = binner.counts();
+  out.bin = w.bin();
+  out.band = w.band;
+  out.lx = w.lx;
+  out.left_out = s.rattler.empty() ? "wall grains" : "wall grains and rattlers";
+  return out;
+}
+
 // events.jsonl is small: written whole to a temporary file, checked, then renamed.
 void write_events_jsonl(const std::string& path, const std::vector<RunEvent>& events) {
   io::TextFile out(path);
@@ -91,8 +113,14 @@ RunRecorder::RunRecorder(const std::string& dir, const Provenance& prov, const R
   }
   const probes::StressField& rf = stress_->reference_field();
   const io::GridStress ref_stress{rf.xx, rf.yy, rf.xy};
+  io::WaveFieldLayout waves;
+  if (setup_.wave_bins > 0) {
+    waves_ = std::make_unique<probes::WaveFieldBinner>(g, wave_grid(cg, e.box().lx, setup_.wave_bins), setup_.rattler);
+    waves = wave_layout(*waves_, setup_);
+  }
   writer_ = std::make_unique<io::RunWriter>(dir + "/run.h5", ref, grid, pos, &ref_stress,
-                                            io::RunSeries{np, setup_.snapshots, setup_.snapshots && setup_.grain_snapshot_every > 0});
+                                            io::RunSeries{np, setup_.snapshots, setup_.snapshots && setup_.grain_snapshot_every > 0,
+                                                          waves_ ? &waves : nullptr});
   h5::File& f = writer_->file();
   write_provenance(f, prov);
   f.attr("/", "status", std::string("running"));
@@ -155,6 +183,12 @@ void RunRecorder::snapshot(const ResponseEngine& e) {
     }
   }
   ++snapshots_taken_;
+}
+
+void RunRecorder::wave_sample(const ResponseEngine& e) {
+  if (!waves_) return;
+  waves_->bin(e.ux, e.uy, e.vx, e.vy, wave_);
+  writer_->wave_sample(e.time(), e.steps(), wave_);
 }
 
 bool RunRecorder::reflections_in() const {

@@ -12,6 +12,7 @@
 #include "probes/coarse_grain.h"
 #include "probes/events.h"
 #include "probes/response_stress.h"
+#include "probes/wave_field.h"
 #include "sim/response.h"
 
 namespace granwave {
@@ -31,6 +32,14 @@ struct RecorderSetup {
   /// works in another order (granwave run sorts the grains in space); empty = the same order.
   /// Every grain-indexed output is written in the user's order.
   std::vector<int> user_index;
+  /// Bins along x of the wave field (probes/wave_field.h: the rows of `grid` as its bands, bin 0
+  /// centred on the grid's origin) that wave_sample records; 0 = no wave field.
+  int wave_bins = 0;
+  /// The grains the wave field leaves out besides the walls (1 = rattler); empty = none known.
+  std::vector<std::uint8_t> rattler;
+  /// Stored with the wave field: its damping [1/s] and the reference packing's moduli (bulk, shear,
+  /// density, c_l, c_t); the recorder fills in the grid.
+  io::WaveFieldLayout wave_medium;
 };
 
 /// The run loop's own state between steps (besides the engine's): what a resume needs.
@@ -62,6 +71,8 @@ class RunRecorder {
   /// Stores the whole coarse-grained response field, and with every grain_snapshot_every-th
   /// one every grain's position, displacement, velocity and response force.
   void snapshot(const ResponseEngine& e);
+  /// Stores the wave field now: the mobile grains' mean u and v over each cell (RecorderSetup::wave_bins).
+  void wave_sample(const ResponseEngine& e);
   /// Adds an engine event.
   void event(RunEvent ev);
   /// Sets a root attribute of the run file; its name ends in its unit (static_solve_s).
@@ -113,6 +124,8 @@ class RunRecorder {
   RecorderSetup setup_;
   std::unique_ptr<io::RunWriter> writer_;
   std::unique_ptr<probes::ResponseStress> stress_;
+  std::unique_ptr<probes::WaveFieldBinner> waves_;
+  std::vector<double> wave_;  // one wave field sample, reused
   std::vector<probes::OnlineEventDetector> detectors_;
   long snapshots_taken_ = 0;
   io::GrainState grains_;  // one grain snapshot, reused

@@ -15,6 +15,22 @@
 
 namespace granwave {
 
+PackingStiffness packing_stiffness(const Scene &scene, Packing &pk) {
+  Material mat = scene.material;
+  mat.friction = scene.run.friction;
+  const HertzMindlin law(mat);
+  PackingStiffness out{
+      contact_network(pk.grains, pk.box, law, default_skin(pk.grains)), {}, {}};
+  if (pk.rattler.size() != pk.grains.size())
+    measure_packing(pk.grains, pk.box, out.network,
+                    scene.packing.rattler_min_contacts, &pk.rattler);
+  out.stiffness = network_stiffness(out.network, pk.grains, law,
+                                    scene.run.friction > 0.0, pk.rattler);
+  out.moduli =
+      stiffness_moduli(out.stiffness, out.network, pk.grains, pk.box, law);
+  return out;
+}
+
 std::string stage_modes(const Scene &scene, const std::string &packing_path,
                         const std::string &dir, bool quiet,
                         const ModesFlags &flags, const StageOutput &output) {
@@ -25,29 +41,21 @@ std::string stage_modes(const Scene &scene, const std::string &packing_path,
   check_memory(run_memory_bytes(static_cast<double>(pk.grains.size())),
                "the modes of " + std::to_string(pk.grains.size()) +
                    " grains of " + packing_path);
-  Material mat = scene.material;
-  mat.friction = scene.run.friction;
   const bool friction = scene.run.friction > 0.0;
-  const HertzMindlin law(mat);
   const Shown show(output, quiet);
   Lap lap;
-  const ContactNetwork net =
-      contact_network(pk.grains, pk.box, law, default_skin(pk.grains));
-  if (pk.rattler.size() != pk.grains.size())
-    measure_packing(pk.grains, pk.box, net, scene.packing.rattler_min_contacts,
-                    &pk.rattler);
-
-  io::ModesContent m;
-  m.friction = friction;
-  m.packing = packing_path;
-  const NetworkStiffness s =
-      network_stiffness(net, pk.grains, law, friction, pk.rattler);
+  const PackingStiffness ps = packing_stiffness(scene, pk);
+  const NetworkStiffness &s = ps.stiffness;
   if (flags.count >= s.map.size())
     throw InputError("--count " + std::to_string(flags.count) +
                      ": the network of " + packing_path + " has " +
                      std::to_string(s.map.size()) + " unknowns, so at most " +
                      std::to_string(s.map.size() - 1) + " modes");
-  m.moduli = stiffness_moduli(s, net, pk.grains, pk.box, law);
+
+  io::ModesContent m;
+  m.friction = friction;
+  m.packing = packing_path;
+  m.moduli = ps.moduli;
   const double moduli_s = lap();
   const int k = s.map.per_grain;
   m.grain.resize(s.map.size());

@@ -5,8 +5,21 @@
 
 #include "run/scene.h"
 #include "run/stages.h"
+#include "sim/modes.h"
+#include "sim/packing.h"
 
 namespace granwave {
+
+/// A packing's stiffness as `modes` and a run that records the wave field take it: the contact
+/// network of its positions for the scene's material at run.friction (tangential springs and
+/// rotations when > 0), the rattlers left out (measured with packing.rattler_min_contacts into
+/// `pk` when it does not carry them), K, M and the relaxed moduli of K.
+struct PackingStiffness {
+  ContactNetwork network;
+  NetworkStiffness stiffness;
+  StiffnessModuli moduli;
+};
+PackingStiffness packing_stiffness(const Scene& scene, Packing& pk);
 
 /// What `modes` computes beyond the moduli.
 struct ModesFlags {

@@ -138,6 +138,13 @@ std::vector<Key> keys_of(Scene& s) {
       range({"probes.grain_snapshot_every", &s.probes.grain_snapshot_every, "1",
              "every grain's position, u, velocity and force change with every k-th field snapshot, 0 = none"}, 0, 1e9),
       pos({"probes.snapshot_until", &s.probes.snapshot_until, "s", "no snapshots after this time"}),
+      range({"probes.wave_every", &s.probes.wave_every, "1",
+             "wave field (the mobile grains' mean u and v on x-bins and depth bands of l, run.h5 /wavefield) "
+             "every k steps, 0 = none"}, 0, 1e9),
+      pos({"probes.wave_until", &s.probes.wave_until, "s", "no wave field samples after this time"}),
+      range({"probes.wave_bins", &s.probes.wave_bins, "1",
+             "wave field bins along x, 0 = L_x over the mean grain diameter; at most L_x / the smallest grain radius"},
+            0, 1e9),
       range({"events.arrival_fraction", &s.events.arrival_fraction, "1", "front arrival: fraction of the peak"}, 1e-6, 0.999),
       pos({"events.noise_factor", &s.events.noise_factor, "1", "threshold in noise standard deviations"}),
       pos({"events.threshold", &s.events.threshold, "1", "smallest front deviation, fraction of f/l"}),
@@ -296,6 +303,16 @@ void validate(const Scene& s, const std::string& origin) {
   if (s.run.source_pulse == "ricker" && s.run.method != RunMethod::dynamic)
     bad("key 'run.method': the static, hybrid and linear methods need a final static response, and "
         "run.source_pulse = \"ricker\" leaves none; use run.method = \"dynamic\" or run.source_pulse = \"step\"");
+  const ProbeSpec defaults;
+  if (s.probes.wave_every == 0 && s.probes.wave_until != defaults.wave_until)
+    bad("key 'probes.wave_until': only a run that records the wave field has it; set probes.wave_every or drop "
+        "the key");
+  if (s.probes.wave_every == 0 && s.probes.wave_bins != defaults.wave_bins)
+    bad("key 'probes.wave_bins': only a run that records the wave field has it; set probes.wave_every or drop "
+        "the key");
+  if (s.probes.wave_every > 0 && s.run.method == RunMethod::static_solve)
+    bad("key 'probes.wave_every': run.method = \"static\" has no transient to record a wave field of; use "
+        "\"dynamic\", \"hybrid\" or \"linear\", or drop the key");
   // The name is a folder under outputs/: a portable file name that stays there ("..", "/", a
   // leading "-" read as an option by other tools, a leading "." hidden).
   const bool name_ok = !s.name.empty() && s.name.size() <= 100 && s.name[0] != '.' && s.name[0] != '-' &&

@@ -19,6 +19,7 @@
 #include "io/result_set.h"
 #include "io/run_file.h"
 #include "probes/recorder.h"
+#include "run/modes_stage.h"
 #include "run/run_observers.h"
 #include "run/shown.h"
 #include "sim/prepare.h"
@@ -313,6 +314,34 @@ RecorderSetup recorder_setup(const Scene& scene, const RunPacking& rp, int grain
   return setup;
 }
 
+/// probes.wave_every > 0: the wave field's bins (probes.wave_bins, else default_wave_bins), the
+/// rattlers it leaves out, and the damping and moduli it is stored with (the packing's stiffness,
+/// as `granwave modes` computes it). InputError naming probes.wave_bins past L_x / the smallest
+/// radius: bins narrower than half a grain hold no grain of most rows.
+void wave_setup(const Scene& scene, RunPacking& rp, RecorderSetup& setup) {
+  if (scene.probes.wave_every <= 0) return;
+  Packing& pk = rp.pk;
+  const double r_min = *std::min_element(pk.grains.radius.begin(), pk.grains.radius.end());  // [m]
+  const int bins = scene.probes.wave_bins;
+  if (bins > pk.box.lx / r_min) {
+    std::ostringstream o;
+    o << "key 'probes.wave_bins': " << bins << " bins along L_x = " << pk.box.lx << " m are narrower than the "
+      << "smallest grain radius " << r_min << " m; use at most " << static_cast<long>(pk.box.lx / r_min)
+      << ", or 0 for one bin per mean grain diameter";
+    throw InputError(o.str());
+  }
+  setup.wave_bins = bins > 0 ? bins : probes::default_wave_bins(pk.grains, pk.box.lx);
+  const StiffnessModuli q = packing_stiffness(scene, pk).moduli;
+  setup.rattler = pk.rattler;
+  io::WaveFieldLayout& m = setup.wave_medium;
+  m.damping = scene.run.damping;
+  m.bulk = q.bulk;
+  m.shear = q.shear;
+  m.density = q.density;
+  m.c_l = q.c_l;
+  m.c_t = q.c_t;
+}
+
 // ---- the source: the point force, or a row of grains, as a step or a pulse ----
 
 /// The scene asks for the point force as a step: the engine's point force, whose bits the runs of
@@ -374,7 +403,7 @@ struct Run {
   const Pulse& pulse;          // of run.source_pulse
   double fmag;                 // the point force [N]
   int grain;                   // of the force, in the run's order
-  std::size_t probe_count;     // probes.positions
+  const RecorderSetup& setup;  // the probes, the grid, the wave field
   double e_scale;              // f²/k for the stability check [J]
   const Shown& show;
 };
@@ -466,6 +495,11 @@ void print_transient(const Run& r, const RunEnd& end, const std::string& path) {
     r.show.print("pulse           Ricker, centre frequency %.4g Hz (peak at t = %.4g s)\n", r.pulse.ricker_frequency,
                  1.5 / r.pulse.ricker_frequency);
   print_wall_forces(r);
+  if (const int k = r.scene.probes.wave_every; k > 0) {
+    const io::WaveFieldLayout& m = r.setup.wave_medium;
+    r.show.print("wave field      %d bins x %d bands of l every %d steps to t = %.4g s (/wavefield); packing c_l = %.4g "
+                 "m/s, c_t = %.4g m/s\n", r.setup.wave_bins, r.setup.grid.ny, k, r.scene.probes.wave_until, m.c_l, m.c_t);
+  }
   int nA = 0;
   for (const auto& e : r.rec.events()) nA += e.kind == "A";
   r.show.print("events          %zu (%d A peaks)\n", r.rec.events().size(), nA);
@@ -480,13 +514,17 @@ void add_observers(RunLoop& run_loop, const Run& r, LoopState& loop, Sample& sam
   ResponseEngine& eng = r.eng;
   const Shown& show = r.show;
   const int every = r.scene.probes.every;
-  const int snap = r.scene.probes.snapshot_every;
   run_loop.add(WallClock(rs.checkpoint_every), [&rec, &eng, &loop] { rec.checkpoint(eng, loop); });
-  if (snap > 0)
-    run_loop.add(Periodic(snap, r.scene.probes.snapshot_until), [&rec, &eng](long) {
-      rec.snapshot(eng);
-      return Verdict::go_on;
-    });
+  // The field snapshots and the wave field: every k-th step (k > 0) up to a time.
+  const auto record = [&](int k, double until, void (RunRecorder::*what)(const ResponseEngine&)) {
+    if (k > 0)
+      run_loop.add(Periodic(k, until), [&rec, &eng, what](long) {
+        (rec.*what)(eng);
+        return Verdict::go_on;
+      });
+  };
+  record(r.scene.probes.snapshot_every, r.scene.probes.snapshot_until, &RunRecorder::snapshot);
+  record(r.scene.probes.wave_every, r.scene.probes.wave_until, &RunRecorder::wave_sample);
   run_loop.add(Periodic(every), RecordSample(rec, eng, loop, sample));
   run_loop.add(Periodic(every), StabilityCheck(rs, {r.fmag, r.e_scale, r.rp.start_overlap}, rec, eng, loop, sample,
                                                [&show] { show.finish(); }));
@@ -518,7 +556,7 @@ std::string run_transient(const Run& r, const RunFlags& flags, const std::string
   const double fmag = r.fmag;
   const bool linear = rs.method == RunMethod::linear, hybrid = rs.method == RunMethod::hybrid;
   if (linear) r.statics.start_linear();
-  if (hybrid && rs.record_time <= 0.0 && r.probe_count == 0)
+  if (hybrid && rs.record_time <= 0.0 && r.setup.probe_cells.empty())
     throw InputError("key 'run.method': \"hybrid\" with run.record_time = 0 waits for every probe's B' event, but "
                      "probes.positions is empty; set run.record_time [s]");
   // Hybrid: the final state may come from the linear solve when the linear law was off by less
@@ -622,7 +660,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
                      "stability check is not in the resume file); run it again");
 
   RecorderSetup setup = recorder_setup(scene, rp, grain, pf, fmag);
-  const std::size_t setup_probe_count = setup.probe_cells.size();
+  wave_setup(scene, rp, setup);
   Provenance prov{scene.name, resolved_scene_toml(scene), scene.seed, command_line()};
   RunRecorder rec(dir, prov, eng, setup,
                   {{"force_grain", rp.user_grain(grain)}, {"force_x_N", pf.fx}, {"force_y_N", pf.fy}, {"mean_force_N", mean_f},
@@ -662,7 +700,7 @@ std::string stage_run(const Scene& scene, const std::string& packing_path, const
     throw InputError("--resume: run.method = \"linear\" is not resumable (its transient is cheap); run it again");
   StaticResponse statics(pk, rs, load, fmag, eng, rec);
   const Shown show(output, quiet);
-  const Run r{scene, rp, eng, rec, statics, pf, load, pulse, fmag, grain, setup_probe_count, e_scale, show};
+  const Run r{scene, rp, eng, rec, statics, pf, load, pulse, fmag, grain, setup, e_scale, show};
   return rs.method == RunMethod::static_solve ? run_static(r) : run_transient(r, flags, dir);
 }
 

@@ -311,6 +311,15 @@ std::vector<Case> table(const Inputs& in) {
        2, {"key 'run.method'", "run.source_pulse"}},
       {"source_empty_row", R + "--set 'run.source=\"row\"' --set run.source_row=1e6", 2,
        {"key 'run.source_row'", "no mobile grain"}},
+      // The wave field keys: one only a recording run reads, set anyway; bins narrower than a grain's
+      // radius; a method with no transient.
+      {"wave_until_without_every", R + "--set probes.wave_until=1e-5", 2, {"key 'probes.wave_until'", "wave_every"}},
+      {"wave_bins_without_every", R + "--set probes.wave_bins=8", 2, {"key 'probes.wave_bins'", "wave_every"}},
+      {"wave_bins_too_many", R + "--set probes.wave_every=4 --set probes.wave_bins=100000", 2,
+       {"key 'probes.wave_bins'", "smallest grain radius"}},
+      {"wave_every_static", R + "--set probes.wave_every=4 --set 'run.method=\"static\"'", 2,
+       {"key 'probes.wave_every'", "no transient"}},
+      {"wave_every_negative", R + "--set probes.wave_every=-1", 2, {"key 'probes.wave_every'", ">= 0"}},
       {"green_row_source", "green {s} --set 'run.source=\"row\"' --out {d}/out --quiet", 2, {"run.source", "Green function"}},
       {"force_1e300_mean", R + "--set run.force_amplitude=1e300", 2, {"run.force_amplitude", "<= 1000"}},
       {"target_error_nan", R + "--target-error nan", 2, {"--target-error", "finite"}},

@@ -30,12 +30,12 @@ using granwave::test::slurp;
 using Result = granwave::test::RunResult;
 using granwave::test::run_granwave;
 
-// 300 grains, frictional, sampled every 3 steps with snapshots, until max_time (about 750
-// steps); a residual tolerance of 1e-300 so no early equilibrium ends it.
+// 300 grains, frictional, sampled every 3 steps with snapshots and the wave field every 4, until
+// max_time (about 750 steps); a residual tolerance of 1e-300 so no early equilibrium ends it.
 const char* kScene =
     "name = \"resume\"\nseed = 3\n[packing]\nn_grains = 300\n"
     "[run]\nmax_time = 1e-5\nresidual_tolerance = 1e-300\ncheckpoint_every = %s\n"
-    "[probes]\npositions = \"0,-1;0,-2;1,-3\"\nevery = 3\nsnapshot_every = 20\n";
+    "[probes]\npositions = \"0,-1;0,-2;1,-3\"\nevery = 3\nsnapshot_every = 20\nwave_every = 4\n";
 
 struct Folders {
   fs::path a, b, scene;
@@ -54,8 +54,9 @@ Folders reference_run(const std::string& name, const std::string& checkpoint_eve
   fs::copy_file(granwave::test::shared_packing(text) / "packing.h5", f.a / "packing.h5");
   const Result r = run_granwave(f.a, "run " + f.scene.string() + " --out " + f.a.string());
   EXPECT_EQ(r.code, 0) << r.err;
-  const auto steps = granwave::h5::File::open((f.a / "run.h5").string()).read_doubles("/events/step");
-  for (double s : steps) f.steps = std::max(f.steps, static_cast<long>(s));
+  const auto a = granwave::h5::File::open((f.a / "run.h5").string());
+  for (double s : a.read_doubles("/events/step")) f.steps = std::max(f.steps, static_cast<long>(s));
+  EXPECT_GT(a.shape("/wavefield/values").at(0), 100u) << "the wave field is among the series resumed";
   return f;
 }
 
