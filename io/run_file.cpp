@@ -445,7 +445,7 @@ void RunWriter::append_series(const std::string& path) {
   for (h5::Table* t : tables()) {
     if (t->rows() != 0) throw std::logic_error("RunWriter::append_series after samples were recorded");
     if (!from.exists(t->name()))
-      throw InputError(from.path() + ": has no " + t->name() + " (recorded with other probes or snapshot settings?)");
+      throw InputError(from.path() + ": has no " + t->name() + " (recorded with other probes, snapshot or wave field settings?)");
     const auto shape = from.shape(t->name());
     std::vector<std::size_t> want{shape.empty() ? 0 : shape[0]};
     want.insert(want.end(), t->row_shape().begin(), t->row_shape().end());

@@ -4,8 +4,11 @@
 // of `granwave modes`.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -23,16 +26,13 @@ namespace {
 const auto* const kScratch = test::remove_scratch_at_exit("wave_stage");
 
 /// 300 grains with walls (a 3.3 mm box, l = 0.5 mm), one probe below the force, 2e-5 s at most.
-std::string scene_text(const std::string& keys) {
-  return "name = \"waves\"\nseed = 3\n[packing]\nn_grains = 300\n[run]\nmax_time = 2e-5\n" + keys +
-         "\n[probes]\npositions = \"0,-2\"\n";
-}
+const char* const kScene =
+    "name = \"waves\"\nseed = 3\n[packing]\nn_grains = 300\n[run]\nmax_time = 2e-5\n[probes]\npositions = \"0,-2\"\n";
 
-/// Prepares (once per folder) and runs the scene of `keys` (the [run] section first, then
-/// [probes]: "run.x = 1" style keys go through --set-like overrides); returns the folder.
+/// Prepares and runs kScene with `overrides` ("key=value", as --set) in a fresh folder; returns it.
 std::string run_scene(const std::string& name, const std::vector<std::string>& overrides) {
   const std::string dir = test::fresh_dir("wave_stage", name).string();
-  const Scene scene = parse_scene(scene_text(""), "test", overrides);
+  const Scene scene = parse_scene(kScene, "test", overrides);
   stage_prepare(scene, dir, true);
   stage_run(scene, dir + "/packing.h5", dir, true);
   return dir;
@@ -113,7 +113,9 @@ TEST(WaveStage, EachSampleIsTheMeanOfTheGrainsOverItsCell) {
     for (int c = 0; c < 4; ++c) {
       double scale = 0.0;
       for (std::size_t q = 0; q < cells; ++q) scale = std::max(scale, std::abs(mean[4 * q + c]));
-      if (t > 0) ASSERT_GT(scale, 0.0) << "sample " << t << " component " << c << ": the wave has moved the grains";
+      if (t > 0) {
+        ASSERT_GT(scale, 0.0) << "sample " << t << " component " << c << ": the wave has moved the grains";
+      }
       for (std::size_t q = 0; q < cells; ++q)
         ASSERT_NEAR(got[4 * q + c], mean[4 * q + c], 1e-12 * scale) << "sample " << t << " cell " << q << " " << c;
     }
@@ -157,7 +159,7 @@ TEST(WaveStage, EveryTransientMethodAndTheRowSourceRecordItAndNoKeyNone) {
 // numbers to round-off (1e-12); a jammed packing has c_t < c_l, both positive.
 TEST(WaveStage, ModuliAreThoseOfGranwaveModes) {
   const std::string dir = run_scene("moduli", {"probes.wave_every=50"});
-  const Scene scene = parse_scene(scene_text(""), "test", {"probes.wave_every=50"});
+  const Scene scene = parse_scene(kScene, "test", {"probes.wave_every=50"});
   const io::WaveFieldLayout w = io::RunFile(dir + "/run.h5").read_wavefield().layout;
   stage_modes(scene, dir + "/packing.h5", dir, true, ModesFlags{2, 10, 1, 10});
   const StiffnessModuli m = io::read_modes(dir + "/modes.h5").moduli;
@@ -168,6 +170,23 @@ TEST(WaveStage, ModuliAreThoseOfGranwaveModes) {
   }
   EXPECT_LT(w.c_t, w.c_l);
   EXPECT_EQ(w.damping, scene.run.damping);
+}
+
+// xarray (engine h5netcdf) opens /wavefield with every axis named and labelled by its scale:
+// time [s], y, x [l], component.
+TEST(WaveStage, XarrayLabelsTheAxesOfTheWaveField) {
+  const std::string dir = run_scene("xarray", {"probes.wave_every=20"});
+  const std::string cmd = "/usr/bin/python3 " + std::string(GRANWAVE_SOURCE_DIR) + "/tests/io/check_xarray.py " + dir +
+                          "/run.h5 wavefield:time:y:x:component 2>&1";
+  std::string out;
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  const int status = pclose(p);
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (code == 77) GTEST_SKIP() << "/usr/bin/python3 lacks xarray or h5netcdf (python3-xarray, python3-h5netcdf): " << out;
+  EXPECT_EQ(code, 0) << out;
 }
 
 }  // namespace
