@@ -145,6 +145,22 @@ RunData read_run(const std::string& path) {
   }
 
   if (file.has_events()) run.events = file.events();
+
+  // The wave field: band centres in metres from the source, the bins in their stored order (bin i
+  // centred at x − x_source = i·w modulo L_x, the analysis's).
+  if (file.has_wavefield()) {
+    io::WaveFieldSeries ws = file.read_wavefield();
+    const io::WaveFieldLayout& lay = ws.layout;
+    WaveField& w = run.wavefield.emplace();
+    w.time = std::move(ws.time);
+    for (double yl : lay.y) w.y.push_back(yl * lay.band);
+    w.lx = lay.lx;
+    w.nx = lay.nx;
+    w.values = std::move(ws.values);
+    w.count = lay.count;
+    w.damping = lay.damping;
+    run.moduli = {lay.bulk, lay.shear, lay.density, lay.c_l, lay.c_t};
+  }
   return run;
 }
 
