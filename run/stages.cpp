@@ -317,7 +317,7 @@ RecorderSetup recorder_setup(const Scene& scene, const RunPacking& rp, int grain
 /// probes.wave_every > 0: the wave field's bins (probes.wave_bins, else default_wave_bins), the
 /// rattlers it leaves out, and the damping and moduli it is stored with (the packing's stiffness,
 /// as `granwave modes` computes it). InputError naming probes.wave_bins past L_x / the smallest
-/// radius: bins narrower than half a grain hold no grain of most rows.
+/// radius: bins narrower than that leave most cells of a row without a grain.
 void wave_setup(const Scene& scene, RunPacking& rp, RecorderSetup& setup) {
   if (scene.probes.wave_every <= 0) return;
   Packing& pk = rp.pk;
