@@ -28,6 +28,8 @@ foreach(module sim probes io analysis render run studies cli)
                  ENVIRONMENT OMP_NUM_THREADS=1)
   endif()
 endforeach()
+# The closed form test_crystal_dispersion measures the crystal against.
+target_sources(test_sim PRIVATE sim/crystal_dispersion.cpp)
 
 # The same pictures through both GL backends (render/gl), where both are available: test_render
 # compares them (RenderBackends.*). One program per backend: both define the gl* symbols.
