@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <complex>
 #include <cstdio>
 #include <vector>
 
@@ -99,7 +98,8 @@ namespace {
 /// A triangular crystal periodic in x and y, no walls: `lines` lines of `per_line` grains, the
 /// lines along the bonds (along x for bond angle 0, along y for π/2), alternate lines shifted by
 /// a/2; an even number of lines, so both periods fit the lattice. Exactly in equilibrium (every
-/// grain has its six neighbours at a). The wave-field bins are one lattice line wide across x.
+/// grain has its six neighbours at a). The wave-field bins along x: one per grain spacing a along
+/// the lines (bonds along x), one per line (bonds along y).
 struct PeriodicCrystal {
   Grains g;
   Box box;
@@ -173,56 +173,13 @@ CrystalRecord run_crystal(const PeriodicCrystal& c, int modes, double v, int eve
   return rec;
 }
 
-// ---- A stand-in for analysis/dispersion's peak until it lands: the Hann-windowed transform of
-// the mode's projection, its power maximised over ω by a golden section (no FFT bins). ----
-std::vector<std::complex<double>> windowed_projection(const analysis::WaveField& f, int m, int component) {
-  const std::size_t n = f.time.size();
-  std::vector<std::complex<double>> z(n);
-  for (std::size_t t = 0; t < n; ++t) {
-    for (int i = 0; i < f.nx; ++i)
-      z[t] += f.values[(t * f.nx + i) * 4 + component] * std::polar(1.0, -2 * M_PI * m * i / f.nx);
-    z[t] *= std::pow(std::sin(M_PI * t / (n - 1.0)), 2);
-  }
-  return z;
-}
-
-double spectral_power(const std::vector<std::complex<double>>& z, double dt, double omega) {
-  std::complex<double> sum = 0.0, phasor = 1.0;
-  const std::complex<double> turn = std::polar(1.0, omega * dt);
-  for (const auto& v : z) {
-    sum += v * phasor;
-    phasor *= turn;
-  }
-  return std::norm(sum);
-}
-
-double peak_frequency(const analysis::WaveField& f, int m, int component) {
-  const std::vector<std::complex<double>> z = windowed_projection(f, m, component);
-  const double dt = f.dt(), bin = 2 * M_PI / (f.time.back() - f.time.front());  // [s], [rad/s]
-  double best = 0.0, best_p = -1.0;
-  for (double w = 0.5 * bin; w < M_PI / dt; w += 0.5 * bin) {
-    const double p = spectral_power(z, dt, w);
-    if (p > best_p) best_p = p, best = w;
-  }
-  double lo = best - 0.5 * bin, hi = best + 0.5 * bin;
-  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
-  for (int it = 0; it < 50; ++it) {
-    const double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
-    if (spectral_power(z, dt, x1) > spectral_power(z, dt, x2))
-      hi = x2;
-    else
-      lo = x1;
-  }
-  return 0.5 * (lo + hi);
-}
-
-
 /// ω(k) of one orientation: the crystal's record and the peaks of its modes m = 1 … modes.
 struct MeasuredBranches {
   CrystalRecord rec;
   std::vector<double> k, longitudinal, transverse;  ///< [rad/m], [rad/s]
   double resolution = 0.0;  ///< 2π / T [rad/s]
   double bias = 0.0;        ///< the peak fit's largest relative error on exact sinusoids [1]
+  bool resolved = true;     ///< every mode's peak of both branches found
 };
 
 /// The worst relative distance of a measured branch from the closed form `lat`, Verlet-shifted to
@@ -241,7 +198,8 @@ double worst_error(const MeasuredBranches& b, const test::TriangularLattice& lat
 
 /// Runs the crystal (bonds along x or along y), excited at 1e-5 ω₀ w in velocity per mode (ω₀ =
 /// √(k_n/m), w the half overlap: displacements below 1e-4 w, nonlinear shifts ~ (u/w)² ≪ 1e-3),
-/// for a record of `periods` periods of its slowest mode, and measures its branches. The fit's
+/// for a record of `periods` periods of its slowest mode, and measures its branches with
+/// analysis::measure_dispersion (Hann window, zero padding 4, log-parabola refinement). The fit's
 /// bias is measured on exact standing waves cos(k_m x + φ) cos(ω_m t) sampled the same way.
 MeasuredBranches measure_crystal(bool along_x, int modes, double periods) {
   const int lines = 4, per_line = 32, every = 4;
@@ -255,15 +213,11 @@ MeasuredBranches measure_crystal(bool along_x, int modes, double periods) {
   MeasuredBranches b;
   b.rec = run_crystal(c, modes, v, every, samples);
   const analysis::WaveField& f = b.rec.field;
-  b.resolution = 2 * M_PI / (f.time.back() - f.time.front());
   analysis::WaveField exact = f;
   exact.values.assign(f.values.size(), 0.0);
   for (int m = 1; m <= modes; ++m) {
-    const double k = 2 * M_PI * m / c.box.lx;  // [rad/m]
-    b.k.push_back(k);
-    b.longitudinal.push_back(peak_frequency(f, m, probes::wave_vx));
-    b.transverse.push_back(peak_frequency(f, m, probes::wave_vy));
-    const test::CrystalBranches w = test::crystal_branches(lat, k, 0.0);
+    b.k.push_back(2 * M_PI * m / c.box.lx);  // [rad/m]
+    const test::CrystalBranches w = test::crystal_branches(lat, b.k.back(), 0.0);
     for (std::size_t t = 0; t < f.time.size(); ++t)
       for (int i = 0; i < f.nx; ++i) {
         const double x = 2 * M_PI * m * i / f.nx;
@@ -271,10 +225,17 @@ MeasuredBranches measure_crystal(bool along_x, int modes, double periods) {
         exact.values[(t * f.nx + i) * 4 + probes::wave_vy] += std::cos(x + 1.9 * m) * std::cos(w.transverse * f.time[t]);
       }
   }
+  analysis::DispersionOptions options;
+  options.max_mode = modes;
+  const analysis::Dispersion d = analysis::measure_dispersion(f, options), e = analysis::measure_dispersion(exact, options);
+  b.resolution = d.resolution;
   for (int m = 1; m <= modes; ++m) {
+    b.resolved = b.resolved && d.longitudinal.points[m - 1].resolved && d.transverse.points[m - 1].resolved;
+    b.longitudinal.push_back(d.longitudinal.points[m - 1].omega);
+    b.transverse.push_back(d.transverse.points[m - 1].omega);
     const test::CrystalBranches w = test::crystal_branches(lat, b.k[m - 1], 0.0);
-    b.bias = std::max({b.bias, std::abs(peak_frequency(exact, m, probes::wave_vx) / w.longitudinal - 1),
-                       std::abs(peak_frequency(exact, m, probes::wave_vy) / w.transverse - 1)});
+    b.bias = std::max({b.bias, std::abs(e.longitudinal.points[m - 1].omega / w.longitudinal - 1),
+                       std::abs(e.transverse.points[m - 1].omega / w.transverse - 1)});
   }
   return b;
 }
@@ -283,14 +244,15 @@ MeasuredBranches measure_crystal(bool along_x, int modes, double periods) {
 
 // Reference: the closed form at the engine's timestep, ω' = (2/dt) asin(ω dt/2) (velocity
 // Verlet's map of a harmonic mode; the shift (ω dt)²/24 is 3e-3 at the highest mode here, above
-// the tolerance), along a bond (bonds along x) and across one (bonds along y), for the
-// modes m = 1 … 12 of a 32-line period: k up to 3/4 of π over the line spacing (along a bond 56 %
-// of the way to the zone corner K, across one 75 % of the way to the edge M). The record is 40
-// periods of the slowest mode, so the resolution 2π/T is 1/40 of its frequency; the peak is
-// refined below it, with a bias measured on exact sinusoids of the same record (printed, below
-// 1e-5). The measurement agrees to ~1e-7; the tolerance 1e-3 is the item's. The closed form
-// without the prestress term −f/a is off by 5e-3 in the transverse branch, without the rotations'
-// coupling by 0.3, without the Verlet shift by 1.5e-3 to 3e-3 (printed): the test sees each.
+// the tolerance), along a bond (bonds along x) and across one (bonds along y), for the modes
+// m = 1 … 12 of 32 bins: k up to 3π/(4w), w the bin width (a along a bond: 56 % of the way to the
+// zone corner K; √3 a/2 across one: 75 % of the way to the edge M). The record is 40 periods of
+// the slowest mode, so the resolution 2π/T is 1/40 of its frequency; measure_dispersion refines
+// the peak below it with a bias ≤ 1.9e-4 × 2π/T (its bound: ≤ 5e-6 of the slowest mode), which
+// exact sinusoids of the same record show (printed: 2.5e-6). The measurement agrees to 3e-6, that
+// bias; the tolerance 1e-3 is the item's. The closed form without the prestress term −f/a is off by
+// 5e-3 in the transverse branch, without the rotations' coupling by 0.3, without the Verlet shift
+// by 1.5e-3 to 3e-3 (printed): the test sees each.
 TEST(CrystalDispersion, MeasuredBranchesAgreeWithTheClosedForm) {
   test::SingleThread one;
   for (bool along_x : {true, false}) {
@@ -300,9 +262,9 @@ TEST(CrystalDispersion, MeasuredBranchesAgreeWithTheClosedForm) {
     no_prestress.prestress = false;
     no_rotation.rotation = false;
     const char* name = along_x ? "bonds along x (k along a bond)" : "bonds along y (k across a bond)";
-    std::printf("%s: %zu samples every 4 steps of dt %.4g s, resolution 2pi/T %.4g rad/s = %.3g of the slowest mode, "
-                "peak-fit bias %.2e, run %.2f s\n",
-                name, b.rec.field.time.size(), b.rec.dt, b.resolution, b.resolution / b.transverse[0], b.bias,
+    std::printf("%s: %zu samples every %ld steps of dt %.4g s, resolution 2pi/T %.4g rad/s = %.3g of the slowest "
+                "mode, peak-fit bias %.2e, run %.2f s\n",
+                name, b.rec.field.time.size(), std::lround(b.rec.field.dt() / b.rec.dt), b.rec.dt, b.resolution, b.resolution / b.transverse[0], b.bias,
                 b.rec.seconds);
     for (std::size_t i = 0; i < b.k.size(); ++i) {
       const test::CrystalBranches exact = test::crystal_branches(lat, b.k[i], 0.0);
@@ -317,6 +279,7 @@ TEST(CrystalDispersion, MeasuredBranchesAgreeWithTheClosedForm) {
                 l, t, worst_error(b, no_prestress, true), worst_error(b, no_prestress, false),
                 worst_error(b, no_rotation, true), worst_error(b, no_rotation, false), worst_error(b, lat, true, true),
                 worst_error(b, lat, false, true));
+    EXPECT_TRUE(b.resolved) << name;
     EXPECT_LT(b.bias, 1e-5) << name;
     EXPECT_LT(l, 1e-3) << name;
     EXPECT_LT(t, 1e-3) << name;
