@@ -26,14 +26,14 @@ struct TriangularLattice {
   double inertia = 0.0;     ///< [kg·m²]
   double bond_angle = 0.0;  ///< direction of one bond [rad]: 0 bonds along x, π/2 along y
   bool prestress = true;    ///< the −f/a term (off: to show that a test notices it)
-  bool rotation = true;     ///< the rotations and their coupling D_UΘ (off: likewise)
+  bool rotation = true;     ///< the rotations and their coupling D_UΘ (off: likewise; no rotational branch)
 };
 
 /// D(k) [N/m; N; N·m] for the wavevector (kx, ky) [rad/m], unknowns (U_x, U_y, Θ).
 Eigen::Matrix3cd dynamical_matrix(const TriangularLattice& lattice, double kx, double ky);
 
 /// The three branches at (kx, ky) [rad/s]: the longitudinal (the eigenvector most along k), the
-/// transverse acoustic and the rotational (the larger Θ weight of the other two).
+/// transverse acoustic and the rotational (the larger Θ weight of the other two; 0 without rotations).
 struct CrystalBranches {
   double longitudinal = 0.0, transverse = 0.0, rotational = 0.0;  ///< ω [rad/s]
 };
