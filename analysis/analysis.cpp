@@ -33,8 +33,13 @@ DispersionAnalysis analyze_dispersion(const std::vector<WaveField>& fields, cons
   d.bin = first.lx / first.nx;
   d.damping = first.damping;
   d.dispersion = fields.size() == 1 ? measure_dispersion(first) : measure_dispersion(fields);
-  d.coherence = coherent_fraction(fields);
-  d.decay = depth_decay(fields, source == "point");
+  // The coherent field is a mean cell by cell: on the bands and bins all realisations share.
+  const CommonFields common = common_bands(fields);
+  d.coherence = coherent_fraction(common.fields);
+  d.decay = depth_decay(common.fields, source == "point");
+  if (common.left_out > 0)
+    d.notes.push_back(std::to_string(common.left_out) + " realisation(s) with another number of bins along x left out "
+                      "of the coherent fraction and the depth decay (set probes.wave_bins to give them one grid)");
   d.pull_l = pull(d.dispersion.longitudinal.long_wavelength, d.moduli.c_l);
   d.pull_t = pull(d.dispersion.transverse.long_wavelength, d.moduli.c_t);
   return d;

@@ -43,6 +43,7 @@ struct DispersionAnalysis {
   double bin = 0.0;      ///< [m] bin width along x
   double lx = 0.0;       ///< [m]
   double damping = 0.0;  ///< [1/s] the run's global damping γ: the line width it alone gives
+  std::vector<std::string> notes;  ///< what the ensemble's coherence left out
   /// (measured long-wavelength speed − the moduli's) / its error, per branch [1]; NaN without
   /// a fit or moduli.
   double pull_l = 0.0, pull_t = 0.0;

@@ -630,6 +630,52 @@ Coherence coherent_fraction(const std::vector<WaveField>& runs) {
   return out;
 }
 
+CommonFields common_bands(const std::vector<WaveField>& runs) {
+  require(!runs.empty(), "wave fields: no realisation");
+  CommonFields out;
+  for (const WaveField& f : runs) {
+    if (f.nx == runs[0].nx)
+      out.fields.push_back(f);
+    else
+      ++out.left_out;
+  }
+  // The bands of the first whose centre every other has (to a tenth of a band).
+  const WaveField& first = out.fields[0];
+  const double band = first.ny() > 1 ? std::abs(first.y[1] - first.y[0]) : 1.0;
+  std::vector<double> keep;
+  for (double y : first.y) {
+    bool all = true;
+    for (const WaveField& f : out.fields)
+      all = all && std::any_of(f.y.begin(), f.y.end(), [&](double v) { return std::abs(v - y) < 0.1 * band; });
+    if (all) keep.push_back(y);
+  }
+  require(!keep.empty(), "wave fields: the realisations have no depth band in common");
+  const std::size_t nx = static_cast<std::size_t>(first.nx);
+  for (WaveField& f : out.fields) {
+    std::vector<std::size_t> rows;  // f's band of each kept one
+    for (double y : keep)
+      for (std::size_t j = 0; j < f.ny(); ++j)
+        if (std::abs(f.y[j] - y) < 0.1 * band) rows.push_back(j);
+    if (rows.size() == f.ny()) continue;
+    WaveField cut = f;
+    cut.y.clear();
+    cut.count.clear();
+    cut.values.clear();
+    for (std::size_t j : rows) {
+      cut.y.push_back(f.y[j]);
+      cut.count.insert(cut.count.end(), f.count.begin() + long(j * nx), f.count.begin() + long((j + 1) * nx));
+    }
+    const std::size_t per_band = nx * probes::wave_components, per_sample = f.ny() * per_band;
+    for (std::size_t t = 0; t < f.time.size(); ++t)
+      for (std::size_t j : rows) {
+        const auto from = f.values.begin() + long(t * per_sample + j * per_band);
+        cut.values.insert(cut.values.end(), from, from + long(per_band));
+      }
+    f = std::move(cut);
+  }
+  return out;
+}
+
 DepthDecay depth_decay(const std::vector<WaveField>& runs, bool point_source) {
   const Common c = common_grid(runs, "depth decay");
   const std::size_t R = runs.size(), nx = static_cast<std::size_t>(runs[0].nx);

@@ -155,6 +155,16 @@ struct Coherence {
 };
 Coherence coherent_fraction(const std::vector<WaveField>& runs);
 
+/// The realisations of an ensemble on one grid, for coherent_fraction and depth_decay: those with
+/// the first one's number of bins (the others are counted in `left_out`), each cut to the bands
+/// every one of them has (their band centres lie on one grid of l from the source; a taller or
+/// shorter box has more or fewer of them). InputError if no band is common.
+struct CommonFields {
+  std::vector<WaveField> fields;
+  int left_out = 0;
+};
+CommonFields common_bands(const std::vector<WaveField>& runs);
+
 /// The decay of the coherent amplitude with depth: the peak over time of |⟨v_y⟩| of each band
 /// below the source (y < 0), ⟨·⟩ the mean over the realisations on common times (the run itself
 /// for one), averaged over the band's cells with grains for a row source, fitted by

@@ -73,6 +73,7 @@ void dispersion_section(std::ostringstream& md, const DispersionAnalysis& a) {
         "wavelength's scale); n/a means Q stays above π over the resolved modes. The run's global damping alone "
         "gives Γ = γ = "
      << num(a.damping) << " 1/s (run.damping), so Q ≤ ω/γ at any k.\n";
+  for (const std::string& n : a.notes) md << "\n- note: " << n << "\n";
   const Coherence& c = a.coherence;
   md << "\n**Coherent fraction** (" << c.kind << ", " << c.realizations << " realisation" << (c.realizations == 1 ? "" : "s")
      << "): Σ|⟨v⟩|² / Σ⟨|v|²⟩ over each band's cells"

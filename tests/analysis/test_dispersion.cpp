@@ -395,6 +395,32 @@ TEST(CoherentFraction, OneRealisationPlaneWaveIsCoherentAlongX) {
 // ---- Depth decay
 // -----------------------------------------------------------------------------------
 
+// Realisations of boxes of other heights have other bands: the ensemble is cut to the bands all of
+// them have, each band's values kept whole, and a realisation with other bins is left out.
+TEST(CoherentFraction, EnsembleIsCutToTheCommonBands) {
+  Layout a, b, c;
+  a.nt = b.nt = c.nt = 64;
+  b.y = {-0.004, -0.002, 0.002, 0.004, 0.006};  // one band lower missing, one higher added
+  c.nx = 16;
+  const WaveField fa = make_field(a, {}, 1.0, 1), fb = make_field(b, {}, 1.0, 2), fc = make_field(c, {}, 1.0, 3);
+  const CommonFields common = common_bands({fa, fb, fc});
+  EXPECT_EQ(common.left_out, 1);
+  ASSERT_EQ(common.fields.size(), 2u);
+  const std::vector<double> shared = {-0.004, -0.002, 0.002, 0.004};
+  for (const WaveField& f : common.fields) {
+    EXPECT_EQ(f.y, shared);
+    ASSERT_EQ(f.values.size(), f.time.size() * shared.size() * 32 * 4);
+    ASSERT_EQ(f.count.size(), shared.size() * 32);
+  }
+  // Band −0.004 m is fa's second band and fb's first: its values move with it.
+  const std::size_t per_band = 32 * 4, t = 10;
+  for (std::size_t v = 0; v < per_band; ++v) {
+    EXPECT_EQ(common.fields[0].values[(t * 4 + 0) * per_band + v], fa.values[(t * 5 + 1) * per_band + v]);
+    EXPECT_EQ(common.fields[1].values[(t * 4 + 0) * per_band + v], fb.values[(t * 5 + 0) * per_band + v]);
+  }
+  EXPECT_NO_THROW(coherent_fraction(common.fields));
+}
+
 TEST(DepthDecay, PlaneAndCylindricalLengths) {
   // A Gaussian pulse travelling down at c, its amplitude e^{−d/ℓ} (a row source) or e^{−r/ℓ}/√r
   // (a point source, r the distance from it: below the source r = d). Bands 2 mm apart at
