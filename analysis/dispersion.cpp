@@ -261,7 +261,7 @@ LongWavelength fit_long_wavelength(const std::vector<BranchPoint>& points, int l
   double sw = 0.0, swx = 0.0, swy = 0.0, swxx = 0.0, swxy = 0.0;
   std::vector<const BranchPoint*> used;
   for (const BranchPoint& p : points) {
-    if (p.mode > last || p.k > k_max) continue;
+    if (p.mode > last || (p.k > k_max && p.mode > 3)) continue;
     used.push_back(&p);
     const double sigma = std::max(2.0 * p.omega * p.omega_error, 1e-12 * p.omega * p.omega);
     const double w = 1.0 / (sigma * sigma), x = p.k * p.k, y = p.omega * p.omega;
@@ -330,7 +330,7 @@ void finish_branch(Branch& b, double k_max) {
 }
 
 double default_k_max(const WaveField& f, const DispersionOptions& o) {
-  return o.fit_k_max > 0.0 ? o.fit_k_max : 0.25 * kPi * f.nx / f.lx;
+  return o.fit_k_max > 0.0 ? o.fit_k_max : 0.125 * kPi * f.nx / f.lx;
 }
 
 /// One branch of one field: the peaks of the band-averaged spectra, then each band's own peak
@@ -348,9 +348,22 @@ Branch measure_branch(const WaveField& f, const std::vector<std::size_t>& bands,
     return std::vector<double>(v.begin() + static_cast<long>(m * g.bins),
                                v.begin() + static_cast<long>((m + 1) * g.bins));
   };
+  // The branch is followed from m = 1: with mode m − 1 resolved, mode m's peak is sought between
+  // 0.8 ω_{m−1} and 1.25 ω_{m−1} m/(m − 1) (an acoustic branch bends down, its phase velocity does
+  // not grow, and a slab's cut-off only lowers the ratio), so that a flat band above it (the
+  // rotations' optical branch of frictional grains, ≈ √(3 k_t a²/I) in a crystal) or the other
+  // branch's stronger peak is not taken for it; without a resolved mode before, the whole range.
   std::vector<Peak> peaks(modes);
-  for (std::size_t m = 1; m < modes; ++m)
-    peaks[m] = find_peak(mode_of(hann, m), mode_of(rect, m), g, g.lowest, g.bins - 2);
+  for (std::size_t m = 1; m < modes; ++m) {
+    std::size_t lo = g.lowest, hi = g.bins - 2;
+    const Peak& before = peaks[m - 1];
+    if (m > 1 && before.found && before.prominence > o.min_prominence) {
+      const double bin = before.omega / g.d_omega;
+      lo = std::max(lo, static_cast<std::size_t>(std::floor(0.8 * bin)));
+      hi = std::min(hi, static_cast<std::size_t>(std::ceil(1.25 * bin * m / (m - 1.0))));
+    }
+    peaks[m] = find_peak(mode_of(hann, m), mode_of(rect, m), g, lo, hi);
+  }
   // Each band's peak within a half width (at least the resolution) of the averaged one.
   std::vector<Moments> omega(modes), width(modes);
   for (std::size_t j : bands) {

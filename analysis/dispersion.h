@@ -52,7 +52,7 @@ struct BranchPoint {
 };
 
 /// A branch's long-wavelength fit ω² = c² k² + ω₀² over its unbroken run of resolved modes from
-/// m = 1 with k ≤ DispersionOptions::fit_k_max: c is the speed, ω₀ the cut-off a slab between
+/// m = 1 with k ≤ DispersionOptions::fit_k_max (and m ≤ 3 whatever their k): c is the speed, ω₀ the cut-off a slab between
 /// walls adds (≈ c π / H for clamped walls; 0 in a box periodic in y). Linear least squares in
 /// (k², ω²) weighted by 1 / (2ω σ_ω)², the errors from the covariance scaled by the reduced χ² when
 /// it exceeds 1. NaN (all four) with fewer than two modes; speed NaN if the slope is not > 0.
@@ -80,7 +80,9 @@ struct DispersionOptions {
   int max_mode = 0;              ///< highest m analysed; 0 = nx / 2
   int zero_pad = 4;              ///< time transform length = zero_pad × samples (rounded up to 2ⁿ)
   double min_prominence = 10.0;  ///< [1] a peak counts when its power exceeds this × the median
-  double fit_k_max = 0.0;        ///< [rad/m] long-wavelength fit up to this k; 0 = a quarter of π / bin
+  /// [rad/m] long-wavelength fit up to this k (and at least the first 3 resolved modes); 0 = an
+  /// eighth of π / bin, where a lattice's sine law bends ω below c k by < 0.7 %
+  double fit_k_max = 0.0;
   /// Bands used: those with |y| ≥ this below or above the source (the source band's near field
   /// is left out) [m]; every band with grains when 0.
   double min_distance = 0.0;

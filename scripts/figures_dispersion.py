@@ -5,6 +5,7 @@ depths, with the decay of the coherent amplitude with depth."""
 import numpy as np
 import matplotlib.pyplot as plt
 from matplotlib.colors import LogNorm
+from matplotlib.ticker import FuncFormatter, MaxNLocator
 
 from figures_common import ONE_COLUMN, TWO_COLUMN, attr, column, figure
 
@@ -129,7 +130,10 @@ def fig_dispersion(inp):
                     capsize=1.5, zorder=4, label="measured" if len(p["k"]) else "measured: none resolved")
         ax.set_xlim(0.0, k_max)
         ax.set_ylim(0.0, top / KHZ)
-        ax.set_xlabel("wavenumber k [rad/m]")
+        # Ticks in rad/mm (the data stay in rad/m): five-digit rad/m labels run into each other.
+        ax.xaxis.set_major_locator(MaxNLocator(5))
+        ax.xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x / 1e3:g}"))
+        ax.set_xlabel("wavenumber k [rad/mm]")
         ax.set_title(name)
         # Under the panel, below its axis label: inside, the legend would hide points or the map.
         ax.legend(loc="upper center", bbox_to_anchor=(0.5, LEGEND_DROP), ncol=2, columnspacing=1.0)

@@ -177,8 +177,8 @@ TEST(Dispersion, LineWidthOfDampedModes) {
 }
 
 TEST(Dispersion, LongWavelengthSpeedAndCutoff) {
-  // ω² = c² k² + ω₀² in vx, c = 100 m/s, ω₀ = 3·10⁴ rad/s; the fit takes m ≤ nx/8 = 4
-  // (k ≤ π / (4 w)). The points are good to 2.5e-4 × 2π/T, so c and ω₀ come out to ~1e-5
+  // ω² = c² k² + ω₀² in vx, c = 100 m/s, ω₀ = 3·10⁴ rad/s; the fit takes m ≤ nx/16 = 2
+  // (k ≤ π / (8 w)) and at least the first three modes: m ≤ 3. The points are good to 2.5e-4 × 2π/T, so c and ω₀ come out to ~1e-5
   // (measured 6e-6 ± 4.5e-6 and −5e-6 ± 3.8e-6): tolerance 3 errors and 1e-4 relative.
   const Layout g;
   const double c = 100.0, cut = 3e4;
@@ -188,7 +188,7 @@ TEST(Dispersion, LongWavelengthSpeedAndCutoff) {
     w.push_back({k, std::sqrt(c * c * k * k + cut * cut), 0.0, 1.0, 2});
   }
   const LongWavelength lw = measure_dispersion(make_field(g, w)).longitudinal.long_wavelength;
-  EXPECT_EQ(lw.points, 4);
+  EXPECT_EQ(lw.points, 3);
   EXPECT_NEAR(lw.speed, c, std::max(3.0 * lw.speed_error, 1e-4 * c));
   EXPECT_NEAR(lw.cutoff, cut, std::max(3.0 * lw.cutoff_error, 1e-4 * cut));
   EXPECT_LT(lw.speed_error, 1e-3 * c);

@@ -98,6 +98,35 @@ TEST(DispersionCli, LinearAndFullDynamicsGiveTheSameDispersion) {
   }
 }
 
+// Reference: the effective moduli of the same packing from its stiffness matrix (sim/modes.h).
+// On a paper cell (N = 10⁴, 2·10³ N/m, L_x ≈ 19 mm ≈ 96 grains) the long-wavelength fit of a
+// point-force run's ω(k) (k w/π ≤ 1/8, the slab's cut-off fitted out) gives c_L = √((B+G)/ρ) and
+// c_T = √(G/ρ) within 3 combined errors: the fit's and 1 % for what the moduli leave out (their
+// O(d/H) bias between walls, sim/modes.h, ~0.2 % here; the prestress term −p/2 of the transverse
+// speed, docs/validation.md, 0.25 %). Measured: c_L 1330 ± 25 against 1298 m/s, c_T 854.9 ± 3.1
+// against 855.2 m/s. (In the default scene's box, half as wide, c_T comes out 3 % low: the
+// lowest mode there is at k w/π = 0.04 and the slab's cut-off is twice as large.)
+TEST(DispersionCli, LongWavelengthSpeedsOfAPaperCellAreThoseOfItsModuli) {
+  static const fs::path paper = test::shared_packing(
+      "name = \"paper_waves\"\nseed = 1\n[packing]\nn_grains = 10000\n[run]\nfriction = 0.3\n");
+  const fs::path d = test::fresh_dir("dispersion_cli", "paper");
+  fs::copy_file(paper / "packing.h5", d / "packing.h5");
+  auto r = test::run_granwave(d, "run " + (paper / "scene.toml").string() + " --out " + d.string() + " --quiet " +
+                                     "--set probes.wave_every=4 --set 'run.method=\"linear\"' --set run.record_time=5e-5");
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = test::run_granwave(d, "analyze " + (d / "run.h5").string() + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = summary(d)["dispersion"];
+  for (const auto& [branch, key] : {std::pair{"longitudinal", "c_l_m_per_s"}, {"transverse", "c_t_m_per_s"}}) {
+    const double c = j[branch]["long_wavelength_speed_m_per_s"].get<double>();
+    const double e = j[branch]["long_wavelength_speed_error_m_per_s"].get<double>();
+    const double moduli = j["moduli"][key].get<double>();
+    EXPECT_GE(j[branch]["fit_points"].get<int>(), 4) << branch;
+    EXPECT_LT(e, 0.05 * c) << branch;
+    EXPECT_NEAR(c, moduli, 3.0 * std::hypot(e, 0.01 * moduli)) << branch << ": fit " << c << " +- " << e;
+  }
+}
+
 // A row source (here uniform, a step) has no Green function: analyze analyses its wave field
 // alone (no /statics, no analysis.xdmf) and says so; without a wave field it is refused (exit 2,
 // naming the key to set) and writes nothing.
