@@ -8,6 +8,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <sstream>
 #include <stdexcept>
 #include <omp.h>
 
@@ -197,6 +199,78 @@ bool RunRecorder::reflections_in() const {
   for (const auto& ev : events_)
     if (ev.kind == "B'" && ev.probe >= 0 && static_cast<std::size_t>(ev.probe) < np) seen[ev.probe] = true;
   return np > 0 && std::all_of(seen.begin(), seen.end(), [](bool b) { return b; });
+}
+
+namespace {
+
+/// Per probe: the first A time, whether A′ and B′ were seen.
+struct ProbeEvents {
+  double t_a = std::numeric_limits<double>::quiet_NaN();  // [s]
+  bool a_prime = false, b_prime = false;
+};
+
+std::vector<ProbeEvents> probe_events(const std::vector<RunEvent>& events, std::size_t np) {
+  std::vector<ProbeEvents> p(np);
+  for (const auto& ev : events) {
+    if (ev.probe < 0 || static_cast<std::size_t>(ev.probe) >= np) continue;
+    ProbeEvents& q = p[static_cast<std::size_t>(ev.probe)];
+    if (ev.kind == "A" && !std::isfinite(q.t_a)) q.t_a = ev.time;
+    if (ev.kind == "A'") q.a_prime = true;
+    if (ev.kind == "B'") q.b_prime = true;
+  }
+  return p;
+}
+
+/// The front speed [m/s] from the A times: 1 / the least-squares slope of t_A against distance
+/// with two distances or more, else distance / t_A (slower: it counts the rise to the peak as
+/// travel, so the deadline it gives is later); NaN without an A.
+double front_speed(const std::vector<ProbeEvents>& p, const std::vector<probes::ResponseContext>& ctx) {
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, slow = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (!std::isfinite(p[k].t_a) || !(p[k].t_a > ctx[k].t0)) continue;
+    const double x = ctx[k].distance, y = p[k].t_a - ctx[k].t0;
+    n += 1, sx += x, sy += y, sxx += x * x, sxy += x * y;
+    const double c = x / y;
+    if (!(c >= slow)) slow = c;  // the smallest (NaN at first)
+  }
+  const double det = n * sxx - sx * sx;
+  if (n >= 2 && det > 1e-12 * sxx * n) {
+    const double slope = (n * sxy - sx * sy) / det;
+    if (slope > 0) return 1.0 / slope;
+  }
+  return slow;
+}
+
+}  // namespace
+
+double RunRecorder::reflection_deadline() const {
+  const std::size_t np = setup_.probe_cells.size();
+  const std::vector<ProbeEvents> p = probe_events(events_, np);
+  const double c = front_speed(p, setup_.contexts);
+  const probes::EventRules& r = setup_.rules;
+  double deadline = -std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < np; ++k) {
+    if (p[k].b_prime) continue;
+    if (p[k].a_prime || !std::isfinite(p[k].t_a) || !(c > 0)) return std::numeric_limits<double>::infinity();
+    deadline = std::max(deadline, p[k].t_a + 4.0 * 2.0 * setup_.contexts[k].wall_distance / c + r.peak_window +
+                                      r.settle_window + r.smooth_window);
+  }
+  return np > 0 ? deadline : std::numeric_limits<double>::infinity();
+}
+
+std::string RunRecorder::reflection_note() const {
+  if (reflections_in()) return "";
+  const std::size_t np = setup_.probe_cells.size();
+  const std::vector<ProbeEvents> p = probe_events(events_, np);
+  std::ostringstream o;
+  o << "no reflected front A' at probe";
+  int missing = 0;
+  for (std::size_t k = 0; k < np; ++k)
+    if (!p[k].b_prime) o << (missing++ ? ", " : " ") << k;
+  o << " by t = " << reflection_deadline() << " s (t_A + 4 x 2w/c + the event windows, w the probe's distance to the "
+    << "wall, c = " << front_speed(p, setup_.contexts) << " m/s from the A events): its reflection is below the "
+    << "detection threshold, so the transient counts as in without it";
+  return o.str();
 }
 
 void RunRecorder::event(RunEvent ev) { events_.push_back(std::move(ev)); }

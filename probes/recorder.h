@@ -103,6 +103,19 @@ class RunRecorder {
   /// Every probe has its B' event (the reflected front and its relaxation are recorded); false
   /// without probes.
   bool reflections_in() const;
+  /// When the reflection at a probe stays below the detection threshold (a large box: its A′
+  /// never comes) the hybrid must not wait for it. The time [s] after which each probe that has
+  /// its A but no A′ counts as done: the latest of t_A + 4·2w/c + peak_window + settle_window +
+  /// smooth_window over them (w the probe's distance to the wall beyond it, 2w/c the extra travel
+  /// of the reflection; c the front speed of the A events, least squares of t_A against
+  /// distance, or distance / t_A with one distance). +inf while a probe lacks its A, or has its A′
+  /// but not yet its B′ (the detector is following that reflection); −inf when every probe has
+  /// its B′. The margin 4 covers small boxes, where the first reflection rides on the direct
+  /// peak and the A′ detected is a later one (600 grains: A′ at 3.8 × the extra travel).
+  double reflection_deadline() const;
+  /// Why the transient counts as in without every B′ ("" when every probe has its B′): the
+  /// probes without A′ and the deadline, for the event log.
+  std::string reflection_note() const;
   /// The whole coarse-grained response field now.
   probes::StressField field(const ResponseEngine& e) const;
   /// The probes' stress now [N/m], in a buffer the next call overwrites.

@@ -110,8 +110,15 @@ Verdict StabilityCheck::operator()(long s) {
   throw NumericalError(why.str() + " (diagnostic file " + path + ")");
 }
 
+std::string SwitchContext::reflection_note() const {
+  if (rs.record_time > 0.0) return "";
+  const std::string n = rec.reflection_note();
+  return n.empty() ? n : "; " + n;
+}
+
 bool SwitchContext::transient_in() const {
-  return rs.record_time > 0.0 ? eng.time() >= rs.record_time : rec.reflections_in();
+  if (rs.record_time > 0.0) return eng.time() >= rs.record_time;
+  return rec.reflections_in() || eng.time() >= rec.reflection_deadline();
 }
 
 Verdict LinearSwitch::operator()(long) {
@@ -123,7 +130,7 @@ Verdict LinearSwitch::operator()(long) {
     return Verdict::go_on;
   const std::string rule = c_.statics.load(
       "linear: transient of the linearised dynamics recorded to t = " + format_g(eng.time()) + " s (step " +
-      std::to_string(eng.steps()) + (transient_in ? ", the transient in" : ", at rest") +
+      std::to_string(eng.steps()) + (transient_in ? ", the transient in" + c_.reflection_note() : ", at rest") +
       "); final state, their t -> infinity limit, by the ");
   c_.rec.event({"equilibrium", eng.steps(), eng.time(), -1, eng.max_residual_force(), rule, "N"});
   c_.end.equilibrium = c_.end.switched = true;
@@ -141,14 +148,14 @@ Verdict HybridSwitch::operator()(long) {
   if (nc.total() == 0) {
     const std::string rule = c_.statics.load(
         "hybrid: transient recorded to t = " + format_g(t_switch) + " s (step " + std::to_string(at) +
-        "), the linear law off by at most " + format_g(nc.max_excess / fmag) + " f at any contact that slid, "
+        c_.reflection_note() + "), the linear law off by at most " + format_g(nc.max_excess / fmag) + " f at any contact that slid, "
         "opened or closed (floor " + format_g(hybrid_floor / fmag) + " f); final state by the ");
     rec.event({"equilibrium", at, t_switch, -1, eng.max_residual_force(), rule, "N"});
     c_.end.equilibrium = c_.end.switched = true;
     return Verdict::stop;
   }
   std::ostringstream why;
-  why << "hybrid: transient recorded to t = " << t_switch << " s, but contacts off by more than "
+  why << "hybrid: transient recorded to t = " << t_switch << " s" << c_.reflection_note() << ", but contacts off by more than "
       << hybrid_floor / fmag << " f opened " << nc.opened << ", slid " << nc.slid << " and closed " << nc.closed
       << " times (contact-evaluations; the linear law off by up to " << nc.max_excess << " N = "
       << nc.max_excess / fmag << " f): the linear solve would miss that; the dynamics go on to equilibrium";

@@ -109,8 +109,11 @@ struct SwitchContext {
   const LoopState& loop;
   const Sample& sample;
   RunEnd& end;
-  /// The transient is in: run.record_time reached, or (0) every probe has its B' event.
+  /// The transient is in: run.record_time reached, or (0) every probe has its B' event or the
+  /// expected reflection time passed without its A' (RunRecorder::reflection_deadline).
   bool transient_in() const;
+  /// "; " + why the transient counted as in without every B′ (RunRecorder::reflection_note), or "".
+  std::string reflection_note() const;
 };
 
 /// Updater, run.method = "linear": once the transient is in or the linearised dynamics are at
