@@ -102,7 +102,8 @@ std::vector<Key> keys_of(Scene& s) {
        "linear) or linear (the linearised dynamics M u'' = f - K u - damping, K fixed, recorded the same way "
        "until run.record_time, the reflected events or rest, then the final state by the solve)"},
       nonneg({"run.record_time", &s.run.record_time, "s",
-              "hybrid, linear: transient recorded up to this time, 0 = until every probe has its B' event"}),
+              "hybrid, linear: transient recorded up to this time, 0 = until every probe has its B' event (or, at a "
+              "probe whose reflected front A' never comes, the expected reflection time t_A + 4 x 2w/c)"}),
       range({"run.friction", &s.run.friction, "1", "friction coefficient mu_f during the run; 1e6 = no sliding"}, 0.0, 1e6),
       nonneg({"run.timestep", &s.run.timestep, "s", "timestep, 0 = derived from run.dt_safety"}),
       range({"run.dt_safety", &s.run.dt_safety, "1", "dt x (network frequency bound) / 2pi; Verlet stable below 1/pi"}, 1e-4, 0.3),
