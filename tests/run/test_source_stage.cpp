@@ -10,7 +10,7 @@
 #include "io/h5.h"
 #include "run/scene.h"
 #include "run/stages.h"
-#include "../scratch_dir.h"
+#include "stage_test_util.h"
 
 namespace granwave {
 namespace {
@@ -25,18 +25,10 @@ std::string scene_text(const std::string& run_keys) {
 
 /// Prepares and runs `run_keys` in a fresh folder; returns it.
 std::string run_scene(const std::string& name, const std::string& run_keys) {
-  const std::string dir = test::fresh_dir("source_stage", name).string();
-  const Scene scene = parse_scene(scene_text(run_keys), "test");
-  stage_prepare(scene, dir, true);
-  stage_run(scene, dir + "/packing.h5", dir, true);
-  return dir;
+  return test::prepare_and_run(parse_scene(scene_text(run_keys), "test"), "source_stage", name);
 }
 
-double max_abs(const std::vector<double>& v) {
-  double m = 0.0;
-  for (double x : v) m = std::max(m, std::abs(x));
-  return m;
-}
+using test::max_abs;
 
 // A Ricker pulse on the point force: the dynamic run reaches rest (its equilibrium event) and the
 // pulse, whose integral over time vanishes, leaves no static response. What remains is the

@@ -18,7 +18,7 @@
 #include "run/modes_stage.h"
 #include "run/scene.h"
 #include "run/stages.h"
-#include "../scratch_dir.h"
+#include "stage_test_util.h"
 
 namespace granwave {
 namespace {
@@ -31,18 +31,10 @@ const char* const kScene =
 
 /// Prepares and runs kScene with `overrides` ("key=value", as --set) in a fresh folder; returns it.
 std::string run_scene(const std::string& name, const std::vector<std::string>& overrides) {
-  const std::string dir = test::fresh_dir("wave_stage", name).string();
-  const Scene scene = parse_scene(kScene, "test", overrides);
-  stage_prepare(scene, dir, true);
-  stage_run(scene, dir + "/packing.h5", dir, true);
-  return dir;
+  return test::prepare_and_run(parse_scene(kScene, "test", overrides), "wave_stage", name);
 }
 
-double max_abs(const std::vector<double>& v) {
-  double m = 0.0;
-  for (double x : v) m = std::max(m, std::abs(x));
-  return m;
-}
+using test::max_abs;
 
 // With snapshot_every = wave_every and a grain snapshot with every field snapshot, each wave
 // sample has its grain snapshot at the same step. The cell means are recomputed here from the
