@@ -334,8 +334,8 @@ std::string figure_caption(const std::string& stem) {
                      "scale, three decades); points: the peaks of the resolved modes (error bars: the standard error over "
                      "the depth bands, or the realisations); lines: c_L k and c_T k of the packing's effective moduli (the "
                      "panel's own branch solid); dashed: the long-wavelength fit √(c²k² + ω₀²); dotted: the Ioffe–Regel "
-                     "frequency (Q = π), where there is one. Top axis: k w/π, w the bin width (1: the shortest wave the "
-                     "bins resolve)."},
+                     "frequency (Q = π), where there is one; grey hollow points: the peaks past it (no longer a "
+                     "propagating wave). Top axis: k w/π, w the bin width (1: the shortest wave the bins resolve)."},
       {"coherence", "Coherence: top, the coherent fraction F = Σ|⟨v⟩|² / Σ⟨|v|²⟩ over the realisations (with one run: "
                     "the part of a band's field that is its mean along x) against time at a few depths below the source "
                     "(bands: jackknife errors); bottom, the peak of the coherent v_y against depth and the fit "

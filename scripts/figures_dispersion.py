@@ -126,8 +126,17 @@ def fig_dispersion(inp):
             ax.axhline(ioffe_regel / KHZ, ls=":", color="tab:purple", lw=1.0, zorder=3,
                        label=f"Ioffe–Regel, {ioffe_regel / KHZ:.3g} kHz")
         p = branch_points(g)
-        ax.errorbar(p["k"], p["omega"] / KHZ, yerr=p["omega_error"] / KHZ, fmt="o", ms=2.5, color="tab:red", lw=0.7,
-                    capsize=1.5, zorder=4, label="measured" if len(p["k"]) else "measured: none resolved")
+        # Past the first mode whose Q falls to π the coherent wave no longer propagates: those
+        # peaks (broad, held by the branch's search window) are drawn hollow.
+        q = column(g, "q")[column(g, "resolved") > 0]
+        past = np.cumsum(np.isfinite(q) & (q <= np.pi)) > 0
+        measured = "measured" if len(p["k"]) else "measured: none resolved"
+        for sel, colour, face, label in ((~past, "tab:red", "tab:red", measured),
+                                         (past, "tab:gray", "none", "past Ioffe–Regel (Q ≤ π)")):
+            if label.startswith("past") and not sel.any():
+                continue
+            ax.errorbar(p["k"][sel], p["omega"][sel] / KHZ, yerr=p["omega_error"][sel] / KHZ, fmt="o", ms=2.5,
+                        color=colour, mfc=face, lw=0.7, capsize=1.5, zorder=4, label=label)
         ax.set_xlim(0.0, k_max)
         ax.set_ylim(0.0, top / KHZ)
         # Ticks in rad/mm (the data stay in rad/m): five-digit rad/m labels run into each other.

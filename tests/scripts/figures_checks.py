@@ -390,8 +390,15 @@ def dispersion_figures_show_the_file():
         g = inp.f[f"dispersion/{name}"]
         resolved = g["resolved"][...] > 0
         points = [ln for ln in ax.lines if ln.get_marker() == "o"]
-        assert len(points) == 1, f"{name}: {len(points)} point series"
-        kx, wy = points[0].get_data()
+        # One series of filled points, and one of hollow ones past the first Q <= pi (if any).
+        q = g["q"][...][resolved]
+        past = np.cumsum(np.isfinite(q) & (q <= np.pi)) > 0
+        assert len(points) == 1 + bool(past.any()), f"{name}: {len(points)} point series"
+        if past.any():
+            assert points[1].get_markerfacecolor() == "none", f"{name}: the points past Ioffe-Regel are not hollow"
+            assert np.allclose(points[1].get_data()[0], g["k"][...][resolved][past]), f"{name}: hollow points"
+        kx = np.concatenate([ln.get_data()[0] for ln in points])
+        wy = np.concatenate([ln.get_data()[1] for ln in points])
         assert np.allclose(kx, g["k"][...][resolved]) and np.allclose(wy, g["omega"][...][resolved] / khz), \
             f"{name}: the points drawn are not the resolved ones ({len(kx)} of {resolved.sum()})"
         for c, letter in ((C_L, "L"), (C_T, "T")):
