@@ -14,6 +14,7 @@
 #      snapshot every 50, the wave field every 10: the same per call of RunRecorder::sample (with
 #      ResponseStress::probes inside), ::snapshot (ResponseStress::field), ::wave_sample
 #      (WaveFieldBinner::bin), of the run's calls of 10 steps and of the kicks inside them.
+#   4. The pair loop's conditional branches and their simulated mispredictions per pair.
 # Instructions and simulated misses do not depend on the machine's load; the wall times are
 # granwave_bench_response's own (run it beside this, and write down `uptime`).
 #
@@ -181,5 +182,25 @@ awk -F'|' -v pairs="$pairs" -v grains="$grains" '
            $3 / per, $4 / per, $5 / per, 64 * $4 / per, 64 * $5 / per, unit }' "$dir/parts.rows"
 awk -F'|' -v grains="$grains" '{ printf "| %s | %d | %.4g | %.4g | %.4g | %.1f, %.2f, %.2f per grain |\n",
   $1, $2, $3, $4, $5, $3 / grains, $4 / grains, $5 / grains }' "$dir/run.rows"
+
+# 4. The pair loop's branches under callgrind's branch simulation (a simple predictor, not the
+# core's): conditional branches and their mispredictions per pair.
+GRANWAVE_BENCH_PACKING="$packing" GRANWAVE_BENCH_THREADS=1 OMP_WAIT_POLICY=PASSIVE \
+  valgrind --tool=callgrind --branch-sim=yes --callgrind-out-file="$dir/branches.cg" \
+  "$bins/bench/granwave_bench_response" --benchmark_filter='Response/.*/PairForces/.*threads:1' \
+  --benchmark_min_time=0.3 >"$dir/branches.txt" 2>"$dir/branches.log"
+echo
+echo "| pair loop | conditional branches a pair | mispredicted a pair (simulated) |"
+echo "|---|---|---|"
+for mu in false true; do
+  # A cost line here is: position, Ir, Bc, Bcm, Bi, Bim (the events of --branch-sim).
+  awk -v pat="$(pf $mu)" -v pairs="$pairs" -v mu="$mu" '
+    /^c?fn=/ { c = substr($0, 1, 1) == "c"; t = $0; sub(/^c?fn=/, "", t)
+      if (match(t, /^\([0-9]+\)/)) { id = substr(t, 2, RLENGTH - 2); r = substr(t, RLENGTH + 2); if (r != "") nm[id] = r; t = nm[id] }
+      if (c) callee = t; next }
+    /^calls=/ { split(substr($0, 7), cs, " "); nc = cs[1]; getline
+      if (index(callee, pat) > 0) { calls += nc; bc += $3; bcm += $4 } }
+    END { printf "| %s | %.2f | %.3f |\n", mu == "true" ? "mu 0.3" : "mu 0", bc / calls / pairs, bcm / calls / pairs }' "$dir/branches.cg"
+done
 echo
 echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
