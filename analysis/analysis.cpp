@@ -33,10 +33,12 @@ DispersionAnalysis analyze_dispersion(const std::vector<WaveField>& fields, cons
   d.bin = first.lx / first.nx;
   d.damping = first.damping;
   d.dispersion = fields.size() == 1 ? measure_dispersion(first) : measure_dispersion(fields);
-  // The coherent field is a mean cell by cell: on the bands and bins all realisations share.
-  const CommonFields common = common_bands(fields);
-  d.coherence = coherent_fraction(common.fields);
-  d.decay = depth_decay(common.fields, source == "point");
+  // The coherent field is a mean cell by cell: on the bands and bins all realisations share (one
+  // run shares its own: no copy of its field).
+  const CommonFields common = fields.size() > 1 ? common_bands(fields) : CommonFields{};
+  const std::vector<WaveField>& shared = fields.size() > 1 ? common.fields : fields;
+  d.coherence = coherent_fraction(shared);
+  d.decay = depth_decay(shared, source == "point");
   if (common.left_out > 0)
     d.notes.push_back(std::to_string(common.left_out) + " realisation(s) with another number of bins along x left out "
                       "of the coherent fraction and the depth decay (set probes.wave_bins to give them one grid)");

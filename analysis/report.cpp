@@ -14,14 +14,9 @@
 namespace granwave::analysis {
 
 using detail::num;
+using detail::pm;
 
 namespace {
-
-/// value ± error, "n/a" parts when not finite.
-std::string pm(double v, double e, int precision = 4) {
-  if (!std::isfinite(e)) return num(v, precision);
-  return num(v, precision) + " ± " + num(e, 2);
-}
 
 std::string us(double s) { return num(s * 1e6); }  // seconds → µs text
 

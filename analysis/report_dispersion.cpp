@@ -11,14 +11,9 @@
 namespace granwave::analysis {
 
 using detail::num;
+using detail::pm;
 
 namespace {
-
-std::string pm(double v, double e) {
-  if (!std::isfinite(v)) return "n/a";
-  if (!std::isfinite(e)) return num(v);
-  return num(v) + " ± " + num(e, 2);
-}
 
 /// f = ω / 2π in kHz, the unit the text quotes frequencies in.
 std::string khz(double omega) { return std::isfinite(omega) ? num(omega / (2 * M_PI) / 1e3) : std::string("n/a"); }

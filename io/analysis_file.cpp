@@ -170,7 +170,7 @@ void write_branch(h5::File& f, const std::string& g, const BranchContent& b, std
   f.attr(g, "cutoff_error", b.cutoff_error);
   f.attr(g, "ioffe_regel", b.ioffe_regel);
   f.attr(g, "last_resolved_mode", b.last_resolved_mode);
-  f.attr(g, "units", std::string("long_wavelength_speed(_error) m/s (fit omega^2 = c^2 k^2 + cutoff^2), cutoff(_error) rad/s, "
+  f.attr(g, "unit", std::string("long_wavelength_speed(_error) m/s (fit omega^2 = c^2 k^2 + cutoff^2), cutoff(_error) rad/s, "
                                   "ioffe_regel rad/s (Q = pi; NaN: none), last_resolved_mode 1"));
   std::vector<std::string> along;
   for (const char* n : {"/mode", "/omega", "/omega_error", "/width", "/width_error", "/q", "/phase_velocity",
@@ -200,7 +200,7 @@ void write_dispersion(h5::File& f, const DispersionContent& d) {
   f.attr("/dispersion", "source", d.source);
   f.attr("/dispersion", "bin_m", d.bin);
   f.attr("/dispersion", "lx_m", d.lx);
-  f.attr("/dispersion", "units", std::string("resolution rad/s (2 pi / record), record s, bands 1, realizations 1, "
+  f.attr("/dispersion", "unit", std::string("resolution rad/s (2 pi / record), record s, bands 1, realizations 1, "
                                              "moduli_c_l and moduli_c_t m/s (sqrt((B+G)/rho), sqrt(G/rho) of the stiffness matrix), bin_m m, lx_m m"));
   const std::size_t ny = d.coherence_y.size(), nt = d.coherence_time.size();
   f.write("/coherence/time", d.coherence_time, "s", "sample times");
@@ -218,7 +218,7 @@ void write_dispersion(h5::File& f, const DispersionContent& d) {
   f.attr("/depth_decay", "length", d.decay_length);
   f.attr("/depth_decay", "length_error", d.decay_length_error);
   f.attr("/depth_decay", "geometry", d.decay_geometry);
-  f.attr("/depth_decay", "units", std::string("length and length_error m: the fit A0 exp(-d / length) (plane) or A0 exp(-d / length) / sqrt(d) (cylindrical)"));
+  f.attr("/depth_decay", "unit", std::string("length and length_error m: the fit A0 exp(-d / length) (plane) or A0 exp(-d / length) / sqrt(d) (cylindrical)"));
 }
 
 // Dimension scales (xarray and h5netcdf label the axes with them), only where every axis of a
